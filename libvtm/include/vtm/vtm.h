@@ -1,0 +1,196 @@
+/*
+ * vtm.h -- embedding libvtm, the vehicle thermal management simulator.
+ *
+ * A program embeds libvtm through this header and nothing else:
+ *
+ *     vtm_ctx *ctx = vtm_ctx_new();
+ *     vtm_model *model = NULL;
+ *     if (vtm_model_load_file(ctx, "loop.yaml", &model) != VTM_OK)
+ *         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+ *     vtm_model_set_param(model, "pump.speed", 250.0);      // SI: rad/s
+ *     vtm_sim *sim = NULL;
+ *     vtm_sim_new(model, &sim);
+ *     vtm_sim_run(sim, 600.0);                              // to t = 600 s
+ *     int i = vtm_sim_var_index(sim, "jacket.T");
+ *     double T = vtm_sim_var_value(sim, i);                 // K
+ *     vtm_sim_free(sim); vtm_model_free(model); vtm_ctx_free(ctx);
+ *
+ * Lifetimes: a context owns the plugins and the last error; models and
+ * simulations must be freed before their context. A simulation holds its own
+ * copy of the model's parameter values: changing a parameter on the model
+ * affects simulations created after the change. Every _free accepts NULL.
+ * Strings returned by the library are borrowed: valid until the next call on
+ * the same context (errors) or until the owning object is freed (names).
+ *
+ * All values are SI (K, Pa, kg/s, W, J, s). Functions return a vtm_status;
+ * on failure the context holds a message and, for model errors, the file,
+ * line and column the error points at.
+ */
+#ifndef VTM_H
+#define VTM_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(VTM_BUILDING)
+#define VTM_API __attribute__((visibility("default")))
+#else
+#define VTM_API
+#endif
+
+#define VTM_VERSION_MAJOR 0
+#define VTM_VERSION_MINOR 1
+#define VTM_VERSION_PATCH 0
+
+/* Status codes: one table gives the enum, the names and the messages. */
+#define VTM_STATUS_MAP(X)                                               \
+    X(OK, 0, "success")                                                 \
+    X(EMODEL, 1, "the model cannot be built")                           \
+    X(ESOLVER, 2, "the solver failed")                                  \
+    X(EIO, 3, "a file could not be read or written")                    \
+    X(ENOMEM, 4, "out of memory")                                       \
+    X(EINVAL, 5, "invalid argument")                                    \
+    X(ENOTFOUND, 6, "no such name")                                     \
+    X(EPLUGIN, 7, "a plugin could not be loaded")                       \
+    X(EINTERRUPTED, 8, "interrupted")                                   \
+    X(EINTERNAL, 9, "internal error")
+
+typedef enum vtm_status {
+#define VTM__STATUS_ENUM(name, code, msg) VTM_##name = code,
+    VTM_STATUS_MAP(VTM__STATUS_ENUM)
+#undef VTM__STATUS_ENUM
+} vtm_status;
+
+/* The status's name ("VTM_EMODEL") and its generic message. */
+VTM_API const char *vtm_status_name(vtm_status s);
+VTM_API const char *vtm_status_message(vtm_status s);
+/* "0.1.0" */
+VTM_API const char *vtm_version(void);
+
+/* ---- Context ---------------------------------------------------------------- */
+
+typedef struct vtm_ctx vtm_ctx;
+typedef struct vtm_model vtm_model;
+typedef struct vtm_sim vtm_sim;
+
+/* A new context with the built-in component types; NULL when out of memory. */
+VTM_API vtm_ctx *vtm_ctx_new(void);
+VTM_API void vtm_ctx_free(vtm_ctx *ctx);
+
+/* The last error on this context: message (never NULL, "" when none), its
+ * status, and where in a model file it points (file NULL and line 0 when it
+ * points nowhere). The message already starts with "FILE:LINE:COLUMN: error: "
+ * when it has a place. */
+VTM_API const char *vtm_errmsg(const vtm_ctx *ctx);
+VTM_API vtm_status vtm_errcode(const vtm_ctx *ctx);
+VTM_API void vtm_errpos(const vtm_ctx *ctx, const char **file, int *line, int *column);
+
+/* Load a plugin by path, or by name searched in the model's folder (when
+ * loading from a model), VTM_PLUGIN_PATH (':'-separated) and the installed
+ * plugin folder. */
+VTM_API vtm_status vtm_plugin_load(vtm_ctx *ctx, const char *name_or_path);
+
+/* Number of registered component types and their names. */
+VTM_API int vtm_type_count(const vtm_ctx *ctx);
+VTM_API const char *vtm_type_name(const vtm_ctx *ctx, int i);
+
+/* Describe component types (all when n == 0, else the named ones): their
+ * parameters with units and defaults, variables and equations, as text or
+ * as Markdown (the generated docs). */
+VTM_API vtm_status vtm_types_write(vtm_ctx *ctx, FILE *f, int markdown, const char *const *names,
+                                   int n);
+
+/* ---- Models --------------------------------------------------------------- */
+
+/* Read and check a model file (and its includes, tables and inputs).
+ * On success *out owns the model. */
+VTM_API vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out);
+/* The same from text; `name` is used in error messages, relative paths are
+ * taken from `base_dir` (NULL: the current directory). */
+VTM_API vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *name,
+                                         const char *base_dir, vtm_model **out);
+VTM_API void vtm_model_free(vtm_model *model);
+
+/* A numeric parameter by name, "component.parameter" ("pump.speed",
+ * "radiator.hot.c2"), in SI. Setting works on constant quantities; the next
+ * vtm_sim_new uses the new value without reading the file again. */
+VTM_API vtm_status vtm_model_set_param(vtm_model *model, const char *name, double value);
+VTM_API vtm_status vtm_model_get_param(vtm_model *model, const char *name, double *value);
+
+/* The same with a value as a model would write it: "250 rpm", "1.5 bar", or
+ * a plain SI number. */
+VTM_API vtm_status vtm_model_set_param_text(vtm_model *model, const char *name,
+                                            const char *value);
+
+/* Model start and stop times from its `simulation` section [s]. */
+VTM_API double vtm_model_start(const vtm_model *model);
+VTM_API double vtm_model_stop(const vtm_model *model);
+
+/* ---- Simulations ------------------------------------------------------------ */
+
+/* Build the equations of a model and set consistent initial conditions. */
+VTM_API vtm_status vtm_sim_new(vtm_model *model, vtm_sim **out);
+VTM_API void vtm_sim_free(vtm_sim *sim);
+
+/* Advance to time t (s); output callbacks fire at every output instant on
+ * the way. Returns VTM_ESOLVER when the integrator fails (the message names
+ * the time and the component) and VTM_EINTERRUPTED when vtm_sim_interrupt
+ * was called; the state is then the last one reached. */
+VTM_API vtm_status vtm_sim_run(vtm_sim *sim, double t);
+/* One internal integrator step (at most to t_max). */
+VTM_API vtm_status vtm_sim_step(vtm_sim *sim, double t_max);
+/* Ask a running vtm_sim_run to stop soon (async-signal-safe). */
+VTM_API void vtm_sim_interrupt(vtm_sim *sim);
+VTM_API double vtm_sim_time(const vtm_sim *sim);
+
+/* Variables: every variable of every component ("jacket.T"). */
+VTM_API int vtm_sim_var_count(const vtm_sim *sim);
+/* Index of a variable, or -1 (and the context's message says why). */
+VTM_API int vtm_sim_var_index(vtm_sim *sim, const char *name);
+VTM_API const char *vtm_sim_var_name(const vtm_sim *sim, int i);
+VTM_API const char *vtm_sim_var_unit(const vtm_sim *sim, int i);
+/* Value at the current time (SI). */
+VTM_API double vtm_sim_var_value(vtm_sim *sim, int i);
+
+/* Output: called at every multiple of `interval` from the start time, with the
+ * values of `vars` (indices) interpolated from the integrator's dense output.
+ * Return non-zero from the callback to stop the run (VTM_EINTERRUPTED). */
+typedef int (*vtm_output_fn)(void *user, double t, const double *values, int n);
+VTM_API vtm_status vtm_sim_set_output(vtm_sim *sim, double interval, const int *vars, int n,
+                                      vtm_output_fn fn, void *user);
+
+/* Solver counters so far. */
+typedef struct vtm_stats {
+    long steps, residuals, jacobians, nonlinear_iterations, error_test_failures,
+        events, restarts;
+} vtm_stats;
+VTM_API void vtm_sim_stats(const vtm_sim *sim, vtm_stats *out);
+
+/* Energy balance so far: rows (component, kind, energy [J]); the last row is
+ * ("balance", "residual", ...). Kinds: heat_in, heat_out, work_in, fuel,
+ * advected_out, stored, transfer. */
+VTM_API int vtm_sim_energy_count(vtm_sim *sim);
+VTM_API void vtm_sim_energy_row(vtm_sim *sim, int i, const char **component,
+                                const char **kind, double *joules);
+
+/* Ask the vtm_model_run in progress to stop at its next output or step
+ * (async-signal-safe: call it from a SIGINT handler). */
+VTM_API void vtm_interrupt(void);
+
+/* Run a model as `vtm run` does, writing the traces and energy CSVs of its
+ * `outputs` section (out/energy override the file names; NULL keeps them).
+ * progress: 1 shows progress on stderr. Returns the run's status; on a
+ * solver failure the rows already computed are written and the energy file
+ * is marked partial. */
+VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *energy,
+                                 int progress, vtm_stats *stats, double *wall_seconds,
+                                 double *energy_residual, double *energy_largest);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VTM_H */

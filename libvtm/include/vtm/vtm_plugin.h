@@ -1,0 +1,374 @@
+/*
+ * vtm_plugin.h -- the component ABI of libvtm.
+ *
+ * Every component type, built-in or loaded from a plugin, is described by one
+ * `vtm_type` and registered through the same host function table. A plugin is
+ * a shared object exporting one entry point:
+ *
+ *     VTM_PLUGIN_EXPORT int vtm_plugin_init(vtm_registry *reg,
+ *                                           const vtm_api *api, size_t api_size);
+ *
+ * The host passes its function table and that table's size. The table is
+ * append-only: a plugin built against an older header sees a prefix of it and
+ * must check `api_size >= offsetof(vtm_api, the_last_function_it_uses)`
+ * (VTM_API_HAS does that). The entry point registers types with
+ * `api->register_type(reg, &type)` and returns VTM_OK; registering after the
+ * entry point returned is a misuse error.
+ *
+ * How a component works (after the device models of a circuit simulator):
+ *
+ *   setup    reads its parameters (already parsed and converted to SI by the
+ *            core from the descriptor), declares its unknowns (differential or
+ *            algebraic), its equations, its variables, its node if it is one,
+ *            its root functions and its energy accounts.
+ *   pattern  reserves every Jacobian entry (equation x unknown) it will ever
+ *            touch, in every mode and flow direction. The core builds the CSC
+ *            pattern once and KLU's symbolic analysis once.
+ *   init     writes initial values of its own unknowns and sets its modes.
+ *   residual adds its terms into F(t, y, y') (`res_add`).
+ *   jacobian adds dF/dy and dF/dy' into reserved entries (`jac_add`); the core
+ *            applies IDA's cj. An entry that was not reserved is a bug the core
+ *            reports with the component's name.
+ *   derive   returns a variable that is not an unknown (a derived variable) as
+ *            a value with its gradient with respect to the unknowns.
+ *
+ * Equation convention: each equation is a sum of terms that components add;
+ * a node's energy equation is   C dT/dt - (sum of heat and enthalpy flowing
+ * in) = 0,  its mass equation   (accumulation) - (mass flowing in) = 0,
+ * so a flow element adds MINUS what flows into a node. `node_heat`,
+ * `node_flow` and `node_power` do that, and route what reaches an external
+ * node (boundary, fixed temperature) to the energy accounts instead.
+ *
+ * All quantities are SI: K, Pa, kg/s, W, J, m^3, rad/s.
+ */
+#ifndef VTM_PLUGIN_H
+#define VTM_PLUGIN_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ABI version of vtm_type and vtm_api. A change that is not an append bumps it. */
+#define VTM_ABI_VERSION 1
+
+#if defined(_WIN32)
+#define VTM_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define VTM_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* Opaque handles owned by the core. */
+typedef struct vtm_registry vtm_registry; /* where types are registered */
+typedef struct vtm_comp vtm_comp;         /* one component instance */
+typedef struct vtm_eval vtm_eval;         /* one evaluation point (t, y, y') */
+typedef struct vtm_signal vtm_signal;     /* a quantity, reference or lookup */
+typedef struct vtm_node vtm_node;         /* a fluid or thermal node */
+typedef struct vtm_table vtm_table;       /* a lookup table */
+
+/* Index of an unknown, an equation, a root function or an energy account;
+ * -1 means "none" and is ignored wherever an index is accepted. */
+typedef int vtm_index;
+
+/* ---- Values with gradients ---------------------------------------------- */
+
+/* A value with its partial derivatives with respect to at most VTM_DUAL_MAX
+ * unknowns: d[k] = dv/dy[idx[k]]. Returned by signals, nodes and derived
+ * variables in Jacobian evaluation. When a result would need more entries the
+ * core flags a model error ("too many dependencies") at pattern time. */
+#define VTM_DUAL_MAX 12
+typedef struct vtm_dual {
+    double v;
+    int n;
+    int idx[VTM_DUAL_MAX];
+    double d[VTM_DUAL_MAX];
+} vtm_dual;
+
+/* ---- Descriptors: one source of truth per type -------------------------- */
+
+typedef enum vtm_param_kind {
+    VTM_PARAM_QUANTITY = 1, /* a constant quantity */
+    VTM_PARAM_SIGNAL,       /* quantity, reference "comp.var" or {lookup: ...} */
+    VTM_PARAM_NODE,         /* name of a node component (volume, boundary, ...) */
+    VTM_PARAM_MEDIUM,       /* name of a medium */
+    VTM_PARAM_TABLE,        /* name of a table */
+    VTM_PARAM_BOOL,         /* true / false */
+    VTM_PARAM_CHOICE,       /* one word of `choices` ("direct|reverse") */
+    VTM_PARAM_SIGNALS,      /* a list of signals */
+    VTM_PARAM_LIMITS        /* a list of two constant quantities [lo, hi] */
+} vtm_param_kind;
+
+/* A parameter. `unit` is the SI unit the value is converted to and fixes its
+ * dimension: "W/K", "Pa*s^2/m^6"; "K" converts temperatures as absolute; "1"
+ * is dimensionless; "*" takes any unit and converts it to its SI base.
+ * Nested keys are written with a dot: "hot.from" is `hot: {from: ...}`.
+ * `def` is the default as a model would write it; NULL means required;
+ * "" means optional without a default (use `given`). */
+typedef struct vtm_param_desc {
+    const char *name;
+    vtm_param_kind kind;
+    const char *unit;
+    const char *def;
+    const char *doc;
+    const char *choices; /* VTM_PARAM_CHOICE only: words separated by '|' */
+} vtm_param_desc;
+
+/* A variable a model can reference, trace or read. `unit` is its SI unit;
+ * "*" means it is set per instance in setup (`var_unit`). */
+typedef struct vtm_var_desc {
+    const char *name;
+    const char *unit;
+    const char *doc;
+} vtm_var_desc;
+
+/* What a component type is. Zero-terminated tables; unused callbacks NULL. */
+typedef struct vtm_type {
+    int abi_version;      /* VTM_ABI_VERSION */
+    size_t struct_size;   /* sizeof(vtm_type) */
+    const char *name;     /* "resistance" */
+    const char *doc;      /* one line */
+    const char *equations;/* the equations, for `vtm types` and the docs */
+    const vtm_param_desc *params; /* ends with {0} */
+    const vtm_var_desc *vars;     /* ends with {0} */
+    size_t instance_size; /* bytes of per-instance data the core allocates (zeroed) */
+
+    int (*setup)(vtm_comp *c);
+    int (*pattern)(vtm_comp *c);
+    int (*init)(vtm_comp *c, vtm_eval *ev, double *y);
+    void (*residual)(vtm_comp *c, vtm_eval *ev);
+    void (*jacobian)(vtm_comp *c, vtm_eval *ev);
+    /* A derived variable `var` (index into vars) at the evaluation point. */
+    void (*derive)(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out);
+    /* Root functions g[0..nroots-1]; the core locates their zeros. */
+    void (*roots)(vtm_comp *c, vtm_eval *ev, double *g);
+    /* Called at a located root; dir[k] is +1/-1 for a root that crossed up/
+     * down, 0 for the others. Returns 1 if a mode changed, else 0. */
+    int (*event)(vtm_comp *c, vtm_eval *ev, const int *dir);
+    /* Energy stored in the component at the evaluation point [J]. */
+    double (*stored)(vtm_comp *c, vtm_eval *ev);
+    /* Release anything setup acquired besides the instance data. */
+    void (*cleanup)(vtm_comp *c);
+} vtm_type;
+
+/* ---- Energy accounts ----------------------------------------------------- */
+
+typedef enum vtm_energy_kind {
+    VTM_HEAT_IN = 1,   /* heat added from outside the model */
+    VTM_HEAT_OUT,      /* heat leaving the model */
+    VTM_WORK_IN,       /* shaft work of pumps, fans, compressors */
+    VTM_FUEL,          /* chemical energy of fuel burnt */
+    VTM_ADVECTED_OUT,  /* net enthalpy carried out through boundary nodes */
+    VTM_STORED,        /* change of stored energy (core-managed, from `stored`) */
+    VTM_TRANSFER       /* heat moved inside the model (shown, not summed) */
+} vtm_energy_kind;
+
+/* ---- Media and nodes ----------------------------------------------------- */
+
+typedef enum vtm_medium_kind { VTM_LIQUID = 1, VTM_IDEAL_GAS = 2 } vtm_medium_kind;
+
+typedef struct vtm_medium {
+    const char *name;
+    vtm_medium_kind kind;
+    double rho;        /* [kg/m^3] liquid density */
+    double cp;         /* [J/(kg*K)] */
+    double molar_mass; /* [kg/mol] ideal gas */
+    double R;          /* [J/(kg*K)] specific gas constant, 8.314462618/M */
+} vtm_medium;
+
+typedef enum vtm_node_kind {
+    VTM_NODE_FLUID = 1,  /* has T and p; flow elements connect to it */
+    VTM_NODE_THERMAL = 2 /* has T only; conductors connect to it */
+} vtm_node_kind;
+
+/* A node a component defines in setup. Internal nodes name the unknowns and
+ * equations that hold their state; external nodes (boundary, fixed
+ * temperature) give T (and p) as signals and receive flows into the energy
+ * accounts of their component. */
+typedef struct vtm_node_def {
+    vtm_node_kind kind;
+    const vtm_medium *medium;  /* fluid nodes */
+    int external;              /* 1: boundary / fixed temperature */
+    vtm_index T, p;            /* internal: unknowns holding T [K] and p [Pa] */
+    vtm_index energy_eq;       /* internal: energy equation */
+    vtm_index mass_eq;         /* internal fluid: mass (or reference) equation */
+    const vtm_signal *T_signal, *p_signal; /* external: given T, p */
+    int reference;             /* liquid volume fixing its loop's pressure */
+} vtm_node_def;
+
+/* The state of a node at an evaluation point, with gradients (Jacobian use). */
+typedef struct vtm_node_state {
+    vtm_dual T;   /* [K] */
+    vtm_dual p;   /* [Pa] */
+    vtm_dual h;   /* [J/kg] liquid cp T + p/rho, gas cp T */
+    vtm_dual rho; /* [kg/m^3] */
+} vtm_node_state;
+
+/* ---- A flow element (branch) between two fluid nodes --------------------- */
+
+/* The core's help for anything that moves fluid from `a` to `b`: it owns the
+ * mass-flow unknown and the momentum equation, and carries mass and upwind
+ * enthalpy (plus any shaft power) into the nodes. The component writes the
+ * momentum law into `eq` as  F = (p_a - p_b) - dp_loss(m)  (or the rise for a
+ * pump). Public fields are read-only after branch_setup. */
+typedef struct vtm_branch {
+    vtm_node *a, *b;        /* from, to */
+    vtm_index m;            /* unknown: mass flow a -> b [kg/s] */
+    vtm_index eq;           /* momentum equation */
+    const vtm_medium *medium;
+    int shaft;              /* 1 if it adds shaft power (pump, fan) */
+} vtm_branch;
+
+/* ---- The host's function table -------------------------------------------- */
+
+typedef struct vtm_api {
+    int abi_version;  /* VTM_ABI_VERSION of the host */
+    size_t api_size;  /* sizeof(vtm_api) of the host */
+
+    /* Registration, only inside vtm_plugin_init. */
+    int (*register_type)(vtm_registry *reg, const vtm_type *type);
+
+    /* Instance, parameters (setup and later). `param` indexes type->params. */
+    const char *(*name)(const vtm_comp *c);
+    void *(*data)(vtm_comp *c);
+    int (*given)(const vtm_comp *c, int param);
+    double (*quantity)(const vtm_comp *c, int param);
+    const vtm_signal *(*signal)(const vtm_comp *c, int param);
+    vtm_node *(*node)(const vtm_comp *c, int param);
+    const vtm_medium *(*medium)(const vtm_comp *c, int param);
+    const vtm_table *(*table)(const vtm_comp *c, int param);
+    int (*flag)(const vtm_comp *c, int param);   /* BOOL: 0/1; CHOICE: word index */
+    int (*signals)(const vtm_comp *c, int param, const vtm_signal *const **list);
+    void (*limits)(const vtm_comp *c, int param, double *lo, double *hi);
+    /* Report a model error at a parameter's value (param = -1: the component).
+     * Returns the status to return from setup. */
+    int (*error)(vtm_comp *c, int param, const char *fmt, ...)
+        __attribute__((format(printf, 3, 4)));
+
+    /* Setup: structure. */
+    vtm_index (*unknown)(vtm_comp *c, const char *name, int differential);
+    vtm_index (*equation)(vtm_comp *c, const char *name);
+    void (*var_unknown)(vtm_comp *c, int var, vtm_index unknown);
+    void (*var_unit)(vtm_comp *c, int var, const char *si_unit);
+    vtm_node *(*node_define)(vtm_comp *c, const vtm_node_def *def);
+    void (*roots)(vtm_comp *c, int nroots);
+    vtm_index (*account)(vtm_comp *c, vtm_energy_kind kind, const char *row);
+    int (*branch_setup)(vtm_comp *c, vtm_branch *br, int from_param, int to_param,
+                        const char *prefix, int shaft);
+    const char *(*signal_unit)(const vtm_signal *s);
+
+    /* Nodes (setup and evaluation). */
+    const vtm_node_def *(*node_info)(const vtm_node *n);
+    const char *(*node_name)(const vtm_node *n);
+
+    /* Pattern. */
+    void (*reserve)(vtm_comp *c, vtm_index eq, vtm_index unknown);
+    void (*reserve_signal)(vtm_comp *c, vtm_index eq, const vtm_signal *s);
+    void (*reserve_node)(vtm_comp *c, vtm_index eq, const vtm_node *n);
+    void (*reserve_dual)(vtm_comp *c, vtm_index eq, const vtm_dual *g);
+    void (*branch_pattern)(vtm_comp *c, const vtm_branch *br);
+
+    /* Evaluation. */
+    double (*time)(const vtm_eval *ev);
+    const double *(*y)(const vtm_eval *ev);
+    const double *(*yp)(const vtm_eval *ev);
+    double (*value)(vtm_eval *ev, const vtm_signal *s);
+    void (*grad)(vtm_eval *ev, const vtm_signal *s, vtm_dual *out);
+    double (*node_T)(vtm_eval *ev, const vtm_node *n);
+    double (*node_p)(vtm_eval *ev, const vtm_node *n);
+    void (*node_state)(vtm_eval *ev, const vtm_node *n, vtm_node_state *out);
+
+    void (*res_add)(vtm_eval *ev, vtm_index eq, double v);
+    void (*jac_add)(vtm_eval *ev, vtm_index eq, vtm_index unknown,
+                    double dF_dy, double dF_dyp);
+    /* Adds coef * g into row eq (all of g's entries). */
+    void (*jac_add_dual)(vtm_eval *ev, vtm_index eq, const vtm_dual *g, double coef);
+
+    /* Heat Q [W] into a node; on an external node it goes to the accounts. */
+    void (*node_heat)(vtm_eval *ev, const vtm_node *n, double Q);
+    /* Its Jacobian: dQ with gradient. */
+    void (*node_heat_jac)(vtm_eval *ev, const vtm_node *n, const vtm_dual *dQ);
+    /* Adds a rate [W] to an energy account (only in accounting passes). */
+    void (*account_add)(vtm_eval *ev, vtm_index account, double rate);
+
+    /* Branch transport: mass and upwind enthalpy, plus shaft power P [W] into
+     * the downstream node (br->shaft only). */
+    void (*branch_residual)(vtm_eval *ev, const vtm_branch *br, double P);
+    void (*branch_jacobian)(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P);
+    double (*branch_m)(vtm_eval *ev, const vtm_branch *br);
+
+    /* Tables: value and partial derivatives. y is ignored for 1-D tables. */
+    double (*table_eval)(const vtm_table *t, double x, double y,
+                         double *dz_dx, double *dz_dy);
+    int (*table_dims)(const vtm_table *t);
+    const char *(*table_unit)(const vtm_table *t);
+
+    /* Heat flowing into an external node at the evaluation point [W] (runs an
+     * accounting pass over the model; for outputs, no gradient). */
+    double (*node_inflow)(vtm_eval *ev, const vtm_node *n);
+} vtm_api;
+
+#define VTM_API_HAS(api, api_size, field) \
+    ((api_size) >= offsetof(vtm_api, field) + sizeof(((vtm_api *)0)->field))
+
+/* The entry point a plugin exports. */
+typedef int (*vtm_plugin_init_fn)(vtm_registry *reg, const vtm_api *api, size_t api_size);
+#define VTM_PLUGIN_ENTRY "vtm_plugin_init"
+
+/* ---- Helpers for gradients (header-only) ---------------------------------- */
+
+static inline void vtm_dual_const(vtm_dual *r, double v) { r->v = v; r->n = 0; }
+
+static inline void vtm_dual_var(vtm_dual *r, double v, vtm_index u)
+{
+    r->v = v;
+    r->n = 0;
+    if (u >= 0) { r->n = 1; r->idx[0] = u; r->d[0] = 1.0; }
+}
+
+/* r += k * g (gradient only; r->v untouched). Overflow sets n = VTM_DUAL_MAX+1. */
+static inline void vtm_dual_axpy_grad(vtm_dual *r, double k, const vtm_dual *g)
+{
+    for (int i = 0; i < g->n; i++) {
+        int j = 0;
+        while (j < r->n && r->idx[j] != g->idx[i]) j++;
+        if (j == r->n) {
+            if (r->n >= VTM_DUAL_MAX) { r->n = VTM_DUAL_MAX + 1; return; }
+            r->idx[j] = g->idx[i];
+            r->d[j] = 0.0;
+            r->n++;
+        }
+        r->d[j] += k * g->d[i];
+    }
+}
+
+/* r = a*x + b*y as values and gradients (r may alias neither x nor y). */
+static inline void vtm_dual_lin2(vtm_dual *r, double a, const vtm_dual *x,
+                                 double b, const vtm_dual *y)
+{
+    r->v = a * x->v + b * y->v;
+    r->n = 0;
+    vtm_dual_axpy_grad(r, a, x);
+    vtm_dual_axpy_grad(r, b, y);
+}
+
+/* r = f(x, y) given f's value and partials fx, fy. */
+static inline void vtm_dual_chain2(vtm_dual *r, double f, double fx, const vtm_dual *x,
+                                   double fy, const vtm_dual *y)
+{
+    r->v = f;
+    r->n = 0;
+    if (x) vtm_dual_axpy_grad(r, fx, x);
+    if (y) vtm_dual_axpy_grad(r, fy, y);
+}
+
+/* r = x * y */
+static inline void vtm_dual_mul(vtm_dual *r, const vtm_dual *x, const vtm_dual *y)
+{
+    vtm_dual_chain2(r, x->v * y->v, y->v, x, x->v, y);
+}
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VTM_PLUGIN_H */

@@ -1,0 +1,223 @@
+/*
+ * api.c -- parameters by name: "component.parameter" (dotted for groups,
+ * "radiator.hot.c2"). A value set on a model is applied when a simulation is
+ * built, without reading any file again.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+void vtm__interrupt_running(void);
+void vtm_interrupt(void) { vtm__interrupt_running(); }
+
+static vtm_status find_param(vtm_model *m, const char *name, int *ci, int *pi)
+{
+    const char *dot = name ? strchr(name, '.') : NULL;
+    char head[256];
+    if (!dot || (size_t)(dot - name) >= sizeof head)
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "'%s' is not COMPONENT.PARAMETER",
+                         name ? name : "(null)");
+    memcpy(head, name, (size_t)(dot - name));
+    head[dot - name] = 0;
+    *ci = vtm__model_comp(m, head);
+    if (*ci < 0)
+        return vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no component '%s'", head);
+    const vtm_type *t = m->comps[*ci].type;
+    for (int i = 0; t->params[i].name; i++)
+        if (strcmp(t->params[i].name, dot + 1) == 0) {
+            if (t->params[i].kind != VTM_PARAM_QUANTITY && t->params[i].kind != VTM_PARAM_SIGNAL)
+                return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s is not a numeric parameter", name);
+            *pi = i;
+            return VTM_OK;
+        }
+    return vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "%s (%s) has no parameter '%s'", head, t->name,
+                     dot + 1);
+}
+
+/* The value as written (or default), in SI; references are not numbers. */
+static vtm_status written_value(vtm_model *m, int ci, int pi, double *v)
+{
+    const vtm__compdef *d = &m->comps[ci];
+    const vtm_param_desc *pd = &d->type->params[pi];
+    const vtm__ynode *n = NULL;
+    char msg[256], head[128];
+    const char *dot = strchr(pd->name, '.');
+    for (int layer = d->npatches; layer >= 0 && !n; layer--) {
+        const vtm__ynode *map = layer ? d->patches[layer - 1] : d->def;
+        if (!dot) {
+            n = vtm__ymap_get(map, pd->name);
+        } else if ((size_t)(dot - pd->name) < sizeof head) {
+            memcpy(head, pd->name, (size_t)(dot - pd->name));
+            head[dot - pd->name] = 0;
+            n = vtm__ymap_get(vtm__ymap_get(map, head), dot + 1);
+        }
+    }
+    const char *text = n && n->kind == VTM__YSCALAR ? n->str : (!n ? pd->def : NULL);
+    if (!text || !*text)
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s.%s has no numeric value", d->name, pd->name);
+    if (vtm__quantity(m->ctx, text, pd->unit, v, NULL, 0, msg, sizeof msg) != 0)
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s.%s is '%s', not a constant quantity",
+                         d->name, pd->name, text);
+    return VTM_OK;
+}
+
+vtm_status vtm_model_set_param(vtm_model *m, const char *name, double value)
+{
+    int ci, pi;
+    double old;
+    if (!m)
+        return VTM_EINVAL;
+    vtm_status st = find_param(m, name, &ci, &pi);
+    if (st)
+        return st;
+    if (!isfinite(value))
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s: value is not finite", name);
+    if ((st = written_value(m, ci, pi, &old)))
+        return st;
+    for (int i = 0; i < m->noverrides; i++)
+        if (m->overrides[i].comp == ci && m->overrides[i].param == pi) {
+            m->overrides[i].value = value;
+            return VTM_OK;
+        }
+    vtm__override *o = vtm__grow(m->overrides, &m->cap_overrides, m->noverrides + 1, sizeof *o);
+    if (!o)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    m->overrides = o;
+    m->overrides[m->noverrides].comp = ci;
+    m->overrides[m->noverrides].param = pi;
+    m->overrides[m->noverrides].value = value;
+    m->noverrides++;
+    return VTM_OK;
+}
+
+vtm_status vtm_model_get_param(vtm_model *m, const char *name, double *value)
+{
+    int ci, pi;
+    if (!m || !value)
+        return VTM_EINVAL;
+    vtm_status st = find_param(m, name, &ci, &pi);
+    if (st)
+        return st;
+    for (int i = 0; i < m->noverrides; i++)
+        if (m->overrides[i].comp == ci && m->overrides[i].param == pi) {
+            *value = m->overrides[i].value;
+            return VTM_OK;
+        }
+    return written_value(m, ci, pi, value);
+}
+
+vtm_status vtm_model_set_param_text(vtm_model *m, const char *name, const char *text)
+{
+    int ci, pi;
+    char msg[512];
+    double v;
+    if (!m || !text)
+        return VTM_EINVAL;
+    vtm_status st = find_param(m, name, &ci, &pi);
+    if (st)
+        return st;
+    const vtm_param_desc *pd = &m->comps[ci].type->params[pi];
+    if (vtm__quantity(m->ctx, text, pd->unit, &v, NULL, 0, msg, sizeof msg) != 0)
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s: %s", name, msg);
+    return vtm_model_set_param(m, name, v);
+}
+
+/* ---- describing types ------------------------------------------------------ */
+
+static const char *kind_word(vtm_param_kind k)
+{
+    switch (k) {
+    case VTM_PARAM_QUANTITY: return "quantity";
+    case VTM_PARAM_SIGNAL: return "quantity, reference or lookup";
+    case VTM_PARAM_NODE: return "node";
+    case VTM_PARAM_MEDIUM: return "medium";
+    case VTM_PARAM_TABLE: return "table";
+    case VTM_PARAM_BOOL: return "true/false";
+    case VTM_PARAM_CHOICE: return "choice";
+    case VTM_PARAM_SIGNALS: return "list of signals";
+    case VTM_PARAM_LIMITS: return "[lo, hi]";
+    }
+    return "?";
+}
+
+static const char *unit_word(const char *u)
+{
+    if (!u)
+        return "";
+    if (!strcmp(u, "*"))
+        return "any";
+    return u;
+}
+
+static void write_type(FILE *f, const vtm_type *t, int md)
+{
+    if (md) {
+        fprintf(f, "## `%s`\n\n%s.\n\n", t->name, t->doc ? t->doc : "");
+        if (t->equations)
+            fprintf(f, "Equations: `%s`\n\n", t->equations);
+        fprintf(f, "| parameter | kind | unit | default | meaning |\n|---|---|---|---|---|\n");
+        for (int i = 0; t->params[i].name; i++) {
+            const vtm_param_desc *p = &t->params[i];
+            fprintf(f, "| `%s` | %s%s%s | %s | %s | %s |\n", p->name, kind_word(p->kind),
+                    p->choices ? ": " : "", p->choices ? p->choices : "", unit_word(p->unit),
+                    !p->def ? "required" : !*p->def ? "optional" : p->def, p->doc ? p->doc : "");
+        }
+        fprintf(f, "\n| variable | unit | meaning |\n|---|---|---|\n");
+        for (int i = 0; t->vars[i].name; i++)
+            fprintf(f, "| `%s` | %s | %s |\n", t->vars[i].name, unit_word(t->vars[i].unit),
+                    t->vars[i].doc ? t->vars[i].doc : "");
+        fprintf(f, "\n");
+        return;
+    }
+    fprintf(f, "%s: %s\n", t->name, t->doc ? t->doc : "");
+    if (t->equations)
+        fprintf(f, "  equations: %s\n", t->equations);
+    fprintf(f, "  parameters:\n");
+    for (int i = 0; t->params[i].name; i++) {
+        const vtm_param_desc *p = &t->params[i];
+        char unit[80] = "";
+        if (p->unit && strcmp(p->unit, "1"))
+            snprintf(unit, sizeof unit, " [%s]", unit_word(p->unit));
+        fprintf(f, "    %-14s %s%s%s%s, %s%s%s\n", p->name, kind_word(p->kind), unit,
+                p->choices ? " " : "", p->choices ? p->choices : "",
+                !p->def ? "required" : !*p->def ? "optional" : "default ",
+                p->def && *p->def ? p->def : "", p->doc ? "" : "");
+        if (p->doc)
+            fprintf(f, "                   %s\n", p->doc);
+    }
+    fprintf(f, "  variables:\n");
+    for (int i = 0; t->vars[i].name; i++)
+        fprintf(f, "    %-14s [%s] %s\n", t->vars[i].name, unit_word(t->vars[i].unit),
+                t->vars[i].doc ? t->vars[i].doc : "");
+    fprintf(f, "\n");
+}
+
+vtm_status vtm_types_write(vtm_ctx *ctx, FILE *f, int md, const char *const *names, int n)
+{
+    if (!ctx || !f)
+        return VTM_EINVAL;
+    if (md && n == 0)
+        fprintf(f, "# Component types\n\nGenerated by `vtm types --markdown` from the type "
+                   "descriptors; do not edit.\n\n");
+    if (n == 0) {
+        for (int i = 0; i < ctx->reg.ntypes; i++)
+            write_type(f, ctx->reg.types[i], md);
+        return VTM_OK;
+    }
+    for (int k = 0; k < n; k++) {
+        const vtm_type *t = vtm__find_type(ctx, names[k]);
+        if (!t) {
+            const char *all[256];
+            int na = 0;
+            for (int i = 0; i < ctx->reg.ntypes && na < 256; i++)
+                all[na++] = ctx->reg.types[i]->name;
+            const char *near = vtm__nearest(names[k], all, na);
+            return vtm__fail(ctx, VTM_ENOTFOUND, NULL, "no component type '%s'%s%s%s", names[k],
+                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+        }
+        write_type(f, t, md);
+    }
+    return VTM_OK;
+}

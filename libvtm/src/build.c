@@ -1,0 +1,1678 @@
+/*
+ * build.c -- stage 3: a model to a system of equations.
+ *
+ * For every component definition the core reads the parameters its type's
+ * descriptor declares (converting quantities to SI, resolving nodes, media,
+ * tables and signals), then calls the type's setup, which declares unknowns,
+ * equations, variables and nodes. Setup is run on demand: a component that
+ * asks for a node or a variable of another one gets that one set up first,
+ * so no ordering is imposed on the model file. Then signals are resolved to
+ * unknowns or derived variables, fluid networks are checked (one pressure
+ * reference per closed liquid loop), every component reserves its Jacobian
+ * entries and the core builds the CSC pattern once.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+static vtm_status comp_setup(vtm_sim *s, vtm_comp *c);
+
+/* ---- YAML access through the descriptor ---------------------------------- */
+
+/* The YAML value of a (possibly dotted) parameter name, searching patches
+ * from the last. *key receives the key node (for marks). */
+static const vtm__ynode *def_get(const vtm__compdef *d, const char *name, const vtm__ynode **key)
+{
+    char head[128];
+    const char *dot = strchr(name, '.');
+    for (int layer = d->npatches; layer >= 0; layer--) {
+        const vtm__ynode *map = layer ? d->patches[layer - 1] : d->def;
+        if (!dot) {
+            const vtm__ynode *v = vtm__ymap_get(map, name);
+            if (v) {
+                if (key)
+                    *key = vtm__ymap_key(map, name);
+                return v;
+            }
+            continue;
+        }
+        size_t hl = (size_t)(dot - name);
+        if (hl >= sizeof head)
+            return NULL;
+        memcpy(head, name, hl);
+        head[hl] = 0;
+        const vtm__ynode *sub = vtm__ymap_get(map, head);
+        if (sub && sub->kind == VTM__YMAP) {
+            const vtm__ynode *v = vtm__ymap_get(sub, dot + 1);
+            if (v) {
+                if (key)
+                    *key = vtm__ymap_key(sub, dot + 1);
+                return v;
+            }
+            /* a group written in a later layer replaces the earlier group */
+            return NULL;
+        }
+    }
+    return NULL;
+}
+
+static vtm_status fail_node(vtm_sim *s, const vtm__ynode *n, const vtm__mark *fallback,
+                            const char *fmt, ...) VTM__FMT(4, 5);
+static vtm_status fail_node(vtm_sim *s, const vtm__ynode *n, const vtm__mark *fallback,
+                            const char *fmt, ...)
+{
+    char buf[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return vtm__fail(s->ctx, VTM_EMODEL, n ? &n->mark : fallback, "%s", buf);
+}
+
+/* Every key the component wrote must be a parameter of its type. */
+static vtm_status check_comp_keys(vtm_sim *s, vtm_comp *c)
+{
+    const vtm_type *t = c->type;
+    const vtm__compdef *d = c->def;
+    const char *names[256];
+    int nn = 0;
+    for (int i = 0; t->params[i].name && nn < 255; i++)
+        names[nn++] = t->params[i].name;
+    names[nn++] = "type";
+    for (int layer = 0; layer <= d->npatches; layer++) {
+        const vtm__ynode *map = layer ? d->patches[layer - 1] : d->def;
+        for (int k = 0; k < map->n; k++) {
+            const char *key = map->keys[k]->str;
+            int ok = 0, group = 0;
+            size_t kl = strlen(key);
+            for (int i = 0; i < nn && !ok; i++) {
+                ok = strcmp(names[i], key) == 0;
+                if (!ok && strncmp(names[i], key, kl) == 0 && names[i][kl] == '.')
+                    group = 1;
+            }
+            if (ok)
+                continue;
+            if (group && map->items[k]->kind == VTM__YMAP) {
+                const vtm__ynode *sub = map->items[k];
+                for (int q = 0; q < sub->n; q++) {
+                    char full[256];
+                    snprintf(full, sizeof full, "%s.%s", key, sub->keys[q]->str);
+                    int found = 0;
+                    const char *sn[64];
+                    int ns = 0;
+                    for (int i = 0; i < nn; i++) {
+                        if (strcmp(names[i], full) == 0)
+                            found = 1;
+                        if (strncmp(names[i], key, kl) == 0 && names[i][kl] == '.' && ns < 64)
+                            sn[ns++] = names[i] + kl + 1;
+                    }
+                    if (!found) {
+                        const char *near = vtm__nearest(sub->keys[q]->str, sn, ns);
+                        return fail_node(s, sub->keys[q], NULL,
+                                         "%s (%s) has no parameter '%s'%s%s%s", c->def->name,
+                                         t->name, full, near ? " (did you mean '" : "",
+                                         near ? near : "", near ? "'?)" : "");
+                    }
+                }
+                continue;
+            }
+            if (group)
+                return fail_node(s, map->items[k], NULL, "%s (%s): %s must be a mapping",
+                                 c->def->name, t->name, key);
+            const char *near = vtm__nearest(key, names, nn);
+            return fail_node(s, map->keys[k], NULL, "%s (%s) has no parameter '%s'%s%s%s",
+                             c->def->name, t->name, key, near ? " (did you mean '" : "",
+                             near ? near : "", near ? "'?)" : "; `vtm types` lists them");
+        }
+    }
+    return VTM_OK;
+}
+
+/* ---- signals --------------------------------------------------------------- */
+
+static vtm_signal *signal_new(vtm_sim *s)
+{
+    vtm_signal *g = vtm__alloc(sizeof *g);
+    if (!g)
+        return NULL;
+    g->next_owned = s->owned_signals;
+    s->owned_signals = g;
+    return g;
+}
+
+/* A reference is written "name.var..." with identifier characters and dots. */
+static int looks_like_reference(const char *str)
+{
+    if (!((*str >= 'a' && *str <= 'z') || (*str >= 'A' && *str <= 'Z')))
+        return 0;
+    int dots = 0;
+    for (const char *p = str; *p; p++) {
+        if (*p == '.')
+            dots++;
+        else if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+                   (*p >= '0' && *p <= '9') || *p == '_'))
+            return 0;
+    }
+    return dots > 0 || strcmp(str, "time") == 0;
+}
+
+static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
+                                    const vtm__ynode *n);
+
+static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd,
+                               const vtm__ynode *n, vtm_signal **out)
+{
+    char msg[512];
+    vtm_signal *g = signal_new(s);
+    if (!g)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    g->mark = n->mark;
+    *out = g;
+    if (n->kind == VTM__YMAP) {
+        const vtm__ynode *tn = vtm__ymap_get(n, "lookup"), *xn = vtm__ymap_get(n, "x"),
+                         *yn = vtm__ymap_get(n, "y");
+        for (int k = 0; k < n->n; k++) {
+            const char *key = n->keys[k]->str;
+            if (strcmp(key, "lookup") && strcmp(key, "x") && strcmp(key, "y"))
+                return fail_node(s, n->keys[k], NULL, "a lookup has keys lookup, x and y, not '%s'",
+                                 key);
+        }
+        if (!tn || tn->kind != VTM__YSCALAR || !xn)
+            return fail_node(s, n, NULL, "%s: a lookup is {lookup: TABLE, x: ..., y: ...}",
+                             pd->name);
+        int ti = vtm__model_table(s->model, tn->str);
+        if (ti < 0) {
+            const char *names[512];
+            int nt = 0;
+            for (int i = 0; i < s->model->ntables && nt < 512; i++)
+                names[nt++] = s->model->tables[i]->name;
+            const char *near = vtm__nearest(tn->str, names, nt);
+            return fail_node(s, tn, NULL, "no table '%s'%s%s%s", tn->str,
+                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+        }
+        g->kind = VTM__SIG_LOOKUP;
+        g->table = s->model->tables[ti];
+        snprintf(g->unit, sizeof g->unit, "%s", g->table->unit);
+        static const vtm_param_desc any = {"x", VTM_PARAM_SIGNAL, "*", NULL, NULL, NULL};
+        vtm_status st = parse_signal(s, c, &any, xn, &g->x);
+        if (st)
+            return st;
+        if (g->table->dims == 2) {
+            if (!yn)
+                return fail_node(s, n, NULL, "table %s is 2-D: the lookup needs y", tn->str);
+            if ((st = parse_signal(s, c, &any, yn, &g->y)))
+                return st;
+        } else if (yn) {
+            return fail_node(s, yn, NULL, "table %s is 1-D: the lookup takes no y", tn->str);
+        }
+        return VTM_OK;
+    }
+    if (n->kind != VTM__YSCALAR)
+        return fail_node(s, n, NULL, "%s must be a quantity, a reference or a lookup", pd->name);
+    double v;
+    if (!n->plain || !looks_like_reference(n->str) || vtm__is_number(n->str, &v)) {
+        if (looks_like_reference(n->str) && !vtm__is_number(n->str, &v)) {
+            /* a quoted reference ("jacket.T") */
+        } else {
+            g->kind = VTM__SIG_CONST;
+            if (vtm__quantity(s->ctx, n->str, pd->unit, &g->v, g->unit, sizeof g->unit, msg,
+                              sizeof msg) != 0)
+                return fail_node(s, n, NULL, "%s: %s", pd->name, msg);
+            if (strcmp(pd->unit, "*") != 0)
+                snprintf(g->unit, sizeof g->unit, "%s", pd->unit);
+            return VTM_OK;
+        }
+    }
+    /* a reference: kept by name until every component is set up */
+    g->kind = 0;
+    g->input = (const vtm__input *)n; /* the YAML node, until resolved */
+    return VTM_OK;
+}
+
+/* Resolve every pending reference of a component. */
+static vtm_status resolve_signal(vtm_sim *s, vtm_signal *g, const vtm_param_desc *pd)
+{
+    vtm_status st;
+    if (!g)
+        return VTM_OK;
+    if (g->kind == VTM__SIG_LOOKUP) {
+        if ((st = resolve_signal(s, g->x, pd)))
+            return st;
+        return resolve_signal(s, g->y, pd);
+    }
+    if (g->kind != 0)
+        return VTM_OK;
+    const vtm__ynode *n = (const vtm__ynode *)g->input;
+    g->input = NULL;
+    return resolve_reference(s, g, n->str, n);
+}
+
+static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
+                                    const vtm__ynode *n)
+{
+    vtm_model *m = s->model;
+    if (strcmp(ref, "time") == 0) {
+        g->kind = VTM__SIG_TIME;
+        snprintf(g->unit, sizeof g->unit, "s");
+        return VTM_OK;
+    }
+    const char *dot = strchr(ref, '.');
+    char head[256];
+    size_t hl = (size_t)(dot - ref);
+    if (hl >= sizeof head)
+        return fail_node(s, n, NULL, "reference '%s' is too long", ref);
+    memcpy(head, ref, hl);
+    head[hl] = 0;
+    const char *var = dot + 1;
+    int ii = vtm__model_input(m, head);
+    if (ii >= 0) {
+        const vtm__input *in = m->inputs[ii];
+        for (int k = 0; k < in->ncol; k++)
+            if (strcmp(in->colname[k], var) == 0) {
+                g->kind = VTM__SIG_INPUT;
+                g->input = in;
+                g->idx = k;
+                snprintf(g->unit, sizeof g->unit, "%s", in->unit[k]);
+                return VTM_OK;
+            }
+        const char *near = vtm__nearest(var, (const char *const *)in->colname, in->ncol);
+        return fail_node(s, n, NULL, "input %s has no column '%s'%s%s%s", head, var,
+                         near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+    }
+    int ci = vtm__model_comp(m, head);
+    if (ci < 0) {
+        const char **names = vtm__alloc(sizeof *names * (size_t)(m->ncomps + m->ninputs + 1));
+        int nn = 0;
+        for (int i = 0; names && i < m->ncomps; i++)
+            names[nn++] = m->comps[i].name;
+        for (int i = 0; names && i < m->ninputs; i++)
+            names[nn++] = m->inputs[i]->name;
+        const char *near = names ? vtm__nearest(head, names, nn) : NULL;
+        vtm_status st = fail_node(s, n, NULL,
+                                  "'%s' refers to '%s', which is no component or input%s%s%s",
+                                  ref, head, near ? " (did you mean '" : "", near ? near : "",
+                                  near ? "'?)" : "");
+        free(names);
+        return st;
+    }
+    vtm_comp *tc = &s->comps[ci];
+    vtm_status st = comp_setup(s, tc);
+    if (st)
+        return st;
+    const char *vn[128];
+    int nv = 0;
+    for (int k = 0; k < tc->nvars; k++) {
+        vtm__var *v = &s->vars[tc->first_var + k];
+        if (nv < 128)
+            vn[nv++] = tc->type->vars[v->var].name;
+        if (strcmp(tc->type->vars[v->var].name, var) == 0) {
+            if (v->unknown >= 0) {
+                g->kind = VTM__SIG_UNKNOWN;
+                g->idx = v->unknown;
+            } else {
+                g->kind = VTM__SIG_DERIVED;
+                g->idx = tc->first_var + k;
+            }
+            snprintf(g->unit, sizeof g->unit, "%s", v->unit);
+            return VTM_OK;
+        }
+    }
+    const char *near = vtm__nearest(var, vn, nv);
+    return fail_node(s, n, NULL, "%s (%s) has no variable '%s'%s%s%s", head, tc->type->name, var,
+                     near ? " (did you mean '" : "", near ? near : "",
+                     near ? "'?)" : "");
+}
+
+/* ---- parameters ------------------------------------------------------------ */
+
+static vtm_status node_ref(vtm_sim *s, const vtm__ynode *n, vtm_node **out)
+{
+    vtm_model *m = s->model;
+    if (n->kind != VTM__YSCALAR)
+        return fail_node(s, n, NULL, "a node is named by a component name");
+    int ci = vtm__model_comp(m, n->str);
+    if (ci < 0) {
+        const char **names = vtm__alloc(sizeof *names * (size_t)(m->ncomps + 1));
+        for (int i = 0; names && i < m->ncomps; i++)
+            names[i] = m->comps[i].name;
+        const char *near = names ? vtm__nearest(n->str, names, m->ncomps) : NULL;
+        vtm_status st = fail_node(s, n, NULL, "no component '%s'%s%s%s", n->str,
+                                  near ? " (did you mean '" : "", near ? near : "",
+                                  near ? "'?)" : "");
+        free(names);
+        return st;
+    }
+    vtm_comp *tc = &s->comps[ci];
+    vtm_status st = comp_setup(s, tc);
+    if (st)
+        return st;
+    for (int i = 0; i < s->nnodes; i++)
+        if (s->nodes[i]->owner == tc) {
+            *out = s->nodes[i];
+            return VTM_OK;
+        }
+    return fail_node(s, n, NULL, "%s is a %s, not a node (a volume, boundary, thermal_mass or "
+                                 "fixed_temperature)",
+                     n->str, tc->type->name);
+}
+
+static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
+{
+    const vtm_param_desc *pd = &c->type->params[pi];
+    vtm__pvalue *pv = &c->pv[pi];
+    const vtm__ynode *key = NULL, *n = def_get(c->def, pd->name, &key);
+    char msg[512];
+    vtm__ynode tmp = {0};
+    pv->mark = c->def->mark;
+    if (!n) {
+        if (!pd->def) {
+            const char *unit = pd->unit && strcmp(pd->unit, "1") && strcmp(pd->unit, "*") ? pd->unit : NULL;
+            return vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                             "%s (%s) needs parameter '%s'%s%s%s%s%s", c->def->name,
+                             c->type->name, pd->name, pd->doc ? ": " : "", pd->doc ? pd->doc : "",
+                             unit ? " [" : "", unit ? unit : "", unit ? "]" : "");
+        }
+        if (!*pd->def)
+            return VTM_OK; /* optional, not given */
+        tmp.kind = VTM__YSCALAR;
+        tmp.str = (char *)pd->def;
+        tmp.plain = 1;
+        tmp.mark = c->def->mark;
+        n = &tmp;
+    } else {
+        pv->given = 1;
+        pv->mark = n->mark;
+    }
+    vtm_status st = VTM_OK;
+    switch (pd->kind) {
+    case VTM_PARAM_QUANTITY:
+        if (n->kind != VTM__YSCALAR)
+            return fail_node(s, n, NULL, "%s must be a quantity", pd->name);
+        if (vtm__quantity(s->ctx, n->str, pd->unit, &pv->q, NULL, 0, msg, sizeof msg) != 0)
+            return fail_node(s, n, NULL, "%s: %s", pd->name, msg);
+        for (int i = 0; i < s->model->noverrides; i++)
+            if (s->model->overrides[i].comp == c->index && s->model->overrides[i].param == pi) {
+                pv->q = s->model->overrides[i].value;
+                pv->given = 1;
+            }
+        if (!pv->given && n == &tmp)
+            pv->given = 0;
+        break;
+    case VTM_PARAM_SIGNAL:
+        st = parse_signal(s, c, pd, n, &pv->sig);
+        if (!st && pv->sig->kind == VTM__SIG_CONST)
+            for (int i = 0; i < s->model->noverrides; i++)
+                if (s->model->overrides[i].comp == c->index && s->model->overrides[i].param == pi)
+                    pv->sig->v = s->model->overrides[i].value;
+        break;
+    case VTM_PARAM_NODE:
+        /* resolved when the component asks for it (setup order on demand) */
+        if (n->kind != VTM__YSCALAR)
+            return fail_node(s, n, NULL, "%s must name a node", pd->name);
+        break;
+    case VTM_PARAM_MEDIUM: {
+        int mi = n->kind == VTM__YSCALAR ? vtm__model_medium(s->model, n->str) : -1;
+        if (mi < 0) {
+            const char *names[256];
+            int nm = 0;
+            for (int i = 0; i < s->model->nmedia && nm < 256; i++)
+                names[nm++] = s->model->media[i].name;
+            const char *near = n->kind == VTM__YSCALAR ? vtm__nearest(n->str, names, nm) : NULL;
+            return fail_node(s, n, NULL, "no medium '%s'%s%s%s (media: section)",
+                             n->kind == VTM__YSCALAR ? n->str : "?", near ? " (did you mean '" : "",
+                             near ? near : "", near ? "'?)" : "");
+        }
+        pv->medium = &s->model->media[mi];
+        break;
+    }
+    case VTM_PARAM_TABLE: {
+        int ti = n->kind == VTM__YSCALAR ? vtm__model_table(s->model, n->str) : -1;
+        if (ti < 0) {
+            const char *names[512];
+            int nt = 0;
+            for (int i = 0; i < s->model->ntables && nt < 512; i++)
+                names[nt++] = s->model->tables[i]->name;
+            const char *near = n->kind == VTM__YSCALAR ? vtm__nearest(n->str, names, nt) : NULL;
+            return fail_node(s, n, NULL, "no table '%s'%s%s%s", n->kind == VTM__YSCALAR ? n->str : "?",
+                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+        }
+        pv->table = s->model->tables[ti];
+        break;
+    }
+    case VTM_PARAM_BOOL:
+        if (n->kind == VTM__YSCALAR && (!strcmp(n->str, "true") || !strcmp(n->str, "yes") ||
+                                        !strcmp(n->str, "on") || !strcmp(n->str, "1")))
+            pv->flag = 1;
+        else if (n->kind == VTM__YSCALAR && (!strcmp(n->str, "false") || !strcmp(n->str, "no") ||
+                                             !strcmp(n->str, "off") || !strcmp(n->str, "0")))
+            pv->flag = 0;
+        else
+            return fail_node(s, n, NULL, "%s must be true or false", pd->name);
+        break;
+    case VTM_PARAM_CHOICE: {
+        const char *p = pd->choices;
+        int k = 0;
+        pv->flag = -1;
+        while (p && *p && n->kind == VTM__YSCALAR) {
+            size_t l = strcspn(p, "|");
+            if (strlen(n->str) == l && strncmp(p, n->str, l) == 0) {
+                pv->flag = k;
+                break;
+            }
+            p += l + (p[l] == '|');
+            k++;
+        }
+        if (pv->flag < 0)
+            return fail_node(s, n, NULL, "%s must be one of %s", pd->name, pd->choices);
+        break;
+    }
+    case VTM_PARAM_SIGNALS:
+        if (n->kind != VTM__YSEQ || n->n == 0)
+            return fail_node(s, n, NULL, "%s must be a non-empty list", pd->name);
+        pv->sigs = vtm__alloc(sizeof *pv->sigs * (size_t)n->n);
+        if (!pv->sigs)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        for (int i = 0; i < n->n; i++) {
+            vtm_signal *g;
+            if ((st = parse_signal(s, c, pd, n->items[i], &g)))
+                return st;
+            pv->sigs[pv->nsigs++] = g;
+        }
+        break;
+    case VTM_PARAM_LIMITS:
+        if (n->kind != VTM__YSEQ || n->n != 2)
+            return fail_node(s, n, NULL, "%s must be a list [lo, hi]", pd->name);
+        for (int i = 0; i < 2; i++) {
+            double *v = i ? &pv->hi : &pv->lo;
+            if (n->items[i]->kind != VTM__YSCALAR ||
+                vtm__quantity(s->ctx, n->items[i]->str, pd->unit, v, NULL, 0, msg, sizeof msg))
+                return fail_node(s, n->items[i], NULL, "%s: %s", pd->name,
+                                 n->items[i]->kind == VTM__YSCALAR ? msg : "not a quantity");
+        }
+        if (!(pv->hi >= pv->lo))
+            return fail_node(s, n, NULL, "%s: lo must not exceed hi", pd->name);
+        break;
+    }
+    return st;
+}
+
+/* ---- setup ------------------------------------------------------------------ */
+
+static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
+{
+    if (c->in_setup == 2)
+        return VTM_OK;
+    if (c->in_setup == 1)
+        return vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                         "%s depends on itself through its nodes or references", c->def->name);
+    c->in_setup = 1;
+    vtm_status st = check_comp_keys(s, c);
+    for (int i = 0; !st && i < c->nparams; i++)
+        st = read_param(s, c, i);
+    if (st)
+        return st;
+    c->first_var = s->nvars;
+    c->first_root = s->nroots;
+    /* variables: every declared one; unknowns bind them in setup */
+    for (int k = 0; c->type->vars[k].name; k++) {
+        vtm__var *nv = vtm__grow(s->vars, &s->cap_vars, s->nvars + 1, sizeof *nv);
+        if (!nv)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        s->vars = nv;
+        vtm__var *v = &s->vars[s->nvars++];
+        v->comp = c;
+        v->var = k;
+        v->unknown = -1;
+        v->name = vtm__strfmt("%s.%s", c->def->name, c->type->vars[k].name);
+        snprintf(v->unit, sizeof v->unit, "%s",
+                 strcmp(c->type->vars[k].unit, "*") ? c->type->vars[k].unit : "1");
+        c->nvars++;
+    }
+    s->ctx->code = VTM_OK;
+    int rc = c->type->setup(c);
+    if (rc != VTM_OK) {
+        if (s->ctx->code == VTM_OK)
+            vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s (%s): setup failed", c->def->name,
+                      c->type->name);
+        return s->ctx->code;
+    }
+    c->in_setup = 2;
+    return VTM_OK;
+}
+
+/* ---- structural dependencies of signals -------------------------------------- */
+
+static int add_dep(int *deps, int *n, int cap, int u)
+{
+    if (u < 0)
+        return 0;
+    for (int i = 0; i < *n; i++)
+        if (deps[i] == u)
+            return 0;
+    if (*n >= cap)
+        return -1;
+    deps[(*n)++] = u;
+    return 0;
+}
+
+static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth);
+
+static int signal_deps(vtm_sim *s, const vtm_signal *g, int *deps, int *n, int cap, int depth)
+{
+    if (!g || depth > 64)
+        return depth > 64 ? -2 : 0;
+    switch (g->kind) {
+    case VTM__SIG_UNKNOWN:
+        return add_dep(deps, n, cap, g->idx);
+    case VTM__SIG_DERIVED:
+        return comp_deps(s, s->vars[g->idx].comp, deps, n, cap, depth + 1);
+    case VTM__SIG_LOOKUP: {
+        int r = signal_deps(s, g->x, deps, n, cap, depth + 1);
+        return r ? r : signal_deps(s, g->y, deps, n, cap, depth + 1);
+    }
+    default:
+        return 0;
+    }
+}
+
+static int node_deps(vtm_sim *s, const vtm_node *nd, int *deps, int *n, int cap, int depth)
+{
+    if (!nd)
+        return 0;
+    if (!nd->def.external) {
+        int r = add_dep(deps, n, cap, nd->def.T);
+        return r ? r : add_dep(deps, n, cap, nd->def.p);
+    }
+    int r = signal_deps(s, nd->def.T_signal, deps, n, cap, depth + 1);
+    return r ? r : signal_deps(s, nd->def.p_signal, deps, n, cap, depth + 1);
+}
+
+/* Everything a derived variable of c can depend on: c's unknowns, its
+ * signals, the nodes it names. A superset over all modes. */
+static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth)
+{
+    if (depth > 64)
+        return -2;
+    for (int u = 0; u < s->n; u++)
+        if (s->uowner[u] == c->index && add_dep(deps, n, cap, u))
+            return -1;
+    for (int i = 0; i < c->nparams; i++) {
+        const vtm__pvalue *pv = &c->pv[i];
+        int r = 0;
+        switch (c->type->params[i].kind) {
+        case VTM_PARAM_SIGNAL:
+            r = signal_deps(s, pv->sig, deps, n, cap, depth + 1);
+            break;
+        case VTM_PARAM_SIGNALS:
+            for (int k = 0; k < pv->nsigs && !r; k++)
+                r = signal_deps(s, pv->sigs[k], deps, n, cap, depth + 1);
+            break;
+        case VTM_PARAM_NODE:
+            r = node_deps(s, pv->node, deps, n, cap, depth + 1);
+            break;
+        default:
+            break;
+        }
+        if (r)
+            return r;
+    }
+    return 0;
+}
+
+/* ---- pattern ---------------------------------------------------------------- */
+
+static void reserve(vtm_sim *s, vtm_index eq, vtm_index u)
+{
+    if (eq < 0 || u < 0)
+        return;
+    vtm__pair *p = vtm__grow(s->pairs, &s->cap_pairs, s->npairs + 1, sizeof *p);
+    if (!p) {
+        s->ctx->code = VTM_ENOMEM;
+        return;
+    }
+    s->pairs = p;
+    s->pairs[s->npairs].col = u;
+    s->pairs[s->npairs].row = eq;
+    s->npairs++;
+}
+
+static int pair_cmp(const void *a, const void *b)
+{
+    const vtm__pair *x = a, *y = b;
+    if (x->col != y->col)
+        return x->col < y->col ? -1 : 1;
+    return x->row < y->row ? -1 : x->row > y->row;
+}
+
+static vtm_status build_csc(vtm_sim *s)
+{
+    /* every unknown keeps at least its own diagonal-ish entry for KLU */
+    qsort(s->pairs, (size_t)s->npairs, sizeof *s->pairs, pair_cmp);
+    int w = 0;
+    for (int i = 0; i < s->npairs; i++)
+        if (w == 0 || s->pairs[i].col != s->pairs[w - 1].col || s->pairs[i].row != s->pairs[w - 1].row)
+            s->pairs[w++] = s->pairs[i];
+    s->npairs = w;
+    s->nnz = w;
+    s->colptr = vtm__alloc(sizeof(long) * (size_t)(s->n + 1));
+    s->rowind = vtm__alloc(sizeof(long) * (size_t)(w ? w : 1));
+    if (!s->colptr || !s->rowind)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    int k = 0;
+    for (int c = 0; c < s->n; c++) {
+        s->colptr[c] = k;
+        while (k < w && s->pairs[k].col == c) {
+            s->rowind[k] = s->pairs[k].row;
+            k++;
+        }
+    }
+    s->colptr[s->n] = k;
+    /* a structurally empty row or column means a singular system */
+    char *rowseen = vtm__alloc((size_t)s->neq + 1);
+    if (!rowseen)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < w; i++)
+        rowseen[s->pairs[i].row] = 1;
+    for (int c = 0; c < s->n; c++)
+        if (s->colptr[c] == s->colptr[c + 1]) {
+            free(rowseen);
+            vtm_comp *oc = &s->comps[s->uowner[c]];
+            return vtm__fail(s->ctx, VTM_EMODEL, &oc->def->mark,
+                             "%s: unknown %s appears in no equation", oc->def->name, s->uname[c]);
+        }
+    for (int r = 0; r < s->neq; r++)
+        if (!rowseen[r]) {
+            free(rowseen);
+            vtm_comp *oc = &s->comps[s->eowner[r]];
+            return vtm__fail(s->ctx, VTM_EMODEL, &oc->def->mark,
+                             "%s: equation %s depends on no unknown", oc->def->name, s->ename[r]);
+        }
+    free(rowseen);
+    return VTM_OK;
+}
+
+/* ---- fluid network checks ---------------------------------------------------- */
+
+static int uf_find(int *parent, int i)
+{
+    while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+static vtm_status check_networks(vtm_sim *s)
+{
+    int nn = s->nnodes;
+    if (nn == 0)
+        return VTM_OK;
+    int *parent = vtm__alloc(sizeof(int) * (size_t)nn);
+    if (!parent)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < nn; i++)
+        parent[i] = i;
+    for (int b = 0; b < s->nbranches; b++) {
+        int x = uf_find(parent, s->branches[b]->a->index), y = uf_find(parent, s->branches[b]->b->index);
+        if (x != y)
+            parent[x] = y;
+    }
+    vtm_status st = VTM_OK;
+    for (int i = 0; i < nn && !st; i++) {
+        vtm_node *nd = s->nodes[i];
+        if (nd->def.kind != VTM_NODE_FLUID || nd->def.external)
+            continue;
+        if (nd->nbranches == 0) {
+            st = vtm__fail(s->ctx, VTM_EMODEL, &nd->owner->def->mark,
+                           "volume %s is connected to no flow element", nd->owner->def->name);
+            break;
+        }
+        if (nd->def.medium->kind != VTM_LIQUID || uf_find(parent, i) != i)
+            continue;
+        /* i is the root of a liquid network: count references and boundaries */
+        char refs[512] = "", bnds[512] = "";
+        int nref = 0, nbnd = 0;
+        const vtm_node *first = NULL;
+        for (int j = 0; j < nn; j++) {
+            vtm_node *o = s->nodes[j];
+            if (o->def.kind != VTM_NODE_FLUID || uf_find(parent, j) != i)
+                continue;
+            if (!o->def.external && !first)
+                first = o;
+            if (o->def.reference) {
+                nref++;
+                if (strlen(refs) < 400)
+                    snprintf(refs + strlen(refs), sizeof refs - strlen(refs), "%s%s",
+                             nref > 1 ? ", " : "", o->owner->def->name);
+            } else if (o->def.external) {
+                nbnd++;
+                if (strlen(bnds) < 400)
+                    snprintf(bnds + strlen(bnds), sizeof bnds - strlen(bnds), "%s%s",
+                             nbnd > 1 ? ", " : "", o->owner->def->name);
+            }
+        }
+        if (!first)
+            continue;
+        char members[512] = "";
+        int nm = 0;
+        for (int j = 0; j < nn; j++) {
+            vtm_node *o = s->nodes[j];
+            if (o->def.kind == VTM_NODE_FLUID && !o->def.external && uf_find(parent, j) == i &&
+                strlen(members) < 400)
+                snprintf(members + strlen(members), sizeof members - strlen(members), "%s%s",
+                         nm++ ? ", " : "", o->owner->def->name);
+        }
+        if (nbnd == 0 && nref == 0)
+            st = vtm__fail(s->ctx, VTM_EMODEL, &first->owner->def->mark,
+                           "the closed liquid loop of %s has no pressure reference: give one of "
+                           "its volumes `reference: true` and p0",
+                           members);
+        else if (nbnd == 0 && nref > 1)
+            st = vtm__fail(s->ctx, VTM_EMODEL, &first->owner->def->mark,
+                           "the liquid loop of %s has %d pressure references (%s): keep one",
+                           members, nref, refs);
+        else if (nbnd > 0 && nref > 0)
+            st = vtm__fail(s->ctx, VTM_EMODEL, &first->owner->def->mark,
+                           "the liquid network of %s has its pressure fixed by boundaries (%s) "
+                           "and by references (%s): drop the references",
+                           members, bnds, refs);
+    }
+    free(parent);
+    return st;
+}
+
+/* ---- build -------------------------------------------------------------------- */
+
+vtm_status vtm__build(vtm_model *m, vtm_sim **out)
+{
+    vtm_status st;
+    vtm_sim *s = vtm__alloc(sizeof *s);
+    *out = s;
+    if (!s)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->model = m;
+    s->ctx = m->ctx;
+    s->ncomps = m->ncomps;
+    s->comps = vtm__alloc(sizeof *s->comps * (size_t)m->ncomps);
+    if (!s->comps)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < m->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        c->type = m->comps[i].type;
+        c->def = &m->comps[i];
+        c->sim = s;
+        c->index = i;
+        int np = 0;
+        while (c->type->params[np].name)
+            np++;
+        c->nparams = np;
+        c->pv = vtm__alloc(sizeof *c->pv * (size_t)(np ? np : 1));
+        c->data = vtm__alloc(c->type->instance_size ? c->type->instance_size : 1);
+        if (!c->pv || !c->data)
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
+    for (int i = 0; i < s->ncomps; i++)
+        if ((st = comp_setup(s, &s->comps[i])))
+            return st;
+    /* references to variables, now that every component declared its own */
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        for (int p = 0; p < c->nparams; p++) {
+            const vtm_param_desc *pd = &c->type->params[p];
+            if (pd->kind == VTM_PARAM_SIGNAL && (st = resolve_signal(s, c->pv[p].sig, pd)))
+                return st;
+            if (pd->kind == VTM_PARAM_SIGNALS)
+                for (int k = 0; k < c->pv[p].nsigs; k++)
+                    if ((st = resolve_signal(s, (vtm_signal *)c->pv[p].sigs[k], pd)))
+                        return st;
+        }
+    }
+    /* external nodes given by signals */
+    for (int i = 0; i < s->nnodes; i++) {
+        vtm_node *nd = s->nodes[i];
+        if (nd->def.T_signal && (st = resolve_signal(s, (vtm_signal *)nd->def.T_signal, NULL)))
+            return st;
+        if (nd->def.p_signal && (st = resolve_signal(s, (vtm_signal *)nd->def.p_signal, NULL)))
+            return st;
+    }
+    if ((st = check_networks(s)))
+        return st;
+    if (s->n != s->neq) {
+        return vtm__fail(s->ctx, VTM_EINTERNAL, NULL,
+                         "the system has %d unknowns but %d equations (a component type declares "
+                         "them unevenly)",
+                         s->n, s->neq);
+    }
+    if (s->n == 0)
+        return vtm__fail(s->ctx, VTM_EMODEL, &m->comps[0].mark,
+                         "the model has no state: add a volume, thermal_mass or controller state");
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        s->ctx->code = VTM_OK;
+        if (c->type->pattern && c->type->pattern(c) != VTM_OK)
+            return s->ctx->code ? s->ctx->code
+                                : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s: pattern failed",
+                                            c->def->name);
+        if (s->ctx->code)
+            return s->ctx->code;
+    }
+    if ((st = build_csc(s)))
+        return st;
+    if ((st = vtm__resolve_outputs(s)))
+        return st;
+    s->y0 = vtm__alloc(sizeof(double) * (size_t)s->n);
+    s->yp0 = vtm__alloc(sizeof(double) * (size_t)s->n);
+    s->scratchF = vtm__alloc(sizeof(double) * (size_t)s->n);
+    s->stored0 = vtm__alloc(sizeof(double) * (size_t)s->ncomps);
+    s->acc_scratch = vtm__alloc(sizeof(double) * (size_t)(s->nacc + 1));
+    if (!s->y0 || !s->yp0 || !s->scratchF || !s->stored0 || !s->acc_scratch)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    /* initial values: twice, so a component may read what another wrote */
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < s->ncomps; i++) {
+            vtm_comp *c = &s->comps[i];
+            if (!c->type->init)
+                continue;
+            vtm_eval ev;
+            vtm__eval_begin(s, &ev, VTM__EV_INIT, m->start, s->y0, s->yp0);
+            ev.comp = c;
+            s->ctx->code = VTM_OK;
+            if (c->type->init(c, &ev, s->y0) != VTM_OK)
+                return s->ctx->code ? s->ctx->code
+                                    : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                                                "%s: cannot set initial values", c->def->name);
+        }
+    /* an algebraic loop among derived variables shows on a trial evaluation */
+    if (vtm__residual(s, m->start, s->y0, s->yp0, s->scratchF) != 0)
+        return s->ctx->code;
+    return VTM_OK;
+}
+
+void vtm__sim_destroy(vtm_sim *s)
+{
+    if (!s)
+        return;
+    vtm__solver_free(s);
+    for (int i = 0; s->comps && i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        if (c->in_setup == 2 && c->type->cleanup)
+            c->type->cleanup(c);
+        for (int p = 0; c->pv && p < c->nparams; p++)
+            free(c->pv[p].sigs);
+        free(c->pv);
+        free(c->data);
+        free(c->root_dir);
+    }
+    free(s->comps);
+    for (int i = 0; i < s->nnodes; i++)
+        free(s->nodes[i]);
+    free(s->nodes);
+    free(s->branches);
+    free(s->branch_owner);
+    for (int i = 0; i < s->n; i++)
+        free(s->uname[i]);
+    for (int i = 0; i < s->neq; i++)
+        free(s->ename[i]);
+    free(s->uname);
+    free(s->ename);
+    free(s->udiff);
+    free(s->uowner);
+    free(s->eowner);
+    for (int i = 0; i < s->nvars; i++)
+        free(s->vars[i].name);
+    free(s->vars);
+    for (int i = 0; i < s->nacc; i++)
+        free(s->acc[i].row);
+    free(s->acc);
+    while (s->owned_signals) {
+        vtm_signal *g = s->owned_signals;
+        s->owned_signals = g->next_owned;
+        free(g);
+    }
+    free(s->pairs);
+    free(s->colptr);
+    free(s->rowind);
+    free(s->y0);
+    free(s->yp0);
+    free(s->scratchF);
+    free(s->stored0);
+    free(s->acc_scratch);
+    free(s->out_vars);
+    free(s);
+}
+
+/* ---- evaluation ------------------------------------------------------------- */
+
+void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
+                     const double *yp)
+{
+    memset(ev, 0, sizeof *ev);
+    ev->sim = s;
+    ev->mode = mode;
+    ev->t = t;
+    ev->y = y;
+    ev->yp = yp;
+    ev->stamp = ++s->stamp;
+    if (s->stamp == 0)
+        ev->stamp = ++s->stamp;
+}
+
+static int eval_end(vtm_sim *s, vtm_eval *ev)
+{
+    if (!ev->bad)
+        return 0;
+    vtm__fail(s->ctx, VTM_EMODEL, ev->comp ? &ev->comp->def->mark : NULL, "%s", ev->bad_msg);
+    return -1;
+}
+
+int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    ev.F = F;
+    memset(F, 0, sizeof(double) * (size_t)s->neq);
+    for (int i = 0; i < s->ncomps; i++) {
+        ev.comp = &s->comps[i];
+        ev.comp->type->residual(ev.comp, &ev);
+    }
+    return eval_end(s, &ev);
+}
+
+int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj, double *J)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
+    ev.J = J;
+    ev.cj = cj;
+    memset(J, 0, sizeof(double) * (size_t)s->nnz);
+    for (int i = 0; i < s->ncomps; i++) {
+        ev.comp = &s->comps[i];
+        if (ev.comp->type->jacobian)
+            ev.comp->type->jacobian(ev.comp, &ev);
+    }
+    return eval_end(s, &ev);
+}
+
+int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, double *rates)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_ACCOUNT, t, y, yp);
+    ev.F = s->scratchF;
+    ev.acc = rates;
+    memset(rates, 0, sizeof(double) * (size_t)s->nacc);
+    for (int i = 0; i < s->ncomps; i++) {
+        ev.comp = &s->comps[i];
+        ev.comp->type->residual(ev.comp, &ev);
+    }
+    return eval_end(s, &ev);
+}
+
+int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *g)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        if (c->nroots && c->type->roots) {
+            ev.comp = c;
+            c->type->roots(c, &ev, g + c->first_root);
+        }
+    }
+    return eval_end(s, &ev);
+}
+
+int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const int *found)
+{
+    vtm_eval ev;
+    int changed = 0;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        if (!c->nroots || !c->type->event)
+            continue;
+        int any = 0;
+        for (int k = 0; k < c->nroots; k++) {
+            c->root_dir[k] = found[c->first_root + k];
+            any |= c->root_dir[k] != 0;
+        }
+        if (any) {
+            ev.comp = c;
+            changed |= c->type->event(c, &ev, c->root_dir) != 0;
+            /* a mode change invalidates derived values of this evaluation */
+            ev.stamp = ++s->stamp;
+        }
+    }
+    return changed;
+}
+
+double vtm__stored(vtm_sim *s, int ci, double t, const double *y, const double *yp)
+{
+    vtm_comp *c = &s->comps[ci];
+    if (!c->type->stored)
+        return 0;
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    ev.comp = c;
+    return c->type->stored(c, &ev);
+}
+
+int vtm__var_find(const vtm_sim *s, const char *name)
+{
+    for (int i = 0; i < s->nvars; i++)
+        if (strcmp(s->vars[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+/* Derived variables are evaluated once per evaluation point and cached. */
+static const vtm_dual *derived(vtm_eval *ev, int vi)
+{
+    vtm_sim *s = ev->sim;
+    vtm__var *v = &s->vars[vi];
+    if (v->stamp == ev->stamp)
+        return &v->val;
+    if (v->busy) {
+        if (!ev->bad)
+            snprintf(ev->bad_msg, sizeof ev->bad_msg,
+                     "algebraic loop: %s depends on itself through references", v->name);
+        ev->bad = 1;
+        vtm_dual_const(&v->val, 0);
+        return &v->val;
+    }
+    v->busy = 1;
+    vtm_comp *save = ev->comp;
+    ev->comp = v->comp;
+    if (v->comp->type->derive)
+        v->comp->type->derive(v->comp, v->var, ev, &v->val);
+    else
+        vtm_dual_const(&v->val, 0);
+    if (v->val.n > VTM_DUAL_MAX) {
+        if (!ev->bad)
+            snprintf(ev->bad_msg, sizeof ev->bad_msg,
+                     "%s depends on more than %d unknowns; split it with a lag or gain", v->name,
+                     VTM_DUAL_MAX);
+        ev->bad = 1;
+        v->val.n = VTM_DUAL_MAX;
+    }
+    ev->comp = save;
+    v->busy = 0;
+    v->stamp = ev->stamp;
+    return &v->val;
+}
+
+double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
+                      vtm_dual *grad)
+{
+    vtm__var *v = &s->vars[i];
+    if (v->unknown >= 0) {
+        if (grad)
+            vtm_dual_var(grad, y[v->unknown], v->unknown);
+        return y[v->unknown];
+    }
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    const vtm_dual *d = derived(&ev, i);
+    if (grad)
+        *grad = *d;
+    return d->v;
+}
+
+/* ---- the host table: what components call ----------------------------------- */
+
+int vtm__register_type(vtm_registry *reg, const vtm_type *t);
+
+static const char *api_name(const vtm_comp *c) { return c->def->name; }
+static void *api_data(vtm_comp *c) { return c->data; }
+static int api_given(const vtm_comp *c, int p) { return p >= 0 && p < c->nparams && c->pv[p].given; }
+static double api_quantity(const vtm_comp *c, int p) { return c->pv[p].q; }
+static const vtm_signal *api_signal(const vtm_comp *c, int p) { return c->pv[p].sig; }
+
+static vtm_node *api_node(const vtm_comp *cc, int p)
+{
+    vtm_comp *c = (vtm_comp *)cc;
+    vtm_sim *s = c->sim;
+    if (c->pv[p].node)
+        return c->pv[p].node;
+    const vtm__ynode *n = def_get(c->def, c->type->params[p].name, NULL);
+    if (!n)
+        return NULL;
+    vtm_node *nd = NULL;
+    if (node_ref(s, n, &nd) != VTM_OK)
+        return NULL;
+    c->pv[p].node = nd;
+    return nd;
+}
+
+static const vtm_medium *api_medium(const vtm_comp *c, int p) { return c->pv[p].medium; }
+static const vtm_table *api_table(const vtm_comp *c, int p) { return c->pv[p].table; }
+static int api_flag(const vtm_comp *c, int p) { return c->pv[p].flag; }
+
+static int api_signals(const vtm_comp *c, int p, const vtm_signal *const **list)
+{
+    *list = c->pv[p].sigs;
+    return c->pv[p].nsigs;
+}
+
+static void api_limits(const vtm_comp *c, int p, double *lo, double *hi)
+{
+    *lo = c->pv[p].lo;
+    *hi = c->pv[p].hi;
+}
+
+static int api_error(vtm_comp *c, int p, const char *fmt, ...)
+{
+    char buf[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    const vtm__mark *mk = p >= 0 && p < c->nparams ? &c->pv[p].mark : &c->def->mark;
+    if (p >= 0 && p < c->nparams && !c->pv[p].given)
+        mk = &c->def->mark;
+    return vtm__fail(c->sim->ctx, VTM_EMODEL, mk, "%s (%s): %s", c->def->name, c->type->name, buf);
+}
+
+static vtm_index api_unknown(vtm_comp *c, const char *name, int differential)
+{
+    vtm_sim *s = c->sim;
+    int cap = s->cap_n;
+    char **un = vtm__grow(s->uname, &cap, s->n + 1, sizeof *un);
+    if (un)
+        s->uname = un;
+    cap = s->cap_n;
+    int *ud = vtm__grow(s->udiff, &cap, s->n + 1, sizeof *ud);
+    if (ud)
+        s->udiff = ud;
+    cap = s->cap_n;
+    int *uo = vtm__grow(s->uowner, &cap, s->n + 1, sizeof *uo);
+    if (uo)
+        s->uowner = uo;
+    if (!un || !ud || !uo) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
+    s->cap_n = cap;
+    s->uname[s->n] = vtm__strfmt("%s.%s", c->def->name, name);
+    s->udiff[s->n] = differential != 0;
+    s->uowner[s->n] = c->index;
+    return s->n++;
+}
+
+static vtm_index api_equation(vtm_comp *c, const char *name)
+{
+    vtm_sim *s = c->sim;
+    int cap = s->cap_eq;
+    char **en = vtm__grow(s->ename, &cap, s->neq + 1, sizeof *en);
+    if (en)
+        s->ename = en;
+    cap = s->cap_eq;
+    int *eo = vtm__grow(s->eowner, &cap, s->neq + 1, sizeof *eo);
+    if (eo)
+        s->eowner = eo;
+    if (!en || !eo) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
+    s->cap_eq = cap;
+    s->ename[s->neq] = vtm__strfmt("%s.%s", c->def->name, name);
+    s->eowner[s->neq] = c->index;
+    return s->neq++;
+}
+
+static void api_var_unknown(vtm_comp *c, int var, vtm_index u)
+{
+    if (var >= 0 && var < c->nvars)
+        c->sim->vars[c->first_var + var].unknown = u;
+}
+
+static void api_var_unit(vtm_comp *c, int var, const char *unit)
+{
+    if (var >= 0 && var < c->nvars && unit)
+        snprintf(c->sim->vars[c->first_var + var].unit, sizeof c->sim->vars[0].unit, "%s", unit);
+}
+
+static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row);
+
+static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
+{
+    vtm_sim *s = c->sim;
+    vtm_node **nn = vtm__grow(s->nodes, &s->cap_nodes, s->nnodes + 1, sizeof *nn);
+    vtm_node *nd = vtm__alloc(sizeof *nd);
+    if (!nn || !nd) {
+        free(nd);
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return NULL;
+    }
+    s->nodes = nn;
+    nd->def = *def;
+    nd->owner = c;
+    nd->index = s->nnodes;
+    nd->flow_mass_eq = def->reference ? -1 : def->mass_eq;
+    nd->acc_heat_in = nd->acc_heat_out = nd->acc_adv = -1;
+    s->nodes[s->nnodes++] = nd;
+    if (def->external) {
+        /* heat given to or taken from outside the model */
+        nd->acc_heat_in = api_account(c, VTM_HEAT_IN, NULL);
+        nd->acc_heat_out = api_account(c, VTM_HEAT_OUT, NULL);
+    }
+    return nd;
+}
+
+static void api_roots(vtm_comp *c, int nroots)
+{
+    c->first_root = c->sim->nroots;
+    c->nroots = nroots;
+    c->sim->nroots += nroots;
+    free(c->root_dir);
+    c->root_dir = vtm__alloc(sizeof(int) * (size_t)(nroots ? nroots : 1));
+}
+
+static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
+{
+    vtm_sim *s = c->sim;
+    vtm__account *a = vtm__grow(s->acc, &s->cap_acc, s->nacc + 1, sizeof *a);
+    if (!a) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
+    s->acc = a;
+    s->acc[s->nacc].comp = c;
+    s->acc[s->nacc].kind = kind;
+    s->acc[s->nacc].row = vtm__strdup(row ? row : c->def->name);
+    return s->nacc++;
+}
+
+static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_param,
+                            const char *prefix, int shaft)
+{
+    vtm_sim *s = c->sim;
+    char name[128];
+    memset(br, 0, sizeof *br);
+    br->a = api_node(c, from_param);
+    if (!br->a)
+        return s->ctx->code ? s->ctx->code : VTM_EMODEL;
+    br->b = api_node(c, to_param);
+    if (!br->b)
+        return s->ctx->code ? s->ctx->code : VTM_EMODEL;
+    const vtm_param_desc *pf = &c->type->params[from_param], *pt = &c->type->params[to_param];
+    if (br->a->def.kind != VTM_NODE_FLUID)
+        return api_error(c, from_param, "%s: %s is a thermal node; flow needs a volume or boundary",
+                         pf->name, br->a->owner->def->name);
+    if (br->b->def.kind != VTM_NODE_FLUID)
+        return api_error(c, to_param, "%s: %s is a thermal node; flow needs a volume or boundary",
+                         pt->name, br->b->owner->def->name);
+    if (br->a == br->b)
+        return api_error(c, to_param, "%s and %s are the same node", pf->name, pt->name);
+    if (br->a->def.medium != br->b->def.medium)
+        return api_error(c, to_param, "%s holds %s but %s holds %s: a flow element joins one medium",
+                         br->a->owner->def->name, br->a->def.medium->name, br->b->owner->def->name,
+                         br->b->def.medium->name);
+    br->medium = br->a->def.medium;
+    br->shaft = shaft;
+    snprintf(name, sizeof name, "%s%sm_flow", prefix ? prefix : "", prefix ? "." : "");
+    br->m = api_unknown(c, name, 0);
+    snprintf(name, sizeof name, "%s%smomentum", prefix ? prefix : "", prefix ? "." : "");
+    br->eq = api_equation(c, name);
+    const vtm_branch **nb = vtm__grow(s->branches, &s->cap_branches, s->nbranches + 1, sizeof *nb);
+    if (!nb)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->branches = nb;
+    s->branches[s->nbranches++] = br;
+    br->a->nbranches++;
+    br->b->nbranches++;
+    /* boundaries take flows into their accounts */
+    for (int k = 0; k < 2; k++) {
+        vtm_node *nd = k ? br->b : br->a;
+        if (nd->def.external && nd->acc_adv < 0)
+            nd->acc_adv = api_account(nd->owner, VTM_ADVECTED_OUT, NULL);
+    }
+    return br->m < 0 || br->eq < 0 ? VTM_ENOMEM : VTM_OK;
+}
+
+static const char *api_signal_unit(const vtm_signal *g) { return g ? g->unit : "1"; }
+static const vtm_node_def *api_node_info(const vtm_node *n) { return &n->def; }
+static const char *api_node_name(const vtm_node *n) { return n->owner->def->name; }
+
+static void api_reserve(vtm_comp *c, vtm_index eq, vtm_index u) { reserve(c->sim, eq, u); }
+
+static void api_reserve_signal(vtm_comp *c, vtm_index eq, const vtm_signal *g)
+{
+    int deps[256], n = 0;
+    if (signal_deps(c->sim, g, deps, &n, 256, 0) == -2)
+        vtm__fail(c->sim->ctx, VTM_EMODEL, &g->mark, "references nested too deeply (a loop?)");
+    for (int i = 0; i < n; i++)
+        reserve(c->sim, eq, deps[i]);
+}
+
+static void api_reserve_node(vtm_comp *c, vtm_index eq, const vtm_node *nd)
+{
+    int deps[256], n = 0;
+    node_deps(c->sim, nd, deps, &n, 256, 0);
+    for (int i = 0; i < n; i++)
+        reserve(c->sim, eq, deps[i]);
+}
+
+static void api_reserve_dual(vtm_comp *c, vtm_index eq, const vtm_dual *g)
+{
+    for (int i = 0; i < g->n && i < VTM_DUAL_MAX; i++)
+        reserve(c->sim, eq, g->idx[i]);
+}
+
+static void api_branch_pattern(vtm_comp *c, const vtm_branch *br)
+{
+    vtm_node *nd[2] = {br->a, br->b};
+    for (int k = 0; k < 2; k++) {
+        reserve(c->sim, nd[k]->flow_mass_eq, br->m);
+        if (nd[k]->def.external)
+            continue;
+        reserve(c->sim, nd[k]->def.energy_eq, br->m);
+        api_reserve_node(c, nd[k]->def.energy_eq, br->a);
+        api_reserve_node(c, nd[k]->def.energy_eq, br->b);
+    }
+    reserve(c->sim, br->eq, br->m);
+}
+
+static double api_time(const vtm_eval *ev) { return ev->t; }
+static const double *api_y(const vtm_eval *ev) { return ev->y; }
+static const double *api_yp(const vtm_eval *ev) { return ev->yp; }
+
+static double sig_value(vtm_eval *ev, const vtm_signal *g)
+{
+    switch (g->kind) {
+    case VTM__SIG_CONST:
+        return g->v;
+    case VTM__SIG_UNKNOWN:
+        return ev->y[g->idx];
+    case VTM__SIG_DERIVED:
+        return derived(ev, g->idx)->v;
+    case VTM__SIG_INPUT:
+        return vtm__input_eval(g->input, g->idx, ev->t, &((vtm_signal *)g)->hint);
+    case VTM__SIG_LOOKUP:
+        return vtm__table_eval(g->table, sig_value(ev, g->x), g->y ? sig_value(ev, g->y) : 0,
+                               NULL, NULL);
+    case VTM__SIG_TIME:
+        return ev->t;
+    }
+    return 0;
+}
+
+static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
+{
+    switch (g->kind) {
+    case VTM__SIG_UNKNOWN:
+        vtm_dual_var(out, ev->y[g->idx], g->idx);
+        return;
+    case VTM__SIG_DERIVED:
+        *out = *derived(ev, g->idx);
+        return;
+    case VTM__SIG_LOOKUP: {
+        vtm_dual x, y;
+        double zx, zy;
+        sig_grad(ev, g->x, &x);
+        if (g->y)
+            sig_grad(ev, g->y, &y);
+        else
+            vtm_dual_const(&y, 0);
+        double z = vtm__table_eval(g->table, x.v, y.v, &zx, &zy);
+        vtm_dual_chain2(out, z, zx, &x, zy, &y);
+        if (out->n > VTM_DUAL_MAX) {
+            ev->bad = 1;
+            snprintf(ev->bad_msg, sizeof ev->bad_msg, "a lookup depends on too many unknowns");
+        }
+        return;
+    }
+    default:
+        vtm_dual_const(out, sig_value(ev, g));
+        return;
+    }
+}
+
+static double api_node_T(vtm_eval *ev, const vtm_node *n)
+{
+    return n->def.external ? sig_value(ev, n->def.T_signal) : ev->y[n->def.T];
+}
+
+static double api_node_p(vtm_eval *ev, const vtm_node *n)
+{
+    if (n->def.kind != VTM_NODE_FLUID)
+        return 0;
+    return n->def.external ? sig_value(ev, n->def.p_signal) : ev->y[n->def.p];
+}
+
+static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
+{
+    if (n->def.external) {
+        sig_grad(ev, n->def.T_signal, &o->T);
+        if (n->def.p_signal)
+            sig_grad(ev, n->def.p_signal, &o->p);
+        else
+            vtm_dual_const(&o->p, 0);
+    } else {
+        vtm_dual_var(&o->T, ev->y[n->def.T], n->def.T);
+        if (n->def.kind == VTM_NODE_FLUID)
+            vtm_dual_var(&o->p, ev->y[n->def.p], n->def.p);
+        else
+            vtm_dual_const(&o->p, 0);
+    }
+    const vtm_medium *md = n->def.medium;
+    if (!md) {
+        vtm_dual_const(&o->h, 0);
+        vtm_dual_const(&o->rho, 0);
+        return;
+    }
+    if (md->kind == VTM_LIQUID) {
+        vtm_dual_lin2(&o->h, md->cp, &o->T, 1.0 / md->rho, &o->p);
+        vtm_dual_const(&o->rho, md->rho);
+    } else {
+        vtm_dual zero;
+        vtm_dual_const(&zero, 0);
+        vtm_dual_lin2(&o->h, md->cp, &o->T, 0, &zero);
+        double T = o->T.v, p = o->p.v, rho = p / (md->R * T);
+        vtm_dual_chain2(&o->rho, rho, 1.0 / (md->R * T), &o->p, -rho / T, &o->T);
+    }
+}
+
+static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
+{
+    if (eq >= 0 && ev->F)
+        ev->F[eq] += v;
+}
+
+static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
+{
+    if (eq < 0 || u < 0 || !ev->J)
+        return;
+    vtm_sim *s = ev->sim;
+    long lo = s->colptr[u], hi = s->colptr[u + 1];
+    while (lo < hi) {
+        long mid = (lo + hi) / 2;
+        if (s->rowind[mid] < eq)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo < s->colptr[u + 1] && s->rowind[lo] == eq) {
+        ev->J[lo] += dfdy + ev->cj * dfdyp;
+        return;
+    }
+    if (dfdy == 0 && dfdyp == 0)
+        return;
+    if (!ev->bad)
+        snprintf(ev->bad_msg, sizeof ev->bad_msg,
+                 "internal: %s adds a Jacobian entry it did not reserve (%s x %s)",
+                 ev->comp ? ev->comp->def->name : "?", s->ename[eq], s->uname[u]);
+    ev->bad = 1;
+}
+
+static void api_jac_add_dual(vtm_eval *ev, vtm_index eq, const vtm_dual *g, double coef)
+{
+    if (eq < 0)
+        return;
+    for (int i = 0; i < g->n && i < VTM_DUAL_MAX; i++)
+        api_jac_add(ev, eq, g->idx[i], coef * g->d[i], 0);
+}
+
+static void node_account(vtm_eval *ev, const vtm_node *cn, double Q)
+{
+    vtm_node *n = (vtm_node *)cn;
+    if (ev->mode != VTM__EV_ACCOUNT)
+        return;
+    if (Q >= 0) {
+        if (n->acc_heat_out >= 0)
+            ev->acc[n->acc_heat_out] += Q;
+    } else if (n->acc_heat_in >= 0) {
+        ev->acc[n->acc_heat_in] -= Q;
+    }
+}
+
+static void api_node_heat(vtm_eval *ev, const vtm_node *n, double Q)
+{
+    if (n->def.external)
+        node_account(ev, n, Q);
+    else if (ev->F)
+        ev->F[n->def.energy_eq] -= Q;
+}
+
+static void api_node_heat_jac(vtm_eval *ev, const vtm_node *n, const vtm_dual *dQ)
+{
+    if (!n->def.external)
+        api_jac_add_dual(ev, n->def.energy_eq, dQ, -1.0);
+}
+
+static void api_account_add(vtm_eval *ev, vtm_index a, double rate)
+{
+    if (ev->mode == VTM__EV_ACCOUNT && a >= 0)
+        ev->acc[a] += rate;
+}
+
+static double node_h(vtm_eval *ev, const vtm_node *n)
+{
+    const vtm_medium *md = n->def.medium;
+    double T = api_node_T(ev, n);
+    return md->kind == VTM_LIQUID ? md->cp * T + api_node_p(ev, n) / md->rho : md->cp * T;
+}
+
+static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
+{
+    double m = ev->y[br->m];
+    const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
+    double H = m * node_h(ev, up); /* [W] enthalpy flow a -> b */
+    double *F = ev->F;
+    if (br->a->flow_mass_eq >= 0)
+        F[br->a->flow_mass_eq] += m;
+    if (br->b->flow_mass_eq >= 0)
+        F[br->b->flow_mass_eq] -= m;
+    if (!br->a->def.external)
+        F[br->a->def.energy_eq] += H;
+    else if (ev->mode == VTM__EV_ACCOUNT)
+        ev->acc[br->a->acc_adv] -= H;
+    if (!br->b->def.external)
+        F[br->b->def.energy_eq] -= H;
+    else if (ev->mode == VTM__EV_ACCOUNT)
+        ev->acc[br->b->acc_adv] += H;
+    if (br->shaft) {
+        if (!down->def.external)
+            F[down->def.energy_eq] -= P;
+        else if (ev->mode == VTM__EV_ACCOUNT)
+            ev->acc[down->acc_adv] += P;
+    }
+}
+
+static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P)
+{
+    double m = ev->y[br->m];
+    const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
+    vtm_node_state st;
+    api_node_state(ev, up, &st);
+    vtm_dual dm, H;
+    vtm_dual_var(&dm, m, br->m);
+    vtm_dual_mul(&H, &dm, &st.h);
+    api_jac_add(ev, br->a->flow_mass_eq, br->m, 1.0, 0);
+    api_jac_add(ev, br->b->flow_mass_eq, br->m, -1.0, 0);
+    if (!br->a->def.external)
+        api_jac_add_dual(ev, br->a->def.energy_eq, &H, 1.0);
+    if (!br->b->def.external)
+        api_jac_add_dual(ev, br->b->def.energy_eq, &H, -1.0);
+    if (br->shaft && P && !down->def.external)
+        api_jac_add_dual(ev, down->def.energy_eq, P, -1.0);
+}
+
+static double api_branch_m(vtm_eval *ev, const vtm_branch *br) { return ev->y[br->m]; }
+
+static double api_table_eval(const vtm_table *t, double x, double y, double *zx, double *zy)
+{
+    return vtm__table_eval(t, x, y, zx, zy);
+}
+static int api_table_dims(const vtm_table *t) { return t->dims; }
+static const char *api_table_unit(const vtm_table *t) { return t->unit; }
+
+static double api_node_inflow(vtm_eval *ev, const vtm_node *n)
+{
+    vtm_sim *s = ev->sim;
+    if (!n->def.external || !s->acc_scratch)
+        return 0;
+    if (vtm__accounts(s, ev->t, ev->y, ev->yp, s->acc_scratch) != 0)
+        return NAN;
+    double Q = 0;
+    if (n->acc_heat_out >= 0)
+        Q += s->acc_scratch[n->acc_heat_out];
+    if (n->acc_heat_in >= 0)
+        Q -= s->acc_scratch[n->acc_heat_in];
+    return Q;
+}
+
+const vtm_api vtm__host_api = {
+    .abi_version = VTM_ABI_VERSION,
+    .api_size = sizeof(vtm_api),
+    .register_type = vtm__register_type,
+    .name = api_name,
+    .data = api_data,
+    .given = api_given,
+    .quantity = api_quantity,
+    .signal = api_signal,
+    .node = api_node,
+    .medium = api_medium,
+    .table = api_table,
+    .flag = api_flag,
+    .signals = api_signals,
+    .limits = api_limits,
+    .error = api_error,
+    .unknown = api_unknown,
+    .equation = api_equation,
+    .var_unknown = api_var_unknown,
+    .var_unit = api_var_unit,
+    .node_define = api_node_define,
+    .roots = api_roots,
+    .account = api_account,
+    .branch_setup = api_branch_setup,
+    .signal_unit = api_signal_unit,
+    .node_info = api_node_info,
+    .node_name = api_node_name,
+    .reserve = api_reserve,
+    .reserve_signal = api_reserve_signal,
+    .reserve_node = api_reserve_node,
+    .reserve_dual = api_reserve_dual,
+    .branch_pattern = api_branch_pattern,
+    .time = api_time,
+    .y = api_y,
+    .yp = api_yp,
+    .value = sig_value,
+    .grad = sig_grad,
+    .node_T = api_node_T,
+    .node_p = api_node_p,
+    .node_state = api_node_state,
+    .res_add = api_res_add,
+    .jac_add = api_jac_add,
+    .jac_add_dual = api_jac_add_dual,
+    .node_heat = api_node_heat,
+    .node_heat_jac = api_node_heat_jac,
+    .account_add = api_account_add,
+    .branch_residual = api_branch_residual,
+    .branch_jacobian = api_branch_jacobian,
+    .branch_m = api_branch_m,
+    .table_eval = api_table_eval,
+    .table_dims = api_table_dims,
+    .table_unit = api_table_unit,
+    .node_inflow = api_node_inflow,
+};

@@ -1,0 +1,71 @@
+/*
+ * comp.h -- what the built-in component types share.
+ *
+ * Built-ins are written exactly like plugins: they see the core only through
+ * the host function table `api` (vtm/vtm_plugin.h), which the registration
+ * entry point stores. Shared pieces of physics (the resistance laws) live in
+ * law.c.
+ */
+#ifndef VTM_COMP_H
+#define VTM_COMP_H
+
+#include <math.h>
+#include <string.h>
+
+#include "vtm/vtm_plugin.h"
+
+/* The host table, set when the built-ins are registered. */
+extern const vtm_api *vtm__api;
+#define api vtm__api
+
+/* Descriptor shorthands */
+#define VTM_TYPE_HEAD(nm) .abi_version = VTM_ABI_VERSION, .struct_size = sizeof(vtm_type), .name = nm
+
+/* ---- resistance laws (law.c) ------------------------------------------------
+ *
+ *   quadratic: dp = c2 |q| q + c1 q        q = m / rho_upwind  [m^3/s]
+ *   power:     dp = c sign(m) |m|^e        m mass flow          [kg/s]
+ *
+ * |x|^(e-1) x is regularised as x (x^2 + d^2)^((e-1)/2) so that the slope at
+ * zero flow is finite and non-zero: d = 1e-8 m^3/s (quadratic) or 1e-6 kg/s
+ * (power); relative error below (d/x)^2 away from zero.
+ */
+#define VTM_Q_SMALL 1e-8 /* [m^3/s] */
+#define VTM_M_SMALL 1e-6 /* [kg/s] */
+
+typedef struct vtm__law {
+    int power;      /* 0: quadratic in q; 1: power law in m */
+    double c2, c1;  /* [Pa*s^2/m^6], [Pa*s/m^3] */
+    double c, e;    /* [Pa/(kg/s)^e], [1] */
+} vtm__law;
+
+/* Descriptor rows for a law under a prefix ("" or "hot."). */
+#define VTM__LAW_PARAMS(P)                                                                   \
+    {P "c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", "", "quadratic coefficient: dp = c2 |q| q + c1 q", NULL}, \
+    {P "c1", VTM_PARAM_QUANTITY, "Pa*s/m^3", "0", "linear coefficient of the quadratic law", NULL},      \
+    {P "c", VTM_PARAM_QUANTITY, "1", "", "power-law coefficient: dp = c sign(m) |m|^e, m in kg/s, dp in Pa", NULL}, \
+    {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent", NULL}
+
+/* Read the law whose first row (c2) is param index p0; errors name the component. */
+int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
+/* Regularised x |x|^(e-1) and its derivative. */
+double vtm__reg(double x, double e, double d, double *dfdx);
+/* Pressure drop of the law at mass flow m and density rho; partials. */
+double vtm__law_dp(const vtm__law *law, double m, double rho, double *ddp_dm, double *ddp_drho);
+/* Momentum equation  F = p_a - p_b - dp(m)  of a branch with this law. */
+void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
+void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
+/* Reserve the branch's transport entries and its momentum entries. */
+void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
+/* The upwind node's state for flow m. */
+const vtm_node *vtm__upwind(const vtm_branch *br, double m);
+/* Volume flow m / rho_upwind. */
+double vtm__branch_q(vtm_eval *ev, const vtm_branch *br);
+
+/* A temperature-dependent result: value with gradient of a signal. */
+static inline void vtm__sig(vtm_eval *ev, const vtm_signal *s, vtm_dual *d)
+{
+    api->grad(ev, s, d);
+}
+
+#endif

@@ -1,0 +1,120 @@
+/*
+ * law.c -- pressure-drop laws shared by resistance, valve and the sides of a
+ * heat exchanger (seed 000 eq. 3-4, FORMAT.md `resistance`).
+ *
+ *   quadratic: dp = c2 |q| q + c1 q,  q = m / rho_up   [Pa], q [m^3/s]
+ *   power:     dp = c sign(m) |m|^e                     [Pa], m [kg/s]
+ *
+ * dp is the drop p_from - p_to; the momentum equation of a branch is
+ *   F = p_a - p_b - dp(m, rho_up) = 0.
+ * rho_up is the density of the node the fluid leaves (for a liquid a
+ * constant; for a gas p/(R T) of that node).
+ */
+#include "comp.h"
+
+double vtm__reg(double x, double e, double d, double *dfdx)
+{
+    double s = x * x + d * d;
+    if (e == 2.0) {
+        double r = sqrt(s);
+        if (dfdx)
+            *dfdx = (2 * x * x + d * d) / r;
+        return x * r;
+    }
+    double base = pow(s, 0.5 * (e - 3));
+    if (dfdx)
+        *dfdx = base * (e * x * x + d * d);
+    return x * base * s;
+}
+
+int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
+{
+    int has_c2 = api->given(c, p0), has_c = api->given(c, p0 + 2), has_e = api->given(c, p0 + 3);
+    memset(law, 0, sizeof *law);
+    if (has_c2 && (has_c || has_e))
+        return api->error(c, p0 + 2, "give either c2 (and c1) or c and e, not both");
+    if (has_c2) {
+        law->c2 = api->quantity(c, p0);
+        law->c1 = api->quantity(c, p0 + 1);
+        if (law->c2 < 0 || law->c1 < 0)
+            return api->error(c, p0, "c2 and c1 must not be negative");
+        return 0;
+    }
+    if (has_c && has_e) {
+        law->power = 1;
+        law->c = api->quantity(c, p0 + 2);
+        law->e = api->quantity(c, p0 + 3);
+        if (law->c < 0)
+            return api->error(c, p0 + 2, "c must not be negative");
+        if (!(law->e > 0))
+            return api->error(c, p0 + 3, "e must be positive");
+        return 0;
+    }
+    if (has_c || has_e)
+        return api->error(c, has_c ? p0 + 2 : p0 + 3, "the power law needs both c and e");
+    return api->error(c, -1, "needs a resistance law: c2 (with optional c1), or c and e");
+}
+
+double vtm__law_dp(const vtm__law *law, double m, double rho, double *ddp_dm, double *ddp_drho)
+{
+    if (law->power) {
+        double d;
+        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL, &d);
+        *ddp_dm = law->c * d;
+        *ddp_drho = 0;
+        return dp;
+    }
+    double q = m / rho, d;
+    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL, &d) + law->c1 * q;
+    double ddq = law->c2 * d + law->c1;
+    *ddp_dm = ddq / rho;
+    *ddp_drho = -ddq * q / rho;
+    return dp;
+}
+
+const vtm_node *vtm__upwind(const vtm_branch *br, double m) { return m >= 0 ? br->a : br->b; }
+
+static double node_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
+{
+    if (br->medium->kind == VTM_LIQUID)
+        return br->medium->rho;
+    return api->node_p(ev, n) / (br->medium->R * api->node_T(ev, n));
+}
+
+double vtm__branch_q(vtm_eval *ev, const vtm_branch *br)
+{
+    double m = api->branch_m(ev, br);
+    return m / node_rho(ev, br, vtm__upwind(br, m));
+}
+
+void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
+{
+    double m = api->branch_m(ev, br), dm, dr;
+    double rho = node_rho(ev, br, vtm__upwind(br, m));
+    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) - vtm__law_dp(law, m, rho, &dm, &dr);
+    api->res_add(ev, br->eq, F);
+    api->branch_residual(ev, br, 0);
+}
+
+void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
+{
+    double m = api->branch_m(ev, br), dm, dr;
+    vtm_node_state sa, sb, *su;
+    api->node_state(ev, br->a, &sa);
+    api->node_state(ev, br->b, &sb);
+    su = m >= 0 ? &sa : &sb;
+    vtm__law_dp(law, m, su->rho.v, &dm, &dr);
+    api->jac_add_dual(ev, br->eq, &sa.p, 1.0);
+    api->jac_add_dual(ev, br->eq, &sb.p, -1.0);
+    api->jac_add(ev, br->eq, br->m, -dm, 0);
+    if (dr != 0)
+        api->jac_add_dual(ev, br->eq, &su->rho, -dr);
+    api->branch_jacobian(ev, br, NULL);
+}
+
+void vtm__law_pattern(vtm_comp *c, const vtm_branch *br)
+{
+    api->branch_pattern(c, br);
+    api->reserve_node(c, br->eq, br->a);
+    api->reserve_node(c, br->eq, br->b);
+}

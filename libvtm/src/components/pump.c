@@ -1,0 +1,231 @@
+/*
+ * pump, fan -- machines that raise the pressure of the fluid they move
+ * (seed 000 eq. 5-6).
+ *
+ *   pump  p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q
+ *   fan   p_to - p_from = R1 rho |w| w + 2 R2 w m - R3 |q| m
+ *
+ * w [rad/s] is the shaft speed (a reference, usually), q = m / rho_in the
+ * volume flow at the inlet (the upwind node), m [kg/s] the mass flow. The
+ * shaft power is P = dp q / efficiency [W], all of it added to the fluid
+ * entering the downstream node, and counted as work_in. |q| q and |q| m are
+ * regularised near zero flow like the resistance laws.
+ */
+#include "comp.h"
+
+enum { P_FROM, P_TO, P_SPEED, P_R1, P_R2, P_R3, P_EFF };
+enum { V_M_FLOW, V_V_FLOW, V_DP, V_POWER, V_SPEED };
+
+#define MACHINE_PARAMS(r1unit, r1doc, r2unit, r3unit)                                        \
+    {"from", VTM_PARAM_NODE, NULL, NULL, "inlet node", NULL},                                \
+    {"to", VTM_PARAM_NODE, NULL, NULL, "outlet node", NULL},                                 \
+    {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "shaft speed w", NULL},                       \
+    {"R1", VTM_PARAM_QUANTITY, r1unit, NULL, r1doc, NULL},                                   \
+    {"R2", VTM_PARAM_QUANTITY, r2unit, "0", "speed-flow coefficient", NULL},                 \
+    {"R3", VTM_PARAM_QUANTITY, r3unit, NULL, "flow coefficient (internal loss)", NULL},      \
+    {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", NULL},     \
+    {0}
+
+static const vtm_param_desc pump_params[] = {
+    MACHINE_PARAMS("Pa*s^2", "speed coefficient: dp = R1 |w| w + 2 R2 w q - R3 |q| q",
+                   "Pa*s^2/m^3", "Pa*s^2/m^6"),
+};
+static const vtm_param_desc fan_params[] = {
+    MACHINE_PARAMS("m^2", "speed coefficient: dp = R1 rho |w| w + 2 R2 w m - R3 |q| m",
+                   "Pa*s^2/kg", "Pa*s^2/(kg*m^3)"),
+};
+
+static const vtm_var_desc vars[] = {
+    {"m_flow", "kg/s", "mass flow, positive from `from` to `to`"},
+    {"V_flow", "m^3/s", "volume flow at the inlet density"},
+    {"dp", "Pa", "pressure rise p_to - p_from"},
+    {"power", "W", "shaft power dp q / efficiency"},
+    {"speed", "rad/s", "shaft speed"},
+    {0},
+};
+
+typedef struct machine {
+    vtm_branch br;
+    int fan;
+    double R1, R2, R3, eff;
+    const vtm_signal *speed;
+    vtm_index acc;
+} machine;
+
+static int setup(vtm_comp *c, int fan)
+{
+    machine *p = api->data(c);
+    p->fan = fan;
+    p->R1 = api->quantity(c, P_R1);
+    p->R2 = api->quantity(c, P_R2);
+    p->R3 = api->quantity(c, P_R3);
+    p->eff = api->quantity(c, P_EFF);
+    p->speed = api->signal(c, P_SPEED);
+    if (!(p->eff > 0 && p->eff <= 1))
+        return api->error(c, P_EFF, "efficiency must be in (0, 1]");
+    if (p->R3 < 0)
+        return api->error(c, P_R3, "R3 must not be negative");
+    int st = api->branch_setup(c, &p->br, P_FROM, P_TO, NULL, 1);
+    if (st)
+        return st;
+    if (fan && p->br.medium->kind != VTM_IDEAL_GAS)
+        return api->error(c, P_FROM, "a fan moves a gas; use a pump for %s", p->br.medium->name);
+    if (!fan && p->br.medium->kind != VTM_LIQUID)
+        return api->error(c, P_FROM, "a pump moves a liquid; use a fan for %s", p->br.medium->name);
+    api->var_unknown(c, V_M_FLOW, p->br.m);
+    p->acc = api->account(c, VTM_WORK_IN, NULL);
+    return 0;
+}
+
+static int pump_setup(vtm_comp *c) { return setup(c, 0); }
+static int fan_setup(vtm_comp *c) { return setup(c, 1); }
+
+static int pattern(vtm_comp *c)
+{
+    machine *p = api->data(c);
+    vtm__law_pattern(c, &p->br);
+    api->reserve_signal(c, p->br.eq, p->speed);
+    /* the shaft power reaches either node's energy, depending on the direction */
+    const vtm_node *nd[2] = {p->br.a, p->br.b};
+    for (int i = 0; i < 2; i++) {
+        vtm_index eq = api->node_info(nd[i])->energy_eq;
+        api->reserve_signal(c, eq, p->speed);
+    }
+    return 0;
+}
+
+static int init(vtm_comp *c, vtm_eval *ev, double *y)
+{
+    machine *p = api->data(c);
+    y[p->br.m] = 0;
+    return 0;
+}
+
+/* Rise of the machine law (not of the nodes) with partials in w, m, rho. */
+static double law_rise(const machine *p, double w, double m, double rho, double *dw, double *dm,
+                       double *drho)
+{
+    double d;
+    if (p->fan) {
+        double r = vtm__reg(m, 2.0, VTM_M_SMALL, &d); /* |m| m */
+        *dw = 2 * p->R1 * rho * fabs(w) + 2 * p->R2 * m;
+        *dm = 2 * p->R2 * w - p->R3 * d / rho;
+        *drho = p->R1 * fabs(w) * w + p->R3 * r / (rho * rho);
+        return p->R1 * rho * fabs(w) * w + 2 * p->R2 * w * m - p->R3 * r / rho;
+    }
+    double q = m / rho, r = vtm__reg(q, 2.0, VTM_Q_SMALL, &d);
+    *dw = 2 * p->R1 * fabs(w) + 2 * p->R2 * q;
+    *dm = (2 * p->R2 * w - p->R3 * d) / rho;
+    *drho = -(2 * p->R2 * w - p->R3 * d) * q / rho;
+    return p->R1 * fabs(w) * w + 2 * p->R2 * w * q - p->R3 * r;
+}
+
+static void residual(vtm_comp *c, vtm_eval *ev)
+{
+    machine *p = api->data(c);
+    double m = api->branch_m(ev, &p->br), dw, dm, dr;
+    double w = api->value(ev, p->speed);
+    const vtm_node *up = vtm__upwind(&p->br, m);
+    double rho = p->br.medium->kind == VTM_LIQUID
+                     ? p->br.medium->rho
+                     : api->node_p(ev, up) / (p->br.medium->R * api->node_T(ev, up));
+    double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
+    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, &dw, &dm, &dr));
+    double P = rise * m / (rho * p->eff);
+    api->branch_residual(ev, &p->br, P);
+    api->account_add(ev, p->acc, P);
+}
+
+/* Shaft power as a dual: P = (p_b - p_a) m / (rho_up eff). */
+static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm_node_state *sb)
+{
+    double m = api->branch_m(ev, &p->br);
+    vtm_node_state *su = m >= 0 ? sa : sb;
+    vtm_dual rise, dm, q;
+    vtm_dual_lin2(&rise, 1.0, &sb->p, -1.0, &sa->p);
+    vtm_dual_var(&dm, m, p->br.m);
+    double rho = su->rho.v;
+    vtm_dual_chain2(&q, m / rho, 1.0 / rho, &dm, -m / (rho * rho), &su->rho);
+    vtm_dual_mul(P, &rise, &q);
+    P->v /= p->eff;
+    for (int i = 0; i < P->n; i++)
+        P->d[i] /= p->eff;
+}
+
+static void jacobian(vtm_comp *c, vtm_eval *ev)
+{
+    machine *p = api->data(c);
+    vtm_node_state sa, sb;
+    vtm_dual w, P;
+    double m = api->branch_m(ev, &p->br), dw, dm, dr;
+    api->node_state(ev, p->br.a, &sa);
+    api->node_state(ev, p->br.b, &sb);
+    api->grad(ev, p->speed, &w);
+    vtm_node_state *su = m >= 0 ? &sa : &sb;
+    law_rise(p, w.v, m, su->rho.v, &dw, &dm, &dr);
+    api->jac_add_dual(ev, p->br.eq, &sb.p, 1.0);
+    api->jac_add_dual(ev, p->br.eq, &sa.p, -1.0);
+    api->jac_add(ev, p->br.eq, p->br.m, -dm, 0);
+    api->jac_add_dual(ev, p->br.eq, &w, -dw);
+    if (dr != 0)
+        api->jac_add_dual(ev, p->br.eq, &su->rho, -dr);
+    power(p, ev, &P, &sa, &sb);
+    api->branch_jacobian(ev, &p->br, &P);
+}
+
+static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
+{
+    machine *p = api->data(c);
+    vtm_node_state sa, sb;
+    api->node_state(ev, p->br.a, &sa);
+    api->node_state(ev, p->br.b, &sb);
+    double m = api->branch_m(ev, &p->br);
+    switch (var) {
+    case V_DP:
+        vtm_dual_lin2(out, 1.0, &sb.p, -1.0, &sa.p);
+        return;
+    case V_POWER:
+        power(p, ev, out, &sa, &sb);
+        return;
+    case V_SPEED:
+        api->grad(ev, p->speed, out);
+        return;
+    default: { /* V_FLOW */
+        const vtm_dual *rho = m >= 0 ? &sa.rho : &sb.rho;
+        vtm_dual dm;
+        vtm_dual_var(&dm, m, p->br.m);
+        vtm_dual_chain2(out, m / rho->v, 1.0 / rho->v, &dm, -m / (rho->v * rho->v), rho);
+    }
+    }
+}
+
+const vtm_type vtm__type_pump = {
+    VTM_TYPE_HEAD("pump"),
+    .doc = "liquid pump driven at a shaft speed",
+    .equations = "p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q; power = dp q / efficiency into the fluid",
+    .params = pump_params,
+    .vars = vars,
+    .instance_size = sizeof(machine),
+    .setup = pump_setup,
+    .pattern = pattern,
+    .init = init,
+    .residual = residual,
+    .jacobian = jacobian,
+    .derive = derive,
+};
+
+const vtm_type vtm__type_fan = {
+    VTM_TYPE_HEAD("fan"),
+    .doc = "fan moving a gas, driven at a shaft speed",
+    .equations = "p_to - p_from = R1 rho |w| w + 2 R2 w m - R3 |q| m (rho, q at the inlet); "
+                 "power = dp q / efficiency into the gas",
+    .params = fan_params,
+    .vars = vars,
+    .instance_size = sizeof(machine),
+    .setup = fan_setup,
+    .pattern = pattern,
+    .init = init,
+    .residual = residual,
+    .jacobian = jacobian,
+    .derive = derive,
+};

@@ -1,0 +1,198 @@
+/*
+ * volume -- a control volume of liquid or ideal gas (seed 000 eq. 1-2).
+ *
+ * Liquid (incompressible, constant rho and cp):
+ *   energy  (rho V cp + C_wall) dT/dt = sum(H_in) - sum(H_out) + Q       [W]
+ *   mass    0 = sum(m_in) - sum(m_out), or p = p0 on the loop's reference
+ * with H = m h_upwind, h = cp T + p/rho. Unknowns T (differential), p
+ * (algebraic).
+ *
+ * Ideal gas (p = rho R T, R = 8.314462618/M, u = cv T = (cp - R) T):
+ *   mass    V (dp/dt / (R T) - p dT/dt / (R T^2)) = sum(m_in) - sum(m_out)
+ *   energy  V (cp/R - 1) dp/dt + C_wall dT/dt = sum(H_in) - sum(H_out) + Q
+ * since the stored energy is m cv T = p V (cp/R - 1). h = cp T. Unknowns p
+ * and T (both differential).
+ *
+ * Q is `heat` (W into the fluid, may be a reference) plus whatever heat
+ * exchangers and conductors give the node.
+ */
+#include "comp.h"
+
+enum { P_MEDIUM, P_V, P_T0, P_REFERENCE, P_P0, P_C_WALL, P_HEAT };
+enum { V_T, V_P, V_M, V_HEAT };
+
+static const vtm_param_desc params[] = {
+    {"medium", VTM_PARAM_MEDIUM, NULL, NULL, "the fluid (a name in media:)", NULL},
+    {"V", VTM_PARAM_QUANTITY, "m^3", NULL, "volume", NULL},
+    {"T0", VTM_PARAM_QUANTITY, "K", NULL, "initial temperature", NULL},
+    {"reference", VTM_PARAM_BOOL, NULL, "false",
+     "liquid: this node fixes its closed loop's pressure at p0", NULL},
+    {"p0", VTM_PARAM_QUANTITY, "Pa", "101325", "initial (gas) or reference (liquid) pressure", NULL},
+    {"C_wall", VTM_PARAM_QUANTITY, "J/K", "0", "heat capacity of the wall, lumped with the fluid", NULL},
+    {"heat", VTM_PARAM_SIGNAL, "W", "0", "heat into the fluid", NULL},
+    {0},
+};
+
+static const vtm_var_desc vars[] = {
+    {"T", "K", "temperature"},
+    {"p", "Pa", "pressure"},
+    {"m", "kg", "mass of fluid"},
+    {"heat", "W", "the `heat` input"},
+    {0},
+};
+
+typedef struct volume {
+    const vtm_medium *md;
+    double V, T0, p0, C_wall; /* [m^3], [K], [Pa], [J/K] */
+    int gas, reference;
+    vtm_index T, p, e_energy, e_mass, acc_heat;
+    const vtm_signal *heat;
+} volume;
+
+static int setup(vtm_comp *c)
+{
+    volume *v = api->data(c);
+    v->md = api->medium(c, P_MEDIUM);
+    v->V = api->quantity(c, P_V);
+    v->T0 = api->quantity(c, P_T0);
+    v->p0 = api->quantity(c, P_P0);
+    v->C_wall = api->quantity(c, P_C_WALL);
+    v->reference = api->flag(c, P_REFERENCE);
+    v->gas = v->md->kind == VTM_IDEAL_GAS;
+    v->heat = api->signal(c, P_HEAT);
+    if (!(v->V > 0))
+        return api->error(c, P_V, "V must be positive");
+    if (!(v->T0 > 0))
+        return api->error(c, P_T0, "T0 must be above absolute zero");
+    if (v->C_wall < 0)
+        return api->error(c, P_C_WALL, "C_wall must not be negative");
+    if (v->gas && v->reference)
+        return api->error(c, P_REFERENCE, "a gas volume has its own pressure state; "
+                                          "reference is for liquids");
+    if (v->gas && !(v->p0 > 0))
+        return api->error(c, P_P0, "a gas volume needs a positive p0");
+    v->T = api->unknown(c, "T", 1);
+    v->p = api->unknown(c, "p", v->gas);
+    v->e_energy = api->equation(c, "energy");
+    v->e_mass = api->equation(c, v->reference ? "reference_pressure" : "mass");
+    api->var_unknown(c, V_T, v->T);
+    api->var_unknown(c, V_P, v->p);
+    vtm_node_def nd = {.kind = VTM_NODE_FLUID, .medium = v->md, .T = v->T, .p = v->p,
+                       .energy_eq = v->e_energy, .mass_eq = v->e_mass, .reference = v->reference};
+    if (!api->node_define(c, &nd))
+        return -1;
+    v->acc_heat = -1;
+    if (api->given(c, P_HEAT))
+        v->acc_heat = api->account(c, VTM_HEAT_IN, NULL);
+    return 0;
+}
+
+static int pattern(vtm_comp *c)
+{
+    volume *v = api->data(c);
+    api->reserve(c, v->e_energy, v->T);
+    api->reserve_signal(c, v->e_energy, v->heat);
+    if (v->gas) {
+        api->reserve(c, v->e_energy, v->p);
+        api->reserve(c, v->e_mass, v->p);
+        api->reserve(c, v->e_mass, v->T);
+    } else if (v->reference) {
+        api->reserve(c, v->e_mass, v->p);
+    }
+    return 0;
+}
+
+static int init(vtm_comp *c, vtm_eval *ev, double *y)
+{
+    volume *v = api->data(c);
+    y[v->T] = v->T0;
+    y[v->p] = v->p0;
+    return 0;
+}
+
+static void residual(vtm_comp *c, vtm_eval *ev)
+{
+    volume *v = api->data(c);
+    const double *y = api->y(ev), *yp = api->yp(ev);
+    double Q = api->value(ev, v->heat);
+    double T = y[v->T], p = y[v->p];
+    if (v->gas) {
+        double R = v->md->R;
+        api->res_add(ev, v->e_energy, v->V * (v->md->cp / R - 1) * yp[v->p] + v->C_wall * yp[v->T] - Q);
+        api->res_add(ev, v->e_mass, v->V * (yp[v->p] / (R * T) - p * yp[v->T] / (R * T * T)));
+    } else {
+        api->res_add(ev, v->e_energy, (v->md->rho * v->V * v->md->cp + v->C_wall) * yp[v->T] - Q);
+        if (v->reference)
+            api->res_add(ev, v->e_mass, p - v->p0);
+    }
+    api->account_add(ev, v->acc_heat, Q);
+}
+
+static void jacobian(vtm_comp *c, vtm_eval *ev)
+{
+    volume *v = api->data(c);
+    const double *y = api->y(ev), *yp = api->yp(ev);
+    vtm_dual dQ;
+    api->grad(ev, v->heat, &dQ);
+    api->jac_add_dual(ev, v->e_energy, &dQ, -1.0);
+    if (v->gas) {
+        double R = v->md->R, T = y[v->T], p = y[v->p];
+        api->jac_add(ev, v->e_energy, v->p, 0, v->V * (v->md->cp / R - 1));
+        api->jac_add(ev, v->e_energy, v->T, 0, v->C_wall);
+        api->jac_add(ev, v->e_mass, v->p, -v->V * yp[v->T] / (R * T * T), v->V / (R * T));
+        api->jac_add(ev, v->e_mass, v->T,
+                     v->V * (-yp[v->p] / (R * T * T) + 2 * p * yp[v->T] / (R * T * T * T)),
+                     -v->V * p / (R * T * T));
+    } else {
+        api->jac_add(ev, v->e_energy, v->T, 0, v->md->rho * v->V * v->md->cp + v->C_wall);
+        if (v->reference)
+            api->jac_add(ev, v->e_mass, v->p, 1.0, 0);
+    }
+}
+
+static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
+{
+    volume *v = api->data(c);
+    const double *y = api->y(ev);
+    if (var == V_HEAT) {
+        api->grad(ev, v->heat, out);
+        return;
+    }
+    /* V_M */
+    if (!v->gas) {
+        vtm_dual_const(out, v->md->rho * v->V);
+        return;
+    }
+    double R = v->md->R, T = y[v->T], p = y[v->p], m = p * v->V / (R * T);
+    vtm_dual dp, dT;
+    vtm_dual_var(&dp, p, v->p);
+    vtm_dual_var(&dT, T, v->T);
+    vtm_dual_chain2(out, m, m / p, &dp, -m / T, &dT);
+}
+
+static double stored(vtm_comp *c, vtm_eval *ev)
+{
+    volume *v = api->data(c);
+    const double *y = api->y(ev);
+    if (v->gas)
+        return y[v->p] * v->V * (v->md->cp / v->md->R - 1) + v->C_wall * y[v->T];
+    return (v->md->rho * v->V * v->md->cp + v->C_wall) * y[v->T];
+}
+
+const vtm_type vtm__type_volume = {
+    VTM_TYPE_HEAD("volume"),
+    .doc = "control volume of liquid (T state, algebraic p) or ideal gas (p and T states)",
+    .equations = "liquid: (rho V cp + C_wall) dT/dt = sum H_in - sum H_out + Q, sum m = 0 (or p = p0); "
+                 "gas: V (cp/R - 1) dp/dt + C_wall dT/dt = sum H_in - sum H_out + Q, "
+                 "V d(p/(R T))/dt = sum m",
+    .params = params,
+    .vars = vars,
+    .instance_size = sizeof(volume),
+    .setup = setup,
+    .pattern = pattern,
+    .init = init,
+    .residual = residual,
+    .jacobian = jacobian,
+    .derive = derive,
+    .stored = stored,
+};

@@ -1,0 +1,423 @@
+/*
+ * internal.h -- what the stages of libvtm share. Not installed.
+ *
+ * Pipeline: yaml.c (text -> node tree with marks) -> model.c (tree -> model:
+ * media, tables, inputs, component definitions, outputs, simulation) ->
+ * build.c (model -> system: components set up, signals resolved, unknowns,
+ * equations, Jacobian pattern) -> solve.c (IDAS + KLU) -> output.c (CSV).
+ */
+#ifndef VTM_INTERNAL_H
+#define VTM_INTERNAL_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "vtm/vtm.h"
+#include "vtm/vtm_plugin.h"
+
+#define VTM__FMT(a, b) __attribute__((format(printf, a, b)))
+
+/* ---- Marks and errors --------------------------------------------------- */
+
+/* A place in a model file. line and col are 1-based; file NULL: nowhere. */
+typedef struct vtm__mark {
+    const char *file;
+    int line, col;
+} vtm__mark;
+
+typedef struct vtm__plugin {
+    void *handle;
+    char *path;
+} vtm__plugin;
+
+struct vtm_registry {
+    vtm_ctx *ctx;
+    const vtm_type **types;
+    int ntypes, cap;
+    int open;          /* registration allowed (inside an entry point) */
+    int failed;        /* a registration in this batch failed */
+};
+
+struct vtm_ctx {
+    char msg[4096];
+    vtm_status code;
+    vtm__mark mark;
+    char mark_file[1024];
+    vtm_registry reg;
+    vtm__plugin *plugins;
+    int nplugins;
+    struct ut_system *units;
+};
+
+/* Record an error. With a mark the message reads "FILE:LINE:COL: error: ...". */
+vtm_status vtm__fail(vtm_ctx *ctx, vtm_status code, const vtm__mark *mark, const char *fmt, ...)
+    VTM__FMT(4, 5);
+void vtm__clear_error(vtm_ctx *ctx);
+
+void *vtm__alloc(size_t n);            /* zeroed; NULL on failure */
+void *vtm__grow(void *p, int *cap, int need, size_t elem); /* NULL on failure */
+char *vtm__strdup(const char *s);
+char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);
+
+/* Edit distance, for "did you mean". */
+int vtm__edit_distance(const char *a, const char *b);
+
+/* ---- YAML tree (yaml.c) ------------------------------------------------ */
+
+typedef enum { VTM__YSCALAR = 1, VTM__YSEQ, VTM__YMAP } vtm__ykind;
+
+typedef struct vtm__ynode {
+    vtm__ykind kind;
+    char *str;                /* scalar text */
+    int plain;                /* scalar written without quotes */
+    vtm__mark mark;
+    int n;                    /* items (seq) or pairs (map) */
+    struct vtm__ynode **items;/* seq items, or map values */
+    struct vtm__ynode **keys; /* map keys (scalars) */
+} vtm__ynode;
+
+/* Parse a file or string into a tree. `file` names it in marks (the string
+ * must outlive the tree). Returns VTM_OK or a VTM_EMODEL/VTM_EIO error. */
+vtm_status vtm__yaml_load(vtm_ctx *ctx, const char *file, const char *text, size_t len,
+                          vtm__ynode **out);
+void vtm__yaml_free(vtm__ynode *n);
+vtm__ynode *vtm__ymap_get(const vtm__ynode *map, const char *key);
+const vtm__ynode *vtm__ymap_key(const vtm__ynode *map, const char *key);
+
+/* ---- Units (units.c) ------------------------------------------------------ */
+
+/* Parse "8 L", "25 degC", a plain number (SI) into the SI value of `unit`
+ * ("m^3", "K", "*" for any unit's SI base). On success *si_unit (if not NULL)
+ * receives a static-or-owned string naming the SI unit (only for "*").
+ * Returns 0, or -1 with an explanation in msg. */
+int vtm__quantity(vtm_ctx *ctx, const char *text, const char *unit, double *value,
+                  char *si_unit, size_t si_size, char *msg, size_t msgsize);
+/* Is `text` a number ("1e-4", "-3")? */
+int vtm__is_number(const char *text, double *value);
+/* Convert a value in SI unit `si` into `unit` (for outputs): v_out = v*a + b. */
+int vtm__unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double *a, double *b,
+                        char *msg, size_t msgsize);
+/* Does `unit` parse, and what is its SI base? */
+int vtm__unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, double *a, double *b,
+                 char *msg, size_t msgsize);
+
+/* ---- Tables and inputs (table.c, input.c) --------------------------------- */
+
+typedef enum { VTM__EXTRAP_HOLD = 0, VTM__EXTRAP_LINEAR, VTM__EXTRAP_ERROR } vtm__extrap;
+
+struct vtm_table {
+    char *name;
+    int dims;          /* 1 or 2 */
+    int nx, ny;
+    double *x, *y, *z; /* z[i*ny + j] = z(x_i, y_j); 1-D: z[i] = y(x_i) */
+    vtm__extrap extrap;
+    char unit[64];     /* SI unit of the values */
+    char xunit[64], yunit[64];
+    vtm__mark mark;
+};
+
+/* Look up; derivatives optional. Out of range: hold, linear, or (error) hold
+ * and count an out-of-range evaluation. */
+double vtm__table_eval(const vtm_table *t, double x, double y, double *dz_dx, double *dz_dy);
+void vtm__table_free(vtm_table *t);
+
+typedef enum { VTM__INTERP_LINEAR = 0, VTM__INTERP_PREVIOUS } vtm__interp;
+
+typedef struct vtm__input {
+    char *name;
+    int nt, ncol;
+    double *t;          /* [s] */
+    double **col;       /* col[k][i] in SI */
+    char **colname;     /* model-side names */
+    char (*unit)[64];   /* SI unit per column */
+    vtm__interp interp;
+    vtm__mark mark;
+} vtm__input;
+
+/* Value of column k at time t; *hint caches the last interval. */
+double vtm__input_eval(const vtm__input *in, int k, double t, int *hint);
+void vtm__input_free(vtm__input *in);
+
+/* Read a CSV file into rows of fields (comments '#' skipped). The caller owns
+ * the result (vtm__csv_free). Returns 0 or -1 with msg. */
+typedef struct vtm__csv {
+    int nrows, ncols;      /* ncols: of the header */
+    char ***cell;          /* cell[r][c]; row 0 is the header */
+    int *line;             /* file line of each row */
+    int *nfields;
+} vtm__csv;
+int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize);
+void vtm__csv_free(vtm__csv *csv);
+
+/* ---- The model (model.c) -------------------------------------------------- */
+
+#define VTM__MAX_PATCHES 8
+typedef struct vtm__compdef {
+    char *name;
+    const vtm_type *type;
+    vtm__ynode *def;     /* the mapping (owned by a tree of the model) */
+    vtm__ynode *patches[VTM__MAX_PATCHES]; /* later definitions without type */
+    int npatches;
+    vtm__mark mark;      /* of the name */
+    vtm__mark type_mark;
+} vtm__compdef;
+
+typedef struct vtm__trace_var {
+    char *name;          /* "radiator.Q" */
+    char *unit;          /* requested unit or NULL */
+    vtm__mark mark;
+} vtm__trace_var;
+
+typedef struct vtm__override {
+    int comp, param;
+    double value;
+} vtm__override;
+
+struct vtm_model {
+    vtm_ctx *ctx;
+    char *path, *dir;          /* dir: folder for relative paths */
+    char *name, *description;
+    vtm__ynode **trees;        /* every parsed file */
+    char **files;              /* file names used in marks */
+    int ntrees, nfiles, cap_trees, cap_files;
+
+    vtm_medium *media;
+    vtm__mark *media_marks;
+    int nmedia;
+    vtm_table **tables;
+    int ntables;
+    vtm__input **inputs;
+    int ninputs;
+    vtm__compdef *comps;
+    int ncomps;
+
+    char *trace_file;
+    double trace_interval;     /* [s], 0: no traces */
+    vtm__trace_var *trace_vars;
+    int ntrace_vars;
+    int trace_all;
+    vtm__mark traces_mark;
+    char *energy_file;
+
+    double start, stop, rtol, atol, max_step;
+    int has_stop;
+
+    vtm__override *overrides;
+    int noverrides, cap_overrides;
+};
+
+/* Find a component / input / table / medium by name, or -1. */
+int vtm__model_comp(const vtm_model *m, const char *name);
+int vtm__model_input(const vtm_model *m, const char *name);
+int vtm__model_table(const vtm_model *m, const char *name);
+int vtm__model_medium(const vtm_model *m, const char *name);
+/* "did you mean": nearest of n names within distance 3, or NULL. */
+const char *vtm__nearest(const char *name, const char *const *names, int n);
+
+/* ---- The built system (build.c) ------------------------------------------- */
+
+typedef struct vtm__pvalue {
+    int given;
+    double q;                  /* QUANTITY */
+    vtm_signal *sig;           /* SIGNAL */
+    vtm_node *node;            /* NODE */
+    const vtm_medium *medium;  /* MEDIUM */
+    const vtm_table *table;    /* TABLE */
+    int flag;                  /* BOOL / CHOICE */
+    const vtm_signal **sigs;   /* SIGNALS */
+    int nsigs;
+    double lo, hi;             /* LIMITS */
+    vtm__mark mark;            /* of the value (or of the component) */
+} vtm__pvalue;
+
+typedef struct vtm__var {
+    vtm_comp *comp;
+    int var;                   /* index into type->vars */
+    char *name;                /* "comp.var" */
+    char unit[64];
+    vtm_index unknown;         /* or -1: derived */
+    /* derived evaluation cache */
+    unsigned stamp;
+    int busy;
+    vtm_dual val;
+} vtm__var;
+
+struct vtm_comp {
+    const vtm_type *type;
+    const vtm__compdef *def;
+    vtm_sim *sim;
+    int index;
+    void *data;
+    vtm__pvalue *pv;           /* one per type->params */
+    int nparams;
+    int first_var, nvars;      /* into sim->vars */
+    int first_root, nroots;
+    int *root_dir;             /* scratch for event */
+    int in_setup;
+};
+
+typedef enum {
+    VTM__SIG_CONST = 1,
+    VTM__SIG_UNKNOWN,
+    VTM__SIG_DERIVED,
+    VTM__SIG_INPUT,
+    VTM__SIG_LOOKUP,
+    VTM__SIG_TIME
+} vtm__sigkind;
+
+struct vtm_signal {
+    vtm__sigkind kind;
+    double v;                  /* CONST */
+    int idx;                   /* UNKNOWN: unknown; DERIVED: var; INPUT: column */
+    const vtm__input *input;
+    int hint;
+    const vtm_table *table;    /* LOOKUP */
+    vtm_signal *x, *y;
+    char unit[64];
+    vtm__mark mark;
+    struct vtm_signal *next_owned;
+};
+
+struct vtm_node {
+    vtm_node_def def;
+    vtm_comp *owner;
+    int index;
+    int nbranches;
+    vtm_index flow_mass_eq;    /* mass eq that flows add to (-1 for references) */
+    vtm_index acc_heat_in, acc_heat_out, acc_adv;  /* external nodes */
+};
+
+typedef struct vtm__account {
+    vtm_comp *comp;
+    vtm_energy_kind kind;
+    char *row;                 /* component name for the CSV */
+} vtm__account;
+
+typedef enum { VTM__EV_RESIDUAL = 0, VTM__EV_JACOBIAN, VTM__EV_ACCOUNT, VTM__EV_INIT } vtm__evmode;
+
+struct vtm_eval {
+    vtm_sim *sim;
+    double t, cj;
+    const double *y, *yp;
+    double *F;                 /* residual (RESIDUAL, ACCOUNT: scratch) */
+    double *J;                 /* CSC values (JACOBIAN) */
+    double *acc;               /* account rates (ACCOUNT) */
+    vtm__evmode mode;
+    unsigned stamp;
+    vtm_comp *comp;            /* the component being evaluated */
+    int bad;                   /* an internal misuse happened */
+    char bad_msg[256];
+};
+
+typedef struct vtm__pair {
+    int col, row;
+} vtm__pair;
+
+struct vtm_sim {
+    vtm_model *model;
+    vtm_ctx *ctx;
+    vtm_comp *comps;
+    int ncomps;
+    vtm_node **nodes;
+    int nnodes, cap_nodes;
+    const vtm_branch **branches;
+    vtm_comp **branch_owner;
+    int nbranches, cap_branches;
+
+    /* unknowns and equations */
+    int n, neq, cap_n, cap_eq;
+    char **uname;              /* "jacket.T" */
+    int *udiff;                /* 1: differential */
+    int *uowner, *eowner;      /* component index */
+    char **ename;
+
+    vtm__var *vars;
+    int nvars, cap_vars;
+    vtm__account *acc;
+    int nacc, cap_acc;
+    int nroots;
+    vtm_signal *owned_signals;
+
+    /* Jacobian pattern: CSC, column = unknown */
+    vtm__pair *pairs;
+    int npairs, cap_pairs;
+    long nnz;
+    long *colptr;
+    long *rowind;
+
+    /* evaluation */
+    unsigned stamp;
+    double *y0, *yp0;          /* initial values */
+    double *scratchF;
+    double *stored0;           /* stored energy per component at start */
+    double *acc_scratch;       /* account rates for node_inflow */
+
+    /* solver (solve.c) */
+    void *sunctx;
+    void *ida;
+    void *yy, *yyp, *id, *yq, *A, *LS;
+    double t;
+    int started;
+    int pattern_written;
+    volatile sig_atomic_t interrupt;
+    vtm_stats stats;
+    double t_last_fail;
+
+    /* outputs */
+    double out_interval;
+    int *out_vars, nout;
+    vtm_output_fn out_fn;
+    void *out_user;
+    double next_out;
+    long out_count;
+};
+
+/* Build a system from a model (all stages up to the pattern). */
+vtm_status vtm__build(vtm_model *m, vtm_sim **out);
+void vtm__sim_destroy(vtm_sim *s);
+/* Evaluate the whole residual / Jacobian / accounts at (t, y, yp). */
+int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F);
+int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj,
+                  double *J);
+int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, double *rates);
+int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *g);
+/* Value of variable i at (t, y, yp); gradient optional. */
+double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
+                      vtm_dual *grad);
+/* Find "comp.var" */
+int vtm__var_find(const vtm_sim *s, const char *name);
+double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double *yp);
+/* Events at a located root: returns 1 if a mode changed. */
+int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const int *rootsfound);
+/* Set up evaluation. */
+void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
+                     const double *yp);
+
+/* ---- Solving (solve.c) ----------------------------------------------------- */
+
+vtm_status vtm__solver_start(vtm_sim *s);
+void vtm__solver_free(vtm_sim *s);
+/* Energy rows for the CSV. */
+int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double **joules);
+
+/* ---- The host table and registry (registry.c, api_host.c) ------------------ */
+
+extern const vtm_api vtm__host_api;
+/* Register the built-in types (components/builtin.c). */
+int vtm__register_builtins(vtm_registry *reg, const vtm_api *api, size_t api_size);
+const vtm_type *vtm__find_type(const vtm_ctx *ctx, const char *name);
+vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_dir,
+                            const vtm__mark *mark);
+
+/* ---- Output (output.c) ---------------------------------------------------- */
+
+vtm_status vtm__write_energy(vtm_sim *s, const char *path, int partial);
+/* Check the model's trace variables and units (part of building). */
+vtm_status vtm__resolve_outputs(vtm_sim *s);
+
+/* Flush denormals during solving (x86: MXCSR FTZ|DAZ). Returns old state. */
+unsigned vtm__fpu_enter(void);
+void vtm__fpu_leave(unsigned old);
+
+#endif /* VTM_INTERNAL_H */

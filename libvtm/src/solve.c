@@ -1,0 +1,576 @@
+/*
+ * solve.c -- stage 4: IDAS with the KLU sparse direct solver.
+ *
+ * F(t, y, y') = 0 is assembled by the components (build.c). The Jacobian
+ * dF/dy + cj dF/dy' goes into a CSC matrix whose pattern was fixed at build
+ * time, so SUNLinSol_KLU analyses it once and only refactors numerically.
+ * Energy accounts are IDAS quadratures (not in the Newton system, not in the
+ * error test): integrated by the same BDF formula as the states, so the
+ * balance closes to the nonlinear solver's tolerance.
+ *
+ * Discontinuities (switches, clamps, hysteresis, saturation) are root
+ * functions: IDAS locates the crossing, the component changes its mode, the
+ * integrator restarts from consistent initial conditions (IDACalcIC).
+ * Outputs come from IDASolve in normal mode at each output instant, i.e. by
+ * interpolating the integrator's dense output, never by forcing steps.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <idas/idas.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "internal.h"
+
+#define NV(v) N_VGetArrayPointer((N_Vector)(v))
+
+/* ---- callbacks ------------------------------------------------------------- */
+
+static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user)
+{
+    vtm_sim *s = user;
+    double *F = NV(rr);
+    if (vtm__residual(s, t, NV(yy), NV(yp), F) != 0)
+        return -1;
+    for (int i = 0; i < s->neq; i++)
+        if (!isfinite(F[i]))
+            return 1; /* recoverable: IDAS retries with a smaller step */
+    return 0;
+}
+
+static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
+                  SUNMatrix J, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    vtm_sim *s = user;
+    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
+    /* IDAS zeroes the matrix, pattern included, before each call: copy the
+     * fixed pattern back (KLU's symbolic analysis is kept regardless) */
+    if (sizeof(sunindextype) == sizeof(long)) {
+        memcpy(cp, s->colptr, sizeof(long) * (size_t)(s->n + 1));
+        memcpy(ri, s->rowind, sizeof(long) * (size_t)s->nnz);
+    } else {
+        for (int c = 0; c <= s->n; c++)
+            cp[c] = (sunindextype)s->colptr[c];
+        for (long k = 0; k < s->nnz; k++)
+            ri[k] = (sunindextype)s->rowind[k];
+    }
+    if (vtm__jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J)) != 0)
+        return -1;
+    return 0;
+}
+
+static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype *g, void *user)
+{
+    return vtm__roots(user, t, NV(yy), NV(yp), g) != 0 ? -1 : 0;
+}
+
+static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *user)
+{
+    return vtm__accounts(user, t, NV(yy), NV(yp), NV(rq)) != 0 ? -1 : 0;
+}
+
+static void err_fn(int code, const char *module, const char *function, char *msg, void *user)
+{
+    vtm_sim *s = user;
+    /* keep a message a component gave first: it says more */
+    if (code < 0 && s->ctx->code == VTM_OK)
+        vtm__fail(s->ctx, VTM_ESOLVER, NULL, "%s: %s", function, msg);
+}
+
+/* ---- start ------------------------------------------------------------------ */
+
+#define CHECK(call, what)                                                                      \
+    do {                                                                                       \
+        int rc_ = (call);                                                                      \
+        if (rc_ < 0)                                                                           \
+            return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "%s failed (%d)", what, rc_);          \
+    } while (0)
+
+static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
+{
+    double dt = tnext - t;
+    if (!(dt > 0))
+        dt = 1e-3;
+    s->ctx->code = VTM_OK;
+    s->ctx->msg[0] = 0;
+    int rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+    if (rc < 0) {
+        char why[sizeof s->ctx->msg];
+        snprintf(why, sizeof why, "%s", s->ctx->msg);
+        /* name the equation that is furthest from zero */
+        double *F = s->scratchF, worst = -1;
+        int wi = -1;
+        vtm__residual(s, t, NV(s->yy), NV(s->yyp), F);
+        for (int i = 0; i < s->neq; i++)
+            if (fabs(F[i]) > worst) {
+                worst = fabs(F[i]);
+                wi = i;
+            }
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                         "no consistent initial conditions at t = %g s (%s)%s%s%s%s%s%s",
+                         t, IDAGetReturnFlagName(rc), wi >= 0 ? "; largest residual in " : "",
+                         wi >= 0 ? s->ename[wi] : "", wi >= 0 ? " of " : "",
+                         wi >= 0 ? s->comps[s->eowner[wi]].def->name : "", why[0] ? ": " : "", why);
+    }
+    CHECK(IDAGetConsistentIC(s->ida, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAGetConsistentIC");
+    return VTM_OK;
+}
+
+vtm_status vtm__solver_start(vtm_sim *s)
+{
+    SUNContext sun;
+    vtm_model *m = s->model;
+    if (SUNContext_Create(NULL, &sun) != 0)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
+    s->sunctx = sun;
+    N_Vector yy = N_VNew_Serial(s->n, sun), yp = N_VNew_Serial(s->n, sun),
+             id = N_VNew_Serial(s->n, sun);
+    s->yy = yy;
+    s->yyp = yp;
+    s->id = id;
+    if (!yy || !yp || !id)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    memcpy(NV(yy), s->y0, sizeof(double) * (size_t)s->n);
+    memcpy(NV(yp), s->yp0, sizeof(double) * (size_t)s->n);
+    for (int i = 0; i < s->n; i++)
+        NV(id)[i] = s->udiff[i] ? 1.0 : 0.0;
+    s->ida = IDACreate(sun);
+    if (!s->ida)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "IDACreate failed");
+    CHECK(IDASetErrHandlerFn(s->ida, err_fn, s), "IDASetErrHandlerFn");
+    CHECK(IDAInit(s->ida, res_fn, m->start, yy, yp), "IDAInit");
+    CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
+    CHECK(IDASetUserData(s->ida, s), "IDASetUserData");
+    CHECK(IDASetId(s->ida, id), "IDASetId");
+    CHECK(IDASetMaxNumSteps(s->ida, 1000000), "IDASetMaxNumSteps");
+    if (m->max_step > 0)
+        CHECK(IDASetMaxStep(s->ida, m->max_step), "IDASetMaxStep");
+    s->A = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, sun);
+    if (!s->A)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for the Jacobian");
+    s->LS = SUNLinSol_KLU(yy, (SUNMatrix)s->A, sun);
+    if (!s->LS)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNLinSol_KLU failed");
+    CHECK(IDASetLinearSolver(s->ida, (SUNLinearSolver)s->LS, (SUNMatrix)s->A),
+          "IDASetLinearSolver");
+    CHECK(IDASetJacFn(s->ida, jac_fn), "IDASetJacFn");
+    if (s->nroots > 0)
+        CHECK(IDARootInit(s->ida, s->nroots, root_fn), "IDARootInit");
+    if (s->nacc > 0) {
+        N_Vector q = N_VNew_Serial(s->nacc, sun);
+        if (!q)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        s->yq = q;
+        N_VConst(0.0, q);
+        CHECK(IDAQuadInit(s->ida, quad_fn, q), "IDAQuadInit");
+        CHECK(IDASetQuadErrCon(s->ida, SUNFALSE), "IDASetQuadErrCon");
+    }
+    s->t = m->start;
+    double t1 = s->out_interval > 0 ? s->out_interval : (m->stop - m->start) * 1e-3;
+    if (t1 > (m->stop - m->start) * 1e-2 || !(t1 > 0))
+        t1 = (m->stop - m->start) * 1e-2;
+    unsigned fpu = vtm__fpu_enter();
+    vtm_status st = consistent_start(s, s->t, s->t + t1);
+    vtm__fpu_leave(fpu);
+    if (st)
+        return st;
+    for (int i = 0; i < s->ncomps; i++)
+        s->stored0[i] = vtm__stored(s, i, s->t, NV(yy), NV(yp));
+    s->started = 1;
+    s->next_out = m->start;
+    return VTM_OK;
+}
+
+void vtm__solver_free(vtm_sim *s)
+{
+    if (s->ida)
+        IDAFree(&s->ida);
+    if (s->LS)
+        SUNLinSolFree((SUNLinearSolver)s->LS);
+    if (s->A)
+        SUNMatDestroy((SUNMatrix)s->A);
+    if (s->yy)
+        N_VDestroy((N_Vector)s->yy);
+    if (s->yyp)
+        N_VDestroy((N_Vector)s->yyp);
+    if (s->id)
+        N_VDestroy((N_Vector)s->id);
+    if (s->yq)
+        N_VDestroy((N_Vector)s->yq);
+    if (s->sunctx) {
+        SUNContext sun = s->sunctx;
+        SUNContext_Free(&sun);
+    }
+    s->ida = s->LS = s->A = s->yy = s->yyp = s->id = s->yq = s->sunctx = NULL;
+}
+
+/* ---- counters ---------------------------------------------------------------- */
+
+static void read_counters(vtm_sim *s, vtm_stats *o)
+{
+    long v;
+    *o = s->stats;
+    if (!s->ida)
+        return;
+    if (IDAGetNumSteps(s->ida, &v) == 0)
+        o->steps += v;
+    if (IDAGetNumResEvals(s->ida, &v) == 0)
+        o->residuals += v;
+    if (IDAGetNumJacEvals(s->ida, &v) == 0)
+        o->jacobians += v;
+    if (IDAGetNumNonlinSolvIters(s->ida, &v) == 0)
+        o->nonlinear_iterations += v;
+    if (IDAGetNumErrTestFails(s->ida, &v) == 0)
+        o->error_test_failures += v;
+}
+
+void vtm_sim_stats(const vtm_sim *s, vtm_stats *out)
+{
+    if (!s || !out)
+        return;
+    read_counters((vtm_sim *)s, out);
+}
+
+/* ---- failure diagnosis -------------------------------------------------------- */
+
+static vtm_status solver_failure(vtm_sim *s, int flag, double t)
+{
+    char why[sizeof s->ctx->msg];
+    snprintf(why, sizeof why, "%s", s->ctx->code == VTM_ESOLVER ? s->ctx->msg : "");
+    N_Vector ewt = N_VClone((N_Vector)s->yy), ele = N_VClone((N_Vector)s->yy);
+    int worst = -1;
+    if (ewt && ele && IDAGetErrWeights(s->ida, ewt) == 0 && IDAGetEstLocalErrors(s->ida, ele) == 0) {
+        double big = -1;
+        for (int i = 0; i < s->n; i++) {
+            double e = fabs(NV(ele)[i] * NV(ewt)[i]);
+            if (isfinite(e) && e > big) {
+                big = e;
+                worst = i;
+            }
+        }
+    }
+    if (ewt)
+        N_VDestroy(ewt);
+    if (ele)
+        N_VDestroy(ele);
+    /* a non-finite residual points straight at its equation */
+    int bad_eq = -1;
+    if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), s->scratchF) == 0)
+        for (int i = 0; i < s->neq && bad_eq < 0; i++)
+            if (!isfinite(s->scratchF[i]))
+                bad_eq = i;
+    const char *comp = "?", *what = "";
+    if (bad_eq >= 0) {
+        comp = s->comps[s->eowner[bad_eq]].def->name;
+        what = s->ename[bad_eq];
+    } else if (worst >= 0) {
+        comp = s->comps[s->uowner[worst]].def->name;
+        what = s->uname[worst];
+    }
+    s->t_last_fail = t;
+    return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                     "solver failed at t = %.6g s in component %s (%s %s): %s%s",
+                     t, comp, bad_eq >= 0 ? "non-finite residual of" : "largest error in", what,
+                     IDAGetReturnFlagName(flag), why[0] ? "; " : "");
+}
+
+/* ---- stepping ---------------------------------------------------------------- */
+
+static vtm_status restart_after_event(vtm_sim *s, double t, double tnext)
+{
+    vtm_stats now;
+    read_counters(s, &now);
+    s->stats = now;
+    s->stats.restarts++;
+    if (s->yq) {
+        double tq;
+        if (IDAGetQuad(s->ida, &tq, (N_Vector)s->yq) < 0)
+            return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetQuad failed at t = %g s", t);
+    }
+    CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
+    if (s->yq)
+        CHECK(IDAQuadReInit(s->ida, (N_Vector)s->yq), "IDAQuadReInit");
+    return consistent_start(s, t, tnext);
+}
+
+static vtm_status emit_output(vtm_sim *s, double t)
+{
+    if (!s->out_fn)
+        return VTM_OK;
+    double vals[256], *v = s->nout <= 256 ? vals : malloc(sizeof(double) * (size_t)s->nout);
+    if (!v)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < s->nout; i++)
+        v[i] = vtm__var_value(s, s->out_vars[i], t, NV(s->yy), NV(s->yyp), NULL);
+    int stop = s->out_fn(s->out_user, t, v, s->nout);
+    if (v != vals)
+        free(v);
+    s->out_count++;
+    if (stop)
+        return vtm__fail(s->ctx, VTM_EINTERRUPTED, NULL, "stopped by the output callback at t = %g s", t);
+    return VTM_OK;
+}
+
+/* Advance to t_end (one_step: a single internal step at most). */
+static vtm_status advance(vtm_sim *s, double t_end, int one_step)
+{
+    vtm_model *m = s->model;
+    if (!s->started)
+        return vtm__fail(s->ctx, VTM_EINVAL, NULL, "the simulation was not started");
+    unsigned fpu = vtm__fpu_enter();
+    vtm_status st = VTM_OK;
+    double eps = 1e-9 * fmax(1.0, fabs(t_end));
+    IDASetStopTime(s->ida, t_end);
+    /* the output at the start time */
+    if (s->out_fn && s->out_interval > 0 && s->out_count == 0 && s->next_out <= s->t + eps) {
+        if ((st = emit_output(s, s->t)))
+            goto out;
+        s->next_out = m->start + s->out_interval;
+    }
+    while (s->t < t_end - eps) {
+        if (s->interrupt) {
+            s->interrupt = 0;
+            st = vtm__fail(s->ctx, VTM_EINTERRUPTED, NULL, "interrupted at t = %g s", s->t);
+            goto out;
+        }
+        double tout = t_end;
+        if (s->out_fn && s->out_interval > 0 && s->next_out < tout)
+            tout = s->next_out;
+        double tret = s->t;
+        s->ctx->code = VTM_OK;
+        int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,
+                            one_step ? IDA_ONE_STEP : IDA_NORMAL);
+        if (flag < 0) {
+            st = solver_failure(s, flag, tret > s->t ? tret : s->t);
+            goto out;
+        }
+        s->t = tret;
+        if (flag == IDA_ROOT_RETURN) {
+            int *found = vtm__alloc(sizeof(int) * (size_t)s->nroots);
+            if (!found) {
+                st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+                goto out;
+            }
+            IDAGetRootInfo(s->ida, found);
+            int changed = vtm__events(s, tret, NV(s->yy), NV(s->yyp), found);
+            free(found);
+            s->stats.events++;
+            if (changed && (st = restart_after_event(s, tret, fmin(t_end, tret + fmax(1e-6, (t_end - tret) * 1e-3)))))
+                goto out;
+        }
+        if (s->out_fn && s->out_interval > 0 && s->t >= s->next_out - eps) {
+            if ((st = emit_output(s, s->next_out)))
+                goto out;
+            long k = (long)floor((s->next_out - m->start) / s->out_interval + 0.5) + 1;
+            s->next_out = m->start + (double)k * s->out_interval;
+        }
+        if (one_step)
+            break;
+    }
+out:
+    vtm__fpu_leave(fpu);
+    return st;
+}
+
+/* ---- public simulation API ---------------------------------------------------- */
+
+vtm_status vtm_sim_new(vtm_model *m, vtm_sim **out)
+{
+    if (!m || !out)
+        return VTM_EINVAL;
+    *out = NULL;
+    vtm__clear_error(m->ctx);
+    vtm_sim *s = NULL;
+    vtm_status st = vtm__build(m, &s);
+    if (!st)
+        st = vtm__solver_start(s);
+    if (st) {
+        vtm__sim_destroy(s);
+        return st;
+    }
+    *out = s;
+    return VTM_OK;
+}
+
+void vtm_sim_free(vtm_sim *s) { vtm__sim_destroy(s); }
+
+vtm_status vtm_sim_run(vtm_sim *s, double t)
+{
+    if (!s)
+        return VTM_EINVAL;
+    return advance(s, t, 0);
+}
+
+vtm_status vtm_sim_step(vtm_sim *s, double t_max)
+{
+    if (!s)
+        return VTM_EINVAL;
+    return advance(s, t_max, 1);
+}
+
+void vtm_sim_interrupt(vtm_sim *s)
+{
+    if (s)
+        s->interrupt = 1;
+}
+
+double vtm_sim_time(const vtm_sim *s) { return s ? s->t : 0; }
+int vtm_sim_var_count(const vtm_sim *s) { return s ? s->nvars : 0; }
+
+int vtm_sim_var_index(vtm_sim *s, const char *name)
+{
+    if (!s || !name)
+        return -1;
+    int i = vtm__var_find(s, name);
+    if (i < 0)
+        vtm__fail(s->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", name);
+    return i;
+}
+
+const char *vtm_sim_var_name(const vtm_sim *s, int i)
+{
+    return s && i >= 0 && i < s->nvars ? s->vars[i].name : NULL;
+}
+
+const char *vtm_sim_var_unit(const vtm_sim *s, int i)
+{
+    return s && i >= 0 && i < s->nvars ? s->vars[i].unit : NULL;
+}
+
+double vtm_sim_var_value(vtm_sim *s, int i)
+{
+    if (!s || i < 0 || i >= s->nvars)
+        return NAN;
+    return vtm__var_value(s, i, s->t, NV(s->yy), NV(s->yyp), NULL);
+}
+
+vtm_status vtm_sim_set_output(vtm_sim *s, double interval, const int *vars, int n,
+                              vtm_output_fn fn, void *user)
+{
+    if (!s || n < 0 || (n > 0 && !vars) || !(interval > 0))
+        return s ? vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm_sim_set_output: bad arguments")
+                 : VTM_EINVAL;
+    for (int i = 0; i < n; i++)
+        if (vars[i] < 0 || vars[i] >= s->nvars)
+            return vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm_sim_set_output: no variable %d", vars[i]);
+    int *v = vtm__alloc(sizeof(int) * (size_t)(n ? n : 1));
+    if (!v)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    memcpy(v, vars, sizeof(int) * (size_t)n);
+    free(s->out_vars);
+    s->out_vars = v;
+    s->nout = n;
+    s->out_fn = fn;
+    s->out_user = user;
+    s->out_interval = interval;
+    s->out_count = 0;
+    /* the next instant at or after now on the grid start + k*interval */
+    double k = ceil((s->t - s->model->start) / interval - 1e-9);
+    s->next_out = s->model->start + k * interval;
+    return VTM_OK;
+}
+
+/* ---- energy ------------------------------------------------------------------ */
+
+static const char *kind_name(vtm_energy_kind k)
+{
+    switch (k) {
+    case VTM_HEAT_IN: return "heat_in";
+    case VTM_HEAT_OUT: return "heat_out";
+    case VTM_WORK_IN: return "work_in";
+    case VTM_FUEL: return "fuel";
+    case VTM_ADVECTED_OUT: return "advected_out";
+    case VTM_STORED: return "stored";
+    case VTM_TRANSFER: return "transfer";
+    }
+    return "?";
+}
+
+/* Rows: accounts, stored per component, balance. Arrays owned by the caller. */
+int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double **joules)
+{
+    int nst = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        nst += s->comps[i].type->stored != NULL;
+    int n = s->nacc + nst + 1;
+    *comp = vtm__alloc(sizeof **comp * (size_t)n);
+    *kind = vtm__alloc(sizeof **kind * (size_t)n);
+    *joules = vtm__alloc(sizeof **joules * (size_t)n);
+    if (!*comp || !*kind || !*joules) {
+        free(*comp);
+        free(*kind);
+        free(*joules);
+        return -1;
+    }
+    double *q = NULL;
+    if (s->yq && s->ida) {
+        double tq;
+        N_Vector tmp = N_VClone((N_Vector)s->yq);
+        if (tmp && IDAGetQuad(s->ida, &tq, tmp) >= 0)
+            memcpy(NV(s->yq), NV(tmp), sizeof(double) * (size_t)s->nacc);
+        if (tmp)
+            N_VDestroy(tmp);
+        q = NV(s->yq);
+    }
+    int r = 0;
+    double bal = 0;
+    for (int i = 0; i < s->nacc; i++, r++) {
+        (*comp)[r] = s->acc[i].row;
+        (*kind)[r] = kind_name(s->acc[i].kind);
+        double e = q ? q[i] : 0;
+        (*joules)[r] = e;
+        switch (s->acc[i].kind) {
+        case VTM_HEAT_IN: case VTM_WORK_IN: case VTM_FUEL: bal += e; break;
+        case VTM_HEAT_OUT: case VTM_ADVECTED_OUT: bal -= e; break;
+        default: break;
+        }
+    }
+    for (int i = 0; i < s->ncomps; i++) {
+        if (!s->comps[i].type->stored)
+            continue;
+        double e = s->yy ? vtm__stored(s, i, s->t, NV(s->yy), NV(s->yyp)) - s->stored0[i] : 0;
+        (*comp)[r] = s->comps[i].def->name;
+        (*kind)[r] = "stored";
+        (*joules)[r++] = e;
+        bal -= e;
+    }
+    (*comp)[r] = "balance";
+    (*kind)[r] = "residual";
+    (*joules)[r++] = bal;
+    return r;
+}
+
+int vtm_sim_energy_count(vtm_sim *s)
+{
+    if (!s)
+        return 0;
+    int nst = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        nst += s->comps[i].type->stored != NULL;
+    return s->nacc + nst + 1;
+}
+
+void vtm_sim_energy_row(vtm_sim *s, int i, const char **comp, const char **kind, double *joules)
+{
+    const char **c, **k;
+    double *j;
+    int n = s ? vtm__energy_rows(s, &c, &k, &j) : -1;
+    if (n < 0 || i < 0 || i >= n) {
+        if (comp) *comp = NULL;
+        if (kind) *kind = NULL;
+        if (joules) *joules = NAN;
+        if (n >= 0) { free(c); free(k); free(j); }
+        return;
+    }
+    if (comp) *comp = c[i];
+    if (kind) *kind = k[i];
+    if (joules) *joules = j[i];
+    free(c);
+    free(k);
+    free(j);
+}

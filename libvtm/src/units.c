@@ -1,0 +1,733 @@
+/*
+ * units.c -- quantities ("8 L", "25 degC", "2000 rpm") and unit conversion
+ * through UDUNITS-2.
+ *
+ * A quantity in a model file is a plain number, taken as SI already, or
+ * "<number> <unit>" in UDUNITS-2 syntax. The number is split off first and
+ * converted with a udunits converter: udunits itself would read "25 degC" as
+ * a unit, 25 K, losing the offset. A standalone "25 degC" is an absolute
+ * temperature, 298.15 K. Inside products temperatures are differences:
+ * "kW/degC" is 1000 W/K.
+ *
+ * Every conversion is affine, v_to = v_from*a + b, b non-zero only for
+ * temperatures with an offset (degC, degF). For table and input columns and
+ * outputs a and b are taken from the units' structure (see unit_dims), not
+ * read back off a converter, so "K" to "degC" is exactly 1 and -273.15.
+ *
+ * The SI form of a unit ("*" parameters, table and input columns) is built
+ * from its dimension, not from udunits' own formatting (which writes "Hz"
+ * for 1/s and "m2.kg.s-3.K-1" for W/K): a visitor walks the parsed unit down
+ * to its basic units (kg, m, s, A, K, mol, cd and the dimensionless but
+ * named radian) and sums their powers; the exponent vector is then looked up
+ * in a table of readable SI names ("W/K", "J/(kg*K)", "Pa*s^2/m^6") or, when
+ * it has no name there, spelled as a product ("kg*m^2/(s^3*K)"). Every name
+ * produced parses back to the same unit.
+ *
+ * Angles: udunits keeps the radian in a unit's structure but treats it as
+ * dimensionless when converting, so it would turn "50 Hz" into 50 rad/s and
+ * "1 rad" into the number 1. Here the radian is a dimension of its own: rpm
+ * is rad/s (209.44 rad/s for 2000 rpm), and Hz or 1/s do not convert to
+ * rad/s. Write "rpm", "rad/s" or "degree/s" for rotational speeds.
+ *
+ * Changes to the udunits database: "Wh" added (so kWh and MWh parse); "mph"
+ * is mile/hour (udunits reads it as milli-phot, a unit of illuminance); "L"
+ * and "l" are exactly 0.001 m^3 (udunits' dm^3 is 0.1^3, two ulps off).
+ *
+ * The unit system is read once per context, on first use (ctx->units), and
+ * freed by vtm__units_free. udunits is not thread-safe (its status and error
+ * handler are process-wide), so neither is this file for one context. Its
+ * messages on stderr are silenced during every call here, and numbers are
+ * read in the C locale whatever the program's; both are put back afterwards.
+ */
+#if !defined(_POSIX_C_SOURCE) && !defined(_GNU_SOURCE)
+#define _POSIX_C_SOURCE 200809L /* newlocale, uselocale */
+#endif
+
+#include <ctype.h>
+#include <locale.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <udunits2.h>
+
+#include "internal.h"
+#include "units.h"
+
+/* The longest unit or number text handled; longer ones are errors. */
+#define UNIT_MAX 256
+#define NUMBER_MAX 128
+
+/* ---- Messages --------------------------------------------------------------- */
+
+static int say(char *msg, size_t msgsize, const char *fmt, ...) VTM__FMT(3, 4);
+
+/* Write a message into msg (if any) and return -1. */
+static int say(char *msg, size_t msgsize, const char *fmt, ...)
+{
+    if (msg && msgsize) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(msg, msgsize, fmt, ap);
+        va_end(ap);
+    }
+    return -1;
+}
+
+/* ---- Numbers ---------------------------------------------------------------- */
+
+/* Length of the decimal number at s: [+-] digits [. digits] [(e|E) [+-] digits],
+ * with at least one digit before the exponent; 0 when s does not start with
+ * one. No hexadecimal, inf or nan (strtod would take them). */
+static size_t number_span(const char *s)
+{
+    size_t i = 0, digits = 0;
+    if (s[i] == '+' || s[i] == '-')
+        i++;
+    while (isdigit((unsigned char)s[i]))
+        i++, digits++;
+    if (s[i] == '.') {
+        i++;
+        while (isdigit((unsigned char)s[i]))
+            i++, digits++;
+    }
+    if (!digits)
+        return 0;
+    if (s[i] == 'e' || s[i] == 'E') {
+        size_t j = i + 1;
+        if (s[j] == '+' || s[j] == '-')
+            j++;
+        if (isdigit((unsigned char)s[j])) {
+            while (isdigit((unsigned char)s[j]))
+                j++;
+            i = j;
+        }
+    }
+    return i;
+}
+
+/* Convert the n characters at s (a number_span) to a double. strtod follows
+ * the C locale's decimal point; an embedding program may have set another
+ * one, so the '.' is swapped for it. Returns 0 when the value is not finite. */
+static int number_parse(const char *s, size_t n, double *v)
+{
+    char buf[NUMBER_MAX + 8];
+    const char *point = localeconv()->decimal_point;
+    size_t plen = point && *point ? strlen(point) : 1, o = 0;
+    if (n > NUMBER_MAX)
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i] == '.' && point && *point && strcmp(point, ".") != 0 && plen <= 4) {
+            memcpy(buf + o, point, plen);
+            o += plen;
+        } else {
+            buf[o++] = s[i];
+        }
+    }
+    buf[o] = 0;
+    char *end;
+    double x = strtod(buf, &end);
+    if ((size_t)(end - buf) != o || !isfinite(x))
+        return 0;
+    *v = x;
+    return 1;
+}
+
+static const char *skip_space(const char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    return s;
+}
+
+int vtm__is_number(const char *text, double *value)
+{
+    double v;
+    if (!text)
+        return 0;
+    const char *p = skip_space(text);
+    size_t n = number_span(p);
+    if (!n || *skip_space(p + n) || !number_parse(p, n, &v))
+        return 0;
+    if (value)
+        *value = v;
+    return 1;
+}
+
+/* ---- The unit system ---------------------------------------------------- */
+
+/* Map `symbol` to the unit `definition` in sys, so that prefixes work on it
+ * too ("Wh" gives "kWh"). Failure only loses the alias. */
+static void add_alias(ut_system *sys, const char *symbol, const char *definition)
+{
+    ut_unit *u = ut_parse(sys, definition, UT_ASCII);
+    if (!u)
+        return;
+    if (ut_map_symbol_to_unit(symbol, UT_ASCII, u) != UT_SUCCESS) {
+        ut_unmap_symbol_to_unit(sys, symbol, UT_ASCII);
+        ut_map_symbol_to_unit(symbol, UT_ASCII, u);
+    }
+    ut_free(u);
+}
+
+/* Read the unit database into ctx->units unless that was done already. */
+static int units_load(vtm_ctx *ctx, char *msg, size_t msgsize)
+{
+    if (!ctx)
+        return say(msg, msgsize, "no context to hold the unit system");
+    if (ctx->units)
+        return 0;
+    ut_system *sys = ut_read_xml(NULL);
+    if (!sys) {
+        ut_status st = ut_get_status(), src;
+        const char *path = ut_get_path_xml(NULL, &src);
+        const char *env = getenv("UDUNITS2_XML_PATH");
+        if (st == UT_OPEN_ENV || (env && *env))
+            return say(msg, msgsize,
+                       "cannot read the UDUNITS-2 unit database \"%s\" named by "
+                       "UDUNITS2_XML_PATH",
+                       env ? env : path ? path : "?");
+        return say(msg, msgsize, "cannot read the UDUNITS-2 unit database \"%s\"%s",
+                   path ? path : "?",
+                   st == UT_OPEN_DEFAULT ? " (is libudunits2-data installed?)"
+                                         : " (not a valid unit database)");
+    }
+    add_alias(sys, "Wh", "W*h");
+    add_alias(sys, "mph", "mile/hour");
+    /* udunits defines the litre as dm^3 and computes 0.1^3 = 0.0010000000000000002:
+     * "8 L" would be 0.0080000000000000019 m^3. Say 0.001 m^3 exactly. */
+    add_alias(sys, "L", "0.001 m^3");
+    add_alias(sys, "l", "0.001 m^3");
+    ctx->units = sys;
+    return 0;
+}
+
+void vtm__units_free(vtm_ctx *ctx)
+{
+    if (!ctx || !ctx->units)
+        return;
+    ut_free_system(ctx->units);
+    ctx->units = NULL;
+}
+
+/* What every call into udunits needs around it. udunits reports through a
+ * process-wide handler that writes to stderr by default: keep it quiet while
+ * we work, then restore the caller's. And udunits reads numbers with the
+ * locale's decimal point: under a decimal comma (de_DE) ut_read_xml fails on
+ * the installed database and "0.001 m^3" misparses, so the calling thread
+ * runs in the C locale meanwhile (uselocale: this thread only). */
+typedef struct udunits_env {
+    ut_error_message_handler handler;
+    locale_t c_locale, old_locale;
+} udunits_env;
+
+static void enter(udunits_env *env)
+{
+    env->handler = ut_set_error_message_handler(ut_ignore);
+    env->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+    env->old_locale = env->c_locale ? uselocale(env->c_locale) : (locale_t)0;
+}
+
+static void leave(udunits_env *env)
+{
+    if (env->c_locale) {
+        uselocale(env->old_locale);
+        freelocale(env->c_locale);
+    }
+    ut_set_error_message_handler(env->handler);
+}
+
+/* Copy `text` without its surrounding spaces into buf; 0 if too long. */
+static int trim_copy(const char *text, char *buf, size_t size)
+{
+    const char *s = skip_space(text ? text : "");
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1]))
+        n--;
+    if (n >= size)
+        return 0;
+    memcpy(buf, s, n);
+    buf[n] = 0;
+    return 1;
+}
+
+/* A unit's text, trimmed; "" and "-" mean dimensionless ("1"). */
+static int unit_text(const char *text, char *buf, size_t size)
+{
+    if (!trim_copy(text, buf, size))
+        return 0;
+    if (!buf[0] || strcmp(buf, "-") == 0)
+        snprintf(buf, size, "1");
+    return 1;
+}
+
+/* Parse a unit, or explain why not (`in`: the quantity it came from). */
+static ut_unit *unit_parse(vtm_ctx *ctx, const char *text, const char *in, char *msg,
+                           size_t msgsize)
+{
+    char buf[UNIT_MAX];
+    if (!unit_text(text, buf, sizeof buf)) {
+        say(msg, msgsize, "unit \"%.40s...\" is too long", text);
+        return NULL;
+    }
+    ut_unit *u = ut_parse(ctx->units, buf, UT_UTF8);
+    if (u)
+        return u;
+    ut_status st = ut_get_status();
+    if (st == UT_UNKNOWN)
+        say(msg, msgsize, "unknown unit \"%s\"%s%s%s", buf, in ? " in \"" : "", in ? in : "",
+            in ? "\"" : "");
+    else
+        say(msg, msgsize, "\"%s\"%s%s%s is not a unit (UDUNITS-2 syntax: \"kW/K\", "
+            "\"J/(kg*K)\", \"m^3\")", buf, in ? " in \"" : "", in ? in : "", in ? "\"" : "");
+    return NULL;
+}
+
+/* ---- Dimensions and SI names ---------------------------------------------------- */
+
+enum { DIM_KG, DIM_M, DIM_S, DIM_A, DIM_K, DIM_MOL, DIM_CD, DIM_RAD, NDIM };
+
+static const char *const dim_symbol[NDIM] = {"kg", "m", "s", "A", "K", "mol", "cd", "rad"};
+
+/* What a parsed unit is: v_base = v*a + b, where the base is the product of
+ * the basic units raised to e[] ("degC": K, a = 1, b = 273.15; "kW": kg*m^2/s^3,
+ * a = 1000, b = 0). Two units with equal e[] share their base, so a value
+ * converts from u to w as v_w = v*(a_u/a_w) + (b_u - b_w)/a_w, without the
+ * cancellation of reading a and b back off a udunits converter. */
+typedef struct unit_dims {
+    int e[NDIM];      /* power of each basic unit */
+    double a, b;      /* affine map to the base */
+    int other;        /* a basic unit outside dim_symbol (a user-defined base) */
+    int nonlinear;    /* a time stamp or a logarithmic unit */
+} unit_dims;
+
+/* Readable SI names, with the dimension in words for messages. The first
+ * entry of an exponent vector wins (J before N*m). */
+static const struct named_unit {
+    const char *name;  /* canonical spelling, parseable by udunits */
+    const char *what;  /* "a volume": the dimension in words, or NULL */
+    signed char e[NDIM]; /* kg m s A K mol cd rad */
+} named_units[] = {
+    {"1", "dimensionless number", {0, 0, 0, 0, 0, 0, 0, 0}},
+    {"kg", "mass", {1, 0, 0, 0, 0, 0, 0, 0}},
+    {"m", "length", {0, 1, 0, 0, 0, 0, 0, 0}},
+    {"s", "time", {0, 0, 1, 0, 0, 0, 0, 0}},
+    {"A", "electric current", {0, 0, 0, 1, 0, 0, 0, 0}},
+    {"K", "temperature", {0, 0, 0, 0, 1, 0, 0, 0}},
+    {"mol", "amount of substance", {0, 0, 0, 0, 0, 1, 0, 0}},
+    {"cd", "luminous intensity", {0, 0, 0, 0, 0, 0, 1, 0}},
+    {"rad", "angle", {0, 0, 0, 0, 0, 0, 0, 1}},
+    {"m^2", "area", {0, 2, 0, 0, 0, 0, 0, 0}},
+    {"m^3", "volume", {0, 3, 0, 0, 0, 0, 0, 0}},
+    {"m/s", "speed", {0, 1, -1, 0, 0, 0, 0, 0}},
+    {"m/s^2", "acceleration", {0, 1, -2, 0, 0, 0, 0, 0}},
+    {"1/s", "rate", {0, 0, -1, 0, 0, 0, 0, 0}},
+    {"rad/s", "angular speed", {0, 0, -1, 0, 0, 0, 0, 1}},
+    {"rad/s^2", "angular acceleration", {0, 0, -2, 0, 0, 0, 0, 1}},
+    {"K/s", "rate of temperature change", {0, 0, -1, 0, 1, 0, 0, 0}},
+    {"1/K", "thermal expansion coefficient", {0, 0, 0, 0, -1, 0, 0, 0}},
+    {"kg/s", "mass flow", {1, 0, -1, 0, 0, 0, 0, 0}},
+    {"m^3/s", "volume flow", {0, 3, -1, 0, 0, 0, 0, 0}},
+    {"kg/m^3", "density", {1, -3, 0, 0, 0, 0, 0, 0}},
+    {"m^3/kg", "specific volume", {-1, 3, 0, 0, 0, 0, 0, 0}},
+    {"N", "force", {1, 1, -2, 0, 0, 0, 0, 0}},
+    {"Pa", "pressure", {1, -1, -2, 0, 0, 0, 0, 0}},
+    {"J", "energy", {1, 2, -2, 0, 0, 0, 0, 0}},
+    {"W", "power", {1, 2, -3, 0, 0, 0, 0, 0}},
+    {"J/K", "heat capacity", {1, 2, -2, 0, -1, 0, 0, 0}},
+    {"W/K", "thermal conductance", {1, 2, -3, 0, -1, 0, 0, 0}},
+    {"K/W", "thermal resistance", {-1, -2, 3, 0, 1, 0, 0, 0}},
+    {"J/kg", "specific energy", {0, 2, -2, 0, 0, 0, 0, 0}},
+    {"J/(kg*K)", "specific heat capacity", {0, 2, -2, 0, -1, 0, 0, 0}},
+    {"W/m^2", "heat flux", {1, 0, -3, 0, 0, 0, 0, 0}},
+    {"W/(m^2*K)", "heat transfer coefficient", {1, 0, -3, 0, -1, 0, 0, 0}},
+    {"W/(m*K)", "thermal conductivity", {1, 1, -3, 0, -1, 0, 0, 0}},
+    {"kg/mol", "molar mass", {1, 0, 0, 0, 0, -1, 0, 0}},
+    {"J/(mol*K)", "molar heat capacity", {1, 2, -2, 0, -1, -1, 0, 0}},
+    {"Pa*s", "dynamic viscosity", {1, -1, -1, 0, 0, 0, 0, 0}},
+    {"m^2/s", "kinematic viscosity", {0, 2, -1, 0, 0, 0, 0, 0}},
+    {"Pa*s/m^3", "linear flow resistance", {1, -4, -1, 0, 0, 0, 0, 0}},
+    {"Pa*s^2/m^6", "quadratic flow resistance", {1, -7, 0, 0, 0, 0, 0, 0}},
+    {"Pa*s^2/m^3", NULL, {1, -4, 0, 0, 0, 0, 0, 0}},
+    {"Pa*s^2", NULL, {1, -1, 0, 0, 0, 0, 0, 0}},
+    {"Pa/K", NULL, {1, -1, -2, 0, -1, 0, 0, 0}},
+    {"kg*m^2", "moment of inertia", {1, 2, 0, 0, 0, 0, 0, 0}},
+    {"N*m/rad", "torsional stiffness", {1, 2, -2, 0, 0, 0, 0, -1}},
+    {"V", "voltage", {1, 2, -3, -1, 0, 0, 0, 0}},
+    {"ohm", "electric resistance", {1, 2, -3, -2, 0, 0, 0, 0}},
+    {"C", "electric charge", {0, 0, 1, 1, 0, 0, 0, 0}},
+};
+
+#define NNAMED ((int)(sizeof named_units / sizeof named_units[0]))
+
+static void dims_add_basic(unit_dims *d, const ut_unit *basic, int power)
+{
+    const char *sym = ut_get_symbol(basic, UT_ASCII);
+    if (sym)
+        for (int i = 0; i < NDIM; i++)
+            if (strcmp(sym, dim_symbol[i]) == 0) {
+                d->e[i] += power;
+                return;
+            }
+    d->other = 1;
+}
+
+static ut_status visit_basic(const ut_unit *u, void *arg)
+{
+    dims_add_basic(arg, u, 1);
+    return UT_SUCCESS;
+}
+
+static ut_status visit_product(const ut_unit *u, int count, const ut_unit *const *basics,
+                               const int *powers, void *arg)
+{
+    (void)u;
+    for (int i = 0; i < count; i++)
+        dims_add_basic(arg, basics[i], powers[i]);
+    return UT_SUCCESS;
+}
+
+static ut_status visit_galilean(const ut_unit *u, double scale, const ut_unit *under,
+                                double offset, void *arg);
+
+static ut_status visit_timestamp(const ut_unit *u, const ut_unit *t, double origin, void *arg)
+{
+    (void)u, (void)t, (void)origin;
+    ((unit_dims *)arg)->nonlinear = 1;
+    return UT_SUCCESS;
+}
+
+static ut_status visit_log(const ut_unit *u, double base, const ut_unit *ref, void *arg)
+{
+    (void)u, (void)base, (void)ref;
+    ((unit_dims *)arg)->nonlinear = 1;
+    return UT_SUCCESS;
+}
+
+static const ut_visitor dims_visitor = {visit_basic, visit_product, visit_galilean,
+                                        visit_timestamp, visit_log};
+
+/* A scaled or offset unit ("kW" is 1000 W, "degC" is K @ 273.15): its
+ * dimension is the underlying unit's. */
+static ut_status visit_galilean(const ut_unit *u, double scale, const ut_unit *under,
+                                double offset, void *arg)
+{
+    unit_dims *d = arg;
+    (void)u;
+    /* udunits' Galilean unit: v_under = scale*(v + offset) ("0.5556 K @ 459.67"
+     * is degF); the underlying unit maps on to the base as a_u*v_under + b_u. */
+    d->a = 1;
+    d->b = 0;
+    ut_status st = ut_accept_visitor(under, &dims_visitor, arg);
+    double au = d->a, bu = d->b;
+    d->a = au * scale;
+    d->b = au * scale * offset + bu;
+    return st;
+}
+
+static int unit_dims_of(const ut_unit *u, unit_dims *d)
+{
+    memset(d, 0, sizeof *d);
+    d->a = 1;
+    d->b = 0;
+    if (ut_accept_visitor(u, &dims_visitor, d) != UT_SUCCESS)
+        return -1;
+    return isfinite(d->a) && d->a != 0 && isfinite(d->b) ? 0 : -1;
+}
+
+static const struct named_unit *named_of(const unit_dims *d)
+{
+    if (d->other || d->nonlinear)
+        return NULL;
+    for (int i = 0; i < NNAMED; i++) {
+        int k = 0;
+        while (k < NDIM && named_units[i].e[k] == d->e[k])
+            k++;
+        if (k == NDIM)
+            return &named_units[i];
+    }
+    return NULL;
+}
+
+/* Append "sym" or "sym^p" (p = |power|) to buf at *o, with a separator. */
+static void put_factor(char *buf, size_t size, size_t *o, const char *sep, const char *sym, int p)
+{
+    int n = p == 1 ? snprintf(buf + *o, size - *o, "%s%s", sep, sym)
+                   : snprintf(buf + *o, size - *o, "%s%s^%d", sep, sym, p);
+    if (n > 0)
+        *o += (size_t)n < size - *o ? (size_t)n : size - *o - 1;
+}
+
+/* The SI name of a dimension into buf (size >= 2): a named unit, else the
+ * product of basic units, positive powers first: "kg*m^2/(s^3*K)". */
+static void si_name(const unit_dims *d, char *buf, size_t size)
+{
+    const struct named_unit *nu = named_of(d);
+    if (nu) {
+        snprintf(buf, size, "%s", nu->name);
+        return;
+    }
+    size_t o = 0;
+    int npos = 0, nneg = 0;
+    buf[0] = 0;
+    for (int i = 0; i < NDIM; i++) {
+        if (d->e[i] > 0)
+            put_factor(buf, size, &o, npos++ ? "*" : "", dim_symbol[i], d->e[i]);
+        nneg += d->e[i] < 0;
+    }
+    if (!npos)
+        put_factor(buf, size, &o, "", "1", 1);
+    if (!nneg)
+        return;
+    put_factor(buf, size, &o, "", nneg > 1 ? "/(" : "/", 1);
+    int k = 0;
+    for (int i = 0; i < NDIM; i++)
+        if (d->e[i] < 0)
+            put_factor(buf, size, &o, k++ ? "*" : "", dim_symbol[i], -d->e[i]);
+    if (nneg > 1)
+        put_factor(buf, size, &o, "", ")", 1);
+}
+
+/* Can a value in `from` be converted into `to`? udunits' test, plus equal
+ * powers of every basic unit, the radian included (see the top of the file). */
+static int dims_compatible(const ut_unit *from, const unit_dims *df, const ut_unit *to,
+                           const unit_dims *dt)
+{
+    if (df->other || dt->other || !ut_are_convertible(from, to))
+        return 0;
+    return memcmp(df->e, dt->e, sizeof df->e) == 0;
+}
+
+/* v_to = v*a + b for compatible units. */
+static void affine(const unit_dims *from, const unit_dims *to, double *a, double *b)
+{
+    if (a)
+        *a = from->a / to->a;
+    if (b)
+        *b = (from->b - to->b) / to->a;
+}
+
+/* "is not a volume (m^3)" / "does not convert to Pa*s/kg" for unit `to`. */
+static void describe_mismatch(const unit_dims *dt, const char *to, char *buf, size_t size)
+{
+    const struct named_unit *nu = named_of(dt);
+    if (nu && nu->what)
+        snprintf(buf, size, "is not %s %s (%s)", strchr("aeiou", nu->what[0]) ? "an" : "a",
+                 nu->what, to);
+    else
+        snprintf(buf, size, "does not convert to %s", to);
+}
+
+/* A unit parsed with its dimension, and checked to be linear. */
+typedef struct parsed_unit {
+    ut_unit *u;
+    unit_dims d;
+} parsed_unit;
+
+static int parsed_get(vtm_ctx *ctx, const char *text, const char *in, parsed_unit *p, char *msg,
+                      size_t msgsize)
+{
+    p->u = unit_parse(ctx, text, in, msg, msgsize);
+    if (!p->u)
+        return -1;
+    if (unit_dims_of(p->u, &p->d) != 0 || p->d.nonlinear) {
+        ut_free(p->u);
+        p->u = NULL;
+        return say(msg, msgsize, "unit \"%s\" cannot be used: only units that scale (and for "
+                   "temperatures shift) are, not time stamps or logarithmic units", text);
+    }
+    return 0;
+}
+
+/* ---- Quantities ------------------------------------------------------------------ */
+
+static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *value,
+                    char *si_unit, size_t si_size, char *msg, size_t msgsize)
+{
+    char whole[UNIT_MAX + NUMBER_MAX], si[UNIT_MAX], why[UNIT_MAX + 64];
+    double num;
+    int any = !unit || strcmp(unit, "*") == 0;
+    if (!text)
+        return say(msg, msgsize, "no quantity given");
+    const char *p = skip_space(text);
+    size_t n = number_span(p);
+    if (!trim_copy(p, whole, sizeof whole))
+        return say(msg, msgsize, "quantity \"%.40s...\" is too long", p);
+    if (!n)
+        return say(msg, msgsize, "\"%s\" is not a quantity: write a number in SI units, or a "
+                   "number and a unit such as \"8 L\"", whole);
+    if (!number_parse(p, n, &num))
+        return say(msg, msgsize, "the number in \"%s\" is out of range", whole);
+    const char *utext = skip_space(p + n);
+
+    if (!*utext) { /* a plain number: SI already */
+        if (si_unit && si_size)
+            snprintf(si_unit, si_size, "%s", any ? "1" : unit);
+        if (value)
+            *value = num;
+        return 0;
+    }
+    if (units_load(ctx, msg, msgsize))
+        return -1;
+    parsed_unit from, to;
+    if (parsed_get(ctx, utext, whole, &from, msg, msgsize))
+        return -1;
+    if (any) {
+        if (from.d.other) {
+            ut_free(from.u);
+            return say(msg, msgsize, "unit \"%s\" of \"%s\" has no SI form", utext, whole);
+        }
+        si_name(&from.d, si, sizeof si);
+    } else {
+        snprintf(si, sizeof si, "%s", unit);
+    }
+    if (parsed_get(ctx, si, NULL, &to, why, sizeof why)) {
+        ut_free(from.u);
+        return say(msg, msgsize, "internal: the parameter's unit: %s", why);
+    }
+    int rc = 0;
+    if (!dims_compatible(from.u, &from.d, to.u, &to.d)) {
+        char ubuf[UNIT_MAX];
+        unit_text(utext, ubuf, sizeof ubuf);
+        describe_mismatch(&to.d, si, why, sizeof why);
+        rc = say(msg, msgsize, "unit \"%s\" of %s %s", ubuf, whole, why);
+    } else {
+        cv_converter *cv = ut_get_converter(from.u, to.u);
+        if (!cv) {
+            rc = say(msg, msgsize, "cannot convert \"%s\" into %s", whole, si);
+        } else {
+            double v = cv_convert_double(cv, num);
+            cv_free(cv);
+            if (!isfinite(v))
+                rc = say(msg, msgsize, "\"%s\" is out of range in %s", whole, si);
+            else {
+                if (value)
+                    *value = v;
+                if (si_unit && si_size)
+                    snprintf(si_unit, si_size, "%s", si);
+            }
+        }
+    }
+    ut_free(from.u);
+    ut_free(to.u);
+    return rc;
+}
+
+int vtm__quantity(vtm_ctx *ctx, const char *text, const char *unit, double *value,
+                  char *si_unit, size_t si_size, char *msg, size_t msgsize)
+{
+    udunits_env env;
+    enter(&env);
+    int rc = quantity(ctx, text, unit, value, si_unit, si_size, msg, msgsize);
+    leave(&env);
+    return rc;
+}
+
+/* ---- Units of outputs, tables and inputs ------------------------------------------ */
+
+static int unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double *a, double *b,
+                          char *msg, size_t msgsize)
+{
+    parsed_unit from, to;
+    char why[UNIT_MAX + 64];
+    si = si ? si : "";
+    unit = unit ? unit : "";
+    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, si, NULL, &from, msg, msgsize))
+        return -1;
+    if (parsed_get(ctx, unit, NULL, &to, msg, msgsize)) {
+        ut_free(from.u);
+        return -1;
+    }
+    int rc = 0;
+    if (!dims_compatible(from.u, &from.d, to.u, &to.d)) {
+        char ubuf[UNIT_MAX], sbuf[UNIT_MAX];
+        unit_text(unit, ubuf, sizeof ubuf);
+        unit_text(si, sbuf, sizeof sbuf);
+        describe_mismatch(&from.d, sbuf, why, sizeof why);
+        rc = say(msg, msgsize, "unit \"%s\" %s", ubuf, why);
+    } else {
+        affine(&from.d, &to.d, a, b);
+    }
+    ut_free(from.u);
+    ut_free(to.u);
+    return rc;
+}
+
+int vtm__unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double *a, double *b,
+                        char *msg, size_t msgsize)
+{
+    udunits_env env;
+    enter(&env);
+    int rc = unit_converter(ctx, si, unit, a, b, msg, msgsize);
+    leave(&env);
+    return rc;
+}
+
+static int unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, double *a,
+                   double *b, char *msg, size_t msgsize)
+{
+    parsed_unit from, to;
+    char name[UNIT_MAX], why[UNIT_MAX + 64];
+    unit = unit ? unit : "";
+    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, unit, NULL, &from, msg, msgsize))
+        return -1;
+    if (from.d.other) {
+        ut_free(from.u);
+        return say(msg, msgsize, "unit \"%s\" has no SI form", unit);
+    }
+    si_name(&from.d, name, sizeof name);
+    if (parsed_get(ctx, name, NULL, &to, why, sizeof why)) {
+        ut_free(from.u);
+        return say(msg, msgsize, "internal: SI form \"%s\" of \"%s\": %s", name, unit, why);
+    }
+    int rc = 0;
+    if (!dims_compatible(from.u, &from.d, to.u, &to.d))
+        rc = say(msg, msgsize, "internal: \"%s\" does not convert to its SI form %s", unit, name);
+    else if (si && si_size && strlen(name) >= si_size)
+        rc = say(msg, msgsize, "the SI form of \"%s\", %s, is too long", unit, name);
+    else {
+        affine(&from.d, &to.d, a, b);
+        if (si && si_size)
+            snprintf(si, si_size, "%s", name);
+    }
+    ut_free(from.u);
+    ut_free(to.u);
+    return rc;
+}
+
+int vtm__unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, double *a, double *b,
+                 char *msg, size_t msgsize)
+{
+    udunits_env env;
+    enter(&env);
+    int rc = unit_si(ctx, unit, si, si_size, a, b, msg, msgsize);
+    leave(&env);
+    return rc;
+}
+
+static int unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg, size_t msgsize)
+{
+    parsed_unit pa, pb;
+    a = a ? a : "";
+    b = b ? b : "";
+    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, a, NULL, &pa, msg, msgsize))
+        return -1;
+    if (parsed_get(ctx, b, NULL, &pb, msg, msgsize)) {
+        ut_free(pa.u);
+        return -1;
+    }
+    int ok = dims_compatible(pa.u, &pa.d, pb.u, &pb.d);
+    ut_free(pa.u);
+    ut_free(pb.u);
+    return ok;
+}
+
+int vtm__unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg, size_t msgsize)
+{
+    udunits_env env;
+    enter(&env);
+    int rc = unit_compatible(ctx, a, b, msg, msgsize);
+    leave(&env);
+    return rc;
+}

@@ -1,0 +1,176 @@
+/*
+ * util.c -- errors with marks, allocation, strings, status names.
+ *
+ * An error is owned by its context (after sqlite3_errmsg): the message is
+ * valid until the next failing call. A model error carries the mark of the
+ * YAML node it is about and reads "FILE:LINE:COLUMN: error: ...".
+ */
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+static const struct {
+    const char *name, *msg;
+} status_table[] = {
+#define VTM__STATUS_ROW(name, code, msg) [code] = {"VTM_" #name, msg},
+    VTM_STATUS_MAP(VTM__STATUS_ROW)
+#undef VTM__STATUS_ROW
+};
+
+#define NSTATUS ((int)(sizeof status_table / sizeof status_table[0]))
+
+const char *vtm_status_name(vtm_status s)
+{
+    return (int)s >= 0 && (int)s < NSTATUS ? status_table[s].name : "VTM_UNKNOWN";
+}
+
+const char *vtm_status_message(vtm_status s)
+{
+    return (int)s >= 0 && (int)s < NSTATUS ? status_table[s].msg : "unknown status";
+}
+
+const char *vtm_version(void) { return "0.1.0"; }
+
+vtm_status vtm__fail(vtm_ctx *ctx, vtm_status code, const vtm__mark *mark, const char *fmt, ...)
+{
+    if (!ctx)
+        return code;
+    va_list ap;
+    size_t off = 0;
+    ctx->code = code;
+    ctx->mark.file = NULL;
+    ctx->mark.line = ctx->mark.col = 0;
+    if (mark && mark->file) {
+        snprintf(ctx->mark_file, sizeof ctx->mark_file, "%s", mark->file);
+        ctx->mark.file = ctx->mark_file;
+        ctx->mark.line = mark->line;
+        ctx->mark.col = mark->col;
+        off = (size_t)snprintf(ctx->msg, sizeof ctx->msg, "%s:%d:%d: error: ", mark->file,
+                               mark->line, mark->col);
+        if (off >= sizeof ctx->msg)
+            off = sizeof ctx->msg - 1;
+    }
+    va_start(ap, fmt);
+    vsnprintf(ctx->msg + off, sizeof ctx->msg - off, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+void vtm__clear_error(vtm_ctx *ctx)
+{
+    ctx->code = VTM_OK;
+    ctx->msg[0] = 0;
+    ctx->mark.file = NULL;
+    ctx->mark.line = ctx->mark.col = 0;
+}
+
+const char *vtm_errmsg(const vtm_ctx *ctx) { return ctx ? ctx->msg : "no context"; }
+vtm_status vtm_errcode(const vtm_ctx *ctx) { return ctx ? ctx->code : VTM_EINVAL; }
+
+void vtm_errpos(const vtm_ctx *ctx, const char **file, int *line, int *column)
+{
+    if (file)
+        *file = ctx ? ctx->mark.file : NULL;
+    if (line)
+        *line = ctx ? ctx->mark.line : 0;
+    if (column)
+        *column = ctx ? ctx->mark.col : 0;
+}
+
+void *vtm__alloc(size_t n) { return calloc(1, n ? n : 1); }
+
+void *vtm__grow(void *p, int *cap, int need, size_t elem)
+{
+    if (need <= *cap)
+        return p;
+    int c = *cap ? *cap : 8;
+    while (c < need)
+        c *= 2;
+    void *q = realloc(p, (size_t)c * elem);
+    if (!q)
+        return NULL;
+    memset((char *)q + (size_t)*cap * elem, 0, (size_t)(c - *cap) * elem);
+    *cap = c;
+    return q;
+}
+
+char *vtm__strdup(const char *s)
+{
+    if (!s)
+        return NULL;
+    size_t n = strlen(s) + 1;
+    char *r = malloc(n);
+    if (r)
+        memcpy(r, s, n);
+    return r;
+}
+
+char *vtm__strfmt(const char *fmt, ...)
+{
+    va_list ap, aq;
+    va_start(ap, fmt);
+    va_copy(aq, ap);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    char *r = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (r)
+        vsnprintf(r, (size_t)n + 1, fmt, aq);
+    va_end(aq);
+    return r;
+}
+
+int vtm__edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 64 || lb > 64)
+        return 99;
+    int d[65][65];
+    for (size_t i = 0; i <= la; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < c)
+                c = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < c)
+                c = d[i][j - 1] + 1;
+            /* a transposition counts as one edit */
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+                d[i - 2][j - 2] + 1 < c)
+                c = d[i - 2][j - 2] + 1;
+            d[i][j] = c;
+        }
+    return d[la][lb];
+}
+
+const char *vtm__nearest(const char *name, const char *const *names, int n)
+{
+    const char *best = NULL;
+    int bd = 4;
+    for (int i = 0; i < n; i++) {
+        int d = vtm__edit_distance(name, names[i]);
+        if (d < bd) {
+            bd = d;
+            best = names[i];
+        }
+    }
+    return best;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <xmmintrin.h>
+unsigned vtm__fpu_enter(void)
+{
+    unsigned old = _mm_getcsr();
+    _mm_setcsr(old | 0x8040); /* FTZ | DAZ: denormals ahead of heat fronts are slow */
+    return old;
+}
+void vtm__fpu_leave(unsigned old) { _mm_setcsr(old); }
+#else
+unsigned vtm__fpu_enter(void) { return 0; }
+void vtm__fpu_leave(unsigned old) { (void)old; }
+#endif
