@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "units.h"
 
 static vtm_status comp_setup(vtm_sim *s, vtm_comp *c);
 
@@ -232,6 +233,20 @@ static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd
     return VTM_OK;
 }
 
+/* A reference or lookup must measure what the parameter measures. Units "1"
+ * (dimensionless, or not known: a controller's output) and "*" pass. */
+static vtm_status check_unit(vtm_sim *s, const vtm_signal *g, const char *want, const char *what)
+{
+    char msg[256];
+    if (!g || !want || !strcmp(want, "*") || !strcmp(want, "1") || !strcmp(g->unit, "1") ||
+        !g->unit[0] || !strcmp(want, g->unit))
+        return VTM_OK;
+    if (vtm__unit_compatible(s->ctx, g->unit, want, msg, sizeof msg) == 1)
+        return VTM_OK;
+    return vtm__fail(s->ctx, VTM_EMODEL, &g->mark, "%s takes %s, but this gives %s", what, want,
+                     g->unit);
+}
+
 /* Resolve every pending reference of a component. */
 static vtm_status resolve_signal(vtm_sim *s, vtm_signal *g, const vtm_param_desc *pd)
 {
@@ -239,15 +254,21 @@ static vtm_status resolve_signal(vtm_sim *s, vtm_signal *g, const vtm_param_desc
     if (!g)
         return VTM_OK;
     if (g->kind == VTM__SIG_LOOKUP) {
-        if ((st = resolve_signal(s, g->x, pd)))
+        if ((st = resolve_signal(s, g->x, NULL)) || (st = resolve_signal(s, g->y, NULL)))
             return st;
-        return resolve_signal(s, g->y, pd);
+        if ((st = check_unit(s, g->x, g->table->xunit, "the table's x")))
+            return st;
+        if (g->y && (st = check_unit(s, g->y, g->table->yunit, "the table's y")))
+            return st;
+        return pd ? check_unit(s, g, pd->unit, pd->name) : VTM_OK;
     }
     if (g->kind != 0)
         return VTM_OK;
     const vtm__ynode *n = (const vtm__ynode *)g->input;
     g->input = NULL;
-    return resolve_reference(s, g, n->str, n);
+    if ((st = resolve_reference(s, g, n->str, n)))
+        return st;
+    return pd ? check_unit(s, g, pd->unit, pd->name) : VTM_OK;
 }
 
 static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
@@ -1622,6 +1643,11 @@ static double api_node_inflow(vtm_eval *ev, const vtm_node *n)
     return Q;
 }
 
+static double api_regularization(const vtm_eval *ev)
+{
+    return ev->sim->reg_scale > 1 ? ev->sim->reg_scale : 1.0;
+}
+
 const vtm_api vtm__host_api = {
     .abi_version = VTM_ABI_VERSION,
     .api_size = sizeof(vtm_api),
@@ -1675,4 +1701,5 @@ const vtm_api vtm__host_api = {
     .table_dims = api_table_dims,
     .table_unit = api_table_unit,
     .node_inflow = api_node_inflow,
+    .regularization = api_regularization,
 };

@@ -359,7 +359,7 @@ struct vtm_sim {
     void *yy, *yyp, *id, *yq, *A, *LS;
     double t;
     int started;
-    int pattern_written;
+    double reg_scale;          /* zero-flow regularisation factor, 1 when solving */
     volatile sig_atomic_t interrupt;
     vtm_stats stats;
     double t_last_fail;
@@ -397,6 +397,9 @@ void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const
 /* ---- Solving (solve.c) ----------------------------------------------------- */
 
 vtm_status vtm__solver_start(vtm_sim *s);
+/* The integrator's current y and y' (NULL before the start). */
+double *vtm__sim_y(vtm_sim *s);
+double *vtm__sim_yp(vtm_sim *s);
 void vtm__solver_free(vtm_sim *s);
 /* Energy rows for the CSV. */
 int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double **joules);

@@ -993,7 +993,7 @@ static vtm_status model_finish(vtm_model *m, const char *file, const char *text,
 vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
 {
     size_t len;
-    vtm_model *m;
+    vtm_model *m = NULL;
     if (!ctx || !path || !out)
         return vtm__fail(ctx, VTM_EINVAL, NULL, "vtm_model_load_file: NULL argument");
     *out = NULL;
@@ -1023,7 +1023,7 @@ vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
 vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *name,
                                  const char *base_dir, vtm_model **out)
 {
-    vtm_model *m;
+    vtm_model *m = NULL;
     if (!ctx || !text || !out)
         return vtm__fail(ctx, VTM_EINVAL, NULL, "vtm_model_load_string: NULL argument");
     *out = NULL;

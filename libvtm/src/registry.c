@@ -202,6 +202,28 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
         free(path);
         return st;
     }
+    const vtm_plugin_abi *abi = dlsym(h, VTM_PLUGIN_ABI_SYMBOL);
+    if (!abi) {
+        vtm_status st = vtm__fail(ctx, VTM_EPLUGIN, mark,
+                                  "plugin %s does not declare its ABI (VTM_PLUGIN_DECLARE_ABI)",
+                                  path);
+        dlclose(h);
+        free(path);
+        return st;
+    }
+    if (abi->abi_version != VTM_ABI_VERSION || abi->type_size != sizeof(vtm_type) ||
+        abi->dual_size != sizeof(vtm_dual) || abi->branch_size != sizeof(vtm_branch) ||
+        abi->node_state_size != sizeof(vtm_node_state) ||
+        abi->node_def_size != sizeof(vtm_node_def)) {
+        vtm_status st = vtm__fail(ctx, VTM_EPLUGIN, mark,
+                                  "plugin %s was built for component ABI %d (type %zu bytes); "
+                                  "this vtm has ABI %d (type %zu bytes): rebuild the plugin",
+                                  path, abi->abi_version, abi->type_size, VTM_ABI_VERSION,
+                                  sizeof(vtm_type));
+        dlclose(h);
+        free(path);
+        return st;
+    }
     vtm_plugin_init_fn fn;
     *(void **)&fn = dlsym(h, VTM_PLUGIN_ENTRY);
     if (!fn) {

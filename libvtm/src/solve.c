@@ -91,6 +91,43 @@ static void err_fn(int code, const char *module, const char *function, char *msg
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "%s failed (%d)", what, rc_);          \
     } while (0)
 
+/* IDACalcIC, and when that fails from a state far from consistent (flows
+ * at zero, where the regularised |q| q is nearly flat), a continuation:
+ * solve with the zero-flow regularisation widened 10^4 times, where the laws
+ * are nearly linear, then narrow it step by step back to 1, starting each
+ * solve from the last. */
+static int calc_ic(vtm_sim *s, double t, double dt)
+{
+    int rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+    if (rc >= 0)
+        return rc;
+    N_Vector y = N_VClone((N_Vector)s->yy), yp = N_VClone((N_Vector)s->yyp);
+    if (!y || !yp) {
+        if (y) N_VDestroy(y);
+        if (yp) N_VDestroy(yp);
+        return rc;
+    }
+    N_VScale(1.0, (N_Vector)s->yy, y);
+    N_VScale(1.0, (N_Vector)s->yyp, yp);
+    for (double scale = 1e4; scale >= 1; scale /= 10) {
+        s->reg_scale = scale;
+        if ((rc = IDAReInit(s->ida, t, y, yp)) < 0)
+            break;
+        if ((rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt)) < 0)
+            break;
+        if ((rc = IDAGetConsistentIC(s->ida, y, yp)) < 0)
+            break;
+    }
+    s->reg_scale = 1;
+    if (rc >= 0) {
+        N_VScale(1.0, y, (N_Vector)s->yy);
+        N_VScale(1.0, yp, (N_Vector)s->yyp);
+    }
+    N_VDestroy(y);
+    N_VDestroy(yp);
+    return rc;
+}
+
 static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
 {
     double dt = tnext - t;
@@ -98,7 +135,7 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
         dt = 1e-3;
     s->ctx->code = VTM_OK;
     s->ctx->msg[0] = 0;
-    int rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+    int rc = calc_ic(s, t, dt);
     if (rc < 0) {
         char why[sizeof s->ctx->msg];
         snprintf(why, sizeof why, "%s", s->ctx->msg);
@@ -148,6 +185,11 @@ vtm_status vtm__solver_start(vtm_sim *s)
     CHECK(IDASetUserData(s->ida, s), "IDASetUserData");
     CHECK(IDASetId(s->ida, id), "IDASetId");
     CHECK(IDASetMaxNumSteps(s->ida, 1000000), "IDASetMaxNumSteps");
+    /* a flow that starts at zero needs many Newton steps: the regularised
+     * |q| q is nearly flat there, so allow IDACalcIC more iterations */
+    CHECK(IDASetMaxNumItersIC(s->ida, 60), "IDASetMaxNumItersIC");
+    CHECK(IDASetMaxNumJacsIC(s->ida, 20), "IDASetMaxNumJacsIC");
+    CHECK(IDASetMaxNumStepsIC(s->ida, 10), "IDASetMaxNumStepsIC");
     if (m->max_step > 0)
         CHECK(IDASetMaxStep(s->ida, m->max_step), "IDASetMaxStep");
     s->A = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, sun);
@@ -302,7 +344,7 @@ static vtm_status emit_output(vtm_sim *s, double t)
 {
     if (!s->out_fn)
         return VTM_OK;
-    double vals[256], *v = s->nout <= 256 ? vals : malloc(sizeof(double) * (size_t)s->nout);
+    double vals[256] = {0}, *v = s->nout <= 256 ? vals : malloc(sizeof(double) * (size_t)s->nout);
     if (!v)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     for (int i = 0; i < s->nout; i++)
@@ -574,3 +616,6 @@ void vtm_sim_energy_row(vtm_sim *s, int i, const char **comp, const char **kind,
     free(k);
     free(j);
 }
+
+double *vtm__sim_y(vtm_sim *s) { return s && s->yy ? NV(s->yy) : NULL; }
+double *vtm__sim_yp(vtm_sim *s) { return s && s->yyp ? NV(s->yyp) : NULL; }

@@ -24,10 +24,13 @@
  * produced parses back to the same unit.
  *
  * Angles: udunits keeps the radian in a unit's structure but treats it as
- * dimensionless when converting, so it would turn "50 Hz" into 50 rad/s and
- * "1 rad" into the number 1. Here the radian is a dimension of its own: rpm
- * is rad/s (209.44 rad/s for 2000 rpm), and Hz or 1/s do not convert to
- * rad/s. Write "rpm", "rad/s" or "degree/s" for rotational speeds.
+ * dimensionless when converting, so it would turn "50 Hz" into 50 rad/s, not
+ * the 314 rad/s someone who wrote a pump speed in Hz meant. Here the radian
+ * counts where a unit is declared with it: the SI form of rpm is rad/s
+ * (209.44 rad/s for 2000 rpm), and Hz or 1/s are refused for a "rad/s"
+ * parameter or output. A unit declared without one ("Pa*s^2" for a pump's
+ * R1, which is really Pa*s^2/rad^2) still takes "Pa/rpm^2", converted right.
+ * Write "rpm", "rad/s" or "degree/s" for rotational speeds.
  *
  * Changes to the udunits database: "Wh" added (so kWh and MWh parse); "mph"
  * is mile/hour (udunits reads it as milli-phot, a unit of illuminance); "L"
@@ -489,14 +492,28 @@ static void si_name(const unit_dims *d, char *buf, size_t size)
         put_factor(buf, size, &o, "", ")", 1);
 }
 
-/* Can a value in `from` be converted into `to`? udunits' test, plus equal
- * powers of every basic unit, the radian included (see the top of the file). */
-static int dims_compatible(const ut_unit *from, const unit_dims *df, const ut_unit *to,
-                           const unit_dims *dt)
+/* How radians must agree (see the top of the file). */
+enum angle_rule {
+    ANGLES_MATCH,       /* equal powers of the radian on both sides */
+    ANGLES_OF_DECLARED  /* only when the declared unit has an angle: "rad/s" wants
+                           one, "Pa*s^2" (pump R1, really Pa*s^2/rad^2) does not */
+};
+
+/* Can a value in `written` be converted into `declared`? udunits' test, plus
+ * equal powers of every basic unit, and of the radian as `rule` says. Where
+ * the radian powers differ the conversion is still right: udunits takes the
+ * radian as 1 and rpm as 2*pi/60 rad/s. */
+static int dims_compatible(const ut_unit *written, const unit_dims *dw, const ut_unit *declared,
+                           const unit_dims *dd, enum angle_rule rule)
 {
-    if (df->other || dt->other || !ut_are_convertible(from, to))
+    if (dw->other || dd->other || !ut_are_convertible(written, declared))
         return 0;
-    return memcmp(df->e, dt->e, sizeof df->e) == 0;
+    for (int i = 0; i < NDIM; i++)
+        if (i != DIM_RAD && dw->e[i] != dd->e[i])
+            return 0;
+    if (dw->e[DIM_RAD] == dd->e[DIM_RAD])
+        return 1;
+    return rule == ANGLES_OF_DECLARED && dd->e[DIM_RAD] == 0;
 }
 
 /* v_to = v*a + b for compatible units. */
@@ -587,7 +604,7 @@ static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *va
         return say(msg, msgsize, "internal: the parameter's unit: %s", why);
     }
     int rc = 0;
-    if (!dims_compatible(from.u, &from.d, to.u, &to.d)) {
+    if (!dims_compatible(from.u, &from.d, to.u, &to.d, ANGLES_OF_DECLARED)) {
         char ubuf[UNIT_MAX];
         unit_text(utext, ubuf, sizeof ubuf);
         describe_mismatch(&to.d, si, why, sizeof why);
@@ -640,7 +657,7 @@ static int unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double
         return -1;
     }
     int rc = 0;
-    if (!dims_compatible(from.u, &from.d, to.u, &to.d)) {
+    if (!dims_compatible(to.u, &to.d, from.u, &from.d, ANGLES_OF_DECLARED)) {
         char ubuf[UNIT_MAX], sbuf[UNIT_MAX];
         unit_text(unit, ubuf, sizeof ubuf);
         unit_text(si, sbuf, sizeof sbuf);
@@ -682,7 +699,7 @@ static int unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, dou
         return say(msg, msgsize, "internal: SI form \"%s\" of \"%s\": %s", name, unit, why);
     }
     int rc = 0;
-    if (!dims_compatible(from.u, &from.d, to.u, &to.d))
+    if (!dims_compatible(from.u, &from.d, to.u, &to.d, ANGLES_MATCH))
         rc = say(msg, msgsize, "internal: \"%s\" does not convert to its SI form %s", unit, name);
     else if (si && si_size && strlen(name) >= si_size)
         rc = say(msg, msgsize, "the SI form of \"%s\", %s, is too long", unit, name);
@@ -717,7 +734,7 @@ static int unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg
         ut_free(pa.u);
         return -1;
     }
-    int ok = dims_compatible(pa.u, &pa.d, pb.u, &pb.d);
+    int ok = dims_compatible(pa.u, &pa.d, pb.u, &pb.d, ANGLES_MATCH);
     ut_free(pa.u);
     ut_free(pb.u);
     return ok;

@@ -11,7 +11,8 @@
  * The host passes its function table and that table's size. The table is
  * append-only: a plugin built against an older header sees a prefix of it and
  * must check `api_size >= offsetof(vtm_api, the_last_function_it_uses)`
- * (VTM_API_HAS does that). The entry point registers types with
+ * (VTM_API_HAS does that). It also declares what it was built against with
+ * VTM_PLUGIN_DECLARE_ABI; the host refuses a plugin whose ABI differs. The entry point registers types with
  * `api->register_type(reg, &type)` and returns VTM_OK; registering after the
  * entry point returned is a misuse error.
  *
@@ -306,10 +307,28 @@ typedef struct vtm_api {
     /* Heat flowing into an external node at the evaluation point [W] (runs an
      * accounting pass over the model; for outputs, no gradient). */
     double (*node_inflow)(vtm_eval *ev, const vtm_node *n);
+
+    /* Factor (>= 1) by which a flow element widens its zero-flow
+     * regularisation: the core raises it while it looks for consistent initial
+     * conditions from a state with no flow, then brings it back to 1. */
+    double (*regularization)(const vtm_eval *ev);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \
     ((api_size) >= offsetof(vtm_api, field) + sizeof(((vtm_api *)0)->field))
+
+/* What a plugin was built against, checked before its entry point runs (the
+ * sizes catch a header mismatch the version alone would miss). A plugin
+ * declares it once with VTM_PLUGIN_DECLARE_ABI at file scope. */
+typedef struct vtm_plugin_abi {
+    int abi_version;
+    size_t type_size, dual_size, branch_size, node_state_size, node_def_size;
+} vtm_plugin_abi;
+#define VTM_PLUGIN_ABI_SYMBOL "vtm_plugin_abi_info"
+#define VTM_PLUGIN_DECLARE_ABI                                                               \
+    VTM_PLUGIN_EXPORT const vtm_plugin_abi vtm_plugin_abi_info = {                             \
+        VTM_ABI_VERSION,  sizeof(vtm_type),       sizeof(vtm_dual),                          \
+        sizeof(vtm_branch), sizeof(vtm_node_state), sizeof(vtm_node_def)}
 
 /* The entry point a plugin exports. */
 typedef int (*vtm_plugin_init_fn)(vtm_registry *reg, const vtm_api *api, size_t api_size);

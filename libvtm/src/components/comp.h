@@ -27,11 +27,12 @@ extern const vtm_api *vtm__api;
  *   power:     dp = c sign(m) |m|^e        m mass flow          [kg/s]
  *
  * |x|^(e-1) x is regularised as x (x^2 + d^2)^((e-1)/2) so that the slope at
- * zero flow is finite and non-zero: d = 1e-8 m^3/s (quadratic) or 1e-6 kg/s
- * (power); relative error below (d/x)^2 away from zero.
+ * zero flow is finite and non-zero: d = 1e-5 m^3/s (quadratic) or 1e-3 kg/s
+ * (power, fans); relative error below (d/x)^2 / 2 away from zero. Smaller d
+ * makes flows near zero so sensitive to dp that Newton needs many steps.
  */
-#define VTM_Q_SMALL 1e-8 /* [m^3/s] */
-#define VTM_M_SMALL 1e-6 /* [kg/s] */
+#define VTM_Q_SMALL 1e-5 /* [m^3/s] (0.6 L/min) */
+#define VTM_M_SMALL 1e-3 /* [kg/s] */
 
 typedef struct vtm__law {
     int power;      /* 0: quadratic in q; 1: power law in m */
@@ -50,8 +51,10 @@ typedef struct vtm__law {
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
 /* Regularised x |x|^(e-1) and its derivative. */
 double vtm__reg(double x, double e, double d, double *dfdx);
-/* Pressure drop of the law at mass flow m and density rho; partials. */
-double vtm__law_dp(const vtm__law *law, double m, double rho, double *ddp_dm, double *ddp_drho);
+/* Pressure drop of the law at mass flow m and density rho; partials. `reg`
+ * widens the regularisation (api->regularization(ev)). */
+double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
+                   double *ddp_drho);
 /* Momentum equation  F = p_a - p_b - dp(m)  of a branch with this law. */
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);

@@ -55,17 +55,18 @@ int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
     return api->error(c, -1, "needs a resistance law: c2 (with optional c1), or c and e");
 }
 
-double vtm__law_dp(const vtm__law *law, double m, double rho, double *ddp_dm, double *ddp_drho)
+double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
+                   double *ddp_drho)
 {
     if (law->power) {
         double d;
-        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL, &d);
+        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, &d);
         *ddp_dm = law->c * d;
         *ddp_drho = 0;
         return dp;
     }
     double q = m / rho, d;
-    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL, &d) + law->c1 * q;
+    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL * reg, &d) + law->c1 * q;
     double ddq = law->c2 * d + law->c1;
     *ddp_dm = ddq / rho;
     *ddp_drho = -ddq * q / rho;
@@ -91,7 +92,7 @@ void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
     double m = api->branch_m(ev, br), dm, dr;
     double rho = node_rho(ev, br, vtm__upwind(br, m));
-    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) - vtm__law_dp(law, m, rho, &dm, &dr);
+    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) - vtm__law_dp(law, m, rho, api->regularization(ev), &dm, &dr);
     api->res_add(ev, br->eq, F);
     api->branch_residual(ev, br, 0);
 }
@@ -103,7 +104,7 @@ void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
     api->node_state(ev, br->a, &sa);
     api->node_state(ev, br->b, &sb);
     su = m >= 0 ? &sa : &sb;
-    vtm__law_dp(law, m, su->rho.v, &dm, &dr);
+    vtm__law_dp(law, m, su->rho.v, api->regularization(ev), &dm, &dr);
     api->jac_add_dual(ev, br->eq, &sa.p, 1.0);
     api->jac_add_dual(ev, br->eq, &sb.p, -1.0);
     api->jac_add(ev, br->eq, br->m, -dm, 0);

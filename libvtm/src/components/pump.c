@@ -102,18 +102,18 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
 }
 
 /* Rise of the machine law (not of the nodes) with partials in w, m, rho. */
-static double law_rise(const machine *p, double w, double m, double rho, double *dw, double *dm,
-                       double *drho)
+static double law_rise(const machine *p, double w, double m, double rho, double reg, double *dw,
+                       double *dm, double *drho)
 {
     double d;
     if (p->fan) {
-        double r = vtm__reg(m, 2.0, VTM_M_SMALL, &d); /* |m| m */
+        double r = vtm__reg(m, 2.0, VTM_M_SMALL * reg, &d); /* |m| m */
         *dw = 2 * p->R1 * rho * fabs(w) + 2 * p->R2 * m;
         *dm = 2 * p->R2 * w - p->R3 * d / rho;
         *drho = p->R1 * fabs(w) * w + p->R3 * r / (rho * rho);
         return p->R1 * rho * fabs(w) * w + 2 * p->R2 * w * m - p->R3 * r / rho;
     }
-    double q = m / rho, r = vtm__reg(q, 2.0, VTM_Q_SMALL, &d);
+    double q = m / rho, r = vtm__reg(q, 2.0, VTM_Q_SMALL * reg, &d);
     *dw = 2 * p->R1 * fabs(w) + 2 * p->R2 * q;
     *dm = (2 * p->R2 * w - p->R3 * d) / rho;
     *drho = -(2 * p->R2 * w - p->R3 * d) * q / rho;
@@ -130,7 +130,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
                      ? p->br.medium->rho
                      : api->node_p(ev, up) / (p->br.medium->R * api->node_T(ev, up));
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
-    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, &dw, &dm, &dr));
+    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, api->regularization(ev), &dw, &dm, &dr));
     double P = rise * m / (rho * p->eff);
     api->branch_residual(ev, &p->br, P);
     api->account_add(ev, p->acc, P);
@@ -162,7 +162,7 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     api->node_state(ev, p->br.b, &sb);
     api->grad(ev, p->speed, &w);
     vtm_node_state *su = m >= 0 ? &sa : &sb;
-    law_rise(p, w.v, m, su->rho.v, &dw, &dm, &dr);
+    law_rise(p, w.v, m, su->rho.v, api->regularization(ev), &dw, &dm, &dr);
     api->jac_add_dual(ev, p->br.eq, &sb.p, 1.0);
     api->jac_add_dual(ev, p->br.eq, &sa.p, -1.0);
     api->jac_add(ev, p->br.eq, p->br.m, -dm, 0);

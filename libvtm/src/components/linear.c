@@ -1,0 +1,136 @@
+/*
+ * sum, gain -- linear combinations of signals (FORMAT.md `sum`, `gain`).
+ *
+ *   sum:  y = u_1 + ... + u_n     (inputs in one unit; y in that unit)
+ *   gain: y = k u                 (k any quantity, default 1; y is reported in
+ *                                  the input's unit, the unit of k cannot be
+ *                                  known after its conversion to SI)
+ *
+ * No unknowns, no equations: y is derived, with the gradients added up.
+ */
+#include "comp.h"
+
+/* The unit of a list of signals: the first one's that is not a plain number's. */
+static const char *inputs_unit(const vtm_signal *const *u, int n)
+{
+    for (int i = 0; i < n; i++) {
+        const char *un = api->signal_unit(u[i]);
+        if (un && *un && strcmp(un, "1") != 0)
+            return un;
+    }
+    return "1";
+}
+
+static void no_residual(vtm_comp *c, vtm_eval *ev) {}
+
+/* ---- sum ---------------------------------------------------------------------- */
+
+static const vtm_param_desc sum_params[] = {
+    {"inputs", VTM_PARAM_SIGNALS, "*", NULL, "the signals to add, a list [u1, u2, ...]", NULL},
+    {0},
+};
+static const vtm_var_desc sum_vars[] = {
+    {"y", "*", "the sum of the inputs"},
+    {0},
+};
+
+typedef struct sum {
+    const vtm_signal *const *u;
+    int n;
+} sum;
+
+static int sum_setup(vtm_comp *c)
+{
+    sum *s = api->data(c);
+    s->n = api->signals(c, 0, &s->u);
+    if (s->n < 1)
+        return api->error(c, 0, "needs at least one input");
+    return 0;
+}
+
+static int sum_pattern(vtm_comp *c)
+{
+    sum *s = api->data(c);
+    api->var_unit(c, 0, inputs_unit(s->u, s->n));
+    return 0;
+}
+
+static void sum_derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
+{
+    sum *s = api->data(c);
+    vtm_dual_const(out, 0);
+    for (int i = 0; i < s->n; i++) {
+        vtm_dual g;
+        api->grad(ev, s->u[i], &g);
+        out->v += g.v;
+        vtm_dual_axpy_grad(out, 1.0, &g);
+    }
+}
+
+const vtm_type vtm__type_sum = {
+    VTM_TYPE_HEAD("sum"),
+    .doc = "the sum of a list of signals",
+    .equations = "y = u_1 + ... + u_n",
+    .params = sum_params,
+    .vars = sum_vars,
+    .instance_size = sizeof(sum),
+    .setup = sum_setup,
+    .pattern = sum_pattern,
+    .residual = no_residual,
+    .derive = sum_derive,
+};
+
+/* ---- gain --------------------------------------------------------------------- */
+
+static const vtm_param_desc gain_params[] = {
+    {"input", VTM_PARAM_SIGNAL, "*", NULL, "the signal u", NULL},
+    {"k", VTM_PARAM_QUANTITY, "*", "1", "the factor", NULL},
+    {0},
+};
+static const vtm_var_desc gain_vars[] = {
+    {"y", "*", "k times the input (reported in the input's unit)"},
+    {0},
+};
+
+typedef struct gain {
+    const vtm_signal *u;
+    double k;
+} gain;
+
+static int gain_setup(vtm_comp *c)
+{
+    gain *g = api->data(c);
+    g->u = api->signal(c, 0);
+    g->k = api->quantity(c, 1);
+    if (!isfinite(g->k))
+        return api->error(c, 1, "k must be a finite number");
+    return 0;
+}
+
+static int gain_pattern(vtm_comp *c)
+{
+    gain *g = api->data(c);
+    api->var_unit(c, 0, inputs_unit(&g->u, 1));
+    return 0;
+}
+
+static void gain_derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
+{
+    gain *g = api->data(c);
+    vtm_dual u;
+    api->grad(ev, g->u, &u);
+    vtm_dual_chain2(out, g->k * u.v, g->k, &u, 0, NULL);
+}
+
+const vtm_type vtm__type_gain = {
+    VTM_TYPE_HEAD("gain"),
+    .doc = "a signal times a constant factor",
+    .equations = "y = k u",
+    .params = gain_params,
+    .vars = gain_vars,
+    .instance_size = sizeof(gain),
+    .setup = gain_setup,
+    .pattern = gain_pattern,
+    .residual = no_residual,
+    .derive = gain_derive,
+};

@@ -1,0 +1,115 @@
+/*
+ * switch -- a two-state switch with hysteresis (FORMAT.md `switch`): a fan
+ * clutch, an electric fan relay, a pressure switch.
+ *
+ *   off -> on   when u rises above on_above
+ *   on  -> off  when u falls below off_below      (off_below <= on_above)
+ *   y = on (default 1) or off (default 0); state = 1 or 0
+ *
+ * u, on_above and off_below share one unit; on and off are in the output's
+ * unit. At t0 the switch is on if u > on_above, else off (also inside the
+ * band off_below < u <= on_above: it starts off). No unknowns, no equations;
+ * the switching is exact: the root is g = u - on_above while off and
+ * g = u - off_below while on, acted on only when it crosses the right way
+ * (up while off, down while on).
+ */
+#include "comp.h"
+
+enum { P_INPUT, P_ON_ABOVE, P_OFF_BELOW, P_ON, P_OFF };
+enum { V_Y, V_STATE };
+
+static const vtm_param_desc params[] = {
+    {"input", VTM_PARAM_SIGNAL, "*", NULL, "the signal u compared with the thresholds", NULL},
+    {"on_above", VTM_PARAM_QUANTITY, "*", NULL, "switches on when u rises above this", NULL},
+    {"off_below", VTM_PARAM_QUANTITY, "*", NULL,
+     "switches off when u falls below this (<= on_above)", NULL},
+    {"on", VTM_PARAM_QUANTITY, "*", "1", "output while on", NULL},
+    {"off", VTM_PARAM_QUANTITY, "*", "0", "output while off", NULL},
+    {0},
+};
+
+static const vtm_var_desc vars[] = {
+    {"y", "*", "the output: on or off"},
+    {"state", "1", "1 while on, 0 while off"},
+    {0},
+};
+
+typedef struct sw {
+    const vtm_signal *u;
+    double on_above, off_below, on, off;
+    int state;
+} sw;
+
+/* A root function exactly at zero is reported on the side of the current mode,
+ * so that IDAS, which ignores functions that are zero where it restarts, still
+ * sees it leave zero. */
+static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
+
+static int setup(vtm_comp *c)
+{
+    sw *s = api->data(c);
+    s->u = api->signal(c, P_INPUT);
+    s->on_above = api->quantity(c, P_ON_ABOVE);
+    s->off_below = api->quantity(c, P_OFF_BELOW);
+    s->on = api->quantity(c, P_ON);
+    s->off = api->quantity(c, P_OFF);
+    if (!(s->off_below <= s->on_above))
+        return api->error(c, P_OFF_BELOW, "off_below must not exceed on_above");
+    api->roots(c, 1);
+    return 0;
+}
+
+static int init(vtm_comp *c, vtm_eval *ev, double *y)
+{
+    sw *s = api->data(c);
+    s->state = api->value(ev, s->u) > s->on_above;
+    return 0;
+}
+
+static void residual(vtm_comp *c, vtm_eval *ev) {}
+
+static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
+{
+    sw *s = api->data(c);
+    if (var == V_STATE)
+        vtm_dual_const(out, s->state);
+    else
+        vtm_dual_const(out, s->state ? s->on : s->off);
+}
+
+static void roots(vtm_comp *c, vtm_eval *ev, double *g)
+{
+    sw *s = api->data(c);
+    double u = api->value(ev, s->u);
+    g[0] = s->state ? tie(u - s->off_below, 1) : tie(u - s->on_above, -1);
+}
+
+static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
+{
+    sw *s = api->data(c);
+    if (!s->state && dir[0] > 0) {
+        s->state = 1;
+        return 1;
+    }
+    if (s->state && dir[0] < 0) {
+        s->state = 0;
+        return 1;
+    }
+    return 0;
+}
+
+const vtm_type vtm__type_switch = {
+    VTM_TYPE_HEAD("switch"),
+    .doc = "two-state switch with hysteresis (fan clutch, relay, pressure switch)",
+    .equations = "off -> on when u rises above on_above, on -> off when u falls below off_below; "
+                 "y = on or off",
+    .params = params,
+    .vars = vars,
+    .instance_size = sizeof(sw),
+    .setup = setup,
+    .init = init,
+    .residual = residual,
+    .derive = derive,
+    .roots = roots,
+    .event = event,
+};

@@ -1,0 +1,28 @@
+/*
+ * units.h -- the parts of units.c that internal.h does not declare.
+ *
+ * The quantity parser itself (vtm__quantity, vtm__is_number, vtm__unit_si,
+ * vtm__unit_converter) is declared in internal.h; this header adds the
+ * context's unit-system lifetime and a dimension check for signals.
+ */
+#ifndef VTM_UNITS_H
+#define VTM_UNITS_H
+
+#include "internal.h"
+
+/* Free the context's UDUNITS-2 unit system (loaded lazily by the first call
+ * that needs it) and set ctx->units to NULL. Accepts NULL and a context
+ * whose units were never loaded. Called by vtm_ctx_free. */
+void vtm__units_free(vtm_ctx *ctx);
+
+/* Do units `a` and `b` measure the same thing, so that a value in one can be
+ * converted into the other ("rad/s" and "rpm": yes; "K" and "degC": yes;
+ * "W" and "W/K": no)? Angles count as a dimension here, on both sides:
+ * "rad/s" and "1/s" (or "Hz") are NOT compatible, since udunits would
+ * convert 1 Hz into 1 rad/s, not 2*pi rad/s. SI names made by units.c are
+ * canonical (one per dimension), so for two of those this is strcmp; a unit
+ * declared by hand may be spelled otherwise ("N*m" is "J").
+ * Returns 1 (yes), 0 (no) or -1 when a unit does not parse (msg says why). */
+int vtm__unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg, size_t msgsize);
+
+#endif /* VTM_UNITS_H */
