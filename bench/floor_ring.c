@@ -13,7 +13,7 @@
  *   e_{N-1}:       pump v{N-1} -> v0, p_b - p_a = R1 |w| w + 2 R2 w q - R3 reg(q),
  *                  w = 300 rad/s, R1 = 2.0, R2 = 0, R3 = 2.0e9, efficiency 1
  * with q = m/rho [m^3/s] from the mass flow m [kg/s] and reg(q) = q sqrt(q^2 + d^2),
- * d = 1e-8 m^3/s (a smooth |q| q). v0 is the reference node, p0 = 1.5 bar.
+ * d = 1e-5 m^3/s, as libvtm (a smooth |q| q). v0 is the reference node, p0 = 1.5 bar.
  * Heat: +40 kW into v{N/4}; a conductor G = 2000 W/K from v{N/2} to ambient at 25 degC.
  *
  * Unknowns (3N): per volume T_i [K] (differential) and p_i [Pa] (algebraic); per element
@@ -86,7 +86,7 @@
 #define Q_HEAT   40e3      /* heat input into v{N/4} [W] */
 #define G_RAD    2000.0    /* radiator conductance v{N/2} -> ambient [W/K] */
 #define T_AMB    298.15    /* ambient temperature [K] */
-#define Q_REG    1e-8      /* regularisation flow of |q| q [m^3/s] */
+#define Q_REG    1e-5      /* regularisation flow (VTM_Q_SMALL) of |q| q [m^3/s] */
 
 #define T_STOP   3600.0    /* [s] */
 #define T_OUT    10.0      /* output interval [s] */

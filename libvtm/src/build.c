@@ -139,6 +139,7 @@ static vtm_signal *signal_new(vtm_sim *s)
     vtm_signal *g = vtm__alloc(sizeof *g);
     if (!g)
         return NULL;
+    g->var = -1;
     g->next_owned = s->owned_signals;
     s->owned_signals = g;
     return g;
@@ -337,6 +338,8 @@ static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
                 g->kind = VTM__SIG_DERIVED;
                 g->idx = tc->first_var + k;
             }
+            g->var = tc->first_var + k;
+            g->sim = s;
             snprintf(g->unit, sizeof g->unit, "%s", v->unit);
             return VTM_OK;
         }
@@ -905,7 +908,7 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
                                                 "%s: cannot set initial values", c->def->name);
         }
     /* an algebraic loop among derived variables shows on a trial evaluation */
-    if (vtm__residual(s, m->start, s->y0, s->yp0, s->scratchF) != 0)
+    if (vtm__residual(s, m->start, s->y0, s->yp0, s->scratchF) < 0)
         return s->ctx->code;
     return VTM_OK;
 }
@@ -997,7 +1000,9 @@ int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, doubl
         ev.comp = &s->comps[i];
         ev.comp->type->residual(ev.comp, &ev);
     }
-    return eval_end(s, &ev);
+    if (eval_end(s, &ev))
+        return -1;
+    return ev.invalid ? 1 : 0;
 }
 
 int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj, double *J)
@@ -1045,6 +1050,9 @@ int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *
 
 int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const int *found)
 {
+    /* found == NULL: every component re-checks its mode against the values
+     * (after consistent initial conditions, whose algebraic values may put a
+     * mode on the other side of its switching point than the guess did) */
     vtm_eval ev;
     int changed = 0;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
@@ -1052,9 +1060,9 @@ int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const i
         vtm_comp *c = &s->comps[i];
         if (!c->nroots || !c->type->event)
             continue;
-        int any = 0;
+        int any = found == NULL;
         for (int k = 0; k < c->nroots; k++) {
-            c->root_dir[k] = found[c->first_root + k];
+            c->root_dir[k] = found ? found[c->first_root + k] : 0;
             any |= c->root_dir[k] != 0;
         }
         if (any) {
@@ -1351,7 +1359,15 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
     return br->m < 0 || br->eq < 0 ? VTM_ENOMEM : VTM_OK;
 }
 
-static const char *api_signal_unit(const vtm_signal *g) { return g ? g->unit : "1"; }
+static const char *api_signal_unit(const vtm_signal *g)
+{
+    if (!g)
+        return "1";
+    /* a variable's unit may be set after the reference was resolved */
+    if ((g->kind == VTM__SIG_UNKNOWN || g->kind == VTM__SIG_DERIVED) && g->var >= 0 && g->sim)
+        return g->sim->vars[g->var].unit;
+    return g->unit;
+}
 static const vtm_node_def *api_node_info(const vtm_node *n) { return &n->def; }
 static const char *api_node_name(const vtm_node *n) { return n->owner->def->name; }
 
@@ -1643,6 +1659,20 @@ static double api_node_inflow(vtm_eval *ev, const vtm_node *n)
     return Q;
 }
 
+static void api_invalid(vtm_eval *ev, const char *fmt, ...)
+{
+    vtm_sim *s = ev->sim;
+    char buf[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    ev->invalid = 1;
+    snprintf(s->invalid_msg, sizeof s->invalid_msg, "%s (%s): %s",
+             ev->comp ? ev->comp->def->name : "?", ev->comp ? ev->comp->type->name : "?", buf);
+    s->invalid_t = ev->t;
+}
+
 static double api_regularization(const vtm_eval *ev)
 {
     return ev->sim->reg_scale > 1 ? ev->sim->reg_scale : 1.0;
@@ -1702,4 +1732,5 @@ const vtm_api vtm__host_api = {
     .table_unit = api_table_unit,
     .node_inflow = api_node_inflow,
     .regularization = api_regularization,
+    .invalid = api_invalid,
 };

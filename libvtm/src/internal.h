@@ -275,6 +275,8 @@ struct vtm_signal {
     const vtm_table *table;    /* LOOKUP */
     vtm_signal *x, *y;
     char unit[64];
+    int var;                   /* UNKNOWN, DERIVED: the variable, else -1 */
+    vtm_sim *sim;
     vtm__mark mark;
     struct vtm_signal *next_owned;
 };
@@ -307,6 +309,7 @@ struct vtm_eval {
     unsigned stamp;
     vtm_comp *comp;            /* the component being evaluated */
     int bad;                   /* an internal misuse happened */
+    int invalid;               /* a component found the state outside its domain */
     char bad_msg[256];
 };
 
@@ -360,6 +363,8 @@ struct vtm_sim {
     double t;
     int started;
     double reg_scale;          /* zero-flow regularisation factor, 1 when solving */
+    char invalid_msg[512];     /* the last `invalid` report, for failures */
+    double invalid_t;
     volatile sig_atomic_t interrupt;
     vtm_stats stats;
     double t_last_fail;
@@ -376,7 +381,8 @@ struct vtm_sim {
 /* Build a system from a model (all stages up to the pattern). */
 vtm_status vtm__build(vtm_model *m, vtm_sim **out);
 void vtm__sim_destroy(vtm_sim *s);
-/* Evaluate the whole residual / Jacobian / accounts at (t, y, yp). */
+/* Evaluate the whole residual / Jacobian / accounts at (t, y, yp). The
+ * residual returns 1 when a component reported the state invalid. */
 int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F);
 int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj,
                   double *J);
@@ -388,7 +394,8 @@ double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double
 /* Find "comp.var" */
 int vtm__var_find(const vtm_sim *s, const char *name);
 double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double *yp);
-/* Events at a located root: returns 1 if a mode changed. */
+/* Events at a located root (found: IDAGetRootInfo's array; NULL: every
+ * component re-checks its mode): returns 1 if a mode changed. */
 int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const int *rootsfound);
 /* Set up evaluation. */
 void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,

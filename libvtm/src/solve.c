@@ -28,6 +28,17 @@
 #include "internal.h"
 
 #define NV(v) N_VGetArrayPointer((N_Vector)(v))
+#define VTM__MAX_STEPS_PER_CALL 50000
+
+/* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
+static const char *flag_name(int flag)
+{
+    static _Thread_local char buf[64];
+    char *name = IDAGetReturnFlagName(flag);
+    snprintf(buf, sizeof buf, "%s", name ? name : "?");
+    free(name);
+    return buf;
+}
 
 /* ---- callbacks ------------------------------------------------------------- */
 
@@ -35,8 +46,9 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *us
 {
     vtm_sim *s = user;
     double *F = NV(rr);
-    if (vtm__residual(s, t, NV(yy), NV(yp), F) != 0)
-        return -1;
+    int rc = vtm__residual(s, t, NV(yy), NV(yp), F);
+    if (rc != 0)
+        return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
     for (int i = 0; i < s->neq; i++)
         if (!isfinite(F[i]))
             return 1; /* recoverable: IDAS retries with a smaller step */
@@ -142,7 +154,9 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
         /* name the equation that is furthest from zero */
         double *F = s->scratchF, worst = -1;
         int wi = -1;
-        vtm__residual(s, t, NV(s->yy), NV(s->yyp), F);
+        if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), F) > 0)
+            return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                             "no consistent initial conditions at t = %g s: %s", t, s->invalid_msg);
         for (int i = 0; i < s->neq; i++)
             if (fabs(F[i]) > worst) {
                 worst = fabs(F[i]);
@@ -150,11 +164,24 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
             }
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
                          "no consistent initial conditions at t = %g s (%s)%s%s%s%s%s%s",
-                         t, IDAGetReturnFlagName(rc), wi >= 0 ? "; largest residual in " : "",
+                         t, flag_name(rc), wi >= 0 ? "; largest residual in " : "",
                          wi >= 0 ? s->ename[wi] : "", wi >= 0 ? " of " : "",
                          wi >= 0 ? s->comps[s->eowner[wi]].def->name : "", why[0] ? ": " : "", why);
     }
     CHECK(IDAGetConsistentIC(s->ida, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAGetConsistentIC");
+    /* modes chosen from the guess may disagree with the consistent values:
+     * let every component re-check, and solve again until they agree */
+    for (int k = 0; k < 10 && s->nroots > 0; k++) {
+        if (!vtm__events(s, t, NV(s->yy), NV(s->yyp), NULL))
+            return VTM_OK;
+        N_VConst(0.0, (N_Vector)s->yyp);
+        CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
+        if ((rc = calc_ic(s, t, dt)) < 0)
+            return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                             "no consistent initial conditions at t = %g s after the modes "
+                             "changed (%s)", t, flag_name(rc));
+        CHECK(IDAGetConsistentIC(s->ida, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAGetConsistentIC");
+    }
     return VTM_OK;
 }
 
@@ -184,7 +211,9 @@ vtm_status vtm__solver_start(vtm_sim *s)
     CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
     CHECK(IDASetUserData(s->ida, s), "IDASetUserData");
     CHECK(IDASetId(s->ida, id), "IDASetId");
-    CHECK(IDASetMaxNumSteps(s->ida, 1000000), "IDASetMaxNumSteps");
+    /* a stall detector: advance() asks for at most a thousandth of the run
+     * per call, and a call may take this many steps */
+    CHECK(IDASetMaxNumSteps(s->ida, VTM__MAX_STEPS_PER_CALL), "IDASetMaxNumSteps");
     /* a flow that starts at zero needs many Newton steps: the regularised
      * |q| q is nearly flat there, so allow IDACalcIC more iterations */
     CHECK(IDASetMaxNumItersIC(s->ida, 60), "IDASetMaxNumItersIC");
@@ -302,11 +331,17 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
         N_VDestroy(ele);
     /* a non-finite residual points straight at its equation */
     int bad_eq = -1;
-    if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), s->scratchF) == 0)
+    if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), s->scratchF) >= 0)
         for (int i = 0; i < s->neq && bad_eq < 0; i++)
             if (!isfinite(s->scratchF[i]))
                 bad_eq = i;
     const char *comp = "?", *what = "";
+    /* a component that reported its state invalid during the failed attempt */
+    if (s->invalid_msg[0] && s->invalid_t >= t - 1e-9 * fmax(1.0, fabs(t))) {
+        s->t_last_fail = t;
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "solver failed at t = %.6g s in component %s (%s)",
+                         t, s->invalid_msg, flag_name(flag));
+    }
     if (bad_eq >= 0) {
         comp = s->comps[s->eowner[bad_eq]].def->name;
         what = s->ename[bad_eq];
@@ -315,10 +350,13 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
         what = s->uname[worst];
     }
     s->t_last_fail = t;
+    if (flag == IDA_TOO_MUCH_WORK)
+        snprintf(why, sizeof why, "%d steps within a thousandth of the run: the solution is "
+                 "stalled near a singular state", VTM__MAX_STEPS_PER_CALL);
     return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
-                     "solver failed at t = %.6g s in component %s (%s %s): %s%s",
+                     "solver failed at t = %.6g s in component %s (%s %s): %s%s%s",
                      t, comp, bad_eq >= 0 ? "non-finite residual of" : "largest error in", what,
-                     IDAGetReturnFlagName(flag), why[0] ? "; " : "");
+                     flag_name(flag), why[0] ? ": " : "", why);
 }
 
 /* ---- stepping ---------------------------------------------------------------- */
@@ -380,9 +418,11 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             st = vtm__fail(s->ctx, VTM_EINTERRUPTED, NULL, "interrupted at t = %g s", s->t);
             goto out;
         }
-        double tout = t_end;
+        double tout = t_end, chunk = 1e-3 * (m->stop - m->start);
         if (s->out_fn && s->out_interval > 0 && s->next_out < tout)
             tout = s->next_out;
+        if (chunk > 0 && s->t + chunk < tout)
+            tout = s->t + chunk;
         double tret = s->t;
         s->ctx->code = VTM_OK;
         int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,

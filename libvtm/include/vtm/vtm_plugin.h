@@ -312,6 +312,12 @@ typedef struct vtm_api {
      * regularisation: the core raises it while it looks for consistent initial
      * conditions from a state with no flow, then brings it back to 1. */
     double (*regularization)(const vtm_eval *ev);
+
+    /* The state is outside the component's domain (a temperature at or below
+     * absolute zero, a gas pressure at or below zero): the integrator retries
+     * with a smaller step, and if it cannot avoid the state the run fails
+     * with this message, naming the component and the time. */
+    void (*invalid)(vtm_eval *ev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

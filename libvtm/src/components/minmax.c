@@ -113,6 +113,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
         g[j] = j == x->cur ? 1.0 : tie(x->sign * (api->value(ev, x->u[j]) - vc), -1);
 }
 
+/* At a located root, and also with no root crossed (every dir[k] = 0): then
+ * the mode is checked against the values (ties keep the current side). */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     extreme *x = api->data(c);

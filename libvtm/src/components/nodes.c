@@ -119,6 +119,8 @@ static void mass_residual(vtm_comp *c, vtm_eval *ev)
 {
     thermal_mass *m = api->data(c);
     double Q = api->value(ev, m->heat);
+    if (!(api->y(ev)[m->T] > 0))
+        api->invalid(ev, "temperature %g K is not above absolute zero", api->y(ev)[m->T]);
     api->res_add(ev, m->eq, m->C * api->yp(ev)[m->T] - Q);
     api->account_add(ev, m->acc, Q);
 }

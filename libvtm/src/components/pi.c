@@ -8,6 +8,9 @@
  *   u = kp e + I,   y = clamp(u, lo, hi)
  *   dI/dt = ki e + (y - u) / Tt
  *   I(t0) = clamp(y0, lo, hi) - kp e(t0), so that y(t0) = clamp(y0)
+ *   (e(t0) is read from the initial values; if measured is algebraic, a
+ *   flow or a pressure, that is the guess before the solver makes the start
+ *   consistent)
  *
  * kp [output per error], ki [output per error and second], the limits and y0
  * are in the output's unit (the unit of whatever reads y: a fan speed in
@@ -206,6 +209,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     g[1] = tie(u - p->lo, p->mode == M_LOW ? -1 : 1);
 }
 
+/* At a located root, and also with no root crossed (every dir[k] = 0): then
+ * the mode is checked against the values (ties keep the current side). */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     pi *p = api->data(c);

@@ -87,15 +87,24 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     sw *s = api->data(c);
-    if (!s->state && dir[0] > 0) {
-        s->state = 1;
-        return 1;
+    int on = s->state;
+    if (dir[0] > 0)
+        on = 1; /* only crosses up while off */
+    else if (dir[0] < 0)
+        on = 0; /* only crosses down while on */
+    else {
+        /* no crossing: a check of the state against the values (after the
+         * algebraic unknowns were made consistent) */
+        double u = api->value(ev, s->u);
+        if (!on && u > s->on_above)
+            on = 1;
+        else if (on && u < s->off_below)
+            on = 0;
     }
-    if (s->state && dir[0] < 0) {
-        s->state = 0;
-        return 1;
-    }
-    return 0;
+    if (on == s->state)
+        return 0;
+    s->state = on;
+    return 1;
 }
 
 const vtm_type vtm__type_switch = {

@@ -135,6 +135,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     g[1] = tie(s - 1.0, h->mode > 1 ? 1 : -1);
 }
 
+/* At a located root, and also with no root crossed (every dir[k] = 0): then
+ * the mode is checked against the values (ties keep the current side). */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     thermostat *h = api->data(c);

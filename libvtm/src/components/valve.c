@@ -163,6 +163,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     g[1] = tie(o - 1.0, v->mode > 1 ? 1 : -1);
 }
 
+/* At a located root, and also with no root crossed (every dir[k] = 0): then
+ * the mode is checked against the values (ties keep the current side). */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     valve *v = api->data(c);

@@ -116,6 +116,10 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     const double *y = api->y(ev), *yp = api->yp(ev);
     double Q = api->value(ev, v->heat);
     double T = y[v->T], p = y[v->p];
+    if (!(T > 0))
+        api->invalid(ev, "temperature %g K is not above absolute zero", T);
+    if (v->gas && !(p > 0))
+        api->invalid(ev, "gas pressure %g Pa is not positive", p);
     if (v->gas) {
         double R = v->md->R;
         api->res_add(ev, v->e_energy, v->V * (v->md->cp / R - 1) * yp[v->p] + v->C_wall * yp[v->T] - Q);

@@ -1,0 +1,136 @@
+/*
+ * test_jacobian -- every built-in component's analytic Jacobian against
+ * central finite differences of its residual, at states reached by a short
+ * run, at perturbed states, and with every flow reversed.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include "jaccheck.h"
+
+static const char *all_fluid =
+    "vtm: 1\n"
+    "name: jac_fluid\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "tables:\n"
+    "  gc: {x: {unit: kg/s, values: [0, 1, 2, 4, 8]}, y: {unit: W/K, values: [0, 800, 1300, 2000, 2500]}}\n"
+    "  gc2:\n"
+    "    x: {unit: kg/s, values: [0, 2, 5]}\n"
+    "    y: {unit: kg/s, values: [0, 1, 3, 6]}\n"
+    "    z: {unit: W/K, values: [[0, 0, 0, 0], [0, 900, 1500, 1700], [0, 1200, 2200, 2600]]}\n"
+    "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"80 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: \"85 degC\", heat: \"30 kW\", C_wall: \"5 kJ/K\"}\n"
+    "  radtop: {type: volume, medium: coolant, V: \"3 L\", T0: \"84 degC\"}\n"
+    "  pump: {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 3000, R3: 2.0e9, efficiency: 0.6}\n"
+    "  hose: {type: resistance, from: jacket, to: radtop, c2: 3.0e9, c1: 1.0e5}\n"
+    "  thermo: {type: thermostat, sensor: jacket, T_open: \"80 degC\", T_full: \"95 degC\", tau: \"5 s\"}\n"
+    "  bypass: {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: thermo.closing}\n"
+    "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"30 degC\", C_wall: \"1 kJ/K\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot: {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: plenum, c: 75, e: 1.8}\n"
+    "    Gc: {lookup: gc2, x: radiator.cold.m_flow, y: radiator.hot.m_flow}\n"
+    "  fan: {type: fan, from: plenum, to: air_out, speed: fan_ctl.y, R1: 0.005, R2: 0.01, R3: 20, efficiency: 0.5}\n"
+    "  fan_ctl: {type: pi, measured: jacket.T, setpoint: \"88 degC\", kp: 20, ki: 2, limits: [10, 300], action: reverse, y0: 100}\n"
+    "  block: {type: thermal_mass, C: \"20 kJ/K\", T0: \"60 degC\", heat: \"1 kW\"}\n"
+    "  amb: {type: fixed_temperature, T: \"25 degC\"}\n"
+    "  skin: {type: conductor, a: jacket, b: block, G: {lookup: gc, x: pump.m_flow}}\n"
+    "  loss: {type: conductor, a: block, b: amb, G: \"20 W/K\"}\n"
+    "  warm: {type: heat_source, node: plenum, Q: \"200 W\"}\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
+
+static const char *all_controllers =
+    "vtm: 1\n"
+    "name: jac_controllers\n"
+    "tables:\n"
+    "  tq: {x: {unit: K, values: [0, 100, 400]}, y: {unit: W, values: [0, 300, 200]}}\n"
+    "components:\n"
+    "  blk: {type: thermal_mass, C: \"10 kJ/K\", T0: \"30 degC\"}\n"
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  leak: {type: conductor, a: blk, b: amb, G: \"10 W/K\"}\n"
+    "  filt: {type: lag, input: blk.T, tau: \"20 s\"}\n"
+    "  g: {type: gain, input: filt.y, k: 3}\n"
+    "  mx: {type: max, inputs: [g.y, 900, blk.T]}\n"
+    "  mn: {type: min, inputs: [mx.y, 1200]}\n"
+    "  s: {type: sum, inputs: [mn.y, -800]}\n"
+    "  sw: {type: switch, input: blk.T, on_above: \"60 degC\", off_below: \"40 degC\", on: 0, off: 500}\n"
+    "  h1: {type: heat_source, node: blk, Q: sw.y}\n"
+    "  h2: {type: heat_source, node: blk, Q: {lookup: tq, x: s.y}}\n"
+    "  ctl: {type: pi, measured: blk.T, setpoint: \"50 degC\", kp: 10, ki: 0.5, limits: [0, 400]}\n"
+    "  h3: {type: heat_source, node: blk, Q: ctl.y}\n"
+    "  lk: {type: lookup, table: tq, x: g.y}\n"
+    "  h4: {type: heat_source, node: blk, Q: lk.y}\n"
+    "simulation: {start: 0, stop: 100}\n";
+
+/* Load, run a little, and check at the reached state, a perturbed one and
+ * with flows reversed. */
+static void check_model(const char *text, const char *name, double t_run)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_non_null(ctx);
+    vtm_status st = vtm_model_load_string(ctx, text, name, ".", &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    st = vtm_sim_new(m, &s);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    st = vtm_sim_run(s, t_run);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    int n = s->n;
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    memcpy(y, vtm__sim_y(s), sizeof(double) * n);
+    memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
+    double t = vtm_sim_time(s);
+    assert_int_equal(jaccheck(s, t, y, yp, "reached"), 0);
+    /* a perturbed, inconsistent state: every unknown and derivative moved */
+    srand(7);
+    for (int i = 0; i < n; i++) {
+        y[i] *= 1 + 0.02 * ((double)rand() / RAND_MAX - 0.5);
+        yp[i] = yp[i] * 1.5 + 0.01 * ((double)rand() / RAND_MAX - 0.5);
+    }
+    assert_int_equal(jaccheck(s, t, y, yp, "perturbed"), 0);
+    /* every flow reversed (away from zero, where upwinding switches) */
+    int flows = 0;
+    for (int i = 0; i < n; i++)
+        if (strstr(s->uname[i], "m_flow")) {
+            y[i] = -(fabs(y[i]) + 0.05);
+            flows++;
+        }
+    if (flows)
+        assert_int_equal(jaccheck(s, t, y, yp, "reversed"), 0);
+    free(y);
+    free(yp);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
+static void test_fluid_components(void **state) { check_model(all_fluid, "jac_fluid", 30); }
+static void test_fluid_components_late(void **state) { check_model(all_fluid, "jac_fluid", 95); }
+static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
+static void test_controllers_late(void **state) { check_model(all_controllers, "jac_controllers", 99); }
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fluid_components),
+        cmocka_unit_test(test_fluid_components_late),
+        cmocka_unit_test(test_controllers),
+        cmocka_unit_test(test_controllers_late),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
