@@ -168,6 +168,22 @@ foreach(_dir IN LISTS _plugin_dirs)
 endforeach()
 
 # ---------------------------------------------------------------------------------------
+# Test fixtures: tests/fixtures/<name>.c -> build/tests/fixtures/<name>.so, plugins that
+# misbehave on purpose (bad ABI, late registration, ...). Built like plugins, not installed.
+# ---------------------------------------------------------------------------------------
+file(GLOB _fixtures CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/fixtures/*.c")
+foreach(_src IN LISTS _fixtures)
+    get_filename_component(_name "${_src}" NAME_WE)
+    add_library(fixture_${_name} MODULE "${_src}")
+    set_target_properties(fixture_${_name} PROPERTIES
+        PREFIX ""
+        OUTPUT_NAME "${_name}"
+        C_VISIBILITY_PRESET hidden
+        LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/fixtures")
+    target_include_directories(fixture_${_name} PRIVATE "${CMAKE_SOURCE_DIR}/libvtm/include")
+endforeach()
+
+# ---------------------------------------------------------------------------------------
 # Examples: examples/<name>.c -> build/examples/<name>, linked to libvtm.so
 # ---------------------------------------------------------------------------------------
 file(GLOB _examples CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/examples/*.c")
@@ -198,7 +214,9 @@ enable_testing()
 set(VTM_TEST_ENV
     "VTM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     "VTM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
-    "VTM_PLUGIN_PATH=${CMAKE_BINARY_DIR}/plugins")
+    "VTM_PLUGIN_PATH=${CMAKE_BINARY_DIR}/plugins"
+    "VTM_FIXTURE_DIR=${CMAKE_BINARY_DIR}/tests/fixtures"
+    "VTM_EXAMPLE_DIR=${CMAKE_BINARY_DIR}/examples")
 if(TARGET vtm_cli)
     list(APPEND VTM_TEST_ENV "VTM_EXE=$<TARGET_FILE:vtm_cli>")
 endif()
