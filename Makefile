@@ -67,7 +67,8 @@ asan:
 docs: build
 	@if [ -x $(BUILD)/cli/vtm ]; then \
 	    mkdir -p docs && \
-	    { $(BUILD)/cli/vtm types --markdown > docs/types.md.tmp || { rm -f docs/types.md.tmp; exit 1; }; } && \
+	    plugins=$$(for p in $(BUILD)/plugins/*.so; do [ -e "$$p" ] && printf -- '--plugin %s ' "$$p"; done); \
+	    { $(BUILD)/cli/vtm types --markdown $$plugins > docs/types.md.tmp || { rm -f docs/types.md.tmp; exit 1; }; } && \
 	    mv docs/types.md.tmp docs/types.md && echo "docs/types.md updated"; \
 	else \
 	    echo "docs: $(BUILD)/cli/vtm not built yet, nothing to do"; \

@@ -312,6 +312,25 @@ static void test_thermostat_opening(void **state)
     finish(&f);
 }
 
+/* A table with `extrapolation: error` fails the run where it is left. */
+static void test_extrapolation_error(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: extrap\n"
+              "tables:\n  q: {x: {unit: s, values: [0, 50]}, y: {unit: W, values: [100, 200]}, extrapolation: error}\n"
+              "components:\n"
+              "  block: {type: thermal_mass, C: \"10 kJ/K\", T0: \"20 degC\"}\n"
+              "  h: {type: heat_source, node: block, Q: {lookup: q, x: time}}\n"
+              "simulation: {stop: 100}\n");
+    vtm_status st = vtm_sim_run(f.sim, 100);
+    assert_int_equal(st, VTM_ESOLVER);
+    assert_non_null(strstr(vtm_errmsg(f.ctx), "table q looked up at x = "));
+    assert_non_null(strstr(vtm_errmsg(f.ctx), "component h"));
+    double t = vtm_sim_time(f.sim);
+    assert_true(t > 49.9 && t <= 50.0 + 1e-9);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -319,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_pi_holds_setpoint), cmocka_unit_test(test_pi_saturates),
         cmocka_unit_test(test_flow_reversal),     cmocka_unit_test(test_parallel_branches),
         cmocka_unit_test(test_hysteresis_times),  cmocka_unit_test(test_thermostat_opening),
+        cmocka_unit_test(test_extrapolation_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1414,6 +1414,22 @@ static double api_time(const vtm_eval *ev) { return ev->t; }
 static const double *api_y(const vtm_eval *ev) { return ev->y; }
 static const double *api_yp(const vtm_eval *ev) { return ev->yp; }
 
+static void api_invalid(vtm_eval *ev, const char *fmt, ...);
+
+/* A table with `extrapolation: error` looked up outside its grid makes the
+ * state invalid: the step is retried, and the run fails if it cannot avoid it. */
+static void check_range(vtm_eval *ev, const vtm_table *t, double x, double y)
+{
+    if (t->extrap != VTM__EXTRAP_ERROR)
+        return;
+    if (x < t->x[0] || x > t->x[t->nx - 1])
+        api_invalid(ev, "table %s looked up at x = %g [%s], outside its range %g to %g",
+                    t->name, x, t->xunit, t->x[0], t->x[t->nx - 1]);
+    else if (t->dims == 2 && (y < t->y[0] || y > t->y[t->ny - 1]))
+        api_invalid(ev, "table %s looked up at y = %g [%s], outside its range %g to %g",
+                    t->name, y, t->yunit, t->y[0], t->y[t->ny - 1]);
+}
+
 static double sig_value(vtm_eval *ev, const vtm_signal *g)
 {
     switch (g->kind) {
@@ -1425,9 +1441,11 @@ static double sig_value(vtm_eval *ev, const vtm_signal *g)
         return derived(ev, g->idx)->v;
     case VTM__SIG_INPUT:
         return vtm__input_eval(g->input, g->idx, ev->t, &((vtm_signal *)g)->hint);
-    case VTM__SIG_LOOKUP:
-        return vtm__table_eval(g->table, sig_value(ev, g->x), g->y ? sig_value(ev, g->y) : 0,
-                               NULL, NULL);
+    case VTM__SIG_LOOKUP: {
+        double x = sig_value(ev, g->x), y = g->y ? sig_value(ev, g->y) : 0;
+        check_range(ev, g->table, x, y);
+        return vtm__table_eval(g->table, x, y, NULL, NULL);
+    }
     case VTM__SIG_TIME:
         return ev->t;
     }
@@ -1733,4 +1751,5 @@ const vtm_api vtm__host_api = {
     .node_inflow = api_node_inflow,
     .regularization = api_regularization,
     .invalid = api_invalid,
+    .table_check = check_range,
 };

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "internal.h"
 #include "units.h"
@@ -165,7 +166,28 @@ static char *find_plugin(const char *name, const char *model_dir)
             }
         free(copy);
     }
-    return search_in(VTM_PLUGIN_INSTALL_DIR, name);
+    if ((p = search_in(VTM_PLUGIN_INSTALL_DIR, name)))
+        return p;
+    /* beside the running program: a build tree (build/cli/vtm -> build/plugins)
+     * or an install moved elsewhere (bin/vtm -> lib/vtm/plugins) */
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        exe[n] = 0;
+        char *slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = 0;
+            static const char *const rel[] = {"../plugins", "../lib/vtm/plugins"};
+            for (size_t i = 0; i < sizeof rel / sizeof rel[0]; i++) {
+                char *d = vtm__strfmt("%s/%s", exe, rel[i]);
+                p = d ? search_in(d, name) : NULL;
+                free(d);
+                if (p)
+                    return p;
+            }
+        }
+    }
+    return NULL;
 }
 
 vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_dir,
@@ -183,8 +205,8 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
         path = find_plugin(name, model_dir);
     if (!path)
         return vtm__fail(ctx, VTM_EPLUGIN, mark,
-                         "plugin '%s' not found (searched the model's folder, VTM_PLUGIN_PATH "
-                         "and %s)",
+                         "plugin '%s' not found (searched the model's folder, VTM_PLUGIN_PATH, "
+                         "%s and beside the program)",
                          name, VTM_PLUGIN_INSTALL_DIR);
     char *real = realpath(path, NULL);
     if (real) {

@@ -89,9 +89,10 @@ VTM_API const char *vtm_errmsg(const vtm_ctx *ctx);
 VTM_API vtm_status vtm_errcode(const vtm_ctx *ctx);
 VTM_API void vtm_errpos(const vtm_ctx *ctx, const char **file, int *line, int *column);
 
-/* Load a plugin by path, or by name searched in the model's folder (when
- * loading from a model), VTM_PLUGIN_PATH (':'-separated) and the installed
- * plugin folder. */
+/* Load a plugin by path, or by name (NAME or NAME.so) searched in the
+ * model's folder (when loading from a model), VTM_PLUGIN_PATH
+ * (':'-separated), the installed plugin folder, and beside the running
+ * program (../plugins, ../lib/vtm/plugins). */
 VTM_API vtm_status vtm_plugin_load(vtm_ctx *ctx, const char *name_or_path);
 
 /* Number of registered component types and their names. */

@@ -318,6 +318,10 @@ typedef struct vtm_api {
      * with a smaller step, and if it cannot avoid the state the run fails
      * with this message, naming the component and the time. */
     void (*invalid)(vtm_eval *ev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+    /* A table with `extrapolation: error` looked up outside its grid reports
+     * the state invalid (see `invalid`); other tables pass. */
+    void (*table_check)(vtm_eval *ev, const vtm_table *t, double x, double y);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

@@ -63,6 +63,7 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
         api->grad(ev, l->y, &y);
     else
         vtm_dual_const(&y, 0);
+    api->table_check(ev, l->table, x.v, y.v);
     double z = api->table_eval(l->table, x.v, y.v, &zx, &zy);
     vtm_dual_chain2(out, z, zx, &x, l->y ? zy : 0.0, &y);
 }
