@@ -1027,9 +1027,12 @@ int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, doubl
     ev.F = s->scratchF;
     ev.acc = rates;
     memset(rates, 0, sizeof(double) * (size_t)s->nacc);
+    /* only the components that can reach an account: in a large loop that is
+     * the pumps, sources and the elements at the boundaries */
     for (int i = 0; i < s->ncomps; i++) {
         ev.comp = &s->comps[i];
-        ev.comp->type->residual(ev.comp, &ev);
+        if (ev.comp->accounts)
+            ev.comp->type->residual(ev.comp, &ev);
     }
     return eval_end(s, &ev);
 }
@@ -1170,6 +1173,8 @@ static vtm_node *api_node(const vtm_comp *cc, int p)
     if (node_ref(s, n, &nd) != VTM_OK)
         return NULL;
     c->pv[p].node = nd;
+    if (nd->def.external)
+        c->accounts = 1; /* heat or flow reaching it leaves the model */
     return nd;
 }
 
@@ -1306,6 +1311,7 @@ static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
         return -1;
     }
     s->acc = a;
+    c->accounts = 1;
     s->acc[s->nacc].comp = c;
     s->acc[s->nacc].kind = kind;
     s->acc[s->nacc].row = vtm__strdup(row ? row : c->def->name);

@@ -255,6 +255,7 @@ struct vtm_comp {
     int first_root, nroots;
     int *root_dir;             /* scratch for event */
     int in_setup;
+    int accounts;              /* it adds to energy accounts or flows into external nodes */
 };
 
 typedef enum {
