@@ -65,6 +65,12 @@ const vtm_node *vtm__upwind(const vtm_branch *br, double m);
 /* Volume flow m / rho_upwind. */
 double vtm__branch_q(vtm_eval *ev, const vtm_branch *br);
 
+/* A root function exactly at zero, reported on the side of the current mode:
+ * IDAS ignores a function that is zero where it (re)starts, so a tie at t0
+ * (two equal inputs of a max, a switch input exactly at its threshold) would
+ * otherwise never be seen leaving zero. */
+static inline double vtm__tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
+
 /* A temperature-dependent result: value with gradient of a signal. */
 static inline void vtm__sig(vtm_eval *ev, const vtm_signal *s, vtm_dual *d)
 {

@@ -37,10 +37,6 @@ typedef struct extreme {
     int cur;  /* index of the current extreme */
 } extreme;
 
-/* A root function exactly at zero is reported on the side of the current mode,
- * so that IDAS, which ignores functions that are zero where it restarts, still
- * sees it leave zero. */
-static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
 static int setup(vtm_comp *c, int sign)
 {
@@ -110,7 +106,7 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     extreme *x = api->data(c);
     double vc = api->value(ev, x->u[x->cur]);
     for (int j = 0; j < x->n; j++)
-        g[j] = j == x->cur ? 1.0 : tie(x->sign * (api->value(ev, x->u[j]) - vc), -1);
+        g[j] = j == x->cur ? 1.0 : vtm__tie(x->sign * (api->value(ev, x->u[j]) - vc), -1);
 }
 
 /* At a located root, and also with no root crossed (every dir[k] = 0): then

@@ -69,10 +69,6 @@ typedef struct pi {
     int mode;
 } pi;
 
-/* A root function exactly at zero is reported on the side of the current mode,
- * so that IDAS, which ignores functions that are zero where it restarts, still
- * sees it leave zero. */
-static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
 static void error_dual(pi *p, vtm_eval *ev, vtm_dual *e)
 {
@@ -205,8 +201,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     pi *p = api->data(c);
     double u = p->kp * error_value(p, ev) + api->y(ev)[p->I];
-    g[0] = tie(u - p->hi, p->mode == M_HIGH ? 1 : -1);
-    g[1] = tie(u - p->lo, p->mode == M_LOW ? -1 : 1);
+    g[0] = vtm__tie(u - p->hi, p->mode == M_HIGH ? 1 : -1);
+    g[1] = vtm__tie(u - p->lo, p->mode == M_LOW ? -1 : 1);
 }
 
 /* At a located root, and also with no root crossed (every dir[k] = 0): then

@@ -40,10 +40,6 @@ typedef struct sw {
     int state;
 } sw;
 
-/* A root function exactly at zero is reported on the side of the current mode,
- * so that IDAS, which ignores functions that are zero where it restarts, still
- * sees it leave zero. */
-static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
 static int setup(vtm_comp *c)
 {
@@ -81,7 +77,7 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     sw *s = api->data(c);
     double u = api->value(ev, s->u);
-    g[0] = s->state ? tie(u - s->off_below, 1) : tie(u - s->on_above, -1);
+    g[0] = s->state ? vtm__tie(u - s->off_below, 1) : vtm__tie(u - s->on_above, -1);
 }
 
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)

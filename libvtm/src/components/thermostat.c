@@ -41,10 +41,6 @@ typedef struct thermostat {
     int mode;
 } thermostat;
 
-/* A root function exactly at zero is reported on the side of the current mode,
- * so that IDAS, which ignores functions that are zero where it restarts, still
- * sees it leave zero. */
-static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
 static double scaled(const thermostat *h, double T) { return (T - h->T_open) / (h->T_full - h->T_open); }
 
@@ -131,8 +127,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     thermostat *h = api->data(c);
     double s = scaled(h, api->node_T(ev, h->sensor));
-    g[0] = tie(s, h->mode > 0 ? 1 : -1);
-    g[1] = tie(s - 1.0, h->mode > 1 ? 1 : -1);
+    g[0] = vtm__tie(s, h->mode > 0 ? 1 : -1);
+    g[1] = vtm__tie(s - 1.0, h->mode > 1 ? 1 : -1);
 }
 
 /* At a located root, and also with no root crossed (every dir[k] = 0): then

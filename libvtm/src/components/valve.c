@@ -48,10 +48,6 @@ typedef struct valve {
     int mode;
 } valve;
 
-/* A root function exactly at zero is reported on the side of the current mode,
- * so that IDAS, which ignores functions that are zero where it restarts, still
- * sees it leave zero. */
-static double tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
 /* The mode for an opening o; at a threshold the side is given by side[j]. */
 static int classify(const valve *v, double o, const int *dir)
@@ -159,8 +155,8 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     valve *v = api->data(c);
     double o = api->value(ev, v->opening);
-    g[0] = tie(o - v->leak, v->mode > 0 ? 1 : -1);
-    g[1] = tie(o - 1.0, v->mode > 1 ? 1 : -1);
+    g[0] = vtm__tie(o - v->leak, v->mode > 0 ? 1 : -1);
+    g[1] = vtm__tie(o - 1.0, v->mode > 1 ? 1 : -1);
 }
 
 /* At a located root, and also with no root crossed (every dir[k] = 0): then
