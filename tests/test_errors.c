@@ -88,9 +88,35 @@ static const bad_case cases[] = {
      {"sped", "did you mean 'speed'"}},
     {"medium kind", HEAD "media:\n  m: {kind: plasma, cp: 1}\ncomponents:\n  b: {type: thermal_mass, C: 1, T0: 1}\n", 4,
      {"plasma"}},
+    {"algebraic loop", HEAD "components:\n  g1: {type: gain, input: g2.y}\n  g2: {type: gain, input: g1.y}\n"
+                       "  b: {type: thermal_mass, C: 5, T0: 300, heat: g1.y}\n", 6, {"algebraic loop"}},
+    {"self reference", HEAD "components:\n  b: {type: thermal_mass, C: 5, T0: 300, heat: b.heat}\n", 4,
+     {"algebraic loop"}},
+    {"mixed media", HEAD "media:\n  w: {kind: liquid, rho: 1000, cp: 4000}\n  a: {kind: ideal_gas, molar_mass: 0.029, cp: 1000}\n"
+                    "components:\n  v: {type: volume, medium: w, V: 0.001, T0: 300, reference: true}\n"
+                    "  g: {type: volume, medium: a, V: 0.001, T0: 300}\n  r: {type: resistance, from: v, to: g, c2: 1e9}\n", 9,
+     {"one medium"}},
     {"bad tau", HEAD "components:\n  b: {type: thermal_mass, C: 1000, T0: 300}\n"
                 "  l: {type: lag, input: b.T, tau: -1}\n", 5, {"tau"}},
 };
+
+/* Aliases that expand exponentially ("billion laughs") are refused. */
+static void test_alias_bomb(void **state)
+{
+    char text[4096] = "vtm: 1\nname: x\na0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+    for (int i = 1; i < 12; i++) {
+        char line[256];
+        snprintf(line, sizeof line, "a%d: &a%d [*a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d, *a%d]\n",
+                 i, i, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1);
+        strcat(text, line);
+    }
+    strcat(text, "components:\n  b: {type: thermal_mass, C: 5, T0: 300}\n");
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    assert_int_equal(vtm_model_load_string(ctx, text, "bomb.yaml", ".", &m), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "aliases"));
+    vtm_ctx_free(ctx);
+}
 
 static void test_cases(void **state)
 {
@@ -170,6 +196,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cases),
+        cmocka_unit_test(test_alias_bomb),
         cmocka_unit_test(test_input_nan),
         cmocka_unit_test(test_input_time_not_increasing),
         cmocka_unit_test(test_input_bad_number),

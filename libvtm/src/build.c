@@ -1383,7 +1383,8 @@ static void api_reserve_signal(vtm_comp *c, vtm_index eq, const vtm_signal *g)
 {
     int deps[256], n = 0;
     if (signal_deps(c->sim, g, deps, &n, 256, 0) == -2)
-        vtm__fail(c->sim->ctx, VTM_EMODEL, &g->mark, "references nested too deeply (a loop?)");
+        vtm__fail(c->sim->ctx, VTM_EMODEL, &g->mark,
+                  "algebraic loop: this reference leads back to itself through derived variables");
     for (int i = 0; i < n; i++)
         reserve(c->sim, eq, deps[i]);
 }

@@ -11,10 +11,12 @@
 #include "internal.h"
 
 #define MAX_DEPTH 64
+#define MAX_NODES 2000000 /* aliases can expand a small file exponentially */
 
-static vtm__ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *file, int depth)
+static vtm__ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *file, int depth,
+                           long *budget)
 {
-    if (!yn || depth > MAX_DEPTH)
+    if (!yn || depth > MAX_DEPTH || --*budget < 0)
         return NULL;
     vtm__ynode *n = vtm__alloc(sizeof *n);
     if (!n)
@@ -41,7 +43,7 @@ static vtm__ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *fi
         for (int i = 0; i < cnt; i++) {
             n->items[i] =
                 convert(doc, yaml_document_get_node(doc, yn->data.sequence.items.start[i]), file,
-                        depth + 1);
+                        depth + 1, budget);
             if (!n->items[i])
                 goto fail;
             n->n++;
@@ -57,8 +59,8 @@ static vtm__ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *fi
             goto fail;
         for (int i = 0; i < cnt; i++) {
             yaml_node_pair_t *p = &yn->data.mapping.pairs.start[i];
-            n->keys[i] = convert(doc, yaml_document_get_node(doc, p->key), file, depth + 1);
-            n->items[i] = convert(doc, yaml_document_get_node(doc, p->value), file, depth + 1);
+            n->keys[i] = convert(doc, yaml_document_get_node(doc, p->key), file, depth + 1, budget);
+            n->items[i] = convert(doc, yaml_document_get_node(doc, p->value), file, depth + 1, budget);
             n->n++;
             if (!n->keys[i] || !n->items[i])
                 goto fail;
@@ -100,11 +102,14 @@ vtm_status vtm__yaml_load(vtm_ctx *ctx, const char *file, const char *text, size
         vtm__mark m = {file, 1, 1};
         st = vtm__fail(ctx, VTM_EMODEL, &m, "the file holds no YAML document");
     } else {
-        *out = convert(&doc, root, file, 0);
+        long budget = MAX_NODES;
+        *out = convert(&doc, root, file, 0, &budget);
         if (!*out) {
             vtm__mark m = {file, (int)root->start_mark.line + 1, 1};
             st = vtm__fail(ctx, VTM_EMODEL, &m,
-                           "YAML nesting deeper than %d levels or out of memory", MAX_DEPTH);
+                           budget < 0 ? "YAML expands to more than %d nodes (through aliases?)"
+                                      : "YAML nested deeper than %d levels, or out of memory",
+                           budget < 0 ? MAX_NODES : MAX_DEPTH);
         }
     }
     yaml_document_delete(&doc);
