@@ -101,7 +101,8 @@ grep -q 'interrupted at t' err.txt && ok "interrupt message" || bad "interrupt: 
 [ "$(wc -l < long.csv)" -gt 10 ] && head -1 long_energy.csv | grep -q '^# partial' && ok "interrupt keeps rows and partial energy" || bad "interrupt output"
 
 # no leaks or memory errors on the error and failure paths
-if command -v valgrind > /dev/null; then
+case "${VTM_C_FLAGS:-}" in *sanitize*) sanitized=1 ;; *) sanitized=0 ;; esac
+if [ $sanitized = 0 ] && command -v valgrind > /dev/null; then
     for m in bad_type.yaml fails.yaml good.yaml; do
         valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
             "$VTM" run "$m" --out vg.csv --energy vg_energy.csv > /dev/null 2> vg.txt

@@ -4,6 +4,12 @@
 # Fails on any memory error or definite leak (UDUNITS-2 keeps "possibly lost" blocks of
 # its unit database, not ours). Skipped (passes) when valgrind is not installed.
 set -u
+case "${VTM_C_FLAGS:-}" in
+*sanitize*)
+    echo "sanitizer build: valgrind does not run under ASan; skipped"
+    echo "0 passed, 0 failed"
+    exit 0 ;;
+esac
 if ! command -v valgrind > /dev/null; then
     echo "valgrind not installed: skipped"
     echo "0 passed, 0 failed"
