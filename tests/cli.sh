@@ -42,6 +42,9 @@ r = list(csv.reader(open("set.csv")))[-1]
 want = 20 + 3000 / 40 * (1 - math.exp(-1000 / 1250))
 assert abs(float(r[1]) - want) < 1e-3, (r, want)
 P
+sed 's/interval: "100 s"/interval: "300 s"/' good.yaml > offgrid.yaml
+"$VTM" run offgrid.yaml --out offgrid.csv 2>/dev/null; expect "run off the output grid" 0 $?
+[ "$(cut -d, -f1 offgrid.csv | tr '\n' ' ')" = "time [s] 0 300 600 900 1000 " ] && ok "a row at the stop time" || bad "rows: $(cut -d, -f1 offgrid.csv | tr '\n' ' ')"
 "$VTM" check good.yaml > out.txt; expect "check" 0 $?
 "$VTM" types > types.txt; expect "types" 0 $?
 grep -q '^heat_exchanger:' types.txt && grep -q 'Gc' types.txt && ok "types lists heat_exchanger" || bad "types"

@@ -78,6 +78,7 @@ typedef struct writer {
     /* progress */
     int progress;
     double wall0, last_shown, t0, t1;
+    double last_t; /* time of the last row written */
 } writer;
 
 static double now_seconds(void)
@@ -104,6 +105,7 @@ static void show_progress(writer *w, double t, int final)
 static int write_row(void *user, double t, const double *v, int n)
 {
     writer *w = user;
+    w->last_t = t;
     if (w->f) {
         fprintf(w->f, "%.10g", t);
         for (int i = 0; i < n; i++)
@@ -188,8 +190,9 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     }
     const char *trace_path = out ? out : m->trace_file;
     const char *energy_path = energy ? energy : m->energy_file;
-    /* columns */
-    int nc = m->trace_all ? s->nvars : m->ntrace_vars;
+    /* columns; --out without a traces section traces every variable */
+    int all = m->trace_all || m->trace_interval <= 0;
+    int nc = all ? s->nvars : m->ntrace_vars;
     w.cols = vtm__alloc(sizeof *w.cols * (size_t)(nc ? nc : 1));
     int *vars = vtm__alloc(sizeof(int) * (size_t)(nc ? nc : 1));
     if (!w.cols || !vars) {
@@ -199,7 +202,7 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     w.ncols = nc;
     for (int i = 0; i < nc; i++) {
         trace_col *c = &w.cols[i];
-        const vtm__trace_var *tv = m->trace_all ? NULL : &m->trace_vars[i];
+        const vtm__trace_var *tv = all ? NULL : &m->trace_vars[i];
         c->var = tv ? vtm__var_find(s, tv->name) : i;
         c->a = 1;
         c->b = 0;
@@ -212,7 +215,7 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
         c->head = vtm__strfmt("%s [%s]", s->vars[c->var].name, unit);
         vars[i] = c->var;
     }
-    if (trace_path && m->trace_interval > 0) {
+    if (trace_path && (m->trace_interval > 0 || out)) {
         w.f = fopen(trace_path, "w");
         if (!w.f) {
             st = vtm__fail(ctx, VTM_EIO, NULL, "%s: cannot write the traces", trace_path);
@@ -228,7 +231,8 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     w.wall0 = wall0;
     w.t0 = m->start;
     w.t1 = m->stop;
-    double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start);
+    w.last_t = -INFINITY;
+    double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start) / 1000;
     s->out_interval = interval; /* used for the first step size guess */
     if ((st = vtm__solver_start(s)))
         goto done;
@@ -237,6 +241,16 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     running_sim = s;
     st = vtm_sim_run(s, m->stop);
     running_sim = NULL;
+    /* a stop time off the output grid still gets its row */
+    if (st == VTM_OK && w.f && m->stop - w.last_t > 1e-9 * fmax(1.0, fabs(m->stop))) {
+        double *v = vtm__alloc(sizeof(double) * (size_t)(nc ? nc : 1));
+        if (v) {
+            for (int i = 0; i < nc; i++)
+                v[i] = vtm_sim_var_value(s, vars[i]);
+            write_row(&w, s->t, v, nc);
+            free(v);
+        }
+    }
     show_progress(&w, s->t, w.progress && now_seconds() - wall0 >= 1.0);
     if (energy_path) {
         char keep[sizeof ctx->msg];
