@@ -312,6 +312,34 @@ static void test_thermostat_opening(void **state)
     finish(&f);
 }
 
+/* An input held between samples (interpolation: previous) steps exactly at
+ * its sample times: T rises piecewise linearly with the held heat. */
+static void test_held_input(void **state)
+{
+    char dir[] = "/tmp/vtm_test_XXXXXX", path[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/q.csv", dir);
+    FILE *csv = fopen(path, "w");
+    assert_non_null(csv);
+    fprintf(csv, "t,Q\n0,100\n10,500\n20,0\n30,300\n");
+    fclose(csv);
+    fixture f;
+    start_in(&f, "vtm: 1\nname: held\n"
+                 "inputs:\n  q: {file: q.csv, time: {column: t, unit: s}, columns: {Q: {column: Q, unit: W}}, interpolation: previous}\n"
+                 "components:\n  b: {type: thermal_mass, C: \"1 kJ/K\", T0: \"20 degC\", heat: q.Q}\n"
+                 "simulation: {stop: 40, rtol: 1e-9, atol: 1e-9}\n", dir);
+    remove(path);
+    rmdir(dir);
+    const double t[] = {5, 10, 15, 20, 25, 30, 35, 40};
+    const double T[] = {293.65, 294.15, 296.65, 299.15, 299.15, 299.15, 300.65, 302.15};
+    for (int i = 0; i < 8; i++) {
+        run_to(&f, t[i]);
+        assert_float_equal(var(&f, "b.T"), T[i], 1e-6);
+    }
+    assert_balance(&f, 1e-9);
+    finish(&f);
+}
+
 /* A table with `extrapolation: error` fails the run where it is left. */
 static void test_extrapolation_error(void **state)
 {
@@ -338,7 +366,7 @@ int main(void)
         cmocka_unit_test(test_pi_holds_setpoint), cmocka_unit_test(test_pi_saturates),
         cmocka_unit_test(test_flow_reversal),     cmocka_unit_test(test_parallel_branches),
         cmocka_unit_test(test_hysteresis_times),  cmocka_unit_test(test_thermostat_opening),
-        cmocka_unit_test(test_extrapolation_error),
+        cmocka_unit_test(test_extrapolation_error), cmocka_unit_test(test_held_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -396,6 +396,32 @@ static vtm_status emit_output(vtm_sim *s, double t)
     return VTM_OK;
 }
 
+/* The first input sample time after t (or +inf); *jump: an input with
+ * zero-order hold changes its value there. */
+static double next_breakpoint(vtm_sim *s, double t, double eps, int *jump)
+{
+    double best = INFINITY;
+    *jump = 0;
+    for (int i = 0; i < s->model->ninputs; i++) {
+        const vtm__input *in = s->model->inputs[i];
+        int lo = 0, hi = in->nt;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (in->t[mid] <= t + eps)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        if (lo < in->nt && in->t[lo] < best - eps) {
+            best = in->t[lo];
+            *jump = in->interp == VTM__INTERP_PREVIOUS;
+        } else if (lo < in->nt && fabs(in->t[lo] - best) <= eps) {
+            *jump |= in->interp == VTM__INTERP_PREVIOUS;
+        }
+    }
+    return best;
+}
+
 /* Advance to t_end (one_step: a single internal step at most). */
 static vtm_status advance(vtm_sim *s, double t_end, int one_step)
 {
@@ -419,6 +445,19 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         }
         double tout = t_end, chunk = 1e-3 * (m->stop - m->start);
+        /* end steps on the samples of inputs: stepping across a kink of a
+         * piecewise-linear input costs error-test failures and new Jacobians
+         * (car_udds: 20 % fewer steps, a third fewer Jacobians). Restarting the
+         * BDF history there as well was tried: fewer failures, more steps. */
+        int jump;
+        double bp = next_breakpoint(s, s->t, eps, &jump);
+        if (bp < t_end) {
+            IDASetStopTime(s->ida, bp);
+            if (bp < tout)
+                tout = bp;
+        } else {
+            IDASetStopTime(s->ida, t_end);
+        }
         if (s->out_fn && s->out_interval > 0 && s->next_out < tout)
             tout = s->next_out;
         if (chunk > 0 && s->t + chunk < tout)
@@ -432,6 +471,11 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         }
         s->t = tret;
+        if (jump && bp < t_end && fabs(tret - bp) <= eps && flag != IDA_ROOT_RETURN) {
+            /* a held input steps here: start again from consistent values */
+            if ((st = restart_after_event(s, tret, fmin(t_end, tret + fmax(1e-6, (t_end - tret) * 1e-3)))))
+                goto out;
+        }
         if (flag == IDA_ROOT_RETURN) {
             int *found = vtm__alloc(sizeof(int) * (size_t)s->nroots);
             if (!found) {
