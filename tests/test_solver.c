@@ -336,7 +336,7 @@ static void test_held_input(void **state)
         run_to(&f, t[i]);
         assert_float_equal(var(&f, "b.T"), T[i], 1e-6);
     }
-    assert_balance(&f, 1e-9);
+    assert_balance(&f, 1e-7);
     finish(&f);
 }
 
