@@ -551,12 +551,16 @@ static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
         v->var = k;
         v->unknown = -1;
         v->name = vtm__strfmt("%s.%s", c->def->name, c->type->vars[k].name);
+        if (!v->name)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         snprintf(v->unit, sizeof v->unit, "%s",
                  strcmp(c->type->vars[k].unit, "*") ? c->type->vars[k].unit : "1");
         c->nvars++;
     }
     s->ctx->code = VTM_OK;
     int rc = c->type->setup(c);
+    if (rc == VTM_OK && s->ctx->code != VTM_OK)
+        return s->ctx->code; /* an allocation inside a host call failed */
     if (rc != VTM_OK) {
         if (s->ctx->code == VTM_OK)
             vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s (%s): setup failed", c->def->name,
@@ -1228,6 +1232,10 @@ static vtm_index api_unknown(vtm_comp *c, const char *name, int differential)
     }
     s->cap_n = cap;
     s->uname[s->n] = vtm__strfmt("%s.%s", c->def->name, name);
+    if (!s->uname[s->n]) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
     s->udiff[s->n] = differential != 0;
     s->uowner[s->n] = c->index;
     return s->n++;
@@ -1250,6 +1258,10 @@ static vtm_index api_equation(vtm_comp *c, const char *name)
     }
     s->cap_eq = cap;
     s->ename[s->neq] = vtm__strfmt("%s.%s", c->def->name, name);
+    if (!s->ename[s->neq]) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
     s->eowner[s->neq] = c->index;
     return s->neq++;
 }
@@ -1272,13 +1284,13 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
 {
     vtm_sim *s = c->sim;
     vtm_node **nn = vtm__grow(s->nodes, &s->cap_nodes, s->nnodes + 1, sizeof *nn);
-    vtm_node *nd = vtm__alloc(sizeof *nd);
-    if (!nn || !nd) {
-        free(nd);
+    if (nn)
+        s->nodes = nn;
+    vtm_node *nd = nn ? vtm__alloc(sizeof *nd) : NULL;
+    if (!nd) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         return NULL;
     }
-    s->nodes = nn;
     nd->def = *def;
     nd->owner = c;
     nd->index = s->nnodes;
@@ -1315,6 +1327,10 @@ static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
     s->acc[s->nacc].comp = c;
     s->acc[s->nacc].kind = kind;
     s->acc[s->nacc].row = vtm__strdup(row ? row : c->def->name);
+    if (!s->acc[s->nacc].row) {
+        vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        return -1;
+    }
     return s->nacc++;
 }
 

@@ -54,7 +54,7 @@ static char *slurp(const char *path, size_t *len)
     if (!f)
         return NULL;
     size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
+    char *buf = vtm__malloc(cap);
     while (buf) {
         n += fread(buf + n, 1, cap - n - 1, f);
         if (ferror(f)) {
@@ -67,7 +67,7 @@ static char *slurp(const char *path, size_t *len)
         if (feof(f))
             break;
         if (n + 1 >= cap) {
-            char *nb = cap < ((size_t)-1) / 2 ? realloc(buf, cap * 2) : NULL;
+            char *nb = cap < ((size_t)-1) / 2 ? vtm__realloc(buf, cap * 2) : NULL;
             if (!nb) {
                 free(buf);
                 buf = NULL;
@@ -99,7 +99,7 @@ static int scratch_char(row_scratch *s, char c)
 {
     if (s->len + 1 >= s->cap) {
         size_t nc = s->cap ? s->cap * 2 : 256;
-        char *t = realloc(s->text, nc);
+        char *t = vtm__realloc(s->text, nc);
         if (!t)
             return -1;
         s->text = t;
@@ -113,7 +113,7 @@ static int scratch_field(row_scratch *s)
 {
     if (s->n >= s->cap_fields) {
         int nc = s->cap_fields ? s->cap_fields * 2 : 16;
-        size_t *t = realloc(s->start, sizeof *t * (size_t)nc);
+        size_t *t = vtm__realloc(s->start, sizeof *t * (size_t)nc);
         if (!t)
             return -1;
         s->start = t;
@@ -128,22 +128,22 @@ static int csv_push(vtm__csv *csv, int *cap, const row_scratch *s, int line)
 {
     if (csv->nrows >= *cap) {
         int nc = *cap ? *cap * 2 : 64;
-        char ***c = realloc(csv->cell, sizeof *c * (size_t)nc);
+        char ***c = vtm__realloc(csv->cell, sizeof *c * (size_t)nc);
         if (!c)
             return -1;
         csv->cell = c;
-        int *l = realloc(csv->line, sizeof *l * (size_t)nc);
+        int *l = vtm__realloc(csv->line, sizeof *l * (size_t)nc);
         if (!l)
             return -1;
         csv->line = l;
-        int *f = realloc(csv->nfields, sizeof *f * (size_t)nc);
+        int *f = vtm__realloc(csv->nfields, sizeof *f * (size_t)nc);
         if (!f)
             return -1;
         csv->nfields = f;
         *cap = nc;
     }
     size_t ptrs = sizeof(char *) * (size_t)s->n;
-    char **row = malloc(ptrs + s->len);
+    char **row = vtm__malloc(ptrs + s->len);
     if (!row)
         return -1;
     char *text = (char *)row + ptrs;

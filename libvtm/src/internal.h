@@ -56,6 +56,10 @@ vtm_status vtm__fail(vtm_ctx *ctx, vtm_status code, const vtm__mark *mark, const
 void vtm__clear_error(vtm_ctx *ctx);
 
 void *vtm__alloc(size_t n);            /* zeroed; NULL on failure */
+void *vtm__malloc(size_t n);           /* malloc, through the fault injection */
+void *vtm__realloc(void *p, size_t n); /* realloc, through the fault injection */
+/* Tests: the allocation after this many more fails, and all later ones (-1: off). */
+extern long vtm__fault_countdown;
 void *vtm__grow(void *p, int *cap, int need, size_t elem); /* NULL on failure */
 char *vtm__strdup(const char *s);
 char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);

@@ -64,14 +64,14 @@ static char *read_file(const char *path, size_t *len)
     if (!f)
         return NULL;
     size_t cap = 65536, n = 0;
-    char *buf = malloc(cap);
+    char *buf = vtm__malloc(cap);
     while (buf) {
         size_t k = fread(buf + n, 1, cap - n - 1, f);
         n += k;
         if (k == 0)
             break;
         if (cap - n < 2) {
-            char *b = realloc(buf, cap * 2);
+            char *b = vtm__realloc(buf, cap * 2);
             if (!b) {
                 free(buf);
                 buf = NULL;
@@ -98,7 +98,10 @@ static const char *intern_file(vtm_model *m, const char *path)
     if (!f)
         return NULL;
     m->files = f;
-    return m->files[m->nfiles++] = vtm__strdup(path);
+    char *copy = vtm__strdup(path);
+    if (copy)
+        m->files[m->nfiles++] = copy;
+    return copy;
 }
 
 static int keep_tree(vtm_model *m, vtm__ynode *t)
@@ -218,8 +221,8 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
             return fail_at(m, vtm__ymap_get(d, "cp"), "cp must be positive");
         int j = vtm__model_medium(m, k->str);
         if (j < 0) {
-            vtm_medium *nm = realloc(m->media, sizeof *nm * (size_t)(m->nmedia + 1));
-            vtm__mark *mk = realloc(m->media_marks, sizeof *mk * (size_t)(m->nmedia + 1));
+            vtm_medium *nm = vtm__realloc(m->media, sizeof *nm * (size_t)(m->nmedia + 1));
+            vtm__mark *mk = vtm__realloc(m->media_marks, sizeof *mk * (size_t)(m->nmedia + 1));
             if (nm)
                 m->media = nm;
             if (mk)
@@ -324,6 +327,10 @@ static vtm_status read_table_file(vtm_model *m, vtm_table *t, const vtm__ynode *
     const char *pf = intern_file(m, path);
     free(path);
     st = VTM_OK;
+    if (!pf) {
+        vtm__csv_free(&csv);
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
     t->dims = zu ? 2 : 1;
     if (csv.nrows < 2) {
         st = fail_at(m, file, "table %s: file %s has no data rows", t->name, file->str);
@@ -420,12 +427,16 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         t->name = vtm__strdup(k->str);
         t->mark = k->mark;
+        if (!t->name) {
+            vtm__table_free(t);
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        }
         /* replace an earlier table of the same name, else append */
         int j = vtm__model_table(m, k->str);
         if (j >= 0) {
             vtm__table_free(m->tables[j]);
         } else {
-            vtm_table **nt = realloc(m->tables, sizeof *nt * (size_t)(m->ntables + 1));
+            vtm_table **nt = vtm__realloc(m->tables, sizeof *nt * (size_t)(m->ntables + 1));
             if (!nt) {
                 vtm__table_free(t);
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -568,7 +579,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     if (j >= 0) {
         vtm__input_free(m->inputs[j]);
     } else {
-        vtm__input **ni = realloc(m->inputs, sizeof *ni * (size_t)(m->ninputs + 1));
+        vtm__input **ni = vtm__realloc(m->inputs, sizeof *ni * (size_t)(m->ninputs + 1));
         if (!ni) {
             free(in);
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -578,6 +589,8 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     }
     m->inputs[j] = in;
     in->name = vtm__strdup(k->str);
+    if (!in->name)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     in->mark = k->mark;
     if (ip) {
         if (ip->kind == VTM__YSCALAR && strcmp(ip->str, "linear") == 0)
@@ -599,6 +612,10 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     const char *pf = intern_file(m, path);
     free(path);
     st = VTM_OK;
+    if (!pf) {
+        st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto done;
+    }
     if (csv.nrows < 2) {
         st = fail_at(m, file, "input %s: %s has no data rows", k->str, file->str);
         goto done;
@@ -727,12 +744,14 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
             return st;
         }
         if (j < 0) {
-            vtm__compdef *nc = realloc(m->comps, sizeof *nc * (size_t)(m->ncomps + 1));
+            vtm__compdef *nc = vtm__realloc(m->comps, sizeof *nc * (size_t)(m->ncomps + 1));
             if (!nc)
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
             m->comps = nc;
+            m->comps[m->ncomps].name = vtm__strdup(k->str);
+            if (!m->comps[m->ncomps].name)
+                return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
             j = m->ncomps++;
-            m->comps[j].name = vtm__strdup(k->str);
         }
         m->comps[j].type = t;
         m->comps[j].def = (vtm__ynode *)d;
@@ -768,7 +787,8 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
             if (f->kind != VTM__YSCALAR)
                 return fail_at(m, f, "traces file must be a path");
             free(m->trace_file);
-            m->trace_file = vtm__strdup(f->str);
+            if (!(m->trace_file = vtm__strdup(f->str)))
+                return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         }
         m->trace_interval = 1.0;
         if (iv && (st = node_quantity(m, iv, "interval", "s", &m->trace_interval)))
@@ -803,6 +823,8 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
                 vtm__trace_var *tv = &m->trace_vars[m->ntrace_vars++];
                 tv->name = vtm__strdup(name->str);
                 tv->unit = unit && unit->kind == VTM__YSCALAR ? vtm__strdup(unit->str) : NULL;
+                if (!tv->name || (unit && unit->kind == VTM__YSCALAR && !tv->unit))
+                    return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
                 tv->mark = name->mark;
             }
         } else {
@@ -818,7 +840,8 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
         if (!f || f->kind != VTM__YSCALAR)
             return fail_at(m, en, "energy needs file: PATH");
         free(m->energy_file);
-        m->energy_file = vtm__strdup(f->str);
+        if (!(m->energy_file = vtm__strdup(f->str)))
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
     return VTM_OK;
 }
@@ -877,6 +900,11 @@ static vtm_status read_include(vtm_model *m, const vtm__ynode *inc, const char *
     const char *pf = intern_file(m, path);
     char *idir = dir_of(path);
     free(path);
+    if (!pf || !idir) {
+        free(idir);
+        free(text);
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
     vtm_status st = read_tree(m, pf, text, len, idir, depth + 1, 0);
     free(idir);
     free(text);
@@ -915,6 +943,8 @@ static vtm_status read_tree(vtm_model *m, const char *file, const char *text, si
         m->name = vtm__strdup(n->str);
         if ((n = vtm__ymap_get(root, "description")) && n->kind == VTM__YSCALAR)
             m->description = vtm__strdup(n->str);
+        if (!m->name || (n && n->kind == VTM__YSCALAR && !m->description))
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
     const vtm__ynode *inc = vtm__ymap_get(root, "include");
     if (inc) {
@@ -1009,7 +1039,12 @@ vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
     }
     m->path = vtm__strdup(path);
     m->dir = dir_of(path);
-    const char *pf = intern_file(m, path);
+    const char *pf = m->path && m->dir ? intern_file(m, path) : NULL;
+    if (!pf) {
+        free(text);
+        vtm_model_free(m);
+        return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
     st = model_finish(m, pf, text, len);
     free(text);
     if (st) {
@@ -1033,7 +1068,11 @@ vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *nam
         return st;
     m->path = vtm__strdup(name ? name : "<string>");
     m->dir = vtm__strdup(base_dir ? base_dir : ".");
-    const char *pf = intern_file(m, m->path);
+    const char *pf = m->path && m->dir ? intern_file(m, m->path) : NULL;
+    if (!pf) {
+        vtm_model_free(m);
+        return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
     st = model_finish(m, pf, text, strlen(text));
     if (st) {
         vtm_model_free(m);

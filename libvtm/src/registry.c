@@ -255,7 +255,7 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
         free(path);
         return st;
     }
-    vtm__plugin *np = realloc(ctx->plugins, sizeof *np * (size_t)(ctx->nplugins + 1));
+    vtm__plugin *np = vtm__realloc(ctx->plugins, sizeof *np * (size_t)(ctx->nplugins + 1));
     if (!np) {
         dlclose(h);
         free(path);

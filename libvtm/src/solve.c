@@ -382,7 +382,7 @@ static vtm_status emit_output(vtm_sim *s, double t)
 {
     if (!s->out_fn)
         return VTM_OK;
-    double vals[256] = {0}, *v = s->nout <= 256 ? vals : malloc(sizeof(double) * (size_t)s->nout);
+    double vals[256] = {0}, *v = s->nout <= 256 ? vals : vtm__malloc(sizeof(double) * (size_t)s->nout);
     if (!v)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     for (int i = 0; i < s->nout; i++)

@@ -79,7 +79,25 @@ void vtm_errpos(const vtm_ctx *ctx, const char **file, int *line, int *column)
         *column = ctx ? ctx->mark.col : 0;
 }
 
-void *vtm__alloc(size_t n) { return calloc(1, n ? n : 1); }
+/* Fault injection for the tests (after SQLite's and Lua's failing
+ * allocators): when vtm__fault_countdown reaches zero, that allocation and
+ * every later one fail, until it is set negative again. All of libvtm's own
+ * allocations go through here; libyaml's, UDUNITS-2's and SUNDIALS' do not. */
+long vtm__fault_countdown = -1;
+
+static int fault(void)
+{
+    if (vtm__fault_countdown < 0)
+        return 0;
+    if (vtm__fault_countdown == 0)
+        return 1;
+    vtm__fault_countdown--;
+    return 0;
+}
+
+void *vtm__malloc(size_t n) { return fault() ? NULL : malloc(n ? n : 1); }
+void *vtm__realloc(void *p, size_t n) { return fault() ? NULL : realloc(p, n ? n : 1); }
+void *vtm__alloc(size_t n) { return fault() ? NULL : calloc(1, n ? n : 1); }
 
 void *vtm__grow(void *p, int *cap, int need, size_t elem)
 {
@@ -88,7 +106,7 @@ void *vtm__grow(void *p, int *cap, int need, size_t elem)
     int c = *cap ? *cap : 8;
     while (c < need)
         c *= 2;
-    void *q = realloc(p, (size_t)c * elem);
+    void *q = vtm__realloc(p, (size_t)c * elem);
     if (!q)
         return NULL;
     memset((char *)q + (size_t)*cap * elem, 0, (size_t)(c - *cap) * elem);
@@ -101,7 +119,7 @@ char *vtm__strdup(const char *s)
     if (!s)
         return NULL;
     size_t n = strlen(s) + 1;
-    char *r = malloc(n);
+    char *r = vtm__malloc(n);
     if (r)
         memcpy(r, s, n);
     return r;
@@ -114,7 +132,7 @@ char *vtm__strfmt(const char *fmt, ...)
     va_copy(aq, ap);
     int n = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
-    char *r = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    char *r = n >= 0 ? vtm__malloc((size_t)n + 1) : NULL;
     if (r)
         vsnprintf(r, (size_t)n + 1, fmt, aq);
     va_end(aq);

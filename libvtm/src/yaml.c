@@ -27,7 +27,7 @@ static vtm__ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *fi
     switch (yn->type) {
     case YAML_SCALAR_NODE:
         n->kind = VTM__YSCALAR;
-        n->str = malloc(yn->data.scalar.length + 1);
+        n->str = vtm__malloc(yn->data.scalar.length + 1);
         if (!n->str)
             goto fail;
         memcpy(n->str, yn->data.scalar.value, yn->data.scalar.length);
