@@ -415,7 +415,8 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
     case VTM_PARAM_QUANTITY:
         if (n->kind != VTM__YSCALAR)
             return fail_node(s, n, NULL, "%s must be a quantity", pd->name);
-        if (vtm__quantity(s->ctx, n->str, pd->unit, &pv->q, NULL, 0, msg, sizeof msg) != 0)
+        if (vtm__quantity(s->ctx, n->str, pd->unit, &pv->q, pv->unit, sizeof pv->unit, msg,
+                          sizeof msg) != 0)
             return fail_node(s, n, NULL, "%s: %s", pd->name, msg);
         for (int i = 0; i < s->model->noverrides; i++)
             if (s->model->overrides[i].comp == c->index && s->model->overrides[i].param == pi) {
@@ -511,10 +512,14 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
             return fail_node(s, n, NULL, "%s must be a list [lo, hi]", pd->name);
         for (int i = 0; i < 2; i++) {
             double *v = i ? &pv->hi : &pv->lo;
+            char unit[64] = "1";
             if (n->items[i]->kind != VTM__YSCALAR ||
-                vtm__quantity(s->ctx, n->items[i]->str, pd->unit, v, NULL, 0, msg, sizeof msg))
+                vtm__quantity(s->ctx, n->items[i]->str, pd->unit, v, unit, sizeof unit, msg,
+                              sizeof msg))
                 return fail_node(s, n->items[i], NULL, "%s: %s", pd->name,
                                  n->items[i]->kind == VTM__YSCALAR ? msg : "not a quantity");
+            if (i == 0 || !strcmp(pv->unit, "1") || !pv->unit[0])
+                snprintf(pv->unit, sizeof pv->unit, "%s", unit);
         }
         if (!(pv->hi >= pv->lo))
             return fail_node(s, n, NULL, "%s: lo must not exceed hi", pd->name);
@@ -1719,6 +1724,11 @@ static double api_regularization(const vtm_eval *ev)
     return ev->sim->reg_scale > 1 ? ev->sim->reg_scale : 1.0;
 }
 
+static const char *api_quantity_unit(const vtm_comp *c, int p)
+{
+    return p >= 0 && p < c->nparams && c->pv[p].unit[0] ? c->pv[p].unit : "1";
+}
+
 const vtm_api vtm__host_api = {
     .abi_version = VTM_ABI_VERSION,
     .api_size = sizeof(vtm_api),
@@ -1775,4 +1785,5 @@ const vtm_api vtm__host_api = {
     .regularization = api_regularization,
     .invalid = api_invalid,
     .table_check = check_range,
+    .quantity_unit = api_quantity_unit,
 };

@@ -232,6 +232,7 @@ typedef struct vtm__pvalue {
     const vtm_signal **sigs;   /* SIGNALS */
     int nsigs;
     double lo, hi;             /* LIMITS */
+    char unit[64];             /* QUANTITY, LIMITS: SI unit as written ("*" params) */
     vtm__mark mark;            /* of the value (or of the component) */
 } vtm__pvalue;
 

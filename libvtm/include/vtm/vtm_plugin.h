@@ -322,6 +322,10 @@ typedef struct vtm_api {
     /* A table with `extrapolation: error` looked up outside its grid reports
      * the state invalid (see `invalid`); other tables pass. */
     void (*table_check)(vtm_eval *ev, const vtm_table *t, double x, double y);
+
+    /* The SI unit a QUANTITY or LIMITS parameter of unit "*" was written in
+     * ("rad/s" for "3000 rpm", "K" for "90 degC"; "1" for a plain number). */
+    const char *(*quantity_unit)(const vtm_comp *c, int param);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

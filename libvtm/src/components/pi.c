@@ -136,6 +136,12 @@ static int pattern(vtm_comp *c)
     api->reserve_signal(c, p->eq, p->measured);
     api->reserve_signal(c, p->eq, p->setpoint);
     api->var_unit(c, V_E, api->signal_unit(p->measured));
+    /* the output's unit, from the limits or y0 as written ("[0 rpm, 3000 rpm]") */
+    const char *yu = api->given(c, P_LIMITS) ? api->quantity_unit(c, P_LIMITS) : "1";
+    if (!strcmp(yu, "1"))
+        yu = api->quantity_unit(c, P_Y0);
+    api->var_unit(c, V_Y, yu);
+    api->var_unit(c, V_I, yu);
     return 0;
 }
 

@@ -52,6 +52,9 @@ static int setup(vtm_comp *c)
     if (!(s->off_below <= s->on_above))
         return api->error(c, P_OFF_BELOW, "off_below must not exceed on_above");
     api->roots(c, 1);
+    /* the output's unit as its values were written ("250 rad/s") */
+    const char *u = api->quantity_unit(c, P_ON);
+    api->var_unit(c, V_Y, strcmp(u, "1") ? u : api->quantity_unit(c, P_OFF));
     return 0;
 }
 
