@@ -78,7 +78,7 @@ typedef int vtm_index;
  * unknowns: d[k] = dv/dy[idx[k]]. Returned by signals, nodes and derived
  * variables in Jacobian evaluation. When a result would need more entries the
  * core flags a model error ("too many dependencies") at pattern time. */
-#define VTM_DUAL_MAX 12
+#define VTM_DUAL_MAX 32
 typedef struct vtm_dual {
     double v;
     int n;
