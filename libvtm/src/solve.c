@@ -103,40 +103,66 @@ static void err_fn(int code, const char *module, const char *function, char *msg
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "%s failed (%d)", what, rc_);          \
     } while (0)
 
-/* IDACalcIC, and when that fails from a state far from consistent (flows
- * at zero, where the regularised |q| q is nearly flat), a continuation:
- * solve with the zero-flow regularisation widened 10^4 times, where the laws
- * are nearly linear, then narrow it step by step back to 1, starting each
- * solve from the last. */
-static int calc_ic(vtm_sim *s, double t, double dt)
+/* Consistent initial conditions from (s->yy, s->yyp), two ways:
+ *   direct        IDACalcIC;
+ *   continuation  for a state far from consistent (flows at zero, where the
+ *                 regularised |q| q is nearly flat): solve with the zero-flow
+ *                 regularisation widened 10^4 times, where the laws are nearly
+ *                 linear, then narrow it by 10 at a time back to 1, each solve
+ *                 starting from the last.
+ * At the start (every flow zero) the continuation goes first: it costs far
+ * fewer residuals than a failing direct solve (03_fan_pi: 1100 instead of
+ * 5573); after an event, where the state is nearly consistent, the direct
+ * solve goes first. Either falls back to the other, from the same guess. */
+static void read_counters(vtm_sim *s, vtm_stats *o);
+
+static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector yp)
 {
-    int rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+    /* IDAReInit zeroes IDAS's counters: keep what they counted so far */
+    vtm_stats now;
+    read_counters(s, &now);
+    s->stats = now;
+    int rc = IDAReInit(s->ida, t, y, yp);
     if (rc >= 0)
-        return rc;
-    N_Vector y = N_VClone((N_Vector)s->yy), yp = N_VClone((N_Vector)s->yyp);
-    if (!y || !yp) {
-        if (y) N_VDestroy(y);
-        if (yp) N_VDestroy(yp);
-        return rc;
-    }
-    N_VScale(1.0, (N_Vector)s->yy, y);
-    N_VScale(1.0, (N_Vector)s->yyp, yp);
-    for (double scale = 1e4; scale >= 1; scale /= 10) {
+        rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+    if (rc >= 0)
+        rc = IDAGetConsistentIC(s->ida, y, yp);
+    return rc;
+}
+
+static int calc_ic_continuation(vtm_sim *s, double t, double dt, N_Vector y, N_Vector yp)
+{
+    int rc = 0;
+    for (double scale = 1e4; scale >= 1 && rc >= 0; scale /= 10) {
         s->reg_scale = scale;
-        if ((rc = IDAReInit(s->ida, t, y, yp)) < 0)
-            break;
-        if ((rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt)) < 0)
-            break;
-        if ((rc = IDAGetConsistentIC(s->ida, y, yp)) < 0)
-            break;
+        rc = calc_ic_direct(s, t, dt, y, yp);
     }
     s->reg_scale = 1;
+    return rc;
+}
+
+static int calc_ic(vtm_sim *s, double t, double dt)
+{
+    int rc = -1;
+    N_Vector y = N_VClone((N_Vector)s->yy), yp = N_VClone((N_Vector)s->yyp);
+    if (!y || !yp)
+        goto out;
+    for (int pass = 0; pass < 2 && rc < 0; pass++) {
+        N_VScale(1.0, (N_Vector)s->yy, y);
+        N_VScale(1.0, (N_Vector)s->yyp, yp);
+        int continuation = s->started ? pass == 1 : pass == 0;
+        rc = continuation ? calc_ic_continuation(s, t, dt, y, yp)
+                          : calc_ic_direct(s, t, dt, y, yp);
+    }
     if (rc >= 0) {
         N_VScale(1.0, y, (N_Vector)s->yy);
         N_VScale(1.0, yp, (N_Vector)s->yyp);
     }
-    N_VDestroy(y);
-    N_VDestroy(yp);
+out:
+    if (y)
+        N_VDestroy(y);
+    if (yp)
+        N_VDestroy(yp);
     return rc;
 }
 
