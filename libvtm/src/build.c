@@ -899,6 +899,12 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     s->scratchF = vtm__alloc(sizeof(double) * (size_t)s->n);
     s->stored0 = vtm__alloc(sizeof(double) * (size_t)s->ncomps);
     s->acc_scratch = vtm__alloc(sizeof(double) * (size_t)(s->nacc + 1));
+    s->acc_comps = vtm__alloc(sizeof(int) * (size_t)s->ncomps);
+    if (!s->acc_comps)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < s->ncomps; i++)
+        if (s->comps[i].accounts)
+            s->acc_comps[s->nacc_comps++] = i;
     if (!s->y0 || !s->yp0 || !s->scratchF || !s->stored0 || !s->acc_scratch)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     /* initial values: twice, so a component may read what another wrote */
@@ -971,6 +977,7 @@ void vtm__sim_destroy(vtm_sim *s)
     free(s->scratchF);
     free(s->stored0);
     free(s->acc_scratch);
+    free(s->acc_comps);
     free(s->out_vars);
     free(s);
 }
@@ -1038,10 +1045,9 @@ int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, doubl
     memset(rates, 0, sizeof(double) * (size_t)s->nacc);
     /* only the components that can reach an account: in a large loop that is
      * the pumps, sources and the elements at the boundaries */
-    for (int i = 0; i < s->ncomps; i++) {
-        ev.comp = &s->comps[i];
-        if (ev.comp->accounts)
-            ev.comp->type->residual(ev.comp, &ev);
+    for (int k = 0; k < s->nacc_comps; k++) {
+        ev.comp = &s->comps[s->acc_comps[k]];
+        ev.comp->type->residual(ev.comp, &ev);
     }
     return eval_end(s, &ev);
 }

@@ -328,6 +328,7 @@ struct vtm_sim {
     vtm_ctx *ctx;
     vtm_comp *comps;
     int ncomps;
+    int *acc_comps, nacc_comps; /* the components that can reach an account */
     vtm_node **nodes;
     int nnodes, cap_nodes;
     const vtm_branch **branches;

@@ -49,10 +49,11 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *us
     int rc = vtm__residual(s, t, NV(yy), NV(yp), F);
     if (rc != 0)
         return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
+    /* one non-finite term makes the sum non-finite: a single branch-free pass */
+    double sum = 0;
     for (int i = 0; i < s->neq; i++)
-        if (!isfinite(F[i]))
-            return 1; /* recoverable: IDAS retries with a smaller step */
-    return 0;
+        sum += F[i] * 0.0;
+    return isfinite(sum) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
 }
 
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
