@@ -78,7 +78,8 @@ typedef struct writer {
     /* progress */
     int progress;
     double wall0, last_shown, t0, t1;
-    double last_t; /* time of the last row written */
+    double last_t;     /* time of the last row written */
+    double last_flush; /* wall time of the last flush */
 } writer;
 
 static double now_seconds(void)
@@ -111,7 +112,13 @@ static int write_row(void *user, double t, const double *v, int n)
         for (int i = 0; i < n; i++)
             fprintf(w->f, ",%.10g", v[i] * w->cols[i].a + w->cols[i].b);
         fputc('\n', w->f);
-        fflush(w->f);
+        /* a failure or SIGINT closes the file properly; flushing now and then
+         * also keeps the rows if the process is killed outright */
+        double now = now_seconds();
+        if (now - w->last_flush > 0.5) {
+            fflush(w->f);
+            w->last_flush = now;
+        }
     }
     show_progress(w, t, 0);
     return 0;
