@@ -71,6 +71,15 @@ double vtm__branch_q(vtm_eval *ev, const vtm_branch *br);
  * otherwise never be seen leaving zero. */
 static inline double vtm__tie(double g, int side) { return g != 0 ? g : side * 1e-30; }
 
+/* Store a mode chosen at an event; 1 if it changed (what `event` returns). */
+static inline int vtm__set_mode(int *mode, int m)
+{
+    if (*mode == m)
+        return 0;
+    *mode = m;
+    return 1;
+}
+
 /* A temperature-dependent result: value with gradient of a signal. */
 static inline void vtm__sig(vtm_eval *ev, const vtm_signal *s, vtm_dual *d)
 {

@@ -218,10 +218,7 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     pi *p = api->data(c);
     double u = p->kp * error_value(p, ev) + api->y(ev)[p->I];
     int m = classify(p, u, dir);
-    if (m == p->mode)
-        return 0;
-    p->mode = m;
-    return 1;
+    return vtm__set_mode(&p->mode, m);
 }
 
 const vtm_type vtm__type_pi = {

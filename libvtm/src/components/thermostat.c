@@ -137,10 +137,7 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     thermostat *h = api->data(c);
     int m = classify(h, scaled(h, api->node_T(ev, h->sensor)), dir);
-    if (m == h->mode)
-        return 0;
-    h->mode = m;
-    return 1;
+    return vtm__set_mode(&h->mode, m);
 }
 
 const vtm_type vtm__type_thermostat = {

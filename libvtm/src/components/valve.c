@@ -165,10 +165,7 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     valve *v = api->data(c);
     int m = classify(v, api->value(ev, v->opening), dir);
-    if (m == v->mode)
-        return 0;
-    v->mode = m;
-    return 1;
+    return vtm__set_mode(&v->mode, m);
 }
 
 const vtm_type vtm__type_valve = {
