@@ -340,6 +340,28 @@ static void test_held_input(void **state)
     finish(&f);
 }
 
+/* A model without unknowns (tables and inputs only) runs: outputs are
+ * evaluated at their times. */
+static void test_no_state(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: stateless\n"
+              "tables:\n  q: {x: {unit: s, values: [0, 10]}, y: {unit: W, values: [100, 200]}}\n"
+              "components:\n  l: {type: lookup, table: q, x: time}\n  g: {type: gain, input: l.y, k: 2}\n"
+              "simulation: {stop: 10}\n");
+    double seen[3] = {0};
+    int idx = vtm_sim_var_index(f.sim, "g.y");
+    assert_true(idx >= 0);
+    run_to(&f, 5);
+    assert_float_equal(vtm_sim_time(f.sim), 5, 1e-12);
+    seen[0] = vtm_sim_var_value(f.sim, idx);
+    assert_float_equal(seen[0], 300, 1e-9);
+    run_to(&f, 10);
+    assert_float_equal(vtm_sim_var_value(f.sim, idx), 400, 1e-9);
+    assert_balance(&f, 1e-12);
+    finish(&f);
+}
+
 /* A table with `extrapolation: error` fails the run where it is left. */
 static void test_extrapolation_error(void **state)
 {
@@ -367,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_flow_reversal),     cmocka_unit_test(test_parallel_branches),
         cmocka_unit_test(test_hysteresis_times),  cmocka_unit_test(test_thermostat_opening),
         cmocka_unit_test(test_extrapolation_error), cmocka_unit_test(test_held_input),
+        cmocka_unit_test(test_no_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

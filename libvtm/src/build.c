@@ -682,8 +682,8 @@ static int pair_cmp(const void *a, const void *b)
 
 static vtm_status build_csc(vtm_sim *s)
 {
-    /* every unknown keeps at least its own diagonal-ish entry for KLU */
-    qsort(s->pairs, (size_t)s->npairs, sizeof *s->pairs, pair_cmp);
+    if (s->npairs > 0)
+        qsort(s->pairs, (size_t)s->npairs, sizeof *s->pairs, pair_cmp);
     int w = 0;
     for (int i = 0; i < s->npairs; i++)
         if (w == 0 || s->pairs[i].col != s->pairs[w - 1].col || s->pairs[i].row != s->pairs[w - 1].row)
@@ -877,9 +877,6 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
                          "them unevenly)",
                          s->n, s->neq);
     }
-    if (s->n == 0)
-        return vtm__fail(s->ctx, VTM_EMODEL, &m->comps[0].mark,
-                         "the model has no state: add a volume, thermal_mass or controller state");
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
         s->ctx->code = VTM_OK;

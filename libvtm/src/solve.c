@@ -27,7 +27,8 @@
 
 #include "internal.h"
 
-#define NV(v) N_VGetArrayPointer((N_Vector)(v))
+/* The array of an N_Vector; NULL for a model without unknowns (no vectors). */
+#define NV(v) ((v) ? N_VGetArrayPointer((N_Vector)(v)) : (double *)NULL)
 #define VTM__MAX_STEPS_PER_CALL 50000
 
 /* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
@@ -216,6 +217,14 @@ vtm_status vtm__solver_start(vtm_sim *s)
 {
     SUNContext sun;
     vtm_model *m = s->model;
+    if (s->n == 0) {
+        /* only tables, inputs and controllers without state: nothing to
+         * integrate, outputs are evaluated at their times */
+        s->t = m->start;
+        s->started = 1;
+        s->next_out = m->start;
+        return VTM_OK;
+    }
     if (SUNContext_Create(NULL, &sun) != 0)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
     s->sunctx = sun;
@@ -226,8 +235,8 @@ vtm_status vtm__solver_start(vtm_sim *s)
     s->id = id;
     if (!yy || !yp || !id)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-    memcpy(NV(yy), s->y0, sizeof(double) * (size_t)s->n);
-    memcpy(NV(yp), s->yp0, sizeof(double) * (size_t)s->n);
+    memcpy(N_VGetArrayPointer(yy), s->y0, sizeof(double) * (size_t)s->n);
+    memcpy(N_VGetArrayPointer(yp), s->yp0, sizeof(double) * (size_t)s->n);
     for (int i = 0; i < s->n; i++)
         NV(id)[i] = s->udiff[i] ? 1.0 : 0.0;
     s->ida = IDACreate(sun);
@@ -458,6 +467,23 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
     unsigned fpu = vtm__fpu_enter();
     vtm_status st = VTM_OK;
     double eps = 1e-9 * fmax(1.0, fabs(t_end));
+    if (!s->ida) { /* no unknowns: step from output to output */
+        while (s->t < t_end - eps || (s->out_fn && s->out_interval > 0 && s->next_out <= t_end + eps)) {
+            if (s->out_fn && s->out_interval > 0 && s->next_out <= t_end + eps) {
+                s->t = s->next_out;
+                if ((st = emit_output(s, s->t)))
+                    break;
+                long k = (long)floor((s->next_out - m->start) / s->out_interval + 0.5) + 1;
+                s->next_out = m->start + (double)k * s->out_interval;
+            } else {
+                s->t = t_end;
+            }
+            if (one_step)
+                break;
+        }
+        vtm__fpu_leave(fpu);
+        return st;
+    }
     IDASetStopTime(s->ida, t_end);
     /* the output at the start time */
     if (s->out_fn && s->out_interval > 0 && s->out_count == 0 && s->next_out <= s->t + eps) {
@@ -665,7 +691,8 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
         double tq;
         N_Vector tmp = N_VClone((N_Vector)s->yq);
         if (tmp && IDAGetQuad(s->ida, &tq, tmp) >= 0)
-            memcpy(NV(s->yq), NV(tmp), sizeof(double) * (size_t)s->nacc);
+            memcpy(N_VGetArrayPointer((N_Vector)s->yq), N_VGetArrayPointer(tmp),
+                   sizeof(double) * (size_t)s->nacc);
         if (tmp)
             N_VDestroy(tmp);
         q = NV(s->yq);
