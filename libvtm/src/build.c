@@ -145,6 +145,19 @@ static vtm_signal *signal_new(vtm_sim *s)
     return g;
 }
 
+/* "no table 'X'", with the nearest table name. */
+static vtm_status fail_no_table(vtm_sim *s, const vtm__ynode *n)
+{
+    const char *names[512];
+    int nt = 0;
+    for (int i = 0; i < s->model->ntables && nt < 512; i++)
+        names[nt++] = s->model->tables[i]->name;
+    const char *name = n->kind == VTM__YSCALAR ? n->str : "?";
+    const char *near = n->kind == VTM__YSCALAR ? vtm__nearest(name, names, nt) : NULL;
+    return fail_node(s, n, NULL, "no table '%s'%s%s%s", name, near ? " (did you mean '" : "",
+                     near ? near : "", near ? "'?)" : "");
+}
+
 /* A reference is written "name.var..." with identifier characters and dots. */
 static int looks_like_reference(const char *str)
 {
@@ -186,15 +199,8 @@ static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd
             return fail_node(s, n, NULL, "%s: a lookup is {lookup: TABLE, x: ..., y: ...}",
                              pd->name);
         int ti = vtm__model_table(s->model, tn->str);
-        if (ti < 0) {
-            const char *names[512];
-            int nt = 0;
-            for (int i = 0; i < s->model->ntables && nt < 512; i++)
-                names[nt++] = s->model->tables[i]->name;
-            const char *near = vtm__nearest(tn->str, names, nt);
-            return fail_node(s, tn, NULL, "no table '%s'%s%s%s", tn->str,
-                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
-        }
+        if (ti < 0)
+            return fail_no_table(s, tn);
         g->kind = VTM__SIG_LOOKUP;
         g->table = s->model->tables[ti];
         snprintf(g->unit, sizeof g->unit, "%s", g->table->unit);
@@ -455,15 +461,8 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
     }
     case VTM_PARAM_TABLE: {
         int ti = n->kind == VTM__YSCALAR ? vtm__model_table(s->model, n->str) : -1;
-        if (ti < 0) {
-            const char *names[512];
-            int nt = 0;
-            for (int i = 0; i < s->model->ntables && nt < 512; i++)
-                names[nt++] = s->model->tables[i]->name;
-            const char *near = n->kind == VTM__YSCALAR ? vtm__nearest(n->str, names, nt) : NULL;
-            return fail_node(s, n, NULL, "no table '%s'%s%s%s", n->kind == VTM__YSCALAR ? n->str : "?",
-                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
-        }
+        if (ti < 0)
+            return fail_no_table(s, n);
         pv->table = s->model->tables[ti];
         break;
     }

@@ -397,8 +397,10 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
 
 /* ---- stepping ---------------------------------------------------------------- */
 
-static vtm_status restart_after_event(vtm_sim *s, double t, double tnext)
+/* Restart the integrator at t, on the way to t_end. */
+static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
 {
+    double tnext = fmin(t_end, t + fmax(1e-6, (t_end - t) * 1e-3)); /* IDACalcIC's step scale */
     vtm_stats now;
     read_counters(s, &now);
     s->stats = now;
@@ -526,7 +528,7 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         s->t = tret;
         if (jump && bp < t_end && fabs(tret - bp) <= eps && flag != IDA_ROOT_RETURN) {
             /* a held input steps here: start again from consistent values */
-            if ((st = restart_after_event(s, tret, fmin(t_end, tret + fmax(1e-6, (t_end - tret) * 1e-3)))))
+            if ((st = restart_after_event(s, tret, t_end)))
                 goto out;
         }
         if (flag == IDA_ROOT_RETURN) {
@@ -539,7 +541,7 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             int changed = vtm__events(s, tret, NV(s->yy), NV(s->yyp), found);
             free(found);
             s->stats.events++;
-            if (changed && (st = restart_after_event(s, tret, fmin(t_end, tret + fmax(1e-6, (t_end - tret) * 1e-3)))))
+            if (changed && (st = restart_after_event(s, tret, t_end)))
                 goto out;
         }
         if (s->out_fn && s->out_interval > 0 && s->t >= s->next_out - eps) {
@@ -671,12 +673,18 @@ static const char *kind_name(vtm_energy_kind k)
 }
 
 /* Rows: accounts, stored per component, balance. Arrays owned by the caller. */
+/* Accounts, one stored row per component that stores energy, the balance. */
+static int energy_row_count(const vtm_sim *s)
+{
+    int n = s->nacc + 1;
+    for (int i = 0; i < s->ncomps; i++)
+        n += s->comps[i].type->stored != NULL;
+    return n;
+}
+
 int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double **joules)
 {
-    int nst = 0;
-    for (int i = 0; i < s->ncomps; i++)
-        nst += s->comps[i].type->stored != NULL;
-    int n = s->nacc + nst + 1;
+    int n = energy_row_count(s);
     *comp = vtm__alloc(sizeof **comp * (size_t)n);
     *kind = vtm__alloc(sizeof **kind * (size_t)n);
     *joules = vtm__alloc(sizeof **joules * (size_t)n);
@@ -725,15 +733,7 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
     return r;
 }
 
-int vtm_sim_energy_count(vtm_sim *s)
-{
-    if (!s)
-        return 0;
-    int nst = 0;
-    for (int i = 0; i < s->ncomps; i++)
-        nst += s->comps[i].type->stored != NULL;
-    return s->nacc + nst + 1;
-}
+int vtm_sim_energy_count(vtm_sim *s) { return s ? energy_row_count(s) : 0; }
 
 void vtm_sim_energy_row(vtm_sim *s, int i, const char **comp, const char **kind, double *joules)
 {

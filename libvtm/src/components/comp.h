@@ -62,8 +62,9 @@ void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
 /* The upwind node's state for flow m. */
 const vtm_node *vtm__upwind(const vtm_branch *br, double m);
-/* Volume flow m / rho_upwind. */
-double vtm__branch_q(vtm_eval *ev, const vtm_branch *br);
+/* Density of the branch's fluid in node n [kg/m^3]: rho for a liquid, p/(R T)
+ * for an ideal gas. */
+double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n);
 
 /* A root function exactly at zero, reported on the side of the current mode:
  * IDAS ignores a function that is zero where it (re)starts, so a tie at t0

@@ -75,23 +75,17 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
 
 const vtm_node *vtm__upwind(const vtm_branch *br, double m) { return m >= 0 ? br->a : br->b; }
 
-static double node_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
+double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
 {
     if (br->medium->kind == VTM_LIQUID)
         return br->medium->rho;
     return api->node_p(ev, n) / (br->medium->R * api->node_T(ev, n));
 }
 
-double vtm__branch_q(vtm_eval *ev, const vtm_branch *br)
-{
-    double m = api->branch_m(ev, br);
-    return m / node_rho(ev, br, vtm__upwind(br, m));
-}
-
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
     double m = api->branch_m(ev, br), dm, dr;
-    double rho = node_rho(ev, br, vtm__upwind(br, m));
+    double rho = vtm__branch_rho(ev, br, vtm__upwind(br, m));
     double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) - vtm__law_dp(law, m, rho, api->regularization(ev), &dm, &dr);
     api->res_add(ev, br->eq, F);
     api->branch_residual(ev, br, 0);

@@ -125,10 +125,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     machine *p = api->data(c);
     double m = api->branch_m(ev, &p->br), dw, dm, dr;
     double w = api->value(ev, p->speed);
-    const vtm_node *up = vtm__upwind(&p->br, m);
-    double rho = p->br.medium->kind == VTM_LIQUID
-                     ? p->br.medium->rho
-                     : api->node_p(ev, up) / (p->br.medium->R * api->node_T(ev, up));
+    double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
     api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, api->regularization(ev), &dw, &dm, &dr));
     double P = rise * m / (rho * p->eff);
