@@ -39,6 +39,10 @@ if(EXISTS "${VTM_SUNDIALS_ROOT}/.built-6.4.1")
 endif()
 
 set(VTM_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_FULL_LIBDIR}/vtm/plugins")
+# The library finds its plugins relative to itself (dladdr), so an installed tree can be
+# moved or installed with `cmake --install --prefix`: these are the relative ways there.
+file(RELATIVE_PATH VTM_PLUGIN_REL_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}" "${VTM_PLUGIN_INSTALL_DIR}")
+file(RELATIVE_PATH VTM_PLUGIN_REL_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}" "${VTM_PLUGIN_INSTALL_DIR}")
 set(VTM_SUNDIALS_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/vtm/sundials")   # relative to prefix
 
 # ---------------------------------------------------------------------------------------
@@ -59,7 +63,9 @@ if(VTM_LIB_SOURCES)
         C_VISIBILITY_PRESET hidden)
     target_compile_definitions(vtm_objects PRIVATE
         VTM_BUILDING
-        VTM_PLUGIN_INSTALL_DIR="${VTM_PLUGIN_INSTALL_DIR}")
+        VTM_PLUGIN_INSTALL_DIR="${VTM_PLUGIN_INSTALL_DIR}"
+        VTM_PLUGIN_REL_LIBDIR="${VTM_PLUGIN_REL_LIBDIR}"
+        VTM_PLUGIN_REL_BINDIR="${VTM_PLUGIN_REL_BINDIR}")
     target_include_directories(vtm_objects
         PUBLIC  "${CMAKE_SOURCE_DIR}/libvtm/include"
         PRIVATE "${CMAKE_SOURCE_DIR}/libvtm/src")

@@ -2,13 +2,15 @@
  * vtm -- the command-line front of libvtm.
  *
  *   vtm run FILE [--out F] [--energy F] [--plugin P]... [--set C.P=VALUE]... [--quiet]
- *   vtm check FILE [--plugin P]...
+ *   vtm check FILE [--plugin P]... [--jacobian[=RTOL]]
  *   vtm types [--markdown] [TYPE...] [--plugin P]...
  *
  * Exit status: 0 success; 2 the model cannot be built (FILE:LINE:COLUMN:
  * error: ... on stderr); 3 the solver failed or the run was interrupted
  * (the message names the time and the component; rows already computed are
- * kept and the energy file is marked partial); 1 bad command line.
+ * kept and the energy file is marked partial); 1 bad command line; 6 `vtm
+ * check --jacobian` found analytic Jacobian entries that disagree with
+ * finite differences.
  */
 #include <math.h>
 #include <signal.h>
@@ -24,7 +26,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: vtm run FILE [--out F] [--energy F] [--plugin P]... [--set COMP.PARAM=VALUE]... "
             "[--quiet]\n"
-            "       vtm check FILE [--plugin P]...\n"
+            "       vtm check FILE [--plugin P]... [--jacobian[=RTOL]]\n"
             "       vtm types [--markdown] [TYPE...] [--plugin P]...\n"
             "       vtm --version\n"
             "Values given with --set are SI numbers or quantities with a unit (\"250 rpm\").\n");
@@ -55,6 +57,7 @@ typedef struct options {
     int quiet, markdown;
     const char *types[64];
     int ntypes;
+    const char *jacobian; /* --jacobian[=RTOL]: "" or the tolerance */
 } options;
 
 static int parse_args(int argc, char **argv, int first, options *o, int want_file)
@@ -81,6 +84,8 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
             o->quiet = 1;
         } else if (!strcmp(a, "--markdown")) {
             o->markdown = 1;
+        } else if (!strncmp(a, "--jacobian", 10) && (!a[10] || a[10] == '=')) {
+            o->jacobian = a[10] ? a + 11 : "";
         } else if (a[0] == '-' && a[1]) {
             fprintf(stderr, "vtm: unknown option %s\n", a);
             return -1;
@@ -163,12 +168,34 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     return exit_code(st);
 }
 
+/* vtm check --jacobian[=RTOL]: every component's analytic Jacobian against
+ * finite differences (vtm_model_check_jacobian); exit 6 when entries disagree. */
+#define VTM_JACOBIAN_RTOL 1e-4
+static int check_jacobian(vtm_ctx *ctx, vtm_model *m, const char *arg)
+{
+    char *end = NULL;
+    double rtol = *arg ? strtod(arg, &end) : VTM_JACOBIAN_RTOL;
+    if (*arg && (*end || !(rtol > 0) || !(rtol < 1))) {
+        fprintf(stderr, "vtm: --jacobian=RTOL takes a tolerance between 0 and 1, not %s\n", arg);
+        return 1;
+    }
+    int bad = 0;
+    vtm_status st = vtm_model_check_jacobian(m, rtol, stdout, &bad);
+    if (st) {
+        fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+        return exit_code(st);
+    }
+    return bad ? 6 : 0;
+}
+
 static int cmd_check(vtm_ctx *ctx, const options *o)
 {
     vtm_model *m = NULL;
     int rc = load_plugins(ctx, o);
     if (!rc)
         rc = load_model(ctx, o, &m);
+    if (!rc && o->jacobian)
+        rc = check_jacobian(ctx, m, o->jacobian);
     if (!rc)
         printf("%s: ok\n", o->file);
     vtm_model_free(m);

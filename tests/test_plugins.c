@@ -3,7 +3,10 @@
  * finite differences and a closed-form steady flow), the search path, and
  * fixtures that misbehave on purpose: a wrong ABI, no ABI, a half-bad
  * registration that must be undone, a failing entry point, a registration
- * after the entry point returned.
+ * after the entry point returned; a plugin that misuses the host table
+ * (tests/fixtures/misbehave.c: out-of-range indices, a NaN term, an
+ * unreserved or wrong Jacobian entry), caught at load (`vtm check`) or named
+ * when a run meets it; a truncated copy of a real plugin.
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -13,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "jaccheck.h"
@@ -146,13 +150,176 @@ static void test_not_found(void **state)
     vtm_ctx_free(ctx);
 }
 
+
+/* A model with the misbehaving heater on node a (and b), in `mode` from `after` s on. */
+static vtm_status load_misbehave(vtm_ctx *ctx, const char *mode, double after, int conductor,
+                                 vtm_model **m)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: mis\nplugins: [\"%s\"]\ncomponents:\n"
+             "  a: {type: thermal_mass, C: \"1000 J/K\", T0: \"350 K\"}\n"
+             "  b: {type: thermal_mass, C: \"1000 J/K\", T0: \"320 K\"}\n"
+             "%s"
+             "  hot: {type: fixture_heater, at: a, other: b, mode: %s, after: %g}\n"
+             "simulation: {stop: 10}\n",
+             fixture("misbehave"), conductor ? "  ab: {type: conductor, a: a, b: b, G: 5}\n" : "",
+             mode, after);
+    return vtm_model_load_string(ctx, text, "mis.yaml", ".", m);
+}
+
+static void expect_words(vtm_ctx *ctx, const char *w1, const char *w2)
+{
+    const char *msg = vtm_errmsg(ctx);
+    if (!strstr(msg, w1) || !strstr(msg, w2))
+        fail_msg("expected '%s' and '%s' in: %s", w1, w2, msg);
+}
+
+/* From the start: loading (vtm check) refuses the model at the heater's line,
+ * naming it, its type and plugin, and the host call. */
+static void test_misuse_at_load(void **state)
+{
+    static const char *const cases[][2] = {
+        {"res_index", "res_add: equation index 1000000 is out of range"},
+        {"jac_index", "jac_add: unknown index 1000000 is out of range"},
+        {"reserve_index", "reserve: unknown index 999999 is out of range"},
+        {"param_index", "quantity: parameter index 99 is out of range"},
+        {"var_index", "var_unknown: variable index 7 is out of range"},
+        {"nan", "its term of equation a.energy is not finite"},
+        {"unreserved", "d(a.energy)/d(b.T) is not in the Jacobian pattern"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        vtm_status st = load_misbehave(ctx, cases[k][0], 0, 0, &m);
+        if (st != VTM_EPLUGIN && st != VTM_EMODEL)
+            fail_msg("%s: status %d: %s", cases[k][0], st, vtm_errmsg(ctx));
+        expect_words(ctx, "hot (fixture_heater from plugin ", cases[k][1]);
+        expect_words(ctx, "misbehave.so", "mis.yaml:7:3: error:");
+        assert_null(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
+/* From t = 2 s: the run stops there with a solver failure naming the heater,
+ * not whichever component had the largest error. */
+static void test_misuse_at_run(void **state)
+{
+    static const char *const cases[][2] = {
+        {"res_index", "res_add: equation index 1000000 is out of range"},
+        {"jac_index", "jac_add: unknown index 1000000 is out of range"},
+        {"nan", "its term of equation a.energy is nan"},
+        {"unreserved", "d(a.energy)/d(b.T) is not in the Jacobian pattern"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        vtm_sim *s = NULL;
+        assert_int_equal(load_misbehave(ctx, cases[k][0], 2, 0, &m), VTM_OK);
+        assert_int_equal(vtm_sim_new(m, &s), VTM_OK);
+        vtm_status st = vtm_sim_run(s, 10);
+        if (st != VTM_ESOLVER)
+            fail_msg("%s: status %d: %s", cases[k][0], st, vtm_errmsg(ctx));
+        expect_words(ctx, "in component hot (fixture_heater from plugin ", cases[k][1]);
+        /* it stopped where the misuse began */
+        assert_true(vtm_sim_time(s) <= 2.0 + 1e-9);
+        assert_true(vtm_sim_time(s) > 0.5);
+        vtm_sim_free(s);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
+/* The Jacobian check names the heater's wrong entry (analytic 2 G = 20 W/K
+ * against 10 W/K) at every state, and passes the correct heater and the
+ * conductor beside it. */
+static void test_check_jacobian(void **state)
+{
+    for (int wrong = 0; wrong < 2; wrong++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        assert_int_equal(load_misbehave(ctx, wrong ? "wrong_jac" : "ok", 0, 1, &m), VTM_OK);
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&buf, &len);
+        int bad = -1;
+        assert_int_equal(vtm_model_check_jacobian(m, 1e-4, f, &bad), VTM_OK);
+        fclose(f);
+        if (wrong) {
+            assert_int_equal(bad, 6); /* one entry at each of the six states */
+            assert_non_null(strstr(buf, "hot (fixture_heater from plugin "));
+            assert_non_null(strstr(buf, "d(a.energy)/d(a.T): analytic 20, finite difference 10"));
+            assert_null(strstr(buf, "ab (conductor)"));
+        } else {
+            if (bad != 0)
+                fail_msg("%s", buf);
+        }
+        free(buf);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
+/* A truncated copy of a real plugin (dlopen would map past its end and
+ * fault) is refused before dlopen; so is a file that is not ELF. */
+static void test_truncated(void **state)
+{
+    const char *dir = getenv("VTM_PLUGIN_PATH");
+    assert_non_null(dir);
+    char src[1024], cmd[4096];
+    snprintf(src, sizeof src, "%s/ram_air.so", dir);
+    char tmpl[] = "/tmp/vtm-trunc-XXXXXX";
+    assert_non_null(mkdtemp(tmpl));
+    static const char *const sizes[] = {"64", "1000", "4096", "-c 9000"};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        char dst[1200];
+        snprintf(dst, sizeof dst, "%s/cut%zu.so", tmpl, k);
+        /* the last one: all but the last 9000 bytes */
+        if (k == 3)
+            snprintf(cmd, sizeof cmd, "head -c -9000 '%s' > '%s'", src, dst);
+        else
+            snprintf(cmd, sizeof cmd, "head -c %s '%s' > '%s'", sizes[k], src, dst);
+        assert_int_equal(system(cmd), 0);
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_status st = vtm_plugin_load(ctx, dst);
+        if (st != VTM_EPLUGIN || !strstr(vtm_errmsg(ctx), "truncated"))
+            fail_msg("%s: status %d: %s", dst, st, vtm_errmsg(ctx));
+        vtm_ctx_free(ctx);
+        unlink(dst);
+    }
+    char txt[1200];
+    snprintf(txt, sizeof txt, "%s/text.so", tmpl);
+    FILE *f = fopen(txt, "w");
+    assert_non_null(f);
+    fputs("not a shared object\n", f);
+    fclose(f);
+    vtm_ctx *ctx = vtm_ctx_new();
+    assert_int_equal(vtm_plugin_load(ctx, txt), VTM_EPLUGIN);
+    assert_non_null(strstr(vtm_errmsg(ctx), "not an ELF shared object"));
+    vtm_ctx_free(ctx);
+    unlink(txt);
+    rmdir(tmpl);
+}
+
+/* A type that is not built in is found in the plugin folders. */
+static void test_type_search(void **state)
+{
+    char *p = vtm__plugin_with_type("ram_air", NULL);
+    assert_non_null(p);
+    assert_non_null(strstr(p, "ram_air.so"));
+    free(p);
+    assert_null(vtm__plugin_with_type("no_such_type", NULL));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ram_air_steady),   cmocka_unit_test(test_bad_abi),
         cmocka_unit_test(test_no_abi),           cmocka_unit_test(test_init_fails),
         cmocka_unit_test(test_half_bad_is_undone), cmocka_unit_test(test_late_registration),
-        cmocka_unit_test(test_not_found),
+        cmocka_unit_test(test_not_found),        cmocka_unit_test(test_misuse_at_load),
+        cmocka_unit_test(test_misuse_at_run),    cmocka_unit_test(test_check_jacobian),
+        cmocka_unit_test(test_truncated),        cmocka_unit_test(test_type_search),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -918,10 +918,9 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
                                     : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
                                                 "%s: cannot set initial values", c->def->name);
         }
-    /* an algebraic loop among derived variables shows on a trial evaluation */
-    if (vtm__residual(s, m->start, s->y0, s->yp0, s->scratchF) < 0)
-        return s->ctx->code;
-    return VTM_OK;
+    /* an algebraic loop among derived variables, a misuse of the host table
+     * or a non-finite term shows on a trial evaluation */
+    return vtm__trial_eval(s, m->start, s->y0, s->yp0);
 }
 
 void vtm__sim_destroy(vtm_sim *s)
@@ -989,47 +988,113 @@ void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const
     ev->t = t;
     ev->y = y;
     ev->yp = yp;
+    ev->nf_eq = -1;
     ev->stamp = ++s->stamp;
     if (s->stamp == 0)
         ev->stamp = ++s->stamp;
 }
 
+/* A misuse found during an evaluation names the component that made it. While
+ * building (vtm check) it is a model error at the component; during a run the
+ * run fails (the solver's failure message quotes it, with the time). */
 static int eval_end(vtm_sim *s, vtm_eval *ev)
 {
     if (!ev->bad)
         return 0;
-    vtm__fail(s->ctx, VTM_EMODEL, ev->comp ? &ev->comp->def->mark : NULL, "%s", ev->bad_msg);
+    vtm_comp *c = ev->bad_comp;
+    if (s->ida) {
+        snprintf(s->invalid_msg, sizeof s->invalid_msg, "%s (%s): %.300s", c ? c->def->name : "?",
+                 c ? vtm__type_origin(s->ctx, c->type) : "?", ev->bad_msg);
+        s->invalid_t = ev->t;
+        vtm__fail(s->ctx, VTM_ESOLVER, NULL, "at t = %.6g s: %s", ev->t, s->invalid_msg);
+    } else if (c) {
+        vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s (%s): %s", c->def->name,
+                  vtm__type_origin(s->ctx, c->type), ev->bad_msg);
+    } else {
+        vtm__fail(s->ctx, VTM_EMODEL, NULL, "%s", ev->bad_msg);
+    }
     return -1;
 }
 
+/* The residual's first non-finite term, named by the component that added it
+ * (not the equation's owner: a heat flow lands in a node's equation). */
+static int residual_end(vtm_sim *s, vtm_eval *ev)
+{
+    s->nf_comp = ev->nf_comp ? ev->nf_comp->index : -1;
+    s->nf_eq = ev->nf_eq;
+    if (!ev->nf_comp)
+        return 0;
+    snprintf(s->invalid_msg, sizeof s->invalid_msg, "%s (%s): its term of equation %s is %g",
+             ev->nf_comp->def->name, vtm__type_origin(s->ctx, ev->nf_comp->type),
+             ev->nf_eq >= 0 ? s->ename[ev->nf_eq] : "?", ev->nf_value);
+    s->invalid_t = ev->t;
+    return 1;
+}
+
 int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F)
+{
+    return vtm__residual_of(s, -1, t, y, yp, F);
+}
+
+int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double *F)
 {
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     ev.F = F;
     memset(F, 0, sizeof(double) * (size_t)s->neq);
-    for (int i = 0; i < s->ncomps; i++) {
+    for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
         ev.comp = &s->comps[i];
         ev.comp->type->residual(ev.comp, &ev);
     }
     if (eval_end(s, &ev))
         return -1;
+    if (residual_end(s, &ev))
+        return 1;
     return ev.invalid ? 1 : 0;
 }
 
 int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj, double *J)
+{
+    return vtm__jacobian_of(s, -1, t, y, yp, cj, J);
+}
+
+int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double cj,
+                     double *J)
 {
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
     ev.J = J;
     ev.cj = cj;
     memset(J, 0, sizeof(double) * (size_t)s->nnz);
-    for (int i = 0; i < s->ncomps; i++) {
+    for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
         ev.comp = &s->comps[i];
         if (ev.comp->type->jacobian)
             ev.comp->type->jacobian(ev.comp, &ev);
     }
     return eval_end(s, &ev);
+}
+
+vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *yp)
+{
+    if (vtm__residual(s, t, y, yp, s->scratchF) < 0)
+        return s->ctx->code;
+    if (s->nf_comp >= 0) {
+        vtm_comp *c = &s->comps[s->nf_comp];
+        return vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                         "%s (%s): at the initial values its term of equation %s is not finite",
+                         c->def->name, vtm__type_origin(s->ctx, c->type),
+                         s->nf_eq >= 0 ? s->ename[s->nf_eq] : "?");
+    }
+    double *J = vtm__malloc(sizeof(double) * (size_t)(s->nnz + 1));
+    if (!J)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    int rc = vtm__jacobian(s, t, y, yp, 1.0, J);
+    free(J);
+    if (rc)
+        return s->ctx->code;
+    if (s->nacc > 0 && vtm__accounts(s, t, y, yp, s->acc_scratch))
+        return s->ctx->code;
+    return VTM_OK;
 }
 
 int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, double *rates)
@@ -1108,6 +1173,21 @@ int vtm__var_find(const vtm_sim *s, const char *name)
     return -1;
 }
 
+/* A misuse of the host table during an evaluation: the first one is kept,
+ * with the component that made it, and the evaluation fails (eval_end). */
+static void ev_misuse(vtm_eval *ev, vtm_comp *c, const char *fmt, ...) VTM__FMT(3, 4);
+static void ev_misuse(vtm_eval *ev, vtm_comp *c, const char *fmt, ...)
+{
+    if (ev->bad)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ev->bad_msg, sizeof ev->bad_msg, fmt, ap);
+    va_end(ap);
+    ev->bad = 1;
+    ev->bad_comp = c;
+}
+
 /* Derived variables are evaluated once per evaluation point and cached. */
 static const vtm_dual *derived(vtm_eval *ev, int vi)
 {
@@ -1116,10 +1196,7 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
     if (v->stamp == ev->stamp)
         return &v->val;
     if (v->busy) {
-        if (!ev->bad)
-            snprintf(ev->bad_msg, sizeof ev->bad_msg,
-                     "algebraic loop: %s depends on itself through references", v->name);
-        ev->bad = 1;
+        ev_misuse(ev, v->comp, "algebraic loop: %s depends on itself through references", v->name);
         vtm_dual_const(&v->val, 0);
         return &v->val;
     }
@@ -1131,12 +1208,12 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
     else
         vtm_dual_const(&v->val, 0);
     if (v->val.n > VTM_DUAL_MAX) {
-        if (!ev->bad)
-            snprintf(ev->bad_msg, sizeof ev->bad_msg,
-                     "%s depends on more than %d unknowns; split it with a lag or gain", v->name,
-                     VTM_DUAL_MAX);
-        ev->bad = 1;
+        ev_misuse(ev, v->comp, "%s depends on more than %d unknowns; split it with a lag or gain",
+                  v->name, VTM_DUAL_MAX);
         v->val.n = VTM_DUAL_MAX;
+    } else if (v->val.n < 0) {
+        ev_misuse(ev, v->comp, "derive of %s gave a gradient with %d entries", v->name, v->val.n);
+        v->val.n = 0;
     }
     ev->comp = save;
     v->busy = 0;
@@ -1165,16 +1242,102 @@ double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double
 
 int vtm__register_type(vtm_registry *reg, const vtm_type *t);
 
+/* Every entry that takes an index from a component checks it. Outside an
+ * evaluation (setup, pattern) a misuse is a model error at the component,
+ * naming it and its type (and plugin); the setup or pattern then fails. In an
+ * evaluation it fails the evaluation (ev_misuse). An index of -1 means "none"
+ * where the table says so (an equation or unknown a node does not have). */
+static void misuse(const vtm_comp *cc, const char *fmt, ...) VTM__FMT(2, 3);
+static void misuse(const vtm_comp *cc, const char *fmt, ...)
+{
+    vtm_comp *c = (vtm_comp *)cc;
+    if (!c || c->sim->ctx->code != VTM_OK)
+        return;
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    vtm__fail(c->sim->ctx, VTM_EPLUGIN, &c->def->mark, "%s (%s): %s", c->def->name,
+              vtm__type_origin(c->sim->ctx, c->type), buf);
+}
+
+/* A parameter index of the component's type. */
+static int param_ok(const vtm_comp *c, int p, const char *fn)
+{
+    if (p >= 0 && p < c->nparams)
+        return 1;
+    misuse(c, "%s: parameter index %d is out of range (the type has %d)", fn, p, c->nparams);
+    return 0;
+}
+
+static int eq_ok(vtm_eval *ev, vtm_index eq, const char *fn)
+{
+    if (eq >= -1 && eq < ev->sim->neq)
+        return eq >= 0;
+    ev_misuse(ev, ev->comp, "%s: equation index %d is out of range (the model has %d)", fn, eq,
+              ev->sim->neq);
+    return 0;
+}
+
+static int unknown_ok(vtm_eval *ev, vtm_index u, const char *fn)
+{
+    if (u >= -1 && u < ev->sim->n)
+        return u >= 0;
+    ev_misuse(ev, ev->comp, "%s: unknown index %d is out of range (the model has %d)", fn, u,
+              ev->sim->n);
+    return 0;
+}
+
+static int dual_ok(vtm_eval *ev, const vtm_dual *g, const char *fn)
+{
+    if (!g) {
+        ev_misuse(ev, ev->comp, "%s: no gradient (NULL)", fn);
+        return 0;
+    }
+    if (g->n < 0 || g->n > VTM_DUAL_MAX) {
+        ev_misuse(ev, ev->comp, "%s: a gradient with %d entries (0 to %d)", fn, g->n, VTM_DUAL_MAX);
+        return 0;
+    }
+    return 1;
+}
+
+static int node_ok(vtm_eval *ev, const vtm_node *n, const char *fn)
+{
+    if (n)
+        return 1;
+    ev_misuse(ev, ev->comp, "%s: no node (NULL)", fn);
+    return 0;
+}
+
+/* A non-finite term of the residual: the first one, with who added it. */
+static void nonfinite(vtm_eval *ev, vtm_index eq, double v)
+{
+    if (!ev->nf_comp && ev->mode == VTM__EV_RESIDUAL) {
+        ev->nf_comp = ev->comp;
+        ev->nf_eq = eq;
+        ev->nf_value = v;
+    }
+}
+
 static const char *api_name(const vtm_comp *c) { return c->def->name; }
 static void *api_data(vtm_comp *c) { return c->data; }
-static int api_given(const vtm_comp *c, int p) { return p >= 0 && p < c->nparams && c->pv[p].given; }
-static double api_quantity(const vtm_comp *c, int p) { return c->pv[p].q; }
-static const vtm_signal *api_signal(const vtm_comp *c, int p) { return c->pv[p].sig; }
+static int api_given(const vtm_comp *c, int p) { return param_ok(c, p, "given") && c->pv[p].given; }
+static double api_quantity(const vtm_comp *c, int p)
+{
+    return param_ok(c, p, "quantity") ? c->pv[p].q : 0;
+}
+static const vtm_signal *api_signal(const vtm_comp *c, int p)
+{
+    return param_ok(c, p, "signal") ? c->pv[p].sig : NULL;
+}
 
 static vtm_node *api_node(const vtm_comp *cc, int p)
 {
     vtm_comp *c = (vtm_comp *)cc;
     vtm_sim *s = c->sim;
+    if (!param_ok(c, p, "node"))
+        return NULL;
     if (c->pv[p].node)
         return c->pv[p].node;
     const vtm__ynode *n = def_get(c->def, c->type->params[p].name, NULL);
@@ -1189,20 +1352,31 @@ static vtm_node *api_node(const vtm_comp *cc, int p)
     return nd;
 }
 
-static const vtm_medium *api_medium(const vtm_comp *c, int p) { return c->pv[p].medium; }
-static const vtm_table *api_table(const vtm_comp *c, int p) { return c->pv[p].table; }
-static int api_flag(const vtm_comp *c, int p) { return c->pv[p].flag; }
+static const vtm_medium *api_medium(const vtm_comp *c, int p)
+{
+    return param_ok(c, p, "medium") ? c->pv[p].medium : NULL;
+}
+static const vtm_table *api_table(const vtm_comp *c, int p)
+{
+    return param_ok(c, p, "table") ? c->pv[p].table : NULL;
+}
+static int api_flag(const vtm_comp *c, int p) { return param_ok(c, p, "flag") ? c->pv[p].flag : 0; }
 
 static int api_signals(const vtm_comp *c, int p, const vtm_signal *const **list)
 {
+    if (!param_ok(c, p, "signals")) {
+        *list = NULL;
+        return 0;
+    }
     *list = c->pv[p].sigs;
     return c->pv[p].nsigs;
 }
 
 static void api_limits(const vtm_comp *c, int p, double *lo, double *hi)
 {
-    *lo = c->pv[p].lo;
-    *hi = c->pv[p].hi;
+    int ok = param_ok(c, p, "limits");
+    *lo = ok ? c->pv[p].lo : 0;
+    *hi = ok ? c->pv[p].hi : 0;
 }
 
 static int api_error(vtm_comp *c, int p, const char *fmt, ...)
@@ -1275,13 +1449,20 @@ static vtm_index api_equation(vtm_comp *c, const char *name)
 
 static void api_var_unknown(vtm_comp *c, int var, vtm_index u)
 {
-    if (var >= 0 && var < c->nvars)
+    if (var < 0 || var >= c->nvars)
+        misuse(c, "var_unknown: variable index %d is out of range (the type has %d)", var, c->nvars);
+    else if (u < -1 || u >= c->sim->n)
+        misuse(c, "var_unknown: unknown index %d is out of range (%d declared so far)", u,
+               c->sim->n);
+    else
         c->sim->vars[c->first_var + var].unknown = u;
 }
 
 static void api_var_unit(vtm_comp *c, int var, const char *unit)
 {
-    if (var >= 0 && var < c->nvars && unit)
+    if (var < 0 || var >= c->nvars)
+        misuse(c, "var_unit: variable index %d is out of range (the type has %d)", var, c->nvars);
+    else if (unit)
         snprintf(c->sim->vars[c->first_var + var].unit, sizeof c->sim->vars[0].unit, "%s", unit);
 }
 
@@ -1290,6 +1471,21 @@ static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
 static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
 {
     vtm_sim *s = c->sim;
+    if (!def) {
+        misuse(c, "node_define: no definition (NULL)");
+        return NULL;
+    }
+    int bad_index = def->external ? 0
+                    : def->T < 0 || def->T >= s->n || def->energy_eq < 0 || def->energy_eq >= s->neq ||
+                        (def->kind == VTM_NODE_FLUID &&
+                         (def->p < 0 || def->p >= s->n || def->mass_eq < 0 || def->mass_eq >= s->neq));
+    if (bad_index || (def->external && !def->T_signal) ||
+        (def->kind != VTM_NODE_FLUID && def->kind != VTM_NODE_THERMAL) ||
+        (def->kind == VTM_NODE_FLUID && !def->medium)) {
+        misuse(c, "node_define: the node's %s", bad_index ? "unknowns or equations are out of range"
+                                                          : "kind, medium or signals are missing");
+        return NULL;
+    }
     vtm_node **nn = vtm__grow(s->nodes, &s->cap_nodes, s->nnodes + 1, sizeof *nn);
     if (nn)
         s->nodes = nn;
@@ -1314,6 +1510,10 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
 
 static void api_roots(vtm_comp *c, int nroots)
 {
+    if (nroots < 0 || nroots > 1000000) {
+        misuse(c, "roots: %d root functions", nroots);
+        return;
+    }
     c->first_root = c->sim->nroots;
     c->nroots = nroots;
     c->sim->nroots += nroots;
@@ -1324,6 +1524,10 @@ static void api_roots(vtm_comp *c, int nroots)
 static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
 {
     vtm_sim *s = c->sim;
+    if (kind < VTM_HEAT_IN || kind > VTM_TRANSFER) {
+        misuse(c, "account: kind %d is not an energy kind", (int)kind);
+        return -1;
+    }
     vtm__account *a = vtm__grow(s->acc, &s->cap_acc, s->nacc + 1, sizeof *a);
     if (!a) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -1346,7 +1550,13 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
 {
     vtm_sim *s = c->sim;
     char name[128];
+    if (!br) {
+        misuse(c, "branch_setup: no branch (NULL)");
+        return VTM_EPLUGIN;
+    }
     memset(br, 0, sizeof *br);
+    if (!param_ok(c, from_param, "branch_setup") || !param_ok(c, to_param, "branch_setup"))
+        return VTM_EPLUGIN;
     br->a = api_node(c, from_param);
     if (!br->a)
         return s->ctx->code ? s->ctx->code : VTM_EMODEL;
@@ -1400,11 +1610,32 @@ static const char *api_signal_unit(const vtm_signal *g)
 static const vtm_node_def *api_node_info(const vtm_node *n) { return &n->def; }
 static const char *api_node_name(const vtm_node *n) { return n->owner->def->name; }
 
-static void api_reserve(vtm_comp *c, vtm_index eq, vtm_index u) { reserve(c->sim, eq, u); }
+static int reserve_ok(vtm_comp *c, vtm_index eq, vtm_index u, const char *fn)
+{
+    if (eq < -1 || eq >= c->sim->neq)
+        misuse(c, "%s: equation index %d is out of range (the model has %d)", fn, eq, c->sim->neq);
+    else if (u < -1 || u >= c->sim->n)
+        misuse(c, "%s: unknown index %d is out of range (the model has %d)", fn, u, c->sim->n);
+    else
+        return 1;
+    return 0;
+}
+
+static void api_reserve(vtm_comp *c, vtm_index eq, vtm_index u)
+{
+    if (reserve_ok(c, eq, u, "reserve"))
+        reserve(c->sim, eq, u);
+}
 
 static void api_reserve_signal(vtm_comp *c, vtm_index eq, const vtm_signal *g)
 {
     int deps[256], n = 0;
+    if (!reserve_ok(c, eq, -1, "reserve_signal"))
+        return;
+    if (!g) {
+        misuse(c, "reserve_signal: no signal (NULL)");
+        return;
+    }
     if (signal_deps(c->sim, g, deps, &n, 256, 0) == -2)
         vtm__fail(c->sim->ctx, VTM_EMODEL, &g->mark,
                   "algebraic loop: this reference leads back to itself through derived variables");
@@ -1415,6 +1646,12 @@ static void api_reserve_signal(vtm_comp *c, vtm_index eq, const vtm_signal *g)
 static void api_reserve_node(vtm_comp *c, vtm_index eq, const vtm_node *nd)
 {
     int deps[256], n = 0;
+    if (!reserve_ok(c, eq, -1, "reserve_node"))
+        return;
+    if (!nd) {
+        misuse(c, "reserve_node: no node (NULL)");
+        return;
+    }
     node_deps(c->sim, nd, deps, &n, 256, 0);
     for (int i = 0; i < n; i++)
         reserve(c->sim, eq, deps[i]);
@@ -1422,12 +1659,21 @@ static void api_reserve_node(vtm_comp *c, vtm_index eq, const vtm_node *nd)
 
 static void api_reserve_dual(vtm_comp *c, vtm_index eq, const vtm_dual *g)
 {
-    for (int i = 0; i < g->n && i < VTM_DUAL_MAX; i++)
-        reserve(c->sim, eq, g->idx[i]);
+    if (!g || g->n < 0 || g->n > VTM_DUAL_MAX) {
+        misuse(c, "reserve_dual: a gradient with %d entries (0 to %d)", g ? g->n : -1, VTM_DUAL_MAX);
+        return;
+    }
+    for (int i = 0; i < g->n; i++)
+        if (reserve_ok(c, eq, g->idx[i], "reserve_dual"))
+            reserve(c->sim, eq, g->idx[i]);
 }
 
 static void api_branch_pattern(vtm_comp *c, const vtm_branch *br)
 {
+    if (!br || !br->a || !br->b) {
+        misuse(c, "branch_pattern: a branch that branch_setup did not set up");
+        return;
+    }
     vtm_node *nd[2] = {br->a, br->b};
     for (int k = 0; k < 2; k++) {
         reserve(c->sim, nd[k]->flow_mass_eq, br->m);
@@ -1501,10 +1747,8 @@ static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
             vtm_dual_const(&y, 0);
         double z = vtm__table_eval(g->table, x.v, y.v, &zx, &zy);
         vtm_dual_chain2(out, z, zx, &x, zy, &y);
-        if (out->n > VTM_DUAL_MAX) {
-            ev->bad = 1;
-            snprintf(ev->bad_msg, sizeof ev->bad_msg, "a lookup depends on too many unknowns");
-        }
+        if (out->n > VTM_DUAL_MAX)
+            ev_misuse(ev, ev->comp, "a lookup depends on too many unknowns");
         return;
     }
     default:
@@ -1513,13 +1757,36 @@ static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
     }
 }
 
+static double api_value(vtm_eval *ev, const vtm_signal *g)
+{
+    if (g)
+        return sig_value(ev, g);
+    ev_misuse(ev, ev->comp, "value: no signal (NULL)");
+    return 0;
+}
+
+static void api_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
+{
+    if (g && out) {
+        sig_grad(ev, g, out);
+        return;
+    }
+    ev_misuse(ev, ev->comp, "grad: no signal or no result (NULL)");
+    if (out)
+        vtm_dual_const(out, 0);
+}
+
 static double api_node_T(vtm_eval *ev, const vtm_node *n)
 {
+    if (!node_ok(ev, n, "node_T"))
+        return 0;
     return n->def.external ? sig_value(ev, n->def.T_signal) : ev->y[n->def.T];
 }
 
 static double api_node_p(vtm_eval *ev, const vtm_node *n)
 {
+    if (!node_ok(ev, n, "node_p"))
+        return 0;
     if (n->def.kind != VTM_NODE_FLUID)
         return 0;
     return n->def.external ? sig_value(ev, n->def.p_signal) : ev->y[n->def.p];
@@ -1527,6 +1794,15 @@ static double api_node_p(vtm_eval *ev, const vtm_node *n)
 
 static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
 {
+    if (!node_ok(ev, n, "node_state") || !o) {
+        if (o) {
+            vtm_dual_const(&o->T, 0);
+            vtm_dual_const(&o->p, 0);
+            vtm_dual_const(&o->h, 0);
+            vtm_dual_const(&o->rho, 0);
+        }
+        return;
+    }
     if (n->def.external) {
         sig_grad(ev, n->def.T_signal, &o->T);
         if (n->def.p_signal)
@@ -1560,15 +1836,23 @@ static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
 
 static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
 {
-    if (eq >= 0 && ev->F)
-        ev->F[eq] += v;
+    if (!eq_ok(ev, eq, "res_add") || !ev->F)
+        return;
+    if (!isfinite(v))
+        nonfinite(ev, eq, v);
+    ev->F[eq] += v;
 }
 
 static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
 {
-    if (eq < 0 || u < 0 || !ev->J)
+    if (!eq_ok(ev, eq, "jac_add") || !unknown_ok(ev, u, "jac_add") || !ev->J)
         return;
     vtm_sim *s = ev->sim;
+    if (!isfinite(dfdy) || !isfinite(dfdyp)) {
+        ev_misuse(ev, ev->comp, "jac_add: d(%s)/d%s(%s) is %g", s->ename[eq],
+                  isfinite(dfdy) ? "'" : "", s->uname[u], isfinite(dfdy) ? dfdyp : dfdy);
+        return;
+    }
     long lo = s->colptr[u], hi = s->colptr[u + 1];
     while (lo < hi) {
         long mid = (lo + hi) / 2;
@@ -1583,18 +1867,16 @@ static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, do
     }
     if (dfdy == 0 && dfdyp == 0)
         return;
-    if (!ev->bad)
-        snprintf(ev->bad_msg, sizeof ev->bad_msg,
-                 "internal: %s adds a Jacobian entry it did not reserve (%s x %s)",
-                 ev->comp ? ev->comp->def->name : "?", s->ename[eq], s->uname[u]);
-    ev->bad = 1;
+    ev_misuse(ev, ev->comp,
+              "jac_add: d(%s)/d(%s) is not in the Jacobian pattern (reserve it in pattern)",
+              s->ename[eq], s->uname[u]);
 }
 
 static void api_jac_add_dual(vtm_eval *ev, vtm_index eq, const vtm_dual *g, double coef)
 {
-    if (eq < 0)
+    if (!eq_ok(ev, eq, "jac_add_dual") || !dual_ok(ev, g, "jac_add_dual"))
         return;
-    for (int i = 0; i < g->n && i < VTM_DUAL_MAX; i++)
+    for (int i = 0; i < g->n; i++)
         api_jac_add(ev, eq, g->idx[i], coef * g->d[i], 0);
 }
 
@@ -1613,6 +1895,10 @@ static void node_account(vtm_eval *ev, const vtm_node *cn, double Q)
 
 static void api_node_heat(vtm_eval *ev, const vtm_node *n, double Q)
 {
+    if (!node_ok(ev, n, "node_heat"))
+        return;
+    if (!isfinite(Q))
+        nonfinite(ev, n->def.external ? -1 : n->def.energy_eq, Q);
     if (n->def.external)
         node_account(ev, n, Q);
     else if (ev->F)
@@ -1621,12 +1907,17 @@ static void api_node_heat(vtm_eval *ev, const vtm_node *n, double Q)
 
 static void api_node_heat_jac(vtm_eval *ev, const vtm_node *n, const vtm_dual *dQ)
 {
-    if (!n->def.external)
+    if (node_ok(ev, n, "node_heat_jac") && !n->def.external)
         api_jac_add_dual(ev, n->def.energy_eq, dQ, -1.0);
 }
 
 static void api_account_add(vtm_eval *ev, vtm_index a, double rate)
 {
+    if (a < -1 || a >= ev->sim->nacc) {
+        ev_misuse(ev, ev->comp, "account_add: account index %d is out of range (the model has %d)",
+                  a, ev->sim->nacc);
+        return;
+    }
     if (ev->mode == VTM__EV_ACCOUNT && a >= 0)
         ev->acc[a] += rate;
 }
@@ -1638,12 +1929,26 @@ static double node_h(vtm_eval *ev, const vtm_node *n)
     return md->kind == VTM_LIQUID ? md->cp * T + api_node_p(ev, n) / md->rho : md->cp * T;
 }
 
+static int branch_ok(vtm_eval *ev, const vtm_branch *br, const char *fn)
+{
+    if (br && br->a && br->b && br->m >= 0 && br->m < ev->sim->n)
+        return 1;
+    ev_misuse(ev, ev->comp, "%s: a branch that branch_setup did not set up", fn);
+    return 0;
+}
+
 static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
 {
+    if (!branch_ok(ev, br, "branch_residual") || !ev->F)
+        return;
     double m = ev->y[br->m];
     const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
     double H = m * node_h(ev, up); /* [W] enthalpy flow a -> b */
     double *F = ev->F;
+    if (!isfinite(H) || !isfinite(P)) {
+        const vtm_node *at = isfinite(H) ? down : br->b;
+        nonfinite(ev, at->def.external ? -1 : at->def.energy_eq, isfinite(H) ? P : H);
+    }
     if (br->a->flow_mass_eq >= 0)
         F[br->a->flow_mass_eq] += m;
     if (br->b->flow_mass_eq >= 0)
@@ -1666,6 +1971,8 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
 
 static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P)
 {
+    if (!branch_ok(ev, br, "branch_jacobian") || (P && !dual_ok(ev, P, "branch_jacobian")))
+        return;
     double m = ev->y[br->m];
     const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
     vtm_node_state st;
@@ -1683,7 +1990,10 @@ static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_du
         api_jac_add_dual(ev, down->def.energy_eq, P, -1.0);
 }
 
-static double api_branch_m(vtm_eval *ev, const vtm_branch *br) { return ev->y[br->m]; }
+static double api_branch_m(vtm_eval *ev, const vtm_branch *br)
+{
+    return branch_ok(ev, br, "branch_m") ? ev->y[br->m] : 0;
+}
 
 static double api_table_eval(const vtm_table *t, double x, double y, double *zx, double *zy)
 {
@@ -1728,7 +2038,7 @@ static double api_regularization(const vtm_eval *ev)
 
 static const char *api_quantity_unit(const vtm_comp *c, int p)
 {
-    return p >= 0 && p < c->nparams && c->pv[p].unit[0] ? c->pv[p].unit : "1";
+    return param_ok(c, p, "quantity_unit") && c->pv[p].unit[0] ? c->pv[p].unit : "1";
 }
 
 const vtm_api vtm__host_api = {
@@ -1766,8 +2076,8 @@ const vtm_api vtm__host_api = {
     .time = api_time,
     .y = api_y,
     .yp = api_yp,
-    .value = sig_value,
-    .grad = sig_grad,
+    .value = api_value,
+    .grad = api_grad,
     .node_T = api_node_T,
     .node_p = api_node_p,
     .node_state = api_node_state,

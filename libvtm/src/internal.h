@@ -34,7 +34,9 @@ typedef struct vtm__plugin {
 struct vtm_registry {
     vtm_ctx *ctx;
     const vtm_type **types;
-    int ntypes, cap;
+    const char **origin;   /* per type: the plugin's path, NULL for a built-in */
+    int ntypes, cap, cap_origin;
+    const char *loading;   /* the plugin whose entry point runs (NULL: built-ins) */
     int open;          /* registration allowed (inside an entry point) */
     int failed;        /* a registration in this batch failed */
 };
@@ -314,9 +316,13 @@ struct vtm_eval {
     vtm__evmode mode;
     unsigned stamp;
     vtm_comp *comp;            /* the component being evaluated */
-    int bad;                   /* an internal misuse happened */
+    int bad;                   /* a misuse of the host table happened */
+    vtm_comp *bad_comp;        /* the component that misused it */
     int invalid;               /* a component found the state outside its domain */
-    char bad_msg[256];
+    char bad_msg[512];
+    vtm_comp *nf_comp;         /* the first component that added a non-finite value */
+    int nf_eq;                 /* to this equation (-1: none) */
+    double nf_value;
 };
 
 typedef struct vtm__pair {
@@ -371,6 +377,7 @@ struct vtm_sim {
     int started;
     double reg_scale;          /* zero-flow regularisation factor, 1 when solving */
     char invalid_msg[512];     /* the last `invalid` report, for failures */
+    int nf_comp, nf_eq;        /* the last residual's first non-finite term (-1: none) */
     double invalid_t;
     volatile sig_atomic_t interrupt;
     vtm_stats stats;
@@ -394,6 +401,27 @@ int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, doubl
 int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj,
                   double *J);
 int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, double *rates);
+/* The same with one component's terms only (only = -1: all). */
+int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double *F);
+int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double cj,
+                     double *J);
+
+/* ---- Jacobian check (jaccheck.c) ---------------------------------------------
+ * The analytic Jacobian of one component (comp >= 0) or of the whole system
+ * (comp = -1) against central finite differences of the same residual terms,
+ * entry by entry, dense, for dF/dy and dF/dy'. An entry agrees when
+ *   |an - fd| <= rtol (max(|an|, |fd|) + 5e-3 S) + 1e-12,
+ * S the largest analytic entry of its equation's row; its relative error is
+ * |an - fd| / (max(|an|, |fd|) + 5e-3 S + 1e-12 / rtol), so it agrees when that is
+ * at most rtol. Returns the number of entries that disagree (-1: an evaluation
+ * failed, the context says why); the worst `nworst` (largest relative error
+ * first) go to worst[] and *nchecked counts the entries compared. */
+typedef struct vtm__jacbad {
+    int comp, eq, unknown, prime; /* prime: dF/dy' */
+    double analytic, fd, relerr;
+} vtm__jacbad;
+int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y, const double *yp, double rtol,
+                  vtm__jacbad *worst, int nworst, long *nchecked);
 int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *g);
 /* Value of variable i at (t, y, yp); gradient optional. */
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
@@ -404,6 +432,10 @@ double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double
 /* Events at a located root (found: IDAGetRootInfo's array; NULL: every
  * component re-checks its mode): returns 1 if a mode changed. */
 int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const int *rootsfound);
+/* Evaluate residual, Jacobian and accounts once at (t, y, yp), as a check
+ * that every component uses the host table within its bounds and gives
+ * finite values (part of building, so `vtm check` reports it). */
+vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *yp);
 /* Set up evaluation. */
 void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
                      const double *yp);
@@ -424,6 +456,13 @@ extern const vtm_api vtm__host_api;
 /* Register the built-in types (components/builtin.c). */
 int vtm__register_builtins(vtm_registry *reg, const vtm_api *api, size_t api_size);
 const vtm_type *vtm__find_type(const vtm_ctx *ctx, const char *name);
+/* "resistance" for a built-in, "ram_air from plugin /p/ram_air.so" for a plugin's type. */
+const char *vtm__type_origin(const vtm_ctx *ctx, const vtm_type *t);
+/* The plugin file (in the folders a plugin name is searched in, model_dir
+ * first when not NULL) that registers a type `name`, or NULL; the caller
+ * frees it. NAME.so is tried first, then every *.so of each folder, each
+ * loaded into a scratch context. */
+char *vtm__plugin_with_type(const char *name, const char *model_dir);
 vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_dir,
                             const vtm__mark *mark);
 

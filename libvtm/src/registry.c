@@ -7,7 +7,13 @@
  * Registration is only open while an entry point runs; if it fails, every
  * type it registered is withdrawn and the plugin is closed again.
  */
+#define _GNU_SOURCE /* dladdr */
+#include <dirent.h>
 #include <dlfcn.h>
+#include <elf.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <link.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -16,8 +22,17 @@
 #include "internal.h"
 #include "units.h"
 
+/* The plugin folder of the configured prefix: the last place searched. */
 #ifndef VTM_PLUGIN_INSTALL_DIR
 #define VTM_PLUGIN_INSTALL_DIR "/usr/local/lib/vtm/plugins"
+#endif
+/* The installed plugin folder relative to the installed library's folder
+ * (LIBDIR/vtm/plugins from LIBDIR) and to the program's (from BINDIR). */
+#ifndef VTM_PLUGIN_REL_LIBDIR
+#define VTM_PLUGIN_REL_LIBDIR "vtm/plugins"
+#endif
+#ifndef VTM_PLUGIN_REL_BINDIR
+#define VTM_PLUGIN_REL_BINDIR "../lib/vtm/plugins"
 #endif
 
 static int check_type(vtm_registry *reg, const vtm_type *t)
@@ -56,11 +71,16 @@ static int register_type(vtm_registry *reg, const vtm_type *t)
         return st;
     }
     const vtm_type **nt = vtm__grow(reg->types, &reg->cap, reg->ntypes + 1, sizeof *nt);
-    if (!nt) {
+    if (nt)
+        reg->types = nt;
+    const char **no = nt ? vtm__grow(reg->origin, &reg->cap_origin, reg->ntypes + 1, sizeof *no)
+                         : NULL;
+    if (!no) {
         reg->failed = 1;
         return vtm__fail(reg->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
-    reg->types = nt;
+    reg->origin = no;
+    reg->origin[reg->ntypes] = reg->loading;
     reg->types[reg->ntypes++] = t;
     return VTM_OK;
 }
@@ -105,6 +125,7 @@ void vtm_ctx_free(vtm_ctx *ctx)
     if (!ctx)
         return;
     free(ctx->reg.types);
+    free(ctx->reg.origin);
     for (int i = 0; i < ctx->nplugins; i++) {
         dlclose(ctx->plugins[i].handle);
         free(ctx->plugins[i].path);
@@ -120,6 +141,17 @@ const vtm_type *vtm__find_type(const vtm_ctx *ctx, const char *name)
         if (strcmp(ctx->reg.types[i]->name, name) == 0)
             return ctx->reg.types[i];
     return NULL;
+}
+
+const char *vtm__type_origin(const vtm_ctx *ctx, const vtm_type *t)
+{
+    static _Thread_local char buf[1200];
+    for (int i = 0; ctx && i < ctx->reg.ntypes; i++)
+        if (ctx->reg.types[i] == t && ctx->reg.origin && ctx->reg.origin[i]) {
+            snprintf(buf, sizeof buf, "%s from plugin %s", t->name, ctx->reg.origin[i]);
+            return buf;
+        }
+    return t ? t->name : "?";
 }
 
 int vtm_type_count(const vtm_ctx *ctx) { return ctx ? ctx->reg.ntypes : 0; }
@@ -149,45 +181,239 @@ static char *search_in(const char *dir, const char *name)
     return NULL;
 }
 
+/* The folder of a file, resolved ("/x/lib/libvtm.so.0" -> "/x/lib"), or NULL. */
+static char *folder_of(const char *file)
+{
+    char *real = file ? realpath(file, NULL) : NULL;
+    char *slash = real ? strrchr(real, '/') : NULL;
+    if (!slash) {
+        free(real);
+        return NULL;
+    }
+    *slash = 0;
+    return real;
+}
+
+static int add_dir(char ***dirs, int *n, int *cap, char *d)
+{
+    if (!d)
+        return -1;
+    for (int i = 0; i < *n; i++)
+        if (strcmp((*dirs)[i], d) == 0) {
+            free(d);
+            return 0;
+        }
+    char **nd = vtm__grow(*dirs, cap, *n + 1, sizeof *nd);
+    if (!nd) {
+        free(d);
+        return -1;
+    }
+    *dirs = nd;
+    (*dirs)[(*n)++] = d;
+    return 0;
+}
+
+/* The folders searched for a plugin named without a slash, in order:
+ *   1. the model's folder (when loading from a model file);
+ *   2. each folder of VTM_PLUGIN_PATH (':'-separated);
+ *   3. beside the library: LIBDIR/vtm/plugins from the folder libvtm.so was
+ *      loaded from (found with dladdr, so an install moved elsewhere or made
+ *      with `cmake --install --prefix` finds its own plugins), and ../plugins
+ *      (a build tree: build/lib -> build/plugins);
+ *   4. beside the running program: ../plugins, ../lib/vtm/plugins (and
+ *      BINDIR -> LIBDIR/vtm/plugins);
+ *   5. the configured install folder, VTM_PLUGIN_INSTALL_DIR.
+ * Returns the count (-1: out of memory); the caller frees each and the list. */
+static int plugin_dirs(const char *model_dir, char ***out)
+{
+    char **dirs = NULL;
+    int n = 0, cap = 0, bad = 0;
+    if (model_dir)
+        bad |= add_dir(&dirs, &n, &cap, vtm__strdup(model_dir));
+    const char *env = getenv("VTM_PLUGIN_PATH");
+    if (env) {
+        char *copy = vtm__strdup(env), *save = NULL;
+        bad |= !copy;
+        for (char *d = copy ? strtok_r(copy, ":", &save) : NULL; d; d = strtok_r(NULL, ":", &save))
+            if (*d)
+                bad |= add_dir(&dirs, &n, &cap, vtm__strdup(d));
+        free(copy);
+    }
+    Dl_info info;
+    char *lib = dladdr((void *)&vtm_ctx_new, &info) && info.dli_fname ? folder_of(info.dli_fname)
+                                                                       : NULL;
+    if (lib) {
+        bad |= add_dir(&dirs, &n, &cap, vtm__strfmt("%s/%s", lib, VTM_PLUGIN_REL_LIBDIR));
+        bad |= add_dir(&dirs, &n, &cap, vtm__strfmt("%s/../plugins", lib));
+        free(lib);
+    }
+    char *exe = folder_of("/proc/self/exe");
+    if (exe) {
+        static const char *const rel[] = {"../plugins", "../lib/vtm/plugins", VTM_PLUGIN_REL_BINDIR};
+        for (size_t i = 0; i < sizeof rel / sizeof rel[0]; i++)
+            bad |= add_dir(&dirs, &n, &cap, vtm__strfmt("%s/%s", exe, rel[i]));
+        free(exe);
+    }
+    bad |= add_dir(&dirs, &n, &cap, vtm__strdup(VTM_PLUGIN_INSTALL_DIR));
+    if (bad) {
+        for (int i = 0; i < n; i++)
+            free(dirs[i]);
+        free(dirs);
+        return -1;
+    }
+    *out = dirs;
+    return n;
+}
+
+static void free_dirs(char **dirs, int n)
+{
+    for (int i = 0; i < n; i++)
+        free(dirs[i]);
+    free(dirs);
+}
+
 static char *find_plugin(const char *name, const char *model_dir)
 {
     if (strchr(name, '/'))
         return is_file(name) ? vtm__strdup(name) : NULL;
-    char *p;
-    if (model_dir && (p = search_in(model_dir, name)))
-        return p;
-    const char *env = getenv("VTM_PLUGIN_PATH");
-    if (env) {
-        char *copy = vtm__strdup(env), *save = NULL;
-        for (char *d = copy ? strtok_r(copy, ":", &save) : NULL; d; d = strtok_r(NULL, ":", &save))
-            if (*d && (p = search_in(d, name))) {
-                free(copy);
-                return p;
-            }
-        free(copy);
+    char **dirs, *p = NULL;
+    int n = plugin_dirs(model_dir, &dirs);
+    for (int i = 0; i < n && !p; i++)
+        p = search_in(dirs[i], name);
+    if (n >= 0)
+        free_dirs(dirs, n);
+    return p;
+}
+
+static int has_type_in(const char *path, const char *type)
+{
+    vtm_ctx *scratch = vtm_ctx_new();
+    int found = scratch && vtm__plugin_load(scratch, path, NULL, NULL) == VTM_OK &&
+                vtm__find_type(scratch, type) != NULL;
+    vtm_ctx_free(scratch);
+    return found;
+}
+
+char *vtm__plugin_with_type(const char *name, const char *model_dir)
+{
+    char **dirs, *found = NULL;
+    int n = plugin_dirs(model_dir, &dirs);
+    for (int i = 0; i < n && !found; i++) {
+        char *p = search_in(dirs[i], name);
+        if (p && has_type_in(p, name))
+            found = p;
+        else
+            free(p);
     }
-    if ((p = search_in(VTM_PLUGIN_INSTALL_DIR, name)))
-        return p;
-    /* beside the running program: a build tree (build/cli/vtm -> build/plugins)
-     * or an install moved elsewhere (bin/vtm -> lib/vtm/plugins) */
-    char exe[4096];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = 0;
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = 0;
-            static const char *const rel[] = {"../plugins", "../lib/vtm/plugins"};
-            for (size_t i = 0; i < sizeof rel / sizeof rel[0]; i++) {
-                char *d = vtm__strfmt("%s/%s", exe, rel[i]);
-                p = d ? search_in(d, name) : NULL;
-                free(d);
-                if (p)
-                    return p;
+    for (int i = 0; i < n && !found; i++) {
+        DIR *d = opendir(dirs[i]);
+        struct dirent *e;
+        while (d && !found && (e = readdir(d))) {
+            size_t len = strlen(e->d_name);
+            if (len < 4 || strcmp(e->d_name + len - 3, ".so") != 0)
+                continue;
+            char *p = vtm__strfmt("%s/%s", dirs[i], e->d_name);
+            if (p && is_file(p) && has_type_in(p, name))
+                found = p;
+            else
+                free(p);
+        }
+        if (d)
+            closedir(d);
+    }
+    if (n >= 0)
+        free_dirs(dirs, n);
+    return found;
+}
+
+/* A file dlopen can map without reading past its end: a regular ELF file of
+ * this machine's class whose program headers' segments and section headers
+ * lie inside it. A truncated copy passes dlopen's own checks and then faults
+ * (SIGBUS) when the loader touches a page past the end. Returns 0, or -1 with
+ * why. */
+#if __SIZEOF_POINTER__ == 8
+#define ELF_CLASS_NATIVE ELFCLASS64
+typedef Elf64_Ehdr vtm__ehdr;
+typedef Elf64_Phdr vtm__phdr;
+typedef Elf64_Shdr vtm__shdr;
+#else
+#define ELF_CLASS_NATIVE ELFCLASS32
+typedef Elf32_Ehdr vtm__ehdr;
+typedef Elf32_Phdr vtm__phdr;
+typedef Elf32_Shdr vtm__shdr;
+#endif
+
+static int check_elf(const char *path, char *why, size_t whysize)
+{
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(why, whysize, "cannot open: %s", strerror(errno));
+        return -1;
+    }
+    struct stat st;
+    vtm__ehdr eh;
+    int rc = -1;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        snprintf(why, whysize, "not a regular file");
+        goto out;
+    }
+    unsigned long long size = (unsigned long long)st.st_size;
+    if (size < sizeof eh || pread(fd, &eh, sizeof eh, 0) != (ssize_t)sizeof eh ||
+        memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0) {
+        snprintf(why, whysize, "not an ELF shared object (%llu bytes)", size);
+        goto out;
+    }
+    if (eh.e_ident[EI_CLASS] != ELF_CLASS_NATIVE || eh.e_type != ET_DYN) {
+        snprintf(why, whysize, "not a %d-bit ELF shared object", (int)(8 * sizeof(void *)));
+        goto out;
+    }
+    if (eh.e_phnum == 0 || eh.e_phentsize != sizeof(vtm__phdr) ||
+        (unsigned long long)eh.e_phoff + (unsigned long long)eh.e_phnum * sizeof(vtm__phdr) > size) {
+        snprintf(why, whysize, "its program headers do not fit in its %llu bytes (truncated?)",
+                 size);
+        goto out;
+    }
+    for (int i = 0; i < eh.e_phnum; i++) {
+        vtm__phdr ph;
+        if (pread(fd, &ph, sizeof ph, (off_t)(eh.e_phoff + (unsigned long long)i * sizeof ph)) !=
+            (ssize_t)sizeof ph) {
+            snprintf(why, whysize, "cannot read program header %d", i);
+            goto out;
+        }
+        if ((unsigned long long)ph.p_offset + ph.p_filesz > size) {
+            snprintf(why, whysize,
+                     "segment %d ends at byte %llu but the file has %llu bytes (truncated?)", i,
+                     (unsigned long long)ph.p_offset + ph.p_filesz, size);
+            goto out;
+        }
+    }
+    if (eh.e_shoff != 0) {
+        if (eh.e_shentsize != sizeof(vtm__shdr) ||
+            (unsigned long long)eh.e_shoff + (unsigned long long)eh.e_shnum * sizeof(vtm__shdr) >
+                size) {
+            snprintf(why, whysize,
+                     "its section headers end past its %llu bytes (truncated?)", size);
+            goto out;
+        }
+        for (int i = 0; i < eh.e_shnum; i++) {
+            vtm__shdr sh;
+            if (pread(fd, &sh, sizeof sh, (off_t)(eh.e_shoff + (unsigned long long)i * sizeof sh)) !=
+                (ssize_t)sizeof sh) {
+                snprintf(why, whysize, "cannot read section header %d", i);
+                goto out;
+            }
+            if (sh.sh_type != SHT_NOBITS && (unsigned long long)sh.sh_offset + sh.sh_size > size) {
+                snprintf(why, whysize,
+                         "section %d ends at byte %llu but the file has %llu bytes (truncated?)", i,
+                         (unsigned long long)sh.sh_offset + sh.sh_size, size);
+                goto out;
             }
         }
     }
-    return NULL;
+    rc = 0;
+out:
+    close(fd);
+    return rc;
 }
 
 vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_dir,
@@ -206,7 +432,7 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
     if (!path)
         return vtm__fail(ctx, VTM_EPLUGIN, mark,
                          "plugin '%s' not found (searched the model's folder, VTM_PLUGIN_PATH, "
-                         "%s and beside the program)",
+                         "beside the library, beside the program and %s)",
                          name, VTM_PLUGIN_INSTALL_DIR);
     char *real = realpath(path, NULL);
     if (real) {
@@ -218,6 +444,12 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
             free(path);
             return VTM_OK; /* already loaded */
         }
+    char why[512];
+    if (check_elf(path, why, sizeof why) != 0) {
+        vtm_status st = vtm__fail(ctx, VTM_EPLUGIN, mark, "plugin %s: %s", path, why);
+        free(path);
+        return st;
+    }
     void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!h) {
         vtm_status st = vtm__fail(ctx, VTM_EPLUGIN, mark, "plugin %s: %s", path, dlerror());
@@ -262,7 +494,9 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
         return vtm__fail(ctx, VTM_ENOMEM, mark, "out of memory");
     }
     ctx->plugins = np;
+    ctx->reg.loading = path;
     vtm_status st = run_entry(ctx, fn, path);
+    ctx->reg.loading = NULL;
     if (st) {
         /* keep the entry point's message, add where it came from */
         char msg[sizeof ctx->msg];

@@ -191,6 +191,18 @@ VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *
                                  int progress, vtm_stats *stats, double *wall_seconds,
                                  double *energy_residual, double *energy_largest);
 
+/* For plugin authors (`vtm check --jacobian`): compare every component's
+ * analytic Jacobian with central finite differences of its residual terms,
+ * at the initial values, at the consistent start, and at that state and a
+ * perturbed one with every flow forward and then reversed. An entry agrees
+ * when |analytic - fd| <= rtol (max(|analytic|, |fd|) + 5e-3 S) + 1e-12, S the
+ * largest analytic entry of its equation's row. Writes a report to `report`
+ * (NULL: none) naming the worst entries of each component that disagrees;
+ * *mismatches receives the number of entries that disagree. Returns VTM_OK
+ * when the check ran (whatever it found). */
+VTM_API vtm_status vtm_model_check_jacobian(vtm_model *model, double rtol, FILE *report,
+                                            int *mismatches);
+
 #ifdef __cplusplus
 }
 #endif
