@@ -309,6 +309,27 @@ static void test_type_search(void **state)
     assert_non_null(strstr(p, "ram_air.so"));
     free(p);
     assert_null(vtm__plugin_with_type("no_such_type", NULL));
+    /* `vtm types ram_air` without --plugin */
+    vtm_ctx *ctx = vtm_ctx_new();
+    const char *names[] = {"ram_air"};
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_int_equal(vtm_types_write(ctx, f, 0, names, 1), VTM_OK);
+    fclose(f);
+    assert_non_null(strstr(buf, "ram_air: air intake"));
+    free(buf);
+    vtm_ctx_free(ctx);
+    /* a model that uses the type without naming the plugin is told which */
+    ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    const char *noplug = strstr(ram_model, "media:");
+    char text[2048];
+    snprintf(text, sizeof text, "vtm: 1\nname: ram\n%s", noplug);
+    assert_int_equal(vtm_model_load_string(ctx, text, "ram.yaml", ".", &m), VTM_EMODEL);
+    expect_words(ctx, "ram.yaml:9:18: error:", "component type 'ram_air' of intake is in plugin ram_air (");
+    expect_words(ctx, "ram_air.so)", "add `plugins: [ram_air]`");
+    vtm_ctx_free(ctx);
 }
 
 int main(void)

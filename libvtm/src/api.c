@@ -209,6 +209,14 @@ vtm_status vtm_types_write(vtm_ctx *ctx, FILE *f, int md, const char *const *nam
     for (int k = 0; k < n; k++) {
         const vtm_type *t = vtm__find_type(ctx, names[k]);
         if (!t) {
+            /* not built in and not loaded: the plugin folders may have it */
+            char *plugin = vtm__plugin_with_type(names[k], NULL);
+            if (plugin && vtm__plugin_load(ctx, plugin, NULL, NULL) == VTM_OK)
+                t = vtm__find_type(ctx, names[k]);
+            free(plugin);
+            vtm__clear_error(ctx);
+        }
+        if (!t) {
             const char *all[256];
             int na = 0;
             for (int i = 0; i < ctx->reg.ntypes && na < 256; i++)

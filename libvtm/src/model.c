@@ -732,6 +732,18 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
         if (!type || type->kind != VTM__YSCALAR)
             return fail_at(m, d, "component %s needs a type", k->str);
         const vtm_type *t = vtm__find_type(m->ctx, type->str);
+        char *plugin = t ? NULL : vtm__plugin_with_type(type->str, m->dir);
+        if (plugin) {
+            /* a model names its plugins: say which one has the type */
+            const char *base = strrchr(plugin, '/') ? strrchr(plugin, '/') + 1 : plugin;
+            size_t len = strlen(base);
+            vtm_status st = fail_at(m, type, "component type '%s' of %s is in plugin %.*s (%s): "
+                                    "add `plugins: [%.*s]` to the model", type->str, k->str,
+                                    (int)(len > 3 ? len - 3 : len), base, plugin,
+                                    (int)(len > 3 ? len - 3 : len), base);
+            free(plugin);
+            return st;
+        }
         if (!t) {
             const char **names = vtm__alloc(sizeof *names * (size_t)(m->ctx->reg.ntypes + 1));
             for (int q = 0; names && q < m->ctx->reg.ntypes; q++)

@@ -323,6 +323,11 @@ char *vtm__plugin_with_type(const char *name, const char *model_dir)
     }
     if (n >= 0)
         free_dirs(dirs, n);
+    char *real = found ? realpath(found, NULL) : NULL;
+    if (real) {
+        free(found);
+        found = real;
+    }
     return found;
 }
 
