@@ -287,7 +287,9 @@ if(VTM_HAVE_LIB)
     list(JOIN VTM_DEPS_LINK_FLAGS " " _deps_flags)
     string(STRIP "${VTM_PC_LIBS_PRIVATE} ${_deps_flags}" VTM_PC_LIBS_PRIVATE)
     configure_file("${CMAKE_SOURCE_DIR}/cmake/vtm.pc.in" "${CMAKE_BINARY_DIR}/vtm.pc" @ONLY)
-    install(FILES "${CMAKE_BINARY_DIR}/vtm.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+    configure_file("${CMAKE_SOURCE_DIR}/cmake/vtm-static.pc.in" "${CMAKE_BINARY_DIR}/vtm-static.pc" @ONLY)
+    install(FILES "${CMAKE_BINARY_DIR}/vtm.pc" "${CMAKE_BINARY_DIR}/vtm-static.pc"
+            DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
 
     # CMake package: find_package(vtm) -> vtm::vtm, vtm::vtm_static
     set(VTM_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/vtm")

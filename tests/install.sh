@@ -3,6 +3,11 @@
 # program against the installed copy, once through pkg-config and once through
 # find_package(vtm) (both vtm::vtm and vtm::vtm_static). Also checks that libvtm.so
 # exports no SUNDIALS or KLU symbols (they are linked in statically and must stay hidden).
+# Then relocation: the tree installed with `cmake --install --prefix` (not the configured
+# prefix) is moved elsewhere, examples/embed.c is built with nothing but
+# `pkg-config --cflags --libs vtm` (and `vtm-static` for libvtm.a), and each program and
+# the installed vtm run a model that names a plugin, found beside the installed library
+# (VTM_PLUGIN_PATH unset; the static program is told the folder by pkg-config).
 #
 # Run by ctest, which sets VTM_BUILD_DIR (and VTM_C_FLAGS, e.g. the sanitizer flags of
 # build-asan, so the test program is built the same way as the library).
@@ -73,5 +78,62 @@ for exe in hello_shared hello_static; do
 done
 if ldd "$TMP/consumer/build/hello_static" | grep -q libvtm; then
     echo "FAIL: hello_static is linked to libvtm.so"; exit 1
+fi
+
+echo "== relocated: moved after cmake --install --prefix"
+configured=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$BUILD/CMakeCache.txt")
+[ "$configured" != "$PREFIX" ] || { echo "FAIL: the test needs a prefix other than $configured"; exit 1; }
+MOVED=$TMP/elsewhere/moved
+mkdir -p "$TMP/elsewhere"
+mv "$PREFIX" "$MOVED"
+export PKG_CONFIG_PATH="$MOVED/${libdir#"$PREFIX/"}/pkgconfig"
+libdir=$MOVED/${libdir#"$PREFIX/"}
+unset VTM_PLUGIN_PATH
+EMBED_SRC=${VTM_SOURCE_DIR:?}/examples/embed.c
+# the embedding example's coolant loop, and an air path through the ram_air plugin
+cat >"$TMP/plugged.yaml" <<'Y'
+vtm: 1
+name: plugged
+plugins: [ram_air]
+media:
+  coolant: {kind: liquid, rho: "1040 kg/m^3", cp: "3600 J/(kg*K)"}
+  air: {kind: ideal_gas, molar_mass: "28.97 g/mol", cp: "1006 J/(kg*K)"}
+components:
+  tank:   {type: volume, medium: coolant, V: "2 L", T0: "25 degC", reference: true, p0: "1.5 bar"}
+  jacket: {type: volume, medium: coolant, V: "8 L", T0: "25 degC", heat: "20 kW"}
+  pump:   {type: pump, from: tank, to: jacket, speed: "300 rad/s", R1: 2.0, R2: 0, R3: 2.0e9}
+  back:   {type: resistance, from: jacket, to: tank, c2: 8.0e9}
+  amb:    {type: fixed_temperature, T: "25 degC"}
+  rad:    {type: conductor, a: tank, b: amb, G: "800 W/K"}
+  outside: {type: boundary, medium: air, p: "101325 Pa", T: "25 degC"}
+  grille: {type: volume, medium: air, V: "0.1 m^3", p0: "101325 Pa", T0: "25 degC"}
+  exit:   {type: boundary, medium: air, p: "101325 Pa", T: "25 degC"}
+  intake: {type: ram_air, from: outside, to: grille, speed: "90 km/h", CD: 0.6, c: 100, e: 2}
+  duct:   {type: resistance, from: grille, to: exit, c: 200, e: 2}
+simulation: {start: 0, stop: 600, rtol: 1e-7, atol: 1e-7}
+Y
+# shellcheck disable=SC2046  # word splitting of the pkg-config flags is intended
+cc $CFLAGS_EXTRA -o "$TMP/embed_pc" "$EMBED_SRC" $(pkg-config --cflags --libs vtm) \
+    || { echo "FAIL: embed.c does not link with pkg-config --cflags --libs vtm alone"; exit 1; }
+# the program is not installed: the loader needs to be told where libvtm.so is
+out=$(LD_LIBRARY_PATH="$libdir" "$TMP/embed_pc" "$TMP/plugged.yaml") \
+    || { echo "FAIL: embed_pc could not run a model with a plugin"; exit 1; }
+echo "$out" | head -2
+echo "$out" | grep -q '^300,' || { echo "FAIL: embed_pc printed no row for 300 rad/s"; exit 1; }
+"$MOVED/bin/vtm" check "$TMP/plugged.yaml" || { echo "FAIL: the moved vtm finds no plugin"; exit 1; }
+"$MOVED/bin/vtm" types ram_air | head -1 | grep -q '^ram_air:' \
+    || { echo "FAIL: vtm types ram_air without --plugin"; exit 1; }
+if pkg-config --exists vtm-static; then
+    # shellcheck disable=SC2046
+    cc $CFLAGS_EXTRA -o "$TMP/embed_static" "$EMBED_SRC" $(pkg-config --cflags --libs vtm-static) \
+        || { echo "FAIL: embed.c does not link with pkg-config --cflags --libs vtm-static"; exit 1; }
+    if ldd "$TMP/embed_static" | grep -q libvtm; then
+        echo "FAIL: embed_static is linked to libvtm.so"; exit 1
+    fi
+    # a static program has no library to look beside: the folder comes from pkg-config
+    out=$(VTM_PLUGIN_PATH=$(pkg-config --variable=plugindir vtm-static) \
+          "$TMP/embed_static" "$TMP/plugged.yaml") \
+        || { echo "FAIL: embed_static could not run a model with a plugin"; exit 1; }
+    echo "$out" | grep -q '^300,' || { echo "FAIL: embed_static printed no row for 300 rad/s"; exit 1; }
 fi
 echo "PASS"
