@@ -1,0 +1,14 @@
+# expect: 2
+# message: hot (fixture_heater from plugin
+# message: jac_add: unknown index 1000000 is out of range
+# at: 13:3
+# command: check
+# setup: cp "$VTM_FIXTURE_DIR/misbehave.so" .
+vtm: 1
+name: plugin_jac_add_out_of_range
+plugins: [misbehave]
+components:
+  a: {type: thermal_mass, C: "1000 J/K", T0: "350 K"}
+  b: {type: thermal_mass, C: "1000 J/K", T0: "320 K"}
+  hot: {type: fixture_heater, at: a, other: b, mode: jac_index, after: 0}
+simulation: {stop: 10}

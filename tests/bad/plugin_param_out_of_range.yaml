@@ -1,0 +1,13 @@
+# expect: 2
+# message: quantity: parameter index 99 is out of range
+# at: 12:3
+# command: check
+# setup: cp "$VTM_FIXTURE_DIR/misbehave.so" .
+vtm: 1
+name: plugin_param_out_of_range
+plugins: [misbehave]
+components:
+  a: {type: thermal_mass, C: "1000 J/K", T0: "350 K"}
+  b: {type: thermal_mass, C: "1000 J/K", T0: "320 K"}
+  hot: {type: fixture_heater, at: a, other: b, mode: param_index, after: 0}
+simulation: {stop: 10}

@@ -1,0 +1,13 @@
+# expect: 3
+# message: in component hot (fixture_heater from plugin
+# message: d(a.energy)/d(b.T) is not in the Jacobian pattern
+# args: --out out.csv
+# setup: cp "$VTM_FIXTURE_DIR/misbehave.so" .
+vtm: 1
+name: plugin_unreserved_jacobian_in_run
+plugins: [misbehave]
+components:
+  a: {type: thermal_mass, C: "1000 J/K", T0: "350 K"}
+  b: {type: thermal_mass, C: "1000 J/K", T0: "320 K"}
+  hot: {type: fixture_heater, at: a, other: b, mode: unreserved, after: 2}
+simulation: {stop: 10}
