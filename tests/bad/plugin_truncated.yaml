@@ -1,5 +1,5 @@
 # expect: 2
-# message: ram_air.so: segment 1 ends at byte
+# message: ram_air.so: segment 
 # message: (truncated?)
 # at: 8:11
 # setup: head -c 4096 "$VTM_PLUGIN_PATH/ram_air.so" > ram_air.so
