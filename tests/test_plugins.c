@@ -187,6 +187,8 @@ static void test_misuse_at_load(void **state)
         {"var_index", "var_unknown: variable index 7 is out of range"},
         {"nan", "its term of equation a.energy is not finite"},
         {"unreserved", "d(a.energy)/d(b.T) is not in the Jacobian pattern"},
+        {"late_unknown", "unknown: only in setup"},
+        {"late_reserve", "reserve: only in pattern"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         vtm_ctx *ctx = vtm_ctx_new();
@@ -210,6 +212,8 @@ static void test_misuse_at_run(void **state)
         {"jac_index", "jac_add: unknown index 1000000 is out of range"},
         {"nan", "its term of equation a.energy is nan"},
         {"unreserved", "d(a.energy)/d(b.T) is not in the Jacobian pattern"},
+        {"late_unknown", "unknown: only in setup"},
+        {"late_reserve", "reserve: only in pattern"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         vtm_ctx *ctx = vtm_ctx_new();

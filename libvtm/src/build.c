@@ -999,6 +999,12 @@ void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const
  * run fails (the solver's failure message quotes it, with the time). */
 static int eval_end(vtm_sim *s, vtm_eval *ev)
 {
+    if (!ev->bad && s->late_comp) {
+        ev->bad = 1;
+        ev->bad_comp = s->late_comp;
+        snprintf(ev->bad_msg, sizeof ev->bad_msg, "%s", s->late_msg);
+        s->late_comp = NULL;
+    }
     if (!ev->bad)
         return 0;
     vtm_comp *c = ev->bad_comp;
@@ -1251,15 +1257,24 @@ static void misuse(const vtm_comp *cc, const char *fmt, ...) VTM__FMT(2, 3);
 static void misuse(const vtm_comp *cc, const char *fmt, ...)
 {
     vtm_comp *c = (vtm_comp *)cc;
-    if (!c || c->sim->ctx->code != VTM_OK)
+    if (!c || (!c->sim->colptr && c->sim->ctx->code != VTM_OK))
         return;
     char buf[512];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    vtm__fail(c->sim->ctx, VTM_EPLUGIN, &c->def->mark, "%s (%s): %s", c->def->name,
-              vtm__type_origin(c->sim->ctx, c->type), buf);
+    vtm_sim *s = c->sim;
+    if (s->colptr) {
+        /* from an evaluation (a setup call made too late): it fails that evaluation */
+        if (!s->late_comp) {
+            s->late_comp = c;
+            snprintf(s->late_msg, sizeof s->late_msg, "%s", buf);
+        }
+        return;
+    }
+    vtm__fail(s->ctx, VTM_EPLUGIN, &c->def->mark, "%s (%s): %s", c->def->name,
+              vtm__type_origin(s->ctx, c->type), buf);
 }
 
 /* A parameter index of the component's type. */
@@ -1268,6 +1283,16 @@ static int param_ok(const vtm_comp *c, int p, const char *fn)
     if (p >= 0 && p < c->nparams)
         return 1;
     misuse(c, "%s: parameter index %d is out of range (the type has %d)", fn, p, c->nparams);
+    return 0;
+}
+
+/* Structure (unknowns, equations, nodes, roots, accounts, branches) is declared
+ * in setup only: later the system's vectors already have their sizes. */
+static int in_setup(const vtm_comp *c, const char *fn)
+{
+    if (c && c->in_setup == 1)
+        return 1;
+    misuse(c, "%s: only in setup", fn);
     return 0;
 }
 
@@ -1394,6 +1419,8 @@ static int api_error(vtm_comp *c, int p, const char *fmt, ...)
 
 static vtm_index api_unknown(vtm_comp *c, const char *name, int differential)
 {
+    if (!in_setup(c, "unknown"))
+        return -1;
     vtm_sim *s = c->sim;
     int cap = s->cap_n;
     char **un = vtm__grow(s->uname, &cap, s->n + 1, sizeof *un);
@@ -1424,6 +1451,8 @@ static vtm_index api_unknown(vtm_comp *c, const char *name, int differential)
 
 static vtm_index api_equation(vtm_comp *c, const char *name)
 {
+    if (!in_setup(c, "equation"))
+        return -1;
     vtm_sim *s = c->sim;
     int cap = s->cap_eq;
     char **en = vtm__grow(s->ename, &cap, s->neq + 1, sizeof *en);
@@ -1466,11 +1495,13 @@ static void api_var_unit(vtm_comp *c, int var, const char *unit)
         snprintf(c->sim->vars[c->first_var + var].unit, sizeof c->sim->vars[0].unit, "%s", unit);
 }
 
-static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row);
+static vtm_index add_account(vtm_comp *c, vtm_energy_kind kind, const char *row);
 
 static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
 {
     vtm_sim *s = c->sim;
+    if (!in_setup(c, "node_define"))
+        return NULL;
     if (!def) {
         misuse(c, "node_define: no definition (NULL)");
         return NULL;
@@ -1502,14 +1533,16 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
     s->nodes[s->nnodes++] = nd;
     if (def->external) {
         /* heat given to or taken from outside the model */
-        nd->acc_heat_in = api_account(c, VTM_HEAT_IN, NULL);
-        nd->acc_heat_out = api_account(c, VTM_HEAT_OUT, NULL);
+        nd->acc_heat_in = add_account(c, VTM_HEAT_IN, NULL);
+        nd->acc_heat_out = add_account(c, VTM_HEAT_OUT, NULL);
     }
     return nd;
 }
 
 static void api_roots(vtm_comp *c, int nroots)
 {
+    if (!in_setup(c, "roots"))
+        return;
     if (nroots < 0 || nroots > 1000000) {
         misuse(c, "roots: %d root functions", nroots);
         return;
@@ -1523,11 +1556,18 @@ static void api_roots(vtm_comp *c, int nroots)
 
 static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
 {
-    vtm_sim *s = c->sim;
+    if (!in_setup(c, "account"))
+        return -1;
     if (kind < VTM_HEAT_IN || kind > VTM_TRANSFER) {
         misuse(c, "account: kind %d is not an energy kind", (int)kind);
         return -1;
     }
+    return add_account(c, kind, row);
+}
+
+static vtm_index add_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
+{
+    vtm_sim *s = c->sim;
     vtm__account *a = vtm__grow(s->acc, &s->cap_acc, s->nacc + 1, sizeof *a);
     if (!a) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -1550,6 +1590,8 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
 {
     vtm_sim *s = c->sim;
     char name[128];
+    if (!in_setup(c, "branch_setup"))
+        return VTM_EPLUGIN;
     if (!br) {
         misuse(c, "branch_setup: no branch (NULL)");
         return VTM_EPLUGIN;
@@ -1593,7 +1635,7 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
     for (int k = 0; k < 2; k++) {
         vtm_node *nd = k ? br->b : br->a;
         if (nd->def.external && nd->acc_adv < 0)
-            nd->acc_adv = api_account(nd->owner, VTM_ADVECTED_OUT, NULL);
+            nd->acc_adv = add_account(nd->owner, VTM_ADVECTED_OUT, NULL);
     }
     return br->m < 0 || br->eq < 0 ? VTM_ENOMEM : VTM_OK;
 }
@@ -1612,7 +1654,9 @@ static const char *api_node_name(const vtm_node *n) { return n->owner->def->name
 
 static int reserve_ok(vtm_comp *c, vtm_index eq, vtm_index u, const char *fn)
 {
-    if (eq < -1 || eq >= c->sim->neq)
+    if (c->sim->colptr)
+        misuse(c, "%s: only in pattern (the Jacobian pattern is fixed)", fn);
+    else if (eq < -1 || eq >= c->sim->neq)
         misuse(c, "%s: equation index %d is out of range (the model has %d)", fn, eq, c->sim->neq);
     else if (u < -1 || u >= c->sim->n)
         misuse(c, "%s: unknown index %d is out of range (the model has %d)", fn, u, c->sim->n);

@@ -378,6 +378,8 @@ struct vtm_sim {
     double reg_scale;          /* zero-flow regularisation factor, 1 when solving */
     char invalid_msg[512];     /* the last `invalid` report, for failures */
     int nf_comp, nf_eq;        /* the last residual's first non-finite term (-1: none) */
+    vtm_comp *late_comp;       /* a setup or pattern call made after the pattern was built */
+    char late_msg[512];
     double invalid_t;
     volatile sig_atomic_t interrupt;
     vtm_stats stats;
