@@ -462,8 +462,8 @@ const vtm_type *vtm__find_type(const vtm_ctx *ctx, const char *name);
 const char *vtm__type_origin(const vtm_ctx *ctx, const vtm_type *t);
 /* The plugin file (in the folders a plugin name is searched in, model_dir
  * first when not NULL) that registers a type `name`, or NULL; the caller
- * frees it. NAME.so is tried first, then every *.so of each folder, each
- * loaded into a scratch context. */
+ * frees it. NAME.so is tried in each folder first, then every *.so of each
+ * folder but the model's, each loaded into a scratch context. */
 char *vtm__plugin_with_type(const char *name, const char *model_dir);
 vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_dir,
                             const vtm__mark *mark);

@@ -305,7 +305,8 @@ char *vtm__plugin_with_type(const char *name, const char *model_dir)
         else
             free(p);
     }
-    for (int i = 0; i < n && !found; i++) {
+    /* every plugin of the standard folders; in the model's folder only NAME.so */
+    for (int i = model_dir ? 1 : 0; i < n && !found; i++) {
         DIR *d = opendir(dirs[i]);
         struct dirent *e;
         while (d && !found && (e = readdir(d))) {
