@@ -956,6 +956,7 @@ void vtm__sim_destroy(vtm_sim *s)
     for (int i = 0; i < s->nvars; i++)
         free(s->vars[i].name);
     free(s->vars);
+    vtm__index_free(&s->var_ix);
     for (int i = 0; i < s->nacc; i++)
         free(s->acc[i].row);
     free(s->acc);
@@ -1173,7 +1174,14 @@ double vtm__stored(vtm_sim *s, int ci, double t, const double *y, const double *
 
 int vtm__var_find(const vtm_sim *s, const char *name)
 {
-    for (int i = 0; i < s->nvars; i++)
+    /* a hash index, brought up to date with the variables added since */
+    vtm_sim *w = (vtm_sim *)s;
+    while (w->nvars_indexed < s->nvars &&
+           vtm__index_put(&w->var_ix, s->vars[w->nvars_indexed].name, w->nvars_indexed) == 0)
+        w->nvars_indexed++;
+    if (w->nvars_indexed == s->nvars)
+        return vtm__index_get(&s->var_ix, name);
+    for (int i = 0; i < s->nvars; i++) /* out of memory for the index */
         if (strcmp(s->vars[i].name, name) == 0)
             return i;
     return -1;

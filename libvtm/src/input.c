@@ -46,47 +46,6 @@ static int say(char *msg, size_t msgsize, const char *fmt, ...)
     return -1;
 }
 
-/* The whole file into a NUL-terminated buffer (the file may hold NULs;
- * *len counts them). NULL with errno set on failure. */
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = vtm__malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (ferror(f)) {
-            int e = errno ? errno : EIO;
-            free(buf);
-            fclose(f);
-            errno = e;
-            return NULL;
-        }
-        if (feof(f))
-            break;
-        if (n + 1 >= cap) {
-            char *nb = cap < ((size_t)-1) / 2 ? vtm__realloc(buf, cap * 2) : NULL;
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (!buf) {
-        errno = ENOMEM;
-        return NULL;
-    }
-    buf[n] = 0;
-    *len = n;
-    return buf;
-}
-
 /* The fields of the row being read: text with NULs between fields. */
 typedef struct row_scratch {
     char *text;
@@ -280,9 +239,27 @@ int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize)
     memset(csv, 0, sizeof *csv);
     if (!path)
         return say(msg, msgsize, "no file name");
-    char *buf = slurp(path, &len);
+    char *buf = vtm__read_capped(path, VTM__MAX_FILE_BYTES, &len);
     if (!buf)
-        return say(msg, msgsize, "cannot read %s: %s", path, strerror(errno));
+        return say(msg, msgsize, "cannot read %s: %s", path,
+                   errno == EFBIG ? "larger than 256 MiB, the limit of a file vtm reads"
+                                  : strerror(errno));
+    const char *nul = memchr(buf, 0, len);
+    if (nul) { /* a binary file, or a text file damaged: say where */
+        int line = 1, col = 1;
+        for (const char *p = buf; p < nul; p++) {
+            int el = eol_len(p, nul);
+            if (el) {
+                line++;
+                col = 1;
+                p += el - 1;
+            } else {
+                col++;
+            }
+        }
+        free(buf);
+        return say(msg, msgsize, "%s:%d:%d: a NUL byte: a CSV file holds text", path, line, col);
+    }
     int rc = parse(path, buf, len, csv, msg, msgsize);
     free(buf);
     if (rc)

@@ -66,6 +66,23 @@ void *vtm__grow(void *p, int *cap, int need, size_t elem); /* NULL on failure */
 char *vtm__strdup(const char *s);
 char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);
 
+/* A hash index from names to numbers (names.c). Keys are borrowed. */
+typedef struct vtm__index {
+    const char **keys;
+    int *vals;
+    size_t cap, n;
+} vtm__index;
+int vtm__index_get(const vtm__index *ix, const char *key); /* value or -1 */
+int vtm__index_put(vtm__index *ix, const char *key, int val); /* 0, -1: out of memory */
+void vtm__index_free(vtm__index *ix);
+
+/* Every file vtm reads (model, include, table, input CSV) is at most this big. */
+#define VTM__MAX_FILE_BYTES ((size_t)256 << 20)
+/* A whole file, NUL-terminated (*len excludes the NUL; the file may hold NULs),
+ * read with the cap `max`: NULL with errno set (EFBIG: larger than max,
+ * EISDIR: a folder, ENOMEM, or fopen's/fread's errno). */
+char *vtm__read_capped(const char *path, size_t max, size_t *len);
+
 /* Edit distance, for "did you mean". */
 int vtm__edit_distance(const char *a, const char *b);
 
@@ -153,6 +170,8 @@ typedef struct vtm__csv {
     int *line;             /* file line of each row */
     int *nfields;
 } vtm__csv;
+/* The file may be at most VTM__MAX_FILE_BYTES; a NUL byte in it is refused
+ * ("PATH:LINE:COL: a NUL byte ..."). */
 int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize);
 void vtm__csv_free(vtm__csv *csv);
 
@@ -211,6 +230,17 @@ struct vtm_model {
 
     vtm__override *overrides;
     int noverrides, cap_overrides;
+
+    /* reading (model.c) */
+    vtm__index comp_ix, table_ix, input_ix, medium_ix; /* name -> index */
+    int cap_comps;
+    struct vtm__incl {
+        unsigned long long dev, ino; /* the file (0, 0: a string) */
+        const char *file;
+    } chain[17];                     /* the files being read, outermost first */
+    int nchain;
+    int nincludes;                   /* include files read so far */
+    size_t bytes_read;               /* by all the model's files */
 };
 
 /* Find a component / input / table / medium by name, or -1. */
@@ -350,6 +380,8 @@ struct vtm_sim {
 
     vtm__var *vars;
     int nvars, cap_vars;
+    vtm__index var_ix;         /* vars[].name -> index (vtm__var_find) */
+    int nvars_indexed;
     vtm__account *acc;
     int nacc, cap_acc;
     int nroots;

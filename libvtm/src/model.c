@@ -14,10 +14,15 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "internal.h"
 
-#define MAX_INCLUDE_DEPTH 16
+/* Bounds on what one model may make vtm read (each file is at most
+ * VTM__MAX_FILE_BYTES, 256 MiB): */
+#define MAX_INCLUDE_DEPTH 16                  /* includes inside includes */
+#define MAX_INCLUDES 1000                     /* include files read, repeats counted */
+#define MAX_MODEL_BYTES ((size_t)1 << 30)     /* all files together: 1 GiB */
 
 static vtm_status fail_at(vtm_model *m, const vtm__ynode *n, const char *fmt, ...) VTM__FMT(3, 4);
 static vtm_status fail_at(vtm_model *m, const vtm__ynode *n, const char *fmt, ...)
@@ -58,35 +63,24 @@ static char *dir_of(const char *path)
     return d;
 }
 
-static char *read_file(const char *path, size_t *len)
+/* A file of the model, with the per-file and the per-model caps. NULL with
+ * errno (EFBIG: too big). */
+static char *read_file(vtm_model *m, const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 65536, n = 0;
-    char *buf = vtm__malloc(cap);
-    while (buf) {
-        size_t k = fread(buf + n, 1, cap - n - 1, f);
-        n += k;
-        if (k == 0)
-            break;
-        if (cap - n < 2) {
-            char *b = vtm__realloc(buf, cap * 2);
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf) {
-        buf[n] = 0;
-        *len = n;
-    }
-    return buf;
+    size_t left = m->bytes_read < MAX_MODEL_BYTES ? MAX_MODEL_BYTES - m->bytes_read : 0;
+    char *text = vtm__read_capped(path, left < VTM__MAX_FILE_BYTES ? left : VTM__MAX_FILE_BYTES,
+                                  len);
+    if (text)
+        m->bytes_read += *len;
+    return text;
+}
+
+/* Why a file could not be read, for messages. */
+static const char *read_error(int err)
+{
+    return err == EFBIG ? "larger than 256 MiB, the limit of a file vtm reads (or of all the "
+                          "model's files together, 1 GiB)"
+                        : strerror(err);
 }
 
 static const char *intern_file(vtm_model *m, const char *path)
@@ -116,31 +110,19 @@ static int keep_tree(vtm_model *m, vtm__ynode *t)
 
 int vtm__model_comp(const vtm_model *m, const char *name)
 {
-    for (int i = 0; i < m->ncomps; i++)
-        if (strcmp(m->comps[i].name, name) == 0)
-            return i;
-    return -1;
+    return vtm__index_get(&m->comp_ix, name);
 }
 int vtm__model_input(const vtm_model *m, const char *name)
 {
-    for (int i = 0; i < m->ninputs; i++)
-        if (strcmp(m->inputs[i]->name, name) == 0)
-            return i;
-    return -1;
+    return vtm__index_get(&m->input_ix, name);
 }
 int vtm__model_table(const vtm_model *m, const char *name)
 {
-    for (int i = 0; i < m->ntables; i++)
-        if (strcmp(m->tables[i]->name, name) == 0)
-            return i;
-    return -1;
+    return vtm__index_get(&m->table_ix, name);
 }
 int vtm__model_medium(const vtm_model *m, const char *name)
 {
-    for (int i = 0; i < m->nmedia; i++)
-        if (strcmp(m->media[i].name, name) == 0)
-            return i;
-    return -1;
+    return vtm__index_get(&m->medium_ix, name);
 }
 
 /* A quantity in a fixed SI unit from a scalar node. */
@@ -234,6 +216,8 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
         med.name = k->str; /* owned by the tree */
         m->media[j] = med;
         m->media_marks[j] = k->mark;
+        if (vtm__index_put(&m->medium_ix, med.name, j))
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
     return VTM_OK;
 }
@@ -258,6 +242,9 @@ static vtm_status read_axis(vtm_model *m, const char *tname, const char *axis,
     if (!vals || vals->kind != VTM__YSEQ || vals->n == 0)
         return fail_at(m, vals ? vals : spec, "table %s: %s needs a non-empty list of values",
                        tname, axis);
+    if (vals->n < 2)
+        return fail_at(m, vals, "table %s: %s has one value; a table needs at least two points "
+                                "per axis (for a constant, write the value itself)", tname, axis);
     *n = vals->n;
     *out = vtm__alloc(sizeof **out * (size_t)vals->n);
     if (!*out)
@@ -341,6 +328,13 @@ static vtm_status read_table_file(vtm_model *m, vtm_table *t, const vtm__ynode *
     if (ny < 1) {
         st = fail_at(m, file, "table %s: the first row of %s must hold a label and the y values",
                      t->name, file->str);
+        goto done;
+    }
+    if (nx < 2 || (t->dims == 2 && ny < 2)) {
+        vtm__mark mk = {pf, csv.line[nx < 2 ? 1 : 0], nx < 2 ? 1 : 2};
+        st = vtm__fail(m->ctx, VTM_EMODEL, &mk,
+                       "table %s: one %s value in %s; a table needs at least two points per axis",
+                       t->name, nx < 2 ? "x" : "y", file->str);
         goto done;
     }
     t->nx = nx;
@@ -445,6 +439,8 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
             j = m->ntables++;
         }
         m->tables[j] = t;
+        if (vtm__index_put(&m->table_ix, t->name, j))
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         const vtm__ynode *ex = vtm__ymap_get(d, "extrapolation");
         if (ex) {
             if (ex->kind == VTM__YSCALAR && strcmp(ex->str, "hold") == 0)
@@ -589,7 +585,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     }
     m->inputs[j] = in;
     in->name = vtm__strdup(k->str);
-    if (!in->name)
+    if (!in->name || vtm__index_put(&m->input_ix, in->name, j))
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     in->mark = k->mark;
     if (ip) {
@@ -619,6 +615,22 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     if (csv.nrows < 2) {
         st = fail_at(m, file, "input %s: %s has no data rows", k->str, file->str);
         goto done;
+    }
+    {   /* a column name twice in the header: which one would a model mean? */
+        vtm__index hx = {0};
+        for (int c = 0; c < csv.nfields[0] && !st; c++) {
+            int first = vtm__index_get(&hx, csv.cell[0][c]);
+            vtm__mark mk = {pf, csv.line[0], c + 1};
+            if (first >= 0)
+                st = vtm__fail(m->ctx, VTM_EMODEL, &mk,
+                               "input %s: column '%s' is in the header twice (fields %d and %d)",
+                               k->str, csv.cell[0][c], first + 1, c + 1);
+            else if (vtm__index_put(&hx, csv.cell[0][c], c))
+                st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        }
+        vtm__index_free(&hx);
+        if (st)
+            goto done;
     }
     int tcol = -1;
     double ta = 1, tb = 0;
@@ -756,7 +768,7 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
             return st;
         }
         if (j < 0) {
-            vtm__compdef *nc = vtm__realloc(m->comps, sizeof *nc * (size_t)(m->ncomps + 1));
+            vtm__compdef *nc = vtm__grow(m->comps, &m->cap_comps, m->ncomps + 1, sizeof *nc);
             if (!nc)
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
             m->comps = nc;
@@ -764,6 +776,8 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
             if (!m->comps[m->ncomps].name)
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
             j = m->ncomps++;
+            if (vtm__index_put(&m->comp_ix, m->comps[j].name, j))
+                return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         }
         m->comps[j].type = t;
         m->comps[j].def = (vtm__ynode *)d;
@@ -896,16 +910,37 @@ static vtm_status read_tree(vtm_model *m, const char *file, const char *text, si
 static vtm_status read_include(vtm_model *m, const vtm__ynode *inc, const char *dir, int depth)
 {
     size_t len;
+    struct stat sb;
+    memset(&sb, 0, sizeof sb);
     if (inc->kind != VTM__YSCALAR)
         return fail_at(m, inc, "include takes paths");
     if (depth >= MAX_INCLUDE_DEPTH)
-        return fail_at(m, inc, "includes nested deeper than %d (a cycle?)", MAX_INCLUDE_DEPTH);
+        return fail_at(m, inc, "includes nested deeper than %d", MAX_INCLUDE_DEPTH);
+    if (m->nincludes >= MAX_INCLUDES)
+        return fail_at(m, inc, "more than %d includes read for one model (a file included "
+                               "many times over?)", MAX_INCLUDES);
     char *path = path_join(dir, inc->str);
     if (!path)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
-    char *text = read_file(path, &len);
+    /* a file that is being read already, further out: a cycle */
+    if (stat(path, &sb) == 0)
+        for (int i = 0; i < m->nchain; i++)
+            if (m->chain[i].dev == (unsigned long long)sb.st_dev &&
+                m->chain[i].ino == (unsigned long long)sb.st_ino) {
+                char chain[2048] = "";
+                size_t at = 0;
+                for (int j = i; j < m->nchain && at < sizeof chain; j++)
+                    at += (size_t)snprintf(chain + at, sizeof chain - at, "%s -> ",
+                                           m->chain[j].file);
+                vtm_status st = fail_at(m, inc, "include cycle: %s%s", at < sizeof chain ? chain : "",
+                                        path);
+                free(path);
+                return st;
+            }
+    m->nincludes++;
+    char *text = read_file(m, path, &len);
     if (!text) {
-        vtm_status st = fail_at(m, inc, "cannot read include %s: %s", path, strerror(errno));
+        vtm_status st = fail_at(m, inc, "cannot read include %s: %s", path, read_error(errno));
         free(path);
         return st;
     }
@@ -917,7 +952,11 @@ static vtm_status read_include(vtm_model *m, const vtm__ynode *inc, const char *
         free(text);
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
+    m->chain[m->nchain].dev = (unsigned long long)sb.st_dev;
+    m->chain[m->nchain].ino = (unsigned long long)sb.st_ino;
+    m->chain[m->nchain++].file = pf;
     vtm_status st = read_tree(m, pf, text, len, idir, depth + 1, 0);
+    m->nchain--;
     free(idir);
     free(text);
     return st;
@@ -1043,9 +1082,10 @@ vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
     vtm_status st = model_new(ctx, &m);
     if (st)
         return st;
-    char *text = read_file(path, &len);
+    char *text = read_file(m, path, &len);
     if (!text) {
-        st = vtm__fail(ctx, VTM_EIO, NULL, "%s: cannot read: %s", path, strerror(errno));
+        st = vtm__fail(ctx, errno == EFBIG ? VTM_EMODEL : VTM_EIO, NULL, "%s: cannot read: %s",
+                       path, read_error(errno));
         vtm_model_free(m);
         return st;
     }
@@ -1057,6 +1097,13 @@ vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
         vtm_model_free(m);
         return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
     }
+    struct stat sb;
+    if (stat(path, &sb) == 0) {
+        m->chain[0].dev = (unsigned long long)sb.st_dev;
+        m->chain[0].ino = (unsigned long long)sb.st_ino;
+    }
+    m->chain[0].file = pf;
+    m->nchain = 1;
     st = model_finish(m, pf, text, len);
     free(text);
     if (st) {
@@ -1085,6 +1132,8 @@ vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *nam
         vtm_model_free(m);
         return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
     }
+    m->chain[0].file = pf; /* dev, ino 0: not a file */
+    m->nchain = 1;
     st = model_finish(m, pf, text, strlen(text));
     if (st) {
         vtm_model_free(m);
@@ -1123,6 +1172,10 @@ void vtm_model_free(vtm_model *m)
     free(m->trace_file);
     free(m->energy_file);
     free(m->overrides);
+    vtm__index_free(&m->comp_ix);
+    vtm__index_free(&m->table_ix);
+    vtm__index_free(&m->input_ix);
+    vtm__index_free(&m->medium_ix);
     free(m->path);
     free(m->dir);
     free(m->name);
