@@ -148,12 +148,141 @@ static void test_variables_by_name(void **state)
     vtm_ctx_free(ctx);
 }
 
+
+/* YAML 1.1 merge keys: the mapping's own keys win, then the merged mappings in order. */
+static void test_merge_keys(void **state)
+{
+    static const char text[] =
+        "vtm: 1\nname: merge\n"
+        "components:\n"
+        "  block: &b {type: thermal_mass, C: \"10 kJ/K\", T0: \"20 degC\"}\n"
+        "  block2: {<<: *b, T0: \"30 degC\"}\n"
+        "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+        "  skin: {<<: [{G: \"1 W/K\"}, {a: block, b: amb, G: \"2 W/K\"}], type: conductor}\n"
+        "  skin2: {type: conductor, a: block2, b: amb, G: \"3 W/K\"}\n";
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, text, "merge.yaml", dir, &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    double v;
+    assert_int_equal(vtm_model_get_param(m, "block2.T0", &v), VTM_OK);
+    assert_float_equal(v, 303.15, 1e-12);
+    assert_int_equal(vtm_model_get_param(m, "block2.C", &v), VTM_OK);
+    assert_float_equal(v, 10e3, 1e-9);
+    assert_int_equal(vtm_model_get_param(m, "block.T0", &v), VTM_OK);
+    assert_float_equal(v, 293.15, 1e-12);
+    assert_int_equal(vtm_model_get_param(m, "skin.G", &v), VTM_OK);
+    assert_float_equal(v, 1, 1e-12); /* the first merged mapping wins */
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
+/* A file included along two paths (a diamond) is not a cycle; its definitions
+ * are read twice and the including file still overrides them. */
+static void test_include_diamond(void **state)
+{
+    put("d_common.yaml", "vtm: 1\nname: c\ncomponents:\n"
+                         "  block: {type: thermal_mass, C: \"10 kJ/K\", T0: \"20 degC\"}\n"
+                         "  amb: {type: fixed_temperature, T: \"20 degC\"}\n");
+    put("d_left.yaml", "vtm: 1\nname: l\ninclude: [d_common.yaml]\ncomponents:\n"
+                       "  skin: {type: conductor, a: block, b: amb, G: \"10 W/K\"}\n");
+    put("d_right.yaml", "vtm: 1\nname: r\ninclude: [d_common.yaml]\n");
+    put("d_top.yaml", "vtm: 1\nname: top\ninclude: [d_left.yaml, d_right.yaml]\ncomponents:\n"
+                      "  block: {C: \"20 kJ/K\"}\n");
+    char path[256];
+    snprintf(path, sizeof path, "%s/d_top.yaml", dir);
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_file(ctx, path, &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    double v;
+    assert_int_equal(vtm_model_get_param(m, "block.C", &v), VTM_OK);
+    assert_float_equal(v, 20e3, 1e-9);
+    assert_int_equal(vtm_model_get_param(m, "skin.G", &v), VTM_OK);
+    assert_float_equal(v, 10, 1e-12);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+    const char *names[] = {"d_common.yaml", "d_left.yaml", "d_right.yaml", "d_top.yaml"};
+    for (int i = 0; i < 4; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        remove(path);
+    }
+}
+
+/* Many names: every one found through the hash index, references forwards and
+ * backwards, a missing one still reported. (bench/many_components.py makes the
+ * big models that time `vtm check`; nothing here is timed.) */
+static void test_many_components(void **state)
+{
+    enum { K = 5000 }; /* masses; 2K + 1 components */
+    size_t cap = 200 * K + 1000, n = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    n += (size_t)snprintf(text + n, cap - n, "vtm: 1\nname: many\ncomponents:\n"
+                                             "  g0: {type: conductor, a: amb, b: m%d, G: \"1 W/K\"}\n"
+                                             "  amb: {type: fixed_temperature, T: \"20 degC\"}\n",
+                          K - 1);
+    for (int i = 0; i < K; i++) {
+        n += (size_t)snprintf(text + n, cap - n,
+                              "  m%d: {type: thermal_mass, C: \"1 kJ/K\", T0: \"%d K\"}\n", i,
+                              300 + i);
+        if (i > 0)
+            n += (size_t)snprintf(text + n, cap - n,
+                                  "  g%d: {type: conductor, a: m%d, b: m%d, G: \"%d W/K\"}\n", i,
+                                  i - 1, i, i);
+    }
+    assert_true(n < cap);
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, text, "many.yaml", dir, &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    char name[64];
+    double v;
+    for (int i = 0; i < K; i += 97) {
+        snprintf(name, sizeof name, "m%d.T0", i);
+        assert_int_equal(vtm_model_get_param(m, name, &v), VTM_OK);
+        assert_float_equal(v, 300 + i, 1e-12);
+        snprintf(name, sizeof name, "g%d.G", i);
+        assert_int_equal(vtm_model_get_param(m, name, &v), VTM_OK);
+        assert_float_equal(v, i ? i : 1, 1e-12);
+    }
+    vtm_sim *s = NULL;
+    assert_int_equal(vtm_sim_new(m, &s), VTM_OK);
+    for (int i = 0; i < K; i += 101) {
+        snprintf(name, sizeof name, "m%d.T", i);
+        int vi = vtm_sim_var_index(s, name);
+        assert_true(vi >= 0);
+        assert_string_equal(vtm_sim_var_name(s, vi), name);
+        assert_float_equal(vtm_sim_var_value(s, vi), 300 + i, 1e-12);
+    }
+    assert_int_equal(vtm_sim_var_index(s, "m5000.T"), -1);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    /* a dangling name among many */
+    char *bad = strstr(text, "b: m4999,");
+    assert_non_null(bad);
+    memcpy(bad, "b: q4999,", 9);
+    assert_int_equal(vtm_model_load_string(ctx, text, "many.yaml", dir, &m), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "many.yaml:4:36: error: no component 'q4999'"));
+    free(text);
+    vtm_ctx_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_include_patch_and_replace),
         cmocka_unit_test(test_set_param_between_runs),
         cmocka_unit_test(test_variables_by_name),
+        cmocka_unit_test(test_merge_keys),
+        cmocka_unit_test(test_include_diamond),
+        cmocka_unit_test(test_many_components),
     };
     return cmocka_run_group_tests(tests, setup_files, remove_files);
 }

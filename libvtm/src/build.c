@@ -379,11 +379,10 @@ static vtm_status node_ref(vtm_sim *s, const vtm__ynode *n, vtm_node **out)
     vtm_status st = comp_setup(s, tc);
     if (st)
         return st;
-    for (int i = 0; i < s->nnodes; i++)
-        if (s->nodes[i]->owner == tc) {
-            *out = s->nodes[i];
-            return VTM_OK;
-        }
+    if (tc->node) {
+        *out = tc->node;
+        return VTM_OK;
+    }
     return fail_node(s, n, NULL, "%s is a %s, not a node (a volume, boundary, thermal_mass or "
                                  "fixed_temperature)",
                      n->str, tc->type->name);
@@ -1536,6 +1535,8 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
     nd->def = *def;
     nd->owner = c;
     nd->index = s->nnodes;
+    if (!c->node)
+        c->node = nd;
     nd->flow_mass_eq = def->reference ? -1 : def->mass_eq;
     nd->acc_heat_in = nd->acc_heat_out = nd->acc_adv = -1;
     s->nodes[s->nnodes++] = nd;

@@ -293,6 +293,7 @@ struct vtm_comp {
     int *root_dir;             /* scratch for event */
     int in_setup;
     int accounts;              /* it adds to energy accounts or flows into external nodes */
+    vtm_node *node;            /* the first node it defined, or NULL */
 };
 
 typedef enum {

@@ -13,7 +13,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "internal.h"
 
@@ -85,13 +87,27 @@ void vtm__index_free(vtm__index *ix)
 char *vtm__read_capped(const char *path, size_t max, size_t *len)
 {
     struct stat sb;
-    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        errno = EISDIR;
+    /* O_NONBLOCK: opening a FIFO that has no writer must not wait for one
+     * (it then reads as empty); reads block again as usual */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return NULL;
+    int bad = fstat(fd, &sb) != 0 ? errno : S_ISDIR(sb.st_mode) ? EISDIR : 0;
+    if (!bad && fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0)
+        bad = errno;
+    if (bad) {
+        int e = bad;
+        close(fd);
+        errno = e;
         return NULL;
     }
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        int e = errno;
+        close(fd);
+        errno = e;
         return NULL;
+    }
     size_t cap = 1 << 16, n = 0;
     char *buf = vtm__malloc(cap);
     int err = 0;
@@ -107,14 +123,15 @@ char *vtm__read_capped(const char *path, size_t max, size_t *len)
             err = EFBIG;
             break;
         }
-        if (n + 1 >= cap) {
-            char *nb = vtm__realloc(buf, cap * 2);
+        if (n + 1 >= cap) { /* grow to at most max + 2: room to see one byte too many */
+            size_t nc = cap < max / 2 ? cap * 2 : max + 2;
+            char *nb = nc > cap ? vtm__realloc(buf, nc) : NULL;
             if (!nb) {
-                err = ENOMEM;
+                err = nc > cap ? ENOMEM : EFBIG;
                 break;
             }
             buf = nb;
-            cap *= 2;
+            cap = nc;
         }
     }
     fclose(f);
