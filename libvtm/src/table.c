@@ -12,9 +12,10 @@
  *   LINEAR  the end interval extended;
  *   ERROR   as HOLD: the caller checks the range and reports.
  *
- * An axis with a single point is constant along that axis (derivative 0).
- * The table is assumed checked by model.c: dims 1 or 2, nx >= 1 (and ny >= 1
- * for 2-D), x and y strictly increasing, z of nx (nx*ny) values. A NaN
+ * The table is assumed checked by model.c: dims 1 or 2, nx >= 2 (and ny >= 2
+ * for 2-D: model.c refuses a one-point axis), x and y strictly increasing, z
+ * of nx (nx*ny) values. Defensively, an axis of a single point is evaluated
+ * as constant along that axis (derivative 0). A NaN
  * argument gives NaN. No allocation: a lookup is two binary searches.
  */
 #include <math.h>
