@@ -235,15 +235,25 @@ out:
 
 int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize)
 {
+    return vtm__csv_read_capped(path, VTM__MAX_FILE_BYTES, csv, msg, msgsize);
+}
+
+int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg, size_t msgsize)
+{
     size_t len = 0;
     memset(csv, 0, sizeof *csv);
     if (!path)
         return say(msg, msgsize, "no file name");
-    char *buf = vtm__read_capped(path, VTM__MAX_FILE_BYTES, &len);
+    if (max > VTM__MAX_FILE_BYTES)
+        max = VTM__MAX_FILE_BYTES;
+    char *buf = vtm__read_capped(path, max, &len);
     if (!buf)
         return say(msg, msgsize, "cannot read %s: %s", path,
-                   errno == EFBIG ? "larger than 256 MiB, the limit of a file vtm reads"
-                                  : strerror(errno));
+                   errno != EFBIG ? strerror(errno)
+                   : max == VTM__MAX_FILE_BYTES
+                       ? "larger than 256 MiB, the limit of a file vtm reads"
+                       : "larger than what is left of 1 GiB, the limit of all the files of a "
+                         "model together");
     const char *nul = memchr(buf, 0, len);
     if (nul) { /* a binary file, or a text file damaged: say where */
         int line = 1, col = 1;
@@ -262,6 +272,7 @@ int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize)
     }
     int rc = parse(path, buf, len, csv, msg, msgsize);
     free(buf);
+    csv->bytes = len;
     if (rc)
         vtm__csv_free(csv);
     return rc;

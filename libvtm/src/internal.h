@@ -169,10 +169,13 @@ typedef struct vtm__csv {
     char ***cell;          /* cell[r][c]; row 0 is the header */
     int *line;             /* file line of each row */
     int *nfields;
+    size_t bytes;          /* the size of the file read */
 } vtm__csv;
 /* The file may be at most VTM__MAX_FILE_BYTES; a NUL byte in it is refused
  * ("PATH:LINE:COL: a NUL byte ..."). */
 int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize);
+/* The same with a smaller cap (bytes; a file bigger is refused). */
+int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg, size_t msgsize);
 void vtm__csv_free(vtm__csv *csv);
 
 /* ---- The model (model.c) -------------------------------------------------- */

@@ -83,6 +83,16 @@ static const char *read_error(int err)
                         : strerror(err);
 }
 
+/* A table or input file, counted against the model's budget. */
+static int csv_read(vtm_model *m, const char *path, vtm__csv *csv, char *msg, size_t msgsize)
+{
+    size_t left = m->bytes_read < MAX_MODEL_BYTES ? MAX_MODEL_BYTES - m->bytes_read : 0;
+    int rc = vtm__csv_read_capped(path, left, csv, msg, msgsize);
+    if (rc == 0)
+        m->bytes_read += csv->bytes;
+    return rc;
+}
+
 static const char *intern_file(vtm_model *m, const char *path)
 {
     for (int i = 0; i < m->nfiles; i++)
@@ -307,7 +317,7 @@ static vtm_status read_table_file(vtm_model *m, vtm_table *t, const vtm__ynode *
     vtm__csv csv = {0};
     if (!path)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
-    if (vtm__csv_read(path, &csv, msg, sizeof msg) != 0) {
+    if (csv_read(m, path, &csv, msg, sizeof msg) != 0) {
         free(path);
         return fail_at(m, file, "table %s: %s", t->name, msg);
     }
@@ -601,7 +611,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     if (!path)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     vtm__csv csv = {0};
-    if (vtm__csv_read(path, &csv, msg, sizeof msg) != 0) {
+    if (csv_read(m, path, &csv, msg, sizeof msg) != 0) {
         free(path);
         return fail_at(m, file, "input %s: %s", k->str, msg);
     }

@@ -292,6 +292,14 @@ static int finish_map(builder *b, vtm__ynode *map, int *cap, int depth)
         }
         /* take the merge pair out (kept until the end: anchors may point into it),
          * then add copies of the merged keys not written here */
+        /* merged keys are looked up in an index, however small the mapping was
+         * (merging a big mapping must not cost its size squared) */
+        for (int i = 0; !big && i < map->n; i++)
+            if (vtm__index_put(&ix, map->keys[i]->str, i)) {
+                nomem(b);
+                goto out;
+            }
+        big = 1;
         if (keep_dead(b, mk))
             goto out;
         if (keep_dead(b, mv)) {
