@@ -274,6 +274,38 @@ static void test_many_components(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* Two model columns may read one CSV column (a decision: the defect is a CSV header
+ * naming a column twice, refused in tests/bad/dup_input_header.yaml). */
+static void test_two_names_one_column(void **state)
+{
+    put("two_names.csv", "time,Q\n0,100\n10,300\n");
+    static const char text[] =
+        "vtm: 1\nname: two\n"
+        "inputs:\n"
+        "  load: {file: two_names.csv, columns: {Q1: {column: Q, unit: W}, Q2: {column: Q, unit: kW}}}\n"
+        "components:\n"
+        "  block: {type: thermal_mass, C: \"10 kJ/K\", T0: \"20 degC\"}\n"
+        "  heater: {type: heat_source, node: block, Q: load.Q1}\n"
+        "simulation: {stop: 10}\n";
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, text, "two.yaml", dir, &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    vtm_sim *s = NULL;
+    assert_int_equal(vtm_sim_new(m, &s), VTM_OK);
+    assert_int_equal(vtm_sim_run(s, 10), VTM_OK);
+    /* Q rises 100 -> 300 W over 10 s: 2 kJ into 10 kJ/K */
+    assert_float_equal(vtm_sim_var_value(s, vtm_sim_var_index(s, "block.T")), 293.15 + 0.2, 1e-6);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+    char path[256];
+    snprintf(path, sizeof path, "%s/two_names.csv", dir);
+    remove(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -283,6 +315,7 @@ int main(void)
         cmocka_unit_test(test_merge_keys),
         cmocka_unit_test(test_include_diamond),
         cmocka_unit_test(test_many_components),
+        cmocka_unit_test(test_two_names_one_column),
     };
     return cmocka_run_group_tests(tests, setup_files, remove_files);
 }
