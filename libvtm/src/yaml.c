@@ -16,7 +16,7 @@
  *   - a key twice in one mapping is refused at the second, naming the first
  *     ("duplicate key 'block' (first at 5:3)"): YAML forbids it, and a
  *     silent "last one wins" replaced whole components;
- *   - a mapping key is a scalar.
+ *   - a mapping key is a scalar; a scalar holds no NUL ("\0" escape).
  *
  * Aliases copy the anchored node (the copy's top node takes the alias's mark,
  * the nodes inside keep the anchor's). The merge key `<<` (YAML 1.1,
@@ -362,6 +362,11 @@ static vtm__ynode *read_node(builder *b, yaml_event_t *ev, int depth)
         return NULL;
     }
     case YAML_SCALAR_EVENT:
+        if (memchr(ev->data.scalar.value, 0, ev->data.scalar.length)) {
+            /* "\0" in a quoted scalar: the text would end there, silently */
+            b->st = vtm__fail(b->ctx, VTM_EMODEL, &mk, "a NUL character (\\0) in a scalar");
+            return NULL;
+        }
         if (!(n = new_node(b, VTM__YSCALAR, mk)))
             return NULL;
         if (!(n->str = vtm__malloc(ev->data.scalar.length + 1))) {
