@@ -11,7 +11,8 @@
  *     after reading only the text up to it (a million-deep file costs no more
  *     than a 65-deep one);
  *   - size: at most MAX_NODES nodes in all, counting every node an alias
- *     copies (an alias bomb stops at the budget, at the alias's mark);
+ *     copies, and at most MAX_COPY_BYTES of text copied (an alias bomb stops
+ *     at the budget, at the alias's mark);
  *   - one document per file: a second one is refused at its start;
  *   - a key twice in one mapping is refused at the second, naming the first
  *     ("duplicate key 'block' (first at 5:3)"): YAML forbids it, and a
@@ -35,6 +36,7 @@
 
 #define MAX_DEPTH 64
 #define MAX_NODES 2000000 /* aliases can expand a small file exponentially */
+#define MAX_COPY_BYTES ((size_t)64 << 20) /* text copied by aliases, in all */
 
 typedef struct anchor {
     char *name;
@@ -49,6 +51,7 @@ typedef struct builder {
     anchor *anchors;
     int nanchors, cap_anchors;
     long budget;
+    size_t copied;       /* bytes of scalar text copied by aliases */
     vtm_status st;       /* the first error */
     vtm__ynode **dead;   /* merge pairs taken out of their mappings, freed at the end */
     int ndead, cap_dead;
@@ -179,6 +182,16 @@ static vtm__ynode *copy_node(builder *b, const vtm__ynode *src, vtm__mark mk, in
         return NULL;
     n->plain = src->plain;
     if (src->kind == VTM__YSCALAR) {
+        size_t sl = strlen(src->str);
+        if (sl > MAX_COPY_BYTES - b->copied) {
+            if (!b->st)
+                b->st = vtm__fail(b->ctx, VTM_EMODEL, b->alias ? b->alias : &mk,
+                                  "YAML expands to more than %d MiB of text (through aliases?)",
+                                  (int)(MAX_COPY_BYTES >> 20));
+            free(n);
+            return NULL;
+        }
+        b->copied += sl;
         if (!(n->str = vtm__strdup(src->str))) {
             nomem(b);
             free(n);
@@ -444,7 +457,7 @@ fail:
 vtm_status vtm__yaml_load(vtm_ctx *ctx, const char *file, const char *text, size_t len,
                           vtm__ynode **out)
 {
-    builder b = {ctx, file, text, len, {0}, NULL, 0, 0, MAX_NODES, VTM_OK, NULL, 0, 0, NULL};
+    builder b = {ctx, file, text, len, {0}, NULL, 0, 0, MAX_NODES, 0, VTM_OK, NULL, 0, 0, NULL};
     yaml_event_t ev;
     vtm__ynode *root = NULL;
     int stage = 0; /* 0: before the document, 1: its node, 2: after it */
