@@ -240,7 +240,8 @@ struct vtm_model {
     struct vtm__incl {
         unsigned long long dev, ino; /* the file (0, 0: a string) */
         const char *file;
-    } chain[17];                     /* the files being read, outermost first */
+    } chain[17];                     /* the files being read, outermost first (the
+                                        top file and 16 levels of includes) */
     int nchain;
     int nincludes;                   /* include files read so far */
     size_t bytes_read;               /* by all the model's files */
