@@ -89,7 +89,8 @@ static const bad_case cases[] = {
     {"medium kind", HEAD "media:\n  m: {kind: plasma, cp: 1}\ncomponents:\n  b: {type: thermal_mass, C: 1, T0: 1}\n", 4,
      {"plasma"}},
     {"algebraic loop", HEAD "components:\n  g1: {type: gain, input: g2.y}\n  g2: {type: gain, input: g1.y}\n"
-                       "  b: {type: thermal_mass, C: 5, T0: 300, heat: g1.y}\n", 6, {"algebraic loop"}},
+                       "  b: {type: thermal_mass, C: 5, T0: 300, heat: g1.y}\n", 4,
+     {"algebraic loop", "g1.y -> g2.y -> g1.y"}},
     {"self reference", HEAD "components:\n  b: {type: thermal_mass, C: 5, T0: 300, heat: b.heat}\n", 4,
      {"algebraic loop"}},
     {"mixed media", HEAD "media:\n  w: {kind: liquid, rho: 1000, cp: 4000}\n  a: {kind: ideal_gas, molar_mass: 0.029, cp: 1000}\n"

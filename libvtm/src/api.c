@@ -151,17 +151,36 @@ static const char *unit_word(const char *u)
     return u;
 }
 
+/* The values a parameter allows, for the docs: its domain; any finite value
+ * for a quantity without one. */
+static const char *domain_word(const vtm_param_desc *p)
+{
+    if (vtm__param_has_domain(p))
+        return p->choices;
+    switch (p->kind) {
+    case VTM_PARAM_QUANTITY:
+    case VTM_PARAM_SIGNAL:
+    case VTM_PARAM_SIGNALS:
+    case VTM_PARAM_LIMITS:
+        return "finite";
+    default:
+        return "";
+    }
+}
+
 static void write_type(FILE *f, const vtm_type *t, int md)
 {
     if (md) {
         fprintf(f, "## `%s`\n\n%s.\n\n", t->name, t->doc ? t->doc : "");
         if (t->equations)
             fprintf(f, "Equations: `%s`\n\n", t->equations);
-        fprintf(f, "| parameter | kind | unit | default | meaning |\n|---|---|---|---|---|\n");
+        fprintf(f, "| parameter | kind | unit | values | default | meaning |\n"
+                   "|---|---|---|---|---|---|\n");
         for (int i = 0; t->params[i].name; i++) {
             const vtm_param_desc *p = &t->params[i];
-            fprintf(f, "| `%s` | %s%s%s | %s | %s | %s |\n", p->name, kind_word(p->kind),
-                    p->choices ? ": " : "", p->choices ? p->choices : "", unit_word(p->unit),
+            const char *ch = p->kind == VTM_PARAM_CHOICE ? p->choices : NULL;
+            fprintf(f, "| `%s` | %s%s%s | %s | %s | %s | %s |\n", p->name, kind_word(p->kind),
+                    ch ? ": " : "", ch ? ch : "", unit_word(p->unit), domain_word(p),
                     !p->def ? "required" : !*p->def ? "optional" : p->def, p->doc ? p->doc : "");
         }
         fprintf(f, "\n| variable | unit | meaning |\n|---|---|---|\n");
@@ -178,10 +197,13 @@ static void write_type(FILE *f, const vtm_type *t, int md)
     for (int i = 0; t->params[i].name; i++) {
         const vtm_param_desc *p = &t->params[i];
         char unit[80] = "";
+        const char *ch = p->kind == VTM_PARAM_CHOICE ? p->choices : NULL;
         if (p->unit && strcmp(p->unit, "1"))
             snprintf(unit, sizeof unit, " [%s]", unit_word(p->unit));
+        if (vtm__param_has_domain(p))
+            snprintf(unit + strlen(unit), sizeof unit - strlen(unit), " %s", p->choices);
         fprintf(f, "    %-14s %s%s%s%s, %s%s%s\n", p->name, kind_word(p->kind), unit,
-                p->choices ? " " : "", p->choices ? p->choices : "",
+                ch ? " " : "", ch ? ch : "",
                 !p->def ? "required" : !*p->def ? "optional" : "default ",
                 p->def && *p->def ? p->def : "", p->doc ? "" : "");
         if (p->doc)

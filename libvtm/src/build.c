@@ -20,6 +20,7 @@
 #include "units.h"
 
 static vtm_status comp_setup(vtm_sim *s, vtm_comp *c);
+static double sig_value(vtm_eval *ev, const vtm_signal *g);
 
 /* ---- YAML access through the descriptor ---------------------------------- */
 
@@ -240,18 +241,51 @@ static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd
     return VTM_OK;
 }
 
+static const char *api_signal_unit(const vtm_signal *g);
+
 /* A reference or lookup must measure what the parameter measures. Units "1"
- * (dimensionless, or not known: a controller's output) and "*" pass. */
+ * (dimensionless, or not known: a controller's output) and "*" pass. The
+ * check waits until every pattern has set the units of its variables (a
+ * lag's output measures what its input measures): it is recorded here and
+ * made by check_units. */
+static vtm_status require_unit(vtm_sim *s, const vtm_signal *g, const char *want,
+                               const vtm_signal *like, const char *what)
+{
+    if (!g || (!like && (!want || !strcmp(want, "*") || !strcmp(want, "1"))))
+        return VTM_OK;
+    vtm__unit_req *r = vtm__grow(s->unit_reqs, &s->cap_unit_reqs, s->nunit_reqs + 1, sizeof *r);
+    if (!r)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->unit_reqs = r;
+    r = &s->unit_reqs[s->nunit_reqs++];
+    r->sig = g;
+    r->like = like;
+    snprintf(r->unit, sizeof r->unit, "%s", want && !like ? want : "");
+    snprintf(r->what, sizeof r->what, "%s", what ? what : "the value");
+    return VTM_OK;
+}
+
 static vtm_status check_unit(vtm_sim *s, const vtm_signal *g, const char *want, const char *what)
 {
+    return require_unit(s, g, want, NULL, what);
+}
+
+static vtm_status check_units(vtm_sim *s)
+{
     char msg[256];
-    if (!g || !want || !strcmp(want, "*") || !strcmp(want, "1") || !strcmp(g->unit, "1") ||
-        !g->unit[0] || !strcmp(want, g->unit))
-        return VTM_OK;
-    if (vtm__unit_compatible(s->ctx, g->unit, want, msg, sizeof msg) == 1)
-        return VTM_OK;
-    return vtm__fail(s->ctx, VTM_EMODEL, &g->mark, "%s takes %s, but this gives %s", what, want,
-                     g->unit);
+    for (int i = 0; i < s->nunit_reqs; i++) {
+        const vtm__unit_req *r = &s->unit_reqs[i];
+        const char *have = api_signal_unit(r->sig);
+        const char *want = r->like ? api_signal_unit(r->like) : r->unit;
+        if (!want[0] || !strcmp(want, "*") || !strcmp(want, "1") || !have[0] ||
+            !strcmp(have, "1") || !strcmp(have, "*") || !strcmp(want, have))
+            continue;
+        if (vtm__unit_compatible(s->ctx, have, want, msg, sizeof msg) == 1)
+            continue;
+        return vtm__fail(s->ctx, VTM_EMODEL, &r->sig->mark, "%s takes %s, but this gives %s",
+                         r->what, want, have);
+    }
+    return VTM_OK;
 }
 
 /* Resolve every pending reference of a component. */
@@ -526,6 +560,160 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
     return st;
 }
 
+/* ---- parameter domains --------------------------------------------------------- */
+
+/* The domain of parameter pi with its parameter-named bounds filled in; 0 if
+ * a bound's parameter has no value (optional, not given: nothing to compare). */
+static int param_domain(const vtm_comp *c, int pi, vtm__domain *d)
+{
+    char msg[256];
+    const vtm_param_desc *pd = &c->type->params[pi];
+    if (vtm__domain_parse(c->type, vtm__param_has_domain(pd) ? pd->choices : NULL, d, msg,
+                          sizeof msg))
+        return 0; /* refused at registration; not reached */
+    if (d->lo_param >= 0) {
+        const vtm_param_desc *bp = &c->type->params[d->lo_param];
+        if (!c->pv[d->lo_param].given && !(bp->def && *bp->def))
+            d->has_lo = 0;
+        d->lo = c->pv[d->lo_param].q;
+    }
+    if (d->hi_param >= 0) {
+        const vtm_param_desc *bp = &c->type->params[d->hi_param];
+        if (!c->pv[d->hi_param].given && !(bp->def && *bp->def))
+            d->has_hi = 0;
+        d->hi = c->pv[d->hi_param].q;
+    }
+    return 1;
+}
+
+static vtm_status domain_fail(vtm_sim *s, vtm_comp *c, int pi, const vtm__domain *d,
+                              const vtm__mark *mk, const vtm__ynode *n, double v,
+                              const char *unit, const char *extra)
+{
+    const vtm_param_desc *pd = &c->type->params[pi];
+    char dt[256];
+    const char *u = unit && *unit && strcmp(unit, "1") && strcmp(unit, "*") ? unit : "";
+    vtm__domain_text(c->type, d, u, dt, sizeof dt);
+    /* the value as written, and in SI if that reads differently */
+    char si[96], val[320];
+    snprintf(si, sizeof si, "%.6g%s%s", v, *u ? " " : "", u);
+    if (n && n->kind == VTM__YSCALAR && n->str && strcmp(n->str, si))
+        snprintf(val, sizeof val, "%.200s = %s", n->str, si);
+    else
+        snprintf(val, sizeof val, "%s", si);
+    return vtm__fail(s->ctx, VTM_EMODEL, mk, "%s (%s): %s must be %s, not %s%s", c->def->name,
+                     c->type->name, pd->name, dt, val, extra ? extra : "");
+}
+
+/* The YAML node of a constant's value, for quoting it (NULL for a default). */
+static const vtm__ynode *value_node(const vtm_comp *c, int pi)
+{
+    const vtm_model *m = c->sim->model;
+    for (int i = 0; i < m->noverrides; i++)
+        if (m->overrides[i].comp == c->index && m->overrides[i].param == pi)
+            return NULL; /* set from outside: the file's text is not the value */
+    return c->pv[pi].given ? def_get(c->def, c->type->params[pi].name, NULL) : NULL;
+}
+
+/* A lookup's table must stay in the domain at its points (between them it is
+ * linear, so held or error extrapolation stays there too; linear
+ * extrapolation is also checked when evaluated). */
+static vtm_status domain_table(vtm_sim *s, vtm_comp *c, int pi, const vtm__domain *d,
+                               const vtm_signal *g, const char *unit)
+{
+    const vtm_table *t = g->table;
+    int nz = t->dims == 2 ? t->nx * t->ny : t->nx;
+    for (int k = 0; k < nz; k++)
+        if (!vtm__domain_holds(d, t->z[k])) {
+            char extra[256];
+            int i = t->dims == 2 ? k / t->ny : k, j = t->dims == 2 ? k % t->ny : 0;
+            if (t->dims == 2)
+                snprintf(extra, sizeof extra, ": table %s has it at x = %.6g %s, y = %.6g %s",
+                         t->name, t->x[i], t->xunit, t->y[j], t->yunit);
+            else
+                snprintf(extra, sizeof extra, ": table %s has it at x = %.6g %s", t->name, t->x[i],
+                         t->xunit);
+            return domain_fail(s, c, pi, d, &g->mark, NULL, t->z[k], unit, extra);
+        }
+    return VTM_OK;
+}
+
+/* One signal value of parameter pi: a constant is checked now, a table at
+ * its points, anything else when it is evaluated. */
+static vtm_status domain_signal(vtm_sim *s, vtm_comp *c, int pi, const vtm__domain *d,
+                                vtm_signal *g, const vtm__ynode *n)
+{
+    const vtm_param_desc *pd = &c->type->params[pi];
+    if (!g)
+        return VTM_OK;
+    if (g->kind == VTM__SIG_CONST) {
+        if (!vtm__domain_holds(d, g->v))
+            return domain_fail(s, c, pi, d, &g->mark, n, g->v, pd->unit, NULL);
+        return VTM_OK;
+    }
+    if (g->kind == VTM__SIG_LOOKUP) {
+        vtm_status st = domain_table(s, c, pi, d, g, pd->unit);
+        if (st)
+            return st;
+    }
+    if (!vtm__param_has_domain(pd))
+        return VTM_OK; /* only constants must be finite */
+    g->has_dom = 1;
+    g->dom = *d;
+    g->owner = c;
+    g->pidx = pi;
+    return VTM_OK;
+}
+
+/* Every value of c against its descriptor's domains (after --set overrides). */
+static vtm_status check_domains(vtm_sim *s, vtm_comp *c)
+{
+    vtm_status st;
+    for (int pi = 0; pi < c->nparams; pi++) {
+        const vtm_param_desc *pd = &c->type->params[pi];
+        vtm__pvalue *pv = &c->pv[pi];
+        vtm__domain d;
+        if (!param_domain(c, pi, &d))
+            continue;
+        switch (pd->kind) {
+        case VTM_PARAM_QUANTITY:
+            if (!pv->given && !(pd->def && *pd->def))
+                break;
+            if (!vtm__domain_holds(&d, pv->q))
+                return domain_fail(s, c, pi, &d, &pv->mark, value_node(c, pi), pv->q,
+                                   strcmp(pd->unit, "*") ? pd->unit : pv->unit, NULL);
+            break;
+        case VTM_PARAM_SIGNAL:
+            if ((st = domain_signal(s, c, pi, &d, pv->sig, value_node(c, pi))))
+                return st;
+            break;
+        case VTM_PARAM_SIGNALS: {
+            const vtm__ynode *n = value_node(c, pi);
+            for (int k = 0; k < pv->nsigs; k++)
+                if ((st = domain_signal(s, c, pi, &d, (vtm_signal *)pv->sigs[k],
+                                        n && n->kind == VTM__YSEQ && k < n->n ? n->items[k]
+                                                                              : NULL)))
+                    return st;
+            break;
+        }
+        case VTM_PARAM_LIMITS: {
+            const vtm__ynode *n = value_node(c, pi);
+            for (int k = 0; pv->given && k < 2; k++) {
+                double v = k ? pv->hi : pv->lo;
+                const vtm__ynode *item = n && n->kind == VTM__YSEQ && n->n == 2 ? n->items[k] : NULL;
+                if (!vtm__domain_holds(&d, v))
+                    return domain_fail(s, c, pi, &d, item ? &item->mark : &pv->mark, item, v,
+                                       strcmp(pd->unit, "*") ? pd->unit : pv->unit, NULL);
+            }
+            break;
+        }
+        default:
+            break;
+        }
+    }
+    return VTM_OK;
+}
+
 /* ---- setup ------------------------------------------------------------------ */
 
 static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
@@ -539,6 +727,8 @@ static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
     vtm_status st = check_comp_keys(s, c);
     for (int i = 0; !st && i < c->nparams; i++)
         st = read_param(s, c, i);
+    if (!st)
+        st = check_domains(s, c);
     if (st)
         return st;
     c->first_var = s->nvars;
@@ -651,6 +841,248 @@ static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int de
             return r;
     }
     return 0;
+}
+
+/* ---- algebraic loops among derived variables ------------------------------------ */
+
+/* A derived variable is taken to depend on every signal and node of its
+ * component (the same superset the pattern reserves). Component c "reads"
+ * derived variable w of component d when one of c's signals (through
+ * lookups, and the signals of the external nodes it names) is w: an edge
+ * c -> d labelled w. A cycle of such edges is an algebraic loop: no order
+ * evaluates it, whether or not an equation uses it (outputs alone read
+ * it too). Found by an iterative depth-first search, linear in the edges. */
+typedef struct loop_edge {
+    int from, to, var;
+} loop_edge;
+
+typedef struct loop_graph {
+    loop_edge *e;
+    int n, cap;
+} loop_graph;
+
+/* all: also references to unknowns (for the order of patterns) */
+static int loop_add_signal(vtm_sim *s, loop_graph *g, int from, const vtm_signal *sg, int all)
+{
+    while (sg) {
+        if (sg->kind == VTM__SIG_DERIVED || (all && sg->kind == VTM__SIG_UNKNOWN && sg->var >= 0)) {
+            loop_edge *ne = vtm__grow(g->e, &g->cap, g->n + 1, sizeof *ne);
+            if (!ne)
+                return -1;
+            g->e = ne;
+            g->e[g->n].from = from;
+            g->e[g->n].to = s->vars[sg->var].comp->index;
+            g->e[g->n].var = sg->var;
+            g->n++;
+            return 0;
+        }
+        if (sg->kind != VTM__SIG_LOOKUP)
+            return 0;
+        if (loop_add_signal(s, g, from, sg->y, all))
+            return -1;
+        sg = sg->x;
+    }
+    return 0;
+}
+
+/* Edges of every component's signals and external nodes. 0 or -1 (memory). */
+static int reference_graph(vtm_sim *s, loop_graph *g, int all)
+{
+    for (int ci = 0; ci < s->ncomps; ci++) {
+        const vtm_comp *c = &s->comps[ci];
+        for (int p = 0; p < c->nparams; p++) {
+            const vtm__pvalue *pv = &c->pv[p];
+            int r = 0;
+            switch (c->type->params[p].kind) {
+            case VTM_PARAM_SIGNAL:
+                r = loop_add_signal(s, g, ci, pv->sig, all);
+                break;
+            case VTM_PARAM_SIGNALS:
+                for (int k = 0; k < pv->nsigs && !r; k++)
+                    r = loop_add_signal(s, g, ci, pv->sigs[k], all);
+                break;
+            case VTM_PARAM_NODE:
+                if (pv->node && pv->node->def.external && pv->node->owner != c) {
+                    r = loop_add_signal(s, g, ci, pv->node->def.T_signal, all);
+                    if (!r)
+                        r = loop_add_signal(s, g, ci, pv->node->def.p_signal, all);
+                }
+                break;
+            default:
+                break;
+            }
+            if (r)
+                return -1;
+        }
+    }
+    return 0;
+}
+
+/* Depth-first search over the graph. With `order` (ncomps entries) it lists
+ * the components so that each comes after those it references (postorder;
+ * a cycle is cut anywhere) and reports nothing; without, the first cycle is
+ * an algebraic loop. */
+static vtm_status graph_search(vtm_sim *s, loop_graph g, int *order)
+{
+    int nc = s->ncomps, nord = 0;
+    vtm_status st = VTM_OK;
+    /* CSR by source component */
+    int *first = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    int *adj = vtm__alloc(sizeof(int) * (size_t)g.n);
+    int *color = vtm__alloc(sizeof(int) * (size_t)nc);   /* 0 new, 1 on the path, 2 done */
+    int *stack = vtm__alloc(sizeof(int) * (size_t)nc);   /* components on the path */
+    int *pos = vtm__alloc(sizeof(int) * (size_t)nc);     /* next edge to follow */
+    int *via = vtm__alloc(sizeof(int) * (size_t)nc);     /* edge that reached the entry */
+    if (!first || !adj || !color || !stack || !pos || !via) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto done;
+    }
+    for (int k = 0; k < g.n; k++)
+        first[g.e[k].from + 1]++;
+    for (int i = 0; i < nc; i++)
+        first[i + 1] += first[i];
+    for (int k = 0; k < g.n; k++)
+        adj[first[g.e[k].from] + pos[g.e[k].from]++] = k;
+    for (int root = 0; root < nc && !st; root++) {
+        if (color[root])
+            continue;
+        if (first[root] == first[root + 1]) { /* references nothing */
+            color[root] = 2;
+            if (order)
+                order[nord++] = root;
+            continue;
+        }
+        int depth = 0;
+        stack[depth] = root;
+        pos[root] = first[root];
+        via[0] = -1;
+        color[root] = 1;
+        while (depth >= 0 && !st) {
+            int c = stack[depth];
+            if (pos[c] == first[c + 1]) {
+                color[c] = 2;
+                if (order)
+                    order[nord++] = c;
+                depth--;
+                continue;
+            }
+            int k = adj[pos[c]++], d = g.e[k].to;
+            if (color[d] == 2 || (order && color[d] == 1))
+                continue;
+            if (color[d] == 0) {
+                depth++;
+                stack[depth] = d;
+                via[depth] = k;
+                pos[d] = first[d];
+                color[d] = 1;
+                continue;
+            }
+            /* d is on the path: the loop is stack[j..depth] and back to d by k */
+            int j = depth;
+            while (stack[j] != d)
+                j--;
+            int len = depth - j + 1, start = 0;
+            for (int q = 1; q < len; q++)
+                if (stack[j + q] < stack[j + start])
+                    start = q;
+            /* the edge into member q is via[j+q] (q > 0) or k (q == 0) */
+            char text[1024] = "";
+            size_t tl = 0;
+            for (int q = 0; q <= len; q++) {
+                int m = (start + q) % len;
+                int e = m == 0 ? k : via[j + m];
+                tl += (size_t)snprintf(text + tl, tl < sizeof text ? sizeof text - tl : 0, "%s%s",
+                                       q ? " -> " : "", s->vars[g.e[e].var].name);
+                if (tl >= sizeof text - 8) {
+                    snprintf(text + sizeof text - 8, 8, " ...");
+                    break;
+                }
+            }
+            const vtm_comp *fc = &s->comps[stack[j + start]];
+            st = vtm__fail(s->ctx, VTM_EMODEL, &fc->def->mark,
+                           "algebraic loop: %s (each depends on the next through references; "
+                           "break it with a state, e.g. a lag)",
+                           text);
+        }
+    }
+done:
+    free(first);
+    free(adj);
+    free(color);
+    free(stack);
+    free(pos);
+    free(via);
+    return st;
+}
+
+/* Inline lookups of tables with `extrapolation: error`, with their owners. */
+static int collect_range(vtm_sim *s, int owner, const vtm_signal *g)
+{
+    for (; g && g->kind == VTM__SIG_LOOKUP; g = g->x) {
+        if (g->table->extrap == VTM__EXTRAP_ERROR) {
+            int cap = s->cap_range;
+            const vtm_signal **ns = vtm__grow(s->range_sigs, &cap, s->nrange + 1, sizeof *ns);
+            if (ns)
+                s->range_sigs = ns;
+            cap = s->cap_range;
+            int *no = ns ? vtm__grow(s->range_owner, &cap, s->nrange + 1, sizeof *no) : NULL;
+            if (!no)
+                return -1;
+            s->range_owner = no;
+            s->cap_range = cap;
+            s->range_sigs[s->nrange] = g;
+            s->range_owner[s->nrange++] = owner;
+        }
+        if (collect_range(s, owner, g->y))
+            return -1;
+    }
+    return 0;
+}
+
+static vtm_status collect_range_checks(vtm_sim *s)
+{
+    for (int ci = 0; ci < s->ncomps; ci++) {
+        const vtm_comp *c = &s->comps[ci];
+        for (int p = 0; p < c->nparams; p++) {
+            const vtm__pvalue *pv = &c->pv[p];
+            int r = 0;
+            if (c->type->params[p].kind == VTM_PARAM_SIGNAL)
+                r = collect_range(s, ci, pv->sig);
+            else if (c->type->params[p].kind == VTM_PARAM_SIGNALS)
+                for (int k = 0; k < pv->nsigs && !r; k++)
+                    r = collect_range(s, ci, pv->sigs[k]);
+            if (r)
+                return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        }
+    }
+    return VTM_OK;
+}
+
+static vtm_status check_signal_loops(vtm_sim *s)
+{
+    loop_graph g = {0};
+    vtm_status st = reference_graph(s, &g, 0) ? vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory")
+                    : g.n ? graph_search(s, g, NULL) : VTM_OK;
+    free(g.e);
+    return st;
+}
+
+/* The order in which to run the patterns: a component after the ones it
+ * references, so that a unit a pattern sets (a lag's output measures its
+ * input's unit) is there when the next reads it. */
+static vtm_status pattern_order(vtm_sim *s, int *order)
+{
+    loop_graph g = {0};
+    vtm_status st = VTM_OK;
+    if (reference_graph(s, &g, 1))
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    else if (g.n)
+        st = graph_search(s, g, order);
+    else
+        for (int i = 0; i < s->ncomps; i++)
+            order[i] = i;
+    free(g.e);
+    return st;
 }
 
 /* ---- pattern ---------------------------------------------------------------- */
@@ -867,6 +1299,8 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         if (nd->def.p_signal && (st = resolve_signal(s, (vtm_signal *)nd->def.p_signal, NULL)))
             return st;
     }
+    if ((st = check_signal_loops(s)) || (st = collect_range_checks(s)))
+        return st;
     if ((st = check_networks(s)))
         return st;
     if (s->n != s->neq) {
@@ -875,16 +1309,30 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
                          "them unevenly)",
                          s->n, s->neq);
     }
+    int *order = vtm__alloc(sizeof(int) * (size_t)(s->ncomps + 1));
+    if (!order)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    if ((st = pattern_order(s, order))) {
+        free(order);
+        return st;
+    }
     for (int i = 0; i < s->ncomps; i++) {
-        vtm_comp *c = &s->comps[i];
+        vtm_comp *c = &s->comps[order[i]];
         s->ctx->code = VTM_OK;
         if (c->type->pattern && c->type->pattern(c) != VTM_OK)
-            return s->ctx->code ? s->ctx->code
-                                : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s: pattern failed",
-                                            c->def->name);
-        if (s->ctx->code)
-            return s->ctx->code;
+            st = s->ctx->code ? s->ctx->code
+                              : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s: pattern failed",
+                                          c->def->name);
+        else
+            st = s->ctx->code;
+        if (st) {
+            free(order);
+            return st;
+        }
     }
+    free(order);
+    if ((st = check_units(s)))
+        return st;
     if ((st = build_csc(s)))
         return st;
     if ((st = vtm__resolve_outputs(s)))
@@ -964,6 +1412,9 @@ void vtm__sim_destroy(vtm_sim *s)
         s->owned_signals = g->next_owned;
         free(g);
     }
+    free(s->unit_reqs);
+    free(s->range_sigs);
+    free(s->range_owner);
     free(s->pairs);
     free(s->colptr);
     free(s->rowind);
@@ -1051,6 +1502,11 @@ int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const doub
     for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
         ev.comp = &s->comps[i];
         ev.comp->type->residual(ev.comp, &ev);
+    }
+    /* inline lookups with `extrapolation: error`, also where only outputs read them */
+    for (int k = 0; k < s->nrange && !ev.invalid; k++) {
+        ev.comp = &s->comps[s->range_owner[k]];
+        sig_value(&ev, s->range_sigs[k]);
     }
     if (eval_end(s, &ev))
         return -1;
@@ -1209,9 +1665,12 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
     if (v->stamp == ev->stamp)
         return &v->val;
     if (v->busy) {
-        ev_misuse(ev, v->comp, "algebraic loop: %s depends on itself through references", v->name);
-        vtm_dual_const(&v->val, 0);
-        return &v->val;
+        /* the build refuses every loop it can see; one that a component's
+         * derive makes anyway is an error, never a value */
+        ev_misuse(ev, v->comp, "internal: algebraic loop: %s depends on itself during evaluation",
+                  v->name);
+        static vtm_dual nan_dual = {.v = NAN};
+        return &nan_dual;
     }
     v->busy = 1;
     vtm_comp *save = ev->comp;
@@ -1246,6 +1705,12 @@ double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     const vtm_dual *d = derived(&ev, i);
+    if (ev.bad) {
+        eval_end(s, &ev); /* reports it, naming the component */
+        if (grad)
+            vtm_dual_const(grad, NAN);
+        return NAN;
+    }
     if (grad)
         *grad = *d;
     return d->v;
@@ -1751,15 +2216,53 @@ static void check_range(vtm_eval *ev, const vtm_table *t, double x, double y)
 {
     if (t->extrap != VTM__EXTRAP_ERROR)
         return;
-    if (x < t->x[0] || x > t->x[t->nx - 1])
-        api_invalid(ev, "table %s looked up at x = %g [%s], outside its range %g to %g",
-                    t->name, x, t->xunit, t->x[0], t->x[t->nx - 1]);
-    else if (t->dims == 2 && (y < t->y[0] || y > t->y[t->ny - 1]))
-        api_invalid(ev, "table %s looked up at y = %g [%s], outside its range %g to %g",
-                    t->name, y, t->yunit, t->y[0], t->y[t->ny - 1]);
+    /* in the units the table was written in */
+    char v[96], lo[96], hi[96];
+    int axis = -1;
+    if (!(x >= t->x[0] && x <= t->x[t->nx - 1]))
+        axis = 0;
+    else if (t->dims == 2 && !(y >= t->y[0] && y <= t->y[t->ny - 1]))
+        axis = 1;
+    if (axis < 0)
+        return;
+    const double *p = axis ? t->y : t->x;
+    int np = axis ? t->ny : t->nx;
+    vtm__table_value_text(t, axis, axis ? y : x, v, sizeof v);
+    vtm__table_value_text(t, axis, p[0], lo, sizeof lo);
+    vtm__table_value_text(t, axis, p[np - 1], hi, sizeof hi);
+    if (!strcmp(v, lo) || !strcmp(v, hi)) /* just outside: the digits that show it */
+        vtm__table_value_text(t, axis + 3, axis ? y : x, v, sizeof v);
+    api_invalid(ev, "table %s looked up at %s = %s, outside its range %s to %s "
+                    "(extrapolation: error)",
+                t->name, axis ? "y" : "x", v, lo, hi);
 }
 
+/* A parameter's reference or lookup left the parameter's domain: the state is
+ * invalid, reported against the component whose parameter it is. */
+static void out_of_domain(vtm_eval *ev, const vtm_signal *g, double v)
+{
+    const vtm_comp *c = g->owner;
+    const vtm_param_desc *pd = &c->type->params[g->pidx];
+    char dt[256];
+    vtm__domain_text(c->type, &g->dom, pd->unit, dt, sizeof dt);
+    vtm_comp *save = ev->comp;
+    ev->comp = (vtm_comp *)c;
+    api_invalid(ev, "%s = %.6g %s is outside its domain: it must be %s", pd->name, v,
+                strcmp(pd->unit, "*") && strcmp(pd->unit, "1") ? pd->unit : "", dt);
+    ev->comp = save;
+}
+
+static double sig_value_raw(vtm_eval *ev, const vtm_signal *g);
+
 static double sig_value(vtm_eval *ev, const vtm_signal *g)
+{
+    double v = sig_value_raw(ev, g);
+    if (g->has_dom && !vtm__domain_holds(&g->dom, v))
+        out_of_domain(ev, g, v);
+    return v;
+}
+
+static double sig_value_raw(vtm_eval *ev, const vtm_signal *g)
 {
     switch (g->kind) {
     case VTM__SIG_CONST:
@@ -1781,7 +2284,16 @@ static double sig_value(vtm_eval *ev, const vtm_signal *g)
     return 0;
 }
 
+static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out);
+
 static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
+{
+    sig_grad_raw(ev, g, out);
+    if (g->has_dom && !vtm__domain_holds(&g->dom, out->v))
+        out_of_domain(ev, g, out->v);
+}
+
+static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
 {
     switch (g->kind) {
     case VTM__SIG_UNKNOWN:
@@ -1805,7 +2317,7 @@ static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
         return;
     }
     default:
-        vtm_dual_const(out, sig_value(ev, g));
+        vtm_dual_const(out, sig_value_raw(ev, g));
         return;
     }
 }
@@ -2089,6 +2601,19 @@ static double api_regularization(const vtm_eval *ev)
     return ev->sim->reg_scale > 1 ? ev->sim->reg_scale : 1.0;
 }
 
+static const char *api_table_axis_unit(const vtm_table *t, int axis)
+{
+    return axis == 0 ? t->xunit : axis == 1 ? t->yunit : t->unit;
+}
+
+static void api_require_unit(vtm_comp *c, const vtm_signal *g, const char *unit,
+                             const vtm_signal *like, const char *what)
+{
+    char w[96];
+    snprintf(w, sizeof w, "%s (%s): %s", c->def->name, c->type->name, what ? what : "a value");
+    require_unit(c->sim, g, unit, like, w);
+}
+
 static const char *api_quantity_unit(const vtm_comp *c, int p)
 {
     return param_ok(c, p, "quantity_unit") && c->pv[p].unit[0] ? c->pv[p].unit : "1";
@@ -2151,4 +2676,6 @@ const vtm_api vtm__host_api = {
     .invalid = api_invalid,
     .table_check = check_range,
     .quantity_unit = api_quantity_unit,
+    .table_axis_unit = api_table_axis_unit,
+    .require_unit = api_require_unit,
 };

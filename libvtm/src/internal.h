@@ -125,6 +125,26 @@ int vtm__unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double *
 int vtm__unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, double *a, double *b,
                  char *msg, size_t msgsize);
 
+/* ---- Parameter domains (domain.c) ----------------------------------------- */
+
+/* The values a parameter allows, parsed from vtm_param_desc.domain. A bound
+ * named by a parameter (lo_param/hi_param >= 0) takes that one's value. */
+typedef struct vtm__domain {
+    int has_lo, has_hi, lo_open, hi_open;
+    double lo, hi;             /* SI */
+    int lo_param, hi_param;    /* -1: a number */
+} vtm__domain;
+
+/* Parse `text` (NULL: no bounds); t resolves parameter names. 0 or -1 + msg. */
+int vtm__domain_parse(const vtm_type *t, const char *text, vtm__domain *d, char *msg, size_t msz);
+/* v finite and within the bounds? */
+int vtm__domain_holds(const vtm__domain *d, double v);
+/* The domain in words with its unit: "> 0 K", "in (0, 1]". */
+void vtm__domain_text(const vtm_type *t, const vtm__domain *d, const char *unit, char *buf,
+                      size_t n);
+/* Does the descriptor row declare a domain? */
+int vtm__param_has_domain(const vtm_param_desc *pd);
+
 /* ---- Tables and inputs (table.c, input.c) --------------------------------- */
 
 typedef enum { VTM__EXTRAP_HOLD = 0, VTM__EXTRAP_LINEAR, VTM__EXTRAP_ERROR } vtm__extrap;
@@ -138,7 +158,15 @@ struct vtm_table {
     char unit[64];     /* SI unit of the values */
     char xunit[64], yunit[64];
     vtm__mark mark;
+    /* the units as written ("degC"; "" for SI numbers), for messages: a
+     * written value is (SI - b) / a */
+    char xtext[64], ytext[64], ztext[64];
+    double xa, xb, ya, yb, za, zb;
 };
+
+/* "130 degC": an SI value on axis 0 (x), 1 (y) or 2 (values) in the unit the
+ * table was written in, to 6 digits (axis + 3: to 17, every digit). */
+void vtm__table_value_text(const vtm_table *t, int axis, double si, char *buf, size_t n);
 
 /* Look up; derivatives optional. Out of range: hold, linear, or (error) hold
  * and count an out-of-range evaluation. */
@@ -322,6 +350,11 @@ struct vtm_signal {
     vtm_sim *sim;
     vtm__mark mark;
     struct vtm_signal *next_owned;
+    /* a parameter's value checked when evaluated (has_dom): the domain of
+     * parameter `pidx` of component `owner` */
+    int has_dom, pidx;
+    vtm__domain dom;
+    struct vtm_comp *owner;
 };
 
 struct vtm_node {
@@ -364,6 +397,14 @@ typedef struct vtm__pair {
     int col, row;
 } vtm__pair;
 
+/* A unit a signal must measure, checked once every pattern set its units. */
+typedef struct vtm__unit_req {
+    const vtm_signal *sig;
+    char unit[64];             /* or "" with `like` */
+    const vtm_signal *like;
+    char what[96];
+} vtm__unit_req;
+
 struct vtm_sim {
     vtm_model *model;
     vtm_ctx *ctx;
@@ -391,6 +432,10 @@ struct vtm_sim {
     int nacc, cap_acc;
     int nroots;
     vtm_signal *owned_signals;
+    const vtm_signal **range_sigs; /* inline lookups of `extrapolation: error` tables, */
+    int *range_owner, nrange, cap_range; /* checked at every residual (their owners) */
+    vtm__unit_req *unit_reqs;  /* api->require_unit and references' units */
+    int nunit_reqs, cap_unit_reqs;
 
     /* Jacobian pattern: CSC, column = unknown */
     vtm__pair *pairs;

@@ -411,6 +411,33 @@ done:
     return st;
 }
 
+/* Keep the units a table was written in, for messages in those units. */
+static void keep_written_units(vtm_model *m, vtm_table *t, const vtm__ynode *d, int file)
+{
+    const vtm__ynode *u[3];
+    char *text[3] = {t->xtext, t->ytext, t->ztext};
+    double *a[3] = {&t->xa, &t->ya, &t->za}, *b[3] = {&t->xb, &t->yb, &t->zb};
+    for (int k = 0; k < 3; k++) {
+        static const char *const fkey[3] = {"x_unit", "y_unit", "z_unit"};
+        static const char *const akey[3] = {"x", "y", "z"};
+        const vtm__ynode *axis = file ? NULL : vtm__ymap_get(d, akey[k]);
+        u[k] = file ? vtm__ymap_get(d, fkey[k]) : axis && axis->kind == VTM__YMAP ? vtm__ymap_get(axis, "unit") : NULL;
+    }
+    if (t->dims == 1) { /* 1-D: y holds the values */
+        u[2] = u[1];
+        u[1] = NULL;
+    }
+    for (int k = 0; k < 3; k++) {
+        char si[64], msg[128];
+        *a[k] = 1;
+        *b[k] = 0;
+        text[k][0] = 0;
+        if (u[k] && u[k]->kind == VTM__YSCALAR &&
+            vtm__unit_si(m->ctx, u[k]->str, si, sizeof si, a[k], b[k], msg, sizeof msg) == 0)
+            snprintf(text[k], 64, "%s", u[k]->str);
+    }
+}
+
 static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
 {
     static const char *const keys[] = {"x", "y", "z", "file", "x_unit", "y_unit", "z_unit",
@@ -469,6 +496,7 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
                 return fail_at(m, file, "table %s: file must be a path", k->str);
             if ((st = read_table_file(m, t, d, file)))
                 return st;
+            keep_written_units(m, t, d, 1);
             continue;
         }
         const vtm__ynode *x = vtm__ymap_get(d, "x"), *y = vtm__ymap_get(d, "y"),
@@ -489,6 +517,7 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
             if (ny != nx)
                 return fail_at(m, vtm__ymap_get(y, "values"),
                                "table %s: %d y values for %d x values", k->str, ny, nx);
+            keep_written_units(m, t, d, 0);
             continue;
         }
         t->dims = 2;
@@ -520,6 +549,7 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
                 t->z[(size_t)r * (size_t)ny + (size_t)c] = v * a + b;
             }
         }
+        keep_written_units(m, t, d, 0);
     }
     return VTM_OK;
 }

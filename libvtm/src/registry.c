@@ -49,6 +49,14 @@ static int check_type(vtm_registry *reg, const vtm_type *t)
         return vtm__fail(ctx, VTM_EPLUGIN, NULL,
                          "component type %s lacks a name, tables, setup or residual",
                          t->name ? t->name : "?");
+    for (int i = 0; t->params[i].name; i++) {
+        char msg[256];
+        vtm__domain d;
+        if (vtm__param_has_domain(&t->params[i]) &&
+            vtm__domain_parse(t, t->params[i].choices, &d, msg, sizeof msg))
+            return vtm__fail(ctx, VTM_EPLUGIN, NULL, "component type %s, parameter %s: %s",
+                             t->name, t->params[i].name, msg);
+    }
     for (int i = 0; i < reg->ntypes; i++)
         if (strcmp(reg->types[i]->name, t->name) == 0)
             return vtm__fail(ctx, VTM_EPLUGIN, NULL, "component type %s is registered twice",

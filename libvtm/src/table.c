@@ -19,7 +19,9 @@
  * argument gives NaN. No allocation: a lookup is two binary searches.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "internal.h"
 
@@ -105,6 +107,22 @@ double vtm__table_eval(const vtm_table *t, double x, double y, double *dz_dx, do
     if (dz_dy)
         *dz_dy = (zb - za) * ay.du;
     return z;
+}
+
+void vtm__table_value_text(const vtm_table *t, int axis, double si, char *buf, size_t n)
+{
+    int digits = axis >= 3 ? 17 : 6; /* 3, 4, 5: the axes with all digits */
+    axis %= 3;
+    const char *text = axis == 0 ? t->xtext : axis == 1 ? t->ytext : t->ztext;
+    const char *siu = axis == 0 ? t->xunit : axis == 1 ? t->yunit : t->unit;
+    double a = axis == 0 ? t->xa : axis == 1 ? t->ya : t->za;
+    double b = axis == 0 ? t->xb : axis == 1 ? t->yb : t->zb;
+    if (text[0] && a != 0)
+        snprintf(buf, n, "%.*g %s", digits, (si - b) / a, text);
+    else if (siu[0] && strcmp(siu, "1"))
+        snprintf(buf, n, "%.*g %s", digits, si, siu);
+    else
+        snprintf(buf, n, "%.*g", digits, si);
 }
 
 void vtm__table_free(vtm_table *t)

@@ -105,14 +105,31 @@ typedef enum vtm_param_kind {
  * is dimensionless; "*" takes any unit and converts it to its SI base.
  * Nested keys are written with a dot: "hot.from" is `hot: {from: ...}`.
  * `def` is the default as a model would write it; NULL means required;
- * "" means optional without a default (use `given`). */
+ * "" means optional without a default (use `given`).
+ *
+ * `choices` is what values the parameter allows (the field is that of ABI 1,
+ * where only CHOICE used it; NULL before means NULL now):
+ *
+ *   CHOICE   the words, separated by '|' ("direct|reverse");
+ *   QUANTITY, SIGNAL, SIGNALS, LIMITS: the domain, in the parameter's SI
+ *            unit: "> 0", ">= 0", "< 1", "<= 1", an interval "(0, 1]",
+ *            "[0, 1)", or a bound that is another QUANTITY parameter of the
+ *            type: "> T_open". NULL: any finite value.
+ *
+ * Every constant must be finite. The core refuses a constant outside its
+ * domain before setup runs, at the value's place (FILE:LINE:COLUMN), and a
+ * lookup whose table points leave it (at the lookup). A reference or a lookup
+ * is also checked whenever it is evaluated: a value outside makes the state
+ * invalid (see `invalid`), naming the component, so the step is retried and
+ * the run fails if it cannot avoid it. Setup need not check a domain again.
+ * A malformed domain refuses the type at registration. `vtm types` prints it. */
 typedef struct vtm_param_desc {
     const char *name;
     vtm_param_kind kind;
     const char *unit;
     const char *def;
     const char *doc;
-    const char *choices; /* VTM_PARAM_CHOICE only: words separated by '|' */
+    const char *choices; /* CHOICE: words separated by '|'; others: the domain ("> 0") */
 } vtm_param_desc;
 
 /* A variable a model can reference, trace or read. `unit` is its SI unit;
@@ -326,6 +343,18 @@ typedef struct vtm_api {
     /* The SI unit a QUANTITY or LIMITS parameter of unit "*" was written in
      * ("rad/s" for "3000 rpm", "K" for "90 degC"; "1" for a plain number). */
     const char *(*quantity_unit)(const vtm_comp *c, int param);
+
+    /* The SI unit of a table's axis: 0 x, 1 y (2-D tables), 2 its values. */
+    const char *(*table_axis_unit)(const vtm_table *t, int axis);
+
+    /* Require that signal s (one of c's parameter values) measure what `unit`
+     * measures ("K", "rad/s"), or, when `like` is not NULL, what the signal
+     * `like` measures (a setpoint and its measured value). Checked after every
+     * component's pattern has set its variables' units; a plain number and
+     * the units "1" and "*" pass. A mismatch refuses the model at s's place:
+     * "<what> takes K, but this gives W". Call it in setup or pattern. */
+    void (*require_unit)(vtm_comp *c, const vtm_signal *s, const char *unit,
+                         const vtm_signal *like, const char *what);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

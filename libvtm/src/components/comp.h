@@ -42,10 +42,10 @@ typedef struct vtm__law {
 
 /* Descriptor rows for a law under a prefix ("" or "hot."). */
 #define VTM__LAW_PARAMS(P)                                                                   \
-    {P "c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", "", "quadratic coefficient: dp = c2 |q| q + c1 q", NULL}, \
-    {P "c1", VTM_PARAM_QUANTITY, "Pa*s/m^3", "0", "linear coefficient of the quadratic law", NULL},      \
-    {P "c", VTM_PARAM_QUANTITY, "1", "", "power-law coefficient: dp = c sign(m) |m|^e, m in kg/s, dp in Pa", NULL}, \
-    {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent", NULL}
+    {P "c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", "", "quadratic coefficient: dp = c2 |q| q + c1 q", ">= 0"}, \
+    {P "c1", VTM_PARAM_QUANTITY, "Pa*s/m^3", "0", "linear coefficient of the quadratic law", ">= 0"},      \
+    {P "c", VTM_PARAM_QUANTITY, "1", "", "power-law coefficient: dp = c sign(m) |m|^e, m in kg/s, dp in Pa", ">= 0"}, \
+    {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent", "> 0"}
 
 /* Read the law whose first row (c2) is param index p0; errors name the component. */
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);

@@ -86,7 +86,7 @@ const vtm_type vtm__type_heat_source = {
 static const vtm_param_desc cond_params[] = {
     {"a", VTM_PARAM_NODE, NULL, NULL, "first node", NULL},
     {"b", VTM_PARAM_NODE, NULL, NULL, "second node", NULL},
-    {"G", VTM_PARAM_SIGNAL, "W/K", NULL, "thermal conductance", NULL},
+    {"G", VTM_PARAM_SIGNAL, "W/K", NULL, "thermal conductance", ">= 0"},
     {0},
 };
 static const vtm_var_desc cond_vars[] = {

@@ -26,7 +26,7 @@ static const vtm_param_desc params[] = {
     {"cold.to", VTM_PARAM_NODE, NULL, NULL, "cold side outlet node", NULL},
     VTM__LAW_PARAMS("cold."),
     {"Gc", VTM_PARAM_SIGNAL, "W/K", NULL,
-     "heat per entrance temperature difference (usually a lookup of hot.m_flow, cold.m_flow)", NULL},
+     "heat per entrance temperature difference (usually a lookup of hot.m_flow, cold.m_flow)", ">= 0"},
     {0},
 };
 

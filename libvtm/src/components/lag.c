@@ -14,7 +14,7 @@ enum { V_Y };
 
 static const vtm_param_desc params[] = {
     {"input", VTM_PARAM_SIGNAL, "*", NULL, "the signal u", NULL},
-    {"tau", VTM_PARAM_QUANTITY, "s", NULL, "time constant", NULL},
+    {"tau", VTM_PARAM_QUANTITY, "s", NULL, "time constant", "> 0"},
     {"y0", VTM_PARAM_QUANTITY, "*", "", "initial output (default: the input at the start)", NULL},
     {0},
 };
@@ -38,8 +38,6 @@ static int setup(vtm_comp *c)
     l->tau = api->quantity(c, P_TAU);
     l->has_y0 = api->given(c, P_Y0);
     l->y0 = l->has_y0 ? api->quantity(c, P_Y0) : 0;
-    if (!(l->tau > 0) || !isfinite(l->tau))
-        return api->error(c, P_TAU, "tau must be positive");
     l->y = api->unknown(c, "y", 1);
     l->eq = api->equation(c, "lag");
     api->var_unknown(c, V_Y, l->y);

@@ -36,18 +36,12 @@ int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
     if (has_c2) {
         law->c2 = api->quantity(c, p0);
         law->c1 = api->quantity(c, p0 + 1);
-        if (law->c2 < 0 || law->c1 < 0)
-            return api->error(c, p0, "c2 and c1 must not be negative");
         return 0;
     }
     if (has_c && has_e) {
         law->power = 1;
         law->c = api->quantity(c, p0 + 2);
         law->e = api->quantity(c, p0 + 3);
-        if (law->c < 0)
-            return api->error(c, p0 + 2, "c must not be negative");
-        if (!(law->e > 0))
-            return api->error(c, p0 + 3, "e must be positive");
         return 0;
     }
     if (has_c || has_e)

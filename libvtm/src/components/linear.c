@@ -52,6 +52,9 @@ static int sum_pattern(vtm_comp *c)
 {
     sum *s = api->data(c);
     api->var_unit(c, 0, inputs_unit(s->u, s->n));
+    /* every input in one unit (the first one's that is not a plain number's) */
+    for (int i = 0; i < s->n; i++)
+        api->require_unit(c, s->u[i], inputs_unit(s->u, s->n), NULL, "an input of a sum");
     return 0;
 }
 
@@ -102,8 +105,6 @@ static int gain_setup(vtm_comp *c)
     gain *g = api->data(c);
     g->u = api->signal(c, 0);
     g->k = api->quantity(c, 1);
-    if (!isfinite(g->k))
-        return api->error(c, 1, "k must be a finite number");
     return 0;
 }
 

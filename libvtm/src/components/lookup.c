@@ -48,10 +48,23 @@ static int setup(vtm_comp *c)
         return api->error(c, P_Y, "the table is 1-D: it takes x only");
     }
     api->var_unit(c, V_Y, api->table_unit(l->table));
+    /* x (and y) measure what the table's axes measure */
+    api->require_unit(c, l->x, api->table_axis_unit(l->table, 0), NULL, "x (the table's x axis)");
+    if (l->y)
+        api->require_unit(c, l->y, api->table_axis_unit(l->table, 1), NULL,
+                          "y (the table's y axis)");
     return 0;
 }
 
-static void residual(vtm_comp *c, vtm_eval *ev) {}
+/* No equation; a table with `extrapolation: error` is checked at every
+ * residual, so a run that takes x out of its range fails even when only
+ * outputs read y. */
+static void residual(vtm_comp *c, vtm_eval *ev)
+{
+    lookup *l = api->data(c);
+    double x = api->value(ev, l->x), y = l->y ? api->value(ev, l->y) : 0;
+    api->table_check(ev, l->table, x, y);
+}
 
 static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
 {

@@ -68,6 +68,9 @@ static int pattern(vtm_comp *c)
 {
     extreme *x = api->data(c);
     api->var_unit(c, V_Y, inputs_unit(x->u, x->n));
+    for (int i = 0; i < x->n; i++)
+        api->require_unit(c, x->u[i], inputs_unit(x->u, x->n), NULL,
+                          x->sign > 0 ? "an input of a max" : "an input of a min");
     return 0;
 }
 

@@ -15,8 +15,8 @@
 enum { B_MEDIUM, B_P, B_T };
 static const vtm_param_desc boundary_params[] = {
     {"medium", VTM_PARAM_MEDIUM, NULL, NULL, "the fluid", NULL},
-    {"p", VTM_PARAM_SIGNAL, "Pa", NULL, "pressure", NULL},
-    {"T", VTM_PARAM_SIGNAL, "K", NULL, "temperature of fluid leaving the boundary", NULL},
+    {"p", VTM_PARAM_SIGNAL, "Pa", NULL, "pressure (absolute)", "> 0"},
+    {"T", VTM_PARAM_SIGNAL, "K", NULL, "temperature of fluid leaving the boundary", "> 0"},
     {0},
 };
 static const vtm_var_desc boundary_vars[] = {
@@ -64,8 +64,8 @@ const vtm_type vtm__type_boundary = {
 
 enum { M_C, M_T0, M_HEAT };
 static const vtm_param_desc mass_params[] = {
-    {"C", VTM_PARAM_QUANTITY, "J/K", NULL, "heat capacity", NULL},
-    {"T0", VTM_PARAM_QUANTITY, "K", NULL, "initial temperature", NULL},
+    {"C", VTM_PARAM_QUANTITY, "J/K", NULL, "heat capacity", "> 0"},
+    {"T0", VTM_PARAM_QUANTITY, "K", NULL, "initial temperature", "> 0"},
     {"heat", VTM_PARAM_SIGNAL, "W", "0", "heat into the mass", NULL},
     {0},
 };
@@ -87,10 +87,6 @@ static int mass_setup(vtm_comp *c)
     m->C = api->quantity(c, M_C);
     m->T0 = api->quantity(c, M_T0);
     m->heat = api->signal(c, M_HEAT);
-    if (!(m->C > 0))
-        return api->error(c, M_C, "C must be positive");
-    if (!(m->T0 > 0))
-        return api->error(c, M_T0, "T0 must be above absolute zero");
     m->T = api->unknown(c, "T", 1);
     m->eq = api->equation(c, "energy");
     api->var_unknown(c, 0, m->T);
@@ -165,7 +161,7 @@ const vtm_type vtm__type_thermal_mass = {
 /* ---- fixed_temperature ------------------------------------------------------- */
 
 static const vtm_param_desc fixed_params[] = {
-    {"T", VTM_PARAM_SIGNAL, "K", NULL, "temperature", NULL},
+    {"T", VTM_PARAM_SIGNAL, "K", NULL, "temperature", "> 0"},
     {0},
 };
 static const vtm_var_desc fixed_vars[] = {

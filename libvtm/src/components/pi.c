@@ -50,7 +50,7 @@ static const vtm_param_desc params[] = {
      "direct: e = setpoint - measured; reverse: e = measured - setpoint", "direct|reverse"},
     {"y0", VTM_PARAM_QUANTITY, "*", "0", "initial output (clamped to the limits)", NULL},
     {"Tt", VTM_PARAM_QUANTITY, "s", "0.01 s",
-     "anti-windup tracking time: dI/dt = ki e + (y - u)/Tt", NULL},
+     "anti-windup tracking time: dI/dt = ki e + (y - u)/Tt", "> 0"},
     {0},
 };
 
@@ -111,16 +111,8 @@ static int setup(vtm_comp *c)
     p->limited = api->given(c, P_LIMITS);
     if (p->limited)
         api->limits(c, P_LIMITS, &p->lo, &p->hi);
-    if (!isfinite(p->kp))
-        return api->error(c, P_KP, "kp must be a finite number");
-    if (!isfinite(p->ki))
-        return api->error(c, P_KI, "ki must be a finite number");
-    if (!isfinite(p->y0))
-        return api->error(c, P_Y0, "y0 must be a finite number");
-    if (!(p->Tt > 0) || !isfinite(p->Tt))
-        return api->error(c, P_TT, "Tt must be positive");
-    if (p->limited && !(p->hi >= p->lo && isfinite(p->lo) && isfinite(p->hi)))
-        return api->error(c, P_LIMITS, "limits must be finite with lo <= hi");
+    /* kp, ki, y0 and the limits are finite, Tt > 0 and lo <= hi: the core
+     * checked them against the descriptor */
     p->I = api->unknown(c, "I", 1);
     p->eq = api->equation(c, "integral");
     api->var_unknown(c, V_I, p->I);
@@ -136,6 +128,8 @@ static int pattern(vtm_comp *c)
     api->reserve_signal(c, p->eq, p->measured);
     api->reserve_signal(c, p->eq, p->setpoint);
     api->var_unit(c, V_E, api->signal_unit(p->measured));
+    /* the setpoint measures what the measured value measures */
+    api->require_unit(c, p->setpoint, NULL, p->measured, "setpoint (in the unit of measured)");
     /* the output's unit, from the limits or y0 as written ("[0 rpm, 3000 rpm]") */
     const char *yu = api->given(c, P_LIMITS) ? api->quantity_unit(c, P_LIMITS) : "1";
     if (!strcmp(yu, "1"))

@@ -22,8 +22,8 @@ enum { V_M_FLOW, V_V_FLOW, V_DP, V_POWER, V_SPEED };
     {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "shaft speed w", NULL},                       \
     {"R1", VTM_PARAM_QUANTITY, r1unit, NULL, r1doc, NULL},                                   \
     {"R2", VTM_PARAM_QUANTITY, r2unit, "0", "speed-flow coefficient", NULL},                 \
-    {"R3", VTM_PARAM_QUANTITY, r3unit, NULL, "flow coefficient (internal loss)", NULL},      \
-    {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", NULL},     \
+    {"R3", VTM_PARAM_QUANTITY, r3unit, NULL, "flow coefficient (internal loss)", ">= 0"},     \
+    {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", "(0, 1]"},    \
     {0}
 
 static const vtm_param_desc pump_params[] = {

@@ -21,10 +21,10 @@ enum { M_CLOSED, M_LINEAR, M_FULL };
 
 static const vtm_param_desc params[] = {
     {"sensor", VTM_PARAM_NODE, NULL, NULL, "node whose temperature the element senses", NULL},
-    {"T_open", VTM_PARAM_QUANTITY, "K", NULL, "temperature at which it starts to open", NULL},
-    {"T_full", VTM_PARAM_QUANTITY, "K", NULL, "temperature at which it is fully open (> T_open)",
-     NULL},
-    {"tau", VTM_PARAM_QUANTITY, "s", NULL, "time constant of the element", NULL},
+    {"T_open", VTM_PARAM_QUANTITY, "K", NULL, "temperature at which it starts to open", "> 0"},
+    {"T_full", VTM_PARAM_QUANTITY, "K", NULL, "temperature at which it is fully open",
+     "> T_open"},
+    {"tau", VTM_PARAM_QUANTITY, "s", NULL, "time constant of the element", "> 0"},
     {0},
 };
 
@@ -64,10 +64,6 @@ static int setup(vtm_comp *c)
     h->T_open = api->quantity(c, P_T_OPEN);
     h->T_full = api->quantity(c, P_T_FULL);
     h->tau = api->quantity(c, P_TAU);
-    if (!(h->T_full > h->T_open))
-        return api->error(c, P_T_FULL, "T_full must be above T_open");
-    if (!(h->tau > 0))
-        return api->error(c, P_TAU, "tau must be positive");
     h->x = api->unknown(c, "opening", 1);
     h->eq = api->equation(c, "opening");
     api->var_unknown(c, V_OPENING, h->x);

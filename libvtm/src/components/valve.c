@@ -26,11 +26,11 @@ static const vtm_param_desc params[] = {
     {"from", VTM_PARAM_NODE, NULL, NULL, "upstream node (positive flow leaves it)", NULL},
     {"to", VTM_PARAM_NODE, NULL, NULL, "downstream node", NULL},
     {"c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", NULL,
-     "quadratic coefficient at full opening: dp = c2 |q| q / a^2", NULL},
+     "quadratic coefficient at full opening: dp = c2 |q| q / a^2", "> 0"},
     {"opening", VTM_PARAM_SIGNAL, "1", NULL,
      "flow area as a fraction of full opening, 0..1 (usually a reference)", NULL},
     {"leakage", VTM_PARAM_QUANTITY, "1", "1e-4",
-     "fraction of the full-open area left when closed, in (0, 1)", NULL},
+     "fraction of the full-open area left when closed", "(0, 1)"},
     {0},
 };
 

@@ -23,12 +23,12 @@ enum { V_T, V_P, V_M, V_HEAT };
 
 static const vtm_param_desc params[] = {
     {"medium", VTM_PARAM_MEDIUM, NULL, NULL, "the fluid (a name in media:)", NULL},
-    {"V", VTM_PARAM_QUANTITY, "m^3", NULL, "volume", NULL},
-    {"T0", VTM_PARAM_QUANTITY, "K", NULL, "initial temperature", NULL},
+    {"V", VTM_PARAM_QUANTITY, "m^3", NULL, "volume", "> 0"},
+    {"T0", VTM_PARAM_QUANTITY, "K", NULL, "initial temperature", "> 0"},
     {"reference", VTM_PARAM_BOOL, NULL, "false",
      "liquid: this node fixes its closed loop's pressure at p0", NULL},
-    {"p0", VTM_PARAM_QUANTITY, "Pa", "101325", "initial (gas) or reference (liquid) pressure", NULL},
-    {"C_wall", VTM_PARAM_QUANTITY, "J/K", "0", "heat capacity of the wall, lumped with the fluid", NULL},
+    {"p0", VTM_PARAM_QUANTITY, "Pa", "101325", "initial (gas) or reference (liquid) pressure (absolute)", "> 0"},
+    {"C_wall", VTM_PARAM_QUANTITY, "J/K", "0", "heat capacity of the wall, lumped with the fluid", ">= 0"},
     {"heat", VTM_PARAM_SIGNAL, "W", "0", "heat into the fluid", NULL},
     {0},
 };
@@ -60,17 +60,9 @@ static int setup(vtm_comp *c)
     v->reference = api->flag(c, P_REFERENCE);
     v->gas = v->md->kind == VTM_IDEAL_GAS;
     v->heat = api->signal(c, P_HEAT);
-    if (!(v->V > 0))
-        return api->error(c, P_V, "V must be positive");
-    if (!(v->T0 > 0))
-        return api->error(c, P_T0, "T0 must be above absolute zero");
-    if (v->C_wall < 0)
-        return api->error(c, P_C_WALL, "C_wall must not be negative");
     if (v->gas && v->reference)
         return api->error(c, P_REFERENCE, "a gas volume has its own pressure state; "
                                           "reference is for liquids");
-    if (v->gas && !(v->p0 > 0))
-        return api->error(c, P_P0, "a gas volume needs a positive p0");
     v->T = api->unknown(c, "T", 1);
     v->p = api->unknown(c, "p", v->gas);
     v->e_energy = api->equation(c, "energy");
