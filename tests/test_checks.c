@@ -130,9 +130,37 @@ static vtm_status run_text(const char *text, double t_end, char *msg, size_t n)
     return st;
 }
 
-/* G from an input that falls through zero at t = 50 s: the run stops there,
- * naming the conductor and a G just below zero. */
+/* G from a table of time extrapolated linearly, 40 W/K at 0 falling to 0 at
+ * 50 s (its points are within G >= 0, so the build accepts it): the run stops
+ * just after 50 s, naming the conductor and G = 40 (1 - t/50) W/K < 0. */
 static void test_domain_reference_at_run_time(void **state)
+{
+    const char *text =
+        "vtm: 1\nname: g\n"
+        "tables:\n  gfall: {x: {unit: s, values: [0, 50]}, y: {unit: W/K, values: [40, 0]},"
+        " extrapolation: linear}\n"
+        "components:\n"
+        "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\", heat: \"100 W\"}\n"
+        "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+        "  skin: {type: conductor, a: block, b: amb, G: {lookup: gfall, x: time}}\n";
+    char msg[1024];
+    assert_int_equal(run_text(text, 100.0, msg, sizeof msg), VTM_ESOLVER);
+    double t = NAN, G = NAN;
+    const char *pt = strstr(msg, "at t = "), *pg = strstr(msg, "G = ");
+    assert_non_null(pt);
+    assert_non_null(pg);
+    assert_non_null(strstr(msg, "skin (conductor)"));
+    assert_non_null(strstr(msg, "must be >= 0 W/K"));
+    assert_int_equal(sscanf(pt, "at t = %lf", &t), 1);
+    assert_int_equal(sscanf(pg, "G = %lf", &G), 1);
+    assert_true(t >= 50.0 && t < 51.0);
+    assert_true(G < 0 && G > -0.8);
+    /* t is printed to 6 digits: 50 +- 5e-5 s, so G to 0.8 W/K/s * 5e-5 s */
+    assert_near(G, -0.8 * (t - 50.0), 4e-5 + 1e-6 * fabs(G));
+}
+
+/* An input column is bounded by its samples: one outside refuses the build. */
+static void test_domain_input_column(void **state)
 {
     FILE *f = fopen("/tmp/vtm_test_checks_g.csv", "w");
     assert_non_null(f);
@@ -143,23 +171,14 @@ static void test_domain_reference_at_run_time(void **state)
         "inputs:\n  g: {file: /tmp/vtm_test_checks_g.csv, time: {column: t, unit: s},"
         " columns: {G: {column: G, unit: W/K}}}\n"
         "components:\n"
-        "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\", heat: \"100 W\"}\n"
+        "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
         "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
         "  skin: {type: conductor, a: block, b: amb, G: g.G}\n";
     char msg[1024];
-    assert_int_equal(run_text(text, 100.0, msg, sizeof msg), VTM_ESOLVER);
-    double t = NAN, G = NAN;
-    const char *pt = strstr(msg, "at t = "), *pg = strstr(msg, "G = ");
-    assert_non_null(pt);
-    assert_non_null(pg);
-    assert_non_null(strstr(msg, "skin (conductor)"));
-    assert_int_equal(sscanf(pt, "at t = %lf", &t), 1);
-    assert_int_equal(sscanf(pg, "G = %lf", &G), 1);
+    assert_int_equal(run_text(text, 100.0, msg, sizeof msg), VTM_EMODEL);
     unlink("/tmp/vtm_test_checks_g.csv");
-    /* G = 40 - 0.8 (t - 0) W/K before 50 s, -0.8 (t - 50) after */
-    assert_true(t >= 50.0 && t < 51.0);
-    assert_true(G < 0 && G > -0.8);
-    assert_near(G, -0.8 * (t - 50.0), 1e-5 * 40 + 1e-6 * fabs(G));
+    assert_non_null(strstr(msg, "t.yaml:8:48: error: skin (conductor): G must be >= 0 W/K, not "
+                                "-40 W/K: input g column G has it at t = 100 s"));
 }
 
 /* ---- tables: range errors in the table's units ---------------------------------- */
@@ -253,15 +272,63 @@ static void test_table_value_text(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* ---- chains of derived variables ------------------------------------------------ */
+
+/* block's heat through a chain of n gains of "1 W" (block and the gains:
+ * n + 1 components). */
+static char *chain_model(int n)
+{
+    size_t cap = 200 + (size_t)n * 64, len = 0;
+    char *t = malloc(cap);
+    assert_non_null(t);
+    len += (size_t)snprintf(t + len, cap - len,
+                            "vtm: 1\nname: chain\ncomponents:\n"
+                            "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: 300, heat: g%d.y}\n"
+                            "  g0: {type: gain, input: \"1 W\"}\n",
+                            n - 1);
+    for (int i = 1; i < n; i++)
+        len += (size_t)snprintf(t + len, cap - len, "  g%d: {type: gain, input: g%d.y}\n", i,
+                                i - 1);
+    return t;
+}
+
+/* The longest chain that is evaluated (1000 components: block and 999 gains)
+ * runs and gives the heat it carries: T = 300 K + 1 W * 10 s / 50 kJ/K. One
+ * more is refused before it could overflow the stack (the pattern walked it
+ * 64 levels deep before and called that an algebraic loop). */
+static void test_chain_depth(void **state)
+{
+    char *text = chain_model(999);
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_int_equal(vtm_model_load_string(ctx, text, "c.yaml", ".", &m), VTM_OK);
+    assert_int_equal(vtm_sim_new(m, &s), VTM_OK);
+    assert_int_equal(vtm_sim_run(s, 10.0), VTM_OK);
+    assert_near(vtm_sim_var_value(s, vtm_sim_var_index(s, "block.T")), 300.0 + 10.0 / 50e3, 1e-9);
+    assert_near(vtm_sim_var_value(s, vtm_sim_var_index(s, "block.heat")), 1.0, 1e-12);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    free(text);
+    text = chain_model(1000);
+    assert_int_equal(vtm_model_load_string(ctx, text, "c.yaml", ".", &m), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "c.yaml:4:3: error: block reads derived variables "
+                                            "through a chain of 1001 components (down to g0)"));
+    free(text);
+    vtm_ctx_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_domain_parse_and_bounds),
         cmocka_unit_test(test_domain_registration),
         cmocka_unit_test(test_domain_reference_at_run_time),
+        cmocka_unit_test(test_domain_input_column),
         cmocka_unit_test(test_range_error_lookup_only_outputs),
         cmocka_unit_test(test_range_error_inline),
         cmocka_unit_test(test_table_value_text),
+        cmocka_unit_test(test_chain_depth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -665,6 +665,25 @@ static vtm_status domain_signal(vtm_sim *s, vtm_comp *c, int pi, const vtm__doma
     return VTM_OK;
 }
 
+/* An input, once references are resolved: interpolated between its samples
+ * and held outside, so its samples bound it. */
+static vtm_status domain_input(vtm_sim *s, const vtm_signal *g)
+{
+    if (!g || !g->has_dom || g->kind != VTM__SIG_INPUT)
+        return VTM_OK;
+    const vtm__input *in = g->input;
+    const vtm_param_desc *pd = &g->owner->type->params[g->pidx];
+    for (int i = 0; i < in->nt; i++)
+        if (!vtm__domain_holds(&g->dom, in->col[g->idx][i])) {
+            char extra[256];
+            snprintf(extra, sizeof extra, ": input %s column %s has it at t = %.6g s", in->name,
+                     in->colname[g->idx], in->t[i]);
+            return domain_fail(s, g->owner, g->pidx, &g->dom, &g->mark, NULL, in->col[g->idx][i],
+                               pd->unit, extra);
+        }
+    return VTM_OK;
+}
+
 /* Every value of c against its descriptor's domains (after --set overrides). */
 static vtm_status check_domains(vtm_sim *s, vtm_comp *c)
 {
@@ -781,10 +800,15 @@ static int add_dep(int *deps, int *n, int cap, int u)
 
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth);
 
+/* How deep references may nest through derived variables (a guard for the
+ * stack: cycles are refused before, and the dependencies of each component
+ * are kept once found, so a long chain costs one level per new component). */
+#define VTM__DEPS_DEPTH 2000
+
 static int signal_deps(vtm_sim *s, const vtm_signal *g, int *deps, int *n, int cap, int depth)
 {
-    if (!g || depth > 64)
-        return depth > 64 ? -2 : 0;
+    if (!g || depth > VTM__DEPS_DEPTH)
+        return depth > VTM__DEPS_DEPTH ? -2 : 0;
     switch (g->kind) {
     case VTM__SIG_UNKNOWN:
         return add_dep(deps, n, cap, g->idx);
@@ -811,35 +835,81 @@ static int node_deps(vtm_sim *s, const vtm_node *nd, int *deps, int *n, int cap,
     return r ? r : signal_deps(s, nd->def.p_signal, deps, n, cap, depth + 1);
 }
 
+/* The unknowns of each component (CSR over s->uowner), built once. */
+static int owned_unknowns(vtm_sim *s)
+{
+    if (s->uown_first)
+        return 0;
+    int nc = s->ncomps;
+    s->uown_first = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    s->uown_list = vtm__alloc(sizeof(int) * (size_t)(s->n + 1));
+    int *fill = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    if (!s->uown_first || !s->uown_list || !fill) {
+        free(fill);
+        return -1;
+    }
+    for (int u = 0; u < s->n; u++)
+        s->uown_first[s->uowner[u] + 1]++;
+    for (int i = 0; i < nc; i++)
+        s->uown_first[i + 1] += s->uown_first[i];
+    for (int u = 0; u < s->n; u++)
+        s->uown_list[s->uown_first[s->uowner[u]] + fill[s->uowner[u]]++] = u;
+    free(fill);
+    return 0;
+}
+
 /* Everything a derived variable of c can depend on: c's unknowns, its
- * signals, the nodes it names. A superset over all modes. */
+ * signals, the nodes it names. A superset over all modes. Found once per
+ * component and kept (c->deps); -1 when more than `cap` (or memory). */
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth)
 {
-    if (depth > 64)
+    if (depth > VTM__DEPS_DEPTH || c->deps_state == 1)
         return -2;
-    for (int u = 0; u < s->n; u++)
-        if (s->uowner[u] == c->index && add_dep(deps, n, cap, u))
+    if (c->deps_state == 0) {
+        int buf[256], nb = 0, r = 0;
+        c->deps_state = 1;
+        if (owned_unknowns(s)) {
+            c->deps_state = 0;
             return -1;
-    for (int i = 0; i < c->nparams; i++) {
-        const vtm__pvalue *pv = &c->pv[i];
-        int r = 0;
-        switch (c->type->params[i].kind) {
-        case VTM_PARAM_SIGNAL:
-            r = signal_deps(s, pv->sig, deps, n, cap, depth + 1);
-            break;
-        case VTM_PARAM_SIGNALS:
-            for (int k = 0; k < pv->nsigs && !r; k++)
-                r = signal_deps(s, pv->sigs[k], deps, n, cap, depth + 1);
-            break;
-        case VTM_PARAM_NODE:
-            r = node_deps(s, pv->node, deps, n, cap, depth + 1);
-            break;
-        default:
-            break;
         }
-        if (r)
-            return r;
+        for (int k = s->uown_first[c->index]; k < s->uown_first[c->index + 1] && !r; k++)
+            r = add_dep(buf, &nb, 256, s->uown_list[k]);
+        for (int i = 0; i < c->nparams && !r; i++) {
+            const vtm__pvalue *pv = &c->pv[i];
+            switch (c->type->params[i].kind) {
+            case VTM_PARAM_SIGNAL:
+                r = signal_deps(s, pv->sig, buf, &nb, 256, depth + 1);
+                break;
+            case VTM_PARAM_SIGNALS:
+                for (int k = 0; k < pv->nsigs && !r; k++)
+                    r = signal_deps(s, pv->sigs[k], buf, &nb, 256, depth + 1);
+                break;
+            case VTM_PARAM_NODE:
+                r = node_deps(s, pv->node, buf, &nb, 256, depth + 1);
+                break;
+            default:
+                break;
+            }
+        }
+        if (r == -2) {
+            c->deps_state = 0;
+            return -2;
+        }
+        c->deps = r ? NULL : vtm__alloc(sizeof(int) * (size_t)(nb ? nb : 1));
+        if (!r && !c->deps) {
+            c->deps_state = 0;
+            return -1;
+        }
+        if (c->deps)
+            memcpy(c->deps, buf, sizeof(int) * (size_t)nb);
+        c->ndeps = nb;
+        c->deps_state = r ? 3 : 2; /* 3: more than 256 */
     }
+    if (c->deps_state == 3)
+        return -1;
+    for (int k = 0; k < c->ndeps; k++)
+        if (add_dep(deps, n, cap, c->deps[k]))
+            return -1;
     return 0;
 }
 
@@ -1058,11 +1128,75 @@ static vtm_status collect_range_checks(vtm_sim *s)
     return VTM_OK;
 }
 
+/* Derived variables are evaluated by recursion (each reads the next when it
+ * is read): a chain longer than this would overflow the stack. */
+#define VTM__DERIVED_CHAIN 1000
+
+/* With no cycle: the longest chain of derived variables must fit the stack. */
+static vtm_status check_chain_depth(vtm_sim *s, loop_graph g)
+{
+    int nc = s->ncomps;
+    int *order = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    int *depth = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    int *next = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
+    int *first = vtm__alloc(sizeof(int) * (size_t)(nc + 2));
+    int *adj = vtm__alloc(sizeof(int) * (size_t)(g.n + 1));
+    vtm_status st = VTM_OK;
+    if (!order || !depth || !next || !first || !adj || (st = graph_search(s, g, order))) {
+        if (!st)
+            st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto done;
+    }
+    for (int k = 0; k < g.n; k++)
+        first[g.e[k].from + 1]++;
+    for (int i = 0; i < nc; i++)
+        first[i + 1] += first[i];
+    for (int i = 0; i < nc; i++)
+        next[i] = first[i];
+    for (int k = 0; k < g.n; k++)
+        adj[next[g.e[k].from]++] = k;
+    /* postorder: every component comes after those it reads */
+    int worst = -1;
+    for (int i = 0; i < nc; i++) {
+        int c = order[i];
+        depth[c] = 1;
+        next[c] = -1;
+        for (int q = first[c]; q < first[c + 1]; q++) {
+            int d = g.e[adj[q]].to;
+            if (depth[d] + 1 > depth[c]) {
+                depth[c] = depth[d] + 1;
+                next[c] = d;
+            }
+        }
+        if (worst < 0 || depth[c] > depth[worst])
+            worst = c;
+    }
+    if (worst >= 0 && depth[worst] > VTM__DERIVED_CHAIN) {
+        int last = worst;
+        while (next[last] >= 0)
+            last = next[last];
+        st = vtm__fail(s->ctx, VTM_EMODEL, &s->comps[worst].def->mark,
+                       "%s reads derived variables through a chain of %d components (down "
+                       "to %s), more than %d: break it with a state, e.g. a lag",
+                       s->comps[worst].def->name, depth[worst], s->comps[last].def->name,
+                       VTM__DERIVED_CHAIN);
+    }
+done:
+    free(order);
+    free(depth);
+    free(next);
+    free(first);
+    free(adj);
+    return st;
+}
+
 static vtm_status check_signal_loops(vtm_sim *s)
 {
     loop_graph g = {0};
     vtm_status st = reference_graph(s, &g, 0) ? vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory")
                     : g.n ? graph_search(s, g, NULL) : VTM_OK;
+    if (!st && g.n)
+        st = check_chain_depth(s, g);
     free(g.e);
     return st;
 }
@@ -1301,6 +1435,16 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     }
     if ((st = check_signal_loops(s)) || (st = collect_range_checks(s)))
         return st;
+    for (int i = 0; i < s->ncomps; i++) {
+        const vtm_comp *c = &s->comps[i];
+        for (int p = 0; p < c->nparams; p++) {
+            if (c->type->params[p].kind == VTM_PARAM_SIGNAL && (st = domain_input(s, c->pv[p].sig)))
+                return st;
+            for (int k = 0; c->type->params[p].kind == VTM_PARAM_SIGNALS && k < c->pv[p].nsigs; k++)
+                if ((st = domain_input(s, c->pv[p].sigs[k])))
+                    return st;
+        }
+    }
     if ((st = check_networks(s)))
         return st;
     if (s->n != s->neq) {
@@ -1315,6 +1459,17 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     if ((st = pattern_order(s, order))) {
         free(order);
         return st;
+    }
+    /* the dependencies of derived variables, found in reference order so that
+     * each component's builds on those already found (a long chain of gains
+     * costs one step per gain, not a walk down the chain for each) */
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[order[i]];
+        int derived_var = 0, tmp[256], nt = 0;
+        for (int k = 0; k < c->nvars && !derived_var; k++)
+            derived_var = s->vars[c->first_var + k].unknown < 0;
+        if (derived_var)
+            comp_deps(s, c, tmp, &nt, 256, 0);
     }
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[order[i]];
@@ -1382,6 +1537,7 @@ void vtm__sim_destroy(vtm_sim *s)
         for (int p = 0; c->pv && p < c->nparams; p++)
             free(c->pv[p].sigs);
         free(c->pv);
+        free(c->deps);
         free(c->data);
         free(c->root_dir);
     }
@@ -1413,6 +1569,8 @@ void vtm__sim_destroy(vtm_sim *s)
         free(g);
     }
     free(s->unit_reqs);
+    free(s->uown_first);
+    free(s->uown_list);
     free(s->range_sigs);
     free(s->range_owner);
     free(s->pairs);
@@ -2156,7 +2314,8 @@ static void api_reserve_signal(vtm_comp *c, vtm_index eq, const vtm_signal *g)
     }
     if (signal_deps(c->sim, g, deps, &n, 256, 0) == -2)
         vtm__fail(c->sim->ctx, VTM_EMODEL, &g->mark,
-                  "algebraic loop: this reference leads back to itself through derived variables");
+                  "this reference goes through more than %d derived variables in a row",
+                  VTM__DEPS_DEPTH);
     for (int i = 0; i < n; i++)
         reserve(c->sim, eq, deps[i]);
 }

@@ -326,6 +326,8 @@ struct vtm_comp {
     int in_setup;
     int accounts;              /* it adds to energy accounts or flows into external nodes */
     vtm_node *node;            /* the first node it defined, or NULL */
+    int *deps, ndeps;          /* unknowns its derived variables can depend on (build.c) */
+    int deps_state;            /* 0 not found yet, 1 being found, 2 found, 3 too many */
 };
 
 typedef enum {
@@ -434,6 +436,7 @@ struct vtm_sim {
     vtm_signal *owned_signals;
     const vtm_signal **range_sigs; /* inline lookups of `extrapolation: error` tables, */
     int *range_owner, nrange, cap_range; /* checked at every residual (their owners) */
+    int *uown_first, *uown_list; /* unknowns by owner component (CSR) */
     vtm__unit_req *unit_reqs;  /* api->require_unit and references' units */
     int nunit_reqs, cap_unit_reqs;
 

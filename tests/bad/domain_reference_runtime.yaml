@@ -3,10 +3,11 @@
 # message: is outside its domain: it must be >= 0 W/K
 vtm: 1
 name: domain_reference_runtime
-inputs:
-  g: {file: g_ramp.csv, time: {column: t, unit: s}, columns: {G: {column: G, unit: W/K}}}
+tables:
+  # 40 W/K at t = 0 falling to 0 at 50 s, extrapolated linearly: negative after 50 s
+  gfall: {x: {unit: s, values: [0, 50]}, y: {unit: W/K, values: [40, 0]}, extrapolation: linear}
 components:
   block: {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
   amb: {type: fixed_temperature, T: "20 degC"}
-  skin: {type: conductor, a: block, b: amb, G: g.G}
+  skin: {type: conductor, a: block, b: amb, G: {lookup: gfall, x: time}}
 simulation: {stop: "100 s"}
