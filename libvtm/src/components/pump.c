@@ -1,15 +1,37 @@
 /*
  * pump, fan -- machines that raise the pressure of the fluid they move
- * (seed 000 eq. 5-6).
+ * (seed 000 eq. 5-6; FORMAT.md `pump`, `fan` and version 1.1 "Machines").
  *
  *   pump  p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q
  *   fan   p_to - p_from = R1 rho |w| w + 2 R2 w m - R3 |q| m
  *
  * w [rad/s] is the shaft speed (a reference, usually), q = m / rho_in the
- * volume flow at the inlet (the upwind node), m [kg/s] the mass flow. The
- * shaft power is P = dp q / efficiency [W], all of it added to the fluid
- * entering the downstream node, and counted as work_in. |q| q and |q| m are
- * regularised near zero flow like the resistance laws.
+ * volume flow at the inlet (the upwind node), m [kg/s] the mass flow. |q| q
+ * and |q| m are regularised near zero flow like the resistance laws.
+ *
+ * Shaft power [W], all of it added to the fluid entering the downstream node
+ * and counted as work_in:
+ *
+ *   P = dp q / efficiency   while the machine pumps (dp q > 0)
+ *   P = 0                   otherwise
+ *
+ * with dp = p_to - p_from. P is never negative: a machine at zero speed
+ * (dp = -R3 |q| q, so dp q <= 0), or one the flow drives against its speed
+ * (reversed through it, or pushed past its free delivery so that dp < 0),
+ * does no work and recovers none; it is a resistance on its own law. In the
+ * enthalpy form its pressure drop then heats a liquid (h = cp T + p/rho) and
+ * leaves a gas isenthalpic; while it pumps, the part of P above dp q (the
+ * internal loss, 1/efficiency - 1 of it) heats the fluid the same way.
+ *
+ * The switch is a mode, exact on both sides, changed at located roots of
+ *   g = dp_law(w, m, rho) m          (the sign of dp q on the machine's law)
+ * Pumping: g > 0. Taken from the law rather than the node pressures, so that
+ * at zero speed g = -R3 |q| q m / rho <= 0 exactly and a stopped machine with
+ * a flow that hovers around zero raises no events. P is continuous at the
+ * switch (zero on both sides), so a restart needs no new consistent state. A
+ * smooth max(dp q, 0) would need a power scale [W] no model states, and would
+ * either make a stopped machine do a little work or let P go slightly below
+ * zero.
  */
 #include "comp.h"
 
@@ -39,7 +61,7 @@ static const vtm_var_desc vars[] = {
     {"m_flow", "kg/s", "mass flow, positive from `from` to `to`"},
     {"V_flow", "m^3/s", "volume flow at the inlet density"},
     {"dp", "Pa", "pressure rise p_to - p_from"},
-    {"power", "W", "shaft power dp q / efficiency"},
+    {"power", "W", "shaft power: dp q / efficiency while pumping (dp q > 0), else 0"},
     {"speed", "rad/s", "shaft speed"},
     {0},
 };
@@ -50,6 +72,7 @@ typedef struct machine {
     double R1, R2, R3, eff;
     const vtm_signal *speed;
     vtm_index acc;
+    int pumping; /* mode: 1 while dp q > 0 on the law (shaft power flows), else 0 */
 } machine;
 
 static int setup(vtm_comp *c, int fan)
@@ -74,6 +97,7 @@ static int setup(vtm_comp *c, int fan)
         return api->error(c, P_FROM, "a pump moves a liquid; use a fan for %s", p->br.medium->name);
     api->var_unknown(c, V_M_FLOW, p->br.m);
     p->acc = api->account(c, VTM_WORK_IN, NULL);
+    api->roots(c, 1);
     return 0;
 }
 
@@ -98,6 +122,10 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
 {
     machine *p = api->data(c);
     y[p->br.m] = 0;
+    /* from no flow, a speed that pushes forward (R1 |w| w > 0) will pump; the
+     * consistent start re-checks it (a right guess saves a second solve) */
+    double w = api->value(ev, p->speed);
+    p->pumping = p->R1 * fabs(w) * w > 0;
     return 0;
 }
 
@@ -128,15 +156,19 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
     api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, api->regularization(ev), &dw, &dm, &dr));
-    double P = rise * m / (rho * p->eff);
+    double P = p->pumping ? rise * m / (rho * p->eff) : 0;
     api->branch_residual(ev, &p->br, P);
     api->account_add(ev, p->acc, P);
 }
 
-/* Shaft power as a dual: P = (p_b - p_a) m / (rho_up eff). */
+/* Shaft power as a dual: P = (p_b - p_a) m / (rho_up eff) while pumping, else 0. */
 static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm_node_state *sb)
 {
     double m = api->branch_m(ev, &p->br);
+    if (!p->pumping) {
+        vtm_dual_const(P, 0);
+        return;
+    }
     vtm_node_state *su = m >= 0 ? sa : sb;
     vtm_dual rise, dm, q;
     vtm_dual_lin2(&rise, 1.0, &sb->p, -1.0, &sa->p);
@@ -196,10 +228,36 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
+/* g = dp_law m: positive while the machine pumps. */
+static double pumping_g(machine *p, vtm_eval *ev)
+{
+    double m = api->branch_m(ev, &p->br), dw, dm, dr;
+    double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
+    return law_rise(p, api->value(ev, p->speed), m, rho, api->regularization(ev), &dw, &dm, &dr) * m;
+}
+
+static void roots(vtm_comp *c, vtm_eval *ev, double *g)
+{
+    machine *p = api->data(c);
+    g[0] = vtm__tie(pumping_g(p, ev), p->pumping ? 1 : -1);
+}
+
+/* At a located root the direction decides; with none (dir[0] = 0) the value
+ * does, a tie keeping the mode. */
+static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
+{
+    machine *p = api->data(c);
+    double g = pumping_g(p, ev);
+    int on = dir[0] ? dir[0] > 0 : g > 0 ? 1 : g < 0 ? 0 : p->pumping;
+    return vtm__set_mode(&p->pumping, on);
+}
+
 const vtm_type vtm__type_pump = {
     VTM_TYPE_HEAD("pump"),
     .doc = "liquid pump driven at a shaft speed",
-    .equations = "p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q; power = dp q / efficiency into the fluid",
+    .equations = "p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q; power = dp q / efficiency "
+                 "into the fluid while dp q > 0, else 0 (a resistance: at zero speed, or driven "
+                 "by the flow against its speed)",
     .params = pump_params,
     .vars = vars,
     .instance_size = sizeof(machine),
@@ -209,13 +267,16 @@ const vtm_type vtm__type_pump = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
+    .roots = roots,
+    .event = event,
 };
 
 const vtm_type vtm__type_fan = {
     VTM_TYPE_HEAD("fan"),
     .doc = "fan moving a gas, driven at a shaft speed",
     .equations = "p_to - p_from = R1 rho |w| w + 2 R2 w m - R3 |q| m (rho, q at the inlet); "
-                 "power = dp q / efficiency into the gas",
+                 "power = dp q / efficiency into the gas while dp q > 0, else 0 (isenthalpic: "
+                 "at zero speed, or driven by the flow against its speed)",
     .params = fan_params,
     .vars = vars,
     .instance_size = sizeof(machine),
@@ -225,4 +286,6 @@ const vtm_type vtm__type_fan = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
+    .roots = roots,
+    .event = event,
 };

@@ -1,0 +1,230 @@
+/*
+ * test_machines -- machines and the physics at zero and reversed flow, with
+ * closed-form answers (FORMAT.md version 1.1 "Machines"):
+ *
+ *   - a fan at zero speed with ram air through it does no work and leaves the
+ *     air isenthalpic; a stopped pump is a resistance whose friction heats
+ *     the liquid;
+ *   - a pump swept from past free delivery, through pumping, to reversed flow
+ *     does work only while dp q > 0, and its work_in is the integral of that.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "vtm/vtm.h"
+
+#define COOLANT "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+#define AIR "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+#define HEAD "vtm: 1\nname: machines\nmedia:\n" COOLANT AIR
+
+static const double rho_l = 1040, cp_l = 3600;          /* coolant */
+static const double R_a = 8.314462618 / 0.02897; /* air */
+
+
+typedef struct fixture {
+    vtm_ctx *ctx;
+    vtm_model *model;
+    vtm_sim *sim;
+} fixture;
+
+static void start(fixture *f, const char *text)
+{
+    f->ctx = vtm_ctx_new();
+    assert_non_null(f->ctx);
+    vtm_status st = vtm_model_load_string(f->ctx, text, "test.yaml", ".", &f->model);
+    if (st)
+        print_error("%s\n", vtm_errmsg(f->ctx));
+    assert_int_equal(st, VTM_OK);
+    st = vtm_sim_new(f->model, &f->sim);
+    if (st)
+        print_error("%s\n", vtm_errmsg(f->ctx));
+    assert_int_equal(st, VTM_OK);
+}
+
+static void finish(fixture *f)
+{
+    vtm_sim_free(f->sim);
+    vtm_model_free(f->model);
+    vtm_ctx_free(f->ctx);
+}
+
+static void run_to(fixture *f, double t)
+{
+    vtm_status st = vtm_sim_run(f->sim, t);
+    if (st)
+        print_error("%s\n", vtm_errmsg(f->ctx));
+    assert_int_equal(st, VTM_OK);
+}
+
+static double var(fixture *f, const char *name)
+{
+    int i = vtm_sim_var_index(f->sim, name);
+    if (i < 0)
+        print_error("%s\n", vtm_errmsg(f->ctx));
+    assert_true(i >= 0);
+    return vtm_sim_var_value(f->sim, i);
+}
+
+static double energy(fixture *f, const char *comp, const char *kind)
+{
+    int n = vtm_sim_energy_count(f->sim);
+    for (int i = 0; i < n; i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, comp) && !strcmp(k, kind))
+            return j;
+    }
+    fail_msg("no energy row %s,%s", comp, kind);
+    return NAN;
+}
+
+/* The balance residual must be small against the largest term. */
+static void assert_balance(fixture *f, double rel)
+{
+    int n = vtm_sim_energy_count(f->sim);
+    double big = 0, res = NAN;
+    for (int i = 0; i < n; i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, "balance"))
+            res = j;
+        else
+            big = fmax(big, fabs(j));
+    }
+    if (!(fabs(res) <= rel * big))
+        print_error("energy residual %g J against %g J\n", res, big);
+    assert_true(fabs(res) <= rel * big);
+}
+
+/* |got - want| <= tol |want| */
+static void assert_rel(double got, double want, double tol, const char *what)
+{
+    if (!(fabs(got - want) <= tol * fabs(want)))
+        print_error("%s: %.12g, want %.12g (relative %.3g, allowed %.3g)\n", what, got, want,
+                    fabs(got - want) / fabs(want), tol);
+    assert_true(fabs(got - want) <= tol * fabs(want));
+}
+
+/* Ram air through a fan at zero speed: the fan is a resistance on its own law
+ * (dp = -R3 |q| m), does no work, and the gas stays at its inlet temperature
+ * (a gas resistance is isenthalpic). Before 1.1 the power was dp q < 0 and
+ * cooled the air downstream (by P / (m cp) = 0.08 K here). */
+static void test_fan_at_zero_speed(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  ram: {type: boundary, medium: air, p: \"101625 Pa\", T: \"20 degC\"}\n"
+              "  grille: {type: resistance, from: ram, to: plenum, c: 75, e: 2}\n"
+              "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"20 degC\"}\n"
+              "  fan: {type: fan, from: plenum, to: under, speed: 0, R1: 0.004, R2: 0, R3: 15, efficiency: 0.4}\n"
+              "  under: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"20 degC\"}\n"
+              "  exit: {type: resistance, from: under, to: out, c: 75, e: 2}\n"
+              "  out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"20 degC\"}\n"
+              "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 100);
+    double m = var(&f, "fan.m_flow"), rho = var(&f, "plenum.p") / (R_a * var(&f, "plenum.T"));
+    assert_true(m > 0.5);
+    /* the law of a stopped fan: dp = -R3 |q| m with q at the inlet */
+    assert_rel(var(&f, "fan.dp"), -15 * m * m / rho, 1e-6, "fan.dp");
+    assert_true(var(&f, "fan.power") == 0.0);
+    assert_true(energy(&f, "fan", "work_in") == 0.0);
+    assert_true(fabs(var(&f, "under.T") - 293.15) < 1e-6);
+    assert_true(fabs(var(&f, "plenum.T") - 293.15) < 1e-6);
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+/* A stopped pump between two pressures is a resistance (dp = -R3 |q| q) whose
+ * friction heats the liquid: the chain is isenthalpic, cp T + p/rho the same at
+ * both ends of each element, so the volume after it is warmer than the inlet by
+ * (p_in - p_vol) / (rho cp). (With P = dp q < 0 it stayed at the inlet's T.) */
+static void test_pump_at_zero_speed(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  hi: {type: boundary, medium: coolant, p: \"2 bar\", T: 300}\n"
+              "  pump: {type: pump, from: hi, to: vol, speed: 0, R1: 2, R2: 1000, R3: 2.0e9, efficiency: 0.5}\n"
+              "  vol: {type: volume, medium: coolant, V: \"1 L\", T0: 300}\n"
+              "  pipe: {type: resistance, from: vol, to: lo, c2: 2.0e9}\n"
+              "  lo: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "simulation: {stop: 20, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 20);
+    /* 1e5 Pa = (2e9 + 2e9) q^2 */
+    double q = sqrt(1e5 / 4e9);
+    assert_rel(var(&f, "pump.V_flow"), q, 1e-6, "pump.V_flow");
+    assert_rel(var(&f, "vol.p"), 1.5e5, 1e-6, "vol.p");
+    assert_true(var(&f, "pump.power") == 0.0);
+    assert_true(energy(&f, "pump", "work_in") == 0.0);
+    assert_rel(var(&f, "vol.T") - 300, 0.5e5 / (rho_l * cp_l), 1e-5, "vol.T rise by friction");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+/* A pump at a fixed speed between a fixed inlet pressure and an outlet
+ * pressure rising linearly in time: first pushed past its free delivery
+ * (dp < 0, q > 0), then pumping (dp q > 0), then driven backwards (dp above
+ * the shut-off head R1 w^2, q < 0). P = max(dp q, 0) / efficiency, switched at
+ * located roots, and work_in is its integral. */
+static double sweep_rise(double t) { return -0.5e5 + 3.5e5 * t / 200; } /* [Pa] */
+static double sweep_q(double t)                                          /* [m^3/s] */
+{
+    double head = 2.0 * 300 * 300 - sweep_rise(t); /* R3 |q| q */
+    return copysign(sqrt(fabs(head) / 2.0e9), head);
+}
+
+static void test_pump_regimes(void **state)
+{
+    fixture f;
+    start(&f, HEAD "tables:\n"
+              "  p_out: {x: {unit: K, values: [300, 302]}, y: {unit: Pa, values: [50000, 400000]}}\n"
+              "components:\n"
+              "  clock: {type: thermal_mass, C: \"1 kJ/K\", T0: 300, heat: \"10 W\"}\n"
+              "  in: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "  pump: {type: pump, from: in, to: out, speed: \"300 rad/s\", R1: 2, R2: 0, R3: 2.0e9, efficiency: 0.8}\n"
+              "  out: {type: boundary, medium: coolant, p: {lookup: p_out, x: clock.T}, T: 300}\n"
+              "simulation: {stop: 200, rtol: 1e-9, atol: 1e-9}\n");
+    const double ts[] = {10, 25, 40, 80, 125, 140, 170, 200};
+    for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) {
+        double t = ts[i], q = sweep_q(t), rise = sweep_rise(t);
+        run_to(&f, t);
+        assert_rel(var(&f, "pump.dp"), rise, 1e-7, "pump.dp");
+        assert_rel(var(&f, "pump.V_flow"), q, 1e-4, "pump.V_flow");
+        double P = var(&f, "pump.power");
+        if (rise * q > 0)
+            assert_rel(P, rise * var(&f, "pump.V_flow") / 0.8, 1e-9, "pump.power pumping");
+        else
+            assert_true(P == 0.0);
+    }
+    /* two switches: at dp = 0 (t = 28.6 s) and at q = 0 (t = 131.4 s) */
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    assert_true(st.events >= 2);
+    /* work_in = integral of max(dp q, 0) / efficiency (Simpson, 20000 panels) */
+    double W = 0, n = 20000, h = 200 / n;
+    for (int k = 0; k <= n; k++) {
+        double t = k * h, P = fmax(sweep_rise(t) * sweep_q(t), 0) / 0.8;
+        W += P * (k == 0 || k == n ? 1 : k % 2 ? 4 : 2);
+    }
+    W *= h / 3;
+    assert_rel(energy(&f, "pump", "work_in"), W, 1e-4, "pump work_in");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fan_at_zero_speed),
+        cmocka_unit_test(test_pump_at_zero_speed),
+        cmocka_unit_test(test_pump_regimes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
