@@ -1,7 +1,8 @@
 /*
  * test_jacobian -- every built-in component's analytic Jacobian against
  * central finite differences of its residual, at states reached by a short
- * run, at perturbed states, and with every flow reversed.
+ * run, at perturbed states, and with every flow reversed; machines (pump,
+ * fan, flow_source) in both their pumping and their idle mode.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -70,9 +71,60 @@ static const char *all_controllers =
     "  h4: {type: heat_source, node: blk, Q: lk.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
+/* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
+ * set by a lookup, a gas one by volume flow at a volume's density) and one the
+ * pressures push through, a stopped pump and a stopped fan the flow drives,
+ * a valve at a looked-up opening and one closed to its leakage. */
+static const char *all_machines =
+    "vtm: 1\n"
+    "name: jac_machines\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "tables:\n"
+    "  vt: {x: {unit: K, values: [300, 400]}, y: {unit: m^3/s, values: [0.001, 0.002]}}\n"
+    "  op: {x: {unit: K, values: [300, 400]}, y: {values: [0.1, 0.6]}}\n"
+    "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"80 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  src: {type: flow_source, from: tank, to: jacket, V_flow: {lookup: vt, x: jacket.T}, efficiency: 0.7}\n"
+    "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: \"85 degC\", heat: \"5 kW\"}\n"
+    "  hose: {type: resistance, from: jacket, to: tank, c2: 3.0e9}\n"
+    "  idle: {type: pump, from: jacket, to: tank, speed: 0, R1: 2, R2: 1000, R3: 2.0e9, efficiency: 0.6}\n"
+    "  part: {type: valve, from: jacket, to: tank, c2: 8.0e9, opening: {lookup: op, x: jacket.T}}\n"
+    "  shut: {type: valve, from: jacket, to: tank, c2: 8.0e9, opening: 0}\n"
+    "  ram: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  stopped: {type: fan, from: ram, to: box, speed: 0, R1: 0.004, R2: 0.01, R3: 15, efficiency: 0.4}\n"
+    "  box: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"30 degC\"}\n"
+    "  gsrc: {type: flow_source, from: box, to: box2, V_flow: \"0.2 m^3/s\", efficiency: 0.5}\n"
+    "  box2: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"30 degC\"}\n"
+    "  vent: {type: resistance, from: box2, to: out, c: 75, e: 2}\n"
+    "  out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  push: {type: boundary, medium: air, p: \"102325 Pa\", T: \"25 degC\"}\n"
+    "  msrc: {type: flow_source, from: push, to: box2, m_flow: \"0.05 kg/s\"}\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
+
+/* Variables that must be positive / exactly zero at the reached state (so
+ * that each mode is really checked). */
+static void check_signs(vtm_sim *s, const char *const *positive, const char *const *zero)
+{
+    for (; positive && *positive; positive++) {
+        double v = vtm_sim_var_value(s, vtm_sim_var_index(s, *positive));
+        if (!(v > 0))
+            print_error("%s = %g, want > 0\n", *positive, v);
+        assert_true(v > 0);
+    }
+    for (; zero && *zero; zero++) {
+        double v = vtm_sim_var_value(s, vtm_sim_var_index(s, *zero));
+        if (v != 0)
+            print_error("%s = %g, want 0\n", *zero, v);
+        assert_true(v == 0);
+    }
+}
+
 /* Load, run a little, and check at the reached state, a perturbed one and
  * with flows reversed. */
-static void check_model(const char *text, const char *name, double t_run)
+static void check_model_signs(const char *text, const char *name, double t_run,
+                              const char *const *positive, const char *const *zero)
 {
     vtm_ctx *ctx = vtm_ctx_new();
     vtm_model *m = NULL;
@@ -95,6 +147,7 @@ static void check_model(const char *text, const char *name, double t_run)
     memcpy(y, vtm__sim_y(s), sizeof(double) * n);
     memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
     double t = vtm_sim_time(s);
+    check_signs(s, positive, zero);
     assert_int_equal(jaccheck(s, t, y, yp, "reached"), 0);
     /* a perturbed, inconsistent state: every unknown and derivative moved */
     srand(7);
@@ -119,7 +172,23 @@ static void check_model(const char *text, const char *name, double t_run)
     vtm_ctx_free(ctx);
 }
 
+static void check_model(const char *text, const char *name, double t_run)
+{
+    check_model_signs(text, name, t_run, NULL, NULL);
+}
+
+static const char *const machines_pumping[] = {"src.power", "gsrc.power", "part.opening", NULL};
+static const char *const machines_idle[] = {"idle.power", "stopped.power", "msrc.power", NULL};
+
 static void test_fluid_components(void **state) { check_model(all_fluid, "jac_fluid", 30); }
+static void test_machines(void **state)
+{
+    check_model_signs(all_machines, "jac_machines", 30, machines_pumping, machines_idle);
+}
+static void test_machines_late(void **state)
+{
+    check_model_signs(all_machines, "jac_machines", 95, machines_pumping, machines_idle);
+}
 static void test_fluid_components_late(void **state) { check_model(all_fluid, "jac_fluid", 95); }
 static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
 static void test_controllers_late(void **state) { check_model(all_controllers, "jac_controllers", 99); }
@@ -129,6 +198,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fluid_components),
         cmocka_unit_test(test_fluid_components_late),
+        cmocka_unit_test(test_machines),
+        cmocka_unit_test(test_machines_late),
         cmocka_unit_test(test_controllers),
         cmocka_unit_test(test_controllers_late),
     };

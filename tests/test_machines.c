@@ -1,12 +1,15 @@
 /*
  * test_machines -- machines and the physics at zero and reversed flow, with
- * closed-form answers (FORMAT.md version 1.1 "Machines"):
+ * closed-form answers (FORMAT.md version 1.1 "Machines", `flow_source`):
  *
  *   - a fan at zero speed with ram air through it does no work and leaves the
  *     air isenthalpic; a stopped pump is a resistance whose friction heats
  *     the liquid;
  *   - a pump swept from past free delivery, through pumping, to reversed flow
- *     does work only while dp q > 0, and its work_in is the integral of that.
+ *     does work only while dp q > 0, and its work_in is the integral of that;
+ *   - flow_source: forced volume and mass flows in liquid and gas, its power
+ *     closing the energy balance, a zero and a negative setting, and a
+ *     pressure drop across it dissipated into the fluid.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -24,8 +27,12 @@
 #define HEAD "vtm: 1\nname: machines\nmedia:\n" COOLANT AIR
 
 static const double rho_l = 1040, cp_l = 3600;          /* coolant */
-static const double R_a = 8.314462618 / 0.02897; /* air */
+static const double cp_a = 1006, R_a = 8.314462618 / 0.02897; /* air */
 
+
+/* c2 |q| q as the resistance law has it: regularised with d = 1e-5 m^3/s
+ * (docs/guide.md "Zero flow and reversal"; relative 5e-5 at 1 L/s). */
+static double quad_dp(double c2, double q) { return c2 * q * sqrt(q * q + 1e-10); }
 
 typedef struct fixture {
     vtm_ctx *ctx;
@@ -219,12 +226,121 @@ static void test_pump_regimes(void **state)
     finish(&f);
 }
 
+/* flow_source V_flow in a closed liquid loop with a resistance: m = rho V,
+ * dp = c2 V^2, P = dp V / efficiency; the loop is adiabatic, so everything
+ * the source puts in is stored. A negative setting reverses the flow and the
+ * source still pumps; a zero setting moves nothing and does no work. */
+static const char *loop_model(const char *setting)
+{
+    static char text[2048];
+    snprintf(text, sizeof text,
+             HEAD "components:\n"
+             "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: 300, reference: true, p0: \"1.5 bar\"}\n"
+             "  src: {type: flow_source, from: tank, to: jacket, %s, efficiency: 0.5}\n"
+             "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: 300}\n"
+             "  hose: {type: resistance, from: jacket, to: tank, c2: 3.0e9}\n"
+             "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n",
+             setting);
+    return text;
+}
+
+static void check_loop(const char *setting, double V)
+{
+    fixture f;
+    start(&f, loop_model(setting));
+    run_to(&f, 100);
+    double dp = quad_dp(3.0e9, V), P = dp * V / 0.5;
+    if (V == 0) {
+        assert_true(var(&f, "src.m_flow") == 0.0);
+        assert_true(fabs(var(&f, "src.dp")) < 1e-6);
+    } else {
+        assert_rel(var(&f, "src.m_flow"), rho_l * V, 1e-9, "src.m_flow");
+        assert_rel(var(&f, "src.V_flow"), V, 1e-9, "src.V_flow");
+        assert_rel(var(&f, "src.dp"), dp, 1e-6, "src.dp");
+        assert_rel(var(&f, "src.power"), P, 1e-6, "src.power");
+        assert_rel(energy(&f, "src", "work_in"), P * 100, 1e-6, "src work_in");
+        /* all of it heats the loop: stored = rho V_total cp dT */
+        assert_rel(energy(&f, "tank", "stored") + energy(&f, "jacket", "stored"), P * 100, 1e-5,
+                   "stored");
+        double T_mean = (2 * var(&f, "tank.T") + 8 * var(&f, "jacket.T")) / 10;
+        assert_rel(T_mean - 300, P * 100 / (rho_l * 10e-3 * cp_l), 1e-5, "loop warming");
+    }
+    if (V == 0) {
+        assert_true(var(&f, "src.power") == 0.0);
+        assert_true(energy(&f, "src", "work_in") == 0.0);
+    }
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+static void test_flow_source_loop(void **state) { check_loop("V_flow: \"1 L/s\"", 1e-3); }
+static void test_flow_source_reversed(void **state) { check_loop("V_flow: \"-1 L/s\"", -1e-3); }
+static void test_flow_source_zero(void **state) { check_loop("V_flow: 0", 0); }
+static void test_flow_source_mass(void **state) { check_loop("m_flow: \"1.04 kg/s\"", 1e-3); }
+
+/* A flow_source the network pushes through (p_to < p_from): no work, and the
+ * pressure drop heats the liquid downstream: T = T_in + (p_in - p_vol)/(rho cp). */
+static void test_flow_source_driven(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  hi: {type: boundary, medium: coolant, p: \"2 bar\", T: 300}\n"
+              "  src: {type: flow_source, from: hi, to: vol, m_flow: \"1.04 kg/s\"}\n"
+              "  vol: {type: volume, medium: coolant, V: \"1 L\", T0: 300}\n"
+              "  pipe: {type: resistance, from: vol, to: lo, c2: 1.0e10}\n"
+              "  lo: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "simulation: {stop: 20, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 20);
+    double p_vol = 1e5 + quad_dp(1.0e10, 1e-3);
+    assert_rel(var(&f, "vol.p"), p_vol, 1e-7, "vol.p");
+    assert_rel(var(&f, "src.dp"), p_vol - 2e5, 1e-7, "src.dp");
+    assert_true(var(&f, "src.power") == 0.0);
+    assert_true(energy(&f, "src", "work_in") == 0.0);
+    assert_rel(var(&f, "vol.T") - 300, (2e5 - p_vol) / (rho_l * cp_l), 1e-5, "vol.T rise by the drop");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+/* A gas flow_source blowing into a box vented by a resistance: m = rho_in V at
+ * the inlet's density, P = dp V / efficiency, and the box (the vent is
+ * isenthalpic) is warmer than the inlet by P / (m cp). */
+static void test_flow_source_gas(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  amb: {type: boundary, medium: air, p: \"101325 Pa\", T: \"20 degC\"}\n"
+              "  src: {type: flow_source, from: amb, to: box, V_flow: \"0.1 m^3/s\", efficiency: 0.5}\n"
+              "  box: {type: volume, medium: air, V: \"0.02 m^3\", p0: \"101325 Pa\", T0: \"20 degC\"}\n"
+              "  vent: {type: resistance, from: box, to: out, c2: 1.0e4}\n"
+              "  out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"20 degC\"}\n"
+              "simulation: {stop: 30, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 30);
+    double rho_in = 101325 / (R_a * 293.15), m = rho_in * 0.1;
+    double rho_box = var(&f, "box.p") / (R_a * var(&f, "box.T"));
+    assert_rel(var(&f, "src.m_flow"), m, 1e-9, "src.m_flow");
+    assert_rel(var(&f, "src.V_flow"), 0.1, 1e-9, "src.V_flow");
+    assert_rel(var(&f, "src.dp"), 1.0e4 * pow(m / rho_box, 2), 1e-6, "src.dp");
+    double P = var(&f, "src.dp") * 0.1 / 0.5;
+    assert_true(P > 10);
+    assert_rel(var(&f, "src.power"), P, 1e-9, "src.power");
+    assert_rel(var(&f, "box.T") - 293.15, P / (m * cp_a), 1e-5, "box.T");
+    assert_rel(energy(&f, "src", "work_in"), P * 30, 1e-3, "src work_in");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fan_at_zero_speed),
         cmocka_unit_test(test_pump_at_zero_speed),
         cmocka_unit_test(test_pump_regimes),
+        cmocka_unit_test(test_flow_source_loop),
+        cmocka_unit_test(test_flow_source_reversed),
+        cmocka_unit_test(test_flow_source_zero),
+        cmocka_unit_test(test_flow_source_mass),
+        cmocka_unit_test(test_flow_source_driven),
+        cmocka_unit_test(test_flow_source_gas),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
