@@ -9,7 +9,8 @@
  *     does work only while dp q > 0, and its work_in is the integral of that;
  *   - flow_source: forced volume and mass flows in liquid and gas, its power
  *     closing the energy balance, a zero and a negative setting, and a
- *     pressure drop across it dissipated into the fluid.
+ *     pressure drop across it dissipated into the fluid;
+ *   - a closed gas vessel joined only by heat has its analytic solution.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -329,6 +330,51 @@ static void test_flow_source_gas(void **state)
     finish(&f);
 }
 
+/* A closed gas vessel, joined to a thermal mass only by a conductor: constant
+ * volume and mass, so p/T stays constant, and the two temperatures relax to
+ * (Cg T0 + C Tb0)/(Cg + C) with time constant 1/(G (1/Cg + 1/C)), Cg = m cv,
+ * cv = cp - R/M. */
+static void test_closed_gas_vessel(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  vessel: {type: volume, medium: air, V: \"10 L\", p0: \"2 bar\", T0: 400}\n"
+              "  block: {type: thermal_mass, C: \"2 kJ/K\", T0: 300}\n"
+              "  link: {type: conductor, a: vessel, b: block, G: \"0.5 W/K\"}\n"
+              "simulation: {stop: 60, rtol: 1e-10, atol: 1e-10}\n");
+    double m0 = 2e5 * 0.01 / (R_a * 400), Cg = m0 * (cp_a - R_a), C = 2000;
+    double Tf = (Cg * 400 + C * 300) / (Cg + C), tau = 1 / (0.5 * (1 / Cg + 1 / C));
+    for (double t = 10; t <= 60; t += 10) {
+        run_to(&f, t);
+        double Tg = Tf + (400 - Tf) * exp(-t / tau), Tb = Tf + (300 - Tf) * exp(-t / tau);
+        assert_true(fabs(var(&f, "vessel.T") - Tg) < 1e-5);
+        assert_true(fabs(var(&f, "block.T") - Tb) < 1e-5);
+        assert_rel(var(&f, "vessel.p") / var(&f, "vessel.T"), 2e5 / 400, 1e-8, "p/T");
+        assert_rel(var(&f, "vessel.m"), m0, 1e-8, "vessel.m");
+    }
+    /* closed: what the gas lost the block stored */
+    assert_rel(energy(&f, "vessel", "stored"), -energy(&f, "block", "stored"), 1e-6, "stored");
+    assert_rel(energy(&f, "vessel", "stored"), Cg * (var(&f, "vessel.T") - 400), 1e-6,
+               "vessel stored = m cv dT");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+/* A closed liquid vessel with its pressure reference is accepted the same way. */
+static void test_closed_liquid_vessel(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  pot: {type: volume, medium: coolant, V: \"1 L\", T0: 300, reference: true, p0: \"1 bar\"}\n"
+              "  stove: {type: heat_source, node: pot, Q: \"1040 W\"}\n"
+              "simulation: {stop: 36, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 36);
+    assert_rel(var(&f, "pot.T") - 300, 1040.0 * 36 / (rho_l * 1e-3 * cp_l), 1e-7, "pot.T");
+    assert_rel(var(&f, "pot.p"), 1e5, 1e-12, "pot.p");
+    assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -341,6 +387,8 @@ int main(void)
         cmocka_unit_test(test_flow_source_mass),
         cmocka_unit_test(test_flow_source_driven),
         cmocka_unit_test(test_flow_source_gas),
+        cmocka_unit_test(test_closed_gas_vessel),
+        cmocka_unit_test(test_closed_liquid_vessel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

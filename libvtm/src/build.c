@@ -1320,9 +1320,15 @@ static vtm_status check_networks(vtm_sim *s)
         vtm_node *nd = s->nodes[i];
         if (nd->def.kind != VTM_NODE_FLUID || nd->def.external)
             continue;
-        if (nd->nbranches == 0) {
+        /* a closed gas vessel (joined only by heat) has its own mass and
+         * pressure; a liquid one would have no pressure but its reference */
+        if (nd->nbranches == 0 && nd->def.medium->kind == VTM_IDEAL_GAS)
+            continue;
+        if (nd->nbranches == 0 && !nd->def.reference) {
             st = vtm__fail(s->ctx, VTM_EMODEL, &nd->owner->def->mark,
-                           "volume %s is connected to no flow element", nd->owner->def->name);
+                           "volume %s is connected to no flow element (a closed liquid vessel "
+                           "needs `reference: true` and p0 for its pressure)",
+                           nd->owner->def->name);
             break;
         }
         if (nd->def.medium->kind != VTM_LIQUID || uf_find(parent, i) != i)
