@@ -10,6 +10,7 @@
  *   - flow_source: forced volume and mass flows in liquid and gas, its power
  *     closing the energy balance, a zero and a negative setting, and a
  *     pressure drop across it dissipated into the fluid;
+ *   - a closed valve passes the leakage flow of its formula;
  *   - a closed gas vessel joined only by heat has its analytic solution.
  */
 #include <math.h>
@@ -330,6 +331,32 @@ static void test_flow_source_gas(void **state)
     finish(&f);
 }
 
+/* A closed valve between two fixed pressures passes the flow its formula
+ * gives: dp = c2 q^2 / a^2 with a = leakage, q = a sqrt(dp / c2). With the
+ * zero-flow regularisation width fixed at 1e-5 m^3/s it passed 28 times less
+ * here. Open valves obey the same formula with a = opening. */
+static void test_valve_leakage(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  hi: {type: boundary, medium: coolant, p: \"2 bar\", T: 300}\n"
+              "  lo: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "  shut: {type: valve, from: hi, to: lo, c2: 8.0e9, opening: 0}\n"
+              "  shut3: {type: valve, from: hi, to: lo, c2: 8.0e9, opening: 0, leakage: 1e-3}\n"
+              "  back: {type: valve, from: lo, to: hi, c2: 8.0e9, opening: 0}\n"
+              "  part: {type: valve, from: hi, to: lo, c2: 8.0e9, opening: 0.003}\n"
+              "  half: {type: valve, from: hi, to: lo, c2: 8.0e9, opening: 0.5}\n"
+              "simulation: {stop: 1, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 1);
+    double full = sqrt(1e5 / 8.0e9); /* [m^3/s] at a = 1 */
+    assert_rel(var(&f, "shut.m_flow"), rho_l * 1e-4 * full, 1e-4, "closed valve leakage");
+    assert_rel(var(&f, "shut3.m_flow"), rho_l * 1e-3 * full, 1e-4, "closed valve, leakage 1e-3");
+    assert_rel(var(&f, "back.m_flow"), -rho_l * 1e-4 * full, 1e-4, "closed valve, reversed");
+    assert_rel(var(&f, "part.m_flow"), rho_l * 0.003 * full, 1e-4, "valve at 0.3 %");
+    assert_rel(var(&f, "half.m_flow"), rho_l * 0.5 * full, 1e-4, "valve half open");
+    finish(&f);
+}
+
 /* A closed gas vessel, joined to a thermal mass only by a conductor: constant
  * volume and mass, so p/T stays constant, and the two temperatures relax to
  * (Cg T0 + C Tb0)/(Cg + C) with time constant 1/(G (1/Cg + 1/C)), Cg = m cv,
@@ -387,6 +414,7 @@ int main(void)
         cmocka_unit_test(test_flow_source_mass),
         cmocka_unit_test(test_flow_source_driven),
         cmocka_unit_test(test_flow_source_gas),
+        cmocka_unit_test(test_valve_leakage),
         cmocka_unit_test(test_closed_gas_vessel),
         cmocka_unit_test(test_closed_liquid_vessel),
     };

@@ -30,6 +30,14 @@ extern const vtm_api *vtm__api;
  * zero flow is finite and non-zero: d = 1e-5 m^3/s (quadratic) or 1e-3 kg/s
  * (power, fans); relative error below (d/x)^2 / 2 away from zero. Smaller d
  * makes flows near zero so sensitive to dp that Newton needs many steps.
+ *
+ * A law whose coefficient varies (a valve: c2 / a^2 at opening a) scales d
+ * with the flow it passes, `flow_scale` (a for a valve: the flow at a given dp
+ * is a times the full-open flow), so that the regularised region stays the
+ * same fraction of its flow at every setting: dp = c2 f(q / a) with f the
+ * full-open law. A fixed d would leave a nearly closed valve on the linear
+ * part of the law (a valve closed to leakage 1e-4 passed 28 times less than
+ * its leakage area gives at 1 bar with c2 = 8e9: tests/test_machines.c).
  */
 #define VTM_Q_SMALL 1e-5 /* [m^3/s] (0.6 L/min) */
 #define VTM_M_SMALL 1e-3 /* [kg/s] */
@@ -38,6 +46,7 @@ typedef struct vtm__law {
     int power;      /* 0: quadratic in q; 1: power law in m */
     double c2, c1;  /* [Pa*s^2/m^6], [Pa*s/m^3] */
     double c, e;    /* [Pa/(kg/s)^e], [1] */
+    double flow_scale; /* [1] regularisation width as a multiple of d (0: 1) */
 } vtm__law;
 
 /* Descriptor rows for a law under a prefix ("" or "hot."). */

@@ -8,7 +8,8 @@
  * dp is the drop p_from - p_to; the momentum equation of a branch is
  *   F = p_a - p_b - dp(m, rho_up) = 0.
  * rho_up is the density of the node the fluid leaves (for a liquid a
- * constant; for a gas p/(R T) of that node).
+ * constant; for a gas p/(R T) of that node). The zero-flow regularisation
+ * width is d (comp.h) times `flow_scale` when a law sets it (a valve).
  */
 #include "comp.h"
 
@@ -52,6 +53,8 @@ int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
 double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
                    double *ddp_drho)
 {
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
     if (law->power) {
         double d;
         double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, &d);

@@ -9,7 +9,10 @@
  * thermostat.opening or a controller output) scales the flow area; `leakage`
  * (default 1e-4) is the fraction of the full-open area left when the valve is
  * closed, so the system stays regular. An opening above 1 is taken as 1 (a
- * valve cannot open wider than fully). |q| q is regularised as in law.c.
+ * valve cannot open wider than fully). |q| q is regularised as in law.c,
+ * with the width scaled by a (comp.h): dp = c2 f(q / a) with f the full-open
+ * law, so a closed valve passes the leakage flow a sqrt(dp / c2) of its
+ * formula and not the far smaller flow of the law's linear part.
  *
  * Unknown: m_flow [kg/s], positive from `from` to `to` (upwind enthalpy, as
  * for a resistance). Both clamps are exact: mode 0 (a = leakage), 1 (a =
@@ -116,7 +119,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
 {
     valve *v = api->data(c);
     double a = area_value(v, ev);
-    vtm__law law = {.c2 = v->c2 / (a * a)};
+    vtm__law law = {.c2 = v->c2 / (a * a), .flow_scale = a};
     vtm__law_residual(ev, &v->br, &law);
 }
 
@@ -125,15 +128,16 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     valve *v = api->data(c);
     vtm_dual a;
     area(v, ev, &a);
-    vtm__law law = {.c2 = v->c2 / (a.v * a.v)};
+    vtm__law law = {.c2 = v->c2 / (a.v * a.v), .flow_scale = a.v};
     vtm__law_jacobian(ev, &v->br, &law);
     if (v->mode == M_OPEN) {
-        /* dp is proportional to a^-2: dF/da = -d(dp)/da = 2 dp / a */
+        /* dp = c2 f(q / a): d(dp)/da = -(q / a) d(dp)/dq, so
+         * dF/da = (q / a) d(dp)/dq = m d(dp)/dm / a (2 dp / a off the regularisation) */
         double m = api->branch_m(ev, &v->br), dm, dr;
         vtm_node_state su;
         api->node_state(ev, vtm__upwind(&v->br, m), &su);
-        double dp = vtm__law_dp(&law, m, su.rho.v, api->regularization(ev), &dm, &dr);
-        api->jac_add_dual(ev, v->br.eq, &a, 2 * dp / a.v);
+        vtm__law_dp(&law, m, su.rho.v, api->regularization(ev), &dm, &dr);
+        api->jac_add_dual(ev, v->br.eq, &a, m * dm / a.v);
     }
 }
 
