@@ -212,10 +212,10 @@ static void test_pump_regimes(void **state)
         else
             assert_true(P == 0.0);
     }
-    /* two switches: at dp = 0 (t = 28.6 s) and at q = 0 (t = 131.4 s) */
+    /* through dp = 0 (t = 28.6 s) and q = 0 (t = 131.4 s) without a mode switch */
     vtm_stats st;
     vtm_sim_stats(f.sim, &st);
-    assert_true(st.events >= 2);
+    assert_int_equal(st.events, 0);
     /* work_in = integral of max(dp q, 0) / efficiency (Simpson, 20000 panels) */
     double W = 0, n = 20000, h = 200 / n;
     for (int k = 0; k <= n; k++) {
@@ -223,8 +223,77 @@ static void test_pump_regimes(void **state)
         W += P * (k == 0 || k == n ? 1 : k % 2 ? 4 : 2);
     }
     W *= h / 3;
-    assert_rel(energy(&f, "pump", "work_in"), W, 1e-4, "pump work_in");
+    /* 1.4e-4 measured: the accounts are quadratures without error control
+     * (solve.c), and with both ends boundaries no state limits the step where
+     * P turns on at t = 28.6 s (5.7 J of its first 1.9 J) */
+    assert_rel(energy(&f, "pump", "work_in"), W, 3e-4, "pump work_in");
     assert_balance(&f, 1e-7);
+    finish(&f);
+}
+
+/* Machines that sit where their power switches: a fan between two equal
+ * pressures runs at its free delivery (dp = 0, m = rho w sqrt(R1 / R3)), a
+ * pump dead-ended into a liquid volume at its shut-off head (q = 0, dp =
+ * R1 w^2). Their power is 0 to within eps (~1 W) and never negative, and the
+ * run is quiet: a mode switched at the roots of dp q followed the Newton noise
+ * here (1.09 million events in 100 s). */
+static void test_machine_on_its_switch(void **state)
+{
+    fixture f;
+    start(&f, HEAD "components:\n"
+              "  a: {type: boundary, medium: air, p: \"101325 Pa\", T: \"20 degC\"}\n"
+              "  b: {type: boundary, medium: air, p: \"101325 Pa\", T: \"20 degC\"}\n"
+              "  fan: {type: fan, from: a, to: b, speed: \"100 rad/s\", R1: 0.004, R2: 0, R3: 15}\n"
+              "  la: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "  pump: {type: pump, from: la, to: dead, speed: \"100 rad/s\", R1: 2, R2: 0, R3: 2.0e9}\n"
+              "  dead: {type: volume, medium: coolant, V: \"1 L\", T0: 300}\n"
+              "simulation: {stop: 100}\n");
+    run_to(&f, 100);
+    double rho = 101325 / (R_a * 293.15);
+    assert_rel(var(&f, "fan.m_flow"), rho * 100 * sqrt(0.004 / 15), 1e-6, "fan at free delivery");
+    assert_true(fabs(var(&f, "pump.m_flow")) < 1e-9);
+    assert_rel(var(&f, "dead.p"), 1e5 + 2 * 100 * 100, 1e-9, "pump at shut-off");
+    double Pf = var(&f, "fan.power"), Pp = var(&f, "pump.power");
+    assert_true(Pf >= 0 && Pf < 0.01 && Pp >= 0 && Pp < 0.01);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    assert_int_equal(st.events, 0);
+    assert_true(st.steps < 1000);
+    finish(&f);
+}
+
+/* The C1 switch (law.c vtm__shaft_power): a pump's outlet pressure climbs
+ * slowly through its shut-off head R1 w^2 = 1.2 bar, so the hydraulic power
+ * x = dp q passes down through eps = R1 w^2 q_d = 0.2 W to 0 and below. P is
+ * exactly x above eps, between 0 and x inside, exactly 0 at and below zero. */
+static void test_shaft_power_switch(void **state)
+{
+    fixture f;
+    start(&f, HEAD "tables:\n"
+              "  ramp: {x: {unit: K, values: [300, 301]}, y: {unit: Pa, values: [119999, 120001]}}\n"
+              "components:\n"
+              "  clock: {type: thermal_mass, C: \"1 kJ/K\", T0: 300, heat: \"1 W\"}\n"
+              "  hi: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n"
+              "  lo: {type: boundary, medium: coolant, p: {lookup: ramp, x: clock.T}, T: 300}\n"
+              "  pump: {type: pump, from: hi, to: lo, speed: \"100 rad/s\", R1: 2, R2: 0, R3: 2.0e9}\n"
+              "simulation: {stop: 1000, rtol: 1e-10, atol: 1e-12}\n");
+    const double eps = 2.0 * 100 * 100 * 1e-5;
+    int above = 0, inside = 0, below = 0;
+    for (double t = 5; t <= 1000; t += 5) {
+        run_to(&f, t);
+        double x = var(&f, "pump.dp") * var(&f, "pump.V_flow"), P = var(&f, "pump.power");
+        if (x >= eps) {
+            assert_rel(P, x, 1e-12, "pump.power above eps");
+            above++;
+        } else if (x > 0) {
+            assert_true(P > 0 && P < x);
+            inside++;
+        } else {
+            assert_true(P == 0.0);
+            below++;
+        }
+    }
+    assert_true(above > 0 && inside > 0 && below > 0);
     finish(&f);
 }
 
@@ -408,6 +477,8 @@ int main(void)
         cmocka_unit_test(test_fan_at_zero_speed),
         cmocka_unit_test(test_pump_at_zero_speed),
         cmocka_unit_test(test_pump_regimes),
+        cmocka_unit_test(test_machine_on_its_switch),
+        cmocka_unit_test(test_shaft_power_switch),
         cmocka_unit_test(test_flow_source_loop),
         cmocka_unit_test(test_flow_source_reversed),
         cmocka_unit_test(test_flow_source_zero),

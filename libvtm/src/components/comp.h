@@ -69,6 +69,10 @@ void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
+/* Shaft power [W] of a machine from its hydraulic power x = dp q [W]: x for
+ * x >= eps, x s(x/eps) with s(z) = z^2 (3 - 2 z) for 0 < x < eps, 0 for
+ * x <= 0 or eps <= 0 (C1, never negative); partials in x and eps. */
+double vtm__shaft_power(double x, double eps, double *dx, double *deps);
 /* The upwind node's state for flow m. */
 const vtm_node *vtm__upwind(const vtm_branch *br, double m);
 /* Density of the branch's fluid in node n [kg/m^3]: rho for a liquid, p/(R T)

@@ -70,6 +70,21 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
     return dp;
 }
 
+double vtm__shaft_power(double x, double eps, double *dx, double *deps)
+{
+    *dx = *deps = 0;
+    if (!(x > 0) || !(eps > 0))
+        return 0;
+    if (x >= eps) {
+        *dx = 1;
+        return x;
+    }
+    double z = x / eps, s = z * z * (3 - 2 * z), ds = 6 * z * (1 - z); /* s(z), s'(z) */
+    *dx = s + z * ds;
+    *deps = -z * z * ds;
+    return x * s;
+}
+
 const vtm_node *vtm__upwind(const vtm_branch *br, double m) { return m >= 0 ? br->a : br->b; }
 
 double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)

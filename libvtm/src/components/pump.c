@@ -10,28 +10,32 @@
  * and |q| m are regularised near zero flow like the resistance laws.
  *
  * Shaft power [W], all of it added to the fluid entering the downstream node
- * and counted as work_in:
+ * and counted as work_in, from the hydraulic power x = dp q (dp = p_to -
+ * p_from):
  *
- *   P = dp q / efficiency   while the machine pumps (dp q > 0)
- *   P = 0                   otherwise
+ *   P = x / efficiency                  x >= eps   (the machine pumps)
+ *   P = x s(x / eps) / efficiency       0 < x < eps
+ *   P = 0                               x <= 0, or eps = 0
  *
- * with dp = p_to - p_from. P is never negative: a machine at zero speed
- * (dp = -R3 |q| q, so dp q <= 0), or one the flow drives against its speed
- * (reversed through it, or pushed past its free delivery so that dp < 0),
- * does no work and recovers none; it is a resistance on its own law. In the
- * enthalpy form its pressure drop then heats a liquid (h = cp T + p/rho) and
- * leaves a gas isenthalpic; while it pumps, the part of P above dp q (the
- * internal loss, 1/efficiency - 1 of it) heats the fluid the same way.
+ * s(z) = z^2 (3 - 2 z), so P is C1 in the state and never negative. P is 0
+ * for a machine at zero speed (dp = -R3 |q| q, so x <= 0, and eps = 0) and for
+ * one the flow drives against its speed (reversed through it, or pushed past
+ * its free delivery so that dp < 0): it does no work, recovers none, and is a
+ * resistance on its own law. In the enthalpy form its pressure drop then
+ * heats a liquid (h = cp T + p/rho) and leaves a gas isenthalpic; while it
+ * pumps, the part of P above dp q (the internal loss, 1/efficiency - 1 of
+ * it) heats the fluid the same way.
  *
- * The switch is a mode, exact on both sides, changed at located roots of
- *   g = dp_law(w, m, rho) m          (the sign of dp q on the machine's law)
- * Pumping: g > 0. Taken from the law rather than the node pressures, so that
- * at zero speed g = -R3 |q| q m / rho <= 0 exactly and a stopped machine with
- * a flow that hovers around zero raises no events. P is continuous at the
- * switch (zero on both sides), so a restart needs no new consistent state. A
- * smooth max(dp q, 0) would need a power scale [W] no model states, and would
- * either make a stopped machine do a little work or let P go slightly below
- * zero.
+ * eps [W] is the power of the speed-driven head at the zero-flow
+ * regularisation width: eps = (R1 w^2 + 2 |R2 w| q_d) q_d with q_d = 1e-5
+ * m^3/s (pump), eps = (R1 rho w^2 + 2 |R2 w| m_d) m_d / rho with m_d = 1e-3
+ * kg/s (fan); about a watt for a car's pump or fan, so P is dp q / efficiency
+ * exactly wherever the machine does measurable work. Why smooth and not a mode
+ * switched at roots of dp q: the switching point is where P vanishes on both
+ * sides, and ordinary models sit on it -- a fan between two equal pressures
+ * runs exactly at free delivery (dp = 0), a machine dead-ended into a closed
+ * volume runs at q = 0 -- where the root's sign follows the Newton noise:
+ * with roots such a model raised 3.9 million events in 1000 s.
  */
 #include "comp.h"
 
@@ -72,7 +76,6 @@ typedef struct machine {
     double R1, R2, R3, eff;
     const vtm_signal *speed;
     vtm_index acc;
-    int pumping; /* mode: 1 while dp q > 0 on the law (shaft power flows), else 0 */
 } machine;
 
 static int setup(vtm_comp *c, int fan)
@@ -97,7 +100,6 @@ static int setup(vtm_comp *c, int fan)
         return api->error(c, P_FROM, "a pump moves a liquid; use a fan for %s", p->br.medium->name);
     api->var_unknown(c, V_M_FLOW, p->br.m);
     p->acc = api->account(c, VTM_WORK_IN, NULL);
-    api->roots(c, 1);
     return 0;
 }
 
@@ -122,10 +124,6 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
 {
     machine *p = api->data(c);
     y[p->br.m] = 0;
-    /* from no flow, a speed that pushes forward (R1 |w| w > 0) will pump; the
-     * consistent start re-checks it (a right guess saves a second solve) */
-    double w = api->value(ev, p->speed);
-    p->pumping = p->R1 * fabs(w) * w > 0;
     return 0;
 }
 
@@ -148,37 +146,53 @@ static double law_rise(const machine *p, double w, double m, double rho, double 
     return p->R1 * fabs(w) * w + 2 * p->R2 * w * q - p->R3 * r;
 }
 
+/* eps [W] with its partials in w and rho (see the top of the file). */
+static double power_scale(const machine *p, double w, double rho, double reg, double *dw,
+                          double *drho)
+{
+    double sw = w > 0 ? 1 : w < 0 ? -1 : 0;
+    if (p->fan) {
+        double md = VTM_M_SMALL * reg, r2 = 2 * fabs(p->R2) * md * md / rho;
+        *dw = 2 * p->R1 * w * md + r2 * sw;
+        *drho = -r2 * fabs(w) / rho;
+        return p->R1 * w * w * md + r2 * fabs(w);
+    }
+    double qd = VTM_Q_SMALL * reg, r2 = 2 * fabs(p->R2) * qd * qd;
+    *dw = 2 * p->R1 * w * qd + r2 * sw;
+    *drho = 0;
+    return p->R1 * w * w * qd + r2 * fabs(w);
+}
+
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     machine *p = api->data(c);
-    double m = api->branch_m(ev, &p->br), dw, dm, dr;
-    double w = api->value(ev, p->speed);
+    double m = api->branch_m(ev, &p->br), dw, dm, dr, dx, de;
+    double w = api->value(ev, p->speed), reg = api->regularization(ev);
     double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
-    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, api->regularization(ev), &dw, &dm, &dr));
-    double P = p->pumping ? rise * m / (rho * p->eff) : 0;
+    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, reg, &dw, &dm, &dr));
+    double eps = power_scale(p, w, rho, reg, &dw, &dr);
+    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->eff;
     api->branch_residual(ev, &p->br, P);
     api->account_add(ev, p->acc, P);
 }
 
-/* Shaft power as a dual: P = (p_b - p_a) m / (rho_up eff) while pumping, else 0. */
+/* Shaft power as a dual: x = (p_b - p_a) m / rho_up, P = shaft(x, eps) / eff. */
 static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm_node_state *sb)
 {
-    double m = api->branch_m(ev, &p->br);
-    if (!p->pumping) {
-        vtm_dual_const(P, 0);
-        return;
-    }
+    double m = api->branch_m(ev, &p->br), dw, dr, dx, de;
     vtm_node_state *su = m >= 0 ? sa : sb;
-    vtm_dual rise, dm, q;
+    vtm_dual rise, dm, q, x, w, eps;
     vtm_dual_lin2(&rise, 1.0, &sb->p, -1.0, &sa->p);
     vtm_dual_var(&dm, m, p->br.m);
     double rho = su->rho.v;
     vtm_dual_chain2(&q, m / rho, 1.0 / rho, &dm, -m / (rho * rho), &su->rho);
-    vtm_dual_mul(P, &rise, &q);
-    P->v /= p->eff;
-    for (int i = 0; i < P->n; i++)
-        P->d[i] /= p->eff;
+    vtm_dual_mul(&x, &rise, &q);
+    api->grad(ev, p->speed, &w);
+    double e = power_scale(p, w.v, rho, api->regularization(ev), &dw, &dr);
+    vtm_dual_chain2(&eps, e, dw, &w, dr, &su->rho);
+    double v = vtm__shaft_power(x.v, e, &dx, &de);
+    vtm_dual_chain2(P, v / p->eff, dx / p->eff, &x, de / p->eff, &eps);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
@@ -228,36 +242,13 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
-/* g = dp_law m: positive while the machine pumps. */
-static double pumping_g(machine *p, vtm_eval *ev)
-{
-    double m = api->branch_m(ev, &p->br), dw, dm, dr;
-    double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
-    return law_rise(p, api->value(ev, p->speed), m, rho, api->regularization(ev), &dw, &dm, &dr) * m;
-}
-
-static void roots(vtm_comp *c, vtm_eval *ev, double *g)
-{
-    machine *p = api->data(c);
-    g[0] = vtm__tie(pumping_g(p, ev), p->pumping ? 1 : -1);
-}
-
-/* At a located root the direction decides; with none (dir[0] = 0) the value
- * does, a tie keeping the mode. */
-static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
-{
-    machine *p = api->data(c);
-    double g = pumping_g(p, ev);
-    int on = dir[0] ? dir[0] > 0 : g > 0 ? 1 : g < 0 ? 0 : p->pumping;
-    return vtm__set_mode(&p->pumping, on);
-}
-
 const vtm_type vtm__type_pump = {
     VTM_TYPE_HEAD("pump"),
     .doc = "liquid pump driven at a shaft speed",
     .equations = "p_to - p_from = R1 |w| w + 2 R2 w q - R3 |q| q; power = dp q / efficiency "
                  "into the fluid while dp q > 0, else 0 (a resistance: at zero speed, or driven "
-                 "by the flow against its speed)",
+                 "by the flow against its speed), C1-smoothed below eps = (R1 w^2 + 2 |R2 w| "
+                 "q_d) q_d, q_d = 1e-5 m^3/s",
     .params = pump_params,
     .vars = vars,
     .instance_size = sizeof(machine),
@@ -267,8 +258,6 @@ const vtm_type vtm__type_pump = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
-    .roots = roots,
-    .event = event,
 };
 
 const vtm_type vtm__type_fan = {
@@ -276,7 +265,8 @@ const vtm_type vtm__type_fan = {
     .doc = "fan moving a gas, driven at a shaft speed",
     .equations = "p_to - p_from = R1 rho |w| w + 2 R2 w m - R3 |q| m (rho, q at the inlet); "
                  "power = dp q / efficiency into the gas while dp q > 0, else 0 (isenthalpic: "
-                 "at zero speed, or driven by the flow against its speed)",
+                 "at zero speed, or driven by the flow against its speed), C1-smoothed below "
+                 "eps = (R1 rho w^2 + 2 |R2 w| m_d) m_d / rho, m_d = 1e-3 kg/s",
     .params = fan_params,
     .vars = vars,
     .instance_size = sizeof(machine),
@@ -286,6 +276,4 @@ const vtm_type vtm__type_fan = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
-    .roots = roots,
-    .event = event,
 };
