@@ -23,8 +23,8 @@
  * its free delivery so that dp < 0): it does no work, recovers none, and is a
  * resistance on its own law. In the enthalpy form its pressure drop then
  * heats a liquid (h = cp T + p/rho) and leaves a gas isenthalpic; while it
- * pumps, the part of P above dp q (the internal loss, 1/efficiency - 1 of
- * it) heats the fluid the same way.
+ * pumps, the part of P above dp q (the internal loss, (1/efficiency - 1)
+ * dp q) heats the fluid the same way.
  *
  * eps [W] is the power of the speed-driven head at the zero-flow
  * regularisation width: eps = (R1 w^2 + 2 |R2 w| q_d) q_d with q_d = 1e-5
