@@ -37,7 +37,7 @@ static const vtm_param_desc params[] = {
     {"V_flow", VTM_PARAM_SIGNAL, "m^3/s", "",
      "volume flow at the inlet density (give V_flow or m_flow)", NULL},
     {"m_flow", VTM_PARAM_SIGNAL, "kg/s", "", "mass flow (give V_flow or m_flow)", NULL},
-    {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", NULL},
+    {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", "(0, 1]"},
     {0},
 };
 
