@@ -2375,10 +2375,43 @@ static const double *api_yp(const vtm_eval *ev) { return ev->yp; }
 
 static void api_invalid(vtm_eval *ev, const char *fmt, ...);
 
+/* Flow magnitude rule: a table axis in a flow unit (kg/s, m^3/s) whose grid
+ * starts at zero or above describes flow in either direction by its size (a
+ * heat exchanger's Gc, a conductance against a pump's flow), so it is looked
+ * up at |v|; sign is d|v|/dv. An axis reaching below zero is taken as signed. */
+static double flow_axis(const char *unit, const double *grid, double v, double *sign)
+{
+    *sign = 1.0;
+    if (v < 0 && grid[0] >= 0 && (!strcmp(unit, "kg/s") || !strcmp(unit, "m^3/s"))) {
+        *sign = -1.0;
+        return -v;
+    }
+    return v;
+}
+
+/* A table lookup with the flow magnitude rule; derivatives optional. */
+static double table_lookup(const vtm_table *t, double x, double y, double *zx, double *zy)
+{
+    double sx, sy = 1.0;
+    x = flow_axis(t->xunit, t->x, x, &sx);
+    if (t->dims == 2)
+        y = flow_axis(t->yunit, t->y, y, &sy);
+    double z = vtm__table_eval(t, x, y, zx, zy);
+    if (zx)
+        *zx *= sx;
+    if (zy)
+        *zy *= sy;
+    return z;
+}
+
 /* A table with `extrapolation: error` looked up outside its grid makes the
  * state invalid: the step is retried, and the run fails if it cannot avoid it. */
 static void check_range(vtm_eval *ev, const vtm_table *t, double x, double y)
 {
+    double sign;
+    x = flow_axis(t->xunit, t->x, x, &sign);
+    if (t->dims == 2)
+        y = flow_axis(t->yunit, t->y, y, &sign);
     if (t->extrap != VTM__EXTRAP_ERROR)
         return;
     /* in the units the table was written in */
@@ -2441,7 +2474,7 @@ static double sig_value_raw(vtm_eval *ev, const vtm_signal *g)
     case VTM__SIG_LOOKUP: {
         double x = sig_value(ev, g->x), y = g->y ? sig_value(ev, g->y) : 0;
         check_range(ev, g->table, x, y);
-        return vtm__table_eval(g->table, x, y, NULL, NULL);
+        return table_lookup(g->table, x, y, NULL, NULL);
     }
     case VTM__SIG_TIME:
         return ev->t;
@@ -2475,7 +2508,7 @@ static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
             sig_grad(ev, g->y, &y);
         else
             vtm_dual_const(&y, 0);
-        double z = vtm__table_eval(g->table, x.v, y.v, &zx, &zy);
+        double z = table_lookup(g->table, x.v, y.v, &zx, &zy);
         vtm_dual_chain2(out, z, zx, &x, zy, &y);
         if (out->n > VTM_DUAL_MAX)
             ev_misuse(ev, ev->comp, "a lookup depends on too many unknowns");
@@ -2727,7 +2760,7 @@ static double api_branch_m(vtm_eval *ev, const vtm_branch *br)
 
 static double api_table_eval(const vtm_table *t, double x, double y, double *zx, double *zy)
 {
-    return vtm__table_eval(t, x, y, zx, zy);
+    return table_lookup(t, x, y, zx, zy);
 }
 static int api_table_dims(const vtm_table *t) { return t->dims; }
 static const char *api_table_unit(const vtm_table *t) { return t->unit; }
