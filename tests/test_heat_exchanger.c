@@ -79,6 +79,11 @@ static int index_of(fixture *f, const char *name)
     return i;
 }
 
+static double var(fixture *f, const char *name)
+{
+    return vtm_sim_var_value(f->sim, index_of(f, name));
+}
+
 /* A variable at a state of our choosing (y' as the integrator has it). */
 static double var_at(fixture *f, const char *name, const double *y, vtm_dual *grad)
 {
@@ -93,6 +98,195 @@ static int unknown_of(fixture *f, const char *name)
             return i;
     fail_msg("no unknown %s", name);
     return -1;
+}
+
+static double energy(fixture *f, const char *comp, const char *kind)
+{
+    int n = vtm_sim_energy_count(f->sim);
+    for (int i = 0; i < n; i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, comp) && !strcmp(k, kind))
+            return j;
+    }
+    fail_msg("no energy row %s,%s", comp, kind);
+    return NAN;
+}
+
+/* The balance residual against the largest heat or work term (not the
+ * advected enthalpy, which would make any residual look small). */
+static void assert_balance(fixture *f, double rel)
+{
+    int n = vtm_sim_energy_count(f->sim);
+    double big = 0, res = NAN;
+    for (int i = 0; i < n; i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, "balance"))
+            res = j;
+        else if (!strcmp(k, "heat_in") || !strcmp(k, "heat_out") || !strcmp(k, "work_in") ||
+                 !strcmp(k, "transfer"))
+            big = fmax(big, fabs(j));
+    }
+    if (!(fabs(res) <= rel * big))
+        print_error("energy residual %g J against %g J\n", res, big);
+    assert_true(big > 0);
+    assert_true(fabs(res) <= rel * big);
+}
+
+/* Air side between two boundaries at the same pressure: no air flow at all.
+ * Before, Q = Gc dT = 72 kW went into a plenum with no flow and the run
+ * failed at t = 0 (IDA_CONV_FAIL). */
+static void test_constant_gc_no_flow_runs(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hx_still\n" MEDIA "components:\n" LOOP("300 rad/s")
+              "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+              "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"25 degC\"}\n"
+              "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+              "             cold: {from: air_in, to: plenum, c: 75, e: 2}, Gc: \"1.2 kW/K\"}\n"
+              "  outlet: {type: resistance, from: plenum, to: air_out, c: 20, e: 2}\n"
+              "simulation: {stop: 100, rtol: 1e-8, atol: 1e-8}\n");
+    run_to(&f, 100);
+    /* no air flow, so no heat: the jacket's 10 kW heats the loop only */
+    assert_true(fabs(var(&f, "radiator.cold.m_flow")) < 1e-9);
+    assert_true(fabs(var(&f, "radiator.Q")) < 1e-6);
+    assert_float_equal(var(&f, "plenum.T"), 298.15, 1e-6);
+    assert_balance(&f, 1e-6);
+    finish(&f);
+}
+
+/* The air is driven forward, backward, held at zero, and swung by +-2 Pa
+ * through zero. Before, the run stalled at 30 s where the flow first
+ * crossed zero (IDA_TOO_MUCH_WORK, 50000 steps). */
+static void test_constant_gc_flow_through_zero(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hx_swing\n" MEDIA "tables:\n"
+              "  drive: {x: {unit: s, values: [0, 20, 40, 60, 80, 100, 120, 140, 160]},\n"
+              "          y: {unit: Pa, values: [101625, 101625, 101025, 101025, 101325, 101325, "
+              "101327, 101323, 101625]}}\n"
+              "components:\n" LOOP("300 rad/s")
+              "  air_in: {type: boundary, medium: air, p: {lookup: drive, x: time}, T: \"25 degC\"}\n"
+              "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"25 degC\"}\n"
+              "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+              "             cold: {from: air_in, to: plenum, c: 75, e: 2}, Gc: \"1.2 kW/K\"}\n"
+              "  outlet: {type: resistance, from: plenum, to: air_out, c: 20, e: 2}\n"
+              "simulation: {stop: 160, rtol: 1e-8, atol: 1e-8}\n");
+    int crossed = 0;
+    double last = 1;
+    for (int t = 1; t <= 160; t++) {
+        run_to(&f, t);
+        double mc = var(&f, "radiator.cold.m_flow"), Q = var(&f, "radiator.Q");
+        double dT = fabs(var(&f, "radtop.T") - var(&f, mc >= 0 ? "air_in.T" : "plenum.T"));
+        assert_true(fabs(Q) <= CP_AIR * fabs(mc) * dT * (1 + 1e-12) + 1e-9);
+        crossed += (mc < 0) != (last < 0);
+        last = mc;
+    }
+    assert_true(crossed >= 3);
+    assert_balance(&f, 1e-6);
+    finish(&f);
+}
+
+/* |Q| <= C_min |dT_in| at tiny flows on either side, Q -> 0 as either flow
+ * -> 0 from both sides, and G = Gc exactly where Gc is well below C_min.
+ * Before, Q was Gc dT = 3978 W with a hot flow of -7e-11 kg/s. */
+static void test_q_bounded_by_c_min(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hx_bound\n" MEDIA "components:\n" LOOP("300 rad/s")
+              "  air_in: {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+              "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+              "             cold: {from: air_in, to: air_out, c: 75, e: 2}, Gc: \"1.2 kW/K\"}\n"
+              "simulation: {stop: 10}\n");
+    run_to(&f, 1);
+    int n = f.sim->n, ih = unknown_of(&f, "radiator.hot.m_flow"),
+        ic = unknown_of(&f, "radiator.cold.m_flow");
+    double *y = malloc(sizeof(double) * n);
+    assert_non_null(y);
+    memcpy(y, vtm__sim_y(f.sim), sizeof(double) * n);
+    const double mh0 = y[ih], mc0 = y[ic];
+    assert_true(mh0 > 1 && mc0 > 1);
+    static const double tiny[] = {7e-11, 1e-12, 1e-9, 1e-7, 1e-5, 1e-4, 5e-4, 1e-3, 3e-3, 1e-2, 0.1};
+    for (int side = 0; side < 3; side++)
+        for (size_t k = 0; k < sizeof tiny / sizeof tiny[0]; k++)
+            for (int sg = -1; sg <= 1; sg += 2) {
+                double mh = side != 1 ? sg * tiny[k] : mh0, mc = side != 0 ? sg * tiny[k] : mc0;
+                y[ih] = mh;
+                y[ic] = mc;
+                double Q = var_at(&f, "radiator.Q", y, NULL);
+                double Th = var_at(&f, mh >= 0 ? "radtop.T" : "tank.T", y, NULL);
+                double Tc = var_at(&f, mc >= 0 ? "air_in.T" : "air_out.T", y, NULL);
+                double Cmin = fmin(CP_COOLANT * fabs(mh), CP_AIR * fabs(mc));
+                if (!(fabs(Q) <= Cmin * fabs(Th - Tc) * (1 + 1e-12)))
+                    print_error("hot %g cold %g kg/s: Q %g W, C_min dT %g W\n", mh, mc, Q,
+                                Cmin * fabs(Th - Tc));
+                assert_true(fabs(Q) <= Cmin * fabs(Th - Tc) * (1 + 1e-12));
+                assert_true(Q > 0);
+            }
+    /* -> 0 as either flow -> 0, like m^2: C1 through zero flow */
+    for (int side = 0; side < 2; side++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            y[ih] = side == 0 ? sg * 1e-6 : mh0;
+            y[ic] = side == 1 ? sg * 1e-6 : mc0;
+            double Q6 = var_at(&f, "radiator.Q", y, NULL);
+            y[side == 0 ? ih : ic] = sg * 1e-7;
+            double Q7 = var_at(&f, "radiator.Q", y, NULL);
+            assert_true(Q6 < 1e-3);
+            assert_float_equal(Q7 / Q6, 1e-2, 1e-4);
+        }
+    /* Gc = 1.2 kW/K is used as given where the air side carries twice that */
+    y[ih] = mh0;
+    y[ic] = 2 * 1200 / CP_AIR;
+    assert_float_equal(var_at(&f, "radiator.G", y, NULL), 1200, 1e-9);
+    /* and never above it or C_min */
+    for (double mc = 0.05; mc < 3; mc += 0.05) {
+        y[ic] = mc;
+        double G = var_at(&f, "radiator.G", y, NULL);
+        assert_true(G <= fmin(1200, CP_AIR * mc) * (1 + 1e-12) && G > 0.97 * fmin(1200, CP_AIR * mc));
+    }
+    free(y);
+    finish(&f);
+}
+
+/* Both sides reversed: the hot side's inlet is hot.to (tank) and it gives
+ * heat up at hot.from (radtop); the air comes in at cold.to (25 degC) and
+ * leaves at cold.from (a boundary at 60 degC, which must receive Q). */
+static void test_reversed_sides(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hx_reversed\n" MEDIA "components:\n" LOOP("-300 rad/s")
+              "  warm: {type: boundary, medium: air, p: \"101325 Pa\", T: \"60 degC\"}\n"
+              "  cool: {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+              "             cold: {from: warm, to: cool, c: 75, e: 2}, Gc: \"1000 W/K\"}\n"
+              "simulation: {stop: 1500, rtol: 1e-8, atol: 1e-8}\n");
+    run_to(&f, 1500);
+    double mh = var(&f, "radiator.hot.m_flow"), mc = var(&f, "radiator.cold.m_flow");
+    assert_true(mh < -1 && mc < -1);
+    double Q = var(&f, "radiator.Q"), Ttank = var(&f, "tank.T"), Tradtop = var(&f, "radtop.T");
+    /* inlets: tank and cool (the C_min limit is far: C_air = 2012 W/K) */
+    assert_float_equal(var(&f, "radiator.G"), 1000, 1e-9);
+    assert_float_equal(Q, 1000 * (Ttank - 298.15), 1e-9 * Q);
+    /* steady: the radiator rejects the jacket's heat plus the pump's work */
+    assert_float_equal(Q, 10e3 + var(&f, "pump.power"), 1e-5 * Q);
+    /* radtop, the hot side's downstream node, gives up Q (less the friction
+     * of the hot side, dp q, which heats it): |m| cp (T_tank - T_radtop) = Q - dp q */
+    double q = mh / 1040, friction = var(&f, "radiator.hot.dp") * q;
+    assert_true(friction > 0);
+    assert_float_equal(fabs(mh) * CP_COOLANT * (Ttank - Tradtop), Q - friction, 1e-5 * Q);
+    /* the air's downstream node is `warm`: Q leaves the model there */
+    double transfer = energy(&f, "radiator", "transfer");
+    assert_true(transfer > 1e6);
+    assert_float_equal(energy(&f, "warm", "heat_out"), transfer, 1e-9 * transfer);
+    assert_float_equal(energy(&f, "cool", "heat_out"), 0, 1e-9 * transfer);
+    assert_balance(&f, 1e-6);
+    finish(&f);
 }
 
 /* Tables with a kg/s (or m^3/s) axis from zero are looked up at |m|: the
@@ -166,6 +360,10 @@ static void test_table_by_flow_magnitude(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_constant_gc_no_flow_runs),
+        cmocka_unit_test(test_constant_gc_flow_through_zero),
+        cmocka_unit_test(test_q_bounded_by_c_min),
+        cmocka_unit_test(test_reversed_sides),
         cmocka_unit_test(test_table_by_flow_magnitude),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,7 +2,8 @@
  * test_jacobian -- every built-in component's analytic Jacobian against
  * central finite differences of its residual, at states reached by a short
  * run, at perturbed states, and with every flow reversed; machines (pump,
- * fan, flow_source) in both their pumping and their idle mode.
+ * fan, flow_source) in both their pumping and their idle mode; the heat
+ * exchanger also at chosen flows on each side (forward, reversed, near zero).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -180,6 +181,85 @@ static void check_model(const char *text, const char *name, double t_run)
 static const char *const machines_pumping[] = {"src.power", "gsrc.power", "part.opening", NULL};
 static const char *const machines_idle[] = {"idle.power", "stopped.power", "msrc.power", NULL};
 
+/* A constant Gc of 1.2 kW/K: at the reached state the air side's C = m cp is
+ * close to Gc, so the smooth minimum's band is in use. */
+static const char *hx_const =
+    "vtm: 1\n"
+    "name: jac_hx\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"80 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: \"85 degC\", heat: \"30 kW\"}\n"
+    "  radtop: {type: volume, medium: coolant, V: \"3 L\", T0: \"84 degC\"}\n"
+    "  pump: {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n"
+    "  hose: {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  air_in: {type: boundary, medium: air, p: \"101425 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot: {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 70, e: 2}\n"
+    "    Gc: \"1.2 kW/K\"\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
+
+/* The heat exchanger `radiator` at chosen flows on each side: forward,
+ * reversed, in the smooth minimum's band, and near zero (in the C1 zone
+ * below m_s = 1e-3 kg/s, but not so near that a finite difference crosses
+ * zero, where each side's downstream node swaps). */
+static void check_hx_flows(const char *text, const char *name)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_non_null(ctx);
+    vtm_status st = vtm_model_load_string(ctx, text, name, ".", &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    st = vtm_sim_new(m, &s);
+    assert_int_equal(st, VTM_OK);
+    st = vtm_sim_run(s, 20);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    int n = s->n, ih = -1, ic = -1;
+    for (int i = 0; i < n; i++) {
+        if (!strcmp(s->uname[i], "radiator.hot.m_flow"))
+            ih = i;
+        if (!strcmp(s->uname[i], "radiator.cold.m_flow"))
+            ic = i;
+    }
+    assert_true(ih >= 0 && ic >= 0);
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    const double *y0 = vtm__sim_y(s);
+    double mh = y0[ih], mc = y0[ic];
+    if (!(mh > 0.05 && mc > 0.05))
+        print_error("%s: reached flows hot %g, cold %g kg/s\n", name, mh, mc);
+    assert_true(mh > 0.05 && mc > 0.05);
+    /* {hot, cold} as multiples of the reached flows, or absolute (|f| < 0.01) */
+    static const double cases[][2] = {
+        {1, 1},      {-1, 1},     {1, -1},     {-1, -1},    {1, 3e-4},  {1, -3e-4},
+        {1, 2e-6},   {1, -2e-6},  {3e-4, 1},   {-3e-4, 1},  {2e-6, 1},  {-2e-6, -1},
+        {1, 0.97},   {1, 1.03},   {-1, -0.99}, {3e-4, 3e-4}, {-5e-4, 4e-4},
+    };
+    char what[96];
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        memcpy(y, y0, sizeof(double) * n);
+        memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
+        y[ih] = fabs(cases[k][0]) < 0.01 ? cases[k][0] : cases[k][0] * mh;
+        y[ic] = fabs(cases[k][1]) < 0.01 ? cases[k][1] : cases[k][1] * mc;
+        snprintf(what, sizeof what, "%s hot %g cold %g kg/s", name, y[ih], y[ic]);
+        assert_int_equal(jaccheck(s, vtm_sim_time(s), y, yp, what), 0);
+    }
+    free(y);
+    free(yp);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
 static void test_fluid_components(void **state) { check_model(all_fluid, "jac_fluid", 30); }
 static void test_machines(void **state)
 {
@@ -190,6 +270,8 @@ static void test_machines_late(void **state)
     check_model_signs(all_machines, "jac_machines", 95, machines_pumping, machines_idle);
 }
 static void test_fluid_components_late(void **state) { check_model(all_fluid, "jac_fluid", 95); }
+static void test_hx_table(void **state) { check_hx_flows(all_fluid, "jac_fluid"); }
+static void test_hx_constant(void **state) { check_hx_flows(hx_const, "jac_hx"); }
 static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
 static void test_controllers_late(void **state) { check_model(all_controllers, "jac_controllers", 99); }
 
@@ -200,6 +282,8 @@ int main(void)
         cmocka_unit_test(test_fluid_components_late),
         cmocka_unit_test(test_machines),
         cmocka_unit_test(test_machines_late),
+        cmocka_unit_test(test_hx_table),
+        cmocka_unit_test(test_hx_constant),
         cmocka_unit_test(test_controllers),
         cmocka_unit_test(test_controllers_late),
     };
