@@ -136,27 +136,37 @@ static void assert_balance(fixture *f, double rel)
     assert_true(fabs(res) <= rel * big);
 }
 
-/* Air side between two boundaries at the same pressure: no air flow at all.
- * Before, Q = Gc dT = 72 kW went into a plenum with no flow and the run
- * failed at t = 0 (IDA_CONV_FAIL). */
+/* One side without flow: the air side between two boundaries at the same
+ * pressure, or a pump at zero speed. Before, Q = Gc dT = 72 kW went into a
+ * node with no flow: the run failed at t = 0 (IDA_CONV_FAIL), or at 37 s
+ * with a NaN plenum pressure. */
 static void test_constant_gc_no_flow_runs(void **state)
 {
-    fixture f;
-    start(&f, "vtm: 1\nname: hx_still\n" MEDIA "components:\n" LOOP("300 rad/s")
-              "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
-              "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"25 degC\"}\n"
-              "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
-              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
-              "             cold: {from: air_in, to: plenum, c: 75, e: 2}, Gc: \"1.2 kW/K\"}\n"
-              "  outlet: {type: resistance, from: plenum, to: air_out, c: 20, e: 2}\n"
-              "simulation: {stop: 100, rtol: 1e-8, atol: 1e-8}\n");
-    run_to(&f, 100);
-    /* no air flow, so no heat: the jacket's 10 kW heats the loop only */
-    assert_true(fabs(var(&f, "radiator.cold.m_flow")) < 1e-9);
-    assert_true(fabs(var(&f, "radiator.Q")) < 1e-6);
-    assert_float_equal(var(&f, "plenum.T"), 298.15, 1e-6);
-    assert_balance(&f, 1e-6);
-    finish(&f);
+    static const char *const cases[][2] = {{"300 rad/s", "101325 Pa"}, {"0 rad/s", "101625 Pa"}};
+    for (int k = 0; k < 2; k++) {
+        char text[2048];
+        snprintf(text, sizeof text,
+                 "vtm: 1\nname: hx_still\n" MEDIA "components:\n" LOOP("%s")
+                 "  air_in: {type: boundary, medium: air, p: \"%s\", T: \"25 degC\"}\n"
+                 "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"25 degC\"}\n"
+                 "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+                 "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+                 "             cold: {from: air_in, to: plenum, c: 75, e: 2}, Gc: \"1.2 kW/K\"}\n"
+                 "  outlet: {type: resistance, from: plenum, to: air_out, c: 20, e: 2}\n"
+                 "simulation: {stop: 100, rtol: 1e-8, atol: 1e-8}\n",
+                 cases[k][0], cases[k][1]);
+        fixture f;
+        start(&f, text);
+        run_to(&f, 100);
+        /* one side still, so no heat: the jacket's 10 kW heats the loop only */
+        double still = var(&f, k == 0 ? "radiator.cold.m_flow" : "radiator.hot.m_flow");
+        double other = var(&f, k == 0 ? "radiator.hot.m_flow" : "radiator.cold.m_flow");
+        assert_true(fabs(still) < 1e-9 && fabs(other) > 1);
+        assert_true(fabs(var(&f, "radiator.Q")) < 1e-6);
+        assert_float_equal(var(&f, "plenum.T"), 298.15, 1e-6);
+        assert_balance(&f, 1e-6);
+        finish(&f);
+    }
 }
 
 /* The air is driven forward, backward, held at zero, and swung by +-2 Pa
