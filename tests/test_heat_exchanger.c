@@ -260,6 +260,14 @@ static void test_q_bounded_by_c_min(void **state)
         double G = var_at(&f, "radiator.G", y, NULL);
         assert_true(G <= fmin(1200, CP_AIR * mc) * (1 + 1e-12) && G > 0.97 * fmin(1200, CP_AIR * mc));
     }
+    /* a NaN flow gives a NaN Q (not a silent 0 or C_min): the core then names
+     * the equation that went non-finite */
+    for (int side = 0; side < 2; side++) {
+        y[ih] = side == 0 ? NAN : mh0;
+        y[ic] = side == 1 ? NAN : mc0;
+        assert_true(isnan(var_at(&f, "radiator.Q", y, NULL)));
+        assert_true(isnan(var_at(&f, "radiator.G", y, NULL)));
+    }
     free(y);
     finish(&f);
 }

@@ -85,10 +85,15 @@ typedef struct heat_exchanger {
     vtm_index acc;
 } heat_exchanger;
 
-/* Smooth minimum of a, b >= 0 (see the header) and its partials. */
+/* Smooth minimum of a, b >= 0 (see the header) and its partials; NaN in,
+ * NaN out (so the core names this component's equation as non-finite). */
 static double smin(double a, double b, double *fa, double *fb)
 {
     double s = a + b, d = a - b, w = HX_DELTA * s;
+    if (isnan(s)) {
+        *fa = *fb = NAN;
+        return NAN;
+    }
     if (!(fabs(d) < w)) {
         *fa = a <= b ? 1.0 : 0.0;
         *fb = 1.0 - *fa;
@@ -115,8 +120,8 @@ static double limited(const heat_exchanger *x, double Gc, double mh, double mc, 
     double dCh, dCc, fh, fc, fg, fm;
     double Ch = capacity(x->hot.medium->cp, mh, &dCh), Cc = capacity(x->cold.medium->cp, mc, &dCc);
     double Cmin = smin(Ch, Cc, &fh, &fc);
-    double G = smin(Gc > 0 ? Gc : 0.0, Cmin, &fg, &fm);
-    *dGc = Gc > 0 ? fg : 0.0;
+    double G = smin(Gc < 0 ? 0.0 : Gc, Cmin, &fg, &fm);
+    *dGc = Gc < 0 ? 0.0 : fg;
     *dmh = fm * fh * dCh;
     *dmc = fm * fc * dCc;
     return G;
