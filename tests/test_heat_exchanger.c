@@ -272,6 +272,52 @@ static void test_q_bounded_by_c_min(void **state)
     finish(&f);
 }
 
+/* At zero flow on both sides (every run's initial state) G is 0 and flat:
+ * a Gc table of one flow has a slope there (here 1100 W/K per kg/s), but
+ * the capacities vanish like m^2, so dG/dm = dQ/dm = 0. Before, the smooth
+ * minimum of two zeros took Gc's slope and `vtm check --jacobian` found
+ * contract 03's d(tank.energy)/d(radiator.cold.m_flow) = 48000 against a
+ * finite difference of 0. */
+static void test_flat_at_zero_flow(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hx_flat\n" MEDIA "tables:\n"
+              "  gc1: {x: {unit: kg/s, values: [0, 1, 3]}, y: {unit: W/K, values: [0, 1100, 1800]}}\n"
+              "components:\n" LOOP("300 rad/s")
+              "  air_in: {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+              "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+              "  radiator: {type: heat_exchanger, hot: {from: radtop, to: tank, c2: 5.0e9},\n"
+              "             cold: {from: air_in, to: air_out, c: 75, e: 2},\n"
+              "             Gc: {lookup: gc1, x: radiator.cold.m_flow}}\n"
+              "simulation: {stop: 10}\n");
+    run_to(&f, 1);
+    int n = f.sim->n, ih = unknown_of(&f, "radiator.hot.m_flow"),
+        ic = unknown_of(&f, "radiator.cold.m_flow");
+    double *y = malloc(sizeof(double) * n);
+    assert_non_null(y);
+    memcpy(y, vtm__sim_y(f.sim), sizeof(double) * n);
+    y[ih] = y[ic] = 0;
+    vtm_dual gc, g, q;
+    var_at(&f, "radiator.Gc", y, &gc);
+    assert_float_equal(var_at(&f, "radiator.G", y, &g), 0, 0);
+    assert_float_equal(var_at(&f, "radiator.Q", y, &q), 0, 0);
+    int slope = 0;
+    for (int k = 0; k < gc.n; k++)
+        slope += gc.idx[k] == ic && gc.d[k] == 1100;
+    assert_int_equal(slope, 1); /* the table does have a slope at zero */
+    for (int k = 0; k < g.n; k++)
+        assert_float_equal(g.d[k], 0, 0);
+    for (int k = 0; k < q.n; k++)
+        assert_float_equal(q.d[k], 0, 0);
+    free(y);
+    /* what `vtm check --jacobian` runs: initial values (all flows 0), the
+     * consistent start, forward, reversed and perturbed states */
+    int bad = -1;
+    assert_int_equal(vtm_model_check_jacobian(f.model, 1e-4, stdout, &bad), VTM_OK);
+    assert_int_equal(bad, 0);
+    finish(&f);
+}
+
 /* Both sides reversed: the hot side's inlet is hot.to (tank) and it gives
  * heat up at hot.from (radtop); the air comes in at cold.to (25 degC) and
  * leaves at cold.from (a boundary at 60 degC, which must receive Q). */
@@ -381,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_constant_gc_no_flow_runs),
         cmocka_unit_test(test_constant_gc_flow_through_zero),
         cmocka_unit_test(test_q_bounded_by_c_min),
+        cmocka_unit_test(test_flat_at_zero_flow),
         cmocka_unit_test(test_reversed_sides),
         cmocka_unit_test(test_table_by_flow_magnitude),
     };

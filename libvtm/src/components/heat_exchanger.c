@@ -94,6 +94,10 @@ static double smin(double a, double b, double *fa, double *fb)
         *fa = *fb = NAN;
         return NAN;
     }
+    if (s == 0) { /* both zero: smin(a, b) >= 0 is at its minimum, flat */
+        *fa = *fb = 0.0;
+        return 0.0;
+    }
     if (!(fabs(d) < w)) {
         *fa = a <= b ? 1.0 : 0.0;
         *fb = 1.0 - *fa;
