@@ -369,6 +369,7 @@ static void test_table_by_flow_magnitude(void **state)
               "         extrapolation: linear}\n"
               "  by_volume: {x: {unit: L/min, values: [0, 100, 400]}, y: {unit: W/K, values: [0, 10, 20]}}\n"
               "  signed: {x: {unit: kg/s, values: [-10, 0, 10]}, y: {unit: W/K, values: [1, 2, 4]}}\n"
+              "  strict: {x: {unit: kg/s, values: [0, 10]}, y: {unit: W, values: [0, 1]}, extrapolation: error}\n"
               "components:\n" LOOP("300 rad/s")
               "  air_in: {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
               "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
@@ -378,6 +379,7 @@ static void test_table_by_flow_magnitude(void **state)
               "  named: {type: lookup, table: gc_t, x: radiator.hot.m_flow, y: \"radiator.cold.m_flow\"}\n"
               "  vol: {type: lookup, table: by_volume, x: hose.V_flow}\n"
               "  sgn: {type: lookup, table: signed, x: radiator.hot.m_flow}\n"
+              "  hs: {type: heat_source, node: jacket, Q: {lookup: strict, x: radiator.hot.m_flow}}\n"
               "simulation: {stop: 10}\n");
     run_to(&f, 1);
     int n = f.sim->n, ih = unknown_of(&f, "radiator.hot.m_flow"),
@@ -417,6 +419,17 @@ static void test_table_by_flow_magnitude(void **state)
     double down = var_at(&f, "sgn.y", y, NULL);
     assert_float_equal(up, 2 + 2 * mh / 10, 1e-12);
     assert_float_equal(down, 2 - mh / 10, 1e-12);
+    /* `extrapolation: error` checks |m| against the grid: a reversed flow
+     * inside it passes, one beyond it makes the state invalid */
+    double *F = malloc(sizeof(double) * n);
+    assert_non_null(F);
+    const double *yp = vtm__sim_yp(f.sim);
+    assert_int_equal(vtm__residual(f.sim, vtm_sim_time(f.sim), y, yp, F), 0);
+    y[ih] = -12;
+    assert_int_equal(vtm__residual(f.sim, vtm_sim_time(f.sim), y, yp, F), 1);
+    y[ih] = 12;
+    assert_int_equal(vtm__residual(f.sim, vtm_sim_time(f.sim), y, yp, F), 1);
+    free(F);
     free(y);
     finish(&f);
 }
