@@ -1,17 +1,24 @@
 /*
  * vtm -- the command-line front of libvtm.
  *
- *   vtm run FILE [--out F] [--energy F] [--plugin P]... [--set C.P=VALUE]... [--quiet]
- *   vtm check FILE [--plugin P]... [--jacobian[=RTOL]]
+ *   vtm run FILE [--out F] [--energy F] [--plugin P]... [--set C.P=VALUE]...
+ *           [--max-rows N] [--quiet]
+ *   vtm check FILE [--plugin P]... [--set C.P=VALUE]... [--jacobian[=RTOL]]
  *   vtm types [--markdown] [TYPE...] [--plugin P]...
+ *   vtm help [COMMAND]
  *
- * Exit status: 0 success; 2 the model cannot be built (FILE:LINE:COLUMN:
- * error: ... on stderr); 3 the solver failed or the run was interrupted
- * (the message names the time and the component; rows already computed are
- * kept and the energy file is marked partial); 1 bad command line; 6 `vtm
- * check --jacobian` found analytic Jacobian entries that disagree with
- * finite differences.
+ * Exit status: 0 success; 1 bad command line; 2 the model cannot be built
+ * (FILE:LINE:COLUMN: error: ... on stderr) or an option's value is wrong
+ * (vtm: --set X=Y: ...), or an output would overwrite an input; 3 the solver
+ * failed or the run was interrupted (SIGINT, SIGTERM, SIGHUP; the message
+ * names the time and the component; rows already computed are kept and the
+ * energy file is marked partial); 4 out of memory or internal error; 5 an
+ * output could not be written (disk full, file size limit), reported when
+ * it happens; 6 `vtm check --jacobian` found analytic Jacobian entries that
+ * disagree with finite differences.
  */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -21,15 +28,56 @@
 
 #include "vtm/vtm.h"
 
+static const char run_help[] =
+    "usage: vtm run FILE [--out F] [--energy F] [--plugin P]... [--set NAME=VALUE]...\n"
+    "               [--max-rows N] [--quiet]\n"
+    "  Solve the model and write the traces and energy CSVs of its outputs section.\n"
+    "  --out F, --energy F  write the traces / energy balance to F instead; an output\n"
+    "                       that is an input of the run, or one file for both, is refused\n"
+    "  --plugin P           load a plugin (a path, or a name searched as for plugins:)\n"
+    "  --set NAME=VALUE     a parameter (COMP.PARAM) or setting (simulation.start, stop,\n"
+    "                       rtol, atol, max_step) for this run; VALUE is an SI number or a\n"
+    "                       quantity with a unit (\"250 rpm\", \"85 degC\", \"10 min\")\n"
+    "  --max-rows N         allow traces of up to N rows (default 10000000)\n"
+    "  --quiet, -q          no progress and no summary line; errors and warnings are printed\n";
+static const char check_help[] =
+    "usage: vtm check FILE [--plugin P]... [--set NAME=VALUE]... [--max-rows N]\n"
+    "                 [--jacobian[=RTOL]]\n"
+    "  Read and build the model (with the --set values), without solving.\n"
+    "  --jacobian[=RTOL]    compare every component's analytic Jacobian with finite\n"
+    "                       differences (default RTOL 1e-4); exit 6 when entries disagree\n";
+static const char types_help[] =
+    "usage: vtm types [--markdown] [TYPE...] [--plugin P]...\n"
+    "  Describe component types: parameters, units, defaults, variables, equations.\n";
+static const char status_help[] =
+    "exit status: 0 ok; 1 bad command line; 2 the model or an option's value is wrong\n"
+    "  (FILE:LINE:COLUMN: error: ...), or an output would overwrite an input; 3 the solver\n"
+    "  failed or the run was interrupted (rows kept, energy file marked # partial); 4 out of\n"
+    "  memory; 5 an output could not be written (disk full, file size limit); 6 vtm check\n"
+    "  --jacobian found analytic Jacobian entries that disagree with finite differences.\n";
+
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: vtm run FILE [--out F] [--energy F] [--plugin P]... [--set COMP.PARAM=VALUE]... "
-            "[--quiet]\n"
-            "       vtm check FILE [--plugin P]... [--jacobian[=RTOL]]\n"
-            "       vtm types [--markdown] [TYPE...] [--plugin P]...\n"
-            "       vtm --version\n"
-            "Values given with --set are SI numbers or quantities with a unit (\"250 rpm\").\n");
+    fprintf(f, "%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help, types_help,
+            status_help);
+}
+
+/* `vtm help [COMMAND]`, `vtm COMMAND --help`: 0, or 1 for an unknown command. */
+static int help(const char *cmd)
+{
+    if (!cmd)
+        usage(stdout);
+    else if (!strcmp(cmd, "run"))
+        printf("%s%s", run_help, status_help);
+    else if (!strcmp(cmd, "check"))
+        printf("%s%s", check_help, status_help);
+    else if (!strcmp(cmd, "types"))
+        printf("%s", types_help);
+    else {
+        fprintf(stderr, "vtm: no command '%s' (run, check, types)\n", cmd);
+        return 1;
+    }
+    return 0;
 }
 
 static int exit_code(vtm_status st)
@@ -42,10 +90,36 @@ static int exit_code(vtm_status st)
     }
 }
 
-static void on_sigint(int sig)
+/* Signals: while loading nothing has been written, so SIGINT, SIGTERM and
+ * SIGHUP end the process at once; during a run they stop it like a failure
+ * (whole rows, energy marked partial, exit 3). */
+static volatile sig_atomic_t loading = 1;
+
+static void on_signal(int sig)
 {
     (void)sig;
+    if (loading) {
+        static const char msg[] = "vtm: interrupted while loading the model\n";
+        ssize_t r = write(STDERR_FILENO, msg, sizeof msg - 1);
+        (void)r;
+        _exit(3);
+    }
     vtm_interrupt();
+}
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    /* a broken stderr pipe must not cost the exit status; a file over the
+     * size limit fails its write (EFBIG) and is reported instead of killing */
+    signal(SIGPIPE, SIG_IGN);
+    signal(SIGXFSZ, SIG_IGN);
 }
 
 typedef struct options {
@@ -54,7 +128,8 @@ typedef struct options {
     int nplugins;
     const char *sets[256];
     int nsets;
-    int quiet, markdown;
+    const char *max_rows;
+    int quiet, markdown, help;
     const char *types[64];
     int ntypes;
     const char *jacobian; /* --jacobian[=RTOL]: "" or the tolerance */
@@ -65,8 +140,12 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            o->help = 1;
+            return 0;
+        }
         if (!strcmp(a, "--out") || !strcmp(a, "--energy") || !strcmp(a, "--plugin") ||
-            !strcmp(a, "--set")) {
+            !strcmp(a, "--set") || !strcmp(a, "--max-rows")) {
             if (!v) {
                 fprintf(stderr, "vtm: %s needs a value\n", a);
                 return -1;
@@ -80,6 +159,8 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
                 o->plugins[o->nplugins++] = v;
             else if (!strcmp(a, "--set") && o->nsets < 256)
                 o->sets[o->nsets++] = v;
+            else if (!strcmp(a, "--max-rows"))
+                o->max_rows = v;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
         } else if (!strcmp(a, "--markdown")) {
@@ -115,6 +196,35 @@ static int load_plugins(vtm_ctx *ctx, const options *o)
     return 0;
 }
 
+/* An error found with a --set value in place: "vtm: --set X=Y: why" without
+ * the file mark, which points at the value the option replaced. */
+static void set_error(vtm_ctx *ctx, const char *opt, const char *arg)
+{
+    const char *msg = vtm_errmsg(ctx), *file, *e;
+    int line, col;
+    vtm_errpos(ctx, &file, &line, &col);
+    if (file && (e = strstr(msg, ": error: ")))
+        msg = e + 9;
+    fprintf(stderr, "vtm: %s %s: %s\n", opt, arg, msg);
+}
+
+/* A bare number for a temperature is kelvin: say so when it looks like degC. */
+static void warn_bare_temperature(vtm_model *m, const char *set, const char *name,
+                                  const char *value)
+{
+    const char *unit = vtm_model_param_unit(m, name);
+    char *end;
+    double v = strtod(value, &end);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (unit && !strcmp(unit, "K") && end != value && !*end && v < 150)
+        fprintf(stderr,
+                "vtm: warning: --set %s: a bare number is SI, so this is %g K (%g degC); "
+                "write \"%g degC\" if you meant degrees Celsius\n",
+                set, v, v - 273.15, v);
+}
+
+/* Load, apply --set and --max-rows, and build again: 0 or an exit status. */
 static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
 {
     vtm_status st = vtm_model_load_file(ctx, o->file, m);
@@ -126,15 +236,34 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
         char name[256];
         const char *eq = strchr(o->sets[i], '=');
         if (!eq || (size_t)(eq - o->sets[i]) >= sizeof name) {
-            fprintf(stderr, "vtm: --set takes COMP.PARAM=VALUE, not %s\n", o->sets[i]);
+            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", o->sets[i]);
             return 1;
         }
         memcpy(name, o->sets[i], (size_t)(eq - o->sets[i]));
         name[eq - o->sets[i]] = 0;
-        if (vtm_model_set_param_text(*m, name, eq + 1) != VTM_OK) {
-            fprintf(stderr, "vtm: --set %s: %s\n", o->sets[i], vtm_errmsg(ctx));
-            return 2;
+        /* each value is checked as it is set, so an error names its option */
+        if ((st = vtm_model_set_param_text(*m, name, eq + 1)) || (st = vtm_model_check(*m))) {
+            set_error(ctx, "--set", o->sets[i]);
+            return st == VTM_ENOMEM || st == VTM_EINTERNAL ? 4 : 2;
         }
+        warn_bare_temperature(*m, o->sets[i], name, eq + 1);
+    }
+    if (o->max_rows) {
+        char *end;
+        errno = 0;
+        double n = strtod(o->max_rows, &end);
+        if (end == o->max_rows || *end || errno) {
+            fprintf(stderr, "vtm: --max-rows takes a number of rows, not %s\n", o->max_rows);
+            return 1;
+        }
+        if ((st = vtm_model_set_param(*m, "outputs.traces.max_rows", n))) {
+            set_error(ctx, "--max-rows", o->max_rows);
+            return exit_code(st);
+        }
+    }
+    if ((st = vtm_model_check(*m))) {
+        fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+        return exit_code(st);
     }
     return 0;
 }
@@ -149,23 +278,30 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
         vtm_model_free(m);
         return rc;
     }
-    signal(SIGINT, on_sigint);
     vtm_stats stats = {0};
     double wall = 0, res = NAN, big = 0;
     int progress = !o->quiet && isatty(STDERR_FILENO);
+    loading = 0; /* from here a signal stops the run instead of the process */
     vtm_status st = vtm_model_run(m, o->out, o->energy, progress, &stats, &wall, &res, &big);
-    signal(SIGINT, SIG_DFL);
     if (st)
         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-    double span = vtm_model_stop(m) - vtm_model_start(m);
-    if (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED)
+    double t0 = vtm_model_start(m), t1 = vtm_model_stop(m), t = vtm_model_reached(m);
+    char stopped[128] = "";
+    if (st)
+        snprintf(stopped, sizeof stopped, " of %.6g s (stopped at t = %.6g s)", t1 - t0, t);
+    char energy[128] = "";
+    if (!isnan(res))
+        snprintf(energy, sizeof energy,
+                 ", energy residual %.3g J of largest heat or work term %.4g J%s", res, big,
+                 st ? " (partial)" : "");
+    if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
-                "vtm: %.6g s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "
-                "%ld residuals, %ld events, energy residual %.3g J of %.4g J%s\n",
-                span, wall, wall > 0 ? span / wall : INFINITY, stats.steps, stats.jacobians,
-                stats.residuals, stats.events, res, big, st ? " (partial)" : "");
+                "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "
+                "%ld residuals, %ld events%s\n",
+                t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
+                stats.jacobians, stats.residuals, stats.events, energy);
     vtm_model_free(m);
-    return exit_code(st);
+    return st == VTM_EIO ? 5 : exit_code(st);
 }
 
 /* vtm check --jacobian[=RTOL]: every component's analytic Jacobian against
@@ -202,8 +338,32 @@ static int cmd_check(vtm_ctx *ctx, const options *o)
     return rc;
 }
 
+/* Closed standard descriptors would be reused by the first files opened (a
+ * trace file as fd 2 would receive the messages): point them at /dev/null. */
+static void keep_std_fds(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+            int n = open("/dev/null", fd ? O_WRONLY : O_RDONLY);
+            if (n >= 0 && n != fd)
+                close(n); /* should not happen: open takes the lowest free fd */
+        }
+}
+
+/* stdout (check, types, help) that could not be written is an error too. */
+static int finish_stdout(int rc)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "vtm: standard output: %s\n", strerror(errno ? errno : EIO));
+        return rc ? rc : 5;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
+    keep_std_fds();
+    catch_signals();
     if (argc < 2) {
         usage(stderr);
         return 1;
@@ -211,12 +371,10 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) {
         printf("vtm %s\n", vtm_version());
-        return 0;
+        return finish_stdout(0);
     }
-    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        usage(stdout);
-        return 0;
-    }
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help"))
+        return finish_stdout(help(argc > 2 && strcmp(cmd, "help") == 0 ? argv[2] : NULL));
     options o = {0};
     int is_types = !strcmp(cmd, "types");
     if (strcmp(cmd, "run") && strcmp(cmd, "check") && !is_types) {
@@ -225,9 +383,11 @@ int main(int argc, char **argv)
         return 1;
     }
     if (parse_args(argc, argv, 2, &o, !is_types) != 0) {
-        usage(stderr);
+        fprintf(stderr, "%s", is_types ? types_help : !strcmp(cmd, "run") ? run_help : check_help);
         return 1;
     }
+    if (o.help)
+        return finish_stdout(help(cmd));
     vtm_ctx *ctx = vtm_ctx_new();
     if (!ctx) {
         fprintf(stderr, "vtm: out of memory\n");
@@ -240,11 +400,12 @@ int main(int argc, char **argv)
         rc = cmd_check(ctx, &o);
     else {
         rc = load_plugins(ctx, &o);
-        if (!rc)
-            rc = exit_code(vtm_types_write(ctx, stdout, o.markdown, o.types, o.ntypes));
-        if (rc)
+        vtm_status st = VTM_OK;
+        if (!rc && (st = vtm_types_write(ctx, stdout, o.markdown, o.types, o.ntypes))) {
             fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+            rc = exit_code(st);
+        }
     }
     vtm_ctx_free(ctx);
-    return rc;
+    return finish_stdout(rc);
 }

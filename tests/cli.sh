@@ -92,7 +92,7 @@ components:
 tables:
   wobble: {x: {values: [0, 1e9]}, y: {unit: K, values: [280, 380]}}
 outputs:
-  traces: {file: long.csv, interval: "0.001 s", variables: [block.T]}
+  traces: {file: long.csv, interval: "0.001 s", max_rows: 1e11, variables: [block.T]}
   energy: {file: long_energy.csv}
 simulation: {stop: "1e7 s", max_step: "0.5 s"}
 Y

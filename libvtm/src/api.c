@@ -1,7 +1,8 @@
 /*
  * api.c -- parameters by name: "component.parameter" (dotted for groups,
  * "radiator.hot.c2"). A value set on a model is applied when a simulation is
- * built, without reading any file again.
+ * built, without reading any file again. The run's settings have names of
+ * the same shape: "simulation.stop", "outputs.traces.max_rows".
  */
 #include <math.h>
 #include <stdlib.h>
@@ -11,6 +12,85 @@
 
 void vtm__interrupt_running(void);
 void vtm_interrupt(void) { vtm__interrupt_running(); }
+
+/* ---- settings: simulation.* and outputs.traces.max_rows -------------------- */
+
+typedef struct setting {
+    const char *name, *unit;
+    size_t off;
+} setting;
+
+static const setting settings[] = {
+    {"simulation.start", "s", offsetof(vtm_model, start)},
+    {"simulation.stop", "s", offsetof(vtm_model, stop)},
+    {"simulation.rtol", "1", offsetof(vtm_model, rtol)},
+    {"simulation.atol", "1", offsetof(vtm_model, atol)},
+    {"simulation.max_step", "s", offsetof(vtm_model, max_step)},
+    {"outputs.traces.max_rows", "1", offsetof(vtm_model, max_rows)},
+};
+#define NSETTINGS ((int)(sizeof settings / sizeof *settings))
+
+/* The setting called `name` (when no component takes the name's head), or
+ * NULL with no error set when the name is not a setting's. */
+static const setting *find_setting(vtm_model *m, const char *name, vtm_status *st)
+{
+    const char *dot = name ? strchr(name, '.') : NULL;
+    *st = VTM_OK;
+    if (!dot)
+        return NULL;
+    size_t nh = (size_t)(dot - name);
+    int sim = nh == 10 && !strncmp(name, "simulation", nh), out = nh == 7 && !strncmp(name, "outputs", nh);
+    if (!sim && !out)
+        return NULL;
+    char head[16];
+    memcpy(head, name, nh);
+    head[nh] = 0;
+    if (vtm__model_comp(m, head) >= 0)
+        return NULL;
+    const char *names[NSETTINGS];
+    int n = 0;
+    for (int i = 0; i < NSETTINGS; i++) {
+        if (!strcmp(settings[i].name, name))
+            return &settings[i];
+        if (!strncmp(settings[i].name, name, nh + 1))
+            names[n++] = settings[i].name + nh + 1;
+    }
+    const char *near = vtm__nearest(dot + 1, names, n);
+    char list[256] = "";
+    for (int i = 0; i < n; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", names[i]);
+    *st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "%s has no setting '%s'%s%s%s (it has %s)", head,
+                    dot + 1, near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "",
+                    list);
+    return NULL;
+}
+
+static vtm_status set_setting(vtm_model *m, const setting *g, double v)
+{
+    double *p = (double *)((char *)m + g->off);
+    if (!isfinite(v))
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s: value is not finite", g->name);
+    if (p == &m->rtol || p == &m->atol) {
+        if (!(v > 0))
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be positive", g->name);
+    } else if (p == &m->max_step) {
+        if (v < 0)
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be positive (or 0: no limit)",
+                             g->name);
+    } else if (p == &m->max_rows) {
+        if (!(v >= 1) || v != floor(v))
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be a whole number of rows, at least 1",
+                             g->name);
+    } else if (p == &m->start ? !(m->stop > v) : !(v > m->start)) {
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                         "%s = %g s: the stop time must come after the start time (%g s to %g s)",
+                         g->name, v, p == &m->start ? v : m->start, p == &m->stop ? v : m->stop);
+    }
+    *p = v;
+    if (p == &m->stop)
+        m->has_stop = 1;
+    return VTM_OK;
+}
 
 static vtm_status find_param(vtm_model *m, const char *name, int *ci, int *pi)
 {
@@ -69,7 +149,11 @@ vtm_status vtm_model_set_param(vtm_model *m, const char *name, double value)
     double old;
     if (!m)
         return VTM_EINVAL;
-    vtm_status st = find_param(m, name, &ci, &pi);
+    vtm_status st;
+    const setting *g = find_setting(m, name, &st);
+    if (g || st)
+        return g ? set_setting(m, g, value) : st;
+    st = find_param(m, name, &ci, &pi);
     if (st)
         return st;
     if (!isfinite(value))
@@ -97,7 +181,14 @@ vtm_status vtm_model_get_param(vtm_model *m, const char *name, double *value)
     int ci, pi;
     if (!m || !value)
         return VTM_EINVAL;
-    vtm_status st = find_param(m, name, &ci, &pi);
+    vtm_status st;
+    const setting *g = find_setting(m, name, &st);
+    if (g || st) {
+        if (g)
+            *value = *(const double *)((const char *)m + g->off);
+        return st;
+    }
+    st = find_param(m, name, &ci, &pi);
     if (st)
         return st;
     for (int i = 0; i < m->noverrides; i++)
@@ -110,18 +201,42 @@ vtm_status vtm_model_get_param(vtm_model *m, const char *name, double *value)
 
 vtm_status vtm_model_set_param_text(vtm_model *m, const char *name, const char *text)
 {
-    int ci, pi;
     char msg[512];
     double v;
     if (!m || !text)
         return VTM_EINVAL;
-    vtm_status st = find_param(m, name, &ci, &pi);
-    if (st)
-        return st;
-    const vtm_param_desc *pd = &m->comps[ci].type->params[pi];
-    if (vtm__quantity(m->ctx, text, pd->unit, &v, NULL, 0, msg, sizeof msg) != 0)
+    const char *unit = vtm_model_param_unit(m, name);
+    if (!unit)
+        return vtm_errcode(m->ctx);
+    if (vtm__quantity(m->ctx, text, unit, &v, NULL, 0, msg, sizeof msg) != 0)
         return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s: %s", name, msg);
     return vtm_model_set_param(m, name, v);
+}
+
+const char *vtm_model_param_unit(vtm_model *m, const char *name)
+{
+    int ci, pi;
+    vtm_status st;
+    if (!m)
+        return NULL;
+    const setting *g = find_setting(m, name, &st);
+    if (g || st)
+        return g ? g->unit : NULL;
+    if (find_param(m, name, &ci, &pi))
+        return NULL;
+    const char *u = m->comps[ci].type->params[pi].unit;
+    return u ? u : "1";
+}
+
+vtm_status vtm_model_check(vtm_model *m)
+{
+    if (!m)
+        return VTM_EINVAL;
+    vtm__clear_error(m->ctx);
+    vtm_sim *s = NULL;
+    vtm_status st = vtm__build(m, &s);
+    vtm__sim_destroy(s);
+    return st ? st : vtm__check_rows(m);
 }
 
 /* ---- describing types ------------------------------------------------------ */

@@ -249,15 +249,20 @@ struct vtm_model {
     int ncomps;
 
     char *trace_file;
+    vtm__mark trace_file_mark; /* of the traces file key's value (file NULL: none) */
     double trace_interval;     /* [s], 0: no traces */
+    vtm__mark interval_mark;   /* of interval (or of the traces section) */
+    double max_rows;           /* most trace rows a run may write; 0: VTM__MAX_ROWS */
     vtm__trace_var *trace_vars;
     int ntrace_vars;
     int trace_all;
     vtm__mark traces_mark;
     char *energy_file;
+    vtm__mark energy_file_mark;
 
     double start, stop, rtol, atol, max_step;
     int has_stop;
+    double t_reached;          /* where the last vtm_model_run stopped [s] */
 
     vtm__override *overrides;
     int noverrides, cap_overrides;
@@ -274,6 +279,9 @@ struct vtm_model {
     int nincludes;                   /* include files read so far */
     size_t bytes_read;               /* by all the model's files */
 };
+
+/* Default limit on the rows of a traces file (max_rows:, --max-rows). */
+#define VTM__MAX_ROWS 1e7
 
 /* Find a component / input / table / medium by name, or -1. */
 int vtm__model_comp(const vtm_model *m, const char *name);
@@ -555,7 +563,8 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
 
 /* ---- Output (output.c) ---------------------------------------------------- */
 
-vtm_status vtm__write_energy(vtm_sim *s, const char *path, int partial);
+/* Refuse, before solving, traces that would write more than max_rows rows. */
+vtm_status vtm__check_rows(vtm_model *m);
 /* Check the model's trace variables and units (part of building). */
 vtm_status vtm__resolve_outputs(vtm_sim *s);
 

@@ -833,7 +833,7 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
 static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
 {
     static const char *const okeys[] = {"traces", "energy", NULL};
-    static const char *const tkeys[] = {"file", "interval", "variables", NULL};
+    static const char *const tkeys[] = {"file", "interval", "variables", "max_rows", NULL};
     static const char *const ekeys[] = {"file", NULL};
     vtm_status st;
     if (o->kind != VTM__YMAP)
@@ -855,12 +855,18 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
             free(m->trace_file);
             if (!(m->trace_file = vtm__strdup(f->str)))
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+            m->trace_file_mark = f->mark;
         }
         m->trace_interval = 1.0;
         if (iv && (st = node_quantity(m, iv, "interval", "s", &m->trace_interval)))
             return st;
         if (!(m->trace_interval > 0))
             return fail_at(m, iv, "interval must be positive");
+        m->interval_mark = iv ? iv->mark : tr->mark;
+        const vtm__ynode *mr = vtm__ymap_get(tr, "max_rows");
+        if (mr && ((st = node_quantity(m, mr, "max_rows", "1", &m->max_rows)) ||
+                   !(m->max_rows >= 1) || m->max_rows != floor(m->max_rows)))
+            return st ? st : fail_at(m, mr, "max_rows must be a whole number of rows, at least 1");
         for (int i = 0; i < m->ntrace_vars; i++) {
             free(m->trace_vars[i].name);
             free(m->trace_vars[i].unit);
@@ -908,6 +914,7 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
         free(m->energy_file);
         if (!(m->energy_file = vtm__strdup(f->str)))
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        m->energy_file_mark = f->mark;
     }
     return VTM_OK;
 }

@@ -7,10 +7,22 @@
  * or interrupted run keeps them. Energy: "component,kind,energy [J],energy
  * [kWh]" and a last row "balance,residual"; a run that did not reach its
  * stop time is marked "# partial" with the time reached.
+ *
+ * Outputs never destroy anything: before solving, a file named as an output
+ * that is the model, an include, a table, an input CSV or a plugin (by
+ * identity: device and inode, so links and other spellings are caught), or
+ * one file named for both outputs, is refused and nothing is written. Then
+ * both files are opened and truncated at once, and the energy file holds
+ * "# partial: the run has not finished" until the run ends, so a run that
+ * fails early or is killed never leaves the previous run's files looking
+ * current. A write error stops the run when it happens (VTM_EIO).
  */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -80,6 +92,8 @@ typedef struct writer {
     double wall0, last_shown, t0, t1;
     double last_t;     /* time of the last row written */
     double last_flush; /* wall time of the last flush */
+    int werr;          /* errno of a failed write, 0 when none */
+    double werr_t;     /* time of the row that failed */
 } writer;
 
 static double now_seconds(void)
@@ -103,57 +117,71 @@ static void show_progress(writer *w, double t, int final)
     fflush(stderr);
 }
 
+/* 1 and w->werr set when a write failed (disk full, file size limit): the
+ * run stops there instead of computing rows it cannot keep. */
 static int write_row(void *user, double t, const double *v, int n)
 {
     writer *w = user;
     w->last_t = t;
     if (w->f) {
-        fprintf(w->f, "%.10g", t);
-        for (int i = 0; i < n; i++)
-            fprintf(w->f, ",%.10g", v[i] * w->cols[i].a + w->cols[i].b);
-        fputc('\n', w->f);
+        int bad = fprintf(w->f, "%.10g", t) < 0;
+        for (int i = 0; i < n && !bad; i++)
+            bad = fprintf(w->f, ",%.10g", v[i] * w->cols[i].a + w->cols[i].b) < 0;
+        bad = bad || fputc('\n', w->f) == EOF;
         /* a failure or SIGINT closes the file properly; flushing now and then
          * also keeps the rows if the process is killed outright */
         double now = now_seconds();
-        if (now - w->last_flush > 0.5) {
-            fflush(w->f);
+        if (!bad && now - w->last_flush > 0.5) {
+            bad = fflush(w->f) != 0;
             w->last_flush = now;
+        }
+        if (bad || ferror(w->f)) {
+            w->werr = errno ? errno : EIO;
+            w->werr_t = t;
+            return 1;
         }
     }
     show_progress(w, t, 0);
     return 0;
 }
 
-vtm_status vtm__write_energy(vtm_sim *s, const char *path, int partial)
+/* The energy CSV into f (rewritten from its start when it is a regular file). */
+static vtm_status write_energy_file(vtm_sim *s, FILE *f, const char *path, int partial)
 {
-    const char **comp, **kind;
-    double *j;
-    int n = vtm__energy_rows(s, &comp, &kind, &j);
+    const char **comp = NULL, **kind = NULL;
+    double *j = NULL;
+    int n = s->started ? vtm__energy_rows(s, &comp, &kind, &j) : 0; /* no rows before t0 */
     if (n < 0)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        free(comp);
-        free(kind);
-        free(j);
-        return vtm__fail(s->ctx, VTM_EIO, NULL, "%s: cannot write the energy balance", path);
-    }
-    if (partial)
-        fprintf(f, "# partial: the run stopped at t = %.10g s before its stop time %.10g s\n",
-                s->t, s->model->stop);
-    fprintf(f, "component,kind,energy [J],energy [kWh]\n");
-    for (int i = 0; i < n; i++)
-        fprintf(f, "%s,%s,%.10g,%.10g\n", comp[i], kind[i], j[i], j[i] / 3.6e6);
-    int bad = fclose(f) != 0;
+    double t = s->started ? s->t : s->model->start;
+    struct stat sb;
+    int bad = 0;
+    errno = 0;
+    if (fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode))
+        bad = fflush(f) != 0 || fseek(f, 0, SEEK_SET) != 0 || ftruncate(fileno(f), 0) != 0;
+    if (!bad && partial)
+        bad = fprintf(f, "# partial: the run stopped at t = %.10g s before its stop time %.10g s\n",
+                      t, s->model->stop) < 0;
+    if (!bad)
+        bad = fprintf(f, "component,kind,energy [J],energy [kWh]\n") < 0;
+    for (int i = 0; i < n && !bad; i++)
+        bad = fprintf(f, "%s,%s,%.10g,%.10g\n", comp[i], kind[i], j[i], j[i] / 3.6e6) < 0;
+    bad = bad || fflush(f) != 0;
+    int err = errno ? errno : EIO;
     free(comp);
     free(kind);
     free(j);
-    return bad ? vtm__fail(s->ctx, VTM_EIO, NULL, "%s: write failed", path) : VTM_OK;
+    return bad ? vtm__fail(s->ctx, VTM_EIO, NULL, "%s: writing the energy balance failed: %s", path,
+                           strerror(err))
+               : VTM_OK;
 }
 
-/* The energy residual and the largest term, for the summary. */
+/* The energy residual and the largest heat or work term, for the summary:
+ * heat_in, heat_out, work_in, fuel, stored. Advected enthalpy (absolute, so
+ * large for any air path) and transfers would make a residual look small. */
 static void balance_numbers(vtm_sim *s, double *res, double *big)
 {
+    static const char *const kinds[] = {"heat_in", "heat_out", "work_in", "fuel", "stored"};
     const char **comp, **kind;
     double *j;
     int n = vtm__energy_rows(s, &comp, &kind, &j);
@@ -162,8 +190,9 @@ static void balance_numbers(vtm_sim *s, double *res, double *big)
     if (n < 0)
         return;
     for (int i = 0; i < n - 1; i++)
-        if (fabs(j[i]) > *big)
-            *big = fabs(j[i]);
+        for (size_t k = 0; k < sizeof kinds / sizeof *kinds; k++)
+            if (strcmp(kind[i], kinds[k]) == 0 && fabs(j[i]) > *big)
+                *big = fabs(j[i]);
     *res = j[n - 1];
     free(comp);
     free(kind);
@@ -171,12 +200,178 @@ static void balance_numbers(vtm_sim *s, double *res, double *big)
 }
 
 static vtm_sim *volatile running_sim;
+/* vtm_interrupt() while no simulation is running: the next run stops at its start */
+static volatile sig_atomic_t interrupt_pending;
 
 void vtm__interrupt_running(void)
 {
     vtm_sim *s = running_sim;
+    interrupt_pending = 1;
     if (s)
         s->interrupt = 1;
+}
+
+vtm_status vtm__check_rows(vtm_model *m)
+{
+    if (!(m->trace_interval > 0))
+        return VTM_OK;
+    double limit = m->max_rows >= 1 ? m->max_rows : VTM__MAX_ROWS;
+    double q = (m->stop - m->start) / m->trace_interval, k = floor(q * (1 + 1e-12));
+    double rows = k + 1 + (q - k > 1e-9 * fmax(1.0, q)); /* + a row at a stop time off the grid */
+    if (!(rows <= limit))
+        return vtm__fail(m->ctx, VTM_EMODEL, m->interval_mark.file ? &m->interval_mark : NULL,
+                         "traces every %g s from %g s to %g s would write %.4g rows, more than "
+                         "the limit of %.0f: choose a longer interval, or raise the limit "
+                         "(max_rows: N in traces, or vtm run --max-rows N)",
+                         m->trace_interval, m->start, m->stop, rows, limit);
+    return VTM_OK;
+}
+
+/* ---- opening outputs without destroying inputs ------------------------------ */
+
+typedef struct out_file {
+    const char *path, *what; /* "traces", "energy balance" */
+    const vtm__mark *mark;   /* of the file name in the model, NULL: given to the run */
+    int fd, created, regular;
+    dev_t dev;
+    ino_t ino;
+} out_file;
+
+static int same_file(const struct stat *a, dev_t dev, ino_t ino)
+{
+    return a->st_dev == dev && a->st_ino == ino;
+}
+
+static vtm_status refuse(vtm_model *m, const out_file *o, const char *fmt, const char *a,
+                         const char *b)
+{
+    char why[2048];
+    snprintf(why, sizeof why, fmt, a, b);
+    return vtm__fail(m->ctx, VTM_EMODEL, o->mark, "%s file %s%s: %s; refusing to overwrite it",
+                     o->what, o->path, o->mark ? "" : (o->what[0] == 't' ? " (--out)" : " (--energy)"),
+                     why);
+}
+
+/* Is the existing file `sb` one this run reads? */
+static vtm_status check_not_input(vtm_model *m, const out_file *o, const struct stat *sb)
+{
+    struct stat in;
+    for (int i = 0; i < m->nfiles; i++)
+        if (stat(m->files[i], &in) == 0 && same_file(sb, in.st_dev, in.st_ino))
+            return refuse(m, o, i == 0 ? "it is the model file %s%s" : "it is %s, read by the model%s",
+                          m->files[i], "");
+    for (int i = 0; i < m->ctx->nplugins; i++)
+        if (m->ctx->plugins[i].path && stat(m->ctx->plugins[i].path, &in) == 0 &&
+            same_file(sb, in.st_dev, in.st_ino))
+            return refuse(m, o, "it is the plugin %s%s", m->ctx->plugins[i].path, "");
+    return VTM_OK;
+}
+
+/* Open (not yet truncate) an output; refuse inputs. */
+static vtm_status open_output(vtm_model *m, out_file *o)
+{
+    struct stat sb;
+    vtm_status st;
+    o->fd = -1;
+    if (stat(o->path, &sb) == 0 && (st = check_not_input(m, o, &sb)))
+        return st;
+    o->fd = open(o->path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    o->created = o->fd >= 0;
+    if (o->fd < 0 && errno == EEXIST)
+        o->fd = open(o->path, O_WRONLY | O_CLOEXEC);
+    if (o->fd < 0)
+        return vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the %s: %s", o->path, o->what,
+                         strerror(errno));
+    if (fstat(o->fd, &sb) != 0)
+        return vtm__fail(m->ctx, VTM_EIO, NULL, "%s: %s", o->path, strerror(errno));
+    o->regular = S_ISREG(sb.st_mode);
+    o->dev = sb.st_dev;
+    o->ino = sb.st_ino;
+    return o->regular ? check_not_input(m, o, &sb) : VTM_OK;
+}
+
+static void close_output(out_file *o, int failed)
+{
+    if (o->fd >= 0) {
+        close(o->fd);
+        if (failed && o->created)
+            unlink(o->path);
+    }
+    o->fd = -1;
+}
+
+/* Open both outputs, refuse clashes, then truncate them and mark the energy
+ * file unfinished. On success *tf and *ef (either may be NULL) own the files. */
+static vtm_status open_outputs(vtm_model *m, const char *tpath, const vtm__mark *tmark,
+                               const char *epath, const vtm__mark *emark, FILE **tf, FILE **ef)
+{
+    out_file o[2] = {{tpath, "traces", tmark, -1, 0, 0, 0, 0},
+                     {epath, "energy balance", emark, -1, 0, 0, 0, 0}};
+    vtm_status st = VTM_OK;
+    *tf = *ef = NULL;
+    for (int i = 0; i < 2 && !st; i++)
+        if (o[i].path)
+            st = open_output(m, &o[i]);
+    if (!st && o[0].fd >= 0 && o[1].fd >= 0 && o[0].regular && o[0].dev == o[1].dev &&
+        o[0].ino == o[1].ino)
+        st = refuse(m, &o[1], "the traces would go to the same file (%s)%s", o[0].path, "");
+    for (int i = 0; i < 2 && !st; i++)
+        if (o[i].fd >= 0 && o[i].regular && ftruncate(o[i].fd, 0) != 0)
+            st = vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the %s: %s", o[i].path,
+                           o[i].what, strerror(errno));
+    for (int i = 0; i < 2 && !st; i++) {
+        if (o[i].fd < 0)
+            continue;
+        FILE *f = fdopen(o[i].fd, "w");
+        if (!f) {
+            st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+            break;
+        }
+        o[i].fd = -1;
+        *(i ? ef : tf) = f;
+    }
+    if (!st && *ef && (fprintf(*ef, "# partial: the run has not finished\n") < 0 || fflush(*ef)))
+        st = vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the energy balance: %s", epath,
+                       strerror(errno));
+    if (st) {
+        if (*tf)
+            fclose(*tf);
+        if (*ef)
+            fclose(*ef);
+        *tf = *ef = NULL;
+    }
+    for (int i = 0; i < 2; i++)
+        close_output(&o[i], st != VTM_OK);
+    return st;
+}
+
+/* After a failed write (file size limit, disk full) the file may end inside
+ * a row: cut it after its last newline so that every row left is whole. */
+static void cut_torn_row(const char *path)
+{
+    char buf[65536];
+    struct stat sb;
+    int fd = open(path, O_RDWR | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    if (fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        off_t end = sb.st_size;
+        while (end > 0) {
+            off_t from = end > (off_t)sizeof buf ? end - (off_t)sizeof buf : 0;
+            ssize_t n = pread(fd, buf, (size_t)(end - from), from);
+            if (n <= 0)
+                break;
+            while (n > 0 && buf[n - 1] != '\n')
+                n--;
+            if (n > 0) {
+                if (from + n < sb.st_size && ftruncate(fd, from + n) != 0)
+                    break;
+                break;
+            }
+            end = from;
+        }
+    }
+    close(fd);
 }
 
 vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int progress,
@@ -190,18 +385,28 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     double wall0 = now_seconds();
     vtm_sim *s = NULL;
     writer w = {0};
+    FILE *ef = NULL;
+    int *vars = NULL;
+    const char *trace_path = out ? out : m->trace_file;
+    const char *energy_path = energy ? energy : m->energy_file;
+    m->t_reached = m->start;
     vtm_status st = vtm__build(m, &s);
+    if (!st)
+        st = vtm__check_rows(m);
     if (st) {
         vtm__sim_destroy(s);
         return st;
     }
-    const char *trace_path = out ? out : m->trace_file;
-    const char *energy_path = energy ? energy : m->energy_file;
+    running_sim = s;
+    if (interrupt_pending) {
+        st = vtm__fail(ctx, VTM_EINTERRUPTED, NULL, "interrupted before the run started");
+        goto done;
+    }
     /* columns; --out without a traces section traces every variable */
     int all = m->trace_all || m->trace_interval <= 0;
     int nc = all ? s->nvars : m->ntrace_vars;
     w.cols = vtm__alloc(sizeof *w.cols * (size_t)(nc ? nc : 1));
-    int *vars = vtm__alloc(sizeof(int) * (size_t)(nc ? nc : 1));
+    vars = vtm__alloc(sizeof(int) * (size_t)(nc ? nc : 1));
     if (!w.cols || !vars) {
         st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
         goto done;
@@ -219,19 +424,28 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
             vtm__unit_converter(ctx, unit, tv->unit, &c->a, &c->b, msg, sizeof msg);
             unit = tv->unit;
         }
-        c->head = vtm__strfmt("%s [%s]", s->vars[c->var].name, unit);
-        vars[i] = c->var;
-    }
-    if (trace_path && (m->trace_interval > 0 || out)) {
-        w.f = fopen(trace_path, "w");
-        if (!w.f) {
-            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: cannot write the traces", trace_path);
+        if (!(c->head = vtm__strfmt("%s [%s]", s->vars[c->var].name, unit))) {
+            st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
             goto done;
         }
-        fprintf(w.f, "time [s]");
-        for (int i = 0; i < nc; i++)
-            fprintf(w.f, ",%s", w.cols[i].head);
-        fputc('\n', w.f);
+        vars[i] = c->var;
+    }
+    if (!(trace_path && (m->trace_interval > 0 || out)))
+        trace_path = NULL;
+    if ((st = open_outputs(m, trace_path, !out && m->trace_file_mark.file ? &m->trace_file_mark : NULL,
+                           energy_path,
+                           !energy && m->energy_file_mark.file ? &m->energy_file_mark : NULL,
+                           &w.f, &ef)))
+        goto done;
+    if (w.f) {
+        int bad = fprintf(w.f, "time [s]") < 0;
+        for (int i = 0; i < nc && !bad; i++)
+            bad = fprintf(w.f, ",%s", w.cols[i].head) < 0;
+        if (bad || fputc('\n', w.f) == EOF || fflush(w.f) != 0) {
+            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s", trace_path,
+                           strerror(errno));
+            goto done;
+        }
     }
     w.sim = s;
     w.progress = progress;
@@ -239,32 +453,55 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     w.t0 = m->start;
     w.t1 = m->stop;
     w.last_t = -INFINITY;
+    w.last_flush = wall0;
     double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start) / 1000;
     s->out_interval = interval; /* used for the first step size guess */
     if ((st = vtm__solver_start(s)))
         goto done;
     if ((st = vtm_sim_set_output(s, interval, vars, nc, write_row, &w)))
         goto done;
-    running_sim = s;
+    if (interrupt_pending)
+        s->interrupt = 1;
     st = vtm_sim_run(s, m->stop);
-    running_sim = NULL;
     /* a stop time off the output grid still gets its row */
     if (st == VTM_OK && w.f && m->stop - w.last_t > 1e-9 * fmax(1.0, fabs(m->stop))) {
         double *v = vtm__alloc(sizeof(double) * (size_t)(nc ? nc : 1));
-        if (v) {
+        if (!v) {
+            st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+        } else {
             for (int i = 0; i < nc; i++)
                 v[i] = vtm_sim_var_value(s, vars[i]);
             write_row(&w, s->t, v, nc);
             free(v);
         }
     }
+    if (w.werr)
+        st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed at t = %.10g s: %s",
+                       trace_path, w.werr_t, strerror(w.werr));
     show_progress(&w, s->t, w.progress && now_seconds() - wall0 >= 1.0);
-    if (energy_path) {
+done:
+    running_sim = NULL;
+    interrupt_pending = 0;
+    if (s)
+        m->t_reached = s->started ? s->t : m->start;
+    if (w.f) {
+        int bad = fclose(w.f) != 0;
+        if (bad && st == VTM_OK)
+            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s", trace_path,
+                           strerror(errno));
+        if (bad || w.werr)
+            cut_torn_row(trace_path);
+    }
+    if (ef) {
+        /* the energy file says how far the run got, whatever stopped it */
         char keep[sizeof ctx->msg];
         vtm_status keep_code = ctx->code;
         vtm__mark keep_mark = ctx->mark;
         snprintf(keep, sizeof keep, "%s", ctx->msg);
-        vtm_status est = vtm__write_energy(s, energy_path, st != VTM_OK);
+        vtm_status est = write_energy_file(s, ef, energy_path, st != VTM_OK);
+        if (fclose(ef) != 0 && est == VTM_OK)
+            est = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the energy balance failed: %s",
+                            energy_path, strerror(errno));
         if (st == VTM_OK)
             st = est;
         else {
@@ -273,9 +510,9 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
             ctx->mark = keep_mark;
         }
     }
-    if (stats)
+    if (stats && s)
         vtm_sim_stats(s, stats);
-    if (energy_residual || energy_largest) {
+    if ((energy_residual || energy_largest) && s && s->started) {
         double r, b;
         balance_numbers(s, &r, &b);
         if (energy_residual)
@@ -283,10 +520,6 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
         if (energy_largest)
             *energy_largest = b;
     }
-done:
-    running_sim = NULL;
-    if (w.f && fclose(w.f) != 0 && st == VTM_OK)
-        st = vtm__fail(ctx, VTM_EIO, NULL, "%s: write failed", trace_path);
     for (int i = 0; w.cols && i < w.ncols; i++)
         free(w.cols[i].head);
     free(w.cols);
@@ -296,3 +529,5 @@ done:
     vtm__sim_destroy(s);
     return st;
 }
+
+double vtm_model_reached(const vtm_model *m) { return m ? m->t_reached : 0; }

@@ -118,7 +118,10 @@ VTM_API void vtm_model_free(vtm_model *model);
 
 /* A numeric parameter by name, "component.parameter" ("pump.speed",
  * "radiator.hot.c2"), in SI. Setting works on constant quantities; the next
- * vtm_sim_new uses the new value without reading the file again. */
+ * vtm_sim_new uses the new value without reading the file again. The same
+ * names reach the run's settings when no component is called "simulation" or
+ * "outputs": simulation.start, .stop, .rtol, .atol, .max_step (0: no limit)
+ * and outputs.traces.max_rows (see vtm_model_check). */
 VTM_API vtm_status vtm_model_set_param(vtm_model *model, const char *name, double value);
 VTM_API vtm_status vtm_model_get_param(vtm_model *model, const char *name, double *value);
 
@@ -127,9 +130,21 @@ VTM_API vtm_status vtm_model_get_param(vtm_model *model, const char *name, doubl
 VTM_API vtm_status vtm_model_set_param_text(vtm_model *model, const char *name,
                                             const char *value);
 
+/* The SI unit of a named parameter or setting ("K", "m^3/s", "1"; "*" when
+ * the unit follows the value), or NULL (and the context says why). */
+VTM_API const char *vtm_model_param_unit(vtm_model *model, const char *name);
+
+/* Build the model again with its current parameter values and settings, as a
+ * run would, without solving: VTM_EMODEL when a value set since loading makes
+ * it invalid, or when its traces would write more rows than their limit
+ * (outputs.traces.max_rows, default 10 million). Loading checks the rest. */
+VTM_API vtm_status vtm_model_check(vtm_model *model);
+
 /* Model start and stop times from its `simulation` section [s]. */
 VTM_API double vtm_model_start(const vtm_model *model);
 VTM_API double vtm_model_stop(const vtm_model *model);
+/* Where the last vtm_model_run stopped [s]: its stop time when it succeeded. */
+VTM_API double vtm_model_reached(const vtm_model *model);
 
 /* ---- Simulations ------------------------------------------------------------ */
 
@@ -179,14 +194,22 @@ VTM_API void vtm_sim_energy_row(vtm_sim *sim, int i, const char **component,
                                 const char **kind, double *joules);
 
 /* Ask the vtm_model_run in progress to stop at its next output or step
- * (async-signal-safe: call it from a SIGINT handler). */
+ * (async-signal-safe: call it from a SIGINT handler). Called while no run is
+ * in progress, it stops the next vtm_model_run before that opens its files. */
 VTM_API void vtm_interrupt(void);
 
 /* Run a model as `vtm run` does, writing the traces and energy CSVs of its
  * `outputs` section (out/energy override the file names; NULL keeps them).
  * progress: 1 shows progress on stderr. Returns the run's status; on a
  * solver failure the rows already computed are written and the energy file
- * is marked partial. */
+ * is marked partial. Before solving it refuses (VTM_EMODEL) an output file
+ * that is one of the run's inputs (model, include, table, input CSV, plugin;
+ * compared by identity, so links are caught) or one file for both outputs,
+ * and refuses traces over their row limit; then it truncates both files and
+ * marks the energy file "# partial" until the end. VTM_EIO: an output could
+ * not be opened or written (disk full, file size limit), reported at the row
+ * that failed, which ends the run. energy_largest: the largest heat or work
+ * term (heat_in, heat_out, work_in, fuel, stored) to judge the residual by. */
 VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *energy,
                                  int progress, vtm_stats *stats, double *wall_seconds,
                                  double *energy_residual, double *energy_largest);
