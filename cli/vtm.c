@@ -116,6 +116,13 @@ static void catch_signals(void)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
+    /* a parent may have blocked them: they must reach us (a pending one now) */
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    sigprocmask(SIG_UNBLOCK, &set, NULL);
     /* a broken stderr pipe must not cost the exit status; a file over the
      * size limit fails its write (EFBIG) and is reported instead of killing */
     signal(SIGPIPE, SIG_IGN);
