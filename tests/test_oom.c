@@ -78,6 +78,56 @@ static void test_every_allocation_fails_once(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* The path `vtm run` takes after loading (above): --set (a parameter and a
+ * setting), check, vtm_model_run writing both CSVs. Here an allocation
+ * failure must come out as VTM_ENOMEM (exit status 4), not as a model,
+ * solver or file error. */
+static int run_attempt(vtm_ctx *ctx, long k, int *bad)
+{
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, model, "oom.yaml", ".", &m);
+    assert_int_equal(st, VTM_OK);
+    vtm__fault_countdown = k;
+    st = vtm_model_set_param_text(m, "jacket.V", "9 L");
+    if (!st)
+        st = vtm_model_set_param_text(m, "simulation.stop", "50 s");
+    if (!st)
+        st = vtm_model_check(m);
+    if (!st)
+        st = vtm_model_run(m, "oom_traces.csv", "oom_energy.csv", 0, NULL, NULL, NULL, NULL);
+    int untouched = vtm__fault_countdown > 0;
+    vtm__fault_countdown = -1;
+    if (st != VTM_OK && st != VTM_ENOMEM) {
+        print_error("k = %ld: status %s: %s\n", k, vtm_status_name(st), vtm_errmsg(ctx));
+        (*bad)++;
+    }
+    if (untouched && st != VTM_OK) {
+        print_error("k = %ld: no allocation failed but status %d: %s\n", k, st, vtm_errmsg(ctx));
+        (*bad)++;
+    }
+    vtm_model_free(m);
+    return untouched;
+}
+
+static void test_run_allocation_fails_as_enomem(void **state)
+{
+    int bad = 0;
+    long k = 0;
+    vtm_ctx *ctx = vtm_ctx_new();
+    assert_non_null(ctx);
+    vtm_model *warm = NULL;
+    assert_int_equal(vtm_model_load_string(ctx, model, "oom.yaml", ".", &warm), VTM_OK);
+    vtm_model_free(warm);
+    while (!run_attempt(ctx, k, &bad) && k < 200000)
+        k++;
+    printf("%ld allocations of a run failed in turn\n", k);
+    remove("oom_traces.csv");
+    remove("oom_energy.csv");
+    assert_true(k > 100);
+    assert_int_equal(bad, 0);
+    vtm_ctx_free(ctx);
+}
+
 /* A new context (the registry of built-in types) under the same treatment. */
 static void test_context_allocation_fails(void **state)
 {
@@ -100,6 +150,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_allocation_fails_once),
         cmocka_unit_test(test_context_allocation_fails),
+        cmocka_unit_test(test_run_allocation_fails_as_enomem),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
