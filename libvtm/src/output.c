@@ -330,7 +330,9 @@ static vtm_status open_outputs(vtm_model *m, const char *tpath, const vtm__mark 
         o[i].fd = -1;
         *(i ? ef : tf) = f;
     }
-    if (!st && *ef && (fprintf(*ef, "# partial: the run has not finished\n") < 0 || fflush(*ef)))
+    /* (a pipe or device cannot be rewritten at the end: nothing ahead there) */
+    if (!st && *ef && o[1].regular &&
+        (fprintf(*ef, "# partial: the run has not finished\n") < 0 || fflush(*ef)))
         st = vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the energy balance: %s", epath,
                        strerror(errno));
     if (st) {
