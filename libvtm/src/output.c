@@ -231,6 +231,7 @@ vtm_status vtm__check_rows(vtm_model *m)
 
 typedef struct out_file {
     const char *path, *what; /* "traces", "energy balance" */
+    const char *option;      /* how `vtm run` names it when it overrides the model */
     const vtm__mark *mark;   /* of the file name in the model, NULL: given to the run */
     int fd, created, regular;
     dev_t dev;
@@ -247,9 +248,9 @@ static vtm_status refuse(vtm_model *m, const out_file *o, const char *fmt, const
 {
     char why[2048];
     snprintf(why, sizeof why, fmt, a, b);
-    return vtm__fail(m->ctx, VTM_EMODEL, o->mark, "%s file %s%s: %s; refusing to overwrite it",
-                     o->what, o->path, o->mark ? "" : (o->what[0] == 't' ? " (--out)" : " (--energy)"),
-                     why);
+    return vtm__fail(m->ctx, VTM_EMODEL, o->mark, "%s file %s%s%s%s: %s; refusing to overwrite it",
+                     o->what, o->path, o->mark ? "" : " (", o->mark ? "" : o->option,
+                     o->mark ? "" : ")", why);
 }
 
 /* Is the existing file `sb` one this run reads? */
@@ -290,13 +291,13 @@ static vtm_status open_output(vtm_model *m, out_file *o)
     return o->regular ? check_not_input(m, o, &sb) : VTM_OK;
 }
 
+/* A refused or failed start leaves no file behind that it created. */
 static void close_output(out_file *o, int failed)
 {
-    if (o->fd >= 0) {
+    if (o->fd >= 0)
         close(o->fd);
-        if (failed && o->created)
-            unlink(o->path);
-    }
+    if (failed && o->created)
+        unlink(o->path);
     o->fd = -1;
 }
 
@@ -305,8 +306,8 @@ static void close_output(out_file *o, int failed)
 static vtm_status open_outputs(vtm_model *m, const char *tpath, const vtm__mark *tmark,
                                const char *epath, const vtm__mark *emark, FILE **tf, FILE **ef)
 {
-    out_file o[2] = {{tpath, "traces", tmark, -1, 0, 0, 0, 0},
-                     {epath, "energy balance", emark, -1, 0, 0, 0, 0}};
+    out_file o[2] = {{tpath, "traces", "--out", tmark, -1, 0, 0, 0, 0},
+                     {epath, "energy balance", "--energy", emark, -1, 0, 0, 0, 0}};
     vtm_status st = VTM_OK;
     *tf = *ef = NULL;
     for (int i = 0; i < 2 && !st; i++)
@@ -342,7 +343,7 @@ static vtm_status open_outputs(vtm_model *m, const char *tpath, const vtm__mark 
             fclose(*ef);
         *tf = *ef = NULL;
     }
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < 2; i++) /* (fd -1 now for those fdopen took) */
         close_output(&o[i], st != VTM_OK);
     return st;
 }
