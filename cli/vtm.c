@@ -357,10 +357,15 @@ static void keep_std_fds(void)
         }
 }
 
-/* stdout (check, types, help) that could not be written is an error too. */
+/* stdout (check, types, help) that could not be written is an error too,
+ * except a reader that stopped early (`vtm types | head`: EPIPE, as quiet as
+ * the SIGPIPE it replaces). */
 static int finish_stdout(int rc)
 {
+    errno = 0;
     if (fflush(stdout) != 0 || ferror(stdout)) {
+        if (errno == EPIPE)
+            return rc;
         fprintf(stderr, "vtm: standard output: %s\n", strerror(errno ? errno : EIO));
         return rc ? rc : 5;
     }

@@ -108,6 +108,8 @@ grep -q 'long.csv: writing the traces failed at t = [0-9.e+-]* s: File too large
 whole_rows long.csv && ok "whole rows kept at the size limit ($(wc -l < long.csv) lines)" || bad "torn row at the size limit" long.csv
 head -1 long_energy.csv | grep -q '^# partial' && ok "energy partial after a write error" || bad "energy after EFBIG" long_energy.csv
 "$VTM" types > /dev/full 2> err.txt; expect "vtm types > /dev/full" 5 $?
+"$VTM" types 2> err.txt | head -c 10 > /dev/null; expect "vtm types | head" 0 "${PIPESTATUS[0]}"
+[ ! -s err.txt ] && ok "a reader that stops early is no error" || bad "vtm types | head" err.txt
 # a pipe or device cannot be rewritten at the end: the energy CSV goes there once, as is
 [ "$("$VTM" run good.yaml --energy /dev/stdout 2> err.txt | head -1)" = "component,kind,energy [J],energy [kWh]" ] \
     && ok "energy to a pipe: just the CSV" || bad "energy to a pipe" err.txt
