@@ -78,17 +78,17 @@ static void test_every_allocation_fails_once(void **state)
     vtm_ctx_free(ctx);
 }
 
-/* The path `vtm run` takes after loading (above): --set (a parameter and a
- * setting), check, vtm_model_run writing both CSVs. Here an allocation
- * failure must come out as VTM_ENOMEM (exit status 4), not as a model,
- * solver or file error. */
+/* The whole path `vtm run` takes: load, --set (a parameter and a setting),
+ * check, vtm_model_run writing both CSVs. Here an allocation failure must
+ * come out as VTM_ENOMEM (exit status 4), not as a model, solver or file
+ * error, wherever it happens. */
 static int run_attempt(vtm_ctx *ctx, long k, int *bad)
 {
     vtm_model *m = NULL;
-    vtm_status st = vtm_model_load_string(ctx, model, "oom.yaml", ".", &m);
-    assert_int_equal(st, VTM_OK);
     vtm__fault_countdown = k;
-    st = vtm_model_set_param_text(m, "jacket.V", "9 L");
+    vtm_status st = vtm_model_load_string(ctx, model, "oom.yaml", ".", &m);
+    if (!st)
+        st = vtm_model_set_param_text(m, "jacket.V", "9 L");
     if (!st)
         st = vtm_model_set_param_text(m, "simulation.stop", "50 s");
     if (!st)
