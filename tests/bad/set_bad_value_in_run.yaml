@@ -1,6 +1,6 @@
 # expect: 2
 # message: vtm: --set block.T0=-3: 
-# message: above absolute zero
+# message: T0 must be > 0 K, not -3 K
 # args: --set block.T0=-3 --out t.csv
 # after: test ! -e t.csv
 # after: ! grep -q "yaml:[0-9]*:[0-9]*: error" stderr.txt

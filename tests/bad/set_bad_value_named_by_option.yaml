@@ -1,6 +1,6 @@
 # expect: 2
 # message: vtm: --set block.C=-5: 
-# message: C must be positive
+# message: C must be > 0 J/K, not -5 J/K
 # command: check
 # args: --set block.C=-5
 # after: ! grep -q "yaml:[0-9]*:[0-9]*: error" stderr.txt
