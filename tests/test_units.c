@@ -6,6 +6,7 @@
 #define _POSIX_C_SOURCE 200809L /* setenv */
 
 #include <locale.h>
+#include <malloc.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -563,6 +564,48 @@ static void test_missing_database(void **state)
     assert_int_equal(vtm__quantity(&c, "8", "m^3", &v, NULL, 0, msg, sizeof msg), 0);
 }
 
+/* Found by tests/fuzz/fuzz_units: udunits leaks the name after a factor of zero ("5 0m":
+ * its lexer strdup()s "m", the failed product drops it) and reads "m)" as m. Units with
+ * either are refused before udunits sees them, with a message; a zero origin after a
+ * shift still parses, and so do exponents written without '^'. The leak is measured with
+ * glibc's mallinfo2 (in-use bytes after 500 refusals; before the fix they grew by 500
+ * small blocks, 7920 bytes); under ASan mallinfo2 reads 0 and LeakSanitizer checks. */
+static void test_zero_factor_and_stray_paren(void **state)
+{
+    (void)state;
+    char msg[512], si[64];
+    double a, b;
+    assert_contains(q_err("5 0m", "m"), "factor of zero");
+    assert_contains(q_err("5 kg 0m", "kg*m"), "factor of zero");
+    assert_contains(q_err("5 m/0m", "1"), "factor of zero");
+    assert_contains(q_err("5 1e-400m", "m"), "factor of zero");
+    assert_contains(q_err("8 m)", "m"), "')' without its '('");
+    assert_contains(q_err("8 kg/s)", "kg/s"), "')' without its '('");
+    assert_int_equal(vtm__unit_si(&ctx, "0Hz", si, sizeof si, &a, &b, msg, sizeof msg), -1);
+    assert_contains(msg, "factor of zero");
+    assert_int_equal(vtm__unit_compatible(&ctx, "m", "m 0m", msg, sizeof msg), -1);
+    assert_contains(msg, "factor of zero");
+    /* still units: exponents without '^', numbers as factors, parentheses that match */
+    assert_near(q("2 m2", "m^2"), 2.0, 0);
+    assert_near(q("2 s-1", "1/s"), 2.0, 0);
+    assert_near(q("3 (kg)/(s)", "kg/s"), 3.0, 0);
+    assert_near(q("1 0.5 m", "m"), 0.5, 0);
+    assert_near(q("1 10 m", "m"), 10.0, 0);
+    assert_int_equal(vtm__unit_si(&ctx, "K @ 0", si, sizeof si, &a, &b, msg, sizeof msg), 0);
+    assert_string_equal(si, "K");
+    assert_near(a, 1.0, 0);
+    assert_near(b, 0.0, 0);
+
+    for (int i = 0; i < 20; i++) /* warm up: udunits' lexer buffers, our first messages */
+        (void)q_err("5 0m", "m");
+    size_t before = mallinfo2().uordblks;
+    for (int i = 0; i < 500; i++)
+        (void)q_err(i % 2 ? "5 0m" : "5 kg 0Hz", "m");
+    size_t after = mallinfo2().uordblks;
+    if (after > before + 256)
+        fail_msg("500 refused units kept %zu bytes", after - before);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -583,6 +626,7 @@ int main(void)
         cmocka_unit_test(test_udunits_quiet_and_restored),
         cmocka_unit_test(test_units_lifetime),
         cmocka_unit_test(test_missing_database),
+        cmocka_unit_test(test_zero_factor_and_stray_paren),
     };
     return cmocka_run_group_tests(tests, NULL, teardown);
 }

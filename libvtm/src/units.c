@@ -265,6 +265,58 @@ static int unit_text(const char *text, char *buf, size_t size)
     return 1;
 }
 
+/* A byte that can be part of a udunits identifier or of the exponent after one ("m2",
+ * "kg", "degC", UTF-8 "°", "µ"). */
+static int ident_byte(unsigned char c) { return isalnum(c) || c == '_' || c >= 0x80; }
+
+/* Does the word w start at s[i] as a whole word? */
+static int word_at(const char *s, size_t i, const char *w)
+{
+    size_t n = strlen(w);
+    if (i > 0 && ident_byte((unsigned char)s[i - 1]))
+        return 0;
+    for (size_t k = 0; k < n; k++)
+        if (tolower((unsigned char)s[i + k]) != w[k])
+            return 0;
+    return !ident_byte((unsigned char)s[i + n]);
+}
+
+/* Text that ut_parse must not see, or NULL. udunits 2.2 (Debian's 2.2.28) leaks the
+ * identifier after a factor of zero ("5 0m", "kg 0Hz", "m/0m": its lexer strdup()s the
+ * name and the parser drops it when the product fails), and accepts one unmatched closing
+ * parenthesis at the end ("m)" reads as m). Neither is a unit: a factor of zero (also one
+ * that underflows, "1e-400m") scales everything to nothing. Numbers after a shift ("@",
+ * since, after, from, ref) are an origin and may be zero ("K @ 0"). */
+static const char *unit_refusal(const char *s)
+{
+    int depth = 0;
+    for (size_t i = 0; s[i]; i++) {
+        unsigned char c = (unsigned char)s[i], p = i ? (unsigned char)s[i - 1] : ' ';
+        if (c == '(')
+            depth++;
+        else if (c == ')' && --depth < 0)
+            return "has a ')' without its '('";
+        if (c == '@' || word_at(s, i, "since") || word_at(s, i, "after") ||
+            word_at(s, i, "from") || word_at(s, i, "ref"))
+            break; /* the origin follows; udunits checks the rest */
+        if (!(isdigit(c) || (c == '.' && isdigit((unsigned char)s[i + 1]))))
+            continue;
+        /* a number, unless it is an exponent ("m2", "s^-1", "m-0") or inside a name */
+        if (ident_byte(p) || p == '^' ||
+            ((p == '-' || p == '+') && i > 1 && (ident_byte((unsigned char)s[i - 2]) ||
+                                                 s[i - 2] == ')'))) {
+            continue;
+        }
+        size_t n = number_span(s + i);
+        double v;
+        if (n && number_parse(s + i, n, &v) && v == 0)
+            return "has a factor of zero";
+        if (n)
+            i += n - 1;
+    }
+    return NULL;
+}
+
 /* Parse a unit, or explain why not (`in`: the quantity it came from). */
 static ut_unit *unit_parse(vtm_ctx *ctx, const char *text, const char *in, char *msg,
                            size_t msgsize)
@@ -272,6 +324,12 @@ static ut_unit *unit_parse(vtm_ctx *ctx, const char *text, const char *in, char 
     char buf[UNIT_MAX];
     if (!unit_text(text, buf, sizeof buf)) {
         say(msg, msgsize, "unit \"%.40s...\" is too long", text);
+        return NULL;
+    }
+    const char *why = unit_refusal(buf);
+    if (why) {
+        say(msg, msgsize, "\"%s\"%s%s%s is not a unit: it %s", buf, in ? " in \"" : "",
+            in ? in : "", in ? "\"" : "", why);
         return NULL;
     }
     ut_unit *u = ut_parse(ctx->units, buf, UT_UTF8);
