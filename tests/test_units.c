@@ -579,6 +579,7 @@ static void test_zero_factor_and_stray_paren(void **state)
     assert_contains(q_err("5 kg 0m", "kg*m"), "factor of zero");
     assert_contains(q_err("5 m/0m", "1"), "factor of zero");
     assert_contains(q_err("5 1e-400m", "m"), "factor of zero");
+    assert_contains(q_err("5 d55+0Hm", "1"), "factor of zero"); /* after an exponent */
     assert_contains(q_err("8 m)", "m"), "')' without its '('");
     assert_contains(q_err("8 kg/s)", "kg/s"), "')' without its '('");
     assert_int_equal(vtm__unit_si(&ctx, "0Hz", si, sizeof si, &a, &b, msg, sizeof msg), -1);

@@ -301,12 +301,12 @@ static const char *unit_refusal(const char *s)
             break; /* the origin follows; udunits checks the rest */
         if (!(isdigit(c) || (c == '.' && isdigit((unsigned char)s[i + 1]))))
             continue;
-        /* a number, unless it is an exponent ("m2", "s^-1", "m-0") or inside a name */
+        /* a number, unless it is an exponent ("m2", "s^-1", "m-1") or inside a name; a
+         * sign after an exponent's digits starts a number ("m2+0m" is m^2 * 0 m) */
+        unsigned char pp = i > 1 ? (unsigned char)s[i - 2] : ' ';
         if (ident_byte(p) || p == '^' ||
-            ((p == '-' || p == '+') && i > 1 && (ident_byte((unsigned char)s[i - 2]) ||
-                                                 s[i - 2] == ')'))) {
+            ((p == '-' || p == '+') && ((ident_byte(pp) && !isdigit(pp)) || pp == ')')))
             continue;
-        }
         size_t n = number_span(s + i);
         double v;
         if (n && number_parse(s + i, n, &v) && v == 0)
