@@ -30,6 +30,18 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Fuzzing (tests/fuzz, `make fuzz`): with clang, the whole tree gets coverage for libFuzzer
+# and ASan + UBSan; the harnesses link -fsanitize=fuzzer. Build only the fuzz_* targets.
+option(VTM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+if(VTM_FUZZ)
+    if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "vtm: VTM_FUZZ needs clang (CC=clang), not ${CMAKE_C_COMPILER_ID}")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(VtmDeps)       # vtm_klu, vtm_yaml, vtm_udunits, vtm_cmocka
 include(VtmSundials)   # vtm_sundials (optimised static in _deps/sundials, else system)
 
@@ -252,6 +264,11 @@ if(VTM_HAVE_LIB)
         set_tests_properties(sh_${_name} PROPERTIES ENVIRONMENT
             "${VTM_TEST_ENV};VTM_C_FLAGS=${CMAKE_C_FLAGS}")
     endforeach()
+endif()
+
+# Fuzz harnesses: replayed on their corpus by ctest, or libFuzzer fuzzers with VTM_FUZZ.
+if(VTM_HAVE_LIB AND EXISTS "${CMAKE_SOURCE_DIR}/tests/fuzz/CMakeLists.txt")
+    add_subdirectory(tests/fuzz)
 endif()
 
 # ---------------------------------------------------------------------------------------

@@ -5,8 +5,10 @@
 #   make bench      build, then run bench/run (libvtm against the hand-written IDAS floor)
 #   make install    build and install into $(PREFIX) (default /usr/local); honours DESTDIR
 #   make asan       separate tree build-asan/ with -fsanitize=address,undefined; run ctest there
+#   make fuzz       build-fuzz/ with clang + libFuzzer, run every harness of tests/fuzz for
+#                   FUZZ_SECONDS (default 600) each, two at a time (scripts/fuzz)
 #   make docs       regenerate docs/types.md from `vtm types --markdown`
-#   make clean      remove build/ and build-asan/ (not _deps/, which scripts/setup fills)
+#   make clean      remove build/, build-asan/ and build-fuzz/ (not _deps/, which scripts/setup fills)
 
 BUILD      ?= build
 ASAN_BUILD ?= build-asan
@@ -30,7 +32,7 @@ ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-
 SUNDIALS_MARKER := $(wildcard _deps/sundials/.built-6.4.1)
 CONFIGURED      := $(BUILD)/.vtm-configured
 
-.PHONY: all build test bench install clean asan docs force-configure
+.PHONY: all build test bench install clean asan docs fuzz force-configure
 
 all: build
 
@@ -63,6 +65,10 @@ asan:
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	    $(CTEST) --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
+FUZZ_SECONDS ?= 600
+fuzz:
+	FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz
+
 # Written to a temporary file first so that a failing vtm leaves docs/types.md intact.
 docs: build
 	@if [ -x $(BUILD)/cli/vtm ]; then \
@@ -75,4 +81,4 @@ docs: build
 	fi
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz

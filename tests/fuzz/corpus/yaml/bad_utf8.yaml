@@ -1,0 +1,2 @@
+vtm: 1
+name: badÿþbytes

@@ -1,0 +1,3 @@
+vtm: 1
+name: nested
+components: {a: {type: thermal_mass, C: [[[[[[[[1]]]]]]]], T0: {{{}}}}}

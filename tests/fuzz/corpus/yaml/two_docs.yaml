@@ -1,0 +1,5 @@
+vtm: 1
+name: two
+components: {}
+---
+vtm: 1
