@@ -14,15 +14,15 @@
  * must not open /dev/zero or /dev/stdin, nor dlopen whatever it spells:
  * fuzz_model_text_safe() walks the text's scalars with libyaml's event
  * parser (independent of yaml.c, which is what is being tested) and refuses
- * inputs naming absolute paths or /dev, /proc, /sys, or plugins other than
- * by a bare name (which finds only the shipped plugins). Relative
+ * inputs naming absolute paths, "..", /dev, /proc, /sys, or plugins other
+ * than by a bare name (which finds only the shipped plugins). Relative
  * paths resolve in tests/fuzz/data/ (read-only seeds: tables, inputs,
  * includes) or in the harness's own temporary folder.
  *
  * Properties checked beyond "no crash, no leak, no hang": a failed load
  * leaves a message; a loaded model's tables and inputs evaluate at every
- * grid point, between them and outside them to finite values inside the
- * range of their data (hold) and to NaN for a NaN argument.
+ * grid point, between them and outside them to values inside the range of
+ * their data (tables unless extrapolated linearly) and to NaN for NaN.
  */
 #ifndef VTM_FUZZ_H
 #define VTM_FUZZ_H
@@ -89,10 +89,11 @@ FUZZ_FN char *fuzz_cstring(const uint8_t *data, size_t size)
     return s;
 }
 
-/* Paths the fuzzer must not open: absolute ones, and device, process and sysfs files. */
+/* Paths the fuzzer must not open: absolute ones, ones that climb out of the model's folder
+ * (a type name is tried as NAME.so there), and device, process and sysfs files. */
 FUZZ_FN int fuzz_scalar_ok(const char *s, size_t n)
 {
-    static const char *const banned[] = {"/dev", "/proc", "/sys", NULL};
+    static const char *const banned[] = {"..", "/dev", "/proc", "/sys", NULL};
     if (n && s[0] == '/')
         return 0;
     for (int i = 0; banned[i]; i++)
@@ -113,7 +114,7 @@ FUZZ_FN int fuzz_plugin_name_ok(const char *s, size_t n)
     return 1;
 }
 
-/* May the model text `text` (len bytes) be loaded? 0: it names an absolute path or a
+/* May the model text `text` (len bytes) be loaded? 0: it names an absolute path, "..", a
  * device / process / sysfs file, or a plugin other than by a bare name (a bare name loads
  * only what VTM_PLUGIN_PATH and the installed folder hold: the shipped plugins). The word
  * plugins may appear only as a key of the top-level mapping, its value a name or a list
@@ -286,9 +287,10 @@ FUZZ_FN void fuzz_check_table(const vtm_table *t)
     for (int a = 0; a < nxp; a++)
         for (int b = 0; b < nyp; b++) {
             double z = vtm__table_eval(t, px[a], py[b], &dx, &dy);
-            if (!finite || t->extrap != VTM__EXTRAP_HOLD || !isfinite(px[a]) || !isfinite(py[b]))
+            if (!finite || t->extrap == VTM__EXTRAP_LINEAR || !isfinite(px[a]) ||
+                !isfinite(py[b]))
                 continue;
-            /* holding, a (bi)linear interpolant stays inside its data */
+            /* held (hold, error), a (bi)linear interpolant stays inside its data */
             double tol = 1e-9 * (fabs(lo) + fabs(hi)) + 1e-300;
             FUZZ_CHECK(z >= lo - tol && z <= hi + tol,
                        "table %s (%s) at (%.17g, %.17g) gives %.17g outside [%.17g, %.17g]",
@@ -333,7 +335,7 @@ FUZZ_FN vtm_status fuzz_load_model(const char *text, const char *dir)
     vtm_model *m = NULL;
     if (!fuzz_model_text_safe(text, strlen(text))) {
         if (getenv("VTM_FUZZ_VERBOSE"))
-            fprintf(stderr, "fuzz: not loaded (a plugin path, an absolute path or /dev)\n");
+            fprintf(stderr, "fuzz: not loaded (a plugin path, an absolute path, .. or /dev)\n");
         return VTM_EINVAL;
     }
     vtm_status st = vtm_model_load_string(ctx, text, "fuzz.yaml", dir, &m);

@@ -17,10 +17,10 @@ tables:
   pump_speed:                # belt drive: pump speed against vehicle speed
     x: {unit: km/h, values: [0, 20, 50, 90]}
     y: {unit: rad/s, values: [100, 180, 260, 330]}
-  radiator_gc: {file: ../data/tables/radiator_case_a_gc.csv, x_unit: kg/s, y_unit: kg/s, z_unit: kW/K}
+  radiator_gc: {file: tables/radiator_case_a_gc.csv, x_unit: kg/s, y_unit: kg/s, z_unit: kW/K}
 inputs:
   cycle:
-    file: ../data/cycles/fastsim_udds.csv
+    file: cycles/fastsim_udds.csv
     time: {column: time_s, unit: s}
     columns: {speed: {column: speed_mps, unit: m/s}}
 components:
