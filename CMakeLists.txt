@@ -30,15 +30,16 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-# Fuzzing (tests/fuzz, `make fuzz`): with clang, the whole tree gets coverage for libFuzzer
-# and ASan + UBSan; the harnesses link -fsanitize=fuzzer. Build only the fuzz_* targets.
+# Fuzzing (tests/fuzz, `make fuzz`): with clang, the whole tree gets ASan + UBSan; the
+# library and the harnesses also get libFuzzer's coverage (tests/fuzz/CMakeLists.txt), the
+# plugins not: they are dlclose()d, and libFuzzer faults on a closed module's counters.
 option(VTM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
 if(VTM_FUZZ)
     if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
         message(FATAL_ERROR "vtm: VTM_FUZZ needs clang (CC=clang), not ${CMAKE_C_COMPILER_ID}")
     endif()
-    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
