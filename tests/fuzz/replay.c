@@ -161,8 +161,8 @@ static int run_one(const char *path)
     nrun++;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         nknown_fixed++;
-        fprintf(stderr, "replay: %s: known failure did not fail in this build: if it passes "
-                        "under make asan too, remove it from the list\n", path);
+        fprintf(stderr, "replay: %s: known failure did not fail in this build (before removing "
+                        "it from the list, run it in the fuzz build too)\n", path);
     } else {
         nknown_failed++;
         fprintf(stderr, "replay: %s: KNOWN failure (%s %d%s), not fixed yet\n", path,
