@@ -83,6 +83,9 @@ void vtm__index_free(vtm__index *ix);
  * EISDIR: a folder, ENOMEM, or fopen's/fread's errno). */
 char *vtm__read_capped(const char *path, size_t max, size_t *len);
 
+/* A name of the format: a letter, then letters, digits or _. */
+int vtm__is_identifier(const char *s);
+
 /* Edit distance, for "did you mean". */
 int vtm__edit_distance(const char *a, const char *b);
 

@@ -35,17 +35,6 @@ static vtm_status fail_at(vtm_model *m, const vtm__ynode *n, const char *fmt, ..
     return vtm__fail(m->ctx, VTM_EMODEL, n ? &n->mark : NULL, "%s", buf);
 }
 
-static int is_identifier(const char *s)
-{
-    if (!s || !((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')))
-        return 0;
-    for (s++; *s; s++)
-        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
-              *s == '_'))
-            return 0;
-    return 1;
-}
-
 static char *path_join(const char *dir, const char *path)
 {
     if (!dir || !*dir || path[0] == '/')
@@ -178,7 +167,7 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
     for (int i = 0; i < media->n; i++) {
         const vtm__ynode *k = media->keys[i], *d = media->items[i];
         vtm_status st;
-        if (!is_identifier(k->str))
+        if (!vtm__is_identifier(k->str))
             return fail_at(m, k, "'%s' is not a valid medium name", k->str);
         if (d->kind != VTM__YMAP)
             return fail_at(m, d, "medium %s must be a mapping", k->str);
@@ -447,7 +436,7 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
     for (int i = 0; i < tabs->n; i++) {
         const vtm__ynode *k = tabs->keys[i], *d = tabs->items[i];
         vtm_status st;
-        if (!is_identifier(k->str))
+        if (!vtm__is_identifier(k->str))
             return fail_at(m, k, "'%s' is not a valid table name", k->str);
         if (d->kind != VTM__YMAP)
             return fail_at(m, d, "table %s must be a mapping", k->str);
@@ -595,7 +584,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     static const char *const keys[] = {"file", "time", "columns", "interpolation", "description", NULL};
     char msg[1024];
     vtm_status st;
-    if (!is_identifier(k->str))
+    if (!vtm__is_identifier(k->str))
         return fail_at(m, k, "'%s' is not a valid input name", k->str);
     if (d->kind != VTM__YMAP)
         return fail_at(m, d, "input %s must be a mapping", k->str);
@@ -701,7 +690,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
         goto done2;
     }
     for (int c = 0; c < in->ncol; c++) {
-        if (!is_identifier(cols->keys[c]->str)) {
+        if (!vtm__is_identifier(cols->keys[c]->str)) {
             st = fail_at(m, cols->keys[c], "'%s' is not a valid column name", cols->keys[c]->str);
             goto done2;
         }
@@ -762,7 +751,7 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
         return fail_at(m, comps, "components must be a mapping of names to components");
     for (int i = 0; i < comps->n; i++) {
         const vtm__ynode *k = comps->keys[i], *d = comps->items[i];
-        if (k->kind != VTM__YSCALAR || !is_identifier(k->str))
+        if (k->kind != VTM__YSCALAR || !vtm__is_identifier(k->str))
             return fail_at(m, k, "'%s' is not a valid component name (a letter, then letters, "
                                  "digits or _)",
                            k->kind == VTM__YSCALAR ? k->str : "?");

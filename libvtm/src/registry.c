@@ -305,6 +305,10 @@ static int has_type_in(const char *path, const char *type)
 char *vtm__plugin_with_type(const char *name, const char *model_dir)
 {
     char **dirs, *found = NULL;
+    /* A type name is an identifier; anything else ("../../lib/x") would name a
+     * path, and loading it runs its initialisers. */
+    if (!vtm__is_identifier(name))
+        return NULL;
     int n = plugin_dirs(model_dir, &dirs);
     for (int i = 0; i < n && !found; i++) {
         char *p = search_in(dirs[i], name);

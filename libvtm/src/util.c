@@ -139,6 +139,17 @@ char *vtm__strfmt(const char *fmt, ...)
     return r;
 }
 
+int vtm__is_identifier(const char *s)
+{
+    if (!s || !((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')))
+        return 0;
+    for (s++; *s; s++)
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '_'))
+            return 0;
+    return 1;
+}
+
 int vtm__edit_distance(const char *a, const char *b)
 {
     size_t la = strlen(a), lb = strlen(b);

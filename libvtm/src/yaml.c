@@ -11,8 +11,8 @@
  *     after reading only the text up to it (a million-deep file costs no more
  *     than a 65-deep one);
  *   - size: at most MAX_NODES nodes in all, counting every node an alias
- *     copies, and at most MAX_COPY_BYTES of text copied (an alias bomb stops
- *     at the budget, at the alias's mark);
+ *     copies; at most MAX_ALIAS_NODES nodes and MAX_COPY_BYTES of text copied
+ *     by aliases (an alias bomb stops at the budget, at the alias's mark);
  *   - one document per file: a second one is refused at its start;
  *   - a key twice in one mapping is refused at the second, naming the first
  *     ("duplicate key 'block' (first at 5:3)"): YAML forbids it, and a
@@ -37,6 +37,11 @@
 #define MAX_DEPTH 64
 #define MAX_NODES 2000000 /* aliases can expand a small file exponentially */
 #define MAX_COPY_BYTES ((size_t)64 << 20) /* text copied by aliases, in all */
+/* Nodes copied by aliases, in all: parameter sets shared by aliases are far
+ * smaller, and a few hundred bytes of nested aliases cannot cost more than
+ * about 0.1 s and 25 MB of tree (2e6 nodes took 0.7 s, 244 MB; 7 s under the
+ * fuzzer's instrumentation). */
+#define MAX_ALIAS_NODES 200000
 
 typedef struct anchor {
     char *name;
@@ -52,6 +57,7 @@ typedef struct builder {
     int nanchors, cap_anchors;
     long budget;
     size_t copied;       /* bytes of scalar text copied by aliases */
+    long copies;         /* nodes copied by aliases */
     vtm_status st;       /* the first error */
     vtm__ynode **dead;   /* merge pairs taken out of their mappings, freed at the end */
     int ndead, cap_dead;
@@ -175,6 +181,13 @@ static vtm__ynode *copy_node(builder *b, const vtm__ynode *src, vtm__mark mk, in
         if (!b->st)
             b->st = vtm__fail(b->ctx, VTM_EMODEL, b->alias ? b->alias : &mk,
                               "YAML nested deeper than %d levels (through an alias)", MAX_DEPTH);
+        return NULL;
+    }
+    if (++b->copies > MAX_ALIAS_NODES) {
+        if (!b->st)
+            b->st = vtm__fail(b->ctx, VTM_EMODEL, b->alias ? b->alias : &mk,
+                              "YAML aliases copy more than %d nodes (an alias bomb?)",
+                              MAX_ALIAS_NODES);
         return NULL;
     }
     vtm__ynode *n = new_node(b, src->kind, mk);
@@ -457,7 +470,7 @@ fail:
 vtm_status vtm__yaml_load(vtm_ctx *ctx, const char *file, const char *text, size_t len,
                           vtm__ynode **out)
 {
-    builder b = {ctx, file, text, len, {0}, NULL, 0, 0, MAX_NODES, 0, VTM_OK, NULL, 0, 0, NULL};
+    builder b = {.ctx = ctx, .file = file, .text = text, .len = len, .budget = MAX_NODES, .st = VTM_OK};
     yaml_event_t ev;
     vtm__ynode *root = NULL;
     int stage = 0; /* 0: before the document, 1: its node, 2: after it */

@@ -1,6 +1,6 @@
 # expect: 2
-# message: YAML expands to more than 2000000 nodes (through aliases?)
-# at: 14:9
+# message: YAML aliases copy more than 200000 nodes (an alias bomb?)
+# at: 13:9
 # "Billion laughs": each level ten aliases of the one before.
 vtm: 1
 name: alias_bomb
