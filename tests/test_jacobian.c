@@ -260,6 +260,200 @@ static void check_hx_flows(const char *text, const char *name)
     vtm_ctx_free(ctx);
 }
 
+
+/* ---- states on a switch: one-sided differences (jaccheck.c) ---------------- */
+
+/* A fan between a volume and a boundary at one pressure (rise 0), so its
+ * hydraulic power x = dp q is 0 whatever the flow: the shaft-power switch
+ * P = x s(x/eps)/efficiency sits exactly at the state. Here eps = R1 rho w^2
+ * m_d = 0.015 W while a 0.1 Pa finite-difference step in p moves x by
+ * 0.08 W (flow 0.94 kg/s), so a central difference straddles the C1 zone
+ * and sees the slope of P above it halved (-0.395 in `vtm check
+ * --jacobian` of the contract's 03_fan_pi at reversed flows); the analytic
+ * dP/dp is exactly 0 there, as the one-sided difference on the idle side
+ * shows. A plain resistance loop joins it, every flow exactly 0. */
+static const char *on_switch =
+    "vtm: 1\n"
+    "name: jac_switch\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"80 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: \"85 degC\"}\n"
+    "  hot: {type: volume, medium: coolant, V: \"3 L\", T0: \"95 degC\"}\n"
+    "  r1: {type: resistance, from: tank, to: jacket, c2: 3.0e9, c1: 1.0e5}\n"
+    "  r2: {type: resistance, from: jacket, to: hot, c2: 3.0e9}\n"
+    "  r3: {type: resistance, from: hot, to: tank, c: 2.0e5, e: 1.8}\n"
+    "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"30 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"35 degC\"}\n"
+    "  grille: {type: resistance, from: air_in, to: plenum, c: 75, e: 2}\n"
+    "  fan: {type: fan, from: plenum, to: box, speed: \"50 rad/s\", R1: 0.005, R2: 0.01, R3: 20, efficiency: 0.5}\n"
+    "  box: {type: volume, medium: air, V: \"0.02 m^3\", p0: \"101325 Pa\", T0: \"35 degC\"}\n"
+    "  vent: {type: resistance, from: box, to: air_out, c: 75, e: 2}\n"
+    "simulation: {start: 0, stop: 10}\n";
+
+static int unknown(vtm_sim *s, const char *name)
+{
+    for (int i = 0; i < s->n; i++)
+        if (!strcmp(s->uname[i], name))
+            return i;
+    fail_msg("no unknown %s", name);
+    return -1;
+}
+
+/* The resistance r2 with a wrong entry: d(jacket.energy)/d(m) off by
+ * 1000 W/(kg/s), which matches neither one-sided difference at m = 0. */
+static const vtm_type *r2_type;
+static void wrong_jacobian(vtm_comp *c, vtm_eval *ev)
+{
+    r2_type->jacobian(c, ev);
+    const vtm_branch *br = vtm__host_api.data(c);
+    vtm__host_api.jac_add(ev, vtm__host_api.node_info(br->a)->energy_eq, br->m, 1000.0, 0);
+}
+
+/* Every flow exactly 0 (the initial values): each branch's upwind node (its
+ * carried enthalpy and the density of its law) switches at the state. */
+static void test_zero_flow(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_non_null(ctx);
+    assert_int_equal(vtm_model_load_string(ctx, on_switch, "jac_switch", ".", &m), VTM_OK);
+    int bad = -1;
+    assert_int_equal(vtm_model_check_jacobian(m, 1e-4, stdout, &bad), VTM_OK);
+    assert_int_equal(bad, 0);
+    assert_int_equal(vtm__build(m, &s), VTM_OK);
+    int n = s->n, mr2 = unknown(s, "r2.m_flow");
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    memcpy(y, s->y0, sizeof(double) * n);
+    memcpy(yp, s->yp0, sizeof(double) * n);
+    for (int b = 0; b < s->nbranches; b++)
+        assert_true(y[s->branches[b]->m] == 0);
+    assert_int_equal(jaccheck(s, 0, y, yp, "zero flow"), 0);
+    /* within a step of zero, on either side */
+    y[mr2] = 3e-9;
+    assert_int_equal(jaccheck(s, 0, y, yp, "r2 at +3e-9 kg/s"), 0);
+    y[mr2] = -3e-9;
+    assert_int_equal(jaccheck(s, 0, y, yp, "r2 at -3e-9 kg/s"), 0);
+    /* a wrong entry at zero flow is still caught, and only it */
+    int k = -1;
+    for (int c = 0; c < s->ncomps; c++)
+        if (!strcmp(s->comps[c].def->name, "r2"))
+            k = c;
+    assert_true(k >= 0);
+    vtm_type wrong = *s->comps[k].type;
+    r2_type = s->comps[k].type;
+    wrong.jacobian = wrong_jacobian;
+    s->comps[k].type = &wrong;
+    for (int side = -1; side <= 1; side++) {
+        y[mr2] = side * 3e-9;
+        vtm__jacbad worst[4];
+        int nb = vtm__jaccheck(s, -1, 0, y, yp, 2e-5, worst, 4, NULL);
+        assert_int_equal(nb, 1);
+        assert_int_equal(worst[0].unknown, mr2);
+        assert_string_equal(s->ename[worst[0].eq], "jacket.energy");
+        assert_true(fabs(worst[0].analytic - worst[0].fd) > 999);
+    }
+    s->comps[k].type = r2_type;
+    free(y);
+    free(yp);
+    vtm__sim_destroy(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
+/* The fan with rise 0 and its flow reversed (x = 0 on the switch), and in
+ * the C1 zone 0 < x < eps pumping forward and pumping reversed (dp < 0,
+ * m < 0: the shaft power goes to `from`), where central differences are
+ * exact and check every partial of P: p, T of the upwind node through rho
+ * in q and eps, m, and the downstream node's energy. */
+static void test_fan_switch(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_non_null(ctx);
+    assert_int_equal(vtm_model_load_string(ctx, on_switch, "jac_switch", ".", &m), VTM_OK);
+    assert_int_equal(vtm__build(m, &s), VTM_OK);
+    int n = s->n, mf = unknown(s, "fan.m_flow"), pp = unknown(s, "plenum.p");
+    int mg = unknown(s, "grille.m_flow");
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    memcpy(y, s->y0, sizeof(double) * n);
+    memcpy(yp, s->yp0, sizeof(double) * n);
+    assert_true(y[pp] == 101325);
+    char what[96];
+    static const double flows[] = {-0.94, 0.94, -0.3};
+    for (size_t k = 0; k < 3; k++) {
+        y[mf] = y[mg] = flows[k];
+        snprintf(what, sizeof what, "fan at rise 0, %g kg/s", flows[k]);
+        assert_int_equal(jaccheck(s, 0, y, yp, what), 0);
+    }
+    /* x = eps / 2: eps = (R1 rho w^2 + 2 |R2 w| m_d) m_d / rho with rho =
+     * p/(R T) of the upwind node; rise = p_box - p_plenum = x rho / m */
+    double R = 8.314462618 / 0.02897, w = 50, md = 1e-3;
+    int fan = -1, pb = unknown(s, "box.p"), mv = unknown(s, "vent.m_flow");
+    for (int c = 0; c < s->ncomps; c++)
+        if (!strcmp(s->comps[c].def->name, "fan"))
+            fan = c;
+    assert_true(fan >= 0);
+    double *J = malloc(sizeof(double) * (s->nnz + 1)), *F1 = malloc(sizeof(double) * s->neq),
+           *F2 = malloc(sizeof(double) * s->neq);
+    for (int dir = -1; dir <= 1; dir += 2) {
+        double mm = dir * 2e-3, Tup = dir > 0 ? 303.15 : 308.15;
+        int up = dir > 0 ? pp : pb, other = dir > 0 ? pb : pp;
+        y[up] = 101325;
+        for (int it = 0; it < 5; it++) {
+            double rho = y[up] / (R * Tup);
+            double eps = (0.005 * rho * w * w + 2 * 0.01 * w * md) * md / rho;
+            y[other] = y[up] + (dir > 0 ? 1 : -1) * 0.5 * eps * rho / mm;
+        }
+        y[mf] = y[mg] = y[mv] = mm;
+        snprintf(what, sizeof what, "fan in its C1 zone, %g kg/s, rise %.6f Pa", mm, y[pb] - y[pp]);
+        assert_int_equal(jaccheck(s, 0, y, yp, what), 0);
+        /* the row's scale (the carried enthalpy, cp T) hides P's partials from
+         * that check: the downstream node's energy row of the fan alone, every
+         * column, to 1e-6 of itself + 1e-10: rho's part of dP/dp is 1.5e-7 (a missing
+         * -m/rho^2 in q fails here); P is a quartic in x, exact across steps this small.
+         * (eps's rho partial reaches dP/dp as 3e-12: not seen, and negligible.) */
+        const char *down = dir > 0 ? "box.energy" : "plenum.energy";
+        int eq = -1, seen = 0;
+        for (int i = 0; i < s->neq; i++)
+            if (!strcmp(s->ename[i], down))
+                eq = i;
+        assert_true(eq >= 0);
+        assert_int_equal(vtm__jacobian_of(s, fan, 0, y, yp, 0.0, J), 0);
+        for (int j = 0; j < n; j++) {
+            double an = 0;
+            for (long k = s->colptr[j]; k < s->colptr[j + 1]; k++)
+                if (s->rowind[k] == eq)
+                    an = J[k];
+            double save = y[j], h = 1e-9 * fmax(fabs(save), 1);
+            y[j] = save + h;
+            assert_int_equal(vtm__residual_of(s, fan, 0, y, yp, F1), 0);
+            y[j] = save - h;
+            assert_int_equal(vtm__residual_of(s, fan, 0, y, yp, F2), 0);
+            y[j] = save;
+            double fd = (F1[eq] - F2[eq]) / (2 * h);
+            if (fd != 0 || an != 0)
+                printf("%s: d(%s)/d(%s) analytic %.10g, fd %.10g\n", what, down, s->uname[j], an, fd);
+            seen += j == pp || j == pb ? fabs(fd) > 1e-4 : 0;
+            assert_true(fabs(an - fd) <= 1e-6 * fabs(fd) + 1e-10);
+        }
+        assert_int_equal(seen, 2); /* P depends on both pressures */
+    }
+    free(J);
+    free(F1);
+    free(F2);
+    free(y);
+    free(yp);
+    vtm__sim_destroy(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
 static void test_fluid_components(void **state) { check_model(all_fluid, "jac_fluid", 30); }
 static void test_machines(void **state)
 {
@@ -286,6 +480,8 @@ int main(void)
         cmocka_unit_test(test_hx_constant),
         cmocka_unit_test(test_controllers),
         cmocka_unit_test(test_controllers_late),
+        cmocka_unit_test(test_zero_flow),
+        cmocka_unit_test(test_fan_switch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,6 +5,15 @@
  *   fd'(i, j) = the same in y',                          h = 1e-6 max(|y'_j|, 1e-3)
  *   an(i, j)  = dF_i/dy_j from the Jacobian at cj = 0; dF_i/dy'_j from cj = 1 minus that
  *
+ * An entry that disagrees with fd is compared with the one-sided differences
+ * (F(y + h e_j) - F(y)) / h and (F(y) - F(y - h e_j)) / h and passes if it
+ * matches either: the state is then within a step of a switch that the
+ * residual takes on purpose (the upwind node of every flow at m = 0, where
+ * the carried enthalpy m h_up has a kink; a machine's shaft power at dp q = 0,
+ * C1 over a zone narrower than a step), where a central difference averages
+ * two slopes and the analytic Jacobian is the slope of one side. A wrong entry
+ * matches neither side and is still reported (with the central difference).
+ *
  * Used by the test suite (tests/jaccheck.h) and by `vtm check --jacobian`
  * (vtm_model_check_jacobian), which checks every component at the start, at
  * the consistent initial state and at perturbed states with every flow in
@@ -41,13 +50,14 @@ int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y0, const double
            *yp = vtm__malloc(sizeof(double) * (size_t)(n + 1)),
            *Fp = vtm__malloc(sizeof(double) * (size_t)(s->neq + 1)),
            *Fm = vtm__malloc(sizeof(double) * (size_t)(s->neq + 1)),
+           *F0 = vtm__malloc(sizeof(double) * (size_t)(s->neq + 1)),
            *J0 = vtm__malloc(sizeof(double) * (size_t)(s->nnz + 1)),
            *J1 = vtm__malloc(sizeof(double) * (size_t)(s->nnz + 1)),
            *dy = vtm__alloc(sizeof(double) * (nn + 1)), *dyp = vtm__alloc(sizeof(double) * (nn + 1)),
            *scale = vtm__alloc(sizeof(double) * (size_t)(n + 1));
     if (nchecked)
         *nchecked = 0;
-    if (!y || !yp || !Fp || !Fm || !J0 || !J1 || !dy || !dyp || !scale) {
+    if (!y || !yp || !Fp || !Fm || !F0 || !J0 || !J1 || !dy || !dyp || !scale) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for a %d x %d Jacobian check", n, n);
         bad = -1;
         goto out;
@@ -55,6 +65,10 @@ int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y0, const double
     memcpy(y, y0, sizeof(double) * (size_t)n);
     memcpy(yp, yp0, sizeof(double) * (size_t)n);
     if (vtm__jacobian_of(s, comp, t, y, yp, 0.0, J0) || vtm__jacobian_of(s, comp, t, y, yp, 1.0, J1)) {
+        bad = -1;
+        goto out;
+    }
+    if (vtm__residual_of(s, comp, t, y, yp, F0) < 0) {
         bad = -1;
         goto out;
     }
@@ -88,6 +102,13 @@ int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y0, const double
                     continue;
                 if (nchecked)
                     (*nchecked)++;
+                if (!(err <= tol)) { /* a switch within the step: either side's slope */
+                    double fwd = (Fp[i] - F0[i]) / h, bwd = (F0[i] - Fm[i]) / h;
+                    double bf = fmax(fabs(an), fabs(fwd)) + 5e-3 * scale[i];
+                    double bb = fmax(fabs(an), fabs(bwd)) + 5e-3 * scale[i];
+                    if (fabs(fwd - an) <= rtol * bf + 1e-12 || fabs(bwd - an) <= rtol * bb + 1e-12)
+                        continue;
+                }
                 if (!(err <= tol)) {
                     vtm__jacbad b = {comp, i, j, pass, an, fd,
                                      isfinite(err) ? err / (big + 1e-12 / rtol) : INFINITY};
@@ -102,6 +123,7 @@ out:
     free(yp);
     free(Fp);
     free(Fm);
+    free(F0);
     free(J0);
     free(J1);
     free(dy);
