@@ -223,10 +223,10 @@ static void test_pump_regimes(void **state)
         W += P * (k == 0 || k == n ? 1 : k % 2 ? 4 : 2);
     }
     W *= h / 3;
-    /* 1.4e-4 measured: the accounts are quadratures without error control
-     * (solve.c), and with both ends boundaries no state limits the step where
-     * P turns on at t = 28.6 s (5.7 J of its first 1.9 J) */
-    assert_rel(energy(&f, "pump", "work_in"), W, 3e-4, "pump work_in");
+    /* 8.9e-7 measured (-0.052 J of 58547 J): the accounts are in IDAS's error
+     * test (solve.c); without it, with both ends boundaries no state limited
+     * the step where P turns on at t = 28.6 s and work_in came out 1.4e-4 high */
+    assert_rel(energy(&f, "pump", "work_in"), W, 3e-6, "pump work_in");
     assert_balance(&f, 1e-7);
     finish(&f);
 }

@@ -275,7 +275,13 @@ vtm_status vtm__solver_start(vtm_sim *s)
         s->yq = q;
         N_VConst(0.0, q);
         CHECK(IDAQuadInit(s->ida, quad_fn, q), "IDAQuadInit");
-        CHECK(IDASetQuadErrCon(s->ida, SUNFALSE), "IDASetQuadErrCon");
+        /* the accounts [J] in the error test, at the run's rtol and 1 J: without
+         * it nothing limits the step where a machine's power turns on steeply
+         * (a pump between boundaries: work_in 1.4e-4 high, now 9e-7); 1 J is
+         * below every digit a balance reports, and a floor of 1e-6 J stopped a
+         * run at t = 0 on an account that stays ~0 (test_pump_at_zero_speed) */
+        CHECK(IDAQuadSStolerances(s->ida, m->rtol, 1.0), "IDAQuadSStolerances");
+        CHECK(IDASetQuadErrCon(s->ida, SUNTRUE), "IDASetQuadErrCon");
     }
     s->t = m->start;
     double t1 = s->out_interval > 0 ? s->out_interval : (m->stop - m->start) * 1e-3;
