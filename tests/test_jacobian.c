@@ -454,6 +454,55 @@ static void test_fan_switch(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* A fan's rise is continuous through zero flow although its inlet, and with it
+ * rho in R1 rho |w| w, swaps there: between plenum (30 degC) and box (35 degC)
+ * the upwind density alone made the momentum residual jump by R1 w^2 (rho_a -
+ * rho_b) = 0.24 Pa at 50 rad/s. At +-1e-12 kg/s it now differs by what the
+ * flow terms give, far below that; at 2e-3 kg/s (beyond the blend) the rise
+ * uses the inlet's density exactly. */
+static void test_fan_rise_through_zero(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_int_equal(vtm_model_load_string(ctx, on_switch, "jac_switch", ".", &m), VTM_OK);
+    assert_int_equal(vtm__build(m, &s), VTM_OK);
+    int n = s->n, mf = unknown(s, "fan.m_flow"), fan = -1, eq = -1;
+    for (int c = 0; c < s->ncomps; c++)
+        if (!strcmp(s->comps[c].def->name, "fan"))
+            fan = c;
+    for (int i = 0; i < s->neq; i++)
+        if (s->eowner[i] == fan && strstr(s->ename[i], "momentum"))
+            eq = i;
+    assert_true(fan >= 0 && eq >= 0);
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    double *Fp = malloc(sizeof(double) * s->neq), *Fm = malloc(sizeof(double) * s->neq);
+    memcpy(y, s->y0, sizeof(double) * n);
+    memcpy(yp, s->yp0, sizeof(double) * n);
+    y[mf] = 1e-12;
+    assert_int_equal(vtm__residual_of(s, fan, 0, y, yp, Fp), 0);
+    y[mf] = -1e-12;
+    assert_int_equal(vtm__residual_of(s, fan, 0, y, yp, Fm), 0);
+    double R = 8.314462618 / 0.02897, ra = 101325 / (R * 303.15), rb = 101325 / (R * 308.15);
+    double jump = 0.005 * 50 * 50 * (ra - rb);
+    assert_true(jump > 0.2);
+    assert_true(fabs(Fp[eq] - Fm[eq]) < 1e-6 * jump);
+    /* beyond the blend: R1 rho_inlet w^2 exactly (rise - law with dp = 0: F = -law) */
+    double mm = 2e-3;
+    y[mf] = mm;
+    assert_int_equal(vtm__residual_of(s, fan, 0, y, yp, Fp), 0);
+    double reg = sqrt(mm * mm + 1e-6) * mm; /* |m| m regularised, m_d = 1e-3 kg/s */
+    double law = 0.005 * ra * 2500 + 2 * 0.01 * 50 * mm - 20 * reg / ra;
+    assert_true(fabs(-Fp[eq] - law) < 1e-9 * law);
+    free(Fp);
+    free(Fm);
+    free(y);
+    free(yp);
+    vtm__sim_destroy(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
 static void test_fluid_components(void **state) { check_model(all_fluid, "jac_fluid", 30); }
 static void test_machines(void **state)
 {
@@ -482,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_controllers_late),
         cmocka_unit_test(test_zero_flow),
         cmocka_unit_test(test_fan_switch),
+        cmocka_unit_test(test_fan_rise_through_zero),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,7 +7,10 @@
  *
  * w [rad/s] is the shaft speed (a reference, usually), q = m / rho_in the
  * volume flow at the inlet (the upwind node), m [kg/s] the mass flow. |q| q
- * and |q| m are regularised near zero flow like the resistance laws.
+ * and |q| m are regularised near zero flow like the resistance laws. The
+ * fan's rho in R1 rho |w| w is the inlet's too, blended between the two
+ * nodes within |m| < 1e-3 kg/s so that the rise stays continuous when the
+ * flow reverses (head_density).
  *
  * Shaft power [W], all of it added to the fluid entering the downstream node
  * and counted as work_in, from the hydraulic power x = dp q (dp = p_to -
@@ -127,22 +130,47 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     return 0;
 }
 
-/* Rise of the machine law (not of the nodes) with partials in w, m, rho. */
-static double law_rise(const machine *p, double w, double m, double rho, double reg, double *dw,
-                       double *dm, double *drho)
+/* The density in a fan's speed term R1 rho |w| w [kg/m^3]: the inlet's, but
+ * blended across the zero-flow width m_d (a cubic step in m), because the
+ * term does not vanish at m = 0 and the inlet swaps there: with the upwind
+ * density alone the rise jumped by R1 |w| w (rho_a - rho_b) as the flow
+ * changed sign (0.24 Pa at 50 rad/s between air at 30 and 35 degC), a
+ * discontinuity the corrector stalled on near vehicle stops. Exactly the
+ * inlet's for |m| >= m_d. *ds: d(rho_head)/dm; *wa = d/d rho_a, 1 - *wa = d/d rho_b. */
+static double head_density(double m, double md, double ra, double rb, double *dm, double *wa)
+{
+    double s = 1, ds = 0;
+    if (m <= -md)
+        s = 0;
+    else if (m < md) {
+        double z = (m + md) / (2 * md);
+        s = z * z * (3 - 2 * z);
+        ds = 6 * z * (1 - z) / (2 * md);
+    }
+    *wa = s;
+    *dm = (ra - rb) * ds;
+    return rb + (ra - rb) * s;
+}
+
+/* Rise of the machine law (not of the nodes) with partials in w, m, rho (the
+ * inlet's) and, for a fan, in rh (the speed term's density, head_density). */
+static double law_rise(const machine *p, double w, double m, double rho, double rh, double reg,
+                       double *dw, double *dm, double *drho, double *drh)
 {
     double d;
     if (p->fan) {
         double r = vtm__reg(m, 2.0, VTM_M_SMALL * reg, &d); /* |m| m */
-        *dw = 2 * p->R1 * rho * fabs(w) + 2 * p->R2 * m;
+        *dw = 2 * p->R1 * rh * fabs(w) + 2 * p->R2 * m;
         *dm = 2 * p->R2 * w - p->R3 * d / rho;
-        *drho = p->R1 * fabs(w) * w + p->R3 * r / (rho * rho);
-        return p->R1 * rho * fabs(w) * w + 2 * p->R2 * w * m - p->R3 * r / rho;
+        *drho = p->R3 * r / (rho * rho);
+        *drh = p->R1 * fabs(w) * w;
+        return p->R1 * rh * fabs(w) * w + 2 * p->R2 * w * m - p->R3 * r / rho;
     }
     double q = m / rho, r = vtm__reg(q, 2.0, VTM_Q_SMALL * reg, &d);
     *dw = 2 * p->R1 * fabs(w) + 2 * p->R2 * q;
     *dm = (2 * p->R2 * w - p->R3 * d) / rho;
     *drho = -(2 * p->R2 * w - p->R3 * d) * q / rho;
+    *drh = 0;
     return p->R1 * fabs(w) * w + 2 * p->R2 * w * q - p->R3 * r;
 }
 
@@ -166,11 +194,14 @@ static double power_scale(const machine *p, double w, double rho, double reg, do
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     machine *p = api->data(c);
-    double m = api->branch_m(ev, &p->br), dw, dm, dr, dx, de;
+    double m = api->branch_m(ev, &p->br), dw, dm, dr, drh, dx, de, dsm, wa;
     double w = api->value(ev, p->speed), reg = api->regularization(ev);
-    double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m));
+    double rho = vtm__branch_rho(ev, &p->br, vtm__upwind(&p->br, m)), rh = rho;
+    if (p->fan)
+        rh = head_density(m, VTM_M_SMALL * reg, vtm__branch_rho(ev, &p->br, p->br.a),
+                          vtm__branch_rho(ev, &p->br, p->br.b), &dsm, &wa);
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
-    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, reg, &dw, &dm, &dr));
+    api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, rh, reg, &dw, &dm, &dr, &drh));
     double eps = power_scale(p, w, rho, reg, &dw, &dr);
     double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->eff;
     api->branch_residual(ev, &p->br, P);
@@ -200,18 +231,26 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     machine *p = api->data(c);
     vtm_node_state sa, sb;
     vtm_dual w, P;
-    double m = api->branch_m(ev, &p->br), dw, dm, dr;
+    double m = api->branch_m(ev, &p->br), reg = api->regularization(ev), dw, dm, dr, drh;
+    double dsm = 0, wa = 0;
     api->node_state(ev, p->br.a, &sa);
     api->node_state(ev, p->br.b, &sb);
     api->grad(ev, p->speed, &w);
     vtm_node_state *su = m >= 0 ? &sa : &sb;
-    law_rise(p, w.v, m, su->rho.v, api->regularization(ev), &dw, &dm, &dr);
+    double rh = su->rho.v;
+    if (p->fan)
+        rh = head_density(m, VTM_M_SMALL * reg, sa.rho.v, sb.rho.v, &dsm, &wa);
+    law_rise(p, w.v, m, su->rho.v, rh, reg, &dw, &dm, &dr, &drh);
     api->jac_add_dual(ev, p->br.eq, &sb.p, 1.0);
     api->jac_add_dual(ev, p->br.eq, &sa.p, -1.0);
-    api->jac_add(ev, p->br.eq, p->br.m, -dm, 0);
+    api->jac_add(ev, p->br.eq, p->br.m, -(dm + drh * dsm), 0);
     api->jac_add_dual(ev, p->br.eq, &w, -dw);
     if (dr != 0)
         api->jac_add_dual(ev, p->br.eq, &su->rho, -dr);
+    if (drh != 0) {
+        api->jac_add_dual(ev, p->br.eq, &sa.rho, -drh * wa);
+        api->jac_add_dual(ev, p->br.eq, &sb.rho, -drh * (1 - wa));
+    }
     power(p, ev, &P, &sa, &sb);
     api->branch_jacobian(ev, &p->br, &P);
 }
