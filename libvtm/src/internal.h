@@ -478,7 +478,10 @@ struct vtm_sim {
     char late_msg[512];
     double invalid_t;
     volatile sig_atomic_t interrupt;
-    vtm_stats stats;
+    vtm_stats stats;           /* IDAS's counts of the segments before the current one */
+    int lin_stale;             /* after IDAReInit: the linear solver's counters still hold
+                                * the last segment's until IDACalcIC or IDASolve sets up */
+    long calls_res, calls_jac; /* residual and Jacobian callbacks IDAS made (for tests) */
     double t_last_fail;
 
     /* outputs */

@@ -47,6 +47,7 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *us
 {
     vtm_sim *s = user;
     double *F = NV(rr);
+    s->calls_res++;
     int rc = vtm__residual(s, t, NV(yy), NV(yp), F);
     if (rc != 0)
         return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
@@ -61,6 +62,7 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
                   SUNMatrix J, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
 {
     vtm_sim *s = user;
+    s->calls_jac++;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
     /* IDAS zeroes the matrix, pattern included, before each call: copy the
      * fixed pattern back (KLU's symbolic analysis is kept regardless) */
@@ -118,15 +120,16 @@ static void err_fn(int code, const char *module, const char *function, char *msg
  * solve goes first. Either falls back to the other, from the same guess. */
 static void read_counters(vtm_sim *s, vtm_stats *o);
 
+static void harvest(vtm_sim *s);
+
 static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector yp)
 {
-    /* IDAReInit zeroes IDAS's counters: keep what they counted so far */
-    vtm_stats now;
-    read_counters(s, &now);
-    s->stats = now;
+    harvest(s);
     int rc = IDAReInit(s->ida, t, y, yp);
-    if (rc >= 0)
+    if (rc >= 0) {
         rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+        s->lin_stale = 0; /* IDACalcIC set up the linear solver: its counters restarted */
+    }
     if (rc >= 0)
         rc = IDAGetConsistentIC(s->ida, y, yp);
     return rc;
@@ -203,6 +206,7 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
         if (!vtm__events(s, t, NV(s->yy), NV(s->yyp), NULL))
             return VTM_OK;
         N_VConst(0.0, (N_Vector)s->yyp);
+        harvest(s);
         CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
         if ((rc = calc_ic(s, t, dt)) < 0)
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
@@ -324,6 +328,11 @@ void vtm__solver_free(vtm_sim *s)
 
 /* ---- counters ---------------------------------------------------------------- */
 
+/* The counts so far: the finished segments' (s->stats) plus what IDAS counted
+ * in the current one. IDAReInit zeroes the integrator's counters (steps,
+ * residuals, iterations, failures) at once, but the linear solver's
+ * (Jacobians) only when IDACalcIC or IDASolve next sets up: until then they
+ * still hold the previous segment's, already harvested (s->lin_stale). */
 static void read_counters(vtm_sim *s, vtm_stats *o)
 {
     long v;
@@ -334,12 +343,21 @@ static void read_counters(vtm_sim *s, vtm_stats *o)
         o->steps += v;
     if (IDAGetNumResEvals(s->ida, &v) == 0)
         o->residuals += v;
-    if (IDAGetNumJacEvals(s->ida, &v) == 0)
+    if (!s->lin_stale && IDAGetNumJacEvals(s->ida, &v) == 0)
         o->jacobians += v;
     if (IDAGetNumNonlinSolvIters(s->ida, &v) == 0)
         o->nonlinear_iterations += v;
     if (IDAGetNumErrTestFails(s->ida, &v) == 0)
         o->error_test_failures += v;
+}
+
+/* Keep what IDAS counted so far: call right before every IDAReInit. */
+static void harvest(vtm_sim *s)
+{
+    vtm_stats now;
+    read_counters(s, &now);
+    s->stats = now;
+    s->lin_stale = 1;
 }
 
 void vtm_sim_stats(const vtm_sim *s, vtm_stats *out)
@@ -407,9 +425,7 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
 static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
 {
     double tnext = fmin(t_end, t + fmax(1e-6, (t_end - t) * 1e-3)); /* IDACalcIC's step scale */
-    vtm_stats now;
-    read_counters(s, &now);
-    s->stats = now;
+    harvest(s);
     s->stats.restarts++;
     if (s->yq) {
         double tq;
@@ -527,6 +543,7 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         s->ctx->code = VTM_OK;
         int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,
                             one_step ? IDA_ONE_STEP : IDA_NORMAL);
+        s->lin_stale = 0;
         if (flag < 0) {
             st = solver_failure(s, flag, tret > s->t ? tret : s->t);
             goto out;
