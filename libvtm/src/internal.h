@@ -482,6 +482,9 @@ struct vtm_sim {
     int lin_stale;             /* after IDAReInit: the linear solver's counters still hold
                                 * the last segment's until IDACalcIC or IDASolve sets up */
     long calls_res, calls_jac; /* residual and Jacobian callbacks IDAS made (for tests) */
+    double rescue_t;           /* where the corrector last failed at every step size */
+    int rescues;               /* restarts tried there */
+    long rescue_count;         /* such restarts in the whole run */
     double t_last_fail;
 
     /* outputs */

@@ -30,6 +30,10 @@
 /* The array of an N_Vector; NULL for a model without unknowns (no vectors). */
 #define NV(v) ((v) ? N_VGetArrayPointer((N_Vector)(v)) : (double *)NULL)
 #define VTM__MAX_STEPS_PER_CALL 50000
+/* Restarts after a corrector failure at one instant before giving up, and the
+ * Newton iterations per step allowed from the second on (IDAS default: 4). */
+#define VTM__RESCUES 2
+#define VTM__RESCUE_MAXCOR 10
 
 /* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
 static const char *flag_name(int flag)
@@ -288,6 +292,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
         CHECK(IDASetQuadErrCon(s->ida, SUNTRUE), "IDASetQuadErrCon");
     }
     s->t = m->start;
+    s->rescue_t = -INFINITY;
     double t1 = s->out_interval > 0 ? s->out_interval : (m->stop - m->start) * 1e-3;
     if (t1 > (m->stop - m->start) * 1e-2 || !(t1 > 0))
         t1 = (m->stop - m->start) * 1e-2;
@@ -544,6 +549,36 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,
                             one_step ? IDA_ONE_STEP : IDA_NORMAL);
         s->lin_stale = 0;
+        if (flag == IDA_CONV_FAIL) {
+            /* The corrector failed at every step size down to hmin: its
+             * Newton iteration cannot start from the predicted state. Seen
+             * where a flow passes zero (car_udds at vehicle stops): the
+             * predictor puts it on the flat part of a regularised |q| q, the
+             * Jacobian taken there sends the modified Newton far off, and a
+             * smaller step does not move the starting point. IDACalcIC's
+             * damped Newton (line search, fresh Jacobians) solves the same
+             * equations from the last accepted state (IDAS returns it):
+             * restart there with a new BDF history. A second failure at the
+             * same instant also allows more iterations per step (a fast
+             * transient from the start: 03_fan_pi at 1e-4). */
+            double tf = tret > s->t ? tret : s->t;
+            if (tf > s->rescue_t) {
+                s->rescue_t = tf;
+                s->rescues = 0;
+            }
+            if (s->rescues < VTM__RESCUES) {
+                if (++s->rescues == 2 &&
+                    IDASetMaxNonlinIters(s->ida, VTM__RESCUE_MAXCOR) < 0) {
+                    st = vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASetMaxNonlinIters failed");
+                    goto out;
+                }
+                s->t = tf;
+                s->rescue_count++;
+                if ((st = restart_after_event(s, tf, t_end)))
+                    goto out;
+                continue;
+            }
+        }
         if (flag < 0) {
             st = solver_failure(s, flag, tret > s->t ? tret : s->t);
             goto out;
