@@ -3,8 +3,17 @@
  * clutch, an electric fan relay, a pressure switch.
  *
  *   off -> on   when u rises above on_above
- *   on  -> off  when u falls below off_below      (off_below <= on_above)
+ *   on  -> off  when u falls below off_below      (off_below < on_above)
  *   y = on (default 1) or off (default 0); state = 1 or 0
+ *
+ * The band must have a width: with off_below = on_above a switch whose
+ * output moves its own input back across the threshold (a heater switched on
+ * its mass's temperature) toggles at every step the solver takes there, an
+ * event storm (2.3 million events in 10 s, simulated time frozen), and with
+ * off_below > on_above both conditions hold inside the band, so the switch
+ * has no defined state there. Both are refused at off_below. (A switch
+ * without feedback would run with a zero band, but nothing tells the two
+ * apart before the run; a comparator is a switch with a small band.)
  *
  * u, on_above and off_below share one unit; on and off are in the output's
  * unit. At t0 the switch is on if u > on_above, else off (also inside the
@@ -22,7 +31,7 @@ static const vtm_param_desc params[] = {
     {"input", VTM_PARAM_SIGNAL, "*", NULL, "the signal u compared with the thresholds", NULL},
     {"on_above", VTM_PARAM_QUANTITY, "*", NULL, "switches on when u rises above this", NULL},
     {"off_below", VTM_PARAM_QUANTITY, "*", NULL,
-     "switches off when u falls below this (<= on_above)", NULL},
+     "switches off when u falls below this (< on_above)", NULL},
     {"on", VTM_PARAM_QUANTITY, "*", "1", "output while on", NULL},
     {"off", VTM_PARAM_QUANTITY, "*", "0", "output while off", NULL},
     {0},
@@ -49,8 +58,10 @@ static int setup(vtm_comp *c)
     s->off_below = api->quantity(c, P_OFF_BELOW);
     s->on = api->quantity(c, P_ON);
     s->off = api->quantity(c, P_OFF);
-    if (!(s->off_below <= s->on_above))
-        return api->error(c, P_OFF_BELOW, "off_below must not exceed on_above");
+    if (!(s->off_below < s->on_above))
+        return api->error(c, P_OFF_BELOW,
+                          "off_below must be below on_above (a hysteresis band of width "
+                          "zero or less toggles without end at the threshold)");
     api->roots(c, 1);
     /* the output's unit as its values were written ("250 rad/s") */
     const char *u = api->quantity_unit(c, P_ON);
