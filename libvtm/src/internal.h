@@ -485,6 +485,9 @@ struct vtm_sim {
     double rescue_t;           /* where the corrector last failed at every step size */
     int rescues;               /* restarts tried there */
     long rescue_count;         /* such restarts in the whole run */
+    double *storm_t;           /* event storms: times of the last root returns (a ring) */
+    int *storm_comp;           /* per entry, VTM__STORM_COMPS components whose roots fired */
+    int storm_cap, storm_n, storm_head;
     double t_last_fail;
 
     /* outputs */

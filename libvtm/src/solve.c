@@ -34,6 +34,14 @@
  * Newton iterations per step allowed from the second on (IDAS default: 4). */
 #define VTM__RESCUES 2
 #define VTM__RESCUE_MAXCOR 10
+/* An event storm: more than VTM__STORM_EVENTS (+ one per root function, for
+ * cascades through many components at one instant) root returns within
+ * VTM__STORM_SPAN of the run. A thermal model's switches act over seconds; a
+ * rate that would make 10^8 events over the run is a switch chattering
+ * (fed back from its own output), never a result. */
+#define VTM__STORM_EVENTS 100
+#define VTM__STORM_SPAN 1e-6
+#define VTM__STORM_COMPS 4
 
 /* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
 static const char *flag_name(int flag)
@@ -156,12 +164,18 @@ static int calc_ic(vtm_sim *s, double t, double dt)
     N_Vector y = N_VClone((N_Vector)s->yy), yp = N_VClone((N_Vector)s->yyp);
     if (!y || !yp)
         goto out;
-    for (int pass = 0; pass < 2 && rc < 0; pass++) {
+    /* dt is IDACalcIC's time scale: its Newton iteration for y' of a state
+     * with a time constant far below dt (a lag of 1 ns after an event, dt =
+     * 1e-6 s) takes steps too short for the line search; a shorter scale
+     * fixes that (the passes with the scale asked for come first, so a start
+     * that works is unchanged) */
+    for (int pass = 0; pass < 6 && rc < 0; pass++) {
         N_VScale(1.0, (N_Vector)s->yy, y);
         N_VScale(1.0, (N_Vector)s->yyp, yp);
-        int continuation = s->started ? pass == 1 : pass == 0;
-        rc = continuation ? calc_ic_continuation(s, t, dt, y, yp)
-                          : calc_ic_direct(s, t, dt, y, yp);
+        int continuation = s->started ? pass % 2 == 1 : pass % 2 == 0;
+        double scale = pass < 2 ? 1 : pass < 4 ? 1e-4 : 1e-8;
+        rc = continuation ? calc_ic_continuation(s, t, dt * scale, y, yp)
+                          : calc_ic_direct(s, t, dt * scale, y, yp);
     }
     if (rc >= 0) {
         N_VScale(1.0, y, (N_Vector)s->yy);
@@ -324,6 +338,11 @@ void vtm__solver_free(vtm_sim *s)
         N_VDestroy((N_Vector)s->id);
     if (s->yq)
         N_VDestroy((N_Vector)s->yq);
+    free(s->storm_t);
+    free(s->storm_comp);
+    s->storm_t = NULL;
+    s->storm_comp = NULL;
+    s->storm_cap = s->storm_n = s->storm_head = 0;
     if (s->sunctx) {
         SUNContext sun = s->sunctx;
         SUNContext_Free(&sun);
@@ -422,6 +441,75 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
                      "solver failed at t = %.6g s in component %s (%s %s): %s%s%s",
                      t, comp, bad_eq >= 0 ? "non-finite residual of" : "largest error in", what,
                      flag_name(flag), why[0] ? ": " : "", why);
+}
+
+/* ---- event storms -------------------------------------------------------------- */
+
+/* Record a root return at t (found: IDAGetRootInfo's array); fail when the
+ * ring of the last storm_cap returns spans less than VTM__STORM_SPAN of the
+ * run, naming the components whose roots fired in most of them. */
+static vtm_status storm_check(vtm_sim *s, double t, const int *found)
+{
+    int cap = s->storm_cap;
+    if (!s->storm_t) {
+        cap = VTM__STORM_EVENTS + s->nroots;
+        s->storm_t = vtm__alloc(sizeof(double) * (size_t)cap);
+        s->storm_comp = vtm__alloc(sizeof(int) * (size_t)cap * VTM__STORM_COMPS);
+        if (!s->storm_t || !s->storm_comp)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        s->storm_cap = cap;
+    }
+    int slot = s->storm_head, *comps = s->storm_comp + (size_t)slot * VTM__STORM_COMPS, nc = 0;
+    for (int k = 0; k < VTM__STORM_COMPS; k++)
+        comps[k] = -1;
+    for (int i = 0; i < s->ncomps && nc < VTM__STORM_COMPS; i++) {
+        const vtm_comp *c = &s->comps[i];
+        for (int k = 0; k < c->nroots; k++)
+            if (found[c->first_root + k]) {
+                comps[nc++] = i;
+                break;
+            }
+    }
+    s->storm_t[slot] = t;
+    s->storm_head = (slot + 1) % cap;
+    if (s->storm_n < cap)
+        s->storm_n++;
+    if (s->storm_n < cap)
+        return VTM_OK;
+    double oldest = s->storm_t[s->storm_head]; /* the entry written cap returns ago */
+    double span = VTM__STORM_SPAN * (s->model->stop - s->model->start);
+    if (!(t - oldest <= span))
+        return VTM_OK;
+    /* name the components by how many of the returns their roots fired in */
+    char names[768] = "";
+    size_t len = 0;
+    int *count = vtm__alloc(sizeof(int) * (size_t)(s->ncomps ? s->ncomps : 1));
+    if (count) {
+        for (int e = 0; e < cap * VTM__STORM_COMPS; e++)
+            if (s->storm_comp[e] >= 0)
+                count[s->storm_comp[e]]++;
+        for (int shown = 0; shown < 4; shown++) {
+            int best = -1;
+            for (int i = 0; i < s->ncomps; i++)
+                if (count[i] > 0 && (best < 0 || count[i] > count[best]))
+                    best = i;
+            if (best < 0 || (shown > 0 && count[best] * 10 < cap))
+                break;
+            int w = snprintf(names + len, sizeof names - len, "%s%s in %d", shown ? ", " : "",
+                             s->comps[best].def->name, count[best]);
+            if (w < 0 || (size_t)w >= sizeof names - len)
+                break;
+            len += (size_t)w;
+            count[best] = 0;
+        }
+        free(count);
+    }
+    s->t_last_fail = t;
+    return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                     "event storm at t = %.9g s: %d events within %.3g s, roots firing in %s "
+                     "of them (a switch whose output drives its own input back across its "
+                     "threshold at once toggles without end)",
+                     t, cap, t - oldest, names[0] ? names : "?");
 }
 
 /* ---- stepping ---------------------------------------------------------------- */
@@ -597,8 +685,11 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             }
             IDAGetRootInfo(s->ida, found);
             int changed = vtm__events(s, tret, NV(s->yy), NV(s->yyp), found);
-            free(found);
             s->stats.events++;
+            st = storm_check(s, tret, found);
+            free(found);
+            if (st)
+                goto out;
             if (changed && (st = restart_after_event(s, tret, t_end)))
                 goto out;
         }
