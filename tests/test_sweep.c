@@ -45,6 +45,7 @@ typedef struct result {
     vtm_stats stats;
     long rescues;    /* restarts after corrector failures */
     char **names;    /* of the variables */
+    char **rows;     /* of the energy rows: "component kind" */
 } result;
 
 static int verbose;
@@ -101,10 +102,12 @@ static int run_at(const char *path, double tol, result *r)
     }
     r->nrows = vtm_sim_energy_count(s);
     r->e = calloc((size_t)r->nrows + 1, sizeof(double));
-    assert_non_null(r->e);
+    r->rows = calloc((size_t)r->nrows + 1, sizeof(char *));
+    assert_true(r->e && r->rows);
     for (int i = 0; i < r->nrows; i++) {
         const char *c, *k;
         vtm_sim_energy_row(s, i, &c, &k, &r->e[i]);
+        r->rows[i] = vtm__strfmt("%s %s", c, k);
         if (strcmp(c, "balance") != 0)
             r->emax = fmax(r->emax, fabs(r->e[i]));
     }
@@ -130,13 +133,17 @@ static void result_free(result *r)
     for (int i = 0; r->names && i < r->nvars; i++)
         free(r->names[i]);
     free(r->names);
+    for (int i = 0; r->rows && i < r->nrows; i++)
+        free(r->rows[i]);
+    free(r->rows);
 }
 
 /* Scaled errors of r against the reference. */
-static void errors(const result *r, const result *ref, double *ev, double *ee, int *worst)
+static void errors(const result *r, const result *ref, double *ev, double *ee, int *worst,
+                   int *worst_row)
 {
     *ev = *ee = 0;
-    *worst = -1;
+    *worst = *worst_row = -1;
     assert_int_equal(r->nvars, ref->nvars);
     assert_int_equal(r->nrows, ref->nrows);
     for (int i = 0; i < r->nvars; i++) {
@@ -149,8 +156,10 @@ static void errors(const result *r, const result *ref, double *ev, double *ee, i
     }
     for (int i = 0; i < r->nrows; i++) {
         double e = fabs(r->e[i] - ref->e[i]) / (ref->emax > 0 ? ref->emax : 1);
-        if (!(e <= *ee))
+        if (!(e <= *ee)) {
             *ee = e;
+            *worst_row = i;
+        }
     }
 }
 
@@ -165,7 +174,7 @@ static void sweep(const char *path)
     int failed = !ok[NTOL - 1];
     double prev_v = INFINITY, prev_e = INFINITY;
     if (verbose)
-        printf("%s\n  %-6s %7s %6s %6s %8s %10s %10s  worst\n", path, "tol", "steps", "jacs",
+        printf("%s\n  %-6s %7s %6s %6s %8s %10s %10s  worst variable, energy row\n", path, "tol", "steps", "jacs",
                "events", "rescues", "err(var)", "err(energy)");
     for (int k = 0; k < NTOL && ok[NTOL - 1]; k++) {
         if (!ok[k]) {
@@ -174,12 +183,13 @@ static void sweep(const char *path)
             continue;
         }
         double ev, ee;
-        int w;
-        errors(&r[k], ref, &ev, &ee, &w);
+        int w, wr;
+        errors(&r[k], ref, &ev, &ee, &w, &wr);
         if (verbose)
-            printf("  %-6.0e %7ld %6ld %6ld %8ld %10.2e %10.2e  %s\n", tols[k], r[k].stats.steps,
-                   r[k].stats.jacobians, r[k].stats.events, r[k].rescues, ev, ee,
-                   w >= 0 && k < NTOL - 1 ? r[k].names[w] : "");
+            printf("  %-6.0e %7ld %6ld %6ld %8ld %10.2e %10.2e  %s, %s\n", tols[k],
+                   r[k].stats.steps, r[k].stats.jacobians, r[k].stats.events, r[k].rescues, ev,
+                   ee, w >= 0 && k < NTOL - 1 ? r[k].names[w] : "",
+                   wr >= 0 && k < NTOL - 1 ? r[k].rows[wr] : "");
         double bound = SWEEP_GAIN * tols[k];
         if (!(ev <= bound && ee <= bound)) {
             print_error("%s at %g: error %.3g (variables), %.3g (energy) above %g\n", path,
