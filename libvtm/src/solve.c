@@ -434,6 +434,11 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
         what = s->uname[worst];
     }
     s->t_last_fail = t;
+    if (flag == IDA_CONV_FAIL && s->rescues > 0 && s->rescue_t == t) {
+        size_t l = strlen(why);
+        snprintf(why + l, sizeof why - l, "%s(after %d restarts from consistent values there)",
+                 l ? " " : "", s->rescues);
+    }
     if (flag == IDA_TOO_MUCH_WORK)
         snprintf(why, sizeof why, "%d steps within a thousandth of the run: the solution is "
                  "stalled near a singular state", VTM__MAX_STEPS_PER_CALL);
@@ -660,10 +665,20 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
                     st = vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASetMaxNonlinIters failed");
                     goto out;
                 }
+                /* the failure as it stands, in case the restart fails too */
+                char first[sizeof s->ctx->msg];
+                solver_failure(s, flag, tf);
+                snprintf(first, sizeof first, "%s", s->ctx->msg);
                 s->t = tf;
                 s->rescue_count++;
-                if ((st = restart_after_event(s, tf, t_end)))
+                if ((st = restart_after_event(s, tf, t_end))) {
+                    char why[sizeof s->ctx->msg];
+                    snprintf(why, sizeof why, "%s", s->ctx->msg);
+                    st = vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                                   "%s; a restart from consistent values failed too: %s", first,
+                                   why);
                     goto out;
+                }
                 continue;
             }
         }
