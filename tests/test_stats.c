@@ -60,10 +60,10 @@ static void test_counts_through_events(void **state)
              5000, 3);
 }
 
-/* The shipped car model: flows, a thermostat, a fan switch, input breakpoints. */
-static void test_counts_car(void **state)
+/* The shipped car model: flows, a thermostat, a fan switch, input breakpoints;
+ * at 1e-3 also restarts after corrector failures. */
+static void car_at(double tol)
 {
-    (void)state;
     const char *src = getenv("VTM_SOURCE_DIR");
     char *path = vtm__strfmt("%s/models/car_udds.yaml", src ? src : "..");
     vtm_ctx *ctx = vtm_ctx_new();
@@ -71,14 +71,23 @@ static void test_counts_car(void **state)
     vtm_sim *s = NULL;
     if (vtm_model_load_file(ctx, path, &m))
         fail_msg("%s", vtm_errmsg(ctx));
-    m->rtol = m->atol = 1e-5;
+    m->rtol = m->atol = tol;
     if (vtm_sim_new(m, &s) || vtm_sim_run(s, m->stop))
         fail_msg("%s", vtm_errmsg(ctx));
+    print_message("rtol = atol = %g: %ld restarts after corrector failures\n", tol,
+                  s->rescue_count);
     check_counts(s, 10);
     vtm_sim_free(s);
     vtm_model_free(m);
     vtm_ctx_free(ctx);
     free(path);
+}
+
+static void test_counts_car(void **state)
+{
+    (void)state;
+    car_at(1e-5);
+    car_at(1e-3);
 }
 
 int main(void)
