@@ -9,10 +9,11 @@
  * took during the reference run (sampled at the model's trace interval, or
  * at 200 instants), an energy row's by the largest energy row. Asserted:
  *   - every run ends at its stop time with status VTM_OK;
- *   - error(tol) <= SWEEP_GAIN * tol (the global error stays within a stated
- *     multiple of the local tolerance);
- *   - roughly monotone: error(tol) <= SWEEP_SLACK * error(looser tol) +
- *     SWEEP_GAIN * tol.
+ *   - error(tol) <= SWEEP_GAIN * tol for the final values, SWEEP_GAIN_E * tol
+ *     for the energy rows (the global error stays within a stated multiple of
+ *     the local tolerance);
+ *   - roughly monotone: error(tol) <= SWEEP_SLACK * error(looser tol) + the
+ *     same bound.
  * VTM_SWEEP_VERBOSE=1 prints the table (tolerance, steps, Jacobians, errors).
  *
  * The contract's folder is VTM_CONTRACT_DIR (default /work/shared/contract);
@@ -32,7 +33,12 @@
 #include "internal.h"
 
 #define NTOL 7
-#define SWEEP_GAIN 100.0  /* error <= GAIN * tol */
+#define SWEEP_GAIN 100.0  /* final values: error <= GAIN * tol */
+/* energy rows: error <= GAIN_E * tol. Looser: car_udds's largest rows are the
+ * air's advected enthalpy, integrals of air flows that the error test sees
+ * only through the air volumes' absolute pressures (rtol * 1e5 Pa against
+ * pressure differences of a few Pa); measured up to 88 tol (at 1e-8). */
+#define SWEEP_GAIN_E 300.0
 #define SWEEP_SLACK 2.0   /* error(tol/10) <= SLACK * error(tol) + GAIN * tol/10 */
 #define SAMPLES 200
 
@@ -190,13 +196,13 @@ static void sweep(const char *path)
                    r[k].stats.steps, r[k].stats.jacobians, r[k].stats.events, r[k].rescues, ev,
                    ee, w >= 0 && k < NTOL - 1 ? r[k].names[w] : "",
                    wr >= 0 && k < NTOL - 1 ? r[k].rows[wr] : "");
-        double bound = SWEEP_GAIN * tols[k];
-        if (!(ev <= bound && ee <= bound)) {
-            print_error("%s at %g: error %.3g (variables), %.3g (energy) above %g\n", path,
-                        tols[k], ev, ee, bound);
+        double bound = SWEEP_GAIN * tols[k], bound_e = SWEEP_GAIN_E * tols[k];
+        if (!(ev <= bound && ee <= bound_e)) {
+            print_error("%s at %g: error %.3g (variables, limit %g), %.3g (energy, limit %g)\n",
+                        path, tols[k], ev, bound, ee, bound_e);
             failed = 1;
         }
-        if (!(ev <= SWEEP_SLACK * prev_v + bound && ee <= SWEEP_SLACK * prev_e + bound)) {
+        if (!(ev <= SWEEP_SLACK * prev_v + bound && ee <= SWEEP_SLACK * prev_e + bound_e)) {
             print_error("%s at %g: error %.3g / %.3g grew from %.3g / %.3g at the looser "
                         "tolerance\n", path, tols[k], ev, ee, prev_v, prev_e);
             failed = 1;
