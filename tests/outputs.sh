@@ -149,5 +149,21 @@ grep -q 'exit status' out.txt || true
 "$VTM" help run | grep -q '5 an output could not be written' && ok "help run documents exit 5" || bad "exit 5 undocumented"
 "$VTM" help frobnicate 2> err.txt; expect "vtm help frobnicate" 1 $?
 
+# Out of memory while the unit database is read: exit 4, not a model error. The address
+# space at which that happens depends on the build; sweep a band around the smallest
+# that loads the program (ASan builds reserve terabytes: skipped there). udunits itself
+# may crash or exit(2) from its lexer at some of these sizes (its bugs, not checked).
+case "${VTM_C_FLAGS:-}" in *sanitize*) ;; *)
+    db=0
+    for kb in $(seq 3000 40 8000); do
+        { (ulimit -v $kb; exec "$VTM" check good.yaml) > /dev/null 2> err.txt; } 2> /dev/null; st=$?
+        if grep -q 'unit database' err.txt; then
+            db=$((db + 1))
+            [ $st = 4 ] && grep -q 'out of memory' err.txt || bad "unit database at ulimit -v $kb: exit $st" err.txt
+        fi
+    done
+    ok "out of memory reading the unit database exits 4 ($db sizes reached it)" ;;
+esac
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -17,6 +17,7 @@
 #include <sys/stat.h>
 
 #include "internal.h"
+#include "units.h"
 
 /* Bounds on what one model may make vtm read (each file is at most
  * VTM__MAX_FILE_BYTES, 256 MiB): */
@@ -1082,6 +1083,9 @@ static vtm_status read_tree(vtm_model *m, const char *file, const char *text, si
 
 static vtm_status model_new(vtm_ctx *ctx, vtm_model **out)
 {
+    vtm_status st = vtm__units_prepare(ctx);
+    if (st)
+        return st;
     vtm_model *m = vtm__alloc(sizeof *m);
     if (!m)
         return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");

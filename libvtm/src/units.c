@@ -47,6 +47,7 @@
 #endif
 
 #include <ctype.h>
+#include <errno.h>
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>
@@ -174,16 +175,23 @@ static void add_alias(ut_system *sys, const char *symbol, const char *definition
     ut_free(u);
 }
 
-/* Read the unit database into ctx->units unless that was done already. */
+/* Read the unit database into ctx->units unless that was done already.
+ * Returns 0, -1 (msg says why), or -2 when memory ran out reading it. */
 static int units_load(vtm_ctx *ctx, char *msg, size_t msgsize)
 {
     if (!ctx)
         return say(msg, msgsize, "no context to hold the unit system");
     if (ctx->units)
         return 0;
+    errno = 0;
     ut_system *sys = ut_read_xml(NULL);
     if (!sys) {
         ut_status st = ut_get_status(), src;
+        /* udunits says "not a valid database" when expat's malloc fails */
+        if (errno == ENOMEM && st != UT_OPEN_ENV && st != UT_OPEN_DEFAULT) {
+            say(msg, msgsize, "out of memory reading the UDUNITS-2 unit database");
+            return -2;
+        }
         const char *path = ut_get_path_xml(NULL, &src);
         const char *env = getenv("UDUNITS2_XML_PATH");
         if (st == UT_OPEN_ENV || (env && *env))
@@ -239,6 +247,16 @@ static void leave(udunits_env *env)
         freelocale(env->c_locale);
     }
     ut_set_error_message_handler(env->handler);
+}
+
+vtm_status vtm__units_prepare(vtm_ctx *ctx)
+{
+    char msg[512];
+    udunits_env env;
+    enter(&env);
+    int rc = units_load(ctx, msg, sizeof msg);
+    leave(&env);
+    return rc == -2 ? vtm__fail(ctx, VTM_ENOMEM, NULL, "%s", msg) : VTM_OK;
 }
 
 /* Copy `text` without its surrounding spaces into buf; 0 if too long. */

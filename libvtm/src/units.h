@@ -15,6 +15,11 @@
  * whose units were never loaded. Called by vtm_ctx_free. */
 void vtm__units_free(vtm_ctx *ctx);
 
+/* Load the unit system now (model loading does, first): VTM_ENOMEM when
+ * memory ran out reading the database, else VTM_OK -- any other failure is
+ * reported by the first quantity that needs a unit, at its place. */
+vtm_status vtm__units_prepare(vtm_ctx *ctx);
+
 /* Do units `a` and `b` measure the same thing, so that a value in one can be
  * converted into the other ("rad/s" and "rpm": yes; "K" and "degC": yes;
  * "W" and "W/K": no)? Angles count as a dimension here, on both sides:
