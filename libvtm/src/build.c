@@ -1932,22 +1932,24 @@ static int in_setup(const vtm_comp *c, const char *fn)
     return 0;
 }
 
+/* Is index i (an equation's or an unknown's, of n) usable? -1 means "none"
+ * and is skipped quietly; anything else outside 0..n-1 is a misuse. */
+static int index_ok(vtm_eval *ev, int i, int n, const char *what, const char *fn)
+{
+    if (i >= -1 && i < n)
+        return i >= 0;
+    ev_misuse(ev, ev->comp, "%s: %s index %d is out of range (the model has %d)", fn, what, i, n);
+    return 0;
+}
+
 static int eq_ok(vtm_eval *ev, vtm_index eq, const char *fn)
 {
-    if (eq >= -1 && eq < ev->sim->neq)
-        return eq >= 0;
-    ev_misuse(ev, ev->comp, "%s: equation index %d is out of range (the model has %d)", fn, eq,
-              ev->sim->neq);
-    return 0;
+    return index_ok(ev, eq, ev->sim->neq, "equation", fn);
 }
 
 static int unknown_ok(vtm_eval *ev, vtm_index u, const char *fn)
 {
-    if (u >= -1 && u < ev->sim->n)
-        return u >= 0;
-    ev_misuse(ev, ev->comp, "%s: unknown index %d is out of range (the model has %d)", fn, u,
-              ev->sim->n);
-    return 0;
+    return index_ok(ev, u, ev->sim->n, "unknown", fn);
 }
 
 static int dual_ok(vtm_eval *ev, const vtm_dual *g, const char *fn)
