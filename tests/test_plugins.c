@@ -82,6 +82,37 @@ static void test_ram_air_steady(void **state)
         if (strstr(s->uname[i], "m_flow"))
             y[i] = -0.3;
     assert_int_equal(jaccheck(s, 20, y, yp, "ram_air reversed"), 0);
+    /* through zero flow with the grille warmer than the ambient: rho_in swaps
+     * there, and the ram term (not zero at m = 0) must not jump with it
+     * (CD/2 v^2 (rho_amb - rho_grille) = 14 Pa at 40 degC); the Jacobian holds
+     * inside the blend too */
+    int intake = -1, eq = -1, mi = -1, Tg = -1;
+    for (int c = 0; c < s->ncomps; c++)
+        if (!strcmp(s->comps[c].def->name, "intake"))
+            intake = c;
+    for (int i = 0; i < s->neq; i++)
+        if (s->eowner[i] == intake && strstr(s->ename[i], "momentum"))
+            eq = i;
+    for (int i = 0; i < n; i++) {
+        if (!strcmp(s->uname[i], "intake.m_flow"))
+            mi = i;
+        if (!strcmp(s->uname[i], "grille.T"))
+            Tg = i;
+    }
+    assert_true(intake >= 0 && eq >= 0 && mi >= 0 && Tg >= 0);
+    y[Tg] = 313.15;
+    double *Fp = malloc(sizeof(double) * s->neq), *Fm = malloc(sizeof(double) * s->neq);
+    y[mi] = 1e-12;
+    assert_int_equal(vtm__residual_of(s, intake, 20, y, yp, Fp), 0);
+    y[mi] = -1e-12;
+    assert_int_equal(vtm__residual_of(s, intake, 20, y, yp, Fm), 0);
+    double jump = 0.3 * 625 * (rho - 101325 / (R * 313.15));
+    assert_true(jump > 10);
+    assert_true(fabs(Fp[eq] - Fm[eq]) < 1e-6 * jump);
+    y[mi] = 4e-4;
+    assert_int_equal(jaccheck(s, 20, y, yp, "ram_air in the zero-flow blend"), 0);
+    free(Fp);
+    free(Fm);
     free(y);
     free(yp);
     /* loading again is a no-op */

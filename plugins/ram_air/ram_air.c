@@ -7,7 +7,9 @@
  *
  * v [m/s] is the vehicle (or wind) speed, usually a reference to a drive
  * cycle input; rho_in the density of the upwind node (the ambient boundary
- * in forward flow); m [kg/s] the mass flow from `from` (ambient) to `to`
+ * in forward flow), blended between the two nodes within |m| < d (a cubic
+ * step in m) so that the rise stays continuous when the flow reverses: the
+ * ram term does not vanish at m = 0 and the upwind node swaps there; m [kg/s] the mass flow from `from` (ambient) to `to`
  * (the first air volume behind the grille). |m|^e sign(m) is regularised as
  * m (m^2 + d^2)^((e-1)/2) with d = 1e-3 kg/s so the slope at zero flow stays
  * finite. The ram pressure does no shaft work: for an ideal gas h = cp T, so
@@ -109,25 +111,49 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     return 0;
 }
 
-/* CD rho/2 |v| v with its gradient. */
+/* The weight of `from` in rho_in: 1 for m >= d, 0 for m <= -d, a cubic step
+ * between (d the zero-flow width); *ds its slope in m. */
+static double upwind_weight(double m, double d, double *ds)
+{
+    *ds = 0;
+    if (m >= d)
+        return 1;
+    if (m <= -d)
+        return 0;
+    double z = (m + d) / (2 * d);
+    *ds = 6 * z * (1 - z) / (2 * d);
+    return z * z * (3 - 2 * z);
+}
+
+/* CD rho_in/2 |v| v with its gradient. */
 static void ram(ram_air *r, vtm_eval *ev, vtm_dual *out)
 {
-    double m = api->branch_m(ev, &r->br);
-    vtm_node_state up;
-    vtm_dual v;
-    api->node_state(ev, m >= 0 ? r->br.a : r->br.b, &up);
+    double m = api->branch_m(ev, &r->br), ds;
+    double s = upwind_weight(m, M_SMALL * api->regularization(ev), &ds);
+    vtm_node_state sa, sb;
+    vtm_dual v, blend, rho, dm;
+    api->node_state(ev, r->br.a, &sa);
+    api->node_state(ev, r->br.b, &sb);
     api->grad(ev, r->speed, &v);
+    vtm_dual_lin2(&blend, s, &sa.rho, 1 - s, &sb.rho);
+    vtm_dual_var(&dm, m, r->br.m);
+    vtm_dual_chain2(&rho, blend.v, 1.0, &blend, (sa.rho.v - sb.rho.v) * ds, &dm);
     double k = 0.5 * r->CD * fabs(v.v) * v.v;
     /* d/drho = CD/2 |v| v, d/dv = CD rho |v| */
-    vtm_dual_chain2(out, k * up.rho.v, k, &up.rho, r->CD * up.rho.v * fabs(v.v), &v);
+    vtm_dual_chain2(out, k * rho.v, k, &rho, r->CD * rho.v * fabs(v.v), &v);
+}
+
+static double node_rho(const ram_air *r, vtm_eval *ev, const vtm_node *n)
+{
+    return api->node_p(ev, n) / (r->br.medium->R * api->node_T(ev, n));
 }
 
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     ram_air *r = api->data(c);
-    double m = api->branch_m(ev, &r->br), d;
-    const vtm_node *up = m >= 0 ? r->br.a : r->br.b;
-    double rho = api->node_p(ev, up) / (r->br.medium->R * api->node_T(ev, up));
+    double m = api->branch_m(ev, &r->br), d, ds;
+    double s = upwind_weight(m, M_SMALL * api->regularization(ev), &ds);
+    double rho = s * node_rho(r, ev, r->br.a) + (1 - s) * node_rho(r, ev, r->br.b);
     double v = api->value(ev, r->speed);
     double rise = api->node_p(ev, r->br.b) - api->node_p(ev, r->br.a);
     api->res_add(ev, r->br.eq, rise - 0.5 * r->CD * rho * fabs(v) * v + r->c * reg(m, r->e, api->regularization(ev), &d));
