@@ -16,6 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <btf.h>
+
 #include "internal.h"
 #include "units.h"
 
@@ -1244,6 +1246,123 @@ static int pair_cmp(const void *a, const void *b)
     return x->row < y->row ? -1 : x->row > y->row;
 }
 
+/* Names of up to `most` items of a set, "a, b, c and 4 more", into buf. */
+static void list_names(char *buf, size_t size, char **names, const long *items, long n, int most)
+{
+    size_t len = 0;
+    buf[0] = 0;
+    for (long i = 0; i < n && i < most && len < size; i++)
+        len += (size_t)snprintf(buf + len, size - len, "%s%s", i ? ", " : "", names[items[i]]);
+    if (n > most && len < size)
+        snprintf(buf + len, size - len, " and %ld more", n - most);
+}
+
+/* A structurally singular system -- one whose equations cannot be matched one
+ * to one with its unknowns, whatever the values -- has no solution to start
+ * from: refuse it when the model is built, naming the over-determined
+ * equations and the unknowns left with too few (two liquid flow sources in
+ * series fix one flow twice and leave the pressure between them free). A maximum
+ * transversal of the CSC pattern (SuiteSparse BTF, as KLU uses it) finds the
+ * structural rank; the sets are the Dulmage-Mendelsohn blocks around the
+ * unmatched rows and columns, found by alternating paths. */
+static vtm_status check_structure(vtm_sim *s)
+{
+    long n = s->n, nnz = s->colptr[n];
+    if (n == 0)
+        return VTM_OK;
+    long *match = vtm__alloc(sizeof(long) * (size_t)n);         /* row -> column */
+    long *work = vtm__alloc(sizeof(long) * (size_t)(5 * n));
+    long *colrow = vtm__alloc(sizeof(long) * (size_t)n);        /* column -> row */
+    long *rowptr = vtm__alloc(sizeof(long) * (size_t)(n + 1)), *colind = NULL;
+    long *queue = vtm__alloc(sizeof(long) * (size_t)n), *cols = NULL;
+    char *seen = vtm__alloc((size_t)n);
+    vtm_status st = VTM_OK;
+    if (!match || !work || !colrow || !rowptr || !queue || !seen) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto out;
+    }
+    double flops = 0;
+    long rank = btf_l_maxtrans(n, n, s->colptr, s->rowind, 0.0, &flops, match, work);
+    if (rank == n)
+        goto out;
+    /* rows by column (CSR) to walk from an equation to its unknowns */
+    colind = vtm__alloc(sizeof(long) * (size_t)(nnz ? nnz : 1));
+    cols = vtm__alloc(sizeof(long) * (size_t)n);
+    if (!colind || !cols) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto out;
+    }
+    for (long j = 0; j < n; j++)
+        colrow[j] = -1;
+    for (long i = 0; i < n; i++)
+        if (match[i] >= 0)
+            colrow[match[i]] = i;
+    for (long k = 0; k < nnz; k++)
+        rowptr[s->rowind[k] + 1]++;
+    for (long i = 0; i < n; i++)
+        rowptr[i + 1] += rowptr[i];
+    memcpy(work, rowptr, sizeof(long) * (size_t)n);
+    for (long j = 0; j < n; j++)
+        for (long k = s->colptr[j]; k < s->colptr[j + 1]; k++)
+            colind[work[s->rowind[k]]++] = j;
+    /* over-determined: equations reachable from an unmatched one through
+     * unknown -> the equation matched to it */
+    long nq = 0, ncols = 0;
+    for (long i = 0; i < n; i++)
+        if (match[i] < 0) {
+            queue[nq++] = i;
+            seen[i] = 1;
+        }
+    long first_row = queue[0];
+    for (long h = 0; h < nq; h++)
+        for (long k = rowptr[queue[h]]; k < rowptr[queue[h] + 1]; k++) {
+            long j = colind[k], r = colrow[j];
+            if (r >= 0 && !seen[r]) {
+                seen[r] = 1;
+                queue[nq++] = r;
+                cols[ncols++] = j;
+            }
+        }
+    char eqs[512], unk[512], free_unk[512];
+    list_names(eqs, sizeof eqs, s->ename, queue, nq, 6);
+    list_names(unk, sizeof unk, s->uname, cols, ncols, 6);
+    /* under-determined: unknowns reachable from an unmatched one through
+     * equation -> the unknown matched to it */
+    memset(seen, 0, (size_t)n);
+    nq = 0;
+    for (long j = 0; j < n; j++)
+        if (colrow[j] < 0) {
+            queue[nq++] = j;
+            seen[j] = 1;
+        }
+    for (long h = 0; h < nq; h++)
+        for (long k = s->colptr[queue[h]]; k < s->colptr[queue[h] + 1]; k++) {
+            long j = match[s->rowind[k]];
+            if (j >= 0 && !seen[j]) {
+                seen[j] = 1;
+                queue[nq++] = j;
+            }
+        }
+    list_names(free_unk, sizeof free_unk, s->uname, queue, nq, 6);
+    vtm_comp *oc = &s->comps[s->eowner[first_row]];
+    st = vtm__fail(s->ctx, VTM_EMODEL, &oc->def->mark,
+                   "the equations cannot determine the unknowns, whatever the values "
+                   "(structurally singular: %ld of %ld can be matched): %s over-determine%s %s%s; "
+                   "%s %s left with too few equations",
+                   rank, n, eqs, ncols == 1 ? "s" : "", ncols ? "" : "no unknown",
+                   ncols ? unk : "", free_unk, nq == 1 ? "is" : "are");
+out:
+    free(match);
+    free(work);
+    free(colrow);
+    free(rowptr);
+    free(colind);
+    free(queue);
+    free(cols);
+    free(seen);
+    return st;
+}
+
 static vtm_status build_csc(vtm_sim *s)
 {
     if (s->npairs > 0)
@@ -1288,7 +1407,7 @@ static vtm_status build_csc(vtm_sim *s)
                              "%s: equation %s depends on no unknown", oc->def->name, s->ename[r]);
         }
     free(rowseen);
-    return VTM_OK;
+    return check_structure(s);
 }
 
 /* ---- fluid network checks ---------------------------------------------------- */

@@ -83,7 +83,13 @@ static int setup(vtm_comp *c)
 static int pattern(vtm_comp *c)
 {
     flow_source *f = api->data(c);
-    vtm__law_pattern(c, &f->br); /* the inlet density: both nodes' states */
+    /* a gas's inlet density depends on both nodes' states; a liquid's is a
+     * constant, and its forced flow depends on no pressure (reserving them
+     * would hide a structurally singular network: two sources in series) */
+    if (f->br.medium->kind == VTM_LIQUID)
+        api->branch_pattern(c, &f->br);
+    else
+        vtm__law_pattern(c, &f->br);
     api->reserve_signal(c, f->br.eq, f->set);
     return 0;
 }
