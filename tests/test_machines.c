@@ -400,6 +400,48 @@ static void test_flow_source_gas(void **state)
     finish(&f);
 }
 
+/* A gas flow_source whose mass-flow setting passes through zero (a table of
+ * time: 1 kg/s, 0, -1 kg/s, 1e-7 kg/s, 0, 2 kg/s) round a closed loop of two
+ * volumes and a resistance, at rtol = atol 1e-4 .. 1e-9. With the shaft power
+ * switched as a mode at the roots of dp times the setting, the root sat within
+ * the Newton noise where the setting neared zero: IDA_CONV_FAIL at 35 s
+ * (1e-3), an error-test failure there (1e-5), an event storm at 45 s (1e-7).
+ * The run must finish, keep the loop's mass (a closed gas system), close the
+ * energy balance, and never report negative shaft power. */
+static void test_flow_source_through_zero(void **state)
+{
+    static const char *tols[] = {"1e-5", "1e-7", "1e-4", "1e-9"};
+    for (size_t k = 0; k < sizeof tols / sizeof tols[0]; k++) {
+        char text[2048];
+        snprintf(text, sizeof text,
+                 HEAD "tables:\n"
+                 "  mc: {x: {unit: s, values: [0, 15, 25, 35, 45, 50]},\n"
+                 "       y: {unit: kg/s, values: [1, 0, -1, 1e-7, 0, 2]}}\n"
+                 "components:\n"
+                 "  pa: {type: volume, medium: air, V: \"0.01 m^3\", T0: \"20 degC\", p0: \"1 bar\"}\n"
+                 "  pb: {type: volume, medium: air, V: \"0.01 m^3\", T0: \"40 degC\", p0: \"1 bar\"}\n"
+                 "  fc: {type: flow_source, from: pb, to: pa, m_flow: {lookup: mc, x: time}}\n"
+                 "  r: {type: resistance, from: pa, to: pb, c: 75, e: 2}\n"
+                 "simulation: {stop: 50, rtol: %s, atol: %s}\n",
+                 tols[k], tols[k]);
+        fixture f;
+        start(&f, text);
+        double m0 = var(&f, "pa.m") + var(&f, "pb.m");
+        for (double t = 0.5; t <= 50; t += 0.5) {
+            vtm_status st = vtm_sim_run(f.sim, t);
+            if (st)
+                print_error("rtol %s: %s\n", tols[k], vtm_errmsg(f.ctx));
+            assert_int_equal(st, VTM_OK);
+            assert_true(var(&f, "fc.power") >= 0);
+        }
+        double rtol = atof(tols[k]);
+        assert_rel(var(&f, "pa.m") + var(&f, "pb.m"), m0, 10 * rtol, "loop mass");
+        assert_true(energy(&f, "fc", "work_in") > 0);
+        assert_balance(&f, fmax(10 * rtol, 1e-7)); /* the accounts: absolute 1 J */
+        finish(&f);
+    }
+}
+
 /* A closed valve between two fixed pressures passes the flow its formula
  * gives: dp = c2 q^2 / a^2 with a = leakage, q = a sqrt(dp / c2). With the
  * zero-flow regularisation width fixed at 1e-5 m^3/s it passed 28 times less
@@ -485,6 +527,7 @@ int main(void)
         cmocka_unit_test(test_flow_source_mass),
         cmocka_unit_test(test_flow_source_driven),
         cmocka_unit_test(test_flow_source_gas),
+        cmocka_unit_test(test_flow_source_through_zero),
         cmocka_unit_test(test_valve_leakage),
         cmocka_unit_test(test_closed_gas_vessel),
         cmocka_unit_test(test_closed_liquid_vessel),

@@ -15,17 +15,24 @@
  * Shaft power [W], all of it added to the fluid entering the downstream node
  * and counted as work_in:
  *
- *   P = dp q / efficiency   while it pumps (dp q > 0), q = m / rho_in
- *   P = 0                   otherwise
+ *   P = x / efficiency                  x >= eps   (it pumps), x = dp q
+ *   P = x s(x / eps) / efficiency       0 < x < eps
+ *   P = 0                               x <= 0
  *
- * so P is never negative. When the network pushes the flow through it
+ * q = m / rho_in, s(z) = z^2 (3 - 2 z) as for pump and fan (vtm__shaft_power),
+ * so P is C1 and never negative. When the network pushes the flow through it
  * (dp q < 0) it is a resistance: in the enthalpy form the pressure drop heats
  * a liquid (h = cp T + p/rho) and leaves a gas isenthalpic; while it pumps,
- * the part of P above dp q heats the fluid the same way. As for pump and fan
- * the switch is a mode changed at located roots, here of g = dp s with s the
- * setting (m_set or V_set, which has the sign of q): a setting of exactly zero
- * gives g = 0, which never crosses.
+ * the part of P above dp q heats the fluid the same way. eps = 1e-3 W (times
+ * the IC continuation's widening): a source has no head of its own to scale
+ * it by, and below a milliwatt the smoothing moves at most 1e-3 J in 1000 s
+ * per source. Why not a mode switched at roots of dp times the setting (as
+ * before): a setting that passes through or sits near zero (a table of time
+ * reaching 1e-7 kg/s) puts g on its root within the Newton noise; a gas loop
+ * driven so failed at rtol 1e-3 and 1e-5 and raised an event storm at 1e-7
+ * (tests/test_machines.c, test_flow_source_through_zero).
  */
+#define FS_EPS 1e-3 /* [W] */
 #include "comp.h"
 
 enum { P_FROM, P_TO, P_V_FLOW, P_M_FLOW, P_EFF };
@@ -55,7 +62,6 @@ typedef struct flow_source {
     int volume;            /* 1: the setting is a volume flow */
     double eff;            /* [1] */
     vtm_index acc;
-    int pumping;           /* mode: 1 while dp q > 0 (shaft power flows), else 0 */
 } flow_source;
 
 static int setup(vtm_comp *c)
@@ -76,7 +82,6 @@ static int setup(vtm_comp *c)
         return st;
     api->var_unknown(c, V_M_FLOW, f->br.m);
     f->acc = api->account(c, VTM_WORK_IN, NULL);
-    api->roots(c, 1);
     return 0;
 }
 
@@ -107,7 +112,6 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     y[f->br.m] = f->volume ? s * inlet_rho(f, ev, s) : s;
     if (!isfinite(y[f->br.m]))
         y[f->br.m] = 0;
-    f->pumping = 0; /* re-checked against the consistent start */
     return 0;
 }
 
@@ -117,8 +121,8 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     double m = api->branch_m(ev, &f->br), s = api->value(ev, f->set);
     double rho = inlet_rho(f, ev, m);
     api->res_add(ev, f->br.eq, m - (f->volume ? rho * s : s));
-    double rise = api->node_p(ev, f->br.b) - api->node_p(ev, f->br.a);
-    double P = f->pumping ? rise * m / (rho * f->eff) : 0;
+    double rise = api->node_p(ev, f->br.b) - api->node_p(ev, f->br.a), dx, de;
+    double P = vtm__shaft_power(rise * m / rho, FS_EPS * api->regularization(ev), &dx, &de) / f->eff;
     api->branch_residual(ev, &f->br, P);
     api->account_add(ev, f->acc, P);
 }
@@ -134,21 +138,17 @@ static void volume_flow(flow_source *f, vtm_eval *ev, vtm_dual *q, const vtm_nod
     vtm_dual_chain2(q, m / rho->v, 1.0 / rho->v, &dm, -m / (rho->v * rho->v), rho);
 }
 
-/* Shaft power as a dual: (p_b - p_a) q / eff while pumping, else 0. */
+/* Shaft power as a dual: shaft(x, eps) / eff with x = (p_b - p_a) q. */
 static void power(flow_source *f, vtm_eval *ev, vtm_dual *P, const vtm_node_state *sa,
                   const vtm_node_state *sb)
 {
-    if (!f->pumping) {
-        vtm_dual_const(P, 0);
-        return;
-    }
-    vtm_dual rise, q;
+    vtm_dual rise, q, x;
     vtm_dual_lin2(&rise, 1.0, &sb->p, -1.0, &sa->p);
     volume_flow(f, ev, &q, sa, sb);
-    vtm_dual_mul(P, &rise, &q);
-    P->v /= f->eff;
-    for (int i = 0; i < P->n; i++)
-        P->d[i] /= f->eff;
+    vtm_dual_mul(&x, &rise, &q);
+    double dx, de;
+    double v = vtm__shaft_power(x.v, FS_EPS * api->regularization(ev), &dx, &de);
+    vtm_dual_chain2(P, v / f->eff, dx / f->eff, &x, 0.0, NULL);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
@@ -191,35 +191,13 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
-/* g = dp s: positive while it pumps (s has the sign of the flow it forces). */
-static double pumping_g(flow_source *f, vtm_eval *ev)
-{
-    double rise = api->node_p(ev, f->br.b) - api->node_p(ev, f->br.a);
-    return rise * api->value(ev, f->set);
-}
-
-static void roots(vtm_comp *c, vtm_eval *ev, double *g)
-{
-    flow_source *f = api->data(c);
-    g[0] = vtm__tie(pumping_g(f, ev), f->pumping ? 1 : -1);
-}
-
-/* At a located root the direction decides; with none (dir[0] = 0) the value
- * does, a tie keeping the mode. */
-static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
-{
-    flow_source *f = api->data(c);
-    double g = pumping_g(f, ev);
-    int on = dir[0] ? dir[0] > 0 : g > 0 ? 1 : g < 0 ? 0 : f->pumping;
-    return vtm__set_mode(&f->pumping, on);
-}
-
 const vtm_type vtm__type_flow_source = {
     VTM_TYPE_HEAD("flow_source"),
     .doc = "ideal pump or prescribed flow: forces its volume or mass flow whatever the pressures",
     .equations = "m = m_flow, or m = rho_in V_flow (rho_in at the inlet, the upwind node); "
-                 "power = dp q / efficiency into the fluid while dp q > 0, else 0 (dp = p_to - "
-                 "p_from; a pressure drop across it is dissipated into the fluid)",
+                 "power = dp q / efficiency into the fluid while dp q > 0, else 0, C1-smoothed "
+                 "below eps = 1e-3 W (dp = p_to - p_from; a pressure drop across it is "
+                 "dissipated into the fluid)",
     .params = params,
     .vars = vars,
     .instance_size = sizeof(flow_source),
@@ -229,6 +207,4 @@ const vtm_type vtm__type_flow_source = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
-    .roots = roots,
-    .event = event,
 };
