@@ -402,7 +402,7 @@ static void test_flow_source_gas(void **state)
 
 /* A gas flow_source whose mass-flow setting passes through zero (a table of
  * time: 1 kg/s, 0, -1 kg/s, 1e-7 kg/s, 0, 2 kg/s) round a closed loop of two
- * volumes and a resistance, at rtol = atol 1e-4 .. 1e-9. With the shaft power
+ * volumes and a resistance, at rtol = atol 1e-3 .. 1e-9. With the shaft power
  * switched as a mode at the roots of dp times the setting, the root sat within
  * the Newton noise where the setting neared zero: IDA_CONV_FAIL at 35 s
  * (1e-3), an error-test failure there (1e-5), an event storm at 45 s (1e-7).
@@ -410,7 +410,7 @@ static void test_flow_source_gas(void **state)
  * energy balance, and never report negative shaft power. */
 static void test_flow_source_through_zero(void **state)
 {
-    static const char *tols[] = {"1e-5", "1e-7", "1e-4", "1e-9"};
+    static const char *tols[] = {"1e-5", "1e-7", "1e-3", "1e-4", "1e-9"};
     for (size_t k = 0; k < sizeof tols / sizeof tols[0]; k++) {
         char text[2048];
         snprintf(text, sizeof text,
@@ -438,6 +438,42 @@ static void test_flow_source_through_zero(void **state)
         assert_rel(var(&f, "pa.m") + var(&f, "pb.m"), m0, 10 * rtol, "loop mass");
         assert_true(energy(&f, "fc", "work_in") > 0);
         assert_balance(&f, fmax(10 * rtol, 1e-7)); /* the accounts: absolute 1 J */
+        finish(&f);
+    }
+}
+
+/* A flow_source that forces 1 kg/s round a closed gas loop from rest (equal
+ * pressures, so the resistance's flow starts at 0 on the flat part of its
+ * regularised law and its pressure drop builds up in ~1e-5 s). At rtol = atol
+ * 1e-3 the corrector failed at every step size IDAS tries by default (ten
+ * failures, h down to 2.5e-11 s from ~2.5e-5 s), just short of the steps that
+ * converge: the restart at the same instant also allows 30 failures. At the
+ * steady state the resistance carries the forced flow and the loop keeps its
+ * mass. */
+static void test_gas_loop_from_rest(void **state)
+{
+    static const char *tols[] = {"1e-3", "1e-6", "1e-9"};
+    for (size_t k = 0; k < sizeof tols / sizeof tols[0]; k++) {
+        char text[2048];
+        snprintf(text, sizeof text,
+                 HEAD "components:\n"
+                 "  pa: {type: volume, medium: air, V: \"0.01 m^3\", T0: \"20 degC\", p0: \"1 bar\"}\n"
+                 "  pb: {type: volume, medium: air, V: \"0.01 m^3\", T0: \"40 degC\", p0: \"1 bar\"}\n"
+                 "  fc: {type: flow_source, from: pb, to: pa, m_flow: 1}\n"
+                 "  r: {type: resistance, from: pa, to: pb, c: 75, e: 2}\n"
+                 "simulation: {stop: 10, rtol: %s, atol: %s}\n",
+                 tols[k], tols[k]);
+        fixture f;
+        start(&f, text);
+        double m0 = var(&f, "pa.m") + var(&f, "pb.m"), rtol = atof(tols[k]);
+        vtm_status st = vtm_sim_run(f.sim, 10);
+        if (st)
+            print_error("rtol %s: %s\n", tols[k], vtm_errmsg(f.ctx));
+        assert_int_equal(st, VTM_OK);
+        /* the loop warms (the source's work), so the pressures still drift */
+        assert_rel(var(&f, "r.m_flow"), 1, fmax(10 * rtol, 1e-6), "resistance carries the forced flow");
+        assert_rel(var(&f, "pa.m") + var(&f, "pb.m"), m0, 10 * rtol, "loop mass");
+        assert_balance(&f, fmax(10 * rtol, 1e-7));
         finish(&f);
     }
 }
@@ -528,6 +564,7 @@ int main(void)
         cmocka_unit_test(test_flow_source_driven),
         cmocka_unit_test(test_flow_source_gas),
         cmocka_unit_test(test_flow_source_through_zero),
+        cmocka_unit_test(test_gas_loop_from_rest),
         cmocka_unit_test(test_valve_leakage),
         cmocka_unit_test(test_closed_gas_vessel),
         cmocka_unit_test(test_closed_liquid_vessel),

@@ -34,6 +34,7 @@
  * Newton iterations per step allowed from the second on (IDAS default: 4). */
 #define VTM__RESCUES 2
 #define VTM__RESCUE_MAXCOR 10
+#define VTM__RESCUE_MAXNCF 30 /* corrector failures per step after a second rescue */
 /* An event storm: more than VTM__STORM_EVENTS (+ one per root function, for
  * cascades through many components at one instant) root returns within
  * VTM__STORM_SPAN of the run. A thermal model's switches act over seconds; a
@@ -653,7 +654,11 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
              * equations from the last accepted state (IDAS returns it):
              * restart there with a new BDF history. A second failure at the
              * same instant also allows more iterations per step (a fast
-             * transient from the start: 03_fan_pi at 1e-4). */
+             * transient from the start: 03_fan_pi at 1e-4) and more corrector
+             * failures per step: IDAS's ten shrink h by 4^10 only, and a flow
+             * that starts from rest on the flat part of its law (a gas loop
+             * driven by a flow source at 1e-3) converges only a little
+             * below that (tests/test_machines.c, test_gas_loop_from_rest). */
             double tf = tret > s->t ? tret : s->t;
             if (tf > s->rescue_t) {
                 s->rescue_t = tf;
@@ -661,7 +666,8 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             }
             if (s->rescues < VTM__RESCUES) {
                 if (++s->rescues == 2 &&
-                    IDASetMaxNonlinIters(s->ida, VTM__RESCUE_MAXCOR) < 0) {
+                    (IDASetMaxNonlinIters(s->ida, VTM__RESCUE_MAXCOR) < 0 ||
+                     IDASetMaxConvFails(s->ida, VTM__RESCUE_MAXNCF) < 0)) {
                     st = vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASetMaxNonlinIters failed");
                     goto out;
                 }
