@@ -73,6 +73,8 @@ static vtm_status set_setting(vtm_model *m, const setting *g, double v)
     if (p == &m->rtol || p == &m->atol) {
         if (!(v > 0))
             return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be positive", g->name);
+        if (p == &m->rtol && !(v < 1))
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be below 1, not %g", g->name, v);
     } else if (p == &m->max_step) {
         if (v < 0)
             return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be positive (or 0: no limit)",

@@ -756,6 +756,9 @@ static vtm_status read_components(vtm_model *m, const vtm__ynode *comps)
             return fail_at(m, k, "'%s' is not a valid component name (a letter, then letters, "
                                  "digits or _)",
                            k->kind == VTM__YSCALAR ? k->str : "?");
+        if (!strcmp(k->str, "time"))
+            return fail_at(m, k, "'time' is not a valid component name: a reference 'time' "
+                                 "means the simulation time");
         if (d->kind != VTM__YMAP)
             return fail_at(m, d, "component %s must be a mapping with a type", k->str);
         if (vtm__model_input(m, k->str) >= 0)
@@ -925,17 +928,37 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
             return st;
         m->has_stop = 1;
     }
-    if ((n = vtm__ymap_get(s, "rtol")) && (st = node_quantity(m, n, "rtol", "1", &m->rtol)))
-        return st;
-    if ((n = vtm__ymap_get(s, "atol")) && (st = node_quantity(m, n, "atol", "1", &m->atol)))
-        return st;
-    if ((n = vtm__ymap_get(s, "max_step")) &&
-        (st = node_quantity(m, n, "max_step", "s", &m->max_step)))
-        return st;
+    /* each value is refused at its own place: rtol is a fraction (1 would accept any
+     * answer), atol positive, max_step positive or 0 (no limit; IDAS takes a negative
+     * one as an error only when it is set, so it must not pass silently) */
+    if ((n = vtm__ymap_get(s, "rtol"))) {
+        if ((st = node_quantity(m, n, "rtol", "1", &m->rtol)))
+            return st;
+        if (!(m->rtol > 0 && m->rtol < 1))
+            return fail_at(m, n, "rtol must be above 0 and below 1, not %g", m->rtol);
+    }
+    if ((n = vtm__ymap_get(s, "atol"))) {
+        if ((st = node_quantity(m, n, "atol", "1", &m->atol)))
+            return st;
+        if (!(m->atol > 0))
+            return fail_at(m, n, "atol must be positive, not %g", m->atol);
+    }
+    if ((n = vtm__ymap_get(s, "max_step"))) {
+        if ((st = node_quantity(m, n, "max_step", "s", &m->max_step)))
+            return st;
+        if (!(m->max_step >= 0))
+            return fail_at(m, n, "max_step must be positive (or 0: no limit), not %g s",
+                           m->max_step);
+    }
     if (!(m->rtol > 0) || !(m->atol > 0))
         return fail_at(m, s, "rtol and atol must be positive");
-    if (!(m->stop > m->start))
-        return fail_at(m, s, "stop must come after start");
+    if (!(m->stop > m->start)) {
+        const vtm__ynode *at = vtm__ymap_get(s, "stop");
+        if (!at)
+            at = vtm__ymap_get(s, "start");
+        return fail_at(m, at ? at : s, "stop (%g s) must come after start (%g s)", m->stop,
+                       m->start);
+    }
     return VTM_OK;
 }
 
@@ -1026,10 +1049,21 @@ static vtm_status read_tree(vtm_model *m, const char *file, const char *text, si
                        v->kind == VTM__YSCALAR ? v->str : "?");
     const vtm__ynode *n = vtm__ymap_get(root, "name");
     if (top) {
-        if (!n || n->kind != VTM__YSCALAR)
+        if (!n)
             return fail_at(m, root, "missing 'name:'");
+        /* a name is text: a list, a mapping, an empty value or null (~) is not one */
+        if (n->kind != VTM__YSCALAR || !n->str[0] ||
+            (n->plain && (!strcmp(n->str, "~") || !strcmp(n->str, "null") ||
+                          !strcmp(n->str, "Null") || !strcmp(n->str, "NULL"))))
+            return fail_at(m, n, "name must be text (the model's name), not %s",
+                           n->kind == VTM__YSEQ   ? "a list"
+                           : n->kind == VTM__YMAP ? "a mapping"
+                                                  : "empty");
         m->name = vtm__strdup(n->str);
-        if ((n = vtm__ymap_get(root, "description")) && n->kind == VTM__YSCALAR)
+        if ((n = vtm__ymap_get(root, "description")) && n->kind != VTM__YSCALAR)
+            return fail_at(m, n, "description must be text, not %s",
+                           n->kind == VTM__YSEQ ? "a list" : "a mapping");
+        if (n)
             m->description = vtm__strdup(n->str);
         if (!m->name || (n && n->kind == VTM__YSCALAR && !m->description))
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
