@@ -709,6 +709,15 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
         int i = r - 1;
         vtm__mark mk = {pf, csv.line[r], 1};
         double v;
+        /* a row longer or shorter than the header: its fields no longer line up with
+         * the names (a stray comma shifts every column after it) */
+        if (csv.nfields[r] != csv.nfields[0]) {
+            mk.col = (csv.nfields[r] < csv.nfields[0] ? csv.nfields[r] : csv.nfields[0]) + 1;
+            st = vtm__fail(m->ctx, VTM_EMODEL, &mk,
+                           "input %s: row %d has %d fields, the header %d", k->str, r,
+                           csv.nfields[r], csv.nfields[0]);
+            goto done2;
+        }
         if (tcol >= csv.nfields[r] || !vtm__is_number(csv.cell[r][tcol], &v) || isnan(v)) {
             mk.col = tcol + 1;
             st = vtm__fail(m->ctx, VTM_EMODEL, &mk, "input %s: time '%s' in row %d is not a number",
