@@ -274,15 +274,29 @@ static vtm_status open_output(vtm_model *m, out_file *o)
     struct stat sb;
     vtm_status st;
     o->fd = -1;
+    if (!o->path[0])
+        return vtm__fail(m->ctx, VTM_EMODEL, o->mark, "%s file%s%s%s: the file name is empty",
+                         o->what, o->mark ? "" : " (", o->mark ? "" : o->option,
+                         o->mark ? "" : ")");
     if (stat(o->path, &sb) == 0 && (st = check_not_input(m, o, &sb)))
         return st;
     o->fd = open(o->path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     o->created = o->fd >= 0;
     if (o->fd < 0 && errno == EEXIST)
         o->fd = open(o->path, O_WRONLY | O_CLOEXEC);
-    if (o->fd < 0)
+    if (o->fd < 0) {
+        int e = errno;
+        /* a path the user wrote wrong (no such folder, a folder, no permission) is an
+         * error of the model or the command, at its place and before solving; a full
+         * disk or too many open files stays an output failure */
+        if (e == ENOENT || e == ENOTDIR || e == EISDIR || e == EACCES || e == EPERM ||
+            e == ENAMETOOLONG || e == ELOOP || e == EROFS || e == ENXIO)
+            return vtm__fail(m->ctx, VTM_EMODEL, o->mark, "%s file %s%s%s%s: cannot be written: %s",
+                             o->what, o->path, o->mark ? "" : " (", o->mark ? "" : o->option,
+                             o->mark ? "" : ")", strerror(e));
         return vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the %s: %s", o->path, o->what,
-                         strerror(errno));
+                         strerror(e));
+    }
     if (fstat(o->fd, &sb) != 0)
         return vtm__fail(m->ctx, VTM_EIO, NULL, "%s: %s", o->path, strerror(errno));
     o->regular = S_ISREG(sb.st_mode);
