@@ -1053,9 +1053,13 @@ static vtm_status read_tree(vtm_model *m, const char *file, const char *text, si
     double ver;
     if (!v)
         return fail_at(m, root, "missing 'vtm: 1' (the format version)");
-    if (v->kind != VTM__YSCALAR || !vtm__is_number(v->str, &ver) || ver != 1)
-        return fail_at(m, v, "unsupported format version '%s' (this vtm reads version 1)",
-                       v->kind == VTM__YSCALAR ? v->str : "?");
+    /* the integer 1, written as one: "1" (a string), 1.0 or 1e0 is not the version */
+    if (v->kind != VTM__YSCALAR || !v->plain || strcmp(v->str, "1") != 0 ||
+        !vtm__is_number(v->str, &ver) || ver != 1)
+        return fail_at(m, v, "unsupported format version %s%s%s (this vtm reads version 1, written vtm: 1)",
+                       v->kind != VTM__YSCALAR ? "" : v->plain ? "'" : "\"",
+                       v->kind == VTM__YSCALAR ? v->str : v->kind == VTM__YSEQ ? "(a list)" : "(a mapping)",
+                       v->kind != VTM__YSCALAR ? "" : v->plain ? "'" : "\"");
     const vtm__ynode *n = vtm__ymap_get(root, "name");
     if (top) {
         if (!n)
