@@ -599,7 +599,9 @@ static vtm_status domain_fail(vtm_sim *s, vtm_comp *c, int pi, const vtm__domain
     /* the value as written, and in SI if that reads differently */
     char si[96], val[320];
     snprintf(si, sizeof si, "%.6g%s%s", v, *u ? " " : "", u);
-    if (n && n->kind == VTM__YSCALAR && n->str && strcmp(n->str, si))
+    double bare; /* a bare number is SI already: "-5 = -5 J/K" says nothing */
+    if (n && n->kind == VTM__YSCALAR && n->str && strcmp(n->str, si) &&
+        !vtm__is_number(n->str, &bare))
         snprintf(val, sizeof val, "%.200s = %s", n->str, si);
     else
         snprintf(val, sizeof val, "%s", si);
