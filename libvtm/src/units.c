@@ -630,6 +630,18 @@ static int parsed_get(vtm_ctx *ctx, const char *text, const char *in, parsed_uni
         return say(msg, msgsize, "unit \"%s\" cannot be used: only units that scale (and for "
                    "temperatures shift) are, not time stamps or logarithmic units", text);
     }
+    /* an origin ("@ 20", "from 3") means something only for a temperature; for any
+     * other unit it silently added to the value ("40 W/K @ 20" read as 60 W/K) */
+    int pure_temperature = p->d.e[DIM_K] == 1 && !p->d.other;
+    for (int i = 0; i < NDIM; i++)
+        if (i != DIM_K && p->d.e[i])
+            pure_temperature = 0;
+    if (p->d.b != 0 && !pure_temperature) {
+        ut_free(p->u);
+        p->u = NULL;
+        return say(msg, msgsize, "unit \"%s\" has an origin (a shift such as '@ 20'): only a "
+                   "temperature may be shifted (degC, degF)", text);
+    }
     return 0;
 }
 
