@@ -481,6 +481,19 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
                                k->str);
         }
         const vtm__ynode *file = vtm__ymap_get(d, "file");
+        /* a table is read from a file or written out, not both (the values were ignored);
+         * the units of a written table go with its axes */
+        static const char *const only_inline[] = {"x", "y", "z", NULL},
+                                 *const only_file[] = {"x_unit", "y_unit", "z_unit", NULL};
+        for (const char *const *w = file ? only_inline : only_file; *w; w++) {
+            const vtm__ynode *c = vtm__ymap_get(d, *w);
+            if (c)
+                return fail_at(m, c, file ? "table %s: %s is given with file: a table comes "
+                                            "from a file or from its values, not both"
+                                          : "table %s: %s belongs to a table file; a table "
+                                            "written out gives its unit as {unit: ..., values: ...}",
+                               k->str, *w);
+        }
         if (file) {
             if (file->kind != VTM__YSCALAR)
                 return fail_at(m, file, "table %s: file must be a path", k->str);
