@@ -407,6 +407,10 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     const char *trace_path = out ? out : m->trace_file;
     const char *energy_path = energy ? energy : m->energy_file;
     m->t_reached = m->start;
+    /* traces asked for with nowhere to go were silently dropped (exit 0, no file) */
+    if (!trace_path && m->traces_mark.file)
+        return vtm__fail(ctx, VTM_EMODEL, &m->traces_mark,
+                         "traces need file: PATH (or vtm run --out F)");
     vtm_status st = vtm__build(m, &s);
     if (!st)
         st = vtm__check_rows(m);
