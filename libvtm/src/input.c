@@ -254,8 +254,16 @@ int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg,
                        ? "larger than 256 MiB, the limit of a file vtm reads"
                        : "larger than what is left of 1 GiB, the limit of all the files of a "
                          "model together");
-    const char *nul = memchr(buf, 0, len);
-    if (nul) { /* a binary file, or a text file damaged: say where */
+    /* a NUL or another control character (not tab, CR, LF): a binary file, or a text
+     * file damaged; refused at its place, since it would otherwise be echoed raw into
+     * messages (an ESC there drives the terminal) */
+    const char *nul = NULL;
+    for (size_t i = 0; i < len && !nul; i++) {
+        unsigned char c = (unsigned char)buf[i];
+        if ((c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7f)
+            nul = buf + i;
+    }
+    if (nul) {
         int line = 1, col = 1;
         for (const char *p = buf; p < nul; p++) {
             int el = eol_len(p, nul);
@@ -267,8 +275,13 @@ int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg,
                 col++;
             }
         }
+        unsigned char c = (unsigned char)*nul;
         free(buf);
-        return say(msg, msgsize, "%s:%d:%d: a NUL byte: a CSV file holds text", path, line, col);
+        if (!c)
+            return say(msg, msgsize, "%s:%d:%d: a NUL byte: a CSV file holds text", path, line,
+                       col);
+        return say(msg, msgsize, "%s:%d:%d: a control character (byte 0x%02x): a CSV file holds "
+                   "text", path, line, col, c);
     }
     int rc = parse(path, buf, len, csv, msg, msgsize);
     free(buf);
