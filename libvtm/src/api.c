@@ -88,6 +88,12 @@ static vtm_status set_setting(vtm_model *m, const setting *g, double v)
                          "%s = %g s: the stop time must come after the start time (%g s to %g s)",
                          g->name, v, p == &m->start ? v : m->start, p == &m->stop ? v : m->stop);
     }
+    if ((p == &m->start || p == &m->stop) &&
+        !vtm__span_resolvable(p == &m->start ? v : m->start, p == &m->stop ? v : m->stop))
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                         "%s = %g s: the run from %g s to %g s cannot be solved in double "
+                         "precision: its length must be finite and above 1e-9 of its times",
+                         g->name, v, p == &m->start ? v : m->start, p == &m->stop ? v : m->stop);
     *p = v;
     if (p == &m->stop)
         m->has_stop = 1;

@@ -64,6 +64,8 @@ void *vtm__realloc(void *p, size_t n); /* realloc, through the fault injection *
 extern long vtm__fault_countdown;
 void *vtm__grow(void *p, int *cap, int need, size_t elem); /* NULL on failure */
 char *vtm__strdup(const char *s);
+/* A run from start to stop can be stepped in double precision (finite, resolvable). */
+int vtm__span_resolvable(double start, double stop);
 char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);
 
 /* A hash index from names to numbers (names.c). Keys are borrowed. */

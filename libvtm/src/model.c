@@ -981,6 +981,12 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
         return fail_at(m, at ? at : s, "stop (%g s) must come after start (%g s)", m->stop,
                        m->start);
     }
+    if (!vtm__span_resolvable(m->start, m->stop)) {
+        const vtm__ynode *at = vtm__ymap_get(s, "stop");
+        return fail_at(m, at ? at : s, "the run from %g s to %g s cannot be solved in double "
+                       "precision: its length must be finite and above 1e-9 of its times",
+                       m->start, m->stop);
+    }
     return VTM_OK;
 }
 

@@ -5,6 +5,7 @@
  * valid until the next failing call. A model error carries the mark of the
  * YAML node it is about and reads "FILE:LINE:COLUMN: error: ...".
  */
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -203,3 +204,13 @@ void vtm__fpu_leave(unsigned old) { _mm_setcsr(old); }
 unsigned vtm__fpu_enter(void) { return 0; }
 void vtm__fpu_leave(unsigned old) { (void)old; }
 #endif
+
+/* Can a run from start to stop (stop > start) be stepped in doubles? Its length must
+ * be finite (-1.7e308 to 1.7e308 is not) and not lost in the times' rounding (1e20 s to
+ * 1e20 s + 16384 s is one ulp: IDAS could not take a step). 1e-9 of the larger time
+ * leaves room for a million steps of a thousand ulps each. */
+int vtm__span_resolvable(double start, double stop)
+{
+    double span = stop - start, big = fmax(fabs(start), fabs(stop));
+    return isfinite(span) && span >= 1e-9 * big;
+}
