@@ -285,6 +285,10 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
         vtm_model_free(m);
         return rc;
     }
+    if (!vtm_model_stop_given(m))
+        fprintf(stderr, "vtm: warning: %s gives no simulation stop: running to %g s (the "
+                "default); set `simulation: {stop: ...}` or --set simulation.stop=...\n",
+                o->file, vtm_model_stop(m));
     vtm_stats stats = {0};
     double wall = 0, res = NAN, big = 0;
     int progress = !o->quiet && isatty(STDERR_FILENO);

@@ -1291,3 +1291,4 @@ void vtm_model_free(vtm_model *m)
 
 double vtm_model_start(const vtm_model *m) { return m ? m->start : 0; }
 double vtm_model_stop(const vtm_model *m) { return m ? m->stop : 0; }
+int vtm_model_stop_given(const vtm_model *m) { return m ? m->has_stop : 0; }

@@ -143,6 +143,9 @@ VTM_API vtm_status vtm_model_check(vtm_model *model);
 /* Model start and stop times from its `simulation` section [s]. */
 VTM_API double vtm_model_start(const vtm_model *model);
 VTM_API double vtm_model_stop(const vtm_model *model);
+/* 1 if the stop time was written (simulation.stop in a file, or set), 0 if
+ * it is the default of 1 s. */
+VTM_API int vtm_model_stop_given(const vtm_model *model);
 /* Where the last vtm_model_run stopped [s]: its stop time when it succeeded. */
 VTM_API double vtm_model_reached(const vtm_model *model);
 
