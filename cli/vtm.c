@@ -142,14 +142,52 @@ typedef struct options {
     const char *jacobian; /* --jacobian[=RTOL]: "" or the tolerance */
 } options;
 
+/* Does command `cmd` take option `a` ("--jacobian=1e-5" counts as --jacobian)?
+ * The lists match the usage texts above. */
+static int takes_option(const char *cmd, const char *a)
+{
+    static const struct {
+        const char *cmd, *options;
+    } table[] = {
+        {"run", " --out --energy --plugin --set --max-rows --quiet -q "},
+        {"check", " --plugin --set --max-rows --jacobian "},
+        {"types", " --plugin --markdown "},
+    };
+    char name[32];
+    size_t n = strcspn(a, "=");
+    if (n + 3 > sizeof name)
+        return 0;
+    snprintf(name, sizeof name, " %.*s ", (int)n, a);
+    for (size_t i = 0; i < sizeof table / sizeof *table; i++)
+        if (!strcmp(table[i].cmd, cmd))
+            return strstr(table[i].options, name) != NULL;
+    return 0;
+}
+
 static int parse_args(int argc, char **argv, int first, options *o, int want_file)
 {
+    const char *cmd = argv[1];
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             o->help = 1;
             return 0;
+        }
+        if (a[0] == '-' && a[1] && !takes_option(cmd, a)) {
+            int known = takes_option("run", a) || takes_option("check", a) ||
+                        takes_option("types", a);
+            if (known)
+                fprintf(stderr, "vtm: %s is not an option of vtm %s\n", a, cmd);
+            else
+                fprintf(stderr, "vtm: unknown option %s\n", a);
+            return -1;
+        }
+        if ((!strcmp(a, "--plugin") && o->nplugins >= 64) || (!strcmp(a, "--set") && o->nsets >= 256) ||
+            (a[0] != '-' && !want_file && o->ntypes >= 64)) {
+            fprintf(stderr, "vtm: too many %s (at most %d)\n",
+                    a[0] != '-' ? "type names" : a, !strcmp(a, "--set") ? 256 : 64);
+            return -1;
         }
         if (!strcmp(a, "--out") || !strcmp(a, "--energy") || !strcmp(a, "--plugin") ||
             !strcmp(a, "--set") || !strcmp(a, "--max-rows")) {
@@ -162,9 +200,9 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
                 o->out = v;
             else if (!strcmp(a, "--energy"))
                 o->energy = v;
-            else if (!strcmp(a, "--plugin") && o->nplugins < 64)
+            else if (!strcmp(a, "--plugin"))
                 o->plugins[o->nplugins++] = v;
-            else if (!strcmp(a, "--set") && o->nsets < 256)
+            else if (!strcmp(a, "--set"))
                 o->sets[o->nsets++] = v;
             else if (!strcmp(a, "--max-rows"))
                 o->max_rows = v;
@@ -179,7 +217,7 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
             return -1;
         } else if (want_file && !o->file) {
             o->file = a;
-        } else if (!want_file && o->ntypes < 64) {
+        } else if (!want_file) {
             o->types[o->ntypes++] = a;
         } else {
             fprintf(stderr, "vtm: unexpected argument %s\n", a);
