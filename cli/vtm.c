@@ -269,30 +269,24 @@ static void warn_bare_temperature(vtm_model *m, const char *set, const char *nam
                 set, v, v - 273.15, v);
 }
 
-/* Load, apply --set and --max-rows, and build again: 0 or an exit status. */
-static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
+/* "COMP.PARAM=VALUE": the name into name[256], and the value, or NULL. */
+static const char *split_set(const char *set, char *name)
 {
-    vtm_status st = vtm_model_load_file(ctx, o->file, m);
-    if (st) {
-        fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-        return exit_code(st);
-    }
-    for (int i = 0; i < o->nsets; i++) {
-        char name[256];
-        const char *eq = strchr(o->sets[i], '=');
-        if (!eq || (size_t)(eq - o->sets[i]) >= sizeof name) {
-            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", o->sets[i]);
-            return 1;
-        }
-        memcpy(name, o->sets[i], (size_t)(eq - o->sets[i]));
-        name[eq - o->sets[i]] = 0;
-        /* each value is checked as it is set, so an error names its option */
-        if ((st = vtm_model_set_param_text(*m, name, eq + 1)) || (st = vtm_model_check(*m))) {
-            set_error(ctx, "--set", o->sets[i]);
-            return st == VTM_ENOMEM || st == VTM_EINTERNAL ? 4 : 2;
-        }
-        warn_bare_temperature(*m, o->sets[i], name, eq + 1);
-    }
+    const char *eq = strchr(set, '=');
+    if (!eq || (size_t)(eq - set) >= 256)
+        return NULL;
+    memcpy(name, set, (size_t)(eq - set));
+    name[eq - set] = 0;
+    return eq + 1;
+}
+
+/* Apply --max-rows and then the --set options to a loaded model: 0 or an exit
+ * status. With check_each, the model is built after each --set, so that the
+ * first value that makes it unbuildable is named with its option, and each
+ * value that passes is checked for a bare temperature. */
+static int apply_options(vtm_ctx *ctx, const options *o, vtm_model *m, int check_each)
+{
+    vtm_status st;
     if (o->max_rows) {
         char *end;
         errno = 0;
@@ -301,16 +295,65 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
             fprintf(stderr, "vtm: --max-rows takes a number of rows, not %s\n", o->max_rows);
             return 1;
         }
-        if ((st = vtm_model_set_param(*m, "outputs.traces.max_rows", n))) {
+        if ((st = vtm_model_set_param(m, "outputs.traces.max_rows", n))) {
             set_error(ctx, "--max-rows", o->max_rows);
             return exit_code(st);
         }
     }
-    if ((st = vtm_model_check(*m))) {
+    for (int i = 0; i < o->nsets; i++) {
+        char name[256];
+        const char *value = split_set(o->sets[i], name);
+        if (!value) {
+            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", o->sets[i]);
+            return 1;
+        }
+        if ((st = vtm_model_set_param_text(m, name, value)) ||
+            (check_each && (st = vtm_model_check(m)))) {
+            set_error(ctx, "--set", o->sets[i]);
+            return st == VTM_ENOMEM || st == VTM_EINTERNAL ? 4 : 2;
+        }
+        if (check_each)
+            warn_bare_temperature(m, o->sets[i], name, value);
+    }
+    return 0;
+}
+
+/* Load, apply --max-rows and --set, and build again: 0 or an exit status.
+ * The options are applied together and the model built once. Only when that
+ * build fails is the model loaded afresh and built after each --set, to name
+ * the option whose value broke it (building after every option on every run
+ * cost a build per --set: seconds for a large model). */
+static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
+{
+    vtm_status st = vtm_model_load_file(ctx, o->file, m);
+    if (st) {
         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
         return exit_code(st);
     }
-    return 0;
+    int rc = apply_options(ctx, o, *m, 0);
+    if (rc)
+        return rc;
+    if (!(st = vtm_model_check(*m))) {
+        for (int i = 0; i < o->nsets; i++) {
+            char name[256];
+            const char *value = split_set(o->sets[i], name);
+            warn_bare_temperature(*m, o->sets[i], name, value);
+        }
+        return 0;
+    }
+    if (o->nsets > 0 && st != VTM_ENOMEM && st != VTM_EINTERNAL) {
+        /* which --set broke it: the same model, built after each option */
+        vtm_model_free(*m);
+        *m = NULL;
+        if (!(st = vtm_model_load_file(ctx, o->file, m))) {
+            if ((rc = apply_options(ctx, o, *m, 1)))
+                return rc;
+            st = vtm_model_check(*m);
+        }
+    }
+    if (st)
+        fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+    return exit_code(st);
 }
 
 static int cmd_run(vtm_ctx *ctx, const options *o)
