@@ -69,6 +69,8 @@ void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
+/* The C1 step s(z) = z^2 (3 - 2 z) on 0 < z < 1, 0 below, 1 above; *ds = s'(z). */
+double vtm__smooth_step(double z, double *ds);
 /* Shaft power [W] of a machine from its hydraulic power x = dp q [W]: x for
  * x >= eps, x s(x/eps) with s(z) = z^2 (3 - 2 z) for 0 < x < eps, 0 for
  * x <= 0 or eps <= 0 (C1, never negative); partials in x and eps. */

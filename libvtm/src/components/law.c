@@ -70,6 +70,20 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
     return dp;
 }
 
+double vtm__smooth_step(double z, double *ds)
+{
+    if (!(z > 0)) {
+        *ds = 0;
+        return 0;
+    }
+    if (z >= 1) {
+        *ds = 0;
+        return 1;
+    }
+    *ds = 6 * z * (1 - z);
+    return z * z * (3 - 2 * z);
+}
+
 double vtm__shaft_power(double x, double eps, double *dx, double *deps)
 {
     *dx = *deps = 0;
@@ -79,7 +93,7 @@ double vtm__shaft_power(double x, double eps, double *dx, double *deps)
         *dx = 1;
         return x;
     }
-    double z = x / eps, s = z * z * (3 - 2 * z), ds = 6 * z * (1 - z); /* s(z), s'(z) */
+    double z = x / eps, ds, s = vtm__smooth_step(z, &ds);
     *dx = s + z * ds;
     *deps = -z * z * ds;
     return x * s;

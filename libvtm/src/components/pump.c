@@ -139,16 +139,9 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
  * inlet's for |m| >= m_d. *ds: d(rho_head)/dm; *wa = d/d rho_a, 1 - *wa = d/d rho_b. */
 static double head_density(double m, double md, double ra, double rb, double *dm, double *wa)
 {
-    double s = 1, ds = 0;
-    if (m <= -md)
-        s = 0;
-    else if (m < md) {
-        double z = (m + md) / (2 * md);
-        s = z * z * (3 - 2 * z);
-        ds = 6 * z * (1 - z) / (2 * md);
-    }
+    double ds, s = vtm__smooth_step((m + md) / (2 * md), &ds);
     *wa = s;
-    *dm = (ra - rb) * ds;
+    *dm = (ra - rb) * ds / (2 * md);
     return rb + (ra - rb) * s;
 }
 
