@@ -2531,12 +2531,12 @@ static double table_lookup(const vtm_table *t, double x, double y, double *zx, d
  * state invalid: the step is retried, and the run fails if it cannot avoid it. */
 static void check_range(vtm_eval *ev, const vtm_table *t, double x, double y)
 {
+    if (t->extrap != VTM__EXTRAP_ERROR)
+        return;
     double sign;
     x = flow_axis(t->xunit, t->x, x, &sign);
     if (t->dims == 2)
         y = flow_axis(t->yunit, t->y, y, &sign);
-    if (t->extrap != VTM__EXTRAP_ERROR)
-        return;
     /* in the units the table was written in */
     char v[96], lo[96], hi[96];
     int axis = -1;
