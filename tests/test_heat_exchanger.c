@@ -17,6 +17,7 @@
 
 #include "internal.h"
 #include "vtm/vtm.h"
+#include "fixture.h"
 
 #define CP_COOLANT 3600.0 /* [J/(kg*K)] */
 #define CP_AIR 1006.0     /* [J/(kg*K)] */
@@ -34,55 +35,6 @@
     "R3: 2.0e9}\n"                                                                           \
     "  hose: {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
 
-typedef struct fixture {
-    vtm_ctx *ctx;
-    vtm_model *model;
-    vtm_sim *sim;
-} fixture;
-
-static void start(fixture *f, const char *text)
-{
-    f->ctx = vtm_ctx_new();
-    assert_non_null(f->ctx);
-    vtm_status st = vtm_model_load_string(f->ctx, text, "test.yaml", ".", &f->model);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-    st = vtm_sim_new(f->model, &f->sim);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-}
-
-static void finish(fixture *f)
-{
-    vtm_sim_free(f->sim);
-    vtm_model_free(f->model);
-    vtm_ctx_free(f->ctx);
-}
-
-static void run_to(fixture *f, double t)
-{
-    vtm_status st = vtm_sim_run(f->sim, t);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-    assert_float_equal(vtm_sim_time(f->sim), t, 1e-9 * t);
-}
-
-static int index_of(fixture *f, const char *name)
-{
-    int i = vtm_sim_var_index(f->sim, name);
-    if (i < 0)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_true(i >= 0);
-    return i;
-}
-
-static double var(fixture *f, const char *name)
-{
-    return vtm_sim_var_value(f->sim, index_of(f, name));
-}
 
 /* A variable at a state of our choosing (y' as the integrator has it). */
 static double var_at(fixture *f, const char *name, const double *y, vtm_dual *grad)
@@ -98,20 +50,6 @@ static int unknown_of(fixture *f, const char *name)
             return i;
     fail_msg("no unknown %s", name);
     return -1;
-}
-
-static double energy(fixture *f, const char *comp, const char *kind)
-{
-    int n = vtm_sim_energy_count(f->sim);
-    for (int i = 0; i < n; i++) {
-        const char *c, *k;
-        double j;
-        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
-        if (!strcmp(c, comp) && !strcmp(k, kind))
-            return j;
-    }
-    fail_msg("no energy row %s,%s", comp, kind);
-    return NAN;
 }
 
 /* The balance residual against the largest heat or work term (not the

@@ -23,6 +23,7 @@
 #include <cmocka.h>
 
 #include "vtm/vtm.h"
+#include "fixture.h"
 
 #define COOLANT "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
 #define AIR "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
@@ -36,63 +37,6 @@ static const double cp_a = 1006, R_a = 8.314462618 / 0.02897; /* air */
  * (docs/guide.md "Zero flow and reversal"; relative 5e-5 at 1 L/s). */
 static double quad_dp(double c2, double q) { return c2 * q * sqrt(q * q + 1e-10); }
 
-typedef struct fixture {
-    vtm_ctx *ctx;
-    vtm_model *model;
-    vtm_sim *sim;
-} fixture;
-
-static void start(fixture *f, const char *text)
-{
-    f->ctx = vtm_ctx_new();
-    assert_non_null(f->ctx);
-    vtm_status st = vtm_model_load_string(f->ctx, text, "test.yaml", ".", &f->model);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-    st = vtm_sim_new(f->model, &f->sim);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-}
-
-static void finish(fixture *f)
-{
-    vtm_sim_free(f->sim);
-    vtm_model_free(f->model);
-    vtm_ctx_free(f->ctx);
-}
-
-static void run_to(fixture *f, double t)
-{
-    vtm_status st = vtm_sim_run(f->sim, t);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-}
-
-static double var(fixture *f, const char *name)
-{
-    int i = vtm_sim_var_index(f->sim, name);
-    if (i < 0)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_true(i >= 0);
-    return vtm_sim_var_value(f->sim, i);
-}
-
-static double energy(fixture *f, const char *comp, const char *kind)
-{
-    int n = vtm_sim_energy_count(f->sim);
-    for (int i = 0; i < n; i++) {
-        const char *c, *k;
-        double j;
-        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
-        if (!strcmp(c, comp) && !strcmp(k, kind))
-            return j;
-    }
-    fail_msg("no energy row %s,%s", comp, kind);
-    return NAN;
-}
 
 /* The balance residual must be small against the largest term. */
 static void assert_balance(fixture *f, double rel)

@@ -15,55 +15,11 @@
 #include <cmocka.h>
 
 #include "vtm/vtm.h"
+#include "fixture.h"
 
 #define COOLANT "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
 #define AIR "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
 
-typedef struct fixture {
-    vtm_ctx *ctx;
-    vtm_model *model;
-    vtm_sim *sim;
-} fixture;
-
-static void start_in(fixture *f, const char *text, const char *dir)
-{
-    f->ctx = vtm_ctx_new();
-    assert_non_null(f->ctx);
-    vtm_status st = vtm_model_load_string(f->ctx, text, "test.yaml", dir, &f->model);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-    st = vtm_sim_new(f->model, &f->sim);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-}
-
-static void start(fixture *f, const char *text) { start_in(f, text, "."); }
-
-static void finish(fixture *f)
-{
-    vtm_sim_free(f->sim);
-    vtm_model_free(f->model);
-    vtm_ctx_free(f->ctx);
-}
-
-static void run_to(fixture *f, double t)
-{
-    vtm_status st = vtm_sim_run(f->sim, t);
-    if (st)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_int_equal(st, VTM_OK);
-}
-
-static double var(fixture *f, const char *name)
-{
-    int i = vtm_sim_var_index(f->sim, name);
-    if (i < 0)
-        print_error("%s\n", vtm_errmsg(f->ctx));
-    assert_true(i >= 0);
-    return vtm_sim_var_value(f->sim, i);
-}
 
 /* The balance residual must be small against the largest term. */
 static void assert_balance(fixture *f, double rel)
@@ -82,20 +38,6 @@ static void assert_balance(fixture *f, double rel)
     if (!(fabs(res) <= rel * big))
         print_error("energy residual %g J against %g J\n", res, big);
     assert_true(fabs(res) <= rel * big);
-}
-
-static double energy(fixture *f, const char *comp, const char *kind)
-{
-    int n = vtm_sim_energy_count(f->sim);
-    for (int i = 0; i < n; i++) {
-        const char *c, *k;
-        double j;
-        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
-        if (!strcmp(c, comp) && !strcmp(k, kind))
-            return j;
-    }
-    fail_msg("no energy row %s,%s", comp, kind);
-    return NAN;
 }
 
 /* C dT/dt = Q - G (T - Ta): T = Ta + Q/G (1 - exp(-t G/C)). */
