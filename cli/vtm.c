@@ -56,10 +56,14 @@ static const char status_help[] =
     "  memory; 5 an output could not be written (disk full, file size limit); 6 vtm check\n"
     "  --jacobian found analytic Jacobian entries that disagree with finite differences.\n";
 
+/* The study commands, each in its own file of cli/. */
+int vtm_cli_compare(int argc, char **argv);
+extern const char vtm_cli_compare_help[];
+
 static void usage(FILE *f)
 {
-    fprintf(f, "%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help, types_help,
-            status_help);
+    fprintf(f, "%s%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help,
+            types_help, vtm_cli_compare_help, status_help);
 }
 
 /* `vtm help [COMMAND]`, `vtm COMMAND --help`: 0, or 1 for an unknown command. */
@@ -73,8 +77,10 @@ static int help(const char *cmd)
         printf("%s%s", check_help, status_help);
     else if (!strcmp(cmd, "types"))
         printf("%s", types_help);
+    else if (!strcmp(cmd, "compare"))
+        printf("%s%s", vtm_cli_compare_help, status_help);
     else {
-        fprintf(stderr, "vtm: no command '%s' (run, check, types)\n", cmd);
+        fprintf(stderr, "vtm: no command '%s' (run, check, types, compare)\n", cmd);
         return 1;
     }
     return 0;
@@ -472,6 +478,10 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help"))
         return finish_stdout(help(argc > 2 && strcmp(cmd, "help") == 0 ? argv[2] : NULL));
+    if (!strcmp(cmd, "compare")) {
+        loading = 0; /* a signal stops a run as for vtm run */
+        return finish_stdout(vtm_cli_compare(argc, argv));
+    }
     options o = {0};
     int is_types = !strcmp(cmd, "types");
     if (strcmp(cmd, "run") && strcmp(cmd, "check") && !is_types) {

@@ -499,6 +499,8 @@ struct vtm_sim {
     void *out_user;
     double next_out;
     long out_count;
+    const double *out_times;   /* an explicit output schedule (borrowed, ascending) used */
+    int nout_times, out_ti;    /* instead of the interval grid; out_ti: the next one */
 };
 
 /* Build a system from a model (all stages up to the pattern). */
@@ -552,6 +554,11 @@ void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const
 /* ---- Solving (solve.c) ----------------------------------------------------- */
 
 vtm_status vtm__solver_start(vtm_sim *s);
+/* Outputs at the n ascending times (borrowed until the run ends) instead of
+ * every interval, interpolated like those: the integrator does not stop at
+ * them. Times before the current one are skipped. */
+vtm_status vtm__sim_set_output_times(vtm_sim *s, const double *times, int n, const int *vars,
+                                     int nvars, vtm_output_fn fn, void *user);
 /* The integrator's current y and y' (NULL before the start). */
 double *vtm__sim_y(vtm_sim *s);
 double *vtm__sim_yp(vtm_sim *s);
@@ -581,6 +588,14 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
 vtm_status vtm__check_rows(vtm_model *m);
 /* Check the model's trace variables and units (part of building). */
 vtm_status vtm__resolve_outputs(vtm_sim *s);
+
+/* Open `path` for writing (truncated) like vtm_model_run's outputs: refused
+ * (VTM_EMODEL) when it is one of the model's input files, a plugin, or one of
+ * the nextra other inputs (compared by identity). `what` names it in
+ * messages ("comparison CSV"), `option` the command-line option. */
+vtm_status vtm__open_output_file(vtm_model *m, const char *path, const char *what,
+                                 const char *option, const char *const *extra, int nextra,
+                                 FILE **f);
 
 /* Flush denormals during solving (x86: MXCSR FTZ|DAZ). Returns old state. */
 unsigned vtm__fpu_enter(void);

@@ -537,6 +537,24 @@ static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
     return consistent_start(s, t, tnext);
 }
 
+/* Outputs are on (a grid or a list of times). */
+static int outputs_on(const vtm_sim *s)
+{
+    return s->out_fn && (s->out_interval > 0 || s->out_times);
+}
+
+/* The output instant after the one just written. */
+static void step_output(vtm_sim *s)
+{
+    if (s->out_times) {
+        s->out_ti++;
+        s->next_out = s->out_ti < s->nout_times ? s->out_times[s->out_ti] : INFINITY;
+        return;
+    }
+    long k = (long)floor((s->next_out - s->model->start) / s->out_interval + 0.5) + 1;
+    s->next_out = s->model->start + (double)k * s->out_interval;
+}
+
 static vtm_status emit_output(vtm_sim *s, double t)
 {
     if (!s->out_fn)
@@ -591,13 +609,12 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
     vtm_status st = VTM_OK;
     double eps = 1e-9 * fmax(1.0, fabs(t_end));
     if (!s->ida) { /* no unknowns: step from output to output */
-        while (s->t < t_end - eps || (s->out_fn && s->out_interval > 0 && s->next_out <= t_end + eps)) {
-            if (s->out_fn && s->out_interval > 0 && s->next_out <= t_end + eps) {
-                s->t = s->next_out;
+        while (s->t < t_end - eps || (outputs_on(s) && s->next_out <= t_end + eps)) {
+            if (outputs_on(s) && s->next_out <= t_end + eps) {
+                s->t = fmax(s->t, s->next_out);
                 if ((st = emit_output(s, s->t)))
                     break;
-                long k = (long)floor((s->next_out - m->start) / s->out_interval + 0.5) + 1;
-                s->next_out = m->start + (double)k * s->out_interval;
+                step_output(s);
             } else {
                 s->t = t_end;
             }
@@ -609,10 +626,10 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
     }
     IDASetStopTime(s->ida, t_end);
     /* the output at the start time */
-    if (s->out_fn && s->out_interval > 0 && s->out_count == 0 && s->next_out <= s->t + eps) {
+    while (outputs_on(s) && (s->out_count == 0 || s->out_times) && s->next_out <= s->t + eps) {
         if ((st = emit_output(s, s->t)))
             goto out;
-        s->next_out = m->start + s->out_interval;
+        step_output(s);
     }
     while (s->t < t_end - eps) {
         if (s->interrupt) {
@@ -634,7 +651,7 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         } else {
             IDASetStopTime(s->ida, t_end);
         }
-        if (s->out_fn && s->out_interval > 0 && s->next_out < tout)
+        if (outputs_on(s) && s->next_out < tout)
             tout = s->next_out;
         if (chunk > 0 && s->t + chunk < tout)
             tout = s->t + chunk;
@@ -714,11 +731,12 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             if (changed && (st = restart_after_event(s, tret, t_end)))
                 goto out;
         }
-        if (s->out_fn && s->out_interval > 0 && s->t >= s->next_out - eps) {
+        while (outputs_on(s) && s->t >= s->next_out - eps) {
             if ((st = emit_output(s, s->next_out)))
                 goto out;
-            long k = (long)floor((s->next_out - m->start) / s->out_interval + 0.5) + 1;
-            s->next_out = m->start + (double)k * s->out_interval;
+            step_output(s);
+            if (!s->out_times)
+                break; /* one grid instant per return, as before */
         }
         if (one_step)
             break;
@@ -819,10 +837,35 @@ vtm_status vtm_sim_set_output(vtm_sim *s, double interval, const int *vars, int 
     s->out_fn = fn;
     s->out_user = user;
     s->out_interval = interval;
+    s->out_times = NULL;
     s->out_count = 0;
     /* the next instant at or after now on the grid start + k*interval */
     double k = ceil((s->t - s->model->start) / interval - 1e-9);
     s->next_out = s->model->start + k * interval;
+    return VTM_OK;
+}
+
+vtm_status vtm__sim_set_output_times(vtm_sim *s, const double *times, int n, const int *vars,
+                                     int nvars, vtm_output_fn fn, void *user)
+{
+    if (!s || n < 0 || (n > 0 && !times))
+        return s ? vtm__fail(s->ctx, VTM_EINVAL, NULL, "output times: bad arguments") : VTM_EINVAL;
+    for (int i = 1; i < n; i++)
+        if (!(times[i] >= times[i - 1]))
+            return vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                             "output times must ascend (%.17g after %.17g)", times[i], times[i - 1]);
+    /* the variables and callback as for a grid; the interval is only a placeholder */
+    vtm_status st = vtm_sim_set_output(s, 1.0, vars, nvars, fn, user);
+    if (st)
+        return st;
+    s->out_interval = 0;
+    s->out_times = times;
+    s->nout_times = n;
+    double eps = 1e-9 * fmax(1.0, fabs(s->t));
+    s->out_ti = 0;
+    while (s->out_ti < n && times[s->out_ti] < s->t - eps)
+        s->out_ti++;
+    s->next_out = s->out_ti < n ? times[s->out_ti] : INFINITY;
     return VTM_OK;
 }
 

@@ -229,6 +229,74 @@ VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *
 VTM_API vtm_status vtm_model_check_jacobian(vtm_model *model, double rtol, FILE *report,
                                             int *mismatches);
 
+
+/* ---- Experiments and comparison ---------------------------------------------
+ * An experiment file (vtm-experiment: 1) says what was measured, which data
+ * drive the model's inputs, which parameters start from the data, and the
+ * time window (see docs/guide.md and EXPERIMENT.md). */
+typedef struct vtm_experiment vtm_experiment;
+typedef struct vtm_compare_result vtm_compare_result;
+
+/* Read an experiment file and its data CSV; data_override (NULL: none)
+ * replaces data.file, relative to the current directory. Errors: VTM_EMODEL
+ * with "FILE:LINE:COLUMN: error: ..." (the experiment file, or the CSV's line
+ * and field), VTM_EIO, VTM_ENOMEM. On success *out owns the experiment. An
+ * experiment may be used with several models; it must be freed before its
+ * context. */
+VTM_API vtm_status vtm_experiment_load_file(vtm_ctx *ctx, const char *path,
+                                            const char *data_override, vtm_experiment **out);
+VTM_API void vtm_experiment_free(vtm_experiment *exp);
+/* Its name (name:, or the file's stem) and the data file read. */
+VTM_API const char *vtm_experiment_name(const vtm_experiment *exp);
+VTM_API const char *vtm_experiment_data_file(const vtm_experiment *exp);
+
+/* Residual statistics of one measured variable over n samples (missing ones,
+ * empty cells, skipped and counted in n_missing), r = simulated - measured:
+ * rmse = sqrt(mean r^2), max_abs = max |r|, mean = mean r, all SI (a
+ * temperature difference in K); pct_of_mean = 100 mean(r) / mean(measured)
+ * with both in the unit the experiment wrote for the column (degC). NaN when
+ * n is 0. */
+typedef struct vtm_compare_stats {
+    long n, n_missing;
+    double rmse, max_abs, mean, pct_of_mean;
+} vtm_compare_stats;
+
+/* Run the model once per experiment (its drive inputs, initial values and
+ * window; the model's tolerances) and compare every measured variable at the
+ * data's rows. The model is left as it was. VTM_EMODEL when an experiment
+ * does not fit the model (a name it lacks, a unit that does not fit: the
+ * message points into the experiment file); VTM_ESOLVER when a run fails
+ * (the message names the experiment, time and component). On success *out
+ * owns the result. */
+VTM_API vtm_status vtm_compare(vtm_model *model, vtm_experiment *const *exps, int n,
+                               vtm_compare_result **out);
+VTM_API void vtm_compare_free(vtm_compare_result *res);
+/* Experiments compared and their names. */
+VTM_API int vtm_compare_experiment_count(const vtm_compare_result *res);
+VTM_API const char *vtm_compare_experiment_name(const vtm_compare_result *res, int e);
+/* The measured variables of experiment e, or (e = -1) of all experiments
+ * pooled (by name, in order of first appearance): count, name ("block.T"),
+ * SI unit of the residuals ("K"), the unit the data were written in ("degC",
+ * "" for bare numbers), and the statistics. */
+VTM_API int vtm_compare_var_count(const vtm_compare_result *res, int e);
+VTM_API const char *vtm_compare_var_name(const vtm_compare_result *res, int e, int v);
+VTM_API const char *vtm_compare_var_unit(const vtm_compare_result *res, int e, int v);
+VTM_API const char *vtm_compare_var_data_unit(const vtm_compare_result *res, int e, int v);
+VTM_API vtm_status vtm_compare_stats_of(const vtm_compare_result *res, int e, int v,
+                                        vtm_compare_stats *out);
+/* The series of variable v of experiment e (e >= 0): the number of data rows
+ * in the window, and (each may be NULL) their times [s], simulated and
+ * measured values (SI; measured NaN where missing). Borrowed from res. */
+VTM_API int vtm_compare_series(const vtm_compare_result *res, int e, int v, const double **time,
+                               const double **simulated, const double **measured);
+/* Write the series as CSV: columns experiment, "time [s]", and per variable
+ * "NAME simulated [U]", "NAME measured [U]" (U: the data's unit) and
+ * "NAME residual [SI]"; a missing sample leaves its cells empty. Refuses
+ * (VTM_EMODEL) a path that is one of the model's inputs or of the ninputs
+ * files given (the experiment files and data, compared by identity). */
+VTM_API vtm_status vtm_compare_write_csv(vtm_model *model, const vtm_compare_result *res,
+                                         const char *path, const char *const *inputs,
+                                         int ninputs);
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,395 @@
+/*
+ * compare.c -- `vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text]
+ *              [--out FILE.csv] [--plot FILE.svg|FILE.png] [--set NAME=VALUE]...
+ *              [--plugin P]...`
+ *
+ * Runs the model once per experiment through the library (vtm_compare) and
+ * prints the residual statistics per experiment and pooled: a table (text,
+ * the default) or one JSON object (--format json). --out writes the series
+ * (time, simulated, measured, residual), --plot draws them with gnuplot: one
+ * panel per measured variable, simulated and measured against time, the
+ * residual in a panel below. Exit status as `vtm run` (0, 1 usage, 2 model or
+ * experiment, 3 solver, 4 internal); 1 also when gnuplot is missing for --plot
+ * (after the statistics are printed).
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "vtm/vtm.h"
+
+const char vtm_cli_compare_help[] =
+    "usage: vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text] [--out F.csv]\n"
+    "                   [--plot F.svg|F.png] [--set NAME=VALUE]... [--plugin P]...\n"
+    "  Run the model with each experiment (drive, initial, window) and compare every\n"
+    "  measured variable: rmse, max_abs, mean (bias) in SI, pct_of_mean; per experiment\n"
+    "  and pooled.\n"
+    "  --data CSV           read the experiments' data from CSV instead of data.file\n"
+    "  --format json|text   one JSON object on stdout, or a table (default)\n"
+    "  --out F.csv          experiment, time, and per variable simulated, measured, residual\n"
+    "  --plot F.svg|F.png   simulated and measured against time, residual below (gnuplot)\n"
+    "  --set NAME=VALUE     a parameter for the runs, as for vtm run\n";
+
+static int exit_of(vtm_status st)
+{
+    switch (st) {
+    case VTM_OK: return 0;
+    case VTM_ESOLVER: case VTM_EINTERRUPTED: return 3;
+    case VTM_ENOMEM: case VTM_EINTERNAL: return 4;
+    default: return 2;
+    }
+}
+
+/* A JSON number; NaN and infinities are null (JSON has none). */
+static void jnum(FILE *f, double v)
+{
+    if (isfinite(v))
+        fprintf(f, "%.17g", v);
+    else
+        fputs("null", f);
+}
+
+static void jstr(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20)
+            fprintf(f, "\\u%04x", *p);
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+static void json_vars(FILE *f, const vtm_compare_result *r, int e)
+{
+    fputc('[', f);
+    for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
+        vtm_compare_stats s;
+        vtm_compare_stats_of(r, e, v, &s);
+        fprintf(f, "%s{\"name\": ", v ? ", " : "");
+        jstr(f, vtm_compare_var_name(r, e, v));
+        fputs(", \"unit\": ", f);
+        jstr(f, vtm_compare_var_unit(r, e, v));
+        fputs(", \"data_unit\": ", f);
+        jstr(f, vtm_compare_var_data_unit(r, e, v));
+        fprintf(f, ", \"n\": %ld, \"n_missing\": %ld, \"rmse\": ", s.n, s.n_missing);
+        jnum(f, s.rmse);
+        fputs(", \"max_abs\": ", f);
+        jnum(f, s.max_abs);
+        fputs(", \"mean\": ", f);
+        jnum(f, s.mean);
+        fputs(", \"pct_of_mean\": ", f);
+        jnum(f, s.pct_of_mean);
+        fputc('}', f);
+    }
+    fputc(']', f);
+}
+
+static void write_json(FILE *f, const vtm_compare_result *r)
+{
+    fputs("{\"experiments\": [", f);
+    for (int e = 0; e < vtm_compare_experiment_count(r); e++) {
+        fprintf(f, "%s{\"name\": ", e ? ",\n                 " : "");
+        jstr(f, vtm_compare_experiment_name(r, e));
+        fputs(", \"variables\": ", f);
+        json_vars(f, r, e);
+        fputc('}', f);
+    }
+    fputs("],\n \"variables\": ", f);
+    json_vars(f, r, -1);
+    fputs("}\n", f);
+}
+
+/* The unit a difference is shown in: the written unit when it has no offset
+ * ("kW": value / 1000), else the SI unit (degC -> K). */
+static const char *diff_unit(const vtm_compare_result *r, int e, int v, double *scale)
+{
+    const char *du = vtm_compare_var_data_unit(r, e, v), *si = vtm_compare_var_unit(r, e, v);
+    *scale = 1;
+    if (!du || !*du || !strcmp(du, si))
+        return si;
+    /* degC, degF, ... : differences in K */
+    if (!strncmp(du, "deg", 3) || !strcmp(du, "K") || !strcmp(du, "C") || !strcmp(du, "F"))
+        return si;
+    return NULL; /* the caller shows SI */
+}
+
+static void table_rows(FILE *f, const vtm_compare_result *r, int e, const char *ename, int wn, int wv)
+{
+    for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
+        vtm_compare_stats s;
+        double k;
+        vtm_compare_stats_of(r, e, v, &s);
+        const char *u = diff_unit(r, e, v, &k);
+        if (!u)
+            u = vtm_compare_var_unit(r, e, v);
+        fprintf(f, "%-*s  %-*s  %-6s %7ld %7ld %11.4g %11.4g %11.4g %11.4g\n", wn, ename, wv,
+                vtm_compare_var_name(r, e, v), u, s.n, s.n_missing, s.rmse / k, s.max_abs / k,
+                s.mean / k, s.pct_of_mean);
+    }
+}
+
+static void write_table(FILE *f, const vtm_compare_result *r)
+{
+    int wn = (int)strlen("experiment"), wv = (int)strlen("variable");
+    int ne = vtm_compare_experiment_count(r);
+    for (int e = 0; e < ne; e++) {
+        int l = (int)strlen(vtm_compare_experiment_name(r, e));
+        wn = l > wn ? l : wn;
+        for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
+            l = (int)strlen(vtm_compare_var_name(r, e, v));
+            wv = l > wv ? l : wv;
+        }
+    }
+    fprintf(f, "%-*s  %-*s  %-6s %7s %7s %11s %11s %11s %11s\n", wn, "experiment", wv, "variable",
+            "unit", "n", "missing", "rmse", "max_abs", "mean", "% of mean");
+    for (int e = 0; e < ne; e++)
+        table_rows(f, r, e, vtm_compare_experiment_name(r, e), wn, wv);
+    if (ne > 1)
+        table_rows(f, r, -1, "(all)", wn, wv);
+}
+
+/* ---- plot through gnuplot ------------------------------------------------------- */
+
+static int have_program(const char *name)
+{
+    const char *path = getenv("PATH");
+    char buf[4096];
+    if (!path)
+        path = "/usr/bin:/bin";
+    while (*path) {
+        size_t n = strcspn(path, ":");
+        snprintf(buf, sizeof buf, "%.*s/%s", (int)n, path, name);
+        if (n && access(buf, X_OK) == 0)
+            return 1;
+        path += n + (path[n] == ':');
+    }
+    return 0;
+}
+
+/* gnuplot's single-quoted string: ' doubled */
+static void gq(FILE *f, const char *s)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        if (*s == '\'')
+            fputc('\'', f);
+        fputc(*s, f);
+    }
+    fputc('\'', f);
+}
+
+static int plot(const vtm_compare_result *r, const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    int png = dot && !strcmp(dot, ".png");
+    if (!dot || (!png && strcmp(dot, ".svg"))) {
+        fprintf(stderr, "vtm: --plot %s: the file must end in .svg or .png\n", path);
+        return 1;
+    }
+    if (!have_program("gnuplot")) {
+        fprintf(stderr, "vtm: --plot needs gnuplot, which is not installed (Debian: apt-get "
+                        "install gnuplot-nox)\n");
+        return 1;
+    }
+    int panels = 0, ne = vtm_compare_experiment_count(r);
+    for (int e = 0; e < ne; e++)
+        panels += vtm_compare_var_count(r, e);
+    if (panels == 0)
+        return 0;
+    char cmd[64];
+    snprintf(cmd, sizeof cmd, "gnuplot 2>&1");
+    FILE *g = popen("gnuplot", "w");
+    if (!g) {
+        fprintf(stderr, "vtm: --plot: cannot start gnuplot: %s\n", strerror(errno));
+        return 4;
+    }
+    int w = 900, h = 420 * panels;
+    if (png)
+        fprintf(g, "set terminal png size %d,%d\n", w, h);
+    else
+        fprintf(g, "set terminal svg size %d,%d dynamic background rgb 'white'\n", w, h);
+    fputs("set output ", g);
+    gq(g, path);
+    fprintf(g, "\nset multiplot layout %d,1\nset grid\nset key top left\n", 2 * panels);
+    for (int e = 0; e < ne; e++)
+        for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
+            const double *t, *sim, *meas;
+            int n = vtm_compare_series(r, e, v, &t, &sim, &meas);
+            vtm_compare_stats s;
+            vtm_compare_stats_of(r, e, v, &s);
+            const char *name = vtm_compare_var_name(r, e, v), *si = vtm_compare_var_unit(r, e, v);
+            char title[512];
+            snprintf(title, sizeof title, "%s: %s, rmse %.4g %s", vtm_compare_experiment_name(r, e),
+                     name, s.rmse, si);
+            fputs("set title ", g);
+            gq(g, title);
+            fputs("\nset xlabel ''\nset ylabel ", g);
+            snprintf(title, sizeof title, "%s [%s]", name, si);
+            gq(g, title);
+            fputs("\nplot '-' using 1:2 with lines lw 2 title 'simulated', '-' using 1:2 with "
+                  "points pt 7 ps 0.3 title 'measured'\n", g);
+            for (int i = 0; i < n; i++)
+                fprintf(g, "%.10g %.10g\n", t[i], sim[i]);
+            fputs("e\n", g);
+            for (int i = 0; i < n; i++)
+                if (!isnan(meas[i]))
+                    fprintf(g, "%.10g %.10g\n", t[i], meas[i]);
+            fputs("e\nset title ''\nset xlabel 'time [s]'\nset ylabel ", g);
+            snprintf(title, sizeof title, "residual [%s]", si);
+            gq(g, title);
+            fputs("\nplot '-' using 1:2 with lines title 'simulated - measured'\n", g);
+            for (int i = 0; i < n; i++)
+                if (!isnan(meas[i]))
+                    fprintf(g, "%.10g %.10g\n", t[i], sim[i] - meas[i]);
+            fputs("e\n", g);
+        }
+    fputs("unset multiplot\nset output\n", g);
+    int rc = pclose(g);
+    if (rc != 0) {
+        fprintf(stderr, "vtm: --plot %s: gnuplot failed (status %d)\n", path, rc);
+        return 4;
+    }
+    return 0;
+}
+
+int vtm_cli_compare(int argc, char **argv);
+int vtm_cli_compare(int argc, char **argv)
+{
+    const char *files[256], *sets[256], *plugins[64];
+    const char *data = NULL, *format = NULL, *out = NULL, *plot_path = NULL;
+    int nfiles = 0, nsets = 0, nplugins = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            printf("%s", vtm_cli_compare_help);
+            return 0;
+        }
+        int takes = !strcmp(a, "--data") || !strcmp(a, "--format") || !strcmp(a, "--out") ||
+                    !strcmp(a, "--plot") || !strcmp(a, "--set") || !strcmp(a, "--plugin");
+        if (takes) {
+            if (!v) {
+                fprintf(stderr, "vtm: %s needs a value\n%s", a, vtm_cli_compare_help);
+                return 1;
+            }
+            i++;
+            if ((!strcmp(a, "--set") && nsets >= 256) || (!strcmp(a, "--plugin") && nplugins >= 64)) {
+                fprintf(stderr, "vtm: too many %s\n", a);
+                return 1;
+            }
+            if (!strcmp(a, "--data"))
+                data = v;
+            else if (!strcmp(a, "--format"))
+                format = v;
+            else if (!strcmp(a, "--out"))
+                out = v;
+            else if (!strcmp(a, "--plot"))
+                plot_path = v;
+            else if (!strcmp(a, "--set"))
+                sets[nsets++] = v;
+            else
+                plugins[nplugins++] = v;
+        } else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "vtm: %s is not an option of vtm compare\n%s", a, vtm_cli_compare_help);
+            return 1;
+        } else if (nfiles >= 256) {
+            fprintf(stderr, "vtm: too many experiments (at most 255)\n");
+            return 1;
+        } else {
+            files[nfiles++] = a;
+        }
+    }
+    if (nfiles < 2) {
+        fprintf(stderr, "vtm: compare needs a model and at least one experiment\n%s",
+                vtm_cli_compare_help);
+        return 1;
+    }
+    int json = 0;
+    if (format && strcmp(format, "json") && strcmp(format, "text")) {
+        fprintf(stderr, "vtm: --format takes json or text, not %s\n", format);
+        return 1;
+    }
+    json = format && !strcmp(format, "json");
+    if (plot_path) {
+        const char *dot = strrchr(plot_path, '.');
+        if (!dot || (strcmp(dot, ".svg") && strcmp(dot, ".png"))) {
+            fprintf(stderr, "vtm: --plot %s: the file must end in .svg or .png\n", plot_path);
+            return 1;
+        }
+    }
+    vtm_ctx *ctx = vtm_ctx_new();
+    if (!ctx) {
+        fprintf(stderr, "vtm: out of memory\n");
+        return 4;
+    }
+    vtm_model *m = NULL;
+    vtm_experiment **exps = calloc((size_t)nfiles, sizeof *exps);
+    vtm_compare_result *res = NULL;
+    vtm_status st = exps ? VTM_OK : VTM_ENOMEM;
+    int rc = 0;
+    for (int i = 0; !st && i < nplugins; i++)
+        st = vtm_plugin_load(ctx, plugins[i]);
+    if (!st)
+        st = vtm_model_load_file(ctx, files[0], &m);
+    for (int i = 0; !st && i < nsets; i++) {
+        const char *eq = strchr(sets[i], '=');
+        char name[256];
+        if (!eq || (size_t)(eq - sets[i]) >= sizeof name) {
+            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", sets[i]);
+            rc = 1;
+            goto done;
+        }
+        memcpy(name, sets[i], (size_t)(eq - sets[i]));
+        name[eq - sets[i]] = 0;
+        if ((st = vtm_model_set_param_text(m, name, eq + 1))) {
+            fprintf(stderr, "vtm: --set %s: %s\n", sets[i], vtm_errmsg(ctx));
+            rc = exit_of(st);
+            goto done;
+        }
+    }
+    if (!st && nsets)
+        st = vtm_model_check(m);
+    for (int i = 1; !st && i < nfiles; i++)
+        st = vtm_experiment_load_file(ctx, files[i], data, &exps[i - 1]);
+    if (!st)
+        st = vtm_compare(m, exps, nfiles - 1, &res);
+    if (st) {
+        fprintf(stderr, "%s\n", st == VTM_ENOMEM && !exps ? "vtm: out of memory" : vtm_errmsg(ctx));
+        rc = exit_of(st);
+        goto done;
+    }
+    if (json)
+        write_json(stdout, res);
+    else
+        write_table(stdout, res);
+    fflush(stdout);
+    if (out) {
+        const char *inputs[514];
+        int nin = 0;
+        for (int i = 1; i < nfiles; i++) {
+            inputs[nin++] = files[i];
+            inputs[nin++] = vtm_experiment_data_file(exps[i - 1]);
+        }
+        if ((st = vtm_compare_write_csv(m, res, out, inputs, nin))) {
+            fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+            rc = exit_of(st);
+            goto done;
+        }
+    }
+    if (plot_path)
+        rc = plot(res, plot_path);
+done:
+    vtm_compare_free(res);
+    for (int i = 0; exps && i < nfiles - 1; i++)
+        vtm_experiment_free(exps[i]);
+    free(exps);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+    return rc;
+}
