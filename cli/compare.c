@@ -203,21 +203,19 @@ static int plot(const vtm_compare_result *r, const char *path)
         panels += vtm_compare_var_count(r, e);
     if (panels == 0)
         return 0;
-    char cmd[64];
-    snprintf(cmd, sizeof cmd, "gnuplot 2>&1");
     FILE *g = popen("gnuplot", "w");
     if (!g) {
         fprintf(stderr, "vtm: --plot: cannot start gnuplot: %s\n", strerror(errno));
         return 4;
     }
-    int w = 900, h = 420 * panels;
+    int w = 900, h = 600 * panels; /* per variable: the values (2/3) and the residual */
     if (png)
-        fprintf(g, "set terminal png size %d,%d\n", w, h);
+        fprintf(g, "set terminal png noenhanced size %d,%d\n", w, h);
     else
-        fprintf(g, "set terminal svg size %d,%d dynamic background rgb 'white'\n", w, h);
+        fprintf(g, "set terminal svg noenhanced size %d,%d dynamic background rgb 'white'\n", w, h);
     fputs("set output ", g);
     gq(g, path);
-    fprintf(g, "\nset multiplot layout %d,1\nset grid\nset key top left\n", 2 * panels);
+    fprintf(g, "\nset multiplot\nset grid\nset key top left\nset lmargin 12\n");
     for (int e = 0; e < ne; e++)
         for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
             const double *t, *sim, *meas;
@@ -226,6 +224,13 @@ static int plot(const vtm_compare_result *r, const char *path)
             vtm_compare_stats_of(r, e, v, &s);
             const char *name = vtm_compare_var_name(r, e, v), *si = vtm_compare_var_unit(r, e, v);
             char title[512];
+            int k = 0; /* this panel's index */
+            for (int e2 = 0; e2 < e; e2++)
+                k += vtm_compare_var_count(r, e2);
+            k += v;
+            double hp = 1.0 / panels; /* a panel: values on top (2/3), residual below */
+            fprintf(g, "set origin 0,%g\nset size 1,%g\n", 1.0 - (k + 2.0 / 3.0) * hp,
+                    2.0 / 3.0 * hp);
             snprintf(title, sizeof title, "%s: %s, rmse %.4g %s", vtm_compare_experiment_name(r, e),
                      name, s.rmse, si);
             fputs("set title ", g);
@@ -241,7 +246,8 @@ static int plot(const vtm_compare_result *r, const char *path)
             for (int i = 0; i < n; i++)
                 if (!isnan(meas[i]))
                     fprintf(g, "%.10g %.10g\n", t[i], meas[i]);
-            fputs("e\nset title ''\nset xlabel 'time [s]'\nset ylabel ", g);
+            fprintf(g, "e\nset origin 0,%g\nset size 1,%g\n", 1.0 - (k + 1.0) * hp, hp / 3.0);
+            fputs("set title ''\nset xlabel 'time [s]'\nset ylabel ", g);
             snprintf(title, sizeof title, "residual [%s]", si);
             gq(g, title);
             fputs("\nplot '-' using 1:2 with lines title 'simulated - measured'\n", g);

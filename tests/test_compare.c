@@ -1,0 +1,398 @@
+/*
+ * test_compare -- experiments, vtm__run and vtm_compare against closed forms.
+ *
+ * The model: a thermal mass C = 50 kJ/K heated by Q from input load.Q and
+ * losing G = 40 W/K to 20 degC. With Q constant from t0, T(t0) = T0:
+ *     T(t) = Tinf + (T0 - Tinf) exp(-(t - t0) / tau),  Tinf = 20 degC + Q/G,  tau = C/G.
+ * The "measured" data are that curve plus a known pattern d_i, so every
+ * statistic of r = sim - meas has an exact value: rmse = sqrt(mean d^2) etc.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "study.h"
+
+static char dir[256];
+
+static const char model_text[] =
+    "vtm: 1\nname: heatup\n"
+    "inputs:\n  load: {file: load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}\n"
+    "components:\n"
+    "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+    "  ambient: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  heater:  {type: heat_source, node: block, Q: load.Q}\n"
+    "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+    "simulation: {start: 0, stop: \"5000 s\", rtol: 1e-10, atol: 1e-10}\n";
+
+static const double C = 50e3, G = 40;
+
+static double closed(double q, double t0, double T0, double t)
+{
+    double tinf = 20 + q / G;
+    return tinf + (T0 - tinf) * exp(-(t - t0) / (C / G));
+}
+
+/* the pattern added to the curve at row i (K) */
+static double dev(int i) { return 0.3 * sin(0.7 * i) + 0.05; }
+
+static void write_file(const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* data: t = 0, 10, ... 5000 s; Q; T_C = closed form from T(0) = Tstart + dev;
+ * rows with i % missing_every == 3 have an empty T cell (missing_every 0: none) */
+static void write_data(const char *name, double q, double Tstart, int missing_every)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "t_s,heater_W,T_C\n");
+    for (int i = 0; i <= 500; i++) {
+        double t = 10.0 * i;
+        if (missing_every && i % missing_every == 3)
+            fprintf(f, "%.17g,%.17g,\n", t, q);
+        else
+            fprintf(f, "%.17g,%.17g,%.17g\n", t, q, closed(q, 0, Tstart, t) + dev(i));
+    }
+    fclose(f);
+}
+
+static const char exp_text[] =
+    "vtm-experiment: 1\nname: %s\n"
+    "data: {file: %s, time: {column: t_s, unit: s}}\n"
+    "drive:\n  load: {Q: {column: heater_W, unit: W}}\n"
+    "measure:\n  block.T: {column: T_C, unit: degC, sigma: \"0.2 K\"}\n"
+    "initial:\n  block.T0: {column: T_C, unit: degC}\n"
+    "window: {start: \"1000 s\", stop: \"4000 s\"}\n";
+
+static void write_exp(const char *file, const char *name, const char *data)
+{
+    char text[2048];
+    snprintf(text, sizeof text, exp_text, name, data);
+    write_file(file, text);
+}
+
+/* The statistics the closed form gives for data (q, Tstart, missing_every)
+ * over the window 1000..4000 s, T0 = the measured value at 1000 s (row 100). */
+static void expected(double q, double Tstart, int missing_every, vtm__acc *acc)
+{
+    double T0 = closed(q, 0, Tstart, 1000) + dev(100);
+    for (int i = 100; i <= 400; i++) {
+        double t = 10.0 * i, meas = closed(q, 0, Tstart, t) + dev(i) + 273.15;
+        double sim = closed(q, 1000, T0, t) + 273.15;
+        if (missing_every && i % missing_every == 3)
+            meas = NAN;
+        vtm__acc_add(acc, &sim, &meas, 1, 1.0, 273.15);
+    }
+}
+
+static void check_stats(const vtm_compare_stats *got, const vtm_compare_stats *want)
+{
+    print_message("n %ld missing %ld rmse %.9g (want %.9g) max %.9g (%.9g) mean %.9g (%.9g) "
+                  "pct %.9g (%.9g)\n", got->n, got->n_missing, got->rmse, want->rmse, got->max_abs,
+                  want->max_abs, got->mean, want->mean, got->pct_of_mean, want->pct_of_mean);
+    assert_int_equal(got->n, want->n);
+    assert_int_equal(got->n_missing, want->n_missing);
+    assert_true(fabs(got->rmse - want->rmse) < 1e-6);
+    assert_true(fabs(got->max_abs - want->max_abs) < 1e-6);
+    assert_true(fabs(got->mean - want->mean) < 1e-6);
+    assert_true(fabs(got->pct_of_mean - want->pct_of_mean) < 1e-6);
+}
+
+static vtm_ctx *ctx;
+static vtm_model *model;
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/vtm_test_compare_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    write_file("load.csv", "time,Q_W\n0,2000\n10000,2000\n");
+    write_data("a.csv", 3000, 30, 0);
+    write_data("b.csv", 2500, 25, 0);
+    write_data("gaps.csv", 3000, 30, 7);
+    write_exp("a.yaml", "run_a", "a.csv");
+    write_exp("b.yaml", "run_b", "b.csv");
+    write_exp("gaps.yaml", "run_gaps", "gaps.csv");
+    ctx = vtm_ctx_new();
+    assert_non_null(ctx);
+    char mpath[512];
+    snprintf(mpath, sizeof mpath, "%s/model.yaml", dir);
+    write_file("model.yaml", model_text);
+    if (vtm_model_load_file(ctx, mpath, &model))
+        fail_msg("%s", vtm_errmsg(ctx));
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    vtm_model_free(model);
+    vtm_ctx_free(ctx);
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static vtm_experiment *load(const char *file, const char *data)
+{
+    char path[512], dpath[512];
+    vtm_experiment *e = NULL;
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    if (data)
+        snprintf(dpath, sizeof dpath, "%s/%s", dir, data);
+    if (vtm_experiment_load_file(ctx, path, data ? dpath : NULL, &e))
+        fail_msg("%s", vtm_errmsg(ctx));
+    return e;
+}
+
+static void compare_one(vtm_experiment *e, vtm_compare_stats *out)
+{
+    vtm_compare_result *r = NULL;
+    if (vtm_compare(model, &e, 1, &r))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_int_equal(vtm_compare_experiment_count(r), 1);
+    assert_int_equal(vtm_compare_var_count(r, 0), 1);
+    assert_string_equal(vtm_compare_var_name(r, 0, 0), "block.T");
+    assert_string_equal(vtm_compare_var_unit(r, 0, 0), "K");
+    assert_string_equal(vtm_compare_var_data_unit(r, 0, 0), "degC");
+    assert_int_equal(vtm_compare_stats_of(r, 0, 0, out), VTM_OK);
+    vtm_compare_free(r);
+}
+
+/* drive (3000 W instead of the model's 2000 W), initial (T0 from the data at
+ * 1000 s) and window (1000..4000 s: 301 rows) against the closed form */
+static void test_closed_form(void **state)
+{
+    (void)state;
+    vtm_experiment *e = load("a.yaml", NULL);
+    assert_string_equal(vtm_experiment_name(e), "run_a");
+    vtm_compare_stats got, want;
+    vtm__acc acc = {0};
+    compare_one(e, &got);
+    expected(3000, 30, 0, &acc);
+    vtm__acc_end(&acc, 1.0, &want);
+    assert_int_equal(want.n, 301);
+    check_stats(&got, &want);
+    /* the residual is the pattern: rmse well away from 0 */
+    assert_true(got.rmse > 0.1);
+    vtm_experiment_free(e);
+}
+
+/* empty measured cells: skipped and counted */
+static void test_missing_samples(void **state)
+{
+    (void)state;
+    vtm_experiment *e = load("gaps.yaml", NULL);
+    vtm_compare_stats got, want;
+    vtm__acc acc = {0};
+    compare_one(e, &got);
+    expected(3000, 30, 7, &acc);
+    vtm__acc_end(&acc, 1.0, &want);
+    assert_int_equal(want.n_missing, 43); /* i in 100..400 with i % 7 == 3 */
+    assert_int_equal(want.n + want.n_missing, 301);
+    check_stats(&got, &want);
+    vtm_experiment_free(e);
+}
+
+/* --data: the same experiment file on other data */
+static void test_data_override(void **state)
+{
+    (void)state;
+    vtm_experiment *e = load("a.yaml", "b.csv");
+    vtm_compare_stats got, want;
+    vtm__acc acc = {0};
+    compare_one(e, &got);
+    expected(2500, 25, 0, &acc);
+    vtm__acc_end(&acc, 1.0, &want);
+    check_stats(&got, &want);
+    vtm_experiment_free(e);
+}
+
+/* pooled over two experiments: the statistics of all rows together */
+static void test_pooled(void **state)
+{
+    (void)state;
+    vtm_experiment *e[2] = {load("a.yaml", NULL), load("b.yaml", NULL)};
+    vtm_compare_result *r = NULL;
+    if (vtm_compare(model, e, 2, &r))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_int_equal(vtm_compare_experiment_count(r), 2);
+    assert_string_equal(vtm_compare_experiment_name(r, 1), "run_b");
+    assert_int_equal(vtm_compare_var_count(r, -1), 1);
+    vtm_compare_stats got, want, ga, gb;
+    vtm__acc acc = {0}, aa = {0}, ab = {0};
+    expected(3000, 30, 0, &acc);
+    expected(2500, 25, 0, &acc);
+    expected(3000, 30, 0, &aa);
+    expected(2500, 25, 0, &ab);
+    vtm__acc_end(&acc, 1.0, &want);
+    vtm_compare_stats wa, wb;
+    vtm__acc_end(&aa, 1.0, &wa);
+    vtm__acc_end(&ab, 1.0, &wb);
+    assert_int_equal(vtm_compare_stats_of(r, -1, 0, &got), VTM_OK);
+    assert_int_equal(got.n, 602);
+    check_stats(&got, &want);
+    vtm_compare_stats_of(r, 0, 0, &ga);
+    vtm_compare_stats_of(r, 1, 0, &gb);
+    check_stats(&ga, &wa);
+    check_stats(&gb, &wb);
+    /* pooled rmse^2 is the mean of the two (equal n) */
+    assert_true(fabs(got.rmse * got.rmse - 0.5 * (ga.rmse * ga.rmse + gb.rmse * gb.rmse)) < 1e-9);
+    /* the series: 301 rows from 1000 s, simulated = the closed form */
+    const double *t, *sim, *meas;
+    assert_int_equal(vtm_compare_series(r, 0, 0, &t, &sim, &meas), 301);
+    double T0 = closed(3000, 0, 30, 1000) + dev(100);
+    assert_true(fabs(t[0] - 1000) < 1e-12 && fabs(t[300] - 4000) < 1e-12);
+    assert_true(fabs(sim[150] - (closed(3000, 1000, T0, t[150]) + 273.15)) < 1e-6);
+    vtm_compare_free(r);
+    vtm_experiment_free(e[0]);
+    vtm_experiment_free(e[1]);
+}
+
+/* vtm__run at irregular times (repeats included) equals a run to each time,
+ * and the closed form of the model's own input (2000 W from 20 degC) */
+static void test_run_irregular_times(void **state)
+{
+    (void)state;
+    static const double times[] = {0, 0.37, 7, 7, 100.5, 1234.5678, 1234.6, 4999.9, 5000};
+    enum { N = sizeof times / sizeof *times };
+    const char *vars[] = {"block.T", "skin.Q"};
+    double values[2 * N], dv[N];
+    vtm__runreq rq = {0};
+    rq.nvars = 2;
+    rq.vars = vars;
+    rq.ntimes = N;
+    rq.times = times;
+    rq.values = values;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    for (int k = 0; k < N; k++) {
+        vtm_sim *s = NULL;
+        if (vtm_sim_new(model, &s) || vtm_sim_run(s, times[k]))
+            fail_msg("%s", vtm_errmsg(ctx));
+        dv[k] = vtm_sim_var_value(s, vtm_sim_var_index(s, "block.T"));
+        vtm_sim_free(s);
+        double want = closed(2000, 0, 20, times[k]) + 273.15;
+        print_message("t %.6g: sampled %.12g, run to it %.12g, closed form %.12g\n", times[k],
+                      values[k], dv[k], want);
+        assert_true(fabs(values[k] - dv[k]) < 1e-6);
+        assert_true(fabs(values[k] - want) < 1e-6);
+        /* skin.Q = G (T - 20 degC) */
+        assert_true(fabs(values[N + k] - G * (values[k] - 293.15)) < 1e-6);
+    }
+}
+
+/* the model is unchanged by vtm__run: parameters, start/stop, inputs; two
+ * runs with other values give the same numbers as before */
+static void test_model_unchanged(void **state)
+{
+    (void)state;
+    vtm_experiment *e = load("a.yaml", NULL);
+    const double *tt = vtm__experiment_times(e);
+    int nt = vtm__experiment_nrows(e);
+    const char *vars[] = {"block.T"};
+    const char *pn[] = {"skin.G"};
+    double pv[] = {55.0};
+    double *v1 = calloc((size_t)nt, sizeof(double)), *v2 = calloc((size_t)nt, sizeof(double)),
+           *v3 = calloc((size_t)nt, sizeof(double));
+    assert_true(v1 && v2 && v3);
+    double G0, T00;
+    assert_int_equal(vtm_model_get_param(model, "skin.G", &G0), VTM_OK);
+    assert_int_equal(vtm_model_get_param(model, "block.T0", &T00), VTM_OK);
+    vtm__runreq rq = {0};
+    rq.exp = e;
+    rq.nparams = 1;
+    rq.pnames = pn;
+    rq.pvalues = pv;
+    rq.nvars = 1;
+    rq.vars = vars;
+    rq.ntimes = nt;
+    rq.times = tt;
+    rq.values = v1;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    rq.nparams = 0; /* the model's G */
+    rq.values = v3;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    rq.nparams = 1;
+    rq.values = v2;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    for (int k = 0; k < nt; k++)
+        assert_true(v1[k] == v2[k]);
+    /* G = 55 W/K is not the model's 40 W/K */
+    assert_true(fabs(v1[nt - 1] - v3[nt - 1]) > 1);
+    double G1, T01;
+    assert_int_equal(vtm_model_get_param(model, "skin.G", &G1), VTM_OK);
+    assert_int_equal(vtm_model_get_param(model, "block.T0", &T01), VTM_OK);
+    assert_true(G1 == G0 && T01 == T00);
+    assert_true(vtm_model_start(model) == 0 && vtm_model_stop(model) == 5000);
+    /* the model's own input again (2000 W), not the experiment's */
+    vtm_sim *s = NULL;
+    if (vtm_sim_new(model, &s) || vtm_sim_run(s, 5000))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_true(fabs(vtm_sim_var_value(s, vtm_sim_var_index(s, "block.T")) -
+                     (closed(2000, 0, 20, 5000) + 273.15)) < 1e-6);
+    vtm_sim_free(s);
+    /* sensitivities are not there yet: refused, model untouched */
+    rq.nsens = 1;
+    assert_int_equal(vtm__run(model, &rq, NULL), VTM_EINVAL);
+    free(v1);
+    free(v2);
+    free(v3);
+    vtm_experiment_free(e);
+}
+
+/* experiment errors point at the file and place */
+static void test_errors(void **state)
+{
+    (void)state;
+    vtm_experiment *e = NULL;
+    char path[512];
+    write_file("bad1.yaml", "vtm-experiment: 1\ndata: {file: a.csv, time: {column: t_s, unit: s}}\n"
+                            "measure:\n  block.T: {column: T_C, unit: degC, sigm: 1}\n");
+    snprintf(path, sizeof path, "%s/bad1.yaml", dir);
+    assert_int_equal(vtm_experiment_load_file(ctx, path, NULL, &e), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "bad1.yaml:4:"));
+    assert_non_null(strstr(vtm_errmsg(ctx), "did you mean 'sigma'"));
+    write_file("bad2.yaml", "vtm-experiment: 1\ndata: {file: a.csv, time: {column: t_s, unit: s}}\n"
+                            "measure:\n  block.TT: {column: T_C, unit: degC}\n");
+    snprintf(path, sizeof path, "%s/bad2.yaml", dir);
+    assert_int_equal(vtm_experiment_load_file(ctx, path, NULL, &e), VTM_OK);
+    vtm_compare_result *r = NULL;
+    assert_int_equal(vtm_compare(model, &e, 1, &r), VTM_EMODEL);
+    assert_null(r);
+    assert_non_null(strstr(vtm_errmsg(ctx), "bad2.yaml:4:3: error:"));
+    assert_non_null(strstr(vtm_errmsg(ctx), "did you mean 'block.T'"));
+    vtm_experiment_free(e);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_closed_form),
+        cmocka_unit_test(test_missing_samples),
+        cmocka_unit_test(test_data_override),
+        cmocka_unit_test(test_pooled),
+        cmocka_unit_test(test_run_irregular_times),
+        cmocka_unit_test(test_model_unchanged),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
