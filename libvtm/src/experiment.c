@@ -37,6 +37,7 @@ typedef struct xcol {
     char si[64];                /* its SI ("" none: the target's own) */
     double a, b;                /* si = written * a + b */
     double *v;                  /* [nt] SI; NaN: empty cell */
+    char what[320];             /* "measure block.T", "drive load Q" for messages */
 } xcol;
 
 typedef struct xdrive {
@@ -146,14 +147,15 @@ static int csv_field(const vtm__csv *csv, const char *name)
 }
 
 /* {column: NAME, unit: UNIT[, sigma: S]} of target `key` */
-static vtm_status column_spec(vtm__experiment *e, const vtm__ynode *key, const vtm__ynode *spec,
-                              const vtm__csv *csv, int sigma_ok, xcol *c)
+static vtm_status column_spec(vtm__experiment *e, const char *role, const vtm__ynode *key,
+                              const vtm__ynode *spec, const vtm__csv *csv, int sigma_ok, xcol *c)
 {
     static const char *const k_plain[] = {"column", "unit", NULL};
     static const char *const k_sigma[] = {"column", "unit", "sigma", NULL};
     char msg[512], what[300];
     vtm_status st;
-    snprintf(what, sizeof what, "%s", key->str);
+    snprintf(what, sizeof what, "%s%s%s", role, *role ? " " : "", key->str);
+    snprintf(c->what, sizeof c->what, "%s", what);
     if (spec->kind != VTM__YMAP)
         return fail_at(e, spec, "%s: a column is {column: NAME, unit: UNIT}", what);
     if ((st = check_keys(e, spec, what, sigma_ok ? k_sigma : k_plain)))
@@ -206,10 +208,15 @@ static vtm_status column_values(vtm__experiment *e, const vtm__csv *csv, const c
             c->v[i] = NAN;
             continue;
         }
-        if (!vtm__is_number(cell, &v))
+        char *end;
+        double sv = strtod(p, &end);
+        while (*end == ' ' || *end == '\t')
+            end++;
+        int nonfinite = end != p && !*end && !isfinite(sv); /* nan, inf */
+        if (!nonfinite && !vtm__is_number(cell, &v))
             return vtm__fail(e->ctx, VTM_EMODEL, &mk, "%s %s: column %s in row %d is '%s', not a number",
                              role, c->key->str, csv->cell[0][c->field], r, cell);
-        if (!isfinite(v))
+        if (nonfinite || !isfinite(v))
             return vtm__fail(e->ctx, VTM_EMODEL, &mk,
                              "%s %s: column %s in row %d is '%s', not a finite number", role,
                              c->key->str, csv->cell[0][c->field], r, cell);
@@ -226,12 +233,12 @@ static vtm_status read_sigma(vtm__experiment *e, const vtm__ynode *n, xmeas *m)
     if (!n)
         return VTM_OK;
     if (n->kind != VTM__YSCALAR)
-        return fail_at(e, n, "%s: sigma must be a quantity (\"0.2 K\")", m->c.key->str);
+        return fail_at(e, n, "%s: sigma must be a quantity (\"0.2 K\")", m->c.what);
     char *end;
     errno = 0;
     double v = strtod(n->str, &end);
     if (end == n->str || errno)
-        return fail_at(e, n, "%s: sigma '%s' is not a quantity", m->c.key->str, n->str);
+        return fail_at(e, n, "%s: sigma '%s' is not a quantity", m->c.what, n->str);
     while (*end == ' ')
         end++;
     if (!*end) {
@@ -239,14 +246,14 @@ static vtm_status read_sigma(vtm__experiment *e, const vtm__ynode *n, xmeas *m)
     } else {
         double a, b;
         if (vtm__unit_si(e->ctx, end, si, sizeof si, &a, &b, msg, sizeof msg))
-            return fail_at(e, n, "%s: sigma: %s", m->c.key->str, msg);
+            return fail_at(e, n, "%s: sigma: %s", m->c.what, msg);
         if (m->c.si[0] && vtm__unit_compatible(e->ctx, si, m->c.si, msg, sizeof msg) != 1)
-            return fail_at(e, n, "%s: sigma is in %s, the column in %s", m->c.key->str, end,
+            return fail_at(e, n, "%s: sigma is in %s, the column in %s", m->c.what, end,
                            m->c.unit);
         m->sigma = v * a;
     }
     if (!(m->sigma > 0) || !isfinite(m->sigma))
-        return fail_at(e, n, "%s: sigma must be positive, not '%s'", m->c.key->str, n->str);
+        return fail_at(e, n, "%s: sigma must be positive, not '%s'", m->c.what, n->str);
     return VTM_OK;
 }
 
@@ -342,7 +349,7 @@ static vtm_status read_data(vtm__experiment *e, const vtm__ynode *data, const ch
     time_key.kind = VTM__YSCALAR;
     time_key.str = (char *)"data time";
     time_key.mark = time->mark;
-    if ((st = column_spec(e, &time_key, time, csv, 0, &tc)))
+    if ((st = column_spec(e, "", &time_key, time, csv, 0, &tc)))
         return st;
     if (tc.si[0] && strcmp(tc.si, "s") != 0)
         return fail_at(e, tc.unitnode, "data time: the unit must be a time, not %s", tc.unit);
@@ -425,7 +432,7 @@ static vtm_status load(vtm__experiment *e, const char *override)
     }
     for (int i = 0; i < meas->n; i++, e->nmeas++) {
         xmeas *m = &e->meas[i];
-        if ((st = column_spec(e, meas->keys[i], meas->items[i], &csv, 1, &m->c)) ||
+        if ((st = column_spec(e, "measure", meas->keys[i], meas->items[i], &csv, 1, &m->c)) ||
             (st = read_sigma(e, vtm__ymap_get(meas->items[i], "sigma"), m)) ||
             (st = column_values(e, &csv, pf, &m->c, 1, "measured")))
             goto done;
@@ -457,8 +464,10 @@ static vtm_status load(vtm__experiment *e, const char *override)
                 st = oom(e);
                 goto done;
             }
+            char role[200];
+            snprintf(role, sizeof role, "drive %s", d->key->str);
             for (int k = 0; k < cols->n; k++, d->ncols++)
-                if ((st = column_spec(e, cols->keys[k], cols->items[k], &csv, 0, &d->cols[k])) ||
+                if ((st = column_spec(e, role, cols->keys[k], cols->items[k], &csv, 0, &d->cols[k])) ||
                     (st = column_values(e, &csv, pf, &d->cols[k], 0, "drive")))
                     goto done;
         }
@@ -475,7 +484,7 @@ static vtm_status load(vtm__experiment *e, const char *override)
         }
         for (int i = 0; i < ini->n; i++, e->nini++) {
             xcol *c = &e->ini[i];
-            if ((st = column_spec(e, ini->keys[i], ini->items[i], &csv, 0, c)) ||
+            if ((st = column_spec(e, "initial", ini->keys[i], ini->items[i], &csv, 0, c)) ||
                 (st = column_values(e, &csv, pf, c, 1, "initial")))
                 goto done;
             double v;
@@ -567,7 +576,7 @@ static vtm_status unit_fits(vtm__experiment *e, const xcol *c, const char *si, c
     int ok = vtm__unit_compatible(e->ctx, c->si, si, msg, sizeof msg);
     if (ok == 1)
         return VTM_OK;
-    return fail_at(e, c->unitnode, "%s: unit %s does not fit %s, which is in %s", c->key->str,
+    return fail_at(e, c->unitnode, "%s: unit %s does not fit %s, which is in %s", c->what,
                    c->unit, what, si);
 }
 

@@ -1,0 +1,18 @@
+# expect: 2
+# message: column heater_W is empty in row 3
+# where: d.csv:4:2
+# command: compare
+# args: exp.yaml
+# setup: sed '4s/,3000,/,,/' cmp_data.csv > d.csv
+# setup: sed 's/cmp_data.csv/d.csv/' cmp_exp.yaml > exp.yaml
+# An empty cell in a drive column is an error (a measured one is a missing sample).
+vtm: 1
+name: cmp
+inputs:
+  load: {file: cmp_load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}
+components:
+  block:   {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
+  ambient: {type: fixed_temperature, T: "20 degC"}
+  heater:  {type: heat_source, node: block, Q: load.Q}
+  skin:    {type: conductor, a: block, b: ambient, G: "40 W/K"}
+simulation: {stop: "100 s"}

@@ -1,0 +1,15 @@
+# expect: 1
+# message: must end in .svg or .png
+# command: compare
+# args: cmp_exp.yaml --plot out.pdf
+# --plot to a file type gnuplot is not asked for.
+vtm: 1
+name: cmp
+inputs:
+  load: {file: cmp_load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}
+components:
+  block:   {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
+  ambient: {type: fixed_temperature, T: "20 degC"}
+  heater:  {type: heat_source, node: block, Q: load.Q}
+  skin:    {type: conductor, a: block, b: ambient, G: "40 W/K"}
+simulation: {stop: "100 s"}

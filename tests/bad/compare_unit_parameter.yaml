@@ -1,0 +1,17 @@
+# expect: 2
+# message: does not fit the parameter, which is in K
+# where: exp.yaml:9:33
+# command: compare
+# args: exp.yaml
+# setup: sed '9s/unit: degC/unit: kW/' cmp_exp.yaml > exp.yaml
+# An initial column whose unit does not fit the parameter.
+vtm: 1
+name: cmp
+inputs:
+  load: {file: cmp_load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}
+components:
+  block:   {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
+  ambient: {type: fixed_temperature, T: "20 degC"}
+  heater:  {type: heat_source, node: block, Q: load.Q}
+  skin:    {type: conductor, a: block, b: ambient, G: "40 W/K"}
+simulation: {stop: "100 s"}

@@ -1,0 +1,18 @@
+# expect: 2
+# message: initial block.T1
+# message: no parameter 'T1'
+# where: exp.yaml:9:3
+# command: compare
+# args: exp.yaml
+# setup: sed '9s/block.T0:/block.T1:/' cmp_exp.yaml > exp.yaml
+# An initial parameter the model lacks.
+vtm: 1
+name: cmp
+inputs:
+  load: {file: cmp_load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}
+components:
+  block:   {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
+  ambient: {type: fixed_temperature, T: "20 degC"}
+  heater:  {type: heat_source, node: block, Q: load.Q}
+  skin:    {type: conductor, a: block, b: ambient, G: "40 W/K"}
+simulation: {stop: "100 s"}
