@@ -10,8 +10,6 @@
 
 #include "internal.h"
 
-void vtm__interrupt_running(void);
-void vtm_interrupt(void) { vtm__interrupt_running(); }
 
 /* ---- settings: simulation.* and outputs.traces.max_rows -------------------- */
 
@@ -236,16 +234,6 @@ const char *vtm_model_param_unit(vtm_model *m, const char *name)
     return u ? u : "1";
 }
 
-vtm_status vtm_model_check(vtm_model *m)
-{
-    if (!m)
-        return VTM_EINVAL;
-    vtm__clear_error(m->ctx);
-    vtm_sim *s = NULL;
-    vtm_status st = vtm__build(m, &s);
-    vtm__sim_destroy(s);
-    return st ? st : vtm__check_rows(m);
-}
 
 /* ---- describing types ------------------------------------------------------ */
 

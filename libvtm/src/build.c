@@ -1617,8 +1617,6 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         return st;
     if ((st = build_csc(s)))
         return st;
-    if ((st = vtm__resolve_outputs(s)))
-        return st;
     s->y0 = vtm__alloc(sizeof(double) * (size_t)s->n);
     s->yp0 = vtm__alloc(sizeof(double) * (size_t)s->n);
     s->scratchF = vtm__alloc(sizeof(double) * (size_t)s->n);
@@ -1656,7 +1654,6 @@ void vtm__sim_destroy(vtm_sim *s)
 {
     if (!s)
         return;
-    vtm__solver_free(s);
     for (int i = 0; s->comps && i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
         if (c->in_setup == 2 && c->type->cleanup)

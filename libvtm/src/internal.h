@@ -5,6 +5,8 @@
  * media, tables, inputs, component definitions, outputs, simulation) ->
  * build.c (model -> system: components set up, signals resolved, unknowns,
  * equations, Jacobian pattern) -> solve.c (IDAS + KLU) -> output.c (CSV).
+ * The stages call only the ones before them; run.c, above them, runs them in
+ * order (loading and checking a model, vtm_sim_new, vtm_model_run, vtm__run).
  */
 #ifndef VTM_INTERNAL_H
 #define VTM_INTERNAL_H
@@ -288,6 +290,13 @@ struct vtm_model {
 /* Default limit on the rows of a traces file (max_rows:, --max-rows). */
 #define VTM__MAX_ROWS 1e7
 
+/* Read a model file or text (and its includes, tables, inputs) into *out,
+ * without building it (run.c's vtm_model_load_file/_string check it by
+ * building it once). On failure *out is NULL. */
+vtm_status vtm__model_read_file(vtm_ctx *ctx, const char *path, vtm_model **out);
+vtm_status vtm__model_read_string(vtm_ctx *ctx, const char *text, const char *name,
+                                  const char *base_dir, vtm_model **out);
+
 /* Find a component / input / table / medium by name, or -1. */
 int vtm__model_comp(const vtm_model *m, const char *name);
 int vtm__model_input(const vtm_model *m, const char *name);
@@ -503,9 +512,13 @@ struct vtm_sim {
     int nout_times, out_ti;    /* instead of the interval grid; out_ti: the next one */
 };
 
-/* Build a system from a model (all stages up to the pattern). */
+/* Build a system from a model (all stages up to the pattern). The outputs
+ * section is not looked at (vtm__resolve_outputs checks it). */
 vtm_status vtm__build(vtm_model *m, vtm_sim **out);
+/* Free the built system (not the solver's part: vtm__sim_free in run.c frees
+ * both, vtm__solver_free that part alone). */
 void vtm__sim_destroy(vtm_sim *s);
+void vtm__sim_free(vtm_sim *s);
 /* Evaluate the whole residual / Jacobian / accounts at (t, y, yp). The
  * residual returns 1 when a component reported the state invalid. */
 int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F);
@@ -586,8 +599,23 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
 
 /* Refuse, before solving, traces that would write more than max_rows rows. */
 vtm_status vtm__check_rows(vtm_model *m);
-/* Check the model's trace variables and units (part of building). */
+/* Check the model's trace variables and units against a built system. */
 vtm_status vtm__resolve_outputs(vtm_sim *s);
+/* The traces and energy files of one run (vtm_model_run): open them (columns,
+ * refusals, header) before solving; vtm__traces_row is the output callback
+ * (user: the traces) for the columns' variables; vtm__traces_end_run after
+ * the solver returned st (the row at an off-grid stop, write errors,
+ * progress); vtm__traces_close at the end, whatever happened (NULL ok): the
+ * energy file, closing; returns the run's status. */
+typedef struct vtm__traces vtm__traces;
+vtm_status vtm__traces_open(vtm_model *m, vtm_sim *s, const char *out, const char *energy,
+                            int progress, double wall0, vtm__traces **tr);
+const int *vtm__traces_vars(const vtm__traces *tr, int *n);
+int vtm__traces_row(void *tr, double t, const double *v, int n);
+vtm_status vtm__traces_end_run(vtm__traces *tr, vtm_status st);
+vtm_status vtm__traces_close(vtm__traces *tr, vtm_status st);
+/* The energy residual and the largest heat or work term so far (summary). */
+void vtm__balance_numbers(vtm_sim *s, double *res, double *big);
 
 /* Open `path` for writing (truncated) like vtm_model_run's outputs: refused
  * (VTM_EMODEL) when it is one of the model's input files, a plugin, or one of

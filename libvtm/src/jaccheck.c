@@ -270,6 +270,6 @@ out:
     free(buf);
     free(worst);
     free(nbad);
-    vtm__sim_destroy(s);
+    vtm_sim_free(s);
     return st;
 }

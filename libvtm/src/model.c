@@ -1163,7 +1163,7 @@ static vtm_status model_new(vtm_ctx *ctx, vtm_model **out)
     return VTM_OK;
 }
 
-/* Load a model and check it by building it once. */
+/* Read a model (run.c checks it by building it once). */
 static vtm_status model_finish(vtm_model *m, const char *file, const char *text, size_t len)
 {
     vtm_status st = read_tree(m, file, text, len, m->dir, 0, 1);
@@ -1171,13 +1171,10 @@ static vtm_status model_finish(vtm_model *m, const char *file, const char *text,
         return st;
     if (m->ncomps == 0)
         return vtm__fail(m->ctx, VTM_EMODEL, NULL, "%s: the model has no components", file);
-    vtm_sim *s = NULL;
-    st = vtm__build(m, &s);
-    vtm__sim_destroy(s);
-    return st;
+    return VTM_OK;
 }
 
-vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
+vtm_status vtm__model_read_file(vtm_ctx *ctx, const char *path, vtm_model **out)
 {
     size_t len;
     vtm_model *m = NULL;
@@ -1220,8 +1217,8 @@ vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
     return VTM_OK;
 }
 
-vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *name,
-                                 const char *base_dir, vtm_model **out)
+vtm_status vtm__model_read_string(vtm_ctx *ctx, const char *text, const char *name,
+                                  const char *base_dir, vtm_model **out)
 {
     vtm_model *m = NULL;
     if (!ctx || !text || !out)

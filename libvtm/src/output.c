@@ -1,5 +1,6 @@
 /*
- * output.c -- stage 5: traces and energy balance as CSV, and `vtm run`.
+ * output.c -- stage 5: traces and energy balance as CSV (the files of `vtm run`;
+ * vtm_model_run in run.c drives them).
  *
  * Traces: header "time [s],NAME [UNIT],...", one row per output instant,
  * values interpolated from the integrator's dense output, converted from SI
@@ -179,7 +180,7 @@ static vtm_status write_energy_file(vtm_sim *s, FILE *f, const char *path, int p
 /* The energy residual and the largest heat or work term, for the summary:
  * heat_in, heat_out, work_in, fuel, stored. Advected enthalpy (absolute, so
  * large for any air path) and transfers would make a residual look small. */
-static void balance_numbers(vtm_sim *s, double *res, double *big)
+void vtm__balance_numbers(vtm_sim *s, double *res, double *big)
 {
     static const char *const kinds[] = {"heat_in", "heat_out", "work_in", "fuel", "stored"};
     const char **comp, **kind;
@@ -199,17 +200,6 @@ static void balance_numbers(vtm_sim *s, double *res, double *big)
     free(j);
 }
 
-static vtm_sim *volatile running_sim;
-/* vtm_interrupt() while no simulation is running: the next run stops at its start */
-static volatile sig_atomic_t interrupt_pending;
-
-void vtm__interrupt_running(void)
-{
-    vtm_sim *s = running_sim;
-    interrupt_pending = 1;
-    if (s)
-        s->interrupt = 1;
-}
 
 vtm_status vtm__check_rows(vtm_model *m)
 {
@@ -391,50 +381,39 @@ static void cut_torn_row(const char *path)
     close(fd);
 }
 
-vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int progress,
-                         vtm_stats *stats, double *wall_seconds, double *energy_residual,
-                         double *energy_largest)
+/* ---- the traces and energy files of a run (driven by vtm_model_run, run.c) ---- */
+
+struct vtm__traces {
+    writer w;
+    FILE *ef;
+    int *vars;
+    const char *trace_path, *energy_path;
+    vtm_sim *sim;
+};
+
+vtm_status vtm__traces_open(vtm_model *m, vtm_sim *s, const char *out, const char *energy,
+                            int progress, double wall0, vtm__traces **trp)
 {
-    if (!m)
-        return VTM_EINVAL;
     vtm_ctx *ctx = m->ctx;
-    vtm__clear_error(ctx);
-    double wall0 = now_seconds();
-    vtm_sim *s = NULL;
-    writer w = {0};
-    FILE *ef = NULL;
-    int *vars = NULL;
-    const char *trace_path = out ? out : m->trace_file;
-    const char *energy_path = energy ? energy : m->energy_file;
-    m->t_reached = m->start;
-    /* traces asked for with nowhere to go were silently dropped (exit 0, no file) */
-    if (!trace_path && m->traces_mark.file)
-        return vtm__fail(ctx, VTM_EMODEL, &m->traces_mark,
-                         "traces need file: PATH (or vtm run --out F)");
-    vtm_status st = vtm__build(m, &s);
-    if (!st)
-        st = vtm__check_rows(m);
-    if (st) {
-        vtm__sim_destroy(s);
-        return st;
-    }
-    running_sim = s;
-    if (interrupt_pending) {
-        st = vtm__fail(ctx, VTM_EINTERRUPTED, NULL, "interrupted before the run started");
-        goto done;
-    }
+    vtm_status st;
+    vtm__traces *tr = vtm__alloc(sizeof *tr);
+    *trp = tr;
+    if (!tr)
+        return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+    writer *w = &tr->w;
+    tr->sim = s;
+    tr->trace_path = out ? out : m->trace_file;
+    tr->energy_path = energy ? energy : m->energy_file;
     /* columns; --out without a traces section traces every variable */
     int all = m->trace_all || m->trace_interval <= 0;
     int nc = all ? s->nvars : m->ntrace_vars;
-    w.cols = vtm__alloc(sizeof *w.cols * (size_t)(nc ? nc : 1));
-    vars = vtm__alloc(sizeof(int) * (size_t)(nc ? nc : 1));
-    if (!w.cols || !vars) {
-        st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
-        goto done;
-    }
-    w.ncols = nc;
+    w->cols = vtm__alloc(sizeof *w->cols * (size_t)(nc ? nc : 1));
+    tr->vars = vtm__alloc(sizeof(int) * (size_t)(nc ? nc : 1));
+    if (!w->cols || !tr->vars)
+        return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+    w->ncols = nc;
     for (int i = 0; i < nc; i++) {
-        trace_col *c = &w.cols[i];
+        trace_col *c = &w->cols[i];
         const vtm__trace_var *tv = all ? NULL : &m->trace_vars[i];
         c->var = tv ? vtm__var_find(s, tv->name) : i;
         c->a = 1;
@@ -445,84 +424,97 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
             vtm__unit_converter(ctx, unit, tv->unit, &c->a, &c->b, msg, sizeof msg);
             unit = tv->unit;
         }
-        if (!(c->head = vtm__strfmt("%s [%s]", s->vars[c->var].name, unit))) {
-            st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
-            goto done;
-        }
-        vars[i] = c->var;
+        if (!(c->head = vtm__strfmt("%s [%s]", s->vars[c->var].name, unit)))
+            return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+        tr->vars[i] = c->var;
     }
-    if (!(trace_path && (m->trace_interval > 0 || out)))
-        trace_path = NULL;
-    if ((st = open_outputs(m, trace_path, !out && m->trace_file_mark.file ? &m->trace_file_mark : NULL,
-                           energy_path,
+    if (!(tr->trace_path && (m->trace_interval > 0 || out)))
+        tr->trace_path = NULL;
+    if ((st = open_outputs(m, tr->trace_path,
+                           !out && m->trace_file_mark.file ? &m->trace_file_mark : NULL,
+                           tr->energy_path,
                            !energy && m->energy_file_mark.file ? &m->energy_file_mark : NULL,
-                           &w.f, &ef)))
-        goto done;
-    if (w.f) {
-        int bad = fprintf(w.f, "time [s]") < 0;
+                           &w->f, &tr->ef)))
+        return st;
+    if (w->f) {
+        int bad = fprintf(w->f, "time [s]") < 0;
         for (int i = 0; i < nc && !bad; i++)
-            bad = fprintf(w.f, ",%s", w.cols[i].head) < 0;
-        if (bad || fputc('\n', w.f) == EOF || fflush(w.f) != 0) {
-            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s", trace_path,
-                           strerror(errno));
-            goto done;
-        }
+            bad = fprintf(w->f, ",%s", w->cols[i].head) < 0;
+        if (bad || fputc('\n', w->f) == EOF || fflush(w->f) != 0)
+            return vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s",
+                             tr->trace_path, strerror(errno));
     }
-    w.sim = s;
-    w.progress = progress;
-    w.wall0 = wall0;
-    w.t0 = m->start;
-    w.t1 = m->stop;
-    w.last_t = -INFINITY;
-    w.last_flush = wall0;
-    double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start) / 1000;
-    s->out_interval = interval; /* used for the first step size guess */
-    if ((st = vtm__solver_start(s)))
-        goto done;
-    if ((st = vtm_sim_set_output(s, interval, vars, nc, write_row, &w)))
-        goto done;
-    if (interrupt_pending)
-        s->interrupt = 1;
-    st = vtm_sim_run(s, m->stop);
+    w->sim = s;
+    w->progress = progress;
+    w->wall0 = wall0;
+    w->t0 = m->start;
+    w->t1 = m->stop;
+    w->last_t = -INFINITY;
+    w->last_flush = wall0;
+    return VTM_OK;
+}
+
+const int *vtm__traces_vars(const vtm__traces *tr, int *n)
+{
+    *n = tr->w.ncols;
+    return tr->vars;
+}
+
+int vtm__traces_row(void *user, double t, const double *v, int n)
+{
+    return write_row(&((vtm__traces *)user)->w, t, v, n);
+}
+
+vtm_status vtm__traces_end_run(vtm__traces *tr, vtm_status st)
+{
+    writer *w = &tr->w;
+    vtm_sim *s = tr->sim;
+    vtm_model *m = s->model;
+    int nc = w->ncols;
     /* a stop time off the output grid still gets its row */
-    if (st == VTM_OK && w.f && m->stop - w.last_t > 1e-9 * fmax(1.0, fabs(m->stop))) {
+    if (st == VTM_OK && w->f && m->stop - w->last_t > 1e-9 * fmax(1.0, fabs(m->stop))) {
         double *v = vtm__alloc(sizeof(double) * (size_t)(nc ? nc : 1));
         if (!v) {
-            st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+            st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         } else {
             for (int i = 0; i < nc; i++)
-                v[i] = vtm_sim_var_value(s, vars[i]);
-            write_row(&w, s->t, v, nc);
+                v[i] = vtm_sim_var_value(s, tr->vars[i]);
+            write_row(w, s->t, v, nc);
             free(v);
         }
     }
-    if (w.werr)
-        st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed at t = %.10g s: %s",
-                       trace_path, w.werr_t, strerror(w.werr));
-    show_progress(&w, s->t, w.progress && now_seconds() - wall0 >= 1.0);
-done:
-    running_sim = NULL;
-    interrupt_pending = 0;
-    if (s)
-        m->t_reached = s->started ? s->t : m->start;
-    if (w.f) {
-        int bad = fclose(w.f) != 0;
+    if (w->werr)
+        st = vtm__fail(s->ctx, VTM_EIO, NULL, "%s: writing the traces failed at t = %.10g s: %s",
+                       tr->trace_path, w->werr_t, strerror(w->werr));
+    show_progress(w, s->t, w->progress && now_seconds() - w->wall0 >= 1.0);
+    return st;
+}
+
+vtm_status vtm__traces_close(vtm__traces *tr, vtm_status st)
+{
+    if (!tr)
+        return st;
+    writer *w = &tr->w;
+    vtm_sim *s = tr->sim;
+    vtm_ctx *ctx = s->ctx;
+    if (w->f) {
+        int bad = fclose(w->f) != 0;
         if (bad && st == VTM_OK)
-            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s", trace_path,
+            st = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the traces failed: %s", tr->trace_path,
                            strerror(errno));
-        if (bad || w.werr)
-            cut_torn_row(trace_path);
+        if (bad || w->werr)
+            cut_torn_row(tr->trace_path);
     }
-    if (ef) {
+    if (tr->ef) {
         /* the energy file says how far the run got, whatever stopped it */
         char keep[sizeof ctx->msg];
         vtm_status keep_code = ctx->code;
         vtm__mark keep_mark = ctx->mark;
         snprintf(keep, sizeof keep, "%s", ctx->msg);
-        vtm_status est = write_energy_file(s, ef, energy_path, st != VTM_OK);
-        if (fclose(ef) != 0 && est == VTM_OK)
+        vtm_status est = write_energy_file(s, tr->ef, tr->energy_path, st != VTM_OK);
+        if (fclose(tr->ef) != 0 && est == VTM_OK)
             est = vtm__fail(ctx, VTM_EIO, NULL, "%s: writing the energy balance failed: %s",
-                            energy_path, strerror(errno));
+                            tr->energy_path, strerror(errno));
         if (st == VTM_OK)
             st = est;
         else {
@@ -531,23 +523,11 @@ done:
             ctx->mark = keep_mark;
         }
     }
-    if (stats && s)
-        vtm_sim_stats(s, stats);
-    if ((energy_residual || energy_largest) && s && s->started) {
-        double r, b;
-        balance_numbers(s, &r, &b);
-        if (energy_residual)
-            *energy_residual = r;
-        if (energy_largest)
-            *energy_largest = b;
-    }
-    for (int i = 0; w.cols && i < w.ncols; i++)
-        free(w.cols[i].head);
-    free(w.cols);
-    free(vars);
-    if (wall_seconds)
-        *wall_seconds = now_seconds() - wall0;
-    vtm__sim_destroy(s);
+    for (int i = 0; w->cols && i < w->ncols; i++)
+        free(w->cols[i].head);
+    free(w->cols);
+    free(tr->vars);
+    free(tr);
     return st;
 }
 

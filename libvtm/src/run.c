@@ -1,5 +1,10 @@
 /*
- * run.c -- the study layer's one way to run a model: vtm__run (study.h).
+ * run.c -- the layer above the stages: it runs them one way,
+ *     read (yaml.c, model.c) -> build (build.c) -> solve (solve.c) -> output (output.c),
+ * for every public entry that needs more than one stage (loading a model and
+ * checking it by building it, vtm_model_check, vtm_sim_new/free, vtm_model_run),
+ * and for the study layer's one way to run a model: vtm__run (study.h).
+ * Nothing in the stages calls back up here.
  *
  * For an experiment, the model is changed for the run only:
  *   inputs:     each driven input's data is replaced by the experiment's
@@ -13,8 +18,169 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "study.h"
+
+/* ---- the stages in order ------------------------------------------------------ */
+
+/* The solver's part of a simulation, then the built system. */
+void vtm__sim_free(vtm_sim *s)
+{
+    if (!s)
+        return;
+    vtm__solver_free(s);
+    vtm__sim_destroy(s);
+}
+
+/* Build and check the model's outputs section against the built system. */
+static vtm_status build_checked(vtm_model *m, vtm_sim **s)
+{
+    vtm_status st = vtm__build(m, s);
+    return st ? st : vtm__resolve_outputs(*s);
+}
+
+/* A model is checked at load by building it once. */
+static vtm_status load_checked(vtm_status st, vtm_model **out)
+{
+    if (st)
+        return st;
+    vtm_sim *s = NULL;
+    st = build_checked(*out, &s);
+    vtm__sim_free(s);
+    if (st) {
+        vtm_model_free(*out);
+        *out = NULL;
+    }
+    return st;
+}
+
+vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out)
+{
+    return load_checked(vtm__model_read_file(ctx, path, out), out);
+}
+
+vtm_status vtm_model_load_string(vtm_ctx *ctx, const char *text, const char *name,
+                                 const char *base_dir, vtm_model **out)
+{
+    return load_checked(vtm__model_read_string(ctx, text, name, base_dir, out), out);
+}
+
+vtm_status vtm_model_check(vtm_model *m)
+{
+    if (!m)
+        return VTM_EINVAL;
+    vtm__clear_error(m->ctx);
+    vtm_sim *s = NULL;
+    vtm_status st = build_checked(m, &s);
+    vtm__sim_free(s);
+    return st ? st : vtm__check_rows(m);
+}
+
+vtm_status vtm_sim_new(vtm_model *m, vtm_sim **out)
+{
+    if (!m || !out)
+        return VTM_EINVAL;
+    *out = NULL;
+    vtm__clear_error(m->ctx);
+    vtm_sim *s = NULL;
+    vtm_status st = vtm__build(m, &s);
+    if (!st)
+        st = vtm__solver_start(s);
+    if (st) {
+        vtm__sim_free(s);
+        return st;
+    }
+    *out = s;
+    return VTM_OK;
+}
+
+void vtm_sim_free(vtm_sim *s) { vtm__sim_free(s); }
+
+/* ---- vtm_model_run: `vtm run` ----------------------------------------------------- */
+
+static vtm_sim *volatile running_sim;
+/* vtm_interrupt() while no simulation is running: the next run stops at its start */
+static volatile sig_atomic_t interrupt_pending;
+
+void vtm_interrupt(void)
+{
+    vtm_sim *s = running_sim;
+    interrupt_pending = 1;
+    if (s)
+        s->interrupt = 1;
+}
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int progress,
+                         vtm_stats *stats, double *wall_seconds, double *energy_residual,
+                         double *energy_largest)
+{
+    if (!m)
+        return VTM_EINVAL;
+    vtm_ctx *ctx = m->ctx;
+    vtm__clear_error(ctx);
+    double wall0 = now_seconds();
+    vtm_sim *s = NULL;
+    vtm__traces *tr = NULL;
+    m->t_reached = m->start;
+    /* traces asked for with nowhere to go were silently dropped (exit 0, no file) */
+    if (!(out ? out : m->trace_file) && m->traces_mark.file)
+        return vtm__fail(ctx, VTM_EMODEL, &m->traces_mark,
+                         "traces need file: PATH (or vtm run --out F)");
+    vtm_status st = build_checked(m, &s);
+    if (!st)
+        st = vtm__check_rows(m);
+    if (st) {
+        vtm__sim_free(s);
+        return st;
+    }
+    running_sim = s;
+    if (interrupt_pending) {
+        st = vtm__fail(ctx, VTM_EINTERRUPTED, NULL, "interrupted before the run started");
+        goto done;
+    }
+    if ((st = vtm__traces_open(m, s, out, energy, progress, wall0, &tr)))
+        goto done;
+    double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start) / 1000;
+    s->out_interval = interval; /* used for the first step size guess */
+    if ((st = vtm__solver_start(s)))
+        goto done;
+    int nc;
+    const int *vars = vtm__traces_vars(tr, &nc);
+    if ((st = vtm_sim_set_output(s, interval, vars, nc, vtm__traces_row, tr)))
+        goto done;
+    if (interrupt_pending)
+        s->interrupt = 1;
+    st = vtm__traces_end_run(tr, vtm_sim_run(s, m->stop));
+done:
+    running_sim = NULL;
+    interrupt_pending = 0;
+    m->t_reached = s->started ? s->t : m->start;
+    st = vtm__traces_close(tr, st);
+    if (stats)
+        vtm_sim_stats(s, stats);
+    if ((energy_residual || energy_largest) && s->started) {
+        double r, b;
+        vtm__balance_numbers(s, &r, &b);
+        if (energy_residual)
+            *energy_residual = r;
+        if (energy_largest)
+            *energy_largest = b;
+    }
+    if (wall_seconds)
+        *wall_seconds = now_seconds() - wall0;
+    vtm__sim_free(s);
+    return st;
+}
+
+/* ---- vtm__run: the study layer's run ------------------------------------------------ */
 
 typedef struct sampler {
     vtm__runreq *rq;
@@ -178,7 +344,7 @@ done:
     if (stats && s)
         vtm_sim_stats(s, stats);
     free(vars);
-    vtm__sim_destroy(s);
+    vtm__sim_free(s);
     restore(m, &sv);
     return st;
 }

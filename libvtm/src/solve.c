@@ -748,25 +748,6 @@ out:
 
 /* ---- public simulation API ---------------------------------------------------- */
 
-vtm_status vtm_sim_new(vtm_model *m, vtm_sim **out)
-{
-    if (!m || !out)
-        return VTM_EINVAL;
-    *out = NULL;
-    vtm__clear_error(m->ctx);
-    vtm_sim *s = NULL;
-    vtm_status st = vtm__build(m, &s);
-    if (!st)
-        st = vtm__solver_start(s);
-    if (st) {
-        vtm__sim_destroy(s);
-        return st;
-    }
-    *out = s;
-    return VTM_OK;
-}
-
-void vtm_sim_free(vtm_sim *s) { vtm__sim_destroy(s); }
 
 vtm_status vtm_sim_run(vtm_sim *s, double t)
 {
