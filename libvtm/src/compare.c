@@ -117,6 +117,14 @@ static vtm_status compare_one(vtm_model *m, const vtm__experiment *x, cexp *ce)
     memcpy(ce->t, vtm__experiment_times(x), sizeof(double) * (size_t)nr);
     for (int v = 0; v < nv; v++)
         names[v] = vtm__experiment_measured_name(x, v);
+    /* the names and units against the model, at their places in the file (and
+     * the variables' SI units for the result) */
+    vtm_status st = vtm__experiment_bind((vtm__experiment *)x, m);
+    if (st) {
+        free(names);
+        free(vals);
+        return st;
+    }
     vtm__runreq rq = {0};
     rq.exp = x;
     rq.nvars = nv;
@@ -124,7 +132,7 @@ static vtm_status compare_one(vtm_model *m, const vtm__experiment *x, cexp *ce)
     rq.ntimes = nr;
     rq.times = ce->t;
     rq.values = vals;
-    vtm_status st = vtm__run(m, &rq, NULL);
+    st = vtm__run(m, &rq, NULL);
     if (st == VTM_ESOLVER || st == VTM_EINTERRUPTED) {
         char why[sizeof ctx->msg];
         snprintf(why, sizeof why, "%s", ctx->msg);

@@ -44,8 +44,6 @@ typedef struct xdrive {
     const vtm__ynode *key;
     xcol *cols;
     int ncols;
-    vtm__input *in;             /* built at bind, in the model's column order */
-    int input;                  /* the model's input index */
 } xdrive;
 
 typedef struct xmeas {
@@ -71,7 +69,6 @@ struct vtm_experiment {
     int ndrv;
     xcol *ini;
     int nini;
-    const vtm_model *bound;
 };
 
 static vtm_status fail_at(vtm__experiment *e, const vtm__ynode *n, const char *fmt, ...)
@@ -430,7 +427,8 @@ static vtm_status load(vtm__experiment *e, const char *override)
         st = oom(e);
         goto done;
     }
-    for (int i = 0; i < meas->n; i++, e->nmeas++) {
+    e->nmeas = meas->n; /* zeroed: freeing a part-read one is safe */
+    for (int i = 0; i < meas->n; i++) {
         xmeas *m = &e->meas[i];
         if ((st = column_spec(e, "measure", meas->keys[i], meas->items[i], &csv, 1, &m->c)) ||
             (st = read_sigma(e, vtm__ymap_get(meas->items[i], "sigma"), m)) ||
@@ -449,11 +447,11 @@ static vtm_status load(vtm__experiment *e, const char *override)
             st = oom(e);
             goto done;
         }
-        for (int i = 0; i < drv->n; i++, e->ndrv++) {
+        e->ndrv = drv->n;
+        for (int i = 0; i < drv->n; i++) {
             xdrive *d = &e->drv[i];
             const vtm__ynode *cols = drv->items[i];
             d->key = drv->keys[i];
-            d->input = -1;
             if (cols->kind != VTM__YMAP || cols->n == 0) {
                 st = fail_at(e, cols, "drive %s: give each column of the input: {COLUMN: {column: "
                              "NAME, unit: UNIT}}", d->key->str);
@@ -466,7 +464,8 @@ static vtm_status load(vtm__experiment *e, const char *override)
             }
             char role[200];
             snprintf(role, sizeof role, "drive %s", d->key->str);
-            for (int k = 0; k < cols->n; k++, d->ncols++)
+            d->ncols = cols->n;
+            for (int k = 0; k < cols->n; k++)
                 if ((st = column_spec(e, role, cols->keys[k], cols->items[k], &csv, 0, &d->cols[k])) ||
                     (st = column_values(e, &csv, pf, &d->cols[k], 0, "drive")))
                     goto done;
@@ -482,7 +481,8 @@ static vtm_status load(vtm__experiment *e, const char *override)
             st = oom(e);
             goto done;
         }
-        for (int i = 0; i < ini->n; i++, e->nini++) {
+        e->nini = ini->n;
+        for (int i = 0; i < ini->n; i++) {
             xcol *c = &e->ini[i];
             if ((st = column_spec(e, "initial", ini->keys[i], ini->items[i], &csv, 0, c)) ||
                 (st = column_values(e, &csv, pf, c, 1, "initial")))
@@ -549,7 +549,6 @@ void vtm__experiment_free(vtm__experiment *e)
         for (int k = 0; k < e->drv[i].ncols; k++)
             free(e->drv[i].cols[k].v);
         free(e->drv[i].cols);
-        vtm__input_free(e->drv[i].in);
     }
     free(e->drv);
     for (int i = 0; i < e->nini; i++)
@@ -567,38 +566,55 @@ void vtm__experiment_free(vtm__experiment *e)
 
 /* ---- binding to a model --------------------------------------------------------- */
 
+/* Binding only reads the experiment and reports into the model's context, so
+ * one experiment can serve runs of different models in different threads. */
+static vtm_status fail_in(vtm_ctx *ctx, const vtm__ynode *n, const char *fmt, ...) VTM__FMT(3, 4);
+static vtm_status fail_in(vtm_ctx *ctx, const vtm__ynode *n, const char *fmt, ...)
+{
+    char buf[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return vtm__fail(ctx, VTM_EMODEL, n ? &n->mark : NULL, "%s", buf);
+}
+
 /* Does the column's unit measure what the target measures (SI unit `si`)? */
-static vtm_status unit_fits(vtm__experiment *e, const xcol *c, const char *si, const char *what)
+static vtm_status unit_fits(vtm_ctx *ctx, const xcol *c, const char *si, const char *what)
 {
     char msg[512];
     if (!c->si[0] || !si || !strcmp(si, "*"))
         return VTM_OK;
-    int ok = vtm__unit_compatible(e->ctx, c->si, si, msg, sizeof msg);
+    int ok = vtm__unit_compatible(ctx, c->si, si, msg, sizeof msg);
     if (ok == 1)
         return VTM_OK;
-    return fail_at(e, c->unitnode, "%s: unit %s does not fit %s, which is in %s", c->what,
+    return fail_in(ctx, c->unitnode, "%s: unit %s does not fit %s, which is in %s", c->what,
                    c->unit, what, si);
 }
 
-static vtm_status bind_drive(vtm__experiment *e, vtm_model *m, xdrive *d)
+/* The data that replace the model's input for drive d: *out (NULL when only
+ * checking), in the model's column order, with its interpolation. */
+static vtm_status bind_drive(const vtm__experiment *e, vtm_model *m, const xdrive *d, int *input,
+                             vtm__input **out)
 {
+    vtm_ctx *ctx = m->ctx;
     int j = vtm__model_input(m, d->key->str);
     if (j < 0) {
         const char **names = vtm__alloc(sizeof *names * (size_t)(m->ninputs + 1));
         if (!names)
-            return oom(e);
+            return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
         for (int i = 0; i < m->ninputs; i++)
             names[i] = m->inputs[i]->name;
         const char *near = vtm__nearest(d->key->str, names, m->ninputs);
-        vtm_status st = fail_at(e, d->key, "drive: the model has no input '%s'%s%s%s%s", d->key->str,
-                                NEAR(near), m->ninputs ? "" : " (it has no inputs:)");
+        vtm_status st = fail_in(ctx, d->key, "drive: the model has no input '%s'%s%s%s%s",
+                                d->key->str, NEAR(near), m->ninputs ? "" : " (it has no inputs:)");
         free(names);
         return st;
     }
     const vtm__input *mi = m->inputs[j];
     int *src = vtm__alloc(sizeof(int) * (size_t)mi->ncol);
     if (!src)
-        return oom(e);
+        return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
     for (int k = 0; k < mi->ncol; k++)
         src[k] = -1;
     vtm_status st = VTM_OK;
@@ -609,23 +625,24 @@ static vtm_status bind_drive(vtm__experiment *e, vtm_model *m, xdrive *d)
         if (k == mi->ncol) {
             const char *near =
                 vtm__nearest(d->cols[c].key->str, (const char *const *)mi->colname, mi->ncol);
-            st = fail_at(e, d->cols[c].key, "drive %s: the model's input has no column '%s'%s%s%s",
+            st = fail_in(ctx, d->cols[c].key, "drive %s: the model's input has no column '%s'%s%s%s",
                          d->key->str, d->cols[c].key->str, NEAR(near));
             break;
         }
         char what[300];
         snprintf(what, sizeof what, "input %s column %s", mi->name, mi->colname[k]);
-        st = unit_fits(e, &d->cols[c], mi->unit[k], what);
+        st = unit_fits(ctx, &d->cols[c], mi->unit[k], what);
         src[k] = c;
     }
     for (int k = 0; k < mi->ncol && !st; k++)
         if (src[k] < 0)
-            st = fail_at(e, d->key, "drive %s: column %s of the model's input is not given (give "
+            st = fail_in(ctx, d->key, "drive %s: column %s of the model's input is not given (give "
                          "every column of the input)", d->key->str, mi->colname[k]);
+    *input = j;
     vtm__input *in = NULL;
-    if (!st && !(in = vtm__alloc(sizeof *in)))
-        st = oom(e);
-    if (!st) {
+    if (!st && out && !(in = vtm__alloc(sizeof *in)))
+        st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
+    if (!st && in) {
         in->name = vtm__strdup(mi->name);
         in->nt = e->nt;
         in->ncol = mi->ncol;
@@ -636,12 +653,12 @@ static vtm_status bind_drive(vtm__experiment *e, vtm_model *m, xdrive *d)
         in->interp = mi->interp;
         in->mark = d->key->mark;
         if (!in->name || !in->t || !in->col || !in->colname || !in->unit)
-            st = oom(e);
+            st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
         for (int k = 0; !st && k < mi->ncol; k++) {
             in->colname[k] = vtm__strdup(mi->colname[k]);
             in->col[k] = vtm__alloc(sizeof(double) * (size_t)e->nt);
             if (!in->colname[k] || !in->col[k]) {
-                st = oom(e);
+                st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
                 break;
             }
             memcpy(in->col[k], d->cols[src[k]].v, sizeof(double) * (size_t)e->nt);
@@ -655,58 +672,81 @@ static vtm_status bind_drive(vtm__experiment *e, vtm_model *m, xdrive *d)
         vtm__input_free(in);
         return st;
     }
-    vtm__input_free(d->in);
-    d->in = in;
-    d->input = j;
+    if (out)
+        *out = in;
     return VTM_OK;
 }
 
-vtm_status vtm__experiment_bind(vtm__experiment *e, vtm_model *m)
+vtm_status vtm__experiment_bind_inputs(const vtm__experiment *e, vtm_model *m, int *input,
+                                       vtm__input **in)
 {
     vtm_status st;
-    if (!e || !m)
-        return VTM_EINVAL;
-    e->bound = NULL;
-    for (int i = 0; i < e->ndrv; i++)
-        if ((st = bind_drive(e, m, &e->drv[i])))
+    for (int i = 0; i < e->ndrv; i++) {
+        if (in)
+            in[i] = NULL;
+        if ((st = bind_drive(e, m, &e->drv[i], &input[i], in ? &in[i] : NULL)))
             return st;
+    }
     for (int i = 0; i < e->nini; i++) {
-        xcol *c = &e->ini[i];
+        const xcol *c = &e->ini[i];
         double v;
         const char *unit = vtm_model_param_unit(m, c->key->str);
         if (!unit || vtm_model_get_param(m, c->key->str, &v) != VTM_OK) {
             char why[1024];
             snprintf(why, sizeof why, "%s", vtm_errmsg(m->ctx));
-            return fail_at(e, c->key, "initial %s: %s", c->key->str, why);
+            return fail_in(m->ctx, c->key, "initial %s: %s", c->key->str, why);
         }
-        if ((st = unit_fits(e, c, unit, "the parameter")))
+        if ((st = unit_fits(m->ctx, c, unit, "the parameter")))
             return st;
     }
-    vtm_sim *s = NULL;
-    st = vtm__build(m, &s);
+    return VTM_OK;
+}
+
+vtm_status vtm__experiment_check_vars(const vtm__experiment *e, vtm_sim *s, int *vars)
+{
+    vtm_ctx *ctx = s->ctx;
+    vtm_status st = VTM_OK;
     for (int i = 0; !st && i < e->nmeas; i++) {
-        xmeas *x = &e->meas[i];
+        const xmeas *x = &e->meas[i];
         int vi = vtm__var_find(s, x->c.key->str);
         if (vi < 0) {
             const char **names = vtm__alloc(sizeof *names * (size_t)(s->nvars + 1));
-            if (!names) {
-                st = oom(e);
-                break;
-            }
+            if (!names)
+                return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
             for (int k = 0; k < s->nvars; k++)
                 names[k] = s->vars[k].name;
             const char *near = vtm__nearest(x->c.key->str, names, s->nvars);
-            st = fail_at(e, x->c.key, "measure: the model has no variable '%s'%s%s%s",
+            st = fail_in(ctx, x->c.key, "measure: the model has no variable '%s'%s%s%s",
                          x->c.key->str, NEAR(near));
             free(names);
             break;
         }
-        st = unit_fits(e, &x->c, s->vars[vi].unit, "the variable");
-        snprintf(x->var_si, sizeof x->var_si, "%s", s->vars[vi].unit);
+        st = unit_fits(ctx, &x->c, s->vars[vi].unit, "the variable");
+        if (vars)
+            vars[i] = vi;
     }
-    vtm__sim_destroy(s);
+    return st;
+}
+
+vtm_status vtm__experiment_bind(vtm__experiment *e, vtm_model *m)
+{
+    if (!e || !m)
+        return VTM_EINVAL;
+    int *input = vtm__alloc(sizeof(int) * (size_t)(e->ndrv + 1)),
+        *vars = vtm__alloc(sizeof(int) * (size_t)(e->nmeas + 1));
+    vtm_status st = input && vars ? VTM_OK : vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    vtm_sim *s = NULL;
     if (!st)
-        e->bound = m;
+        st = vtm__experiment_bind_inputs(e, m, input, NULL);
+    if (!st)
+        st = vtm__build(m, &s);
+    if (!st)
+        st = vtm__experiment_check_vars(e, s, vars);
+    for (int i = 0; !st && i < e->nmeas; i++)
+        snprintf(e->meas[i].var_si, sizeof e->meas[i].var_si, "%s", s->vars[vars[i]].unit);
+    vtm__sim_free(s);
+    free(input);
+    free(vars);
     return st;
 }
 
@@ -744,14 +784,7 @@ const char *vtm__experiment_measured_si(const vtm__experiment *e, int k)
 }
 int vtm__experiment_measured_missing(const vtm__experiment *e, int k) { return e->meas[k].missing; }
 
-/* For run.c: the experiment's drive inputs (model input index and the data
- * to put in its place) and initial values. */
 int vtm__experiment_ndrive(const vtm__experiment *e) { return e->ndrv; }
-vtm__input *vtm__experiment_drive(const vtm__experiment *e, int i, int *model_input)
-{
-    *model_input = e->drv[i].input;
-    return e->drv[i].in;
-}
 int vtm__experiment_ninitial(const vtm__experiment *e) { return e->nini; }
 const char *vtm__experiment_initial_name(const vtm__experiment *e, int i)
 {
@@ -778,4 +811,3 @@ int vtm__experiment_initial_value(const vtm__experiment *e, int i, double *v, in
     *v = hi == lo ? y[lo] : y[lo] + (y[hi] - y[lo]) * (t - e->t[lo]) / (e->t[hi] - e->t[lo]);
     return 0;
 }
-const vtm_model *vtm__experiment_bound(const vtm__experiment *e) { return e->bound; }

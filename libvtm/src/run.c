@@ -243,20 +243,23 @@ static void restore(vtm_model *m, saved *sv)
     free(sv->inputs);
 }
 
-/* Apply the experiment and the request's parameters to the model. */
-static vtm_status apply(vtm_model *m, vtm__runreq *rq)
+/* Apply the experiment and the request's parameters to the model; the drive
+ * inputs made go to drv[] (freed by the caller after the model is restored). */
+static vtm_status apply(vtm_model *m, vtm__runreq *rq, vtm__input **drv)
 {
     vtm_status st;
     const vtm__experiment *e = rq->exp;
     if (e) {
-        for (int i = 0; i < vtm__experiment_ndrive(e); i++) {
-            int j;
-            vtm__input *in = vtm__experiment_drive(e, i, &j);
-            if (j < 0 || j >= m->ninputs || !in)
-                return vtm__fail(m->ctx, VTM_EINTERNAL, NULL, "experiment %s is not bound",
-                                 vtm__experiment_name(e));
-            m->inputs[j] = in;
-        }
+        int nd = vtm__experiment_ndrive(e);
+        int *input = vtm__alloc(sizeof(int) * (size_t)(nd + 1));
+        if (!input)
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        st = vtm__experiment_bind_inputs(e, m, input, drv);
+        for (int i = 0; !st && i < nd; i++)
+            m->inputs[input[i]] = drv[i];
+        free(input);
+        if (st)
+            return st;
         for (int i = 0; i < vtm__experiment_ninitial(e); i++) {
             double v;
             int row;
@@ -296,15 +299,18 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
                          "vtm__run: sensitivities are not available (use finite differences)");
     }
     vtm_status st;
-    if (rq->exp && vtm__experiment_bound(rq->exp) != m &&
-        (st = vtm__experiment_bind((vtm__experiment *)rq->exp, m)))
-        return st;
+    int nd = rq->exp ? vtm__experiment_ndrive(rq->exp) : 0;
+    vtm__input **drv = vtm__alloc(sizeof *drv * (size_t)(nd + 1));
+    if (!drv)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     saved sv;
-    if ((st = save(m, &sv)))
+    if ((st = save(m, &sv))) {
+        free(drv);
         return st;
+    }
     vtm_sim *s = NULL;
     int *vars = NULL;
-    if ((st = apply(m, rq)))
+    if ((st = apply(m, rq, drv)))
         goto done;
     double eps = 1e-9 * fmax(1.0, fmax(fabs(m->start), fabs(m->stop)));
     for (int k = 0; k < rq->ntimes; k++)
@@ -315,7 +321,7 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
                            rq->times[k], m->start, m->stop);
             goto done;
         }
-    if ((st = vtm__build(m, &s)))
+    if ((st = vtm__build(m, &s)) || (rq->exp && (st = vtm__experiment_check_vars(rq->exp, s, NULL))))
         goto done;
     vars = vtm__alloc(sizeof(int) * (size_t)(rq->nvars + 1));
     if (!vars) {
@@ -346,5 +352,8 @@ done:
     free(vars);
     vtm__sim_free(s);
     restore(m, &sv);
+    for (int i = 0; i < nd; i++)
+        vtm__input_free(drv[i]);
+    free(drv);
     return st;
 }

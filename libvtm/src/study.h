@@ -31,10 +31,22 @@ vtm_status vtm__experiment_load(vtm_ctx *ctx, const char *path, const char *data
                                 vtm__experiment **out);
 /* Check the experiment against a model: every drive input and its columns,
  * every measured variable and initial parameter exists and each column's unit
- * fits (VTM_EMODEL at the name or the unit in the experiment file). Builds
- * the model once. Binding again to another model re-checks. vtm__run binds
- * by itself when the experiment is not bound to `m`. */
+ * fits (VTM_EMODEL at the name or the unit in the experiment file, reported in
+ * the model's context). Builds the model once, and records the measured
+ * variables' SI units (vtm__experiment_measured_si). vtm__run checks the same
+ * by itself on every call (without the extra build) and only reads the
+ * experiment: one experiment may serve runs of different models (each with
+ * its own context) in different threads. */
 vtm_status vtm__experiment_bind(vtm__experiment *e, vtm_model *m);
+/* The two halves of that check. bind_inputs: drive and initial against the
+ * model; input[i] receives drive i's model input index and, when in is not
+ * NULL, in[i] a new input (the caller frees it) holding the experiment's data
+ * in the model's column order with its interpolation. check_vars: the
+ * measured variables against a built system; vars[k] (NULL: not wanted) the
+ * index of measured variable k. */
+vtm_status vtm__experiment_bind_inputs(const vtm__experiment *e, vtm_model *m, int *input,
+                                       vtm__input **in);
+vtm_status vtm__experiment_check_vars(const vtm__experiment *e, vtm_sim *s, int *vars);
 void vtm__experiment_free(vtm__experiment *e);
 
 const char *vtm__experiment_name(const vtm__experiment *e);
@@ -56,22 +68,18 @@ const char *vtm__experiment_measured_name(const vtm__experiment *e, int k);
 const double *vtm__experiment_measured_values(const vtm__experiment *e, int k);
 double vtm__experiment_measured_sigma(const vtm__experiment *e, int k);
 const char *vtm__experiment_measured_unit(const vtm__experiment *e, int k, double *a, double *b);
-/* The SI unit of measured variable k in the model bound last ("K"). */
+/* The SI unit of measured variable k in the model bound last ("K"; "" before). */
 const char *vtm__experiment_measured_si(const vtm__experiment *e, int k);
 /* Samples of measured variable k that are missing (empty cells) in the window. */
 int vtm__experiment_measured_missing(const vtm__experiment *e, int k);
 
-/* For run.c: drive input i (the data to put in place of the model's input
- * *model_input, built by bind), and the initial parameters: name and value
- * at the window start (0, or -1 when the column has no value around it;
- * *row: the row of the window start). */
+/* For run.c: the number of drive inputs, and the initial parameters: name
+ * and value at the window start (0, or -1 when the column has no value
+ * around it; *row: the row of the window start). */
 int vtm__experiment_ndrive(const vtm__experiment *e);
-vtm__input *vtm__experiment_drive(const vtm__experiment *e, int i, int *model_input);
 int vtm__experiment_ninitial(const vtm__experiment *e);
 const char *vtm__experiment_initial_name(const vtm__experiment *e, int i);
 int vtm__experiment_initial_value(const vtm__experiment *e, int i, double *v, int *row);
-/* The model the experiment was last bound to (NULL: none). */
-const vtm_model *vtm__experiment_bound(const vtm__experiment *e);
 
 /* ---- Running a model (run.c) ------------------------------------------------ */
 
