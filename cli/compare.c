@@ -238,8 +238,16 @@ static int plot(const vtm_compare_result *r, const char *path)
             fputs("\nset xlabel ''\nset ylabel ", g);
             snprintf(title, sizeof title, "%s [%s]", name, si);
             gq(g, title);
-            fputs("\nplot '-' using 1:2 with lines lw 2 title 'simulated', '-' using 1:2 with "
-                  "points pt 7 ps 0.3 title 'measured'\n", g);
+            if (vtm_compare_experiment_steady(r, e))
+                fputs("\nset offsets 0.5, 0.5, 0, 0\nset xtics 1", g);
+            else
+                fputs("\nset offsets 0, 0, 0, 0\nset xtics autofreq", g);
+            if (vtm_compare_experiment_steady(r, e)) /* points, not a line through time */
+                fputs("\nplot '-' using 1:2 with points pt 6 ps 1 title 'simulated', '-' using "
+                      "1:2 with points pt 7 ps 0.6 title 'measured'\n", g);
+            else
+                fputs("\nplot '-' using 1:2 with lines lw 2 title 'simulated', '-' using 1:2 "
+                      "with points pt 7 ps 0.3 title 'measured'\n", g);
             for (int i = 0; i < n; i++)
                 fprintf(g, "%.10g %.10g\n", t[i], sim[i]);
             fputs("e\n", g);
@@ -247,10 +255,12 @@ static int plot(const vtm_compare_result *r, const char *path)
                 if (!isnan(meas[i]))
                     fprintf(g, "%.10g %.10g\n", t[i], meas[i]);
             fprintf(g, "e\nset origin 0,%g\nset size 1,%g\n", 1.0 - (k + 1.0) * hp, hp / 3.0);
-            fputs("set title ''\nset xlabel 'time [s]'\nset ylabel ", g);
+            fprintf(g, "set title ''\nset xlabel '%s'\nset ylabel ",
+                    vtm_compare_experiment_steady(r, e) ? "operating point" : "time [s]");
             snprintf(title, sizeof title, "residual [%s]", si);
             gq(g, title);
-            fputs("\nplot '-' using 1:2 with lines title 'simulated - measured'\n", g);
+            fprintf(g, "\nplot '-' using 1:2 with %s title 'simulated - measured'\n",
+                    vtm_compare_experiment_steady(r, e) ? "impulses lw 2" : "lines");
             for (int i = 0; i < n; i++)
                 if (!isnan(meas[i]))
                     fprintf(g, "%.10g %.10g\n", t[i], sim[i] - meas[i]);

@@ -383,6 +383,76 @@ static void test_errors(void **state)
     vtm_experiment_free(e);
 }
 
+/* steady: true: each row's Q held, solved to steady state T = 20 degC + Q/G;
+ * the statistics are those of the added pattern; parameters by name apply to
+ * every point; a model with no steady state is an error naming the point */
+static void test_steady(void **state)
+{
+    (void)state;
+    static const double q[] = {500, 1000, 2500, 4000, 6000};
+    char text[1024] = "Q_W,T_C\n";
+    for (int i = 0; i < 5; i++)
+        snprintf(text + strlen(text), sizeof text - strlen(text), "%g,%.17g\n", q[i],
+                 i == 2 ? NAN : 20 + q[i] / G + dev(i));
+    /* the row of 2500 W has no measured value: an empty cell */
+    char *nan = strstr(text, "2500,");
+    assert_non_null(nan);
+    memmove(nan + 5, strchr(nan, '\n'), strlen(strchr(nan, '\n')) + 1);
+    write_file("points.csv", text);
+    write_file("steady.yaml", "vtm-experiment: 1\nsteady: true\ndata: {file: points.csv}\n"
+                              "drive:\n  load: {Q: {column: Q_W, unit: W}}\n"
+                              "measure:\n  block.T: {column: T_C, unit: degC}\n");
+    vtm_experiment *e = load("steady.yaml", NULL);
+    vtm_compare_stats got, want;
+    vtm__acc acc = {0};
+    compare_one(e, &got);
+    for (int i = 0; i < 5; i++) {
+        double sim = 293.15 + q[i] / G, meas = i == 2 ? NAN : sim + dev(i);
+        vtm__acc_add(&acc, &sim, &meas, 1, 1.0, 273.15);
+    }
+    vtm__acc_end(&acc, 1.0, &want);
+    assert_int_equal(want.n, 4);
+    check_stats(&got, &want);
+    /* vtm__run at points 5 and 2 with G = 50 W/K: T = 20 degC + Q/50 */
+    const double pts[] = {2, 5};
+    const char *vars[] = {"block.T"}, *pn[] = {"skin.G"};
+    double pv[] = {50}, vals[2];
+    vtm__runreq rq = {0};
+    rq.exp = e;
+    rq.nparams = 1;
+    rq.pnames = pn;
+    rq.pvalues = pv;
+    rq.nvars = 1;
+    rq.vars = vars;
+    rq.ntimes = 2;
+    rq.times = pts;
+    rq.values = vals;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_true(fabs(vals[0] - (293.15 + 1000 / 50.0)) < 1e-6);
+    assert_true(fabs(vals[1] - (293.15 + 6000 / 50.0)) < 1e-6);
+    /* no steady state: a block heated without loss drifts */
+    vtm_model *drift = NULL;
+    char dpath[512];
+    snprintf(dpath, sizeof dpath, "%s/drift.yaml", dir);
+    write_file("drift.yaml",
+               "vtm: 1\nname: drift\ninputs:\n  load: {file: load.csv, time: {column: time, unit: s}, "
+               "columns: {Q: {column: Q_W, unit: W}}}\ncomponents:\n"
+               "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+               "  heater: {type: heat_source, node: block, Q: load.Q}\n"
+               "simulation: {stop: 10}\n");
+    if (vtm_model_load_file(ctx, dpath, &drift))
+        fail_msg("%s", vtm_errmsg(ctx));
+    vtm_compare_result *r = NULL;
+    assert_int_equal(vtm_compare(drift, &e, 1, &r), VTM_ESOLVER);
+    print_message("%s\n", vtm_errmsg(ctx));
+    assert_non_null(strstr(vtm_errmsg(ctx), "operating point 1 ("));
+    assert_non_null(strstr(vtm_errmsg(ctx), "points.csv line 2) is not steady after 1e+08 s"));
+    assert_non_null(strstr(vtm_errmsg(ctx), "block.T"));
+    vtm_model_free(drift);
+    vtm_experiment_free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -393,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_run_irregular_times),
         cmocka_unit_test(test_model_unchanged),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_steady),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -29,6 +29,7 @@ typedef struct cvar {
 
 typedef struct cexp {
     char *name;
+    int steady;                /* rows are operating points 1..n, not times */
     int nrows;
     double *t;                 /* [nrows] */
     cvar *vars;
@@ -109,6 +110,7 @@ static vtm_status compare_one(vtm_model *m, const vtm__experiment *x, cexp *ce)
         return vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
     }
     ce->nrows = nr;
+    ce->steady = vtm__experiment_steady(x, NULL);
     if (!(ce->t = vtm__alloc(sizeof(double) * (size_t)(nr ? nr : 1)))) {
         free(names);
         free(vals);
@@ -231,6 +233,10 @@ static const cvar *var_of(const vtm_compare_result *r, int e, int v)
 }
 
 int vtm_compare_experiment_count(const vtm_compare_result *r) { return r ? r->nexps : 0; }
+int vtm_compare_experiment_steady(const vtm_compare_result *r, int e)
+{
+    return r && e >= 0 && e < r->nexps ? r->exps[e].steady : 0;
+}
 const char *vtm_compare_experiment_name(const vtm_compare_result *r, int e)
 {
     return r && e >= 0 && e < r->nexps ? r->exps[e].name : NULL;
@@ -310,7 +316,10 @@ vtm_status vtm_compare_write_csv(vtm_model *m, const vtm_compare_result *r, cons
     vtm_status st = vtm__open_output_file(m, path, "comparison CSV", "--out", inputs, ninputs, &f);
     if (st)
         return st;
-    int bad = fprintf(f, "experiment,time [s]") < 0;
+    int steady = r->nexps > 0;
+    for (int e = 0; e < r->nexps; e++)
+        steady &= r->exps[e].steady;
+    int bad = fprintf(f, "experiment,%s", steady ? "point" : "time [s]") < 0;
     for (int p = 0; p < r->npool && !bad; p++) {
         const cvar *c = &r->pool[p];
         const char *u = c->data_unit[0] ? c->data_unit : c->unit;

@@ -69,6 +69,8 @@ struct vtm_experiment {
     int ndrv;
     xcol *ini;
     int nini;
+    int steady;                 /* steady: true: rows are operating points, t = 1..n */
+    double settle;              /* steady: the longest run to a steady state [s] */
 };
 
 static vtm_status fail_at(vtm__experiment *e, const vtm__ynode *n, const char *fmt, ...)
@@ -340,6 +342,13 @@ static vtm_status read_data(vtm__experiment *e, const vtm__ynode *data, const ch
         }
     /* time */
     xcol tc = {0};
+    if (e->steady) {
+        if (time)
+            return fail_at(e, time, "a steady experiment has no time: each row is an operating "
+                           "point");
+        *tfield = -1;
+        return VTM_OK;
+    }
     if (!time)
         return fail_at(e, data, "data needs time: {column: NAME, unit: s}");
     vtm__ynode time_key = {0};
@@ -369,6 +378,10 @@ static vtm_status read_times(vtm__experiment *e, const vtm__csv *csv, const char
         double v;
         vtm__mark mk = {pf, csv->line[r], tf + 1};
         e->line[i] = csv->line[r];
+        if (tf < 0) { /* steady: the operating point's number */
+            e->t[i] = i + 1;
+            continue;
+        }
         if (!vtm__is_number(csv->cell[r][tf], &v) || !isfinite(v))
             return vtm__fail(e->ctx, VTM_EMODEL, &mk, "time '%s' in row %d is not a finite number",
                              csv->cell[r][tf], r);
@@ -384,7 +397,8 @@ static vtm_status read_times(vtm__experiment *e, const vtm__csv *csv, const char
 static vtm_status load(vtm__experiment *e, const char *override)
 {
     static const char *const keys[] = {"vtm-experiment", "name", "description", "data", "drive",
-                                       "measure", "initial", "window", NULL};
+                                       "measure", "initial", "window", "steady", "settle",
+                                       NULL};
     vtm__csv csv = {0};
     const char *pf = NULL;
     int tf = 0;
@@ -408,6 +422,26 @@ static vtm_status load(vtm__experiment *e, const char *override)
     e->name = name ? vtm__strdup(name->str) : stem_of(e->path);
     if (!e->name)
         return oom(e);
+    const vtm__ynode *steady = vtm__ymap_get(root, "steady"), *settle = vtm__ymap_get(root, "settle");
+    if (steady && (steady->kind != VTM__YSCALAR ||
+                   (strcmp(steady->str, "true") && strcmp(steady->str, "false"))))
+        return fail_at(e, steady, "steady must be true or false");
+    e->steady = steady && !strcmp(steady->str, "true");
+    e->settle = 1e8;
+    if (settle) {
+        char msg[512];
+        if (!e->steady)
+            return fail_at(e, settle, "settle is for steady: true experiments");
+        if (settle->kind != VTM__YSCALAR ||
+            vtm__quantity(e->ctx, settle->str, "s", &e->settle, NULL, 0, msg, sizeof msg) != 0 ||
+            !(e->settle > 0) || !isfinite(e->settle))
+            return fail_at(e, settle, "settle must be a positive time (\"1e6 s\")%s%s",
+                           settle->kind == VTM__YSCALAR ? ": " : "",
+                           settle->kind == VTM__YSCALAR ? settle->str : "");
+    }
+    if (e->steady && vtm__ymap_get(root, "window"))
+        return fail_at(e, vtm__ymap_key(root, "window"),
+                       "a steady experiment has no window: every row is an operating point");
     const vtm__ynode *desc = vtm__ymap_get(root, "description");
     if (desc && desc->kind != VTM__YSCALAR)
         return fail_at(e, desc, "description must be text");
@@ -489,7 +523,7 @@ static vtm_status load(vtm__experiment *e, const char *override)
                 goto done;
             double v;
             int r;
-            if (vtm__experiment_initial_value(e, i, &v, &r) != 0) {
+            if (!e->steady && vtm__experiment_initial_value(e, i, &v, &r) != 0) {
                 vtm__mark mk = {pf, e->line[r < e->nt ? r : e->nt - 1], c->field + 1};
                 st = vtm__fail(e->ctx, VTM_EMODEL, &mk,
                                "initial %s: column %s has no value at or around the window start "
@@ -789,6 +823,16 @@ int vtm__experiment_ninitial(const vtm__experiment *e) { return e->nini; }
 const char *vtm__experiment_initial_name(const vtm__experiment *e, int i)
 {
     return e->ini[i].key->str;
+}
+int vtm__experiment_steady(const vtm__experiment *e, double *settle)
+{
+    if (settle)
+        *settle = e->settle;
+    return e->steady;
+}
+double vtm__experiment_initial_at(const vtm__experiment *e, int i, int row)
+{
+    return row >= 0 && row < e->nt ? e->ini[i].v[row] : NAN;
 }
 int vtm__experiment_initial_value(const vtm__experiment *e, int i, double *v, int *row)
 {

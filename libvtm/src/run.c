@@ -245,21 +245,24 @@ static void restore(vtm_model *m, saved *sv)
 
 /* Apply the experiment and the request's parameters to the model; the drive
  * inputs made go to drv[] (freed by the caller after the model is restored). */
-static vtm_status apply(vtm_model *m, vtm__runreq *rq, vtm__input **drv)
+static vtm_status apply(vtm_model *m, vtm__runreq *rq, vtm__input **drv, int *input)
 {
     vtm_status st;
     const vtm__experiment *e = rq->exp;
+    double settle;
     if (e) {
         int nd = vtm__experiment_ndrive(e);
-        int *input = vtm__alloc(sizeof(int) * (size_t)(nd + 1));
-        if (!input)
-            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         st = vtm__experiment_bind_inputs(e, m, input, drv);
         for (int i = 0; !st && i < nd; i++)
             m->inputs[input[i]] = drv[i];
-        free(input);
         if (st)
             return st;
+        if (vtm__experiment_steady(e, &settle)) { /* each point sets its own */
+            m->start = 0;
+            m->stop = settle;
+            m->has_stop = 1;
+            goto params;
+        }
         for (int i = 0; i < vtm__experiment_ninitial(e); i++) {
             double v;
             int row;
@@ -274,10 +277,151 @@ static vtm_status apply(vtm_model *m, vtm__runreq *rq, vtm__input **drv)
         m->stop = vtm__experiment_stop(e);
         m->has_stop = 1;
     }
+params:
     for (int i = 0; i < rq->nparams; i++)
         if ((st = vtm_model_set_param(m, rq->pnames[i], rq->pvalues[i])))
             return st;
     return VTM_OK;
+}
+
+/* ---- steady operating points ------------------------------------------------------ *
+ * A steady experiment's point r (data row r - 1) holds every drive input at
+ * the row's values and every initial parameter at the row's value, and runs
+ * the model from its initial state at t = 0 until it is steady: at
+ * t = 1, 2, 4, ... s (at most `settle`) every differential unknown satisfies
+ *     |dy/dt| t <= rtol |y| + atol,
+ * i.e. what is left to change, at the rate it changes now over the time run
+ * so far, is below the tolerance (for a decay exp(-t/tau) this holds once
+ * t >> tau). The measured variables are then read at that state. A model
+ * that oscillates or drifts (no loss to ambient) has no steady state: an
+ * error naming the point, its time and the unknown furthest from settled. */
+
+static int settled(vtm_sim *s, double t, int *worst, double *ratio)
+{
+    const double *y = vtm__sim_y(s), *yp = vtm__sim_yp(s);
+    vtm_model *m = s->model;
+    *worst = -1;
+    *ratio = 0;
+    for (int i = 0; y && i < s->n; i++) {
+        if (!s->udiff[i])
+            continue;
+        double q = fabs(yp[i]) * t / (m->rtol * fabs(y[i]) + m->atol);
+        if (!(q <= *ratio)) {
+            *ratio = q;
+            *worst = i;
+        }
+    }
+    return *ratio <= 1;
+}
+
+static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, const int *input,
+                             vtm_stats *stats)
+{
+    const vtm__experiment *e = rq->exp;
+    int nd = vtm__experiment_ndrive(e), nini = vtm__experiment_ninitial(e);
+    int npts = vtm__experiment_nrows(e);
+    vtm_status st = VTM_OK;
+    vtm__input **pt = vtm__alloc(sizeof *pt * (size_t)(nd + 1)); /* the point's held inputs */
+    int *vars = vtm__alloc(sizeof(int) * (size_t)(rq->nvars + 1));
+    if (!pt || !vars)
+        st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; !st && i < nd; i++) {
+        const vtm__input *d = drv[i];
+        vtm__input *c = pt[i] = vtm__alloc(sizeof *c);
+        if (!c || !(c->name = vtm__strdup(d->name)) ||
+            !(c->t = vtm__alloc(2 * sizeof(double))) ||
+            !(c->col = vtm__alloc(sizeof(double *) * (size_t)d->ncol)) ||
+            !(c->colname = vtm__alloc(sizeof(char *) * (size_t)d->ncol)) ||
+            !(c->unit = vtm__alloc(sizeof *c->unit * (size_t)d->ncol))) {
+            st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+            break;
+        }
+        c->nt = 2;
+        c->t[0] = -1;
+        c->t[1] = 2 * m->stop + 1;
+        c->ncol = d->ncol;
+        c->interp = d->interp;
+        c->mark = d->mark;
+        for (int k = 0; !st && k < d->ncol; k++) {
+            memcpy(c->unit[k], d->unit[k], sizeof c->unit[k]);
+            if (!(c->colname[k] = vtm__strdup(d->colname[k])) ||
+                !(c->col[k] = vtm__alloc(2 * sizeof(double))))
+                st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        }
+        m->inputs[input[i]] = c;
+    }
+    for (int k = 0; !st && k < rq->ntimes; k++) {
+        double pk = rq->times[k];
+        int r = (int)lround(pk) - 1;
+        if (!(fabs(pk - (r + 1)) < 1e-9) || r < 0 || r >= npts) {
+            st = vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                           "vtm__run: %.17g is not an operating point of %s (1 to %d)", pk,
+                           vtm__experiment_name(e), npts);
+            break;
+        }
+        for (int i = 0; i < nd; i++)
+            for (int c = 0; c < pt[i]->ncol; c++)
+                pt[i]->col[c][0] = pt[i]->col[c][1] = drv[i]->col[c][r];
+        for (int i = 0; !st && i < nini; i++) {
+            double v = vtm__experiment_initial_at(e, i, r);
+            if (isnan(v))
+                st = vtm__fail(m->ctx, VTM_EMODEL, NULL,
+                               "%s:%d: initial %s is empty at operating point %d",
+                               vtm__experiment_data_path(e), vtm__experiment_row_line(e, r),
+                               vtm__experiment_initial_name(e, i), r + 1);
+            else
+                st = vtm_model_set_param(m, vtm__experiment_initial_name(e, i), v);
+        }
+        /* user parameters last: they win over initial ones of the same name */
+        for (int i = 0; !st && i < rq->nparams; i++)
+            st = vtm_model_set_param(m, rq->pnames[i], rq->pvalues[i]);
+        vtm_sim *s = NULL;
+        if (!st && !(st = vtm__build(m, &s)) && !(k == 0 && (st = vtm__experiment_check_vars(e, s, NULL))))
+            for (int v = 0; !st && v < rq->nvars; v++)
+                if ((vars[v] = vtm__var_find(s, rq->vars[v])) < 0)
+                    st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", rq->vars[v]);
+        if (!st)
+            st = vtm__solver_start(s);
+        double t = fmin(1.0, m->stop);
+        int worst = -1;
+        double ratio = 0;
+        while (!st) {
+            if ((st = vtm_sim_run(s, t)))
+                break;
+            if (settled(s, t, &worst, &ratio))
+                break;
+            if (t >= m->stop) {
+                st = vtm__fail(m->ctx, VTM_ESOLVER, NULL,
+                               "operating point %d (%s line %d) is not steady after %g s: %s "
+                               "still changes by %.3g of its tolerance over the run (settle: "
+                               "allows longer)",
+                               r + 1, vtm__experiment_data_path(e), vtm__experiment_row_line(e, r), t,
+                               worst >= 0 ? s->uname[worst] : "?", ratio);
+                break;
+            }
+            t = fmin(2 * t, m->stop);
+        }
+        if (!st)
+            for (int v = 0; v < rq->nvars; v++)
+                rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)k] = vtm_sim_var_value(s, vars[v]);
+        if (s && stats) {
+            vtm_stats one;
+            vtm_sim_stats(s, &one);
+            stats->steps += one.steps;
+            stats->residuals += one.residuals;
+            stats->jacobians += one.jacobians;
+            stats->nonlinear_iterations += one.nonlinear_iterations;
+            stats->error_test_failures += one.error_test_failures;
+            stats->events += one.events;
+            stats->restarts += one.restarts;
+        }
+        vtm__sim_free(s);
+    }
+    for (int i = 0; pt && i < nd; i++)
+        vtm__input_free(pt[i]);
+    free(pt);
+    free(vars);
+    return st;
 }
 
 vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
@@ -301,17 +445,27 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
     vtm_status st;
     int nd = rq->exp ? vtm__experiment_ndrive(rq->exp) : 0;
     vtm__input **drv = vtm__alloc(sizeof *drv * (size_t)(nd + 1));
-    if (!drv)
+    int *input = vtm__alloc(sizeof(int) * (size_t)(nd + 1));
+    if (!drv || !input) {
+        free(drv);
+        free(input);
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
     saved sv;
     if ((st = save(m, &sv))) {
         free(drv);
+        free(input);
         return st;
     }
     vtm_sim *s = NULL;
     int *vars = NULL;
-    if ((st = apply(m, rq, drv)))
+    if ((st = apply(m, rq, drv, input)))
         goto done;
+    if (rq->exp && vtm__experiment_steady(rq->exp, NULL)) {
+        st = run_steady(m, rq, drv, input, stats);
+        stats = NULL; /* summed there */
+        goto done;
+    }
     double eps = 1e-9 * fmax(1.0, fmax(fabs(m->start), fabs(m->stop)));
     for (int k = 0; k < rq->ntimes; k++)
         if (!(rq->times[k] >= m->start - eps && rq->times[k] <= m->stop + eps) ||
@@ -355,5 +509,6 @@ done:
     for (int i = 0; i < nd; i++)
         vtm__input_free(drv[i]);
     free(drv);
+    free(input);
     return st;
 }

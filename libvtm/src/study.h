@@ -80,6 +80,12 @@ int vtm__experiment_ndrive(const vtm__experiment *e);
 int vtm__experiment_ninitial(const vtm__experiment *e);
 const char *vtm__experiment_initial_name(const vtm__experiment *e, int i);
 int vtm__experiment_initial_value(const vtm__experiment *e, int i, double *v, int *row);
+/* steady: true? (*settle: the longest run to a steady state [s]). A steady
+ * experiment's rows are operating points: its "times" are the points'
+ * numbers 1..n, and vtm__run solves each point requested to steady state. */
+int vtm__experiment_steady(const vtm__experiment *e, double *settle);
+/* Initial parameter i's column at data row `row` (SI; NaN: empty). */
+double vtm__experiment_initial_at(const vtm__experiment *e, int i, int row);
 
 /* ---- Running a model (run.c) ------------------------------------------------ */
 

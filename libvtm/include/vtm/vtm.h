@@ -274,6 +274,9 @@ VTM_API void vtm_compare_free(vtm_compare_result *res);
 /* Experiments compared and their names. */
 VTM_API int vtm_compare_experiment_count(const vtm_compare_result *res);
 VTM_API const char *vtm_compare_experiment_name(const vtm_compare_result *res, int e);
+/* 1 when experiment e is steady (steady: true): its series' "times" are the
+ * operating points' numbers 1..n. */
+VTM_API int vtm_compare_experiment_steady(const vtm_compare_result *res, int e);
 /* The measured variables of experiment e, or (e = -1) of all experiments
  * pooled (by name, in order of first appearance): count, name ("block.T"),
  * SI unit of the residuals ("K"), the unit the data were written in ("degC",
