@@ -453,6 +453,46 @@ static void test_steady(void **state)
     vtm_experiment_free(e);
 }
 
+/* With sens.c in the library: d block.T / d skin.G from vtm__run's
+ * sensitivities against the closed form of the model's own run (Q = 2000 W,
+ * T0 = Ta): T = Ta + Q/G (1 - e), e = exp(-G t / C), so
+ *     dT/dG = -Q/G^2 (1 - e) + Q/G (t/C) e.
+ * Without it, nsens > 0 is refused with VTM_EINVAL. */
+vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param)
+    __attribute__((weak));
+static void test_sensitivities(void **state)
+{
+    (void)state;
+    static const double times[] = {0, 100, 1250, 3000, 5000};
+    const char *vars[] = {"block.T"}, *pn[] = {"skin.G"};
+    double pv[] = {40}, vals[5], dv[5];
+    vtm__runreq rq = {0};
+    rq.nparams = 1;
+    rq.pnames = pn;
+    rq.pvalues = pv;
+    rq.nsens = 1;
+    rq.nvars = 1;
+    rq.vars = vars;
+    rq.ntimes = 5;
+    rq.times = times;
+    rq.values = vals;
+    rq.dvalues = dv;
+    vtm_status st = vtm__run(model, &rq, NULL);
+    if (!vtm__sens_setup) {
+        assert_int_equal(st, VTM_EINVAL);
+        print_message("no sens.c in this build: %s\n", vtm_errmsg(ctx));
+        skip();
+    }
+    if (st)
+        fail_msg("%s", vtm_errmsg(ctx));
+    for (int k = 0; k < 5; k++) {
+        double t = times[k], e = exp(-G * t / C), q = 2000;
+        double want = -q / (G * G) * (1 - e) + q / G * (t / C) * e;
+        print_message("t %g: dT/dG %.9g, closed form %.9g\n", t, dv[k], want);
+        assert_true(fabs(dv[k] - want) < 1e-5 * fabs(want) + 1e-9);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -464,6 +504,7 @@ int main(void)
         cmocka_unit_test(test_model_unchanged),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_steady),
+        cmocka_unit_test(test_sensitivities),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

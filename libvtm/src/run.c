@@ -182,22 +182,74 @@ done:
 
 /* ---- vtm__run: the study layer's run ------------------------------------------------ */
 
+/* Sensitivities come from sens.c (IDAS forward sensitivities, DESIGN6.md).
+ * Declared weak so that this layer links with or without it: when sens.c is
+ * not in the library the symbols are NULL and nsens > 0 is refused (callers
+ * fall back to finite differences of whole runs). */
+vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param)
+    __attribute__((weak));
+vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp) __attribute__((weak));
+
 typedef struct sampler {
     vtm__runreq *rq;
+    vtm_sim *sim;
+    const int *vars;
     int k;                     /* the next sample */
+    vtm_status st;             /* a sensitivity that could not be read, and why */
+    char msg[sizeof ((vtm_ctx *)0)->msg];
 } sampler;
+
+/* d values / d p at sample k into rq->dvalues */
+static vtm_status take_sens(vtm_sim *s, vtm__runreq *rq, const int *vars, double t, int k)
+{
+    double d[64];
+    for (int v = 0; v < rq->nvars; v++) {
+        vtm_status st = vtm__sens_var(s, t, vars[v], d);
+        if (st)
+            return st;
+        for (int p = 0; p < rq->nsens; p++)
+            rq->dvalues[((size_t)p * (size_t)rq->nvars + (size_t)v) * (size_t)rq->ntimes +
+                        (size_t)k] = d[p];
+    }
+    return VTM_OK;
+}
 
 static int take_sample(void *user, double t, const double *values, int n)
 {
     sampler *sp = user;
     vtm__runreq *rq = sp->rq;
-    (void)t;
     if (sp->k >= rq->ntimes)
         return 0;
     for (int v = 0; v < n; v++)
         rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)sp->k] = values[v];
+    if (rq->nsens > 0 && (sp->st = take_sens(sp->sim, rq, sp->vars, t, sp->k))) {
+        snprintf(sp->msg, sizeof sp->msg, "%s", sp->sim->ctx->msg);
+        return 1;
+    }
     sp->k++;
     return 0;
+}
+
+/* Declare pnames[0..nsens-1] as the run's sensitivity parameters. */
+static vtm_status sens_params(vtm_model *m, vtm_sim *s, const vtm__runreq *rq)
+{
+    int comp[64], param[64];
+    for (int k = 0; k < rq->nsens; k++) {
+        const char *name = rq->pnames[k], *dot = strchr(name, '.');
+        char head[256];
+        if (!dot || (size_t)(dot - name) >= sizeof head)
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "'%s' is not COMPONENT.PARAMETER", name);
+        memcpy(head, name, (size_t)(dot - name));
+        head[dot - name] = 0;
+        comp[k] = vtm__model_comp(m, head);
+        param[k] = -1;
+        for (int i = 0; comp[k] >= 0 && m->comps[comp[k]].type->params[i].name; i++)
+            if (!strcmp(m->comps[comp[k]].type->params[i].name, dot + 1))
+                param[k] = i;
+        if (param[k] < 0)
+            return vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no parameter '%s'", name);
+    }
+    return vtm__sens_setup(s, rq->nsens, comp, param);
 }
 
 /* What vtm__run changes on the model, to put back. */
@@ -380,6 +432,8 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
             for (int v = 0; !st && v < rq->nvars; v++)
                 if ((vars[v] = vtm__var_find(s, rq->vars[v])) < 0)
                     st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", rq->vars[v]);
+        if (!st && rq->nsens > 0)
+            st = sens_params(m, s, rq);
         if (!st)
             st = vtm__solver_start(s);
         double t = fmin(1.0, m->stop);
@@ -404,6 +458,8 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
         if (!st)
             for (int v = 0; v < rq->nvars; v++)
                 rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)k] = vtm_sim_var_value(s, vars[v]);
+        if (!st && rq->nsens > 0) /* d(steady value)/dp: the sensitivities there */
+            st = take_sens(s, rq, vars, s->t, k);
         if (s && stats) {
             vtm_stats one;
             vtm_sim_stats(s, &one);
@@ -436,12 +492,14 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
         memset(stats, 0, sizeof *stats);
     for (size_t i = 0; i < (size_t)rq->nvars * (size_t)rq->ntimes; i++)
         rq->values[i] = NAN;
-    if (rq->nsens > 0) {
-        /* the hook for sensitivities: vtm__sens_setup(s, ...) before the
-         * solver starts, vtm__sens_var(s, t, var, d) in take_sample */
+    if (rq->nsens > 0 && (!vtm__sens_setup || !vtm__sens_var || !rq->dvalues || rq->nsens > 64))
         return vtm__fail(m->ctx, VTM_EINVAL, NULL,
-                         "vtm__run: sensitivities are not available (use finite differences)");
-    }
+                         "vtm__run: sensitivities are not available%s (use finite differences)",
+                         !vtm__sens_setup ? " in this build" : rq->dvalues ? " for more than 64 "
+                         "parameters" : ": no dvalues");
+    for (size_t i = 0; rq->dvalues && i < (size_t)rq->nsens * (size_t)rq->nvars * (size_t)rq->ntimes;
+         i++)
+        rq->dvalues[i] = NAN;
     vtm_status st;
     int nd = rq->exp ? vtm__experiment_ndrive(rq->exp) : 0;
     vtm__input **drv = vtm__alloc(sizeof *drv * (size_t)(nd + 1));
@@ -490,16 +548,28 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
     /* the first step's scale: the sample spacing (as a trace interval would) */
     if (rq->ntimes > 1)
         s->out_interval = (rq->times[rq->ntimes - 1] - rq->times[0]) / (rq->ntimes - 1);
-    if ((st = vtm__solver_start(s)))
+    if ((rq->nsens > 0 && (st = sens_params(m, s, rq))) || (st = vtm__solver_start(s)))
         goto done;
-    sampler sp = {rq, 0};
-    if ((st = vtm__sim_set_output_times(s, rq->times, rq->ntimes, vars, rq->nvars, take_sample, &sp)))
+    sampler *sp = vtm__alloc(sizeof *sp);
+    if (!sp) {
+        st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto done;
+    }
+    sp->rq = rq;
+    sp->sim = s;
+    sp->vars = vars;
+    if ((st = vtm__sim_set_output_times(s, rq->times, rq->ntimes, vars, rq->nvars, take_sample, sp))) {
+        free(sp);
+        goto done;
+    }
     double t_end = rq->ntimes ? fmax(rq->times[rq->ntimes - 1], m->start) : m->stop;
     if (t_end > m->start + eps)
         st = vtm_sim_run(s, t_end);
     else
         st = vtm_sim_run(s, m->start); /* samples at the start only */
+    if (sp->st) /* the callback stopped the run: say why */
+        st = vtm__fail(m->ctx, sp->st, NULL, "%s", sp->msg);
+    free(sp);
 done:
     if (stats && s)
         vtm_sim_stats(s, stats);
