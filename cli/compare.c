@@ -373,6 +373,17 @@ int vtm_cli_compare(int argc, char **argv)
         st = vtm_model_check(m);
     for (int i = 1; !st && i < nfiles; i++)
         st = vtm_experiment_load_file(ctx, files[i], data, &exps[i - 1]);
+    /* outputs that would overwrite an input are refused before any run */
+    const char *inputs[514];
+    int nin = 0;
+    for (int i = 1; !st && i < nfiles; i++) {
+        inputs[nin++] = files[i];
+        inputs[nin++] = vtm_experiment_data_file(exps[i - 1]);
+    }
+    if (!st && out)
+        st = vtm_output_check(m, out, "--out", inputs, nin);
+    if (!st && plot_path)
+        st = vtm_output_check(m, plot_path, "--plot", inputs, nin);
     if (!st)
         st = vtm_compare(m, exps, nfiles - 1, &res);
     if (st) {
@@ -386,12 +397,6 @@ int vtm_cli_compare(int argc, char **argv)
         write_table(stdout, res);
     fflush(stdout);
     if (out) {
-        const char *inputs[514];
-        int nin = 0;
-        for (int i = 1; i < nfiles; i++) {
-            inputs[nin++] = files[i];
-            inputs[nin++] = vtm_experiment_data_file(exps[i - 1]);
-        }
         if ((st = vtm_compare_write_csv(m, res, out, inputs, nin))) {
             fprintf(stderr, "%s\n", vtm_errmsg(ctx));
             rc = exit_of(st);

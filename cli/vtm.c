@@ -5,6 +5,8 @@
  *           [--max-rows N] [--quiet]
  *   vtm check FILE [--plugin P]... [--set C.P=VALUE]... [--jacobian[=RTOL]]
  *   vtm types [--markdown] [TYPE...] [--plugin P]...
+ *   vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text] [--out F.csv]
+ *               [--plot F.svg|F.png] [--set NAME=VALUE]... [--plugin P]...   (cli/compare.c)
  *   vtm help [COMMAND]
  *
  * Exit status: 0 success; 1 bad command line; 2 the model cannot be built

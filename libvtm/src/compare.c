@@ -357,3 +357,12 @@ vtm_status vtm_compare_write_csv(vtm_model *m, const vtm_compare_result *r, cons
                          strerror(errno));
     return VTM_OK;
 }
+
+vtm_status vtm_output_check(vtm_model *m, const char *path, const char *option,
+                            const char *const *inputs, int ninputs)
+{
+    if (!m || !path)
+        return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_output_check: NULL argument")
+                 : VTM_EINVAL;
+    return vtm__refuse_input(m, path, "output", option ? option : "output", inputs, ninputs);
+}

@@ -625,6 +625,10 @@ vtm_status vtm__open_output_file(vtm_model *m, const char *path, const char *wha
                                  const char *option, const char *const *extra, int nextra,
                                  FILE **f);
 
+/* The same refusal without opening anything (0 when path does not exist). */
+vtm_status vtm__refuse_input(vtm_model *m, const char *path, const char *what,
+                             const char *option, const char *const *extra, int nextra);
+
 /* Flush denormals during solving (x86: MXCSR FTZ|DAZ). Returns old state. */
 unsigned vtm__fpu_enter(void);
 void vtm__fpu_leave(unsigned old);

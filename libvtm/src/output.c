@@ -535,18 +535,32 @@ double vtm_model_reached(const vtm_model *m) { return m ? m->t_reached : 0; }
 
 /* ---- other outputs (the study layer's CSVs) ----------------------------------- */
 
+vtm_status vtm__refuse_input(vtm_model *m, const char *path, const char *what,
+                             const char *option, const char *const *extra, int nextra)
+{
+    out_file o = {path, what, option, NULL, -1, 0, 0, 0, 0};
+    struct stat sb, in;
+    if (!path[0])
+        return vtm__fail(m->ctx, VTM_EMODEL, NULL, "%s file (%s): the file name is empty", what,
+                         option);
+    if (stat(path, &sb) != 0)
+        return VTM_OK;
+    for (int i = 0; i < nextra; i++)
+        if (extra[i] && stat(extra[i], &in) == 0 && same_file(&sb, in.st_dev, in.st_ino))
+            return refuse(m, &o, "it is %s, an input of the run%s", extra[i], "");
+    return check_not_input(m, &o, &sb);
+}
+
 vtm_status vtm__open_output_file(vtm_model *m, const char *path, const char *what,
                                  const char *option, const char *const *extra, int nextra,
                                  FILE **f)
 {
     out_file o = {path, what, option, NULL, -1, 0, 0, 0, 0};
-    struct stat sb, in;
     *f = NULL;
-    if (stat(path, &sb) == 0)
-        for (int i = 0; i < nextra; i++)
-            if (extra[i] && stat(extra[i], &in) == 0 && same_file(&sb, in.st_dev, in.st_ino))
-                return refuse(m, &o, "it is %s, an input of the run%s", extra[i], "");
-    vtm_status st = open_output(m, &o);
+    vtm_status st = vtm__refuse_input(m, path, what, option, extra, nextra);
+    if (st)
+        return st;
+    st = open_output(m, &o);
     if (!st && o.regular && ftruncate(o.fd, 0) != 0)
         st = vtm__fail(m->ctx, VTM_EIO, NULL, "%s: cannot write the %s: %s", path, what,
                        strerror(errno));

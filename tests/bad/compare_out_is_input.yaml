@@ -4,6 +4,7 @@
 # args: cmp_exp.yaml --out cmp_data.csv
 # setup: cp cmp_data.csv keep.csv
 # after: cmp -s cmp_data.csv keep.csv
+# after: test ! -s stdout.txt
 # --out naming the experiment's data: refused, the data kept.
 vtm: 1
 name: cmp

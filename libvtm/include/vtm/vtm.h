@@ -297,6 +297,12 @@ VTM_API int vtm_compare_series(const vtm_compare_result *res, int e, int v, cons
  * "NAME residual [SI]"; a missing sample leaves its cells empty. Refuses
  * (VTM_EMODEL) a path that is one of the model's inputs or of the ninputs
  * files given (the experiment files and data, compared by identity). */
+/* Would writing `path` destroy an input? VTM_EMODEL when it is one of the
+ * model's files, a plugin, or one of the ninputs files given (by identity);
+ * VTM_OK otherwise (also when it does not exist). Nothing is opened. option
+ * names the output in the message ("--plot"; NULL: "output"). */
+VTM_API vtm_status vtm_output_check(vtm_model *model, const char *path, const char *option,
+                                    const char *const *inputs, int ninputs);
 VTM_API vtm_status vtm_compare_write_csv(vtm_model *model, const vtm_compare_result *res,
                                          const char *path, const char *const *inputs,
                                          int ninputs);
