@@ -106,18 +106,19 @@ static void write_json(FILE *f, const vtm_compare_result *r)
     fputs("}\n", f);
 }
 
-/* The unit a difference is shown in: the written unit when it has no offset
- * ("kW": value / 1000), else the SI unit (degC -> K). */
+/* The unit a difference is shown in and its scale (shown = SI / scale): the
+ * written unit when it has no offset ("kW": / 1000), else the SI unit (degC
+ * and degF columns: K). */
 static const char *diff_unit(const vtm_compare_result *r, int e, int v, double *scale)
 {
     const char *du = vtm_compare_var_data_unit(r, e, v), *si = vtm_compare_var_unit(r, e, v);
+    double a = 1, b = 0;
+    vtm_compare_var_data_conversion(r, e, v, &a, &b);
     *scale = 1;
-    if (!du || !*du || !strcmp(du, si))
+    if (!du || !*du || b != 0)
         return si;
-    /* degC, degF, ... : differences in K */
-    if (!strncmp(du, "deg", 3) || !strcmp(du, "K") || !strcmp(du, "C") || !strcmp(du, "F"))
-        return si;
-    return NULL; /* the caller shows SI */
+    *scale = a;
+    return du;
 }
 
 static void table_rows(FILE *f, const vtm_compare_result *r, int e, const char *ename, int wn, int wv)
@@ -127,8 +128,6 @@ static void table_rows(FILE *f, const vtm_compare_result *r, int e, const char *
         double k;
         vtm_compare_stats_of(r, e, v, &s);
         const char *u = diff_unit(r, e, v, &k);
-        if (!u)
-            u = vtm_compare_var_unit(r, e, v);
         fprintf(f, "%-*s  %-*s  %-6s %7ld %7ld %11.4g %11.4g %11.4g %11.4g\n", wn, ename, wv,
                 vtm_compare_var_name(r, e, v), u, s.n, s.n_missing, s.rmse / k, s.max_abs / k,
                 s.mean / k, s.pct_of_mean);
@@ -215,7 +214,7 @@ static int plot(const vtm_compare_result *r, const char *path)
         fprintf(g, "set terminal svg noenhanced size %d,%d dynamic background rgb 'white'\n", w, h);
     fputs("set output ", g);
     gq(g, path);
-    fprintf(g, "\nset multiplot\nset grid\nset key top left\nset lmargin 12\n");
+    fputs("\nset multiplot\nset grid\nset lmargin 12\n", g);
     for (int e = 0; e < ne; e++)
         for (int v = 0; v < vtm_compare_var_count(r, e); v++) {
             const double *t, *sim, *meas;
@@ -223,6 +222,13 @@ static int plot(const vtm_compare_result *r, const char *path)
             vtm_compare_stats s;
             vtm_compare_stats_of(r, e, v, &s);
             const char *name = vtm_compare_var_name(r, e, v), *si = vtm_compare_var_unit(r, e, v);
+            const char *du = vtm_compare_var_data_unit(r, e, v);
+            double a = 1, b = 0, dk;
+            vtm_compare_var_data_conversion(r, e, v, &a, &b);
+            const char *ru = diff_unit(r, e, v, &dk); /* residuals in ru: r / dk */
+            const char *vu = du && *du ? du : si;     /* values as written: (si - b) / a */
+            if (!(du && *du))
+                a = 1, b = 0;
             char title[512];
             int k = 0; /* this panel's index */
             for (int e2 = 0; e2 < e; e2++)
@@ -232,11 +238,11 @@ static int plot(const vtm_compare_result *r, const char *path)
             fprintf(g, "set origin 0,%g\nset size 1,%g\n", 1.0 - (k + 2.0 / 3.0) * hp,
                     2.0 / 3.0 * hp);
             snprintf(title, sizeof title, "%s: %s, rmse %.4g %s", vtm_compare_experiment_name(r, e),
-                     name, s.rmse, si);
-            fputs("set title ", g);
+                     name, s.rmse / dk, ru);
+            fputs("set key top left\nset title ", g);
             gq(g, title);
             fputs("\nset xlabel ''\nset ylabel ", g);
-            snprintf(title, sizeof title, "%s [%s]", name, si);
+            snprintf(title, sizeof title, "%s [%s]", name, vu);
             gq(g, title);
             if (vtm_compare_experiment_steady(r, e))
                 fputs("\nset offsets 0.5, 0.5, 0, 0\nset xtics 1", g);
@@ -249,21 +255,21 @@ static int plot(const vtm_compare_result *r, const char *path)
                 fputs("\nplot '-' using 1:2 with lines lw 2 title 'simulated', '-' using 1:2 "
                       "with points pt 7 ps 0.3 title 'measured'\n", g);
             for (int i = 0; i < n; i++)
-                fprintf(g, "%.10g %.10g\n", t[i], sim[i]);
+                fprintf(g, "%.10g %.10g\n", t[i], (sim[i] - b) / a);
             fputs("e\n", g);
             for (int i = 0; i < n; i++)
                 if (!isnan(meas[i]))
-                    fprintf(g, "%.10g %.10g\n", t[i], meas[i]);
+                    fprintf(g, "%.10g %.10g\n", t[i], (meas[i] - b) / a);
             fprintf(g, "e\nset origin 0,%g\nset size 1,%g\n", 1.0 - (k + 1.0) * hp, hp / 3.0);
-            fprintf(g, "set title ''\nset xlabel '%s'\nset ylabel ",
+            fprintf(g, "set title ''\nset key top right\nset xlabel '%s'\nset ylabel ",
                     vtm_compare_experiment_steady(r, e) ? "operating point" : "time [s]");
-            snprintf(title, sizeof title, "residual [%s]", si);
+            snprintf(title, sizeof title, "residual [%s]", ru);
             gq(g, title);
             fprintf(g, "\nplot '-' using 1:2 with %s title 'simulated - measured'\n",
                     vtm_compare_experiment_steady(r, e) ? "impulses lw 2" : "lines");
             for (int i = 0; i < n; i++)
                 if (!isnan(meas[i]))
-                    fprintf(g, "%.10g %.10g\n", t[i], sim[i] - meas[i]);
+                    fprintf(g, "%.10g %.10g\n", t[i], (sim[i] - meas[i]) / dk);
             fputs("e\n", g);
         }
     fputs("unset multiplot\nset output\n", g);

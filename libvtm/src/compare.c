@@ -262,6 +262,18 @@ const char *vtm_compare_var_data_unit(const vtm_compare_result *r, int e, int v)
     const cvar *c = var_of(r, e, v);
     return c ? c->data_unit : NULL;
 }
+vtm_status vtm_compare_var_data_conversion(const vtm_compare_result *r, int e, int v, double *a,
+                                           double *b)
+{
+    const cvar *c = var_of(r, e, v);
+    if (!c)
+        return VTM_EINVAL;
+    if (a)
+        *a = c->a;
+    if (b)
+        *b = c->b;
+    return VTM_OK;
+}
 vtm_status vtm_compare_stats_of(const vtm_compare_result *r, int e, int v, vtm_compare_stats *out)
 {
     const cvar *c = var_of(r, e, v);

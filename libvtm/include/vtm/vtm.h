@@ -285,6 +285,9 @@ VTM_API int vtm_compare_var_count(const vtm_compare_result *res, int e);
 VTM_API const char *vtm_compare_var_name(const vtm_compare_result *res, int e, int v);
 VTM_API const char *vtm_compare_var_unit(const vtm_compare_result *res, int e, int v);
 VTM_API const char *vtm_compare_var_data_unit(const vtm_compare_result *res, int e, int v);
+/* The data unit's conversion: si = written * a + b (degC: a = 1, b = 273.15). */
+VTM_API vtm_status vtm_compare_var_data_conversion(const vtm_compare_result *res, int e, int v,
+                                                   double *a, double *b);
 VTM_API vtm_status vtm_compare_stats_of(const vtm_compare_result *res, int e, int v,
                                         vtm_compare_stats *out);
 /* The series of variable v of experiment e (e >= 0): the number of data rows
