@@ -1632,21 +1632,8 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
             s->acc_comps[s->nacc_comps++] = i;
     if (!s->y0 || !s->yp0 || !s->scratchF || !s->stored0 || !s->acc_scratch)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-    /* initial values: twice, so a component may read what another wrote */
-    for (int pass = 0; pass < 2; pass++)
-        for (int i = 0; i < s->ncomps; i++) {
-            vtm_comp *c = &s->comps[i];
-            if (!c->type->init)
-                continue;
-            vtm_eval ev;
-            vtm__eval_begin(s, &ev, VTM__EV_INIT, m->start, s->y0, s->yp0);
-            ev.comp = c;
-            s->ctx->code = VTM_OK;
-            if (c->type->init(c, &ev, s->y0) != VTM_OK)
-                return s->ctx->code ? s->ctx->code
-                                    : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
-                                                "%s: cannot set initial values", c->def->name);
-        }
+    if ((st = vtm__init_values(s, s->y0, s->yp0)))
+        return st;
     /* an algebraic loop among derived variables, a misuse of the host table
      * or a non-finite term shows on a trial evaluation */
     return vtm__trial_eval(s, m->start, s->y0, s->yp0);
@@ -1657,6 +1644,7 @@ void vtm__sim_destroy(vtm_sim *s)
     if (!s)
         return;
     vtm__solver_free(s);
+    vtm__sens_free(s);
     for (int i = 0; s->comps && i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
         if (c->in_setup == 2 && c->type->cleanup)
@@ -1821,6 +1809,47 @@ int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const doub
     return eval_end(s, &ev);
 }
 
+int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double *yp, double *Jy,
+                   double *Jyp, double *dFdp)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
+    ev.J = Jy;
+    ev.Jp = Jyp;
+    ev.dFdp = dFdp;
+    ev.sens = vtm__sens_count(s);
+    memset(Jy, 0, sizeof(double) * (size_t)s->nnz);
+    memset(Jyp, 0, sizeof(double) * (size_t)s->nnz);
+    memset(dFdp, 0, sizeof(double) * (size_t)s->neq * (size_t)ev.sens);
+    for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
+        ev.comp = &s->comps[i];
+        if (ev.comp->type->jacobian)
+            ev.comp->type->jacobian(ev.comp, &ev);
+        vtm__sens_residual(&ev, ev.comp);
+    }
+    return eval_end(s, &ev);
+}
+
+vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp)
+{
+    /* twice, so a component may read what another wrote */
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < s->ncomps; i++) {
+            vtm_comp *c = &s->comps[i];
+            if (!c->type->init)
+                continue;
+            vtm_eval ev;
+            vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
+            ev.comp = c;
+            s->ctx->code = VTM_OK;
+            if (c->type->init(c, &ev, y) != VTM_OK)
+                return s->ctx->code ? s->ctx->code
+                                    : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                                                "%s: cannot set initial values", c->def->name);
+        }
+    return VTM_OK;
+}
+
 vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *yp)
 {
     if (vtm__residual(s, t, y, yp, s->scratchF) < 0)
@@ -1964,6 +1993,8 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
         v->comp->type->derive(v->comp, v->var, ev, &v->val);
     else
         vtm_dual_const(&v->val, 0);
+    if (ev->sens)
+        vtm__sens_derived(ev, v->comp, v->var, &v->val);
     if (v->val.n > VTM_DUAL_MAX) {
         ev_misuse(ev, v->comp, "%s depends on more than %d unknowns; split it with a lag or gain",
                   v->name, VTM_DUAL_MAX);
@@ -1981,6 +2012,12 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
                       vtm_dual *grad)
 {
+    return vtm__var_value_sens(s, i, 0, t, y, yp, grad);
+}
+
+double vtm__var_value_sens(vtm_sim *s, int i, int sens, double t, const double *y,
+                           const double *yp, vtm_dual *grad)
+{
     vtm__var *v = &s->vars[i];
     if (v->unknown >= 0) {
         if (grad)
@@ -1989,6 +2026,7 @@ double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double
     }
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    ev.sens = sens;
     const vtm_dual *d = derived(&ev, i);
     if (ev.bad) {
         eval_end(s, &ev); /* reports it, naming the component */
@@ -2637,6 +2675,13 @@ static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
             ev_misuse(ev, ev->comp, "a lookup depends on too many unknowns");
         return;
     }
+    case VTM__SIG_CONST:
+        /* a sensitivity parameter: an entry on its pseudo-unknown (sens.c) */
+        if (ev->sens && g->sens_k > 0 && g->sens_k <= ev->sens)
+            vtm_dual_var(out, g->v, ev->sim->n + g->sens_k - 1);
+        else
+            vtm_dual_const(out, g->v);
+        return;
     default:
         vtm_dual_const(out, sig_value_raw(ev, g));
         return;
@@ -2731,9 +2776,19 @@ static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
 
 static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
 {
+    vtm_sim *s = ev->sim;
+    if (ev->sens && u >= s->n && u < s->n + ev->sens) {
+        /* dF/dp on a sensitivity parameter's pseudo-unknown: dense, no pattern */
+        if (!eq_ok(ev, eq, "jac_add"))
+            return;
+        if (!isfinite(dfdy))
+            ev_misuse(ev, ev->comp, "jac_add: d(%s)/dp is %g", s->ename[eq], dfdy);
+        else if (ev->dFdp)
+            ev->dFdp[(size_t)(u - s->n) * (size_t)s->neq + (size_t)eq] += dfdy;
+        return;
+    }
     if (!eq_ok(ev, eq, "jac_add") || !unknown_ok(ev, u, "jac_add") || !ev->J)
         return;
-    vtm_sim *s = ev->sim;
     if (!isfinite(dfdy) || !isfinite(dfdyp)) {
         ev_misuse(ev, ev->comp, "jac_add: d(%s)/d%s(%s) is %g", s->ename[eq],
                   isfinite(dfdy) ? "'" : "", s->uname[u], isfinite(dfdy) ? dfdyp : dfdy);
@@ -2748,7 +2803,12 @@ static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, do
             hi = mid;
     }
     if (lo < s->colptr[u + 1] && s->rowind[lo] == eq) {
-        ev->J[lo] += dfdy + ev->cj * dfdyp;
+        if (ev->Jp) { /* dF/dy and dF/dy' apart (sensitivities) */
+            ev->J[lo] += dfdy;
+            ev->Jp[lo] += dfdyp;
+        } else {
+            ev->J[lo] += dfdy + ev->cj * dfdyp;
+        }
         return;
     }
     if (dfdy == 0 && dfdyp == 0)

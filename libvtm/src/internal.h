@@ -370,6 +370,7 @@ struct vtm_signal {
     int has_dom, pidx;
     vtm__domain dom;
     struct vtm_comp *owner;
+    int sens_k;                /* CONST: 1 + the sensitivity parameter it is (0: none) */
 };
 
 struct vtm_node {
@@ -406,6 +407,12 @@ struct vtm_eval {
     vtm_comp *nf_comp;         /* the first component that added a non-finite value */
     int nf_eq;                 /* to this equation (-1: none) */
     double nf_value;
+    /* sensitivities (sens.c): sens > 0 makes the constants and QUANTITY
+     * parameters of the sensitivity parameters pseudo-unknowns n .. n+sens-1;
+     * jac_add routes entries on them into dFdp[k*neq + eq] (when not NULL) */
+    int sens;
+    double *dFdp;
+    double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
 };
 
 typedef struct vtm__pair {
@@ -492,6 +499,9 @@ struct vtm_sim {
     int storm_cap, storm_n, storm_head;
     double t_last_fail;
 
+    /* forward sensitivities (sens.c; NULL: none) */
+    struct vtm__sens *sens;
+
     /* outputs */
     double out_interval;
     int *out_vars, nout;
@@ -535,6 +545,12 @@ int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *
 /* Value of variable i at (t, y, yp); gradient optional. */
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
                       vtm_dual *grad);
+/* The same in a sensitivity evaluation (sens > 0: the gradient has entries on
+ * the pseudo-unknowns n .. n+sens-1 of the sensitivity parameters). */
+double vtm__var_value_sens(vtm_sim *s, int i, int sens, double t, const double *y,
+                           const double *yp, vtm_dual *grad);
+/* Every component's init into y (twice, so one may read what another wrote). */
+vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp);
 /* Find "comp.var" */
 int vtm__var_find(const vtm_sim *s, const char *name);
 double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double *yp);
@@ -548,6 +564,56 @@ vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *
 /* Set up evaluation. */
 void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
                      const double *yp);
+
+/* ---- Sensitivities (sens.c) ------------------------------------------------
+ *
+ * Forward sensitivities of the DAE F(t, y, y', p) = 0 to parameters p_k:
+ *   s_k = dy/dp_k solves  J_y s_k + J_y' s_k' + dF/dp_k = 0  (IDAS, resS),
+ *   s_k(0) = dy0/dp_k, made consistent by IDACalcIC with the states.
+ * A parameter is (component index, index into its type->params):
+ *   SIGNAL written as a constant: its gradient is an entry on pseudo-unknown
+ *     n + k while dF/dp is formed, so every component's jacobian/derive code
+ *     (api->grad, jac_add_dual, derived variables) yields dF/dp_k unchanged;
+ *     dy0/dp_k by central differences of the components' init (exact for an
+ *     init that copies signals);
+ *   QUANTITY: through the type's param_sens callback (vtm_plugin.h).
+ * At events the integrator restarts with the sensitivities as they are (no
+ * jump conditions: a root time that depends on p moves the switch, which this
+ * leaves out; docs in sens.c). */
+typedef struct vtm__sens vtm__sens;
+/* Declare sensitivity parameters, after vtm__build and before
+ * vtm__solver_start (which then integrates them). VTM_EINVAL with a message
+ * naming the parameter when one has no exact dF/dp (the caller falls back to
+ * finite differences of whole runs); a second call replaces the first. */
+vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param);
+/* d(variable var)/dp_k, k < np, at t within the integrator's last step (from
+ * an output callback): unknowns from IDAGetSensDky, derived variables by the
+ * chain rule through their gradient plus their explicit dependence on p. */
+vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp);
+int vtm__sens_count(const vtm_sim *s);
+void vtm__sens_free(vtm_sim *s);
+void vtm__sens_solver_free(vtm_sim *s); /* its vectors (vtm__solver_free) */
+/* dF/dy, dF/dy' (CSC values, pattern s->colptr/rowind) and dF/dp (dense,
+ * [np][neq]) of one component (only >= 0) or all at (t, y, yp). Used by
+ * resS and the check. Returns 0, -1 (the context says why). */
+int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double *yp, double *Jy,
+                   double *Jyp, double *dFdp);
+/* The derived variable's explicit d/dp (QUANTITY parameters of its owner),
+ * added to out (build.c calls it from derived() when ev->sens). */
+void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out);
+/* Component c's QUANTITY sensitivity parameters' dF/dp (param_sens RESIDUAL). */
+void vtm__sens_residual(vtm_eval *ev, vtm_comp *c);
+/* dy0/dp_k of every sensitivity parameter into dy0 [np][n]. */
+vtm_status vtm__sens_y0(vtm_sim *s, double *dy0);
+/* Solver hooks (solve.c): init after IDAInit, re-init after every IDAReInit,
+ * read back the consistent values after IDACalcIC. */
+int vtm__sens_solver_init(vtm_sim *s);
+int vtm__sens_reinit(vtm_sim *s);
+int vtm__sens_get_ic(vtm_sim *s);
+int vtm__sens_save(vtm_sim *s, double t); /* yS, ypS at t from the integrator */
+void vtm__sens_copy(vtm_sim *s, int to_scratch); /* yS <-> a scratch copy (calc_ic passes) */
+/* The sensitivity parameters (for the check): kind 1 signal constant, 2 quantity. */
+int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param);
 
 /* ---- Solving (solve.c) ----------------------------------------------------- */
 

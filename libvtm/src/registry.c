@@ -42,7 +42,7 @@ static int check_type(vtm_registry *reg, const vtm_type *t)
         return vtm__fail(ctx, VTM_EPLUGIN, NULL,
                          "component type %s was built for ABI version %d; this vtm has %d",
                          t && t->name ? t->name : "?", t ? t->abi_version : -1, VTM_ABI_VERSION);
-    if (t->struct_size < sizeof(vtm_type))
+    if (t->struct_size < VTM_TYPE_SIZE_V1)
         return vtm__fail(ctx, VTM_EPLUGIN, NULL, "component type %s: struct_size %zu is too small",
                          t->name ? t->name : "?", t->struct_size);
     if (!t->name || !t->params || !t->vars || !t->setup || !t->residual)
@@ -483,7 +483,9 @@ vtm_status vtm__plugin_load(vtm_ctx *ctx, const char *name, const char *model_di
         free(path);
         return st;
     }
-    if (abi->abi_version != VTM_ABI_VERSION || abi->type_size != sizeof(vtm_type) ||
+    /* a type built against the header before the appended fields is smaller */
+    if (abi->abi_version != VTM_ABI_VERSION || abi->type_size < VTM_TYPE_SIZE_V1 ||
+        abi->type_size > sizeof(vtm_type) ||
         abi->dual_size != sizeof(vtm_dual) || abi->branch_size != sizeof(vtm_branch) ||
         abi->node_state_size != sizeof(vtm_node_state) ||
         abi->node_def_size != sizeof(vtm_node_def)) {

@@ -139,12 +139,16 @@ static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector 
 {
     harvest(s);
     int rc = IDAReInit(s->ida, t, y, yp);
+    if (rc >= 0)
+        rc = vtm__sens_reinit(s); /* sensitivities are made consistent with the states */
     if (rc >= 0) {
         rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
         s->lin_stale = 0; /* IDACalcIC set up the linear solver: its counters restarted */
     }
     if (rc >= 0)
         rc = IDAGetConsistentIC(s->ida, y, yp);
+    if (rc >= 0)
+        rc = vtm__sens_get_ic(s);
     return rc;
 }
 
@@ -165,6 +169,7 @@ static int calc_ic(vtm_sim *s, double t, double dt)
     N_Vector y = N_VClone((N_Vector)s->yy), yp = N_VClone((N_Vector)s->yyp);
     if (!y || !yp)
         goto out;
+    vtm__sens_copy(s, 1); /* each pass starts from the same sensitivities */
     /* dt is IDACalcIC's time scale: its Newton iteration for y' of a state
      * with a time constant far below dt (a lag of 1 ns after an event, dt =
      * 1e-6 s) takes steps too short for the line search; a shorter scale
@@ -173,6 +178,7 @@ static int calc_ic(vtm_sim *s, double t, double dt)
     for (int pass = 0; pass < 6 && rc < 0; pass++) {
         N_VScale(1.0, (N_Vector)s->yy, y);
         N_VScale(1.0, (N_Vector)s->yyp, yp);
+        vtm__sens_copy(s, 0);
         int continuation = s->started ? pass % 2 == 1 : pass % 2 == 0;
         double scale = pass < 2 ? 1 : pass < 4 ? 1e-4 : 1e-8;
         rc = continuation ? calc_ic_continuation(s, t, dt * scale, y, yp)
@@ -227,6 +233,7 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
         N_VConst(0.0, (N_Vector)s->yyp);
         harvest(s);
         CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
+        CHECK(vtm__sens_reinit(s), "IDASensReInit");
         if ((rc = calc_ic(s, t, dt)) < 0)
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
                              "no consistent initial conditions at t = %g s after the modes "
@@ -306,6 +313,9 @@ vtm_status vtm__solver_start(vtm_sim *s)
         CHECK(IDAQuadSStolerances(s->ida, m->rtol, 1.0), "IDAQuadSStolerances");
         CHECK(IDASetQuadErrCon(s->ida, SUNTRUE), "IDASetQuadErrCon");
     }
+    /* sensitivities (vtm__sens_setup), not of the quadratures */
+    if (s->sens && vtm__sens_solver_init(s))
+        return s->ctx->code ? s->ctx->code : VTM_ESOLVER;
     s->t = m->start;
     s->rescue_t = -INFINITY;
     double t1 = s->out_interval > 0 ? s->out_interval : (m->stop - m->start) * 1e-3;
@@ -325,6 +335,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
 
 void vtm__solver_free(vtm_sim *s)
 {
+    vtm__sens_solver_free(s);
     if (s->ida)
         IDAFree(&s->ida);
     if (s->LS)
@@ -531,7 +542,11 @@ static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
         if (IDAGetQuad(s->ida, &tq, (N_Vector)s->yq) < 0)
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetQuad failed at t = %g s", t);
     }
+    /* the sensitivities as they stand at t (no jump conditions: sens.c) */
+    if (vtm__sens_save(s, t) < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetSensDky failed at t = %g s", t);
     CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
+    CHECK(vtm__sens_reinit(s), "IDASensReInit");
     if (s->yq)
         CHECK(IDAQuadReInit(s->ida, (N_Vector)s->yq), "IDAQuadReInit");
     return consistent_start(s, t, tnext);

@@ -67,6 +67,7 @@ typedef struct vtm_eval vtm_eval;         /* one evaluation point (t, y, y') */
 typedef struct vtm_signal vtm_signal;     /* a quantity, reference or lookup */
 typedef struct vtm_node vtm_node;         /* a fluid or thermal node */
 typedef struct vtm_table vtm_table;       /* a lookup table */
+typedef struct vtm_sens_req vtm_sens_req; /* a question to param_sens (below vtm_type) */
 
 /* Index of an unknown, an equation, a root function or an energy account;
  * -1 means "none" and is ignored wherever an index is accepted. */
@@ -167,7 +168,59 @@ typedef struct vtm_type {
     double (*stored)(vtm_comp *c, vtm_eval *ev);
     /* Release anything setup acquired besides the instance data. */
     void (*cleanup)(vtm_comp *c);
+
+    /* ---- appended to ABI 1 (the host reads a field below only when the
+     * type's struct_size covers it, so a type built against the header without
+     * it keeps working) ---- */
+
+    /* Parameter sensitivities for one of its QUANTITY parameters (optional):
+     * what exact d/dp the component knows for parameter rq->param, the host's
+     * forward sensitivity analysis (calibration) asks for it. SIGNAL
+     * parameters written as constants need nothing here: the host makes their
+     * gradient an entry on a pseudo-unknown column while it forms dF/dp, so
+     * the `jacobian` and `derive` code covers them. See vtm_sens_req. Returns
+     * 0, or -1 when it has no exact derivative for that parameter (the host
+     * then refuses it for sensitivities and the caller falls back to finite
+     * differences of whole runs). */
+    int (*param_sens)(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq);
 } vtm_type;
+
+/* What param_sens is asked (rq->what):
+ *   VTM_SENS_QUERY     is parameter rq->param supported? (ev NULL; return 0/-1)
+ *   VTM_SENS_RESIDUAL  add dF/dp of its residual terms at the evaluation point
+ *                      as Jacobian entries on the parameter's pseudo-unknown:
+ *                      api->jac_add(ev, eq, rq->col, dF_dp, 0) (or
+ *                      jac_add_dual with a gradient holding rq->col)
+ *   VTM_SENS_DERIVED   add d(variable rq->var)/dp of a derived variable to
+ *                      rq->out's gradient at index rq->col (vtm_dual_add);
+ *                      rq->out already holds the value and the gradient derive
+ *                      gave
+ *   VTM_SENS_INIT      write d y0/dp of the unknowns its init sets into
+ *                      rq->dy0 (indexed by unknown; zeroed by the host; ev
+ *                      holds the initial values)
+ * Only the derivative through the parameter's value itself: the host adds
+ * the dependence through the unknowns. */
+typedef enum vtm_sens_what {
+    VTM_SENS_QUERY = 0,
+    VTM_SENS_RESIDUAL,
+    VTM_SENS_DERIVED,
+    VTM_SENS_INIT
+} vtm_sens_what;
+
+struct vtm_sens_req {
+    vtm_sens_what what;
+    int param;           /* index into type->params (a QUANTITY) */
+    vtm_index col;       /* RESIDUAL, DERIVED: the parameter's pseudo-unknown */
+    int var;             /* DERIVED: index into type->vars */
+    struct vtm_dual *out;/* DERIVED */
+    double *dy0;         /* INIT */
+};
+
+/* Does type t (registered by a plugin of any ABI-1 header) have `field`? */
+#define VTM_TYPE_HAS(t, field) \
+    ((t)->struct_size >= offsetof(vtm_type, field) + sizeof(((vtm_type *)0)->field))
+/* The size of vtm_type before the appended fields (the oldest ABI-1 layout). */
+#define VTM_TYPE_SIZE_V1 offsetof(vtm_type, param_sens)
 
 /* ---- Energy accounts ----------------------------------------------------- */
 
@@ -422,6 +475,14 @@ static inline void vtm_dual_chain2(vtm_dual *r, double f, double fx, const vtm_d
     r->n = 0;
     if (x) vtm_dual_axpy_grad(r, fx, x);
     if (y) vtm_dual_axpy_grad(r, fy, y);
+}
+
+/* r's gradient += d at index u (adds the entry if r has none there). */
+static inline void vtm_dual_add(vtm_dual *r, vtm_index u, double d)
+{
+    vtm_dual g;
+    vtm_dual_var(&g, 0, u);
+    vtm_dual_axpy_grad(r, d, &g);
 }
 
 /* r = x * y */

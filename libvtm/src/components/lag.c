@@ -76,6 +76,19 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     api->jac_add_dual(ev, l->eq, &u, -1.0);
 }
 
+/* dF/dtau = dy/dt; y(0) = y0 when given. */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    lag *l = api->data(c);
+    if (rq->param != P_TAU && rq->param != P_Y0)
+        return -1;
+    if (rq->what == VTM_SENS_RESIDUAL && rq->param == P_TAU)
+        api->jac_add(ev, l->eq, rq->col, api->yp(ev)[l->y], 0);
+    else if (rq->what == VTM_SENS_INIT && rq->param == P_Y0 && l->has_y0)
+        rq->dy0[l->y] = 1.0;
+    return 0;
+}
+
 const vtm_type vtm__type_lag = {
     VTM_TYPE_HEAD("lag"),
     .doc = "first-order lag of a signal (sensor time constant, filter, slow actuator)",
@@ -88,4 +101,5 @@ const vtm_type vtm__type_lag = {
     .init = init,
     .residual = residual,
     .jacobian = jacobian,
+    .param_sens = sens,
 };

@@ -123,6 +123,17 @@ static void gain_derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     vtm_dual_chain2(out, g->k * u.v, g->k, &u, 0, NULL);
 }
 
+/* dy/dk = u */
+static int gain_sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    gain *g = api->data(c);
+    if (rq->param != 1)
+        return -1;
+    if (rq->what == VTM_SENS_DERIVED)
+        vtm_dual_add(rq->out, rq->col, api->value(ev, g->u));
+    return 0;
+}
+
 const vtm_type vtm__type_gain = {
     VTM_TYPE_HEAD("gain"),
     .doc = "a signal times a constant factor",
@@ -134,4 +145,5 @@ const vtm_type vtm__type_gain = {
     .pattern = gain_pattern,
     .residual = no_residual,
     .derive = gain_derive,
+    .param_sens = gain_sens,
 };

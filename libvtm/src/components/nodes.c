@@ -142,6 +142,19 @@ static double mass_stored(vtm_comp *c, vtm_eval *ev)
     return m->C * api->y(ev)[m->T];
 }
 
+/* dF/dC = dT/dt; T(0) = T0 */
+static int mass_sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    thermal_mass *m = api->data(c);
+    if (rq->param != M_C && rq->param != M_T0)
+        return -1;
+    if (rq->what == VTM_SENS_RESIDUAL && rq->param == M_C)
+        api->jac_add(ev, m->eq, rq->col, api->yp(ev)[m->T], 0);
+    else if (rq->what == VTM_SENS_INIT && rq->param == M_T0)
+        rq->dy0[m->T] = 1.0;
+    return 0;
+}
+
 const vtm_type vtm__type_thermal_mass = {
     VTM_TYPE_HEAD("thermal_mass"),
     .doc = "lumped heat capacity (engine block, battery pack, oil sump metal)",
@@ -156,6 +169,7 @@ const vtm_type vtm__type_thermal_mass = {
     .jacobian = mass_jacobian,
     .derive = mass_derive,
     .stored = mass_stored,
+    .param_sens = mass_sens,
 };
 
 /* ---- fixed_temperature ------------------------------------------------------- */

@@ -215,6 +215,31 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     return vtm__set_mode(&p->mode, m);
 }
 
+/* F = I' - ki e - [saturated] (held - (kp e + I))/Tt: dF/dki = -e,
+ * dF/dkp = [saturated] e/Tt; y = kp e + I (free): dy/dkp = e;
+ * I(0) = y0 - kp e(0): dI0/dkp = -e(0). */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    pi *p = api->data(c);
+    if (rq->param != P_KP && rq->param != P_KI)
+        return -1;
+    if (rq->what == VTM_SENS_QUERY)
+        return 0;
+    double e = error_value(p, ev);
+    if (rq->what == VTM_SENS_RESIDUAL) {
+        if (rq->param == P_KI)
+            api->jac_add(ev, p->eq, rq->col, -e, 0);
+        else if (p->mode != M_FREE)
+            api->jac_add(ev, p->eq, rq->col, e / p->Tt, 0);
+    } else if (rq->what == VTM_SENS_DERIVED) {
+        if (rq->var == V_Y && rq->param == P_KP && p->mode == M_FREE)
+            vtm_dual_add(rq->out, rq->col, e);
+    } else if (rq->what == VTM_SENS_INIT && rq->param == P_KP) {
+        rq->dy0[p->I] = -e;
+    }
+    return 0;
+}
+
 const vtm_type vtm__type_pi = {
     VTM_TYPE_HEAD("pi"),
     .doc = "PI controller with output limits and anti-windup (the integrator stops winding up at a limit)",
@@ -231,4 +256,5 @@ const vtm_type vtm__type_pi = {
     .derive = derive,
     .roots = roots,
     .event = event,
+    .param_sens = sens,
 };

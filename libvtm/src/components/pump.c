@@ -274,6 +274,52 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
+/* The law is linear in R1, R2, R3: F = rise - law_rise, so dF/dR = -d(law_rise)/dR;
+ * the shaft power P = shaft(x, eps) / efficiency depends on R1 and R2 through
+ * eps and on the efficiency: into the downstream node's energy (-P) and the
+ * derived power. */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    machine *p = api->data(c);
+    int k = rq->param;
+    if (k != P_R1 && k != P_R2 && k != P_R3 && k != P_EFF)
+        return -1;
+    if (rq->what == VTM_SENS_QUERY || rq->what == VTM_SENS_INIT)
+        return 0;
+    double m = api->branch_m(ev, &p->br), reg = api->regularization(ev), dw, dr, dx, de, d;
+    double w = api->value(ev, p->speed);
+    const vtm_node *up = vtm__upwind(&p->br, m), *down = m >= 0 ? p->br.b : p->br.a;
+    double rho = vtm__branch_rho(ev, &p->br, up), rh = rho, dsm, wa;
+    if (p->fan)
+        rh = head_density(m, VTM_M_SMALL * reg, vtm__branch_rho(ev, &p->br, p->br.a),
+                          vtm__branch_rho(ev, &p->br, p->br.b), &dsm, &wa);
+    double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
+    double eps = power_scale(p, w, rho, reg, &dw, &dr);
+    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->eff;
+    /* d(law_rise)/dR and d(eps)/dR */
+    double dlaw = 0, deps = 0, sr2 = p->R2 > 0 ? 1 : p->R2 < 0 ? -1 : 0;
+    double small = p->fan ? VTM_M_SMALL * reg : VTM_Q_SMALL * reg;
+    if (k == P_R1) {
+        dlaw = (p->fan ? rh : 1.0) * fabs(w) * w;
+        deps = w * w * small;
+    } else if (k == P_R2) {
+        dlaw = 2 * w * (p->fan ? m : m / rho);
+        deps = 2 * sr2 * small * small * fabs(w) / (p->fan ? rho : 1.0);
+    } else if (k == P_R3) {
+        dlaw = p->fan ? -vtm__reg(m, 2.0, small, &d) / rho : -vtm__reg(m / rho, 2.0, small, &d);
+    }
+    double dP = k == P_EFF ? -P / p->eff : de * deps / p->eff;
+    if (rq->what == VTM_SENS_DERIVED) {
+        if (rq->var == V_POWER)
+            vtm_dual_add(rq->out, rq->col, dP);
+        return 0;
+    }
+    api->jac_add(ev, p->br.eq, rq->col, -dlaw, 0);
+    if (dP != 0 && !api->node_info(down)->external)
+        api->jac_add(ev, api->node_info(down)->energy_eq, rq->col, -dP, 0);
+    return 0;
+}
+
 const vtm_type vtm__type_pump = {
     VTM_TYPE_HEAD("pump"),
     .doc = "liquid pump driven at a shaft speed",
@@ -290,6 +336,7 @@ const vtm_type vtm__type_pump = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
+    .param_sens = sens,
 };
 
 const vtm_type vtm__type_fan = {
@@ -308,4 +355,5 @@ const vtm_type vtm__type_fan = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
+    .param_sens = sens,
 };

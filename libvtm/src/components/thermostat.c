@@ -136,6 +136,33 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     return vtm__set_mode(&h->mode, m);
 }
 
+/* F = tau x' - (s - x) with s = (T - T_open)/(T_full - T_open) while opening:
+ * dF/dtau = x', dF/dT_open = -(T - T_full)/D^2, dF/dT_full = (T - T_open)/D^2,
+ * D = T_full - T_open; x(0) = s(T(0)) likewise. The switching times move with
+ * T_open and T_full too: that part is not included (sens.c, events). */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    thermostat *h = api->data(c);
+    int p = rq->param;
+    if (p != P_T_OPEN && p != P_T_FULL && p != P_TAU)
+        return -1;
+    if (rq->what == VTM_SENS_QUERY || rq->what == VTM_SENS_DERIVED)
+        return 0;
+    if (rq->what == VTM_SENS_RESIDUAL && p == P_TAU) {
+        api->jac_add(ev, h->eq, rq->col, api->yp(ev)[h->x], 0);
+        return 0;
+    }
+    if (h->mode != M_LINEAR || p == P_TAU)
+        return 0;
+    double T = api->node_T(ev, h->sensor), D = h->T_full - h->T_open;
+    double ds = p == P_T_OPEN ? (T - h->T_full) / (D * D) : -(T - h->T_open) / (D * D);
+    if (rq->what == VTM_SENS_RESIDUAL)
+        api->jac_add(ev, h->eq, rq->col, -ds, 0);
+    else if (rq->what == VTM_SENS_INIT)
+        rq->dy0[h->x] = ds;
+    return 0;
+}
+
 const vtm_type vtm__type_thermostat = {
     VTM_TYPE_HEAD("thermostat"),
     .doc = "wax thermostat: opening follows the sensed temperature with a first-order lag",
@@ -152,4 +179,5 @@ const vtm_type vtm__type_thermostat = {
     .derive = derive,
     .roots = roots,
     .event = event,
+    .param_sens = sens,
 };

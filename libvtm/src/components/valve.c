@@ -172,6 +172,22 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     return vtm__set_mode(&v->mode, m);
 }
 
+/* F = p_a - p_b - dp(m), dp linear in c2: dF/dc2 = -dp / c2. */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    valve *v = api->data(c);
+    if (rq->param != P_C2)
+        return -1;
+    if (rq->what != VTM_SENS_RESIDUAL)
+        return 0;
+    double a = area_value(v, ev), m = api->branch_m(ev, &v->br), dm, dr;
+    vtm__law law = {.c2 = v->c2 / (a * a), .flow_scale = a};
+    double rho = vtm__branch_rho(ev, &v->br, vtm__upwind(&v->br, m));
+    double dp = vtm__law_dp(&law, m, rho, api->regularization(ev), &dm, &dr);
+    api->jac_add(ev, v->br.eq, rq->col, -dp / v->c2, 0);
+    return 0;
+}
+
 const vtm_type vtm__type_valve = {
     VTM_TYPE_HEAD("valve"),
     .doc = "flow resistance with a variable opening (thermostat valve, bypass, shutter)",
@@ -188,4 +204,5 @@ const vtm_type vtm__type_valve = {
     .derive = derive,
     .roots = roots,
     .event = event,
+    .param_sens = sens,
 };

@@ -175,6 +175,42 @@ static double stored(vtm_comp *c, vtm_eval *ev)
     return (v->md->rho * v->V * v->md->cp + v->C_wall) * y[v->T];
 }
 
+/* dF/dV, dF/dC_wall from the accumulation terms; p = p0 of a reference;
+ * T(0) = T0, p(0) = p0; the derived mass m = rho V (liquid), p V/(R T) (gas). */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    volume *v = api->data(c);
+    int p = rq->param;
+    if (p != P_V && p != P_T0 && p != P_P0 && p != P_C_WALL)
+        return -1;
+    if (rq->what == VTM_SENS_INIT) {
+        if (p == P_T0)
+            rq->dy0[v->T] = 1.0;
+        else if (p == P_P0)
+            rq->dy0[v->p] = 1.0;
+        return 0;
+    }
+    if (rq->what == VTM_SENS_QUERY)
+        return 0;
+    const double *y = api->y(ev), *yp = api->yp(ev);
+    double R = v->md->R, T = y[v->T], pr = y[v->p];
+    if (rq->what == VTM_SENS_DERIVED) {
+        if (rq->var == V_M && p == P_V)
+            vtm_dual_add(rq->out, rq->col, v->gas ? pr / (R * T) : v->md->rho);
+        return 0;
+    }
+    if (p == P_C_WALL)
+        api->jac_add(ev, v->e_energy, rq->col, yp[v->T], 0);
+    else if (p == P_V && v->gas) {
+        api->jac_add(ev, v->e_energy, rq->col, (v->md->cp / R - 1) * yp[v->p], 0);
+        api->jac_add(ev, v->e_mass, rq->col, yp[v->p] / (R * T) - pr * yp[v->T] / (R * T * T), 0);
+    } else if (p == P_V)
+        api->jac_add(ev, v->e_energy, rq->col, v->md->rho * v->md->cp * yp[v->T], 0);
+    else if (p == P_P0 && v->reference)
+        api->jac_add(ev, v->e_mass, rq->col, -1.0, 0);
+    return 0;
+}
+
 const vtm_type vtm__type_volume = {
     VTM_TYPE_HEAD("volume"),
     .doc = "control volume of liquid (T state, algebraic p) or ideal gas (p and T states)",
@@ -191,4 +227,5 @@ const vtm_type vtm__type_volume = {
     .jacobian = jacobian,
     .derive = derive,
     .stored = stored,
+    .param_sens = sens,
 };

@@ -1,0 +1,460 @@
+/*
+ * sens.c -- forward parameter sensitivities of the DAE through IDAS.
+ *
+ * For F(t, y, y', p) = 0 the sensitivity s_k = dy/dp_k of parameter p_k solves
+ *
+ *   J_y s_k + J_y' s_k' + dF/dp_k = 0,     s_k(t0) = dy0/dp_k,
+ *
+ * J_y = dF/dy, J_y' = dF/dy' (the components' analytic Jacobian, formed apart
+ * rather than as J_y + cj J_y'). IDAS integrates it with the states (staggered
+ * corrector, the same Newton matrix) and includes it in the error test
+ * (IDASensEEtolerances: rtol, atol / |p_k|), so a gradient is as accurate as
+ * the run; the energy quadratures have no sensitivities.
+ *
+ * dF/dp_k, exactly:
+ *   a SIGNAL parameter written as a constant (conductor G, heat_source Q, a
+ *     fixed temperature): while dF/dp is formed the constant's gradient is a
+ *     unit entry on the pseudo-unknown n + k (build.c, sig_grad), so each
+ *     component's jacobian (api->grad, jac_add_dual, node states, derived
+ *     variables' gradients) produces dF/dp_k with no change; jac_add routes
+ *     entries on pseudo-unknowns into the dense dF/dp buffer, not the CSC
+ *     matrix (no pattern entry needed). Each signal parameter has its own
+ *     constant (parse_signal), nothing folds constants at build time, and a
+ *     reference to a variable that reads a constant (fixed_temperature T) goes
+ *     through that variable's derive, so the chain rule holds there too;
+ *     dy0/dp_k by central differences of the components' init with the
+ *     constant moved (exact for an init that copies a signal, y0 = u(0));
+ *   a QUANTITY parameter (copied by setup into the component's data): through
+ *     the type's param_sens callback (vtm_plugin.h), which adds dF/dp of its
+ *     terms, d(derived variable)/dp, and dy0/dp.
+ * Initial values: s_k(t0) from the above, s_k'(t0) = 0; IDACalcIC makes the
+ * algebraic parts (and s_k') consistent with the states.
+ *
+ * Events: at a mode change (and at every restart from consistent values) the
+ * integrator restarts with s_k as it stands, re-made consistent for the new
+ * mode. There are no jump conditions: when a root time depends on p (a
+ * thermostat opening at T_open), the switch moving with p is left out, so a
+ * gradient across such an event is that of the run with the switching time
+ * held; between events and for runs without events the gradient is exact to
+ * the tolerances (tests/test_sens.c measures both).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <idas/idas.h>
+#include <nvector/nvector_serial.h>
+
+#include "internal.h"
+
+#define NV(v) N_VGetArrayPointer((N_Vector)(v))
+
+struct vtm__sens {
+    int np;
+    int *comp, *param, *kind; /* kind 1: signal constant, 2: quantity */
+    vtm_signal **sig;         /* kind 1 */
+    double *pbar;             /* |p| (1 where p = 0): the scale of the error test */
+    double *Jy, *Jyp, *dFdp;  /* [nnz], [nnz], [np][neq] */
+    double *dy0;              /* [np][n] */
+    N_Vector *yS, *ypS;       /* the integrator's (live) sensitivities */
+    N_Vector *saveS, *savepS; /* calc_ic's copy between its passes */
+    N_Vector *dkyS;           /* vtm__sens_var's */
+    N_Vector ytmp, yptmp;
+    int active;               /* IDASensInit done */
+};
+
+int vtm__sens_count(const vtm_sim *s) { return s && s->sens ? s->sens->np : 0; }
+
+int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param)
+{
+    if (!s || !s->sens || k < 0 || k >= s->sens->np)
+        return 0;
+    if (comp)
+        *comp = s->sens->comp[k];
+    if (param)
+        *param = s->sens->param[k];
+    return s->sens->kind[k];
+}
+
+static void free_vecs(N_Vector **v, int n)
+{
+    if (*v)
+        N_VDestroyVectorArray(*v, n);
+    *v = NULL;
+}
+
+void vtm__sens_solver_free(vtm_sim *s)
+{
+    vtm__sens *z = s ? s->sens : NULL;
+    if (!z)
+        return;
+    free_vecs(&z->yS, z->np);
+    free_vecs(&z->ypS, z->np);
+    free_vecs(&z->saveS, z->np);
+    free_vecs(&z->savepS, z->np);
+    free_vecs(&z->dkyS, z->np);
+    if (z->ytmp)
+        N_VDestroy(z->ytmp);
+    if (z->yptmp)
+        N_VDestroy(z->yptmp);
+    z->ytmp = z->yptmp = NULL;
+    z->active = 0;
+}
+
+void vtm__sens_free(vtm_sim *s)
+{
+    vtm__sens *z = s ? s->sens : NULL;
+    if (!z)
+        return;
+    for (int k = 0; k < z->np; k++)
+        if (z->sig && z->sig[k])
+            z->sig[k]->sens_k = 0;
+    vtm__sens_solver_free(s);
+    free(z->comp);
+    free(z->param);
+    free(z->kind);
+    free(z->sig);
+    free(z->pbar);
+    free(z->Jy);
+    free(z->Jyp);
+    free(z->dFdp);
+    free(z->dy0);
+    free(z);
+    s->sens = NULL;
+}
+
+/* The type's param_sens, if its struct has one. */
+static int (*type_sens(const vtm_type *t))(vtm_comp *, vtm_eval *, const vtm_sens_req *)
+{
+    return VTM_TYPE_HAS(t, param_sens) ? t->param_sens : NULL;
+}
+
+vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param)
+{
+    if (!s)
+        return VTM_EINVAL;
+    if (s->ida)
+        return vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                         "sensitivities must be declared before the integrator starts");
+    vtm__sens_free(s);
+    if (np <= 0)
+        return VTM_OK;
+    if (!comp || !param)
+        return vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm__sens_setup: no parameters");
+    vtm__sens *z = vtm__alloc(sizeof *z);
+    if (!z)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->sens = z;
+    z->np = np;
+    size_t un = (size_t)np;
+    z->comp = vtm__alloc(sizeof(int) * un);
+    z->param = vtm__alloc(sizeof(int) * un);
+    z->kind = vtm__alloc(sizeof(int) * un);
+    z->sig = vtm__alloc(sizeof *z->sig * un);
+    z->pbar = vtm__alloc(sizeof(double) * un);
+    z->Jy = vtm__alloc(sizeof(double) * (size_t)(s->nnz + 1));
+    z->Jyp = vtm__alloc(sizeof(double) * (size_t)(s->nnz + 1));
+    z->dFdp = vtm__alloc(sizeof(double) * ((size_t)s->neq * un + 1));
+    z->dy0 = vtm__alloc(sizeof(double) * ((size_t)s->n * un + 1));
+    if (!z->comp || !z->param || !z->kind || !z->sig || !z->pbar || !z->Jy || !z->Jyp ||
+        !z->dFdp || !z->dy0) {
+        vtm__sens_free(s);
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
+    vtm_status st = VTM_OK;
+    for (int k = 0; k < np && !st; k++) {
+        int ci = comp[k], pi = param[k];
+        if (ci < 0 || ci >= s->ncomps || pi < 0 || pi >= s->comps[ci].nparams) {
+            st = vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                           "sensitivity parameter %d: no component %d parameter %d", k, ci, pi);
+            break;
+        }
+        for (int j = 0; j < k; j++)
+            if (z->comp[j] == ci && z->param[j] == pi)
+                st = vtm__fail(s->ctx, VTM_EINVAL, NULL, "sensitivity parameter %s.%s is given twice",
+                               s->comps[ci].def->name, s->comps[ci].type->params[pi].name);
+        if (st)
+            break;
+        vtm_comp *c = &s->comps[ci];
+        const vtm_param_desc *pd = &c->type->params[pi];
+        z->comp[k] = ci;
+        z->param[k] = pi;
+        double p = 0;
+        if (pd->kind == VTM_PARAM_SIGNAL) {
+            vtm_signal *g = c->pv[pi].sig;
+            if (!g || g->kind != VTM__SIG_CONST) {
+                st = vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                               "%s.%s is %s, not a constant: no parameter to differentiate",
+                               c->def->name, pd->name, g ? "a reference or lookup" : "not given");
+                break;
+            }
+            z->kind[k] = 1;
+            z->sig[k] = g;
+            g->sens_k = k + 1;
+            p = g->v;
+        } else if (pd->kind == VTM_PARAM_QUANTITY) {
+            vtm_sens_req rq = {.what = VTM_SENS_QUERY, .param = pi, .col = -1, .var = -1};
+            int (*fn)(vtm_comp *, vtm_eval *, const vtm_sens_req *) = type_sens(c->type);
+            if (!fn || fn(c, NULL, &rq) != 0) {
+                st = vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                               "%s.%s (%s): no exact dF/dp for this parameter (use finite "
+                               "differences of whole runs)",
+                               c->def->name, pd->name, vtm__type_origin(s->ctx, c->type));
+                break;
+            }
+            z->kind[k] = 2;
+            p = c->pv[pi].q;
+        } else {
+            st = vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                           "%s.%s is no quantity: sensitivities are for numeric parameters",
+                           c->def->name, pd->name);
+            break;
+        }
+        z->pbar[k] = p != 0 && isfinite(p) ? fabs(p) : 1.0;
+    }
+    if (!st)
+        st = vtm__sens_y0(s, z->dy0);
+    if (st)
+        vtm__sens_free(s);
+    return st;
+}
+
+/* ---- dF/dp through the components ------------------------------------------- */
+
+static void ask(vtm_eval *ev, vtm_comp *c, int k, vtm_sens_req *rq)
+{
+    vtm__sens *z = ev->sim->sens;
+    rq->param = z->param[k];
+    rq->col = ev->sim->n + k;
+    int (*fn)(vtm_comp *, vtm_eval *, const vtm_sens_req *) = type_sens(c->type);
+    if (fn)
+        fn(c, ev, rq);
+}
+
+void vtm__sens_residual(vtm_eval *ev, vtm_comp *c)
+{
+    vtm__sens *z = ev->sim->sens;
+    for (int k = 0; z && k < z->np && k < ev->sens; k++)
+        if (z->kind[k] == 2 && z->comp[k] == c->index) {
+            vtm_sens_req rq = {.what = VTM_SENS_RESIDUAL, .var = -1};
+            ask(ev, c, k, &rq);
+        }
+}
+
+void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
+{
+    vtm__sens *z = ev->sim->sens;
+    for (int k = 0; z && k < z->np && k < ev->sens; k++)
+        if (z->kind[k] == 2 && z->comp[k] == c->index) {
+            vtm_sens_req rq = {.what = VTM_SENS_DERIVED, .var = var, .out = out};
+            vtm_comp *save = ev->comp;
+            ev->comp = c;
+            ask(ev, c, k, &rq);
+            ev->comp = save;
+        }
+}
+
+vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
+{
+    vtm__sens *z = s->sens;
+    int n = s->n;
+    vtm_status st = VTM_OK;
+    memset(dy0, 0, sizeof(double) * (size_t)n * (size_t)z->np);
+    double *yp = vtm__alloc(sizeof(double) * (size_t)(4 * n + 1)), *ya = yp + n, *yb = ya + n,
+           *yc = yb + n;
+    if (!yp)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int k = 0; k < z->np && !st; k++) {
+        double *row = dy0 + (size_t)k * n;
+        if (z->kind[k] == 1) {
+            /* init with the constant moved either way; then as it was, so
+             * that modes set by init are those of the nominal value */
+            vtm_signal *g = z->sig[k];
+            double v = g->v, h = 1e-6 * fmax(fabs(v), 1.0);
+            memcpy(ya, s->y0, sizeof(double) * (size_t)n);
+            memcpy(yb, s->y0, sizeof(double) * (size_t)n);
+            memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+            g->v = v + h;
+            st = vtm__init_values(s, ya, yp);
+            g->v = v - h;
+            if (!st) {
+                memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+                st = vtm__init_values(s, yb, yp);
+            }
+            g->v = v;
+            memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+            memcpy(yc, s->y0, sizeof(double) * (size_t)n);
+            vtm_status st2 = vtm__init_values(s, yc, yp);
+            if (!st)
+                st = st2;
+            for (int i = 0; i < n && !st; i++)
+                row[i] = (ya[i] - yb[i]) / (2 * h);
+        } else {
+            vtm_comp *c = &s->comps[z->comp[k]];
+            vtm_eval ev;
+            vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, s->y0, s->yp0);
+            ev.comp = c;
+            vtm_sens_req rq = {.what = VTM_SENS_INIT, .param = z->param[k], .col = n + k,
+                               .var = -1, .dy0 = row};
+            int (*fn)(vtm_comp *, vtm_eval *, const vtm_sens_req *) = type_sens(c->type);
+            if (fn)
+                fn(c, &ev, &rq);
+        }
+    }
+    free(yp);
+    return st;
+}
+
+/* ---- the integrator ------------------------------------------------------------ */
+
+/* resS: r_k = J_y s_k + J_y' s_k' + dF/dp_k. */
+static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector *yS,
+                    N_Vector *ypS, N_Vector *rrS, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)rr;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    vtm_sim *s = user;
+    vtm__sens *z = s->sens;
+    if (vtm__sens_eval(s, -1, t, NV(yy), NV(yp), z->Jy, z->Jyp, z->dFdp) != 0)
+        return -1;
+    double sum = 0;
+    for (int k = 0; k < ns; k++) {
+        double *r = NV(rrS[k]), *sk = NV(yS[k]), *spk = NV(ypS[k]);
+        memcpy(r, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->neq);
+        for (int c = 0; c < s->n; c++)
+            for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
+                r[s->rowind[q]] += z->Jy[q] * sk[c] + z->Jyp[q] * spk[c];
+        for (int i = 0; i < s->neq; i++)
+            sum += r[i] * 0.0;
+    }
+    return isfinite(sum) ? 0 : 1;
+}
+
+int vtm__sens_solver_init(vtm_sim *s)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !s->ida)
+        return 0;
+    N_Vector y = s->yy;
+    z->yS = N_VCloneVectorArray(z->np, y);
+    z->ypS = N_VCloneVectorArray(z->np, y);
+    z->saveS = N_VCloneVectorArray(z->np, y);
+    z->savepS = N_VCloneVectorArray(z->np, y);
+    z->dkyS = N_VCloneVectorArray(z->np, y);
+    z->ytmp = N_VClone(y);
+    z->yptmp = N_VClone(y);
+    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->ytmp || !z->yptmp)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
+    for (int k = 0; k < z->np; k++) {
+        memcpy(NV(z->yS[k]), z->dy0 + (size_t)k * s->n, sizeof(double) * (size_t)s->n);
+        N_VConst(0.0, z->ypS[k]);
+    }
+    int rc = IDASensInit(s->ida, z->np, IDA_STAGGERED, res_sens, z->yS, z->ypS);
+    if (rc >= 0)
+        rc = IDASensEEtolerances(s->ida);
+    if (rc >= 0)
+        rc = IDASetSensParams(s->ida, NULL, z->pbar, NULL);
+    if (rc >= 0)
+        rc = IDASetSensErrCon(s->ida, SUNTRUE);
+    if (rc < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASensInit failed (%d)", rc);
+    z->active = 1;
+    return 0;
+}
+
+int vtm__sens_reinit(vtm_sim *s)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return 0;
+    return IDASensReInit(s->ida, IDA_STAGGERED, z->yS, z->ypS);
+}
+
+int vtm__sens_get_ic(vtm_sim *s)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return 0;
+    return IDAGetSensConsistentIC(s->ida, z->yS, z->ypS);
+}
+
+int vtm__sens_save(vtm_sim *s, double t)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return 0;
+    for (int k = 0; k < z->np; k++) {
+        if (IDAGetSensDky1(s->ida, t, 0, k, z->yS[k]) < 0)
+            return -1;
+        if (IDAGetSensDky1(s->ida, t, 1, k, z->ypS[k]) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+void vtm__sens_copy(vtm_sim *s, int to_scratch)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return;
+    for (int k = 0; k < z->np; k++)
+        if (to_scratch) {
+            N_VScale(1.0, z->yS[k], z->saveS[k]);
+            N_VScale(1.0, z->ypS[k], z->savepS[k]);
+        } else {
+            N_VScale(1.0, z->saveS[k], z->yS[k]);
+            N_VScale(1.0, z->savepS[k], z->ypS[k]);
+        }
+}
+
+/* ---- results -------------------------------------------------------------------- */
+
+vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp)
+{
+    if (!s || !dvar_dp || var < 0 || var >= s->nvars)
+        return s ? vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm__sens_var: bad arguments") : VTM_EINVAL;
+    vtm__sens *z = s->sens;
+    if (!z)
+        return vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm__sens_var: no sensitivities were set up");
+    int n = s->n, np = z->np, live = 1;
+    double none[1] = {0};
+    const double *y = none, *yp = none;
+    if (s->ida) {
+        long steps = 0;
+        if (!z->active)
+            return vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                             "vtm__sens_var: the integrator started without sensitivities");
+        if (IDAGetNumSteps(s->ida, &steps) == 0 && steps > 0) {
+            /* the integrator's dense output at t */
+            if (IDAGetDky(s->ida, t, 0, z->ytmp) < 0 || IDAGetDky(s->ida, t, 1, z->yptmp) < 0 ||
+                IDAGetSensDky(s->ida, t, 0, z->dkyS) < 0)
+                return vtm__fail(s->ctx, VTM_EINVAL, NULL,
+                                 "vtm__sens_var: t = %g s is not within the last step", t);
+            live = 0;
+            y = NV(z->ytmp);
+            yp = NV(z->yptmp);
+        } else { /* at the (consistent) start */
+            y = NV(s->yy);
+            yp = NV(s->yyp);
+        }
+    }
+    vtm_dual g;
+    double v = vtm__var_value_sens(s, var, np, t, y, yp, &g);
+    if (!isfinite(v) && s->ctx->code)
+        return s->ctx->code;
+    for (int k = 0; k < np; k++) {
+        const double *sk = n && s->ida ? NV(live ? z->yS[k] : z->dkyS[k]) : NULL;
+        double d = 0;
+        for (int i = 0; i < g.n; i++) {
+            int u = g.idx[i];
+            if (u < n)
+                d += g.d[i] * (sk ? sk[u] : 0);
+            else if (u == n + k)
+                d += g.d[i];
+        }
+        dvar_dp[k] = d;
+    }
+    return VTM_OK;
+}
