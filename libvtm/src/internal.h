@@ -541,6 +541,12 @@ typedef struct vtm__jacbad {
 } vtm__jacbad;
 int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y, const double *yp, double rtol,
                   vtm__jacbad *worst, int nworst, long *nchecked);
+/* The same for parameter sensitivities: dF/dp, derived variables' explicit
+ * d/dp and dy0/dp of every parameter with exact sensitivities, against
+ * central differences in the parameter, at the given states (jaccheck.c).
+ * Returns the entries that disagree (printed to f), -1 on an error. */
+int vtm__senscheck(vtm_model *m, int nstates, const char *const *what, double *const *ys,
+                   double *const *yps, double t, double rtol, FILE *f, long *nchecked);
 int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *g);
 /* Value of variable i at (t, y, yp); gradient optional. */
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,

@@ -263,6 +263,26 @@ vtm_status vtm_model_check_jacobian(vtm_model *m, double rtol, FILE *f, int *mis
     }
     if (f)
         fprintf(f, "jacobian: %ld entries compared, %d disagree\n", checked_total, bad_total);
+    {
+        /* dF/dp, d(derived)/dp and dy0/dp of every parameter with exact sensitivities */
+        const char *what[6];
+        double *ys[6], *yps[6];
+        int nk = 0;
+        for (int k = 0; k < ns; k++) {
+            if (k == 1 && !consistent)
+                continue;
+            what[nk] = sts[k].what;
+            ys[nk] = sts[k].y;
+            yps[nk++] = sts[k].yp;
+        }
+        long sc = 0;
+        int sb = vtm__senscheck(m, nk, what, ys, yps, t, rtol, f, &sc);
+        if (sb < 0) {
+            st = m->ctx->code ? m->ctx->code : VTM_EINTERNAL;
+            goto out;
+        }
+        bad_total += sb;
+    }
     if (mismatches)
         *mismatches = bad_total;
     st = VTM_OK;
@@ -272,4 +292,266 @@ out:
     free(nbad);
     vtm__sim_destroy(s);
     return st;
+}
+
+/* ---- parameter sensitivities: dF/dp, d(derived)/dp, dy0/dp ---------------------
+ *
+ *   fd_k(i) = (F_i(p_k + h) - F_i(p_k - h)) / 2h,   h = 1e-6 |p_k| (1e-3 for p_k = 0)
+ *
+ * at the same (t, y, y'), against dF/dp from vtm__sens_eval (pseudo-unknown
+ * columns and param_sens), with the acceptance rule of the Jacobian; S, the
+ * row's scale, is the equation's largest term per unit of p:
+ * max(|dF_i/dp|, |J_ij y_j| / |p|, |J'_ij y'_j| / |p|) (|p| = 1 for p = 0). A signal constant is moved in place; a
+ * QUANTITY (copied by setup) by building the system again with an override,
+ * which also gives dy0/dp. Where p - h leaves the parameter's domain the
+ * difference is one-sided; an entry that disagrees with the central
+ * difference passes when it matches a one-sided one (a kink within the step,
+ * as in the Jacobian check: a machine's shaft power at dp q = 0 and speed 0). Derived variables' explicit d/dp (the gradient's
+ * pseudo-unknown entry) against differences of their values. */
+
+typedef struct pbuild {
+    vtm_sim *s;
+    int ok;
+} pbuild;
+
+/* A system built with parameter (ci, pi) = v (0: the build failed). */
+static int build_with(vtm_model *m, int ci, int pi, double v, vtm_sim **out)
+{
+    int at = -1, n0 = m->noverrides;
+    double old = 0;
+    for (int i = 0; i < m->noverrides; i++)
+        if (m->overrides[i].comp == ci && m->overrides[i].param == pi)
+            at = i;
+    if (at >= 0) {
+        old = m->overrides[at].value;
+    } else {
+        vtm__override *o = vtm__grow(m->overrides, &m->cap_overrides, n0 + 1, sizeof *o);
+        if (!o)
+            return 0;
+        m->overrides = o;
+        at = m->noverrides++;
+        o[at].comp = ci;
+        o[at].param = pi;
+    }
+    m->overrides[at].value = v;
+    vtm_status st = vtm__build(m, out);
+    if (at < n0)
+        m->overrides[at].value = old;
+    m->noverrides = n0;
+    if (st) {
+        vtm__sim_destroy(*out);
+        *out = NULL;
+        vtm__clear_error(m->ctx);
+        return 0;
+    }
+    return 1;
+}
+
+static int agree(double an, double fd, double S, double rtol, double *relerr)
+{
+    double big = fmax(fabs(an), fabs(fd)) + 5e-3 * S, err = fabs(an - fd);
+    *relerr = isfinite(err) ? err / (big + 1e-12 / rtol) : INFINITY;
+    return err <= rtol * big + 1e-12;
+}
+
+int vtm__senscheck(vtm_model *m, int nstates, const char *const *what, double *const *ys,
+                   double *const *yps, double t, double rtol, FILE *f, long *nchecked)
+{
+    vtm_sim *s = NULL;
+    int bad = 0, np = 0;
+    long checked = 0;
+    if (vtm__build(m, &s)) {
+        vtm__sim_destroy(s);
+        return -1;
+    }
+    int cap = 0;
+    for (int c = 0; c < s->ncomps; c++)
+        cap += s->comps[c].nparams;
+    int *pc = vtm__alloc(sizeof(int) * (size_t)(cap + 1)), *pp = vtm__alloc(sizeof(int) * (size_t)(cap + 1));
+    if (!pc || !pp)
+        goto oom;
+    for (int c = 0; c < s->ncomps; c++) {
+        vtm_comp *cp = &s->comps[c];
+        for (int p = 0; p < cp->nparams; p++) {
+            const vtm_param_desc *pd = &cp->type->params[p];
+            int ok = 0;
+            if (pd->kind == VTM_PARAM_SIGNAL)
+                ok = cp->pv[p].sig && cp->pv[p].sig->kind == VTM__SIG_CONST;
+            else if (pd->kind == VTM_PARAM_QUANTITY && VTM_TYPE_HAS(cp->type, param_sens) &&
+                     cp->type->param_sens) {
+                vtm_sens_req rq = {.what = VTM_SENS_QUERY, .param = p, .col = -1, .var = -1};
+                ok = cp->type->param_sens(cp, NULL, &rq) == 0;
+            }
+            if (ok) {
+                pc[np] = c;
+                pp[np++] = p;
+            }
+        }
+    }
+    if (np == 0) {
+        if (f)
+            fprintf(f, "sensitivities: no parameter with exact dF/dp\n");
+        goto out;
+    }
+    int n = s->n, neq = s->neq, nv = s->nvars;
+    size_t dn = (size_t)neq * (size_t)np;
+    double *Jy = vtm__malloc(sizeof(double) * (size_t)(s->nnz + 1)),
+           *Jyp = vtm__malloc(sizeof(double) * (size_t)(s->nnz + 1)),
+           *dF = vtm__malloc(sizeof(double) * (dn + 1)),
+           *dy0 = vtm__malloc(sizeof(double) * ((size_t)n * (size_t)np + 1)),
+           *Fp = vtm__malloc(sizeof(double) * (size_t)(neq + 1)),
+           *Fm = vtm__malloc(sizeof(double) * (size_t)(neq + 1)),
+           *S = vtm__malloc(sizeof(double) * (size_t)(neq + 1)),
+           *dv = vtm__malloc(sizeof(double) * ((size_t)nv * (size_t)np + 1)),
+           *vp = vtm__malloc(sizeof(double) * (size_t)(nv + 1)),
+           *vm = vtm__malloc(sizeof(double) * (size_t)(nv + 1));
+    char *vgrad = vtm__alloc((size_t)nv + 1);
+    double *F0 = vtm__malloc(sizeof(double) * (size_t)(neq + 1)),
+           *v0 = vtm__malloc(sizeof(double) * (size_t)(nv + 1));
+    if (!F0 || !v0 || !vgrad || !Jy || !Jyp || !dF || !dy0 || !Fp || !Fm || !S || !dv || !vp || !vm) {
+        free(Jy); free(Jyp); free(dF); free(dy0); free(Fp); free(Fm); free(S); free(dv); free(vp); free(vm);
+        free(vgrad);
+        free(F0);
+        free(v0);
+        goto oom;
+    }
+    /* one parameter at a time: a gradient holds at most VTM_DUAL_MAX entries,
+     * pseudo-unknowns included */
+    for (int k = 0; k < np && bad >= 0; k++) {
+        vtm_comp *cp = &s->comps[pc[k]];
+        const char *pname = cp->type->params[pp[k]].name;
+        if (vtm__sens_setup(s, 1, &pc[k], &pp[k]) || vtm__sens_y0(s, dy0)) {
+            bad = -1;
+            break;
+        }
+        int kind = vtm__sens_param(s, 0, NULL, NULL);
+        vtm_signal *g = kind == 1 ? cp->pv[pp[k]].sig : NULL;
+        double p0 = kind == 1 ? g->v : cp->pv[pp[k]].q, h = p0 != 0 ? 1e-6 * fabs(p0) : 1e-3;
+        vtm_sim *sp = NULL, *sm = NULL;
+        double hp = h, hm = h; /* the steps either way (0: that side is p itself) */
+        if (kind == 2) {
+            if (!build_with(m, pc[k], pp[k], p0 + h, &sp)) {
+                sp = NULL;
+                hp = 0;
+            }
+            if (!build_with(m, pc[k], pp[k], p0 - h, &sm)) {
+                sm = NULL;
+                hm = 0;
+            }
+            if (hp == 0 && hm == 0)
+                continue;
+            /* dy0/dp of the states */
+            for (int i = 0; i < n; i++) {
+                double a = sp ? sp->y0[i] : s->y0[i], b = sm ? sm->y0[i] : s->y0[i];
+                double fd = (a - b) / (hp + hm), an = dy0[i], re;
+                if (an == 0 && fd == 0)
+                    continue;
+                checked++;
+                if (!agree(an, fd, 0, rtol, &re)) {
+                    bad++;
+                    if (f)
+                        fprintf(f, "  d(%s)(0)/d(%s.%s): analytic %.10g, finite difference %.10g, "
+                                   "relative error %.3g\n", s->uname[i], cp->def->name, pname, an, fd, re);
+                }
+            }
+        }
+        for (int st = 0; st < nstates; st++) {
+            const double *y = ys[st], *yp = yps[st];
+            if (vtm__residual(s, t, y, yp, F0) != 0)
+                continue; /* outside a domain: skipped like the Jacobian check */
+            for (int i = 0; i < nv; i++)
+                v0[i] = vtm__var_value(s, i, t, y, yp, NULL);
+            if (vtm__sens_eval(s, -1, t, y, yp, Jy, Jyp, dF)) {
+                bad = -1;
+                break;
+            }
+            for (int i = 0; i < nv; i++) {
+                vtm_dual gr;
+                vtm__var_value_sens(s, i, 1, t, y, yp, &gr);
+                dv[i] = 0;
+                vgrad[i] = gr.n > 0;
+                for (int e = 0; e < gr.n; e++)
+                    if (gr.idx[e] == n)
+                        dv[i] += gr.d[e];
+            }
+            /* S: the equation's largest term per unit of p, |J_ij y_j|, |J'_ij y'_j| / |p| */
+            for (int i = 0; i < neq; i++)
+                S[i] = fabs(dF[i]);
+            for (int c = 0; c < n; c++)
+                for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++) {
+                    double term = fmax(fabs(Jy[q] * y[c]), fabs(Jyp[q] * yp[c]));
+                    S[s->rowind[q]] = fmax(S[s->rowind[q]], term / (p0 != 0 ? fabs(p0) : 1.0));
+                }
+            int r1, r2;
+            vtm_sim *a = kind == 1 ? s : (sp ? sp : s), *b = kind == 1 ? s : (sm ? sm : s);
+            if (kind == 1)
+                g->v = p0 + h;
+            r1 = vtm__residual(a, t, y, yp, Fp);
+            for (int i = 0; i < nv && r1 == 0; i++)
+                vp[i] = vtm__var_value(a, i, t, y, yp, NULL);
+            if (kind == 1)
+                g->v = p0 - h;
+            r2 = vtm__residual(b, t, y, yp, Fm);
+            for (int i = 0; i < nv && r2 == 0; i++)
+                vm[i] = vtm__var_value(b, i, t, y, yp, NULL);
+            if (kind == 1)
+                g->v = p0;
+            if (r1 != 0 || r2 != 0)
+                continue;
+            for (int i = 0; i < neq; i++) {
+                double fd = (Fp[i] - Fm[i]) / (hp + hm), an = dF[i], re;
+                if (an == 0 && fd == 0)
+                    continue;
+                checked++;
+                if (!agree(an, fd, S[i], rtol, &re) &&
+                    !(hp > 0 && agree(an, (Fp[i] - F0[i]) / hp, S[i], rtol, &(double){0})) &&
+                    !(hm > 0 && agree(an, (F0[i] - Fm[i]) / hm, S[i], rtol, &(double){0}))) {
+                    bad++;
+                    if (f)
+                        fprintf(f, "  at %s: d(%s)/d(%s.%s): analytic %.10g, finite difference "
+                                   "%.10g, relative error %.3g\n", what[st], s->ename[i],
+                                cp->def->name, pname, an, fd, re);
+                }
+            }
+            for (int i = 0; i < nv; i++) {
+                /* a variable without a gradient (fixed_temperature.Q, from an
+                 * accounting pass) has none in p either */
+                if (s->vars[i].unknown >= 0 || !vgrad[i])
+                    continue;
+                double fd = (vp[i] - vm[i]) / (hp + hm), an = dv[i], re;
+                if ((an == 0 && fd == 0) || !isfinite(vp[i] + vm[i]))
+                    continue;
+                checked++;
+                if (!agree(an, fd, 0, rtol, &re) &&
+                    !(hp > 0 && agree(an, (vp[i] - v0[i]) / hp, 0, rtol, &(double){0})) &&
+                    !(hm > 0 && agree(an, (v0[i] - vm[i]) / hm, 0, rtol, &(double){0}))) {
+                    bad++;
+                    if (f)
+                        fprintf(f, "  at %s: d(%s)/d(%s.%s) (explicit): analytic %.10g, finite "
+                                   "difference %.10g, relative error %.3g\n", what[st],
+                                s->vars[i].name, cp->def->name, pname, an, fd, re);
+                }
+            }
+        }
+        vtm__sim_destroy(sp);
+        vtm__sim_destroy(sm);
+    }
+    if (f && bad >= 0)
+        fprintf(f, "sensitivities: %d parameters, %ld entries of dF/dp, d(derived)/dp and "
+                   "dy0/dp compared, %d disagree\n", np, checked, bad);
+    free(vgrad);
+    free(F0);
+    free(v0);
+    free(Jy); free(Jyp); free(dF); free(dy0); free(Fp); free(Fm); free(S); free(dv); free(vp); free(vm);
+out:
+    free(pc);
+    free(pp);
+    vtm__sim_destroy(s);
+    if (nchecked)
+        *nchecked = checked;
+    return bad;
+oom:
+    vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    bad = -1;
+    goto out;
 }

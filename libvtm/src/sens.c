@@ -254,6 +254,33 @@ void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
         }
 }
 
+/* Every component's init into y (twice, like vtm__init_values), with the
+ * unknowns where dir != 0 held at base + h dir after each one: what other
+ * components' init reads of them (a pi's I(0) from its measured T(0), a lag's
+ * y(0) from its input) follows them. */
+static vtm_status init_held(vtm_sim *s, double *y, double *yp, const double *base,
+                            const double *dir, double h)
+{
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < s->ncomps; i++) {
+            vtm_comp *c = &s->comps[i];
+            if (c->type->init) {
+                vtm_eval ev;
+                vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
+                ev.comp = c;
+                s->ctx->code = VTM_OK;
+                if (c->type->init(c, &ev, y) != VTM_OK)
+                    return s->ctx->code ? s->ctx->code
+                                        : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                                                    "%s: cannot set initial values", c->def->name);
+            }
+            for (int u = 0; dir && u < s->n; u++)
+                if (dir[u] != 0)
+                    y[u] = base[u] + h * dir[u];
+        }
+    return VTM_OK;
+}
+
 vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
 {
     vtm__sens *z = s->sens;
@@ -290,6 +317,9 @@ vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
             for (int i = 0; i < n && !st; i++)
                 row[i] = (ya[i] - yb[i]) / (2 * h);
         } else {
+            /* the owner's own dy0/dp (param_sens), then what the others' init
+             * make of it: central differences along it, exact for an init
+             * linear in what it reads */
             vtm_comp *c = &s->comps[z->comp[k]];
             vtm_eval ev;
             vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, s->y0, s->yp0);
@@ -299,6 +329,30 @@ vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
             int (*fn)(vtm_comp *, vtm_eval *, const vtm_sens_req *) = type_sens(c->type);
             if (fn)
                 fn(c, &ev, &rq);
+            int any = 0;
+            double big = 0;
+            for (int i = 0; i < n; i++) {
+                any |= row[i] != 0;
+                big = fmax(big, fabs(row[i]) / fmax(fabs(s->y0[i]), 1e-3));
+            }
+            if (!any)
+                continue;
+            double h = 1e-6 / big;
+            memcpy(ya, s->y0, sizeof(double) * (size_t)n);
+            memcpy(yb, s->y0, sizeof(double) * (size_t)n);
+            memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+            st = init_held(s, ya, yp, s->y0, row, h);
+            if (!st) {
+                memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+                st = init_held(s, yb, yp, s->y0, row, -h);
+            }
+            memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
+            memcpy(yc, s->y0, sizeof(double) * (size_t)n);
+            vtm_status st2 = vtm__init_values(s, yc, yp); /* the nominal modes again */
+            if (!st)
+                st = st2;
+            for (int i = 0; i < n && !st; i++)
+                row[i] = (ya[i] - yb[i]) / (2 * h);
         }
     }
     free(yp);
