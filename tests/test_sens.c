@@ -50,6 +50,7 @@ static void param_index(vtm_model *m, const char *name, int *ci, int *pi)
 
 static void open_model(sensrun *r, const char *text)
 {
+    r->s = NULL;
     r->ctx = vtm_ctx_new();
     assert_non_null(r->ctx);
     vtm_status st = vtm_model_load_string(r->ctx, text, "test.yaml", ".", &r->m);
@@ -185,11 +186,217 @@ static void test_refused(void **state)
     close_run(&r);
 }
 
+
+/* ---- against central differences of whole runs ---------------------------------- */
+
+/* The variables at the times from one run with parameter values (NULL: as
+ * written); sens: also their sensitivities [var][time][param]. */
+static void run_at(const char *text, int np, const char *const *names, const double *values,
+                   int nv, const char *const *vars, int nt, const double *times, double *out,
+                   double *sens)
+{
+    sensrun r;
+    open_model(&r, text);
+    for (int k = 0; values && k < np; k++)
+        assert_int_equal(vtm_model_set_param(r.m, names[k], values[k]), VTM_OK);
+    if (sens)
+        assert_int_equal(start_sens(&r, np, names), VTM_OK);
+    else
+        assert_int_equal(start_sens(&r, 0, NULL), VTM_OK);
+    for (int j = 0; j < nt; j++) {
+        run_to(&r, times[j]);
+        for (int i = 0; i < nv; i++) {
+            int vi = vtm__var_find(r.s, vars[i]);
+            assert_true(vi >= 0);
+            out[i * nt + j] = vtm_sim_var_value(r.s, vi);
+            if (sens)
+                assert_int_equal(vtm__sens_var(r.s, times[j], vi, sens + ((size_t)i * nt + j) * np),
+                                 VTM_OK);
+        }
+    }
+    close_run(&r);
+}
+
+/* Sensitivities against (v(p + h) - v(p - h)) / 2h of whole runs, h = rel_h |p|.
+ * Each run carries its own error (~1e-9 |v| at rtol 1e-12; at rtol 1e-10 and
+ * h = 1e-4 |p| the differences scattered by 3e-4), so an entry passes when
+ *   |sens - fd| <= tol max(|fd|, floor B / |p|) + 1e-9 |v| / h,
+ * B the largest |dv/dp_q p_q| of that variable and time. Returns the worst
+ * |sens - fd| / |fd| over the entries with |fd| above 100 times that noise;
+ * *nbad counts the entries that fail. */
+static double compare_fd(const char *text, int np, const char *const *names, int nv,
+                         const char *const *vars, int nt, const double *times, double rel_h,
+                         double tol, double floor, int *nbad)
+{
+    *nbad = 0;
+    double *v = calloc((size_t)nv * nt, sizeof(double)), *S = calloc((size_t)nv * nt * np, sizeof(double)),
+           *vp = calloc((size_t)nv * nt, sizeof(double)), *vm = calloc((size_t)nv * nt, sizeof(double)),
+           *p0 = calloc((size_t)np, sizeof(double)), *pv = calloc((size_t)np, sizeof(double));
+    assert_non_null(v && S && vp && vm && p0 && pv);
+    sensrun r;
+    open_model(&r, text);
+    for (int k = 0; k < np; k++)
+        assert_int_equal(vtm_model_get_param(r.m, names[k], &p0[k]), VTM_OK);
+    close_run(&r);
+    run_at(text, np, names, NULL, nv, vars, nt, times, v, S);
+    double worst = 0;
+    for (int k = 0; k < np; k++) {
+        double h = rel_h * fabs(p0[k]);
+        memcpy(pv, p0, sizeof(double) * np);
+        pv[k] = p0[k] + h;
+        run_at(text, np, names, pv, nv, vars, nt, times, vp, NULL);
+        pv[k] = p0[k] - h;
+        run_at(text, np, names, pv, nv, vars, nt, times, vm, NULL);
+        for (int i = 0; i < nv; i++)
+            for (int j = 0; j < nt; j++) {
+                double big = 0;
+                for (int q = 0; q < np; q++)
+                    big = fmax(big, fabs(S[((size_t)i * nt + j) * np + q] * p0[q]));
+                double fd = (vp[i * nt + j] - vm[i * nt + j]) / (2 * h);
+                double an = S[((size_t)i * nt + j) * np + k];
+                double noise = 1e-9 * fabs(v[i * nt + j]) / h;
+                double err = fabs(an - fd);
+                if (fabs(fd) > 100 * noise && err / fabs(fd) > worst)
+                    worst = err / fabs(fd);
+                if (!(err <= tol * fmax(fabs(fd), floor * big / fabs(p0[k])) + noise)) {
+                    (*nbad)++;
+                    print_error("d(%s)/d(%s) at %g s: sensitivity %.10g, runs %.10g (rel %.3g)\n",
+                                vars[i], names[k], times[j], an, fd, err / fabs(fd));
+                }
+            }
+    }
+    free(v);
+    free(S);
+    free(vp);
+    free(vm);
+    free(p0);
+    free(pv);
+    return worst;
+}
+
+static const char *loop =
+    "vtm: 1\nname: loop\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air:     {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:    {type: volume, medium: coolant, V: \"2 L\", T0: \"25 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket:  {type: volume, medium: coolant, V: \"8 L\", T0: \"30 degC\", heat: \"40 kW\", C_wall: \"4 kJ/K\"}\n"
+    "  radtop:  {type: volume, medium: coolant, V: \"3 L\", T0: \"25 degC\"}\n"
+    "  pump:    {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.7}\n"
+    "  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: 0.4}\n"
+    "  air_in:  {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot:  {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 75, e: 2}\n"
+    "    Gc: \"1000 W/K\"\n"
+    "  sensor:  {type: lag, input: jacket.T, tau: \"4 s\"}\n"
+    "simulation: {start: 0, stop: \"200 s\", rtol: 1e-12, atol: 1e-12}\n";
+
+static void test_loop_against_runs(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"jacket.V", "jacket.T0", "jacket.C_wall", "jacket.heat",
+                                        "pump.R1", "pump.R3", "pump.efficiency", "bypass.c2",
+                                        "radiator.Gc", "sensor.tau", "air_in.p"};
+    static const char *const vars[] = {"jacket.T", "radtop.T", "pump.m_flow", "bypass.m_flow",
+                                       "radiator.Q", "pump.power", "sensor.y", "jacket.p"};
+    const double times[] = {2, 20, 200};
+    int bad;
+    double worst = compare_fd(loop, 11, names, 8, vars, 3, times, 1e-3, 1e-4, 1e-6, &bad);
+    print_message("fluid loop: worst relative difference to whole runs %.3g\n", worst);
+    assert_int_equal(bad, 0);
+    assert_true(worst <= 1e-4);
+}
+
+/* Events. The thermostat's target clamp(s) is continuous where it switches,
+ * so the sensitivities need no jump there: they agree with whole runs as
+ * closely as without events. A switch (hysteresis) steps its output: the
+ * jump of the sensitivity at the switching time (which moves with p) is not
+ * modelled, so after a switch the gradient is that of the run with the
+ * switching time held; test_switch_event measures how far that is off. */
+static const char *thermo_loop =
+    "vtm: 1\nname: thermo\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air:     {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:    {type: volume, medium: coolant, V: \"2 L\", T0: \"70 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket:  {type: volume, medium: coolant, V: \"8 L\", T0: \"72 degC\", heat: \"40 kW\"}\n"
+    "  radtop:  {type: volume, medium: coolant, V: \"3 L\", T0: \"70 degC\"}\n"
+    "  pump:    {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n"
+    "  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  thermo:  {type: thermostat, sensor: jacket, T_open: \"80 degC\", T_full: \"95 degC\", tau: \"5 s\"}\n"
+    "  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: thermo.closing}\n"
+    "  air_in:  {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot:  {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 75, e: 2}\n"
+    "    Gc: \"300 W/K\"\n"
+    "simulation: {start: 0, stop: \"400 s\", rtol: 1e-12, atol: 1e-12}\n";
+
+/* h = 1e-4 |p|: with the opening inside the run v(p) is only C1 in T_open
+ * and T_full (the switching time moves), so a central difference with a
+ * larger step carries an O(h) error (8e-4 at h = 1e-3 |p|). */
+static void test_thermostat_event(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"jacket.heat", "radiator.Gc", "thermo.T_open",
+                                        "thermo.T_full", "thermo.tau", "jacket.T0"};
+    static const char *const vars[] = {"jacket.T", "thermo.opening", "bypass.m_flow"};
+    const double times[] = {30, 150, 400};
+    int bad;
+    double worst = compare_fd(thermo_loop, 6, names, 3, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("thermostat loop (opens during the run): worst relative difference to "
+                  "whole runs %.3g\n", worst);
+    assert_int_equal(bad, 0);
+    assert_true(worst <= 1e-4);
+}
+
+
+/* A switch steps its output (a fan taking 1500 W at 30 degC, off at 25 degC):
+ * the jump of the sensitivity at the switching time is not modelled, so the
+ * gradient is exact up to the first switch and only approximate after it.
+ * Asserted: the first; printed: how far off the second is. */
+static void test_switch_event(void **state)
+{
+    (void)state;
+    const char *text =
+        "vtm: 1\nname: sw\n"
+        "components:\n"
+        "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+        "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+        "  heater:  {type: heat_source, node: block, Q: \"2 kW\"}\n"
+        "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+        "  sw:      {type: switch, input: block.T, on_above: \"30 degC\", off_below: \"25 degC\", on: -1500, off: 0}\n"
+        "  fan:     {type: heat_source, node: block, Q: sw.y}\n"
+        "simulation: {start: 0, stop: \"3000 s\", rtol: 1e-12, atol: 1e-12}\n";
+    static const char *const names[] = {"heater.Q", "skin.G", "block.C"};
+    static const char *const vars[] = {"block.T"};
+    /* the switch first turns on near t = 320 s */
+    const double before[] = {100, 300}, after[] = {1000, 3000};
+    int bad;
+    double w1 = compare_fd(text, 3, names, 1, vars, 2, before, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("switch: before the first switch worst relative difference %.3g\n", w1);
+    assert_int_equal(bad, 0);
+    double w2 = compare_fd(text, 3, names, 1, vars, 2, after, 1e-4, INFINITY, 1e-6, &bad);
+    print_message("switch: after switching (no jump conditions) worst relative difference %.3g\n",
+                  w2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lumped_analytic),
         cmocka_unit_test(test_refused),
+        cmocka_unit_test(test_loop_against_runs),
+        cmocka_unit_test(test_thermostat_event),
+        cmocka_unit_test(test_switch_event),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -616,6 +616,8 @@ vtm_status vtm__sens_y0(vtm_sim *s, double *dy0);
 int vtm__sens_solver_init(vtm_sim *s);
 int vtm__sens_reinit(vtm_sim *s);
 int vtm__sens_get_ic(vtm_sim *s);
+/* Consistent initial sensitivities at consistent (y, y') (a direct solve). */
+int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp);
 int vtm__sens_save(vtm_sim *s, double t); /* yS, ypS at t from the integrator */
 void vtm__sens_copy(vtm_sim *s, int to_scratch); /* yS <-> a scratch copy (calc_ic passes) */
 /* The sensitivity parameters (for the check): kind 1 signal constant, 2 quantity. */

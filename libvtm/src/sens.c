@@ -44,6 +44,8 @@
 
 #include <idas/idas.h>
 #include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "internal.h"
 
@@ -60,6 +62,9 @@ struct vtm__sens {
     N_Vector *saveS, *savepS; /* calc_ic's copy between its passes */
     N_Vector *dkyS;           /* vtm__sens_var's */
     N_Vector ytmp, yptmp;
+    SUNMatrix M;              /* consistent initial sensitivities: dF/dy of the */
+    SUNLinearSolver LS;       /* algebraic, dF/dy' of the differential columns */
+    N_Vector rhs;
     int active;               /* IDASensInit done */
 };
 
@@ -98,6 +103,15 @@ void vtm__sens_solver_free(vtm_sim *s)
     if (z->yptmp)
         N_VDestroy(z->yptmp);
     z->ytmp = z->yptmp = NULL;
+    if (z->LS)
+        SUNLinSolFree(z->LS);
+    if (z->M)
+        SUNMatDestroy(z->M);
+    if (z->rhs)
+        N_VDestroy(z->rhs);
+    z->LS = NULL;
+    z->M = NULL;
+    z->rhs = NULL;
     z->active = 0;
 }
 
@@ -399,7 +413,12 @@ int vtm__sens_solver_init(vtm_sim *s)
     z->dkyS = N_VCloneVectorArray(z->np, y);
     z->ytmp = N_VClone(y);
     z->yptmp = N_VClone(y);
-    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->ytmp || !z->yptmp)
+    z->rhs = N_VClone(y);
+    z->M = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, (SUNContext)s->sunctx);
+    if (z->M && z->rhs)
+        z->LS = SUNLinSol_KLU(z->rhs, z->M, (SUNContext)s->sunctx);
+    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->ytmp || !z->yptmp ||
+        !z->LS)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
     for (int k = 0; k < z->np; k++) {
         memcpy(NV(z->yS[k]), z->dy0 + (size_t)k * s->n, sizeof(double) * (size_t)s->n);
@@ -418,12 +437,72 @@ int vtm__sens_solver_init(vtm_sim *s)
     return 0;
 }
 
+/* Consistent initial sensitivities at consistent (y, y'): with s_d (the
+ * differential parts) given, F_y,a s_a + F_y',d s'_d = -(dF/dp + F_y,d s_d),
+ * one sparse solve (KLU, its own matrix: algebraic columns of dF/dy,
+ * differential columns of dF/dy') for every parameter. IDACalcIC's Newton on
+ * the sensitivities with the states' stale Jacobian and line search failed
+ * where a flow starts from rest (a pump's dm/dR1); the system is linear. */
+int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return 0;
+    if (vtm__sens_eval(s, -1, t, y, yp, z->Jy, z->Jyp, z->dFdp) != 0)
+        return -1;
+    sunindextype *cp = SUNSparseMatrix_IndexPointers(z->M), *ri = SUNSparseMatrix_IndexValues(z->M);
+    double *v = SUNSparseMatrix_Data(z->M);
+    for (int c = 0; c <= s->n; c++)
+        cp[c] = (sunindextype)s->colptr[c];
+    for (long q = 0; q < s->nnz; q++) {
+        ri[q] = (sunindextype)s->rowind[q];
+        v[q] = 0;
+    }
+    for (int c = 0; c < s->n; c++)
+        for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
+            v[q] = s->udiff[c] ? z->Jyp[q] : z->Jy[q];
+    if (SUNLinSolSetup(z->LS, z->M) != 0)
+        return -1;
+    double *r = NV(z->rhs);
+    for (int k = 0; k < z->np; k++) {
+        double *sk = NV(z->yS[k]), *spk = NV(z->ypS[k]);
+        memcpy(r, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->n);
+        for (int c = 0; c < s->n; c++)
+            if (s->udiff[c])
+                for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
+                    r[s->rowind[q]] += z->Jy[q] * sk[c];
+        for (int i = 0; i < s->n; i++)
+            r[i] = -r[i];
+        if (SUNLinSolSolve(z->LS, z->M, z->ytmp, z->rhs, 0.0) != 0)
+            return -1;
+        const double *x = NV(z->ytmp);
+        for (int c = 0; c < s->n; c++) {
+            if (!isfinite(x[c]))
+                return -1;
+            if (s->udiff[c])
+                spk[c] = x[c];
+            else {
+                sk[c] = x[c];
+                spk[c] = 0;
+            }
+        }
+    }
+    return 0;
+}
+
 int vtm__sens_reinit(vtm_sim *s)
 {
     vtm__sens *z = s->sens;
     if (!z || !z->active)
         return 0;
-    return IDASensReInit(s->ida, IDA_STAGGERED, z->yS, z->ypS);
+    int rc = IDASensReInit(s->ida, IDA_STAGGERED, z->yS, z->ypS);
+    /* the tolerances and the error control again (cheap; IDASensToggleOff
+     * in calc_ic may leave them as it found them, or not) */
+    if (rc >= 0)
+        rc = IDASensEEtolerances(s->ida);
+    if (rc >= 0)
+        rc = IDASetSensErrCon(s->ida, SUNTRUE);
+    return rc;
 }
 
 int vtm__sens_get_ic(vtm_sim *s)

@@ -138,17 +138,28 @@ static void harvest(vtm_sim *s);
 static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector yp)
 {
     harvest(s);
-    int rc = IDAReInit(s->ida, t, y, yp);
-    if (rc >= 0)
-        rc = vtm__sens_reinit(s); /* sensitivities are made consistent with the states */
+    int rc = IDAReInit(s->ida, t, y, yp), sens = vtm__sens_count(s) > 0;
+    /* the states first, without the sensitivities: IDACalcIC's line search
+     * over both failed where a flow starts from rest (a pump's dm/dR1 is huge
+     * on the flat part of the regularised law while the states still move) */
+    if (rc >= 0 && sens)
+        rc = IDASensToggleOff(s->ida);
     if (rc >= 0) {
         rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
         s->lin_stale = 0; /* IDACalcIC set up the linear solver: its counters restarted */
     }
     if (rc >= 0)
         rc = IDAGetConsistentIC(s->ida, y, yp);
-    if (rc >= 0)
-        rc = vtm__sens_get_ic(s);
+    if (rc >= 0 && sens) {
+        /* then the sensitivities at the consistent states: a linear system
+         * solved directly (sens.c), and the integrator restarted with both */
+        harvest(s);
+        rc = vtm__sens_consistent(s, t, NV(y), NV(yp));
+        if (rc >= 0)
+            rc = IDAReInit(s->ida, t, y, yp);
+        if (rc >= 0)
+            rc = vtm__sens_reinit(s);
+    }
     return rc;
 }
 
