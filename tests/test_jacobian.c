@@ -518,9 +518,34 @@ static void test_hx_constant(void **state) { check_hx_flows(hx_const, "jac_hx");
 static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
 static void test_controllers_late(void **state) { check_model(all_controllers, "jac_controllers", 99); }
 
+
+/* vtm check --jacobian on each model above: the Jacobian at its six states and
+ * dF/dp, d(derived)/dp and dy0/dp of every parameter with exact
+ * sensitivities (jaccheck.c, vtm__senscheck) against central differences. */
+static void test_model_check_all(void **state)
+{
+    (void)state;
+    const char *const texts[] = {all_fluid, all_controllers, all_machines, hx_const, on_switch};
+    for (int i = 0; i < 5; i++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        assert_non_null(ctx);
+        assert_int_equal(vtm_model_load_string(ctx, texts[i], "check", ".", &m), VTM_OK);
+        int bad = -1;
+        vtm_status st = vtm_model_check_jacobian(m, 1e-4, stdout, &bad);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        assert_int_equal(bad, 0);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_model_check_all),
         cmocka_unit_test(test_fluid_components),
         cmocka_unit_test(test_fluid_components_late),
         cmocka_unit_test(test_machines),

@@ -389,6 +389,36 @@ static void test_switch_event(void **state)
                   w2);
 }
 
+
+/* vtm check --jacobian (with its dF/dp, d(derived)/dp and dy0/dp check) on
+ * the repository's models and this file's: no entry disagrees. */
+static void test_check_models(void **state)
+{
+    (void)state;
+    const char *const files[] = {"../models/car_udds.yaml", "fuzz/corpus/yaml/01_lumped_heatup.yaml",
+                                 "fuzz/corpus/yaml/02_single_loop.yaml",
+                                 "fuzz/corpus/yaml/03_fan_pi.yaml"};
+    const char *const texts[] = {lumped, loop, thermo_loop};
+    for (int i = 0; i < 7; i++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        assert_non_null(ctx);
+        vtm_status st = i < 4 ? vtm_model_load_file(ctx, files[i], &m)
+                              : vtm_model_load_string(ctx, texts[i - 4], "test.yaml", ".", &m);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        int bad = -1;
+        st = vtm_model_check_jacobian(m, 1e-4, stdout, &bad);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        assert_int_equal(bad, 0);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -397,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),
+        cmocka_unit_test(test_check_models),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
