@@ -10,7 +10,8 @@
  *   and the conductor's Q = G (T - Ta): dQ/dG = T - Ta + G dT/dG;
  *   a fluid loop (volume, pump, valve, heat exchanger ...): sensitivities
  *     against central differences of whole runs;
- *   a model with a thermostat event: the same, with the accuracy stated.
+ *   models with events (a thermostat that opens, a switch that cycles): the
+ *     same, the switch through the sensitivities' jump at each switching.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -313,11 +314,8 @@ static void test_loop_against_runs(void **state)
 }
 
 /* Events. The thermostat's target clamp(s) is continuous where it switches,
- * so the sensitivities need no jump there: they agree with whole runs as
- * closely as without events. A switch (hysteresis) steps its output: the
- * jump of the sensitivity at the switching time (which moves with p) is not
- * modelled, so after a switch the gradient is that of the run with the
- * switching time held; test_switch_event measures how far that is off. */
+ * so y' and the sensitivities do not jump there; a switch steps its output,
+ * so they do (test_switch_event). */
 static const char *thermo_loop =
     "vtm: 1\nname: thermo\n"
     "media:\n"
@@ -359,10 +357,10 @@ static void test_thermostat_event(void **state)
 }
 
 
-/* A switch steps its output (a fan taking 1500 W at 30 degC, off at 25 degC):
- * the jump of the sensitivity at the switching time is not modelled, so the
- * gradient is exact up to the first switch and only approximate after it.
- * Asserted: the first; printed: how far off the second is. */
+/* A switch steps its output (a fan taking 1500 W at 30 degC, off at 25 degC;
+ * it cycles from about 320 s): the switching time moves with p, so the
+ * differential sensitivities jump there (sens.c, vtm__sens_event); without
+ * the jump the gradient after the first switch was off by a factor 4.7. */
 static void test_switch_event(void **state)
 {
     (void)state;
@@ -378,15 +376,12 @@ static void test_switch_event(void **state)
         "simulation: {start: 0, stop: \"3000 s\", rtol: 1e-12, atol: 1e-12}\n";
     static const char *const names[] = {"heater.Q", "skin.G", "block.C"};
     static const char *const vars[] = {"block.T"};
-    /* the switch first turns on near t = 320 s */
-    const double before[] = {100, 300}, after[] = {1000, 3000};
+    const double times[] = {100, 300, 1000, 3000};
     int bad;
-    double w1 = compare_fd(text, 3, names, 1, vars, 2, before, 1e-4, 1e-4, 1e-6, &bad);
-    print_message("switch: before the first switch worst relative difference %.3g\n", w1);
+    double w = compare_fd(text, 3, names, 1, vars, 4, times, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("switch (cycling from 320 s): worst relative difference to whole runs %.3g\n", w);
     assert_int_equal(bad, 0);
-    double w2 = compare_fd(text, 3, names, 1, vars, 2, after, 1e-4, INFINITY, 1e-6, &bad);
-    print_message("switch: after switching (no jump conditions) worst relative difference %.3g\n",
-                  w2);
+    assert_true(w <= 1e-5);
 }
 
 

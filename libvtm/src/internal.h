@@ -583,9 +583,11 @@ void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const
  *     dy0/dp_k by central differences of the components' init (exact for an
  *     init that copies signals);
  *   QUANTITY: through the type's param_sens callback (vtm_plugin.h).
- * At events the integrator restarts with the sensitivities as they are (no
- * jump conditions: a root time that depends on p moves the switch, which this
- * leaves out; docs in sens.c). */
+ * At an event the differential sensitivities jump by -(y'+ - y'-) dt_s/dp
+ * (the switching time t_s moves with p; sens.c says what is left out). A
+ * gradient holds at most VTM_DUAL_MAX entries, unknowns and pseudo-unknowns
+ * together: a derived variable that depends on many unknowns and many
+ * parameters at once is refused during the run ("depends on more than 32"). */
 typedef struct vtm__sens vtm__sens;
 /* Declare sensitivity parameters, after vtm__build and before
  * vtm__solver_start (which then integrates them). VTM_EINVAL with a message
@@ -620,6 +622,11 @@ int vtm__sens_get_ic(vtm_sim *s);
 int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp);
 int vtm__sens_save(vtm_sim *s, double t); /* yS, ypS at t from the integrator */
 void vtm__sens_copy(vtm_sim *s, int to_scratch); /* yS <-> a scratch copy (calc_ic passes) */
+/* At a located root before the modes change: the jump conditions of the
+ * differential sensitivities, applied at the restart (vtm__sens_consistent);
+ * vtm__sens_event_done after it. */
+void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, const int *found);
+void vtm__sens_event_done(vtm_sim *s);
 /* The sensitivity parameters (for the check): kind 1 signal constant, 2 quantity. */
 int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param);
 

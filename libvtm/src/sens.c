@@ -27,16 +27,20 @@
  *   a QUANTITY parameter (copied by setup into the component's data): through
  *     the type's param_sens callback (vtm_plugin.h), which adds dF/dp of its
  *     terms, d(derived variable)/dp, and dy0/dp.
- * Initial values: s_k(t0) from the above, s_k'(t0) = 0; IDACalcIC makes the
- * algebraic parts (and s_k') consistent with the states.
+ * Initial values: s_k(t0) from the above; the algebraic parts and s_k' are
+ * made consistent by one direct solve at the consistent states
+ * (vtm__sens_consistent), at the start and at every restart.
  *
- * Events: at a mode change (and at every restart from consistent values) the
- * integrator restarts with s_k as it stands, re-made consistent for the new
- * mode. There are no jump conditions: when a root time depends on p (a
- * thermostat opening at T_open), the switch moving with p is left out, so a
- * gradient across such an event is that of the run with the switching time
- * held; between events and for runs without events the gradient is exact to
- * the tolerances (tests/test_sens.c measures both).
+ * Events: at a located root g(t, y, p) = 0 the switching time t_s moves with
+ * p, dt_s/dp = -(g_y s + g_y' s' + g_p) / (dg/dt) (central differences of
+ * the root function along s and p, and along y'), and the differential
+ * sensitivities jump by -(y'+ - y'-) dt_s/dp, y'+ the derivative after the
+ * restart (Galan, Feehery and Barton 1999); the algebraic ones are made
+ * consistent for the new mode. Left out: a QUANTITY's explicit part g_p (the
+ * built-ins' roots that read one, the thermostat's T_open and T_full, have a
+ * continuous y', so no jump); a second mode change found at the same instant
+ * (consistent_start's re-check) jumps with the first root's dt_s/dp only.
+ * Restarts without a root (a held input's step, a corrector rescue) keep s.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -65,6 +69,11 @@ struct vtm__sens {
     SUNMatrix M;              /* consistent initial sensitivities: dF/dy of the */
     SUNLinearSolver LS;       /* algebraic, dF/dy' of the differential columns */
     N_Vector rhs;
+    /* jump conditions at an event (vtm__sens_event): s_d+ = s_d- - (y'+ - y'-)_d dt_s/dp */
+    int jump;
+    double *tau;              /* [np] dt_s/dp of the root that fired */
+    double *sminus, *ypminus; /* [np][n] s before the event, [n] y' before */
+    double *wy, *wyp, *g1, *g2; /* scratch: [n], [n], [nroots], [nroots] */
     int active;               /* IDASensInit done */
 };
 
@@ -112,6 +121,12 @@ void vtm__sens_solver_free(vtm_sim *s)
     z->LS = NULL;
     z->M = NULL;
     z->rhs = NULL;
+    free(z->tau);
+    free(z->sminus);
+    free(z->ypminus);
+    free(z->wy);
+    z->tau = z->sminus = z->ypminus = z->wy = z->wyp = z->g1 = z->g2 = NULL;
+    z->jump = 0;
     z->active = 0;
 }
 
@@ -417,8 +432,17 @@ int vtm__sens_solver_init(vtm_sim *s)
     z->M = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, (SUNContext)s->sunctx);
     if (z->M && z->rhs)
         z->LS = SUNLinSol_KLU(z->rhs, z->M, (SUNContext)s->sunctx);
+    z->tau = vtm__alloc(sizeof(double) * (size_t)z->np);
+    z->sminus = vtm__alloc(sizeof(double) * ((size_t)z->np * (size_t)s->n + 1));
+    z->ypminus = vtm__alloc(sizeof(double) * (size_t)(s->n + 1));
+    z->wy = vtm__alloc(sizeof(double) * (size_t)(2 * s->n + 2 * s->nroots + 1));
+    if (z->wy) {
+        z->wyp = z->wy + s->n;
+        z->g1 = z->wyp + s->n;
+        z->g2 = z->g1 + s->nroots;
+    }
     if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->ytmp || !z->yptmp ||
-        !z->LS)
+        !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
     for (int k = 0; k < z->np; k++) {
         memcpy(NV(z->yS[k]), z->dy0 + (size_t)k * s->n, sizeof(double) * (size_t)s->n);
@@ -466,6 +490,11 @@ int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp
     double *r = NV(z->rhs);
     for (int k = 0; k < z->np; k++) {
         double *sk = NV(z->yS[k]), *spk = NV(z->ypS[k]);
+        if (z->jump) /* the differential parts jump at an event (vtm__sens_event) */
+            for (int c = 0; c < s->n; c++)
+                if (s->udiff[c])
+                    sk[c] = z->sminus[(size_t)k * s->n + c] -
+                            (yp[c] - z->ypminus[c]) * z->tau[k];
         memcpy(r, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->n);
         for (int c = 0; c < s->n; c++)
             if (s->udiff[c])
@@ -488,6 +517,81 @@ int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp
         }
     }
     return 0;
+}
+
+/* Root function j at (t, y + e a, yp + e b), the sensitivity constant k (if
+ * k >= 0 is a signal constant) moved by e. */
+static double root_at(vtm_sim *s, int j, double t, const double *y, const double *yp,
+                      const double *a, const double *b, double e, int k)
+{
+    vtm__sens *z = s->sens;
+    for (int i = 0; i < s->n; i++) {
+        z->wy[i] = y[i] + e * (a ? a[i] : 0);
+        z->wyp[i] = yp[i] + e * (b ? b[i] : 0);
+    }
+    double save = 0;
+    if (k >= 0 && z->kind[k] == 1) {
+        save = z->sig[k]->v;
+        z->sig[k]->v = save + e;
+    }
+    int rc = vtm__roots(s, t, z->wy, z->wyp, z->g1);
+    if (k >= 0 && z->kind[k] == 1)
+        z->sig[k]->v = save;
+    return rc ? NAN : z->g1[j];
+}
+
+/* At a located root (found: IDAGetRootInfo's array), before the modes change:
+ * the switching time t_s moves with p, dt_s/dp = -(g_y s + g_p) / (dg/dt), so the
+ * differential sensitivities jump by -(y'+ - y'-) dt_s/dp, y'+ the derivative
+ * after the restart (Galan, Feehery and Barton 1999). The derivatives of g by
+ * central differences of the root function along s (and p, for a signal
+ * constant; a QUANTITY's explicit part of g is left out) and along y'.
+ * vtm__sens_consistent applies it at the restart; vtm__sens_event_done ends it. */
+void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, const int *found)
+{
+    vtm__sens *z = s->sens;
+    if (!z || !z->active)
+        return;
+    z->jump = 0;
+    int j = -1;
+    for (int i = 0; i < s->nroots && j < 0; i++)
+        if (found[i])
+            j = i;
+    if (j < 0 || vtm__sens_save(s, t) < 0)
+        return;
+    double ymax = 1e-3, ypmax = 0;
+    for (int i = 0; i < s->n; i++) {
+        ymax = fmax(ymax, fabs(y[i]));
+        ypmax = fmax(ypmax, fabs(yp[i]));
+    }
+    /* dg/dt along the trajectory */
+    double et = 1e-7 * fmax(1e-3, ypmax > 0 ? ymax / ypmax : 1.0);
+    double gp = root_at(s, j, t + et, y, yp, yp, NULL, et, -1);
+    double gm = root_at(s, j, t - et, y, yp, yp, NULL, -et, -1);
+    double dgdt = (gp - gm) / (2 * et);
+    if (!isfinite(dgdt) || dgdt == 0)
+        return;
+    for (int k = 0; k < z->np; k++) {
+        const double *sk = NV(z->yS[k]), *spk = NV(z->ypS[k]);
+        double smax = 0;
+        for (int i = 0; i < s->n; i++)
+            smax = fmax(smax, fabs(sk[i]));
+        double pk = z->pbar[k];
+        double e = 1e-7 * fmin(pk, smax > 0 ? ymax / smax : pk);
+        double a = root_at(s, j, t, y, yp, sk, spk, e, k);
+        double b = root_at(s, j, t, y, yp, sk, spk, -e, k);
+        double dg = (a - b) / (2 * e);
+        z->tau[k] = isfinite(dg) ? -dg / dgdt : 0;
+        memcpy(z->sminus + (size_t)k * s->n, sk, sizeof(double) * (size_t)s->n);
+    }
+    memcpy(z->ypminus, yp, sizeof(double) * (size_t)s->n);
+    z->jump = 1;
+}
+
+void vtm__sens_event_done(vtm_sim *s)
+{
+    if (s->sens)
+        s->sens->jump = 0;
 }
 
 int vtm__sens_reinit(vtm_sim *s)

@@ -553,7 +553,7 @@ static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
         if (IDAGetQuad(s->ida, &tq, (N_Vector)s->yq) < 0)
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetQuad failed at t = %g s", t);
     }
-    /* the sensitivities as they stand at t (no jump conditions: sens.c) */
+    /* the sensitivities as they stand at t (their jump at an event: sens.c) */
     if (vtm__sens_save(s, t) < 0)
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetSensDky failed at t = %g s", t);
     CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
@@ -731,13 +731,16 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
                 goto out;
             }
             IDAGetRootInfo(s->ida, found);
+            vtm__sens_event(s, tret, NV(s->yy), NV(s->yyp), found); /* before the modes change */
             int changed = vtm__events(s, tret, NV(s->yy), NV(s->yyp), found);
             s->stats.events++;
             st = storm_check(s, tret, found);
             free(found);
             if (st)
                 goto out;
-            if (changed && (st = restart_after_event(s, tret, t_end)))
+            st = changed ? restart_after_event(s, tret, t_end) : VTM_OK;
+            vtm__sens_event_done(s);
+            if (st)
                 goto out;
         }
         if (s->out_fn && s->out_interval > 0 && s->t >= s->next_out - eps) {

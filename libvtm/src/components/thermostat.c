@@ -139,7 +139,8 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 /* F = tau x' - (s - x) with s = (T - T_open)/(T_full - T_open) while opening:
  * dF/dtau = x', dF/dT_open = -(T - T_full)/D^2, dF/dT_full = (T - T_open)/D^2,
  * D = T_full - T_open; x(0) = s(T(0)) likewise. The switching times move with
- * T_open and T_full too: that part is not included (sens.c, events). */
+ * T_open and T_full too, but the target is continuous where it switches, so
+ * x' and the sensitivities do not jump there (sens.c, events). */
 static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
 {
     thermostat *h = api->data(c);
