@@ -302,12 +302,12 @@ static void test_loop_against_runs(void **state)
     (void)state;
     static const char *const names[] = {"jacket.V", "jacket.T0", "jacket.C_wall", "jacket.heat",
                                         "pump.R1", "pump.R3", "pump.efficiency", "bypass.c2",
-                                        "radiator.Gc", "sensor.tau", "air_in.p"};
+                                        "radiator.Gc", "sensor.tau", "air_in.p", "hose.c2"};
     static const char *const vars[] = {"jacket.T", "radtop.T", "pump.m_flow", "bypass.m_flow",
                                        "radiator.Q", "pump.power", "sensor.y", "jacket.p"};
     const double times[] = {2, 20, 200};
     int bad;
-    double worst = compare_fd(loop, 11, names, 8, vars, 3, times, 1e-3, 1e-4, 1e-6, &bad);
+    double worst = compare_fd(loop, 12, names, 8, vars, 3, times, 1e-3, 1e-4, 1e-6, &bad);
     print_message("fluid loop: worst relative difference to whole runs %.3g\n", worst);
     assert_int_equal(bad, 0);
     assert_true(worst <= 1e-4);

@@ -88,6 +88,27 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
+/* F = p_a - p_b - dp(m) with dp linear in c2 and c1 (quadratic law) or in c
+ * (power law): dF/dpar = -dp(m) of the law with that coefficient 1, the others 0. */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    resistance *r = api->data(c);
+    int k = rq->param;
+    int ok = r->law.power ? k == P_C2 + 2 : (k == P_C2 || k == P_C2 + 1);
+    if (!ok)
+        return -1;
+    if (rq->what != VTM_SENS_RESIDUAL)
+        return 0;
+    vtm__law unit = r->law;
+    unit.c2 = k == P_C2;
+    unit.c1 = k == P_C2 + 1;
+    unit.c = 1;
+    double m = api->branch_m(ev, &r->br), dm, dr;
+    double rho = vtm__branch_rho(ev, &r->br, vtm__upwind(&r->br, m));
+    api->jac_add(ev, r->br.eq, rq->col, -vtm__law_dp(&unit, m, rho, api->regularization(ev), &dm, &dr), 0);
+    return 0;
+}
+
 const vtm_type vtm__type_resistance = {
     VTM_TYPE_HEAD("resistance"),
     .doc = "flow resistance between two fluid nodes (quadratic or power law)",
@@ -101,4 +122,5 @@ const vtm_type vtm__type_resistance = {
     .residual = residual,
     .jacobian = jacobian,
     .derive = derive,
+    .param_sens = sens,
 };
