@@ -160,6 +160,29 @@ static void test_lumped_analytic(void **state)
     close_run(&r);
 }
 
+/* By names: the same numbers; a name that is no parameter is refused. */
+static void test_by_names(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, lumped);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    static const char *const bad[] = {"skin.G", "skin.H"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, bad), VTM_ENOTFOUND);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "skin.H"));
+    static const char *const names[] = {"block.T0", "skin.G"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, names), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 1250);
+    double d[2], e = exp(-40.0 / 50e3 * 1250), Tinf = 288.15 + 2000.0 / 40;
+    assert_int_equal(vtm__sens_var(r.s, 1250, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+    assert_true(relerr(d[0], e, 1e-6) <= 1e-6);
+    assert_true(relerr(d[1], -2000.0 / 1600 * (1 - e) - (293.15 - Tinf) * e * 1250 / 50e3, 1e-6) <= 1e-6);
+    /* after the start it is refused */
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, names), VTM_EINVAL);
+    close_run(&r);
+}
+
 /* Parameters without an exact dF/dp are refused with a message. */
 static void test_refused(void **state)
 {
@@ -419,6 +442,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lumped_analytic),
         cmocka_unit_test(test_refused),
+        cmocka_unit_test(test_by_names),
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),

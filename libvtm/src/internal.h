@@ -594,6 +594,8 @@ typedef struct vtm__sens vtm__sens;
  * naming the parameter when one has no exact dF/dp (the caller falls back to
  * finite differences of whole runs); a second call replaces the first. */
 vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param);
+/* The same by names "comp.param" (VTM_ENOTFOUND for a name that is none). */
+vtm_status vtm__sens_setup_names(vtm_sim *s, int np, const char *const *names);
 /* d(variable var)/dp_k, k < np, at t within the integrator's last step (from
  * an output callback): unknowns from IDAGetSensDky, derived variables by the
  * chain rule through their gradient plus their explicit dependence on p. */

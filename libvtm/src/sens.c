@@ -248,6 +248,39 @@ vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param
     return st;
 }
 
+vtm_status vtm__sens_setup_names(vtm_sim *s, int np, const char *const *names)
+{
+    if (!s || np < 0 || (np > 0 && !names))
+        return s ? vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm__sens_setup_names: bad arguments")
+                 : VTM_EINVAL;
+    int *ci = vtm__alloc(sizeof(int) * (size_t)(2 * np + 1)), *pi = ci ? ci + np : NULL;
+    if (!ci)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    vtm_status st = VTM_OK;
+    for (int k = 0; k < np && !st; k++) {
+        const char *dot = names[k] ? strchr(names[k], '.') : NULL;
+        char head[256];
+        size_t hl = dot ? (size_t)(dot - names[k]) : 0;
+        ci[k] = pi[k] = -1;
+        if (dot && hl < sizeof head) {
+            memcpy(head, names[k], hl);
+            head[hl] = 0;
+            ci[k] = vtm__model_comp(s->model, head);
+        }
+        if (ci[k] >= 0)
+            for (int p = 0; s->comps[ci[k]].type->params[p].name; p++)
+                if (!strcmp(s->comps[ci[k]].type->params[p].name, dot + 1))
+                    pi[k] = p;
+        if (pi[k] < 0)
+            st = vtm__fail(s->ctx, VTM_ENOTFOUND, NULL, "sensitivity parameter '%s': no such "
+                           "component parameter", names[k] ? names[k] : "(null)");
+    }
+    if (!st)
+        st = vtm__sens_setup(s, np, ci, pi);
+    free(ci);
+    return st;
+}
+
 /* ---- dF/dp through the components ------------------------------------------- */
 
 static void ask(vtm_eval *ev, vtm_comp *c, int k, vtm_sens_req *rq)
