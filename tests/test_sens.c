@@ -183,6 +183,46 @@ static void test_by_names(void **state)
     close_run(&r);
 }
 
+/* Many parameters at once (in groups of VTM__SENS_GROUP): 20 heaters on the
+ * block, a sum of their heat as a derived variable, every Q a parameter:
+ * dT/dQ_i = (1 - e^(-a t)) / G for each, d(sum)/dQ_i = 1. */
+static void test_many(void **state)
+{
+    (void)state;
+    char text[8192], names_buf[20][16];
+    const char *names[20];
+    int len = snprintf(text, sizeof text,
+                       "vtm: 1\nname: many\ncomponents:\n"
+                       "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+                       "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+                       "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+                       "  total:   {type: sum, inputs: [");
+    for (int i = 0; i < 20; i++)
+        len += snprintf(text + len, sizeof text - len, "%sh%d.Q", i ? ", " : "", i);
+    len += snprintf(text + len, sizeof text - len, "]}\n");
+    for (int i = 0; i < 20; i++) {
+        len += snprintf(text + len, sizeof text - len,
+                        "  h%d: {type: heat_source, node: block, Q: \"%d W\"}\n", i, 50 + 10 * i);
+        snprintf(names_buf[i], sizeof names_buf[i], "h%d.Q", i);
+        names[i] = names_buf[i];
+    }
+    snprintf(text + len, sizeof text - len, "simulation: {stop: 1000, rtol: 1e-9, atol: 1e-9}\n");
+    sensrun r;
+    open_model(&r, text);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    assert_int_equal(vtm__sens_setup_names(r.s, 20, names), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 700);
+    double d[20], e = exp(-40.0 / 50e3 * 700);
+    assert_int_equal(vtm__sens_var(r.s, 700, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+    for (int i = 0; i < 20; i++)
+        assert_true(relerr(d[i], (1 - e) / 40, 1e-9) <= 1e-6);
+    assert_int_equal(vtm__sens_var(r.s, 700, vtm__var_find(r.s, "total.y"), d), VTM_OK);
+    for (int i = 0; i < 20; i++)
+        assert_true(fabs(d[i] - 1) <= 1e-12);
+    close_run(&r);
+}
+
 /* Parameters without an exact dF/dp are refused with a message. */
 static void test_refused(void **state)
 {
@@ -443,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_lumped_analytic),
         cmocka_unit_test(test_refused),
         cmocka_unit_test(test_by_names),
+        cmocka_unit_test(test_many),
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),

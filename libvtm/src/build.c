@@ -1812,22 +1812,29 @@ int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const doub
 int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double *yp, double *Jy,
                    double *Jyp, double *dFdp)
 {
-    vtm_eval ev;
-    vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
-    ev.J = Jy;
-    ev.Jp = Jyp;
-    ev.dFdp = dFdp;
-    ev.sens = vtm__sens_count(s);
+    int np = vtm__sens_count(s);
     memset(Jy, 0, sizeof(double) * (size_t)s->nnz);
     memset(Jyp, 0, sizeof(double) * (size_t)s->nnz);
-    memset(dFdp, 0, sizeof(double) * (size_t)s->neq * (size_t)ev.sens);
-    for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
-        ev.comp = &s->comps[i];
-        if (ev.comp->type->jacobian)
-            ev.comp->type->jacobian(ev.comp, &ev);
-        vtm__sens_residual(&ev, ev.comp);
+    memset(dFdp, 0, sizeof(double) * (size_t)s->neq * (size_t)np);
+    /* the first group also gives dF/dy and dF/dy' */
+    for (int lo = 0; lo < (np > 0 ? np : 1); lo += VTM__SENS_GROUP) {
+        vtm_eval ev;
+        vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
+        ev.J = lo == 0 ? Jy : NULL;
+        ev.Jp = lo == 0 ? Jyp : NULL;
+        ev.dFdp = dFdp;
+        ev.sens_lo = lo;
+        ev.sens = lo + VTM__SENS_GROUP < np ? lo + VTM__SENS_GROUP : np;
+        for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
+            ev.comp = &s->comps[i];
+            if (ev.comp->type->jacobian)
+                ev.comp->type->jacobian(ev.comp, &ev);
+            vtm__sens_residual(&ev, ev.comp);
+        }
+        if (eval_end(s, &ev))
+            return -1;
     }
-    return eval_end(s, &ev);
+    return 0;
 }
 
 vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp)
@@ -2012,10 +2019,10 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
                       vtm_dual *grad)
 {
-    return vtm__var_value_sens(s, i, 0, t, y, yp, grad);
+    return vtm__var_value_sens(s, i, 0, 0, t, y, yp, grad);
 }
 
-double vtm__var_value_sens(vtm_sim *s, int i, int sens, double t, const double *y,
+double vtm__var_value_sens(vtm_sim *s, int i, int sens_lo, int sens, double t, const double *y,
                            const double *yp, vtm_dual *grad)
 {
     vtm__var *v = &s->vars[i];
@@ -2027,6 +2034,7 @@ double vtm__var_value_sens(vtm_sim *s, int i, int sens, double t, const double *
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     ev.sens = sens;
+    ev.sens_lo = sens_lo;
     const vtm_dual *d = derived(&ev, i);
     if (ev.bad) {
         eval_end(s, &ev); /* reports it, naming the component */
@@ -2677,7 +2685,7 @@ static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
     }
     case VTM__SIG_CONST:
         /* a sensitivity parameter: an entry on its pseudo-unknown (sens.c) */
-        if (ev->sens && g->sens_k > 0 && g->sens_k <= ev->sens)
+        if (ev->sens && g->sens_k > ev->sens_lo && g->sens_k <= ev->sens)
             vtm_dual_var(out, g->v, ev->sim->n + g->sens_k - 1);
         else
             vtm_dual_const(out, g->v);
@@ -2777,7 +2785,7 @@ static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
 static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
 {
     vtm_sim *s = ev->sim;
-    if (ev->sens && u >= s->n && u < s->n + ev->sens) {
+    if (ev->sens && u >= s->n + ev->sens_lo && u < s->n + ev->sens) {
         /* dF/dp on a sensitivity parameter's pseudo-unknown: dense, no pattern */
         if (!eq_ok(ev, eq, "jac_add"))
             return;

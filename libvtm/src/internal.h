@@ -410,7 +410,7 @@ struct vtm_eval {
     /* sensitivities (sens.c): sens > 0 makes the constants and QUANTITY
      * parameters of the sensitivity parameters pseudo-unknowns n .. n+sens-1;
      * jac_add routes entries on them into dFdp[k*neq + eq] (when not NULL) */
-    int sens;
+    int sens, sens_lo;         /* the pseudo-unknowns of parameters sens_lo .. sens-1 */
     double *dFdp;
     double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
 };
@@ -553,7 +553,7 @@ double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double
                       vtm_dual *grad);
 /* The same in a sensitivity evaluation (sens > 0: the gradient has entries on
  * the pseudo-unknowns n .. n+sens-1 of the sensitivity parameters). */
-double vtm__var_value_sens(vtm_sim *s, int i, int sens, double t, const double *y,
+double vtm__var_value_sens(vtm_sim *s, int i, int sens_lo, int sens, double t, const double *y,
                            const double *yp, vtm_dual *grad);
 /* Every component's init into y (twice, so one may read what another wrote). */
 vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp);
@@ -604,8 +604,11 @@ int vtm__sens_count(const vtm_sim *s);
 void vtm__sens_free(vtm_sim *s);
 void vtm__sens_solver_free(vtm_sim *s); /* its vectors (vtm__solver_free) */
 /* dF/dy, dF/dy' (CSC values, pattern s->colptr/rowind) and dF/dp (dense,
- * [np][neq]) of one component (only >= 0) or all at (t, y, yp). Used by
- * resS and the check. Returns 0, -1 (the context says why). */
+ * [np][neq]) of one component (only >= 0) or all at (t, y, yp), the
+ * parameters VTM__SENS_GROUP at a time (a gradient holds at most VTM_DUAL_MAX
+ * entries, pseudo-unknowns included). Used by resS and the check. Returns 0,
+ * -1 (the context says why). */
+#define VTM__SENS_GROUP 8
 int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double *yp, double *Jy,
                    double *Jyp, double *dFdp);
 /* The derived variable's explicit d/dp (QUANTITY parameters of its owner),

@@ -467,7 +467,7 @@ int vtm__senscheck(vtm_model *m, int nstates, const char *const *what, double *c
             }
             for (int i = 0; i < nv; i++) {
                 vtm_dual gr;
-                vtm__var_value_sens(s, i, 1, t, y, yp, &gr);
+                vtm__var_value_sens(s, i, 0, 1, t, y, yp, &gr);
                 dv[i] = 0;
                 vgrad[i] = gr.n > 0;
                 for (int e = 0; e < gr.n; e++)

@@ -296,7 +296,7 @@ static void ask(vtm_eval *ev, vtm_comp *c, int k, vtm_sens_req *rq)
 void vtm__sens_residual(vtm_eval *ev, vtm_comp *c)
 {
     vtm__sens *z = ev->sim->sens;
-    for (int k = 0; z && k < z->np && k < ev->sens; k++)
+    for (int k = ev->sens_lo; z && k < z->np && k < ev->sens; k++)
         if (z->kind[k] == 2 && z->comp[k] == c->index) {
             vtm_sens_req rq = {.what = VTM_SENS_RESIDUAL, .var = -1};
             ask(ev, c, k, &rq);
@@ -306,7 +306,7 @@ void vtm__sens_residual(vtm_eval *ev, vtm_comp *c)
 void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
 {
     vtm__sens *z = ev->sim->sens;
-    for (int k = 0; z && k < z->np && k < ev->sens; k++)
+    for (int k = ev->sens_lo; z && k < z->np && k < ev->sens; k++)
         if (z->kind[k] == 2 && z->comp[k] == c->index) {
             vtm_sens_req rq = {.what = VTM_SENS_DERIVED, .var = var, .out = out};
             vtm_comp *save = ev->comp;
@@ -711,10 +711,13 @@ vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp)
         }
     }
     vtm_dual g;
-    double v = vtm__var_value_sens(s, var, np, t, y, yp, &g);
-    if (!isfinite(v) && s->ctx->code)
-        return s->ctx->code;
     for (int k = 0; k < np; k++) {
+        if (k % VTM__SENS_GROUP == 0) { /* a group of parameters at a time */
+            int hi = k + VTM__SENS_GROUP < np ? k + VTM__SENS_GROUP : np;
+            double v = vtm__var_value_sens(s, var, k, hi, t, y, yp, &g);
+            if (!isfinite(v) && s->ctx->code)
+                return s->ctx->code;
+        }
         const double *sk = n && s->ida ? NV(live ? z->yS[k] : z->dkyS[k]) : NULL;
         double d = 0;
         for (int i = 0; i < g.n; i++) {
