@@ -223,6 +223,31 @@ static void test_many(void **state)
     close_run(&r);
 }
 
+/* Sensitivities out of the error test (vtm__sens_errcon off): the states'
+ * steps only; on the lumped block still within 1e-5 of the closed form. */
+static void test_no_errcon(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, lumped);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    static const char *const names[] = {"skin.G", "block.C"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, names), VTM_OK);
+    assert_int_equal(vtm__sens_errcon(r.s, 0), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    double C = 50e3, G = 40, Q = 2000, T0 = 293.15, Tinf = 288.15 + Q / G, a = G / C, worst = 0;
+    for (double t = 500; t <= 5000; t += 1500) {
+        run_to(&r, t);
+        double d[2], e = exp(-a * t);
+        assert_int_equal(vtm__sens_var(r.s, t, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+        worst = fmax(worst, relerr(d[0], -Q / (G * G) * (1 - e) - (T0 - Tinf) * e * t / C, 1e-6));
+        worst = fmax(worst, relerr(d[1], (T0 - Tinf) * e * G * t / (C * C), 1e-6));
+    }
+    print_message("lumped, sensitivities out of the error test: worst relative error %.3g\n", worst);
+    assert_true(worst <= 1e-5);
+    close_run(&r);
+}
+
 /* Parameters without an exact dF/dp are refused with a message. */
 static void test_refused(void **state)
 {
@@ -484,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_refused),
         cmocka_unit_test(test_by_names),
         cmocka_unit_test(test_many),
+        cmocka_unit_test(test_no_errcon),
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),

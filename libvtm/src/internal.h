@@ -596,6 +596,11 @@ typedef struct vtm__sens vtm__sens;
 vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param);
 /* The same by names "comp.param" (VTM_ENOTFOUND for a name that is none). */
 vtm_status vtm__sens_setup_names(vtm_sim *s, int np, const char *const *names);
+/* Sensitivities in the error test (on, the default: the step size also keeps
+ * them to rtol/atol) or not (off: the states' steps only, about 3x cheaper
+ * than on for car_udds with 6 parameters, gradients within ~1e-4 of on).
+ * After vtm__sens_setup, before or after the start. */
+vtm_status vtm__sens_errcon(vtm_sim *s, int on);
 /* d(variable var)/dp_k, k < np, at t within the integrator's last step (from
  * an output callback): unknowns from IDAGetSensDky, derived variables by the
  * chain rule through their gradient plus their explicit dependence on p. */

@@ -74,8 +74,19 @@ struct vtm__sens {
     double *tau;              /* [np] dt_s/dp of the root that fired */
     double *sminus, *ypminus; /* [np][n] s before the event, [n] y' before */
     double *wy, *wyp, *g1, *g2; /* scratch: [n], [n], [nroots], [nroots] */
+    int no_errcon;            /* sensitivities out of the error test (vtm__sens_errcon) */
     int active;               /* IDASensInit done */
 };
+
+vtm_status vtm__sens_errcon(vtm_sim *s, int on)
+{
+    if (!s || !s->sens)
+        return s ? vtm__fail(s->ctx, VTM_EINVAL, NULL, "vtm__sens_errcon: no sensitivities") : VTM_EINVAL;
+    s->sens->no_errcon = !on;
+    if (s->sens->active && IDASetSensErrCon(s->ida, on ? SUNTRUE : SUNFALSE) < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASetSensErrCon failed");
+    return VTM_OK;
+}
 
 int vtm__sens_count(const vtm_sim *s) { return s && s->sens ? s->sens->np : 0; }
 
@@ -487,7 +498,7 @@ int vtm__sens_solver_init(vtm_sim *s)
     if (rc >= 0)
         rc = IDASetSensParams(s->ida, NULL, z->pbar, NULL);
     if (rc >= 0)
-        rc = IDASetSensErrCon(s->ida, SUNTRUE);
+        rc = IDASetSensErrCon(s->ida, z->no_errcon ? SUNFALSE : SUNTRUE);
     if (rc < 0)
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDASensInit failed (%d)", rc);
     z->active = 1;
@@ -638,7 +649,7 @@ int vtm__sens_reinit(vtm_sim *s)
     if (rc >= 0)
         rc = IDASensEEtolerances(s->ida);
     if (rc >= 0)
-        rc = IDASetSensErrCon(s->ida, SUNTRUE);
+        rc = IDASetSensErrCon(s->ida, z->no_errcon ? SUNFALSE : SUNTRUE);
     return rc;
 }
 
