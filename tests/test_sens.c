@@ -248,6 +248,60 @@ static void test_no_errcon(void **state)
     close_run(&r);
 }
 
+/* A type built against the header before param_sens (struct_size the old
+ * layout's): the host never reads the field (here a poisoned callback in the
+ * bytes past the old size), refuses its QUANTITY parameters, and still takes
+ * the model's signal constants. */
+extern const vtm_type vtm__type_thermal_mass;
+static int poisoned_calls;
+static int poisoned(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    (void)c;
+    (void)ev;
+    (void)rq;
+    poisoned_calls++;
+    return 0;
+}
+
+static void test_old_layout(void **state)
+{
+    (void)state;
+    static vtm_type old;
+    old = vtm__type_thermal_mass;
+    old.name = "old_mass";
+    old.struct_size = VTM_TYPE_SIZE_V1;
+    old.param_sens = poisoned;
+    sensrun r;
+    r.s = NULL;
+    r.ctx = vtm_ctx_new();
+    assert_non_null(r.ctx);
+    r.ctx->reg.open = 1;
+    assert_int_equal(vtm__host_api.register_type(&r.ctx->reg, &old), VTM_OK);
+    r.ctx->reg.open = 0;
+    const char *text = "vtm: 1\nname: old\ncomponents:\n"
+                       "  block:   {type: old_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+                       "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+                       "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+                       "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n";
+    assert_int_equal(vtm_model_load_string(r.ctx, text, "old.yaml", ".", &r.m), VTM_OK);
+    static const char *const refused[] = {"block.C"}, *const taken[] = {"skin.G"};
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, refused), VTM_EINVAL);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "no exact dF/dp"));
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, taken), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 100);
+    double d;
+    assert_int_equal(vtm__sens_var(r.s, 100, vtm__var_find(r.s, "block.T"), &d), VTM_OK);
+    double e = exp(-40.0 / 50e3 * 100);
+    assert_true(relerr(d, -(293.15 - 288.15) * e * 100 / 50e3, 1e-9) <= 1e-6);
+    int bad = -1;
+    assert_int_equal(vtm_model_check_jacobian(r.m, 1e-4, NULL, &bad), VTM_OK);
+    assert_int_equal(bad, 0);
+    assert_int_equal(poisoned_calls, 0);
+    close_run(&r);
+}
+
 /* Parameters without an exact dF/dp are refused with a message. */
 static void test_refused(void **state)
 {
@@ -510,6 +564,7 @@ int main(void)
         cmocka_unit_test(test_by_names),
         cmocka_unit_test(test_many),
         cmocka_unit_test(test_no_errcon),
+        cmocka_unit_test(test_old_layout),
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),
