@@ -601,7 +601,7 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
     for (int i = 0; i < s->nroots && j < 0; i++)
         if (found[i])
             j = i;
-    if (j < 0 || vtm__sens_save(s, t) < 0)
+    if (j < 0 || vtm__sens_save(s, t) != 0)
         return;
     double ymax = 1e-3, ypmax = 0;
     for (int i = 0; i < s->n; i++) {
@@ -666,12 +666,14 @@ int vtm__sens_save(vtm_sim *s, double t)
     vtm__sens *z = s->sens;
     if (!z || !z->active)
         return 0;
-    for (int k = 0; k < z->np; k++) {
-        if (IDAGetSensDky1(s->ida, t, 0, k, z->yS[k]) < 0)
-            return -1;
-        if (IDAGetSensDky1(s->ida, t, 1, k, z->ypS[k]) < 0)
-            return -1;
-    }
+    /* at t within the last step; where the dense output has no interval there
+     * (a restart before any step since the last one) the values of the last
+     * restart stay, and 1 says so: the consistent solve that follows
+     * recomputes all but the differential parts, which had no step to move */
+    for (int k = 0; k < z->np; k++)
+        if (IDAGetSensDky1(s->ida, t, 0, k, z->yS[k]) < 0 ||
+            IDAGetSensDky1(s->ida, t, 1, k, z->ypS[k]) < 0)
+            return 1;
     return 0;
 }
 
