@@ -379,6 +379,7 @@ struct vtm_signal {
     int has_dom, pidx;
     vtm__domain dom;
     struct vtm_comp *owner;
+    int sens_k;                /* CONST: 1 + the sensitivity parameter it is (0: none) */
 };
 
 struct vtm_node {
@@ -415,6 +416,12 @@ struct vtm_eval {
     vtm_comp *nf_comp;         /* the first component that added a non-finite value */
     int nf_eq;                 /* to this equation (-1: none) */
     double nf_value;
+    /* sensitivities (sens.c): sens > 0 makes the constants and QUANTITY
+     * parameters of the sensitivity parameters pseudo-unknowns n .. n+sens-1;
+     * jac_add routes entries on them into dFdp[k*neq + eq] (when not NULL) */
+    int sens, sens_lo;         /* the pseudo-unknowns of parameters sens_lo .. sens-1 */
+    double *dFdp;
+    double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
 };
 
 typedef struct vtm__pair {
@@ -501,6 +508,9 @@ struct vtm_sim {
     int storm_cap, storm_n, storm_head;
     double t_last_fail;
 
+    /* forward sensitivities (sens.c; NULL: none) */
+    struct vtm__sens *sens;
+
     /* outputs */
     double out_interval;
     int *out_vars, nout;
@@ -546,10 +556,22 @@ typedef struct vtm__jacbad {
 } vtm__jacbad;
 int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y, const double *yp, double rtol,
                   vtm__jacbad *worst, int nworst, long *nchecked);
+/* The same for parameter sensitivities: dF/dp, derived variables' explicit
+ * d/dp and dy0/dp of every parameter with exact sensitivities, against
+ * central differences in the parameter, at the given states (jaccheck.c).
+ * Returns the entries that disagree (printed to f), -1 on an error. */
+int vtm__senscheck(vtm_model *m, int nstates, const char *const *what, double *const *ys,
+                   double *const *yps, double t, double rtol, FILE *f, long *nchecked);
 int vtm__roots(vtm_sim *s, double t, const double *y, const double *yp, double *g);
 /* Value of variable i at (t, y, yp); gradient optional. */
 double vtm__var_value(vtm_sim *s, int i, double t, const double *y, const double *yp,
                       vtm_dual *grad);
+/* The same in a sensitivity evaluation (sens > 0: the gradient has entries on
+ * the pseudo-unknowns n .. n+sens-1 of the sensitivity parameters). */
+double vtm__var_value_sens(vtm_sim *s, int i, int sens_lo, int sens, double t, const double *y,
+                           const double *yp, vtm_dual *grad);
+/* Every component's init into y (twice, so one may read what another wrote). */
+vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp);
 /* Find "comp.var" */
 int vtm__var_find(const vtm_sim *s, const char *name);
 double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double *yp);
@@ -563,6 +585,75 @@ vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *
 /* Set up evaluation. */
 void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
                      const double *yp);
+
+/* ---- Sensitivities (sens.c) ------------------------------------------------
+ *
+ * Forward sensitivities of the DAE F(t, y, y', p) = 0 to parameters p_k:
+ *   s_k = dy/dp_k solves  J_y s_k + J_y' s_k' + dF/dp_k = 0  (IDAS, resS),
+ *   s_k(0) = dy0/dp_k, made consistent by IDACalcIC with the states.
+ * A parameter is (component index, index into its type->params):
+ *   SIGNAL written as a constant: its gradient is an entry on pseudo-unknown
+ *     n + k while dF/dp is formed, so every component's jacobian/derive code
+ *     (api->grad, jac_add_dual, derived variables) yields dF/dp_k unchanged;
+ *     dy0/dp_k by central differences of the components' init (exact for an
+ *     init that copies signals);
+ *   QUANTITY: through the type's param_sens callback (vtm_plugin.h).
+ * At an event the differential sensitivities jump by -(y'+ - y'-) dt_s/dp
+ * (the switching time t_s moves with p; sens.c says what is left out). A
+ * gradient holds at most VTM_DUAL_MAX entries, unknowns and pseudo-unknowns
+ * together: a derived variable that depends on many unknowns and many
+ * parameters at once is refused during the run ("depends on more than 32"). */
+typedef struct vtm__sens vtm__sens;
+/* Declare sensitivity parameters, after vtm__build and before
+ * vtm__solver_start (which then integrates them). VTM_EINVAL with a message
+ * naming the parameter when one has no exact dF/dp (the caller falls back to
+ * finite differences of whole runs); a second call replaces the first. */
+vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param);
+/* The same by names "comp.param" (VTM_ENOTFOUND for a name that is none). */
+vtm_status vtm__sens_setup_names(vtm_sim *s, int np, const char *const *names);
+/* Sensitivities in the error test (on, the default: the step size also keeps
+ * them to rtol/atol) or not (off: the states' steps only, about 3x cheaper
+ * than on for car_udds with 6 parameters, gradients within ~1e-4 of on).
+ * After vtm__sens_setup, before or after the start. */
+vtm_status vtm__sens_errcon(vtm_sim *s, int on);
+/* d(variable var)/dp_k, k < np, at t within the integrator's last step (from
+ * an output callback): unknowns from IDAGetSensDky, derived variables by the
+ * chain rule through their gradient plus their explicit dependence on p. */
+vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp);
+int vtm__sens_count(const vtm_sim *s);
+void vtm__sens_free(vtm_sim *s);
+void vtm__sens_solver_free(vtm_sim *s); /* its vectors (vtm__solver_free) */
+/* dF/dy, dF/dy' (CSC values, pattern s->colptr/rowind) and dF/dp (dense,
+ * [np][neq]) of one component (only >= 0) or all at (t, y, yp), the
+ * parameters VTM__SENS_GROUP at a time (a gradient holds at most VTM_DUAL_MAX
+ * entries, pseudo-unknowns included). Used by resS and the check. Returns 0,
+ * -1 (the context says why). */
+#define VTM__SENS_GROUP 8
+int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double *yp, double *Jy,
+                   double *Jyp, double *dFdp);
+/* The derived variable's explicit d/dp (QUANTITY parameters of its owner),
+ * added to out (build.c calls it from derived() when ev->sens). */
+void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out);
+/* Component c's QUANTITY sensitivity parameters' dF/dp (param_sens RESIDUAL). */
+void vtm__sens_residual(vtm_eval *ev, vtm_comp *c);
+/* dy0/dp_k of every sensitivity parameter into dy0 [np][n]. */
+vtm_status vtm__sens_y0(vtm_sim *s, double *dy0);
+/* Solver hooks (solve.c): init after IDAInit, re-init after every IDAReInit,
+ * read back the consistent values after IDACalcIC. */
+int vtm__sens_solver_init(vtm_sim *s);
+int vtm__sens_reinit(vtm_sim *s);
+int vtm__sens_get_ic(vtm_sim *s);
+/* Consistent initial sensitivities at consistent (y, y') (a direct solve). */
+int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp);
+int vtm__sens_save(vtm_sim *s, double t); /* yS, ypS at t from the integrator */
+void vtm__sens_copy(vtm_sim *s, int to_scratch); /* yS <-> a scratch copy (calc_ic passes) */
+/* At a located root before the modes change: the jump conditions of the
+ * differential sensitivities, applied at the restart (vtm__sens_consistent);
+ * vtm__sens_event_done after it. */
+void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, const int *found);
+void vtm__sens_event_done(vtm_sim *s);
+/* The sensitivity parameters (for the check): kind 1 signal constant, 2 quantity. */
+int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param);
 
 /* ---- Solving (solve.c) ----------------------------------------------------- */
 

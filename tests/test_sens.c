@@ -1,0 +1,574 @@
+/*
+ * test_sens.c -- IDAS forward parameter sensitivities (sens.c).
+ *
+ *   lumped block (contract 01/07): C dT/dt = Q - G (T - Ta), T(0) = T0, so
+ *     T = Tinf + (T0 - Tinf) e^(-a t),  a = G/C,  Tinf = Ta + Q/G, and
+ *     dT/dQ  = (1 - e^(-a t)) / G            dT/dT0 = e^(-a t)
+ *     dT/dTa = 1 - e^(-a t)
+ *     dT/dG  = -Q/G^2 (1 - e^(-a t)) - (T0 - Tinf) e^(-a t) t / C
+ *     dT/dC  = (T0 - Tinf) e^(-a t) G t / C^2
+ *   and the conductor's Q = G (T - Ta): dQ/dG = T - Ta + G dT/dG;
+ *   a fluid loop (volume, pump, valve, heat exchanger ...): sensitivities
+ *     against central differences of whole runs;
+ *   models with events (a thermostat that opens, a switch that cycles): the
+ *     same, the switch through the sensitivities' jump at each switching.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "internal.h"
+
+typedef struct sensrun {
+    vtm_ctx *ctx;
+    vtm_model *m;
+    vtm_sim *s;
+} sensrun;
+
+/* Component.parameter names -> indices. */
+static void param_index(vtm_model *m, const char *name, int *ci, int *pi)
+{
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", name);
+    char *dot = strchr(buf, '.');
+    assert_non_null(dot);
+    *dot = 0;
+    *ci = vtm__model_comp(m, buf);
+    assert_true(*ci >= 0);
+    const vtm_type *t = m->comps[*ci].type;
+    *pi = -1;
+    for (int i = 0; t->params[i].name; i++)
+        if (!strcmp(t->params[i].name, dot + 1))
+            *pi = i;
+    assert_true(*pi >= 0);
+}
+
+static void open_model(sensrun *r, const char *text)
+{
+    r->s = NULL;
+    r->ctx = vtm_ctx_new();
+    assert_non_null(r->ctx);
+    vtm_status st = vtm_model_load_string(r->ctx, text, "test.yaml", ".", &r->m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(r->ctx));
+    assert_int_equal(st, VTM_OK);
+}
+
+/* Build, declare the sensitivity parameters, start. */
+static vtm_status start_sens(sensrun *r, int np, const char *const *names)
+{
+    int ci[16], pi[16];
+    assert_true(np <= 16);
+    for (int k = 0; k < np; k++)
+        param_index(r->m, names[k], &ci[k], &pi[k]);
+    vtm_status st = vtm__build(r->m, &r->s);
+    if (st)
+        print_error("%s\n", vtm_errmsg(r->ctx));
+    assert_int_equal(st, VTM_OK);
+    if ((st = vtm__sens_setup(r->s, np, ci, pi)))
+        return st;
+    st = vtm__solver_start(r->s);
+    if (st)
+        print_error("%s\n", vtm_errmsg(r->ctx));
+    assert_int_equal(st, VTM_OK);
+    return VTM_OK;
+}
+
+static void close_run(sensrun *r)
+{
+    vtm__sim_destroy(r->s);
+    r->s = NULL;
+    vtm_model_free(r->m);
+    vtm_ctx_free(r->ctx);
+}
+
+static void run_to(sensrun *r, double t)
+{
+    vtm_status st = vtm_sim_run(r->s, t);
+    if (st)
+        print_error("%s\n", vtm_errmsg(r->ctx));
+    assert_int_equal(st, VTM_OK);
+}
+
+static const char *lumped =
+    "vtm: 1\nname: t\n"
+    "components:\n"
+    "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+    "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+    "  heater:  {type: heat_source, node: block, Q: \"2 kW\"}\n"
+    "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+    "simulation: {start: 0, stop: \"5000 s\", rtol: 1e-9, atol: 1e-9}\n";
+
+static double relerr(double a, double b, double scale)
+{
+    return fabs(a - b) / fmax(fabs(b), scale);
+}
+
+static void test_lumped_analytic(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, lumped);
+    static const char *const names[] = {"skin.G", "block.C", "block.T0", "heater.Q",
+                                        "ambient.T"};
+    assert_int_equal(start_sens(&r, 5, names), VTM_OK);
+    double C = 50e3, G = 40, Q = 2000, Ta = 288.15, T0 = 293.15, Tinf = Ta + Q / G, a = G / C;
+    int iT = vtm__var_find(r.s, "block.T"), iQ = vtm__var_find(r.s, "skin.Q");
+    assert_true(iT >= 0 && iQ >= 0);
+    double worst = 0;
+    const double times[] = {0, 10, 300, 1250, 2500, 5000};
+    for (int j = 0; j < 6; j++) {
+        double t = times[j];
+        if (t > 0)
+            run_to(&r, t);
+        double e = exp(-a * t), T = Tinf + (T0 - Tinf) * e;
+        double want[5] = {
+            -Q / (G * G) * (1 - e) - (T0 - Tinf) * e * t / C,
+            (T0 - Tinf) * e * G * t / (C * C),
+            e,
+            (1 - e) / G,
+            1 - e,
+        };
+        /* a scale per parameter (the derivative's size over the run) for
+         * derivatives that start at zero */
+        double scale[5] = {0.5, 1e-4, 1, 0.02, 1};
+        double got[5];
+        assert_int_equal(vtm__sens_var(r.s, t, iT, got), VTM_OK);
+        for (int k = 0; k < 5; k++) {
+            double err = relerr(got[k], want[k], 1e-6 * scale[k]);
+            if (err > worst)
+                worst = err;
+            if (err > 1e-6)
+                print_error("t = %g: dT/d%s = %.12g, analytic %.12g (rel %.3g)\n", t, names[k],
+                            got[k], want[k], err);
+            assert_true(err <= 1e-6);
+        }
+        /* the derived heat flow: explicit in G, through T for all */
+        double dQ[5];
+        assert_int_equal(vtm__sens_var(r.s, t, iQ, dQ), VTM_OK);
+        double wantQG = (T - Ta) + G * want[0];
+        assert_true(relerr(dQ[0], wantQG, 1e-3) <= 1e-6);
+        assert_true(relerr(dQ[4], G * (want[4] - 1), 1e-3) <= 1e-6);
+    }
+    print_message("lumped: worst relative error of dT/dp %.3g\n", worst);
+    close_run(&r);
+}
+
+/* By names: the same numbers; a name that is no parameter is refused. */
+static void test_by_names(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, lumped);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    static const char *const bad[] = {"skin.G", "skin.H"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, bad), VTM_ENOTFOUND);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "skin.H"));
+    static const char *const names[] = {"block.T0", "skin.G"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, names), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 1250);
+    double d[2], e = exp(-40.0 / 50e3 * 1250), Tinf = 288.15 + 2000.0 / 40;
+    assert_int_equal(vtm__sens_var(r.s, 1250, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+    assert_true(relerr(d[0], e, 1e-6) <= 1e-6);
+    assert_true(relerr(d[1], -2000.0 / 1600 * (1 - e) - (293.15 - Tinf) * e * 1250 / 50e3, 1e-6) <= 1e-6);
+    /* after the start it is refused */
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, names), VTM_EINVAL);
+    close_run(&r);
+}
+
+/* Many parameters at once (in groups of VTM__SENS_GROUP): 20 heaters on the
+ * block, a sum of their heat as a derived variable, every Q a parameter:
+ * dT/dQ_i = (1 - e^(-a t)) / G for each, d(sum)/dQ_i = 1. */
+static void test_many(void **state)
+{
+    (void)state;
+    char text[8192], names_buf[20][16];
+    const char *names[20];
+    int len = snprintf(text, sizeof text,
+                       "vtm: 1\nname: many\ncomponents:\n"
+                       "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+                       "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+                       "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+                       "  total:   {type: sum, inputs: [");
+    for (int i = 0; i < 20; i++)
+        len += snprintf(text + len, sizeof text - len, "%sh%d.Q", i ? ", " : "", i);
+    len += snprintf(text + len, sizeof text - len, "]}\n");
+    for (int i = 0; i < 20; i++) {
+        len += snprintf(text + len, sizeof text - len,
+                        "  h%d: {type: heat_source, node: block, Q: \"%d W\"}\n", i, 50 + 10 * i);
+        snprintf(names_buf[i], sizeof names_buf[i], "h%d.Q", i);
+        names[i] = names_buf[i];
+    }
+    snprintf(text + len, sizeof text - len, "simulation: {stop: 1000, rtol: 1e-9, atol: 1e-9}\n");
+    sensrun r;
+    open_model(&r, text);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    assert_int_equal(vtm__sens_setup_names(r.s, 20, names), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 700);
+    double d[20], e = exp(-40.0 / 50e3 * 700);
+    assert_int_equal(vtm__sens_var(r.s, 700, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+    for (int i = 0; i < 20; i++)
+        assert_true(relerr(d[i], (1 - e) / 40, 1e-9) <= 1e-6);
+    assert_int_equal(vtm__sens_var(r.s, 700, vtm__var_find(r.s, "total.y"), d), VTM_OK);
+    for (int i = 0; i < 20; i++)
+        assert_true(fabs(d[i] - 1) <= 1e-12);
+    close_run(&r);
+}
+
+/* Sensitivities out of the error test (vtm__sens_errcon off): the states'
+ * steps only; on the lumped block still within 1e-5 of the closed form. */
+static void test_no_errcon(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, lumped);
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    static const char *const names[] = {"skin.G", "block.C"};
+    assert_int_equal(vtm__sens_setup_names(r.s, 2, names), VTM_OK);
+    assert_int_equal(vtm__sens_errcon(r.s, 0), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    double C = 50e3, G = 40, Q = 2000, T0 = 293.15, Tinf = 288.15 + Q / G, a = G / C, worst = 0;
+    for (double t = 500; t <= 5000; t += 1500) {
+        run_to(&r, t);
+        double d[2], e = exp(-a * t);
+        assert_int_equal(vtm__sens_var(r.s, t, vtm__var_find(r.s, "block.T"), d), VTM_OK);
+        worst = fmax(worst, relerr(d[0], -Q / (G * G) * (1 - e) - (T0 - Tinf) * e * t / C, 1e-6));
+        worst = fmax(worst, relerr(d[1], (T0 - Tinf) * e * G * t / (C * C), 1e-6));
+    }
+    print_message("lumped, sensitivities out of the error test: worst relative error %.3g\n", worst);
+    assert_true(worst <= 1e-5);
+    close_run(&r);
+}
+
+/* A type built against the header before param_sens (struct_size the old
+ * layout's): the host never reads the field (here a poisoned callback in the
+ * bytes past the old size), refuses its QUANTITY parameters, and still takes
+ * the model's signal constants. */
+extern const vtm_type vtm__type_thermal_mass;
+static int poisoned_calls;
+static int poisoned(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    (void)c;
+    (void)ev;
+    (void)rq;
+    poisoned_calls++;
+    return 0;
+}
+
+static void test_old_layout(void **state)
+{
+    (void)state;
+    static vtm_type old;
+    old = vtm__type_thermal_mass;
+    old.name = "old_mass";
+    old.struct_size = VTM_TYPE_SIZE_V1;
+    old.param_sens = poisoned;
+    sensrun r;
+    r.s = NULL;
+    r.ctx = vtm_ctx_new();
+    assert_non_null(r.ctx);
+    r.ctx->reg.open = 1;
+    assert_int_equal(vtm__host_api.register_type(&r.ctx->reg, &old), VTM_OK);
+    r.ctx->reg.open = 0;
+    const char *text = "vtm: 1\nname: old\ncomponents:\n"
+                       "  block:   {type: old_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+                       "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+                       "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+                       "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n";
+    assert_int_equal(vtm_model_load_string(r.ctx, text, "old.yaml", ".", &r.m), VTM_OK);
+    static const char *const refused[] = {"block.C"}, *const taken[] = {"skin.G"};
+    assert_int_equal(vtm__build(r.m, &r.s), VTM_OK);
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, refused), VTM_EINVAL);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "no exact dF/dp"));
+    assert_int_equal(vtm__sens_setup_names(r.s, 1, taken), VTM_OK);
+    assert_int_equal(vtm__solver_start(r.s), VTM_OK);
+    run_to(&r, 100);
+    double d;
+    assert_int_equal(vtm__sens_var(r.s, 100, vtm__var_find(r.s, "block.T"), &d), VTM_OK);
+    double e = exp(-40.0 / 50e3 * 100);
+    assert_true(relerr(d, -(293.15 - 288.15) * e * 100 / 50e3, 1e-9) <= 1e-6);
+    int bad = -1;
+    assert_int_equal(vtm_model_check_jacobian(r.m, 1e-4, NULL, &bad), VTM_OK);
+    assert_int_equal(bad, 0);
+    assert_int_equal(poisoned_calls, 0);
+    close_run(&r);
+}
+
+/* Parameters without an exact dF/dp are refused with a message. */
+static void test_refused(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r,
+               "vtm: 1\nname: t\n"
+               "components:\n"
+               "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+               "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+               "  heater:  {type: heat_source, node: block, Q: skin.Q}\n"
+               "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+               "  sw:      {type: switch, input: block.T, on_above: 300, off_below: 290}\n"
+               "simulation: {stop: 10}\n");
+    static const char *const names[] = {"heater.Q"};
+    assert_int_equal(start_sens(&r, 1, names), VTM_EINVAL);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "heater.Q"));
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "not a constant"));
+    vtm__sim_destroy(r.s);
+    r.s = NULL;
+    static const char *const names2[] = {"block.C", "sw.on_above"};
+    assert_int_equal(start_sens(&r, 2, names2), VTM_EINVAL);
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "sw.on_above"));
+    assert_non_null(strstr(vtm_errmsg(r.ctx), "no exact dF/dp"));
+    close_run(&r);
+}
+
+
+/* ---- against central differences of whole runs ---------------------------------- */
+
+/* The variables at the times from one run with parameter values (NULL: as
+ * written); sens: also their sensitivities [var][time][param]. */
+static void run_at(const char *text, int np, const char *const *names, const double *values,
+                   int nv, const char *const *vars, int nt, const double *times, double *out,
+                   double *sens)
+{
+    sensrun r;
+    open_model(&r, text);
+    for (int k = 0; values && k < np; k++)
+        assert_int_equal(vtm_model_set_param(r.m, names[k], values[k]), VTM_OK);
+    if (sens)
+        assert_int_equal(start_sens(&r, np, names), VTM_OK);
+    else
+        assert_int_equal(start_sens(&r, 0, NULL), VTM_OK);
+    for (int j = 0; j < nt; j++) {
+        run_to(&r, times[j]);
+        for (int i = 0; i < nv; i++) {
+            int vi = vtm__var_find(r.s, vars[i]);
+            assert_true(vi >= 0);
+            out[i * nt + j] = vtm_sim_var_value(r.s, vi);
+            if (sens)
+                assert_int_equal(vtm__sens_var(r.s, times[j], vi, sens + ((size_t)i * nt + j) * np),
+                                 VTM_OK);
+        }
+    }
+    close_run(&r);
+}
+
+/* Sensitivities against (v(p + h) - v(p - h)) / 2h of whole runs, h = rel_h |p|.
+ * Each run carries its own error (~1e-9 |v| at rtol 1e-12; at rtol 1e-10 and
+ * h = 1e-4 |p| the differences scattered by 3e-4), so an entry passes when
+ *   |sens - fd| <= tol max(|fd|, floor B / |p|) + 1e-9 |v| / h,
+ * B the largest |dv/dp_q p_q| of that variable and time. Returns the worst
+ * |sens - fd| / |fd| over the entries with |fd| above 100 times that noise;
+ * *nbad counts the entries that fail. */
+static double compare_fd(const char *text, int np, const char *const *names, int nv,
+                         const char *const *vars, int nt, const double *times, double rel_h,
+                         double tol, double floor, int *nbad)
+{
+    *nbad = 0;
+    double *v = calloc((size_t)nv * nt, sizeof(double)), *S = calloc((size_t)nv * nt * np, sizeof(double)),
+           *vp = calloc((size_t)nv * nt, sizeof(double)), *vm = calloc((size_t)nv * nt, sizeof(double)),
+           *p0 = calloc((size_t)np, sizeof(double)), *pv = calloc((size_t)np, sizeof(double));
+    assert_non_null(v && S && vp && vm && p0 && pv);
+    sensrun r;
+    open_model(&r, text);
+    for (int k = 0; k < np; k++)
+        assert_int_equal(vtm_model_get_param(r.m, names[k], &p0[k]), VTM_OK);
+    close_run(&r);
+    run_at(text, np, names, NULL, nv, vars, nt, times, v, S);
+    double worst = 0;
+    for (int k = 0; k < np; k++) {
+        double h = rel_h * fabs(p0[k]);
+        memcpy(pv, p0, sizeof(double) * np);
+        pv[k] = p0[k] + h;
+        run_at(text, np, names, pv, nv, vars, nt, times, vp, NULL);
+        pv[k] = p0[k] - h;
+        run_at(text, np, names, pv, nv, vars, nt, times, vm, NULL);
+        for (int i = 0; i < nv; i++)
+            for (int j = 0; j < nt; j++) {
+                double big = 0;
+                for (int q = 0; q < np; q++)
+                    big = fmax(big, fabs(S[((size_t)i * nt + j) * np + q] * p0[q]));
+                double fd = (vp[i * nt + j] - vm[i * nt + j]) / (2 * h);
+                double an = S[((size_t)i * nt + j) * np + k];
+                double noise = 1e-9 * fabs(v[i * nt + j]) / h;
+                double err = fabs(an - fd);
+                if (fabs(fd) > 100 * noise && err / fabs(fd) > worst)
+                    worst = err / fabs(fd);
+                if (!(err <= tol * fmax(fabs(fd), floor * big / fabs(p0[k])) + noise)) {
+                    (*nbad)++;
+                    print_error("d(%s)/d(%s) at %g s: sensitivity %.10g, runs %.10g (rel %.3g)\n",
+                                vars[i], names[k], times[j], an, fd, err / fabs(fd));
+                }
+            }
+    }
+    free(v);
+    free(S);
+    free(vp);
+    free(vm);
+    free(p0);
+    free(pv);
+    return worst;
+}
+
+static const char *loop =
+    "vtm: 1\nname: loop\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air:     {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:    {type: volume, medium: coolant, V: \"2 L\", T0: \"25 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket:  {type: volume, medium: coolant, V: \"8 L\", T0: \"30 degC\", heat: \"40 kW\", C_wall: \"4 kJ/K\"}\n"
+    "  radtop:  {type: volume, medium: coolant, V: \"3 L\", T0: \"25 degC\"}\n"
+    "  pump:    {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.7}\n"
+    "  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: 0.4}\n"
+    "  air_in:  {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot:  {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 75, e: 2}\n"
+    "    Gc: \"1000 W/K\"\n"
+    "  sensor:  {type: lag, input: jacket.T, tau: \"4 s\"}\n"
+    "simulation: {start: 0, stop: \"200 s\", rtol: 1e-12, atol: 1e-12}\n";
+
+static void test_loop_against_runs(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"jacket.V", "jacket.T0", "jacket.C_wall", "jacket.heat",
+                                        "pump.R1", "pump.R3", "pump.efficiency", "bypass.c2",
+                                        "radiator.Gc", "sensor.tau", "air_in.p", "hose.c2"};
+    static const char *const vars[] = {"jacket.T", "radtop.T", "pump.m_flow", "bypass.m_flow",
+                                       "radiator.Q", "pump.power", "sensor.y", "jacket.p"};
+    const double times[] = {2, 20, 200};
+    int bad;
+    double worst = compare_fd(loop, 12, names, 8, vars, 3, times, 1e-3, 1e-4, 1e-6, &bad);
+    print_message("fluid loop: worst relative difference to whole runs %.3g\n", worst);
+    assert_int_equal(bad, 0);
+    assert_true(worst <= 1e-4);
+}
+
+/* Events. The thermostat's target clamp(s) is continuous where it switches,
+ * so y' and the sensitivities do not jump there; a switch steps its output,
+ * so they do (test_switch_event). */
+static const char *thermo_loop =
+    "vtm: 1\nname: thermo\n"
+    "media:\n"
+    "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+    "  air:     {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:    {type: volume, medium: coolant, V: \"2 L\", T0: \"70 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket:  {type: volume, medium: coolant, V: \"8 L\", T0: \"72 degC\", heat: \"40 kW\"}\n"
+    "  radtop:  {type: volume, medium: coolant, V: \"3 L\", T0: \"70 degC\"}\n"
+    "  pump:    {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n"
+    "  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  thermo:  {type: thermostat, sensor: jacket, T_open: \"80 degC\", T_full: \"95 degC\", tau: \"5 s\"}\n"
+    "  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: thermo.closing}\n"
+    "  air_in:  {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot:  {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 75, e: 2}\n"
+    "    Gc: \"300 W/K\"\n"
+    "simulation: {start: 0, stop: \"400 s\", rtol: 1e-12, atol: 1e-12}\n";
+
+/* h = 1e-4 |p|: with the opening inside the run v(p) is only C1 in T_open
+ * and T_full (the switching time moves), so a central difference with a
+ * larger step carries an O(h) error (8e-4 at h = 1e-3 |p|). */
+static void test_thermostat_event(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"jacket.heat", "radiator.Gc", "thermo.T_open",
+                                        "thermo.T_full", "thermo.tau", "jacket.T0"};
+    static const char *const vars[] = {"jacket.T", "thermo.opening", "bypass.m_flow"};
+    const double times[] = {30, 150, 400};
+    int bad;
+    double worst = compare_fd(thermo_loop, 6, names, 3, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("thermostat loop (opens during the run): worst relative difference to "
+                  "whole runs %.3g\n", worst);
+    assert_int_equal(bad, 0);
+    assert_true(worst <= 1e-4);
+}
+
+
+/* A switch steps its output (a fan taking 1500 W at 30 degC, off at 25 degC;
+ * it cycles from about 320 s): the switching time moves with p, so the
+ * differential sensitivities jump there (sens.c, vtm__sens_event); without
+ * the jump the gradient after the first switch was off by a factor 4.7. */
+static void test_switch_event(void **state)
+{
+    (void)state;
+    const char *text =
+        "vtm: 1\nname: sw\n"
+        "components:\n"
+        "  block:   {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+        "  ambient: {type: fixed_temperature, T: \"15 degC\"}\n"
+        "  heater:  {type: heat_source, node: block, Q: \"2 kW\"}\n"
+        "  skin:    {type: conductor, a: block, b: ambient, G: \"40 W/K\"}\n"
+        "  sw:      {type: switch, input: block.T, on_above: \"30 degC\", off_below: \"25 degC\", on: -1500, off: 0}\n"
+        "  fan:     {type: heat_source, node: block, Q: sw.y}\n"
+        "simulation: {start: 0, stop: \"3000 s\", rtol: 1e-12, atol: 1e-12}\n";
+    static const char *const names[] = {"heater.Q", "skin.G", "block.C"};
+    static const char *const vars[] = {"block.T"};
+    const double times[] = {100, 300, 1000, 3000};
+    int bad;
+    double w = compare_fd(text, 3, names, 1, vars, 4, times, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("switch (cycling from 320 s): worst relative difference to whole runs %.3g\n", w);
+    assert_int_equal(bad, 0);
+    assert_true(w <= 1e-5);
+}
+
+
+/* vtm check --jacobian (with its dF/dp, d(derived)/dp and dy0/dp check) on
+ * the repository's models and this file's: no entry disagrees. */
+static void test_check_models(void **state)
+{
+    (void)state;
+    const char *const files[] = {"../models/car_udds.yaml", "fuzz/corpus/yaml/01_lumped_heatup.yaml",
+                                 "fuzz/corpus/yaml/02_single_loop.yaml",
+                                 "fuzz/corpus/yaml/03_fan_pi.yaml"};
+    const char *const texts[] = {lumped, loop, thermo_loop};
+    for (int i = 0; i < 7; i++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        assert_non_null(ctx);
+        vtm_status st = i < 4 ? vtm_model_load_file(ctx, files[i], &m)
+                              : vtm_model_load_string(ctx, texts[i - 4], "test.yaml", ".", &m);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        int bad = -1;
+        st = vtm_model_check_jacobian(m, 1e-4, stdout, &bad);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        assert_int_equal(bad, 0);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lumped_analytic),
+        cmocka_unit_test(test_refused),
+        cmocka_unit_test(test_by_names),
+        cmocka_unit_test(test_many),
+        cmocka_unit_test(test_no_errcon),
+        cmocka_unit_test(test_old_layout),
+        cmocka_unit_test(test_loop_against_runs),
+        cmocka_unit_test(test_thermostat_event),
+        cmocka_unit_test(test_switch_event),
+        cmocka_unit_test(test_check_models),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
