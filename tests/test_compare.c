@@ -453,13 +453,10 @@ static void test_steady(void **state)
     vtm_experiment_free(e);
 }
 
-/* With sens.c in the library: d block.T / d skin.G from vtm__run's
- * sensitivities against the closed form of the model's own run (Q = 2000 W,
- * T0 = Ta): T = Ta + Q/G (1 - e), e = exp(-G t / C), so
- *     dT/dG = -Q/G^2 (1 - e) + Q/G (t/C) e.
- * Without it, nsens > 0 is refused with VTM_EINVAL. */
-vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param)
-    __attribute__((weak));
+/* d block.T / d skin.G from vtm__run's sensitivities against the closed form
+ * of the model's own run (Q = 2000 W, T0 = Ta): T = Ta + Q/G (1 - e),
+ * e = exp(-G t / C), so  dT/dG = -Q/G^2 (1 - e) + Q/G (t/C) e;
+ * and at steady operating points T = Ta + Q/G: dT/dG = -Q/G^2. */
 static void test_sensitivities(void **state)
 {
     (void)state;
@@ -477,13 +474,7 @@ static void test_sensitivities(void **state)
     rq.times = times;
     rq.values = vals;
     rq.dvalues = dv;
-    vtm_status st = vtm__run(model, &rq, NULL);
-    if (!vtm__sens_setup) {
-        assert_int_equal(st, VTM_EINVAL);
-        print_message("no sens.c in this build: %s\n", vtm_errmsg(ctx));
-        skip();
-    }
-    if (st)
+    if (vtm__run(model, &rq, NULL))
         fail_msg("%s", vtm_errmsg(ctx));
     for (int k = 0; k < 5; k++) {
         double t = times[k], e = exp(-G * t / C), q = 2000;
@@ -491,6 +482,23 @@ static void test_sensitivities(void **state)
         print_message("t %g: dT/dG %.9g, closed form %.9g\n", t, dv[k], want);
         assert_true(fabs(dv[k] - want) < 1e-5 * fabs(want) + 1e-9);
     }
+    /* steady points (test_steady wrote the experiment): 1000 and 6000 W */
+    vtm_experiment *e = load("steady.yaml", NULL);
+    const double pts[] = {2, 5};
+    rq.exp = e;
+    rq.ntimes = 2;
+    rq.times = pts;
+    if (vtm__run(model, &rq, NULL))
+        fail_msg("%s", vtm_errmsg(ctx));
+    for (int k = 0; k < 2; k++) {
+        double q = k ? 6000 : 1000, want = -q / (G * G);
+        print_message("point %g: dT/dG %.9g, closed form %.9g\n", pts[k], dv[k], want);
+        assert_true(fabs(dv[k] - want) < 1e-5 * fabs(want));
+    }
+    vtm_experiment_free(e);
+    /* no dvalues: refused */
+    rq.dvalues = NULL;
+    assert_int_equal(vtm__run(model, &rq, NULL), VTM_EINVAL);
 }
 
 int main(void)

@@ -82,7 +82,7 @@ static vtm_status start_sens(sensrun *r, int np, const char *const *names)
 
 static void close_run(sensrun *r)
 {
-    vtm__sim_destroy(r->s);
+    vtm__sim_free(r->s);
     r->s = NULL;
     vtm_model_free(r->m);
     vtm_ctx_free(r->ctx);
@@ -320,7 +320,7 @@ static void test_refused(void **state)
     assert_int_equal(start_sens(&r, 1, names), VTM_EINVAL);
     assert_non_null(strstr(vtm_errmsg(r.ctx), "heater.Q"));
     assert_non_null(strstr(vtm_errmsg(r.ctx), "not a constant"));
-    vtm__sim_destroy(r.s);
+    vtm__sim_free(r.s);
     r.s = NULL;
     static const char *const names2[] = {"block.C", "sw.on_above"};
     assert_int_equal(start_sens(&r, 2, names2), VTM_EINVAL);

@@ -182,27 +182,21 @@ done:
 
 /* ---- vtm__run: the study layer's run ------------------------------------------------ */
 
-/* Sensitivities come from sens.c (IDAS forward sensitivities, DESIGN6.md).
- * Declared weak so that this layer links with or without it: when sens.c is
- * not in the library the symbols are NULL and nsens > 0 is refused (callers
- * fall back to finite differences of whole runs). */
-vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param)
-    __attribute__((weak));
-vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp) __attribute__((weak));
-
 typedef struct sampler {
     vtm__runreq *rq;
     vtm_sim *sim;
     const int *vars;
     int k;                     /* the next sample */
+    double *d;                 /* [nsens] scratch */
     vtm_status st;             /* a sensitivity that could not be read, and why */
     char msg[sizeof ((vtm_ctx *)0)->msg];
 } sampler;
 
-/* d values / d p at sample k into rq->dvalues */
-static vtm_status take_sens(vtm_sim *s, vtm__runreq *rq, const int *vars, double t, int k)
+/* d values / d p at sample k into rq->dvalues (d: [nsens] scratch), from
+ * sens.c's IDAS forward sensitivities */
+static vtm_status take_sens(vtm_sim *s, vtm__runreq *rq, const int *vars, double t, int k,
+                            double *d)
 {
-    double d[64];
     for (int v = 0; v < rq->nvars; v++) {
         vtm_status st = vtm__sens_var(s, t, vars[v], d);
         if (st)
@@ -222,7 +216,7 @@ static int take_sample(void *user, double t, const double *values, int n)
         return 0;
     for (int v = 0; v < n; v++)
         rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)sp->k] = values[v];
-    if (rq->nsens > 0 && (sp->st = take_sens(sp->sim, rq, sp->vars, t, sp->k))) {
+    if (rq->nsens > 0 && (sp->st = take_sens(sp->sim, rq, sp->vars, t, sp->k, sp->d))) {
         snprintf(sp->msg, sizeof sp->msg, "%s", sp->sim->ctx->msg);
         return 1;
     }
@@ -231,25 +225,9 @@ static int take_sample(void *user, double t, const double *values, int n)
 }
 
 /* Declare pnames[0..nsens-1] as the run's sensitivity parameters. */
-static vtm_status sens_params(vtm_model *m, vtm_sim *s, const vtm__runreq *rq)
+static vtm_status sens_params(vtm_sim *s, const vtm__runreq *rq)
 {
-    int comp[64], param[64];
-    for (int k = 0; k < rq->nsens; k++) {
-        const char *name = rq->pnames[k], *dot = strchr(name, '.');
-        char head[256];
-        if (!dot || (size_t)(dot - name) >= sizeof head)
-            return vtm__fail(m->ctx, VTM_EINVAL, NULL, "'%s' is not COMPONENT.PARAMETER", name);
-        memcpy(head, name, (size_t)(dot - name));
-        head[dot - name] = 0;
-        comp[k] = vtm__model_comp(m, head);
-        param[k] = -1;
-        for (int i = 0; comp[k] >= 0 && m->comps[comp[k]].type->params[i].name; i++)
-            if (!strcmp(m->comps[comp[k]].type->params[i].name, dot + 1))
-                param[k] = i;
-        if (param[k] < 0)
-            return vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no parameter '%s'", name);
-    }
-    return vtm__sens_setup(s, rq->nsens, comp, param);
+    return vtm__sens_setup_names(s, rq->nsens, rq->pnames);
 }
 
 /* What vtm__run changes on the model, to put back. */
@@ -375,7 +353,8 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
     vtm_status st = VTM_OK;
     vtm__input **pt = vtm__alloc(sizeof *pt * (size_t)(nd + 1)); /* the point's held inputs */
     int *vars = vtm__alloc(sizeof(int) * (size_t)(rq->nvars + 1));
-    if (!pt || !vars)
+    double *dsc = vtm__alloc(sizeof(double) * (size_t)(rq->nsens + 1));
+    if (!pt || !vars || !dsc)
         st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     for (int i = 0; !st && i < nd; i++) {
         const vtm__input *d = drv[i];
@@ -433,7 +412,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
                 if ((vars[v] = vtm__var_find(s, rq->vars[v])) < 0)
                     st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", rq->vars[v]);
         if (!st && rq->nsens > 0)
-            st = sens_params(m, s, rq);
+            st = sens_params(s, rq);
         if (!st)
             st = vtm__solver_start(s);
         double t = fmin(1.0, m->stop);
@@ -459,7 +438,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
             for (int v = 0; v < rq->nvars; v++)
                 rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)k] = vtm_sim_var_value(s, vars[v]);
         if (!st && rq->nsens > 0) /* d(steady value)/dp: the sensitivities there */
-            st = take_sens(s, rq, vars, s->t, k);
+            st = take_sens(s, rq, vars, s->t, k, dsc);
         if (s && stats) {
             vtm_stats one;
             vtm_sim_stats(s, &one);
@@ -477,6 +456,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
         vtm__input_free(pt[i]);
     free(pt);
     free(vars);
+    free(dsc);
     return st;
 }
 
@@ -492,11 +472,8 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
         memset(stats, 0, sizeof *stats);
     for (size_t i = 0; i < (size_t)rq->nvars * (size_t)rq->ntimes; i++)
         rq->values[i] = NAN;
-    if (rq->nsens > 0 && (!vtm__sens_setup || !vtm__sens_var || !rq->dvalues || rq->nsens > 64))
-        return vtm__fail(m->ctx, VTM_EINVAL, NULL,
-                         "vtm__run: sensitivities are not available%s (use finite differences)",
-                         !vtm__sens_setup ? " in this build" : rq->dvalues ? " for more than 64 "
-                         "parameters" : ": no dvalues");
+    if (rq->nsens > 0 && !rq->dvalues)
+        return vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm__run: nsens %d but no dvalues", rq->nsens);
     for (size_t i = 0; rq->dvalues && i < (size_t)rq->nsens * (size_t)rq->nvars * (size_t)rq->ntimes;
          i++)
         rq->dvalues[i] = NAN;
@@ -548,7 +525,7 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
     /* the first step's scale: the sample spacing (as a trace interval would) */
     if (rq->ntimes > 1)
         s->out_interval = (rq->times[rq->ntimes - 1] - rq->times[0]) / (rq->ntimes - 1);
-    if ((rq->nsens > 0 && (st = sens_params(m, s, rq))) || (st = vtm__solver_start(s)))
+    if ((rq->nsens > 0 && (st = sens_params(s, rq))) || (st = vtm__solver_start(s)))
         goto done;
     sampler *sp = vtm__alloc(sizeof *sp);
     if (!sp) {
@@ -558,7 +535,13 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
     sp->rq = rq;
     sp->sim = s;
     sp->vars = vars;
+    if (rq->nsens > 0 && !(sp->d = vtm__alloc(sizeof(double) * (size_t)rq->nsens))) {
+        free(sp);
+        st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto done;
+    }
     if ((st = vtm__sim_set_output_times(s, rq->times, rq->ntimes, vars, rq->nvars, take_sample, sp))) {
+        free(sp->d);
         free(sp);
         goto done;
     }
@@ -569,6 +552,7 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
         st = vtm_sim_run(s, m->start); /* samples at the start only */
     if (sp->st) /* the callback stopped the run: say why */
         st = vtm__fail(m->ctx, sp->st, NULL, "%s", sp->msg);
+    free(sp->d);
     free(sp);
 done:
     if (stats && s)

@@ -104,9 +104,10 @@ double vtm__experiment_initial_at(const vtm__experiment *e, int i, int row);
  * not reach (after a solver failure, whose status is returned with the
  * context's message naming the time and component). times must ascend and
  * lie in [start, stop]. nsens > 0: also dvalues[(p * nvars + v) * ntimes + k]
- * = d values / d pvalues[p] for p < nsens (IDAS forward sensitivities, once
- * the sens part lands; until then VTM_EINVAL, and callers use finite
- * differences of whole runs). */
+ * = d values / d pvalues[p] for p < nsens (IDAS forward sensitivities,
+ * sens.c: VTM_EINVAL naming the parameter when one has no exact dF/dp, and
+ * callers fall back to finite differences of whole runs). For a steady
+ * experiment, the sensitivities at each point's steady state. */
 typedef struct vtm__runreq {
     const vtm__experiment *exp;          /* NULL: the model's own inputs and simulation */
     int nparams;
