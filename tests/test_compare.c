@@ -297,6 +297,41 @@ static void test_run_irregular_times(void **state)
     }
 }
 
+/* samples come from the dense output: 5001 sample times cost no more steps
+ * than 2 (the integrator is not stopped at each) */
+static void test_samples_cost_no_steps(void **state)
+{
+    (void)state;
+    enum { N = 5001 };
+    double *t = calloc(N, sizeof(double)), *v = calloc(N, sizeof(double));
+    assert_true(t && v);
+    for (int k = 0; k < N; k++)
+        t[k] = k;
+    const char *vars[] = {"block.T"};
+    vtm__runreq rq = {0};
+    rq.nvars = 1;
+    rq.vars = vars;
+    rq.ntimes = N;
+    rq.times = t;
+    rq.values = v;
+    vtm_stats many, few;
+    if (vtm__run(model, &rq, &many))
+        fail_msg("%s", vtm_errmsg(ctx));
+    double t2[] = {0, 5000}, v2[2];
+    rq.ntimes = 2;
+    rq.times = t2;
+    rq.values = v2;
+    if (vtm__run(model, &rq, &few))
+        fail_msg("%s", vtm_errmsg(ctx));
+    print_message("steps with %d samples %ld, with 2 %ld\n", N, many.steps, few.steps);
+    assert_true(many.steps > 10);
+    assert_int_equal(many.steps, few.steps);
+    print_message("T(5000 s): %.17g and %.17g\n", v[N - 1], v2[1]);
+    assert_true(fabs(v2[1] - v[N - 1]) < 1e-9 * v2[1]);
+    free(t);
+    free(v);
+}
+
 /* the model is unchanged by vtm__run: parameters, start/stop, inputs; two
  * runs with other values give the same numbers as before */
 static void test_model_unchanged(void **state)
@@ -509,6 +544,7 @@ int main(void)
         cmocka_unit_test(test_data_override),
         cmocka_unit_test(test_pooled),
         cmocka_unit_test(test_run_irregular_times),
+        cmocka_unit_test(test_samples_cost_no_steps),
         cmocka_unit_test(test_model_unchanged),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_steady),
