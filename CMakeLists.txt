@@ -83,9 +83,9 @@ if(VTM_LIB_SOURCES)
         PUBLIC  "${CMAKE_SOURCE_DIR}/libvtm/include"
         PRIVATE "${CMAKE_SOURCE_DIR}/libvtm/src")
     # Usage requirements only (include dirs, definitions); objects are not linked.
-    target_link_libraries(vtm_objects PRIVATE vtm_sundials vtm_klu vtm_yaml vtm_udunits)
+    target_link_libraries(vtm_objects PRIVATE vtm_sundials vtm_klu vtm_yaml vtm_udunits vtm_gsl)
 
-    set(_vtm_private_deps vtm_sundials vtm_klu vtm_yaml vtm_udunits ${CMAKE_DL_LIBS} m)
+    set(_vtm_private_deps vtm_sundials vtm_klu vtm_yaml vtm_udunits vtm_gsl ${CMAKE_DL_LIBS} m)
 
     # Shared library. The static SUNDIALS goes inside it; --exclude-libs keeps those
     # symbols out of the dynamic symbol table, so a program that also loads another
@@ -130,7 +130,8 @@ if(VTM_LIB_SOURCES)
             list(APPEND _vtm_installed_deps "${VTM_${_ss}_LIBRARY}")
         endif()
     endforeach()
-    list(APPEND _vtm_installed_deps "${VTM_YAML_LIBRARY}" "${VTM_UDUNITS_LIBRARY}" ${CMAKE_DL_LIBS} m)
+    list(APPEND _vtm_installed_deps "${VTM_YAML_LIBRARY}" "${VTM_UDUNITS_LIBRARY}" ${VTM_GSL_LIBRARIES}
+         ${CMAKE_DL_LIBS} m)
     foreach(_dep IN LISTS _vtm_installed_deps)
         target_link_libraries(vtm_static INTERFACE $<INSTALL_INTERFACE:${_dep}>)
     endforeach()

@@ -3,6 +3,7 @@
 #   vtm_klu      KLU + AMD, COLAMD, BTF, SuiteSparse_config   (libsuitesparse-dev)
 #   vtm_yaml     libyaml                                      (libyaml-dev)
 #   vtm_udunits  UDUNITS-2                                    (libudunits2-dev)
+#   vtm_gsl      GSL, through pkg-config `gsl`                (libgsl-dev)
 #   vtm_cmocka   cmocka, only needed for the tests            (libcmocka-dev)
 #
 # Each is looked up by name; Debian keeps the headers in /usr/include, except KLU's in
@@ -51,6 +52,15 @@ add_library(vtm_udunits INTERFACE)
 target_include_directories(vtm_udunits INTERFACE "${VTM_UDUNITS_INCLUDE_DIR}")
 target_link_libraries(vtm_udunits INTERFACE "${VTM_UDUNITS_LIBRARY}")
 list(APPEND VTM_DEPS_LINK_FLAGS -ludunits2)
+
+# GSL: the trust-region nonlinear least squares of `vtm calibrate` (lsq.c). Through
+# pkg-config, which also names the CBLAS it links (-lgsl -lgslcblas).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(VTM_GSL REQUIRED IMPORTED_TARGET gsl)
+add_library(vtm_gsl INTERFACE)
+target_link_libraries(vtm_gsl INTERFACE PkgConfig::VTM_GSL)
+set(VTM_GSL_LIBRARIES ${VTM_GSL_LINK_LIBRARIES})
+list(APPEND VTM_DEPS_LINK_FLAGS ${VTM_GSL_LDFLAGS})
 
 list(APPEND VTM_DEPS_LINK_FLAGS -ldl -lm)
 
