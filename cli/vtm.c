@@ -61,11 +61,13 @@ static const char status_help[] =
 /* The study commands, each in its own file of cli/. */
 int vtm_cli_compare(int argc, char **argv);
 extern const char vtm_cli_compare_help[];
+int vtm_cli_calibrate(int argc, char **argv);
+extern const char vtm_cli_calibrate_help[];
 
 static void usage(FILE *f)
 {
-    fprintf(f, "%s%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help,
-            types_help, vtm_cli_compare_help, status_help);
+    fprintf(f, "%s%s%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help,
+            types_help, vtm_cli_compare_help, vtm_cli_calibrate_help, status_help);
 }
 
 /* `vtm help [COMMAND]`, `vtm COMMAND --help`: 0, or 1 for an unknown command. */
@@ -81,8 +83,10 @@ static int help(const char *cmd)
         printf("%s", types_help);
     else if (!strcmp(cmd, "compare"))
         printf("%s%s", vtm_cli_compare_help, status_help);
+    else if (!strcmp(cmd, "calibrate"))
+        printf("%s%s", vtm_cli_calibrate_help, status_help);
     else {
-        fprintf(stderr, "vtm: no command '%s' (run, check, types, compare)\n", cmd);
+        fprintf(stderr, "vtm: no command '%s' (run, check, types, compare, calibrate)\n", cmd);
         return 1;
     }
     return 0;
@@ -483,6 +487,10 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "compare")) {
         loading = 0; /* a signal stops a run as for vtm run */
         return finish_stdout(vtm_cli_compare(argc, argv));
+    }
+    if (!strcmp(cmd, "calibrate")) {
+        loading = 0; /* a signal stops the fit between runs (exit 3) */
+        return finish_stdout(vtm_cli_calibrate(argc, argv));
     }
     options o = {0};
     int is_types = !strcmp(cmd, "types");

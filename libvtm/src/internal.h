@@ -720,6 +720,10 @@ vtm_status vtm__open_output_file(vtm_model *m, const char *path, const char *wha
 vtm_status vtm__refuse_input(vtm_model *m, const char *path, const char *what,
                              const char *option, const char *const *extra, int nextra);
 
+/* Was vtm_interrupt() called (since the last clear)? clear: reset it (run.c). For loops of
+ * runs (calibrate) that check between runs. */
+int vtm__interrupt_requested(int clear);
+
 /* Flush denormals during solving (x86: MXCSR FTZ|DAZ). Returns old state. */
 unsigned vtm__fpu_enter(void);
 void vtm__fpu_leave(unsigned old);

@@ -111,6 +111,14 @@ void vtm_interrupt(void)
         s->interrupt = 1;
 }
 
+int vtm__interrupt_requested(int clear)
+{
+    int r = interrupt_pending;
+    if (clear)
+        interrupt_pending = 0;
+    return r;
+}
+
 static double now_seconds(void)
 {
     struct timespec ts;

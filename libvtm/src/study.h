@@ -136,4 +136,115 @@ typedef struct vtm__acc {
 void vtm__acc_add(vtm__acc *acc, const double *sim, const double *meas, int n, double a, double b);
 void vtm__acc_end(const vtm__acc *acc, double a, vtm_compare_stats *out);
 
+
+/* ---- Calibration (calibrate.c) -------------------------------------------------
+ * Weighted nonlinear least squares over all experiments at once (lsq.c on GSL):
+ *     minimise  sum_e sum_k sum_i ((sim_eki - meas_eki) / sigma_ek)^2
+ * over the named parameters, from the model's values, within bounds (the
+ * parameter's domain, narrowed by the caller's lo/hi). Rows with a missing
+ * measured sample are skipped. Gradients: IDAS forward sensitivities through
+ * vtm__run's nsens/dvalues for the parameters that have them, else central
+ * finite differences of whole runs (relative step cbrt(rtol) in [1e-6, 1e-2]).
+ * The weighted-pooled rmse of a set of rows is sqrt(sum r^2/sigma^2 / sum 1/sigma^2)
+ * [SI] (EXPERIMENT.md's rmse_before/after). The model is left as it was. */
+
+#include "lsq.h"
+
+typedef enum {
+    VTM__GRAD_AUTO = 0,        /* sensitivities where the parameter has them, else FD */
+    VTM__GRAD_FD,              /* finite differences of whole runs for every parameter */
+    VTM__GRAD_SENS             /* sensitivities for every parameter (error if one has none) */
+} vtm__gradient;
+
+typedef struct vtm__calopts {
+    const double *lo, *hi;     /* [np] bounds in SI, NaN (or NULL): the parameter's domain */
+    const char *const *bounds; /* [np] or NULL: bounds as text "LO..HI [UNIT]" (see
+                                  vtm__calib_bounds), NULL entries: none */
+    vtm__experiment *const *holdout; /* experiments not fitted: rmse before/after only */
+    int nholdout;
+    vtm__gradient gradient;
+    int max_iter;              /* 0: 100 */
+    double fd_step;            /* relative finite-difference step; 0: cbrt(rtol) */
+    /* after each accepted step (may be NULL): iteration, parameters, weighted-pooled
+     * rmse of the fitted rows; non-zero stops the fit (VTM_EINTERRUPTED) */
+    int (*progress)(void *user, int iter, const double *p, double rmse);
+    void *progress_user;
+} vtm__calopts;
+
+/* One measured variable of one experiment, after the fit. */
+typedef struct vtm__calseries {
+    const char *name;          /* "block.T" (borrowed from the experiment) */
+    const char *unit;          /* its SI unit ("K") */
+    int n;                     /* rows in the window */
+    const double *t;           /* [n] times [s] (borrowed) */
+    const double *meas;        /* [n] measured, SI, NaN: missing (borrowed) */
+    double sigma;              /* SI */
+    long count;                /* rows with a measured value */
+    double *sim0;              /* [n] simulated with the start values */
+    double *sim;               /* [n] simulated with the fitted values */
+    double *r;                 /* [n] sim - meas [SI], NaN where missing */
+    double *w;                 /* [n] (sim - meas) / sigma [1], NaN where missing */
+    double rmse_before, rmse_after; /* [SI] */
+} vtm__calseries;
+
+typedef struct vtm__calexp {
+    const vtm__experiment *exp;
+    const char *name;          /* borrowed */
+    int holdout;               /* 1: not fitted */
+    long count;                /* rows with measured values, all variables */
+    double rmse_before, rmse_after; /* weighted-pooled over its variables [SI] */
+    vtm__calseries *series;
+    int nseries;
+} vtm__calexp;
+
+typedef struct vtm__calresult {
+    int np;
+    char **names;              /* [np] "comp.param" */
+    char (*unit)[64];          /* [np] SI unit of the values ("W/K"; "1") */
+    double *start, *value;     /* [np] SI */
+    double *lo, *hi;           /* [np] the bounds used (-inf/+inf: none) */
+    int *sens;                 /* [np] 1: gradient from sensitivities, 0: finite differences */
+    const char *gradient;      /* "sensitivity", "finite_difference" or "mixed" */
+    double fd_step;            /* the relative step used */
+    long m;                    /* residuals fitted */
+    int nruns;                 /* whole runs of the model (all experiments) */
+    double rmse_before, rmse_after; /* weighted-pooled over the fitted rows [SI] */
+    vtm__lsq_result lsq;       /* stderr (s2 (J^T J)^-1), corr, weak combinations,
+                                  iterations, convergence, r and J at the fit */
+    vtm__calexp *exps;         /* [nexp]: the fitted experiments, then the holdouts */
+    int nexp;
+} vtm__calresult;
+
+/* Fit params [np] ("comp.param", constant QUANTITY or SIGNAL parameters) of m to the
+ * experiments [nexp] (o may be NULL). Errors: VTM_ENOTFOUND (no such component or
+ * parameter, with the nearest name), VTM_EINVAL (not a constant number, twice, a start
+ * outside the bounds, fewer samples than parameters, no sensitivities with
+ * VTM__GRAD_SENS), VTM_EMODEL (an experiment does not fit the model), VTM_ESOLVER (the
+ * model cannot be solved at the start values), VTM_EINTERRUPTED, VTM_ENOMEM; the
+ * context says why. A fit that does not converge is VTM_OK with res->lsq.converged = 0.
+ * res is filled whenever the fit ran; free it with vtm__calresult_free (always). */
+vtm_status vtm__calibrate(vtm_model *m, vtm__experiment *const *exps, int nexp,
+                          const char *const *params, int np, const vtm__calopts *o,
+                          vtm__calresult *res);
+void vtm__calresult_free(vtm__calresult *res);
+
+/* Resolve "comp.param" to a constant numeric parameter of m: component, parameter
+ * index, its value (SI) and unit. VTM_ENOTFOUND / VTM_EINVAL with a did-you-mean. */
+vtm_status vtm__calib_param(vtm_model *m, const char *name, int *comp, int *param,
+                            double *value, char unit[64]);
+
+/* Parse "LO..HI [UNIT]" for parameter `name` (unit: its SI unit, "*": any): either
+ * side may be empty (no bound: -inf / +inf); each side may carry its own unit, and a
+ * unit written only after HI applies to a bare LO too ("10..100 W/K"). 0, or -1 with
+ * the reason in msg. */
+int vtm__calib_bounds(vtm_ctx *ctx, const char *text, const char *unit, double *lo, double *hi,
+                      char *msg, size_t msz);
+
+/* Write a model file that includes m's file (by a path relative to `path`'s folder) and
+ * sets the fitted values (and m's other overrides, e.g. from --set) with their units:
+ * `vtm run path` then reproduces the fitted model. Refuses (VTM_EMODEL) a path that is
+ * one of m's inputs or of the extra files (experiments, data). */
+vtm_status vtm__calib_write(vtm_model *m, const vtm__calresult *res, const char *path,
+                            const char *const *extra, int nextra);
+
 #endif /* VTM_STUDY_H */

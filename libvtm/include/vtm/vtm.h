@@ -309,6 +309,111 @@ VTM_API vtm_status vtm_output_check(vtm_model *model, const char *path, const ch
 VTM_API vtm_status vtm_compare_write_csv(vtm_model *model, const vtm_compare_result *res,
                                          const char *path, const char *const *inputs,
                                          int ninputs);
+/* ---- Calibration --------------------------------------------------------------
+ * Weighted nonlinear least squares over all experiments at once: the named
+ * parameters (start: the model's values) minimise
+ *     sum over experiments, measured variables and data rows of
+ *     ((simulated - measured) / sigma)^2
+ * within bounds (each parameter's domain, narrowed by the options), with GSL's
+ * trust region. Standard errors are sqrt(s2 (J^T J)^-1), s2 = cost / (rows -
+ * free parameters); with the true sigmas, sqrt((J^T J)^-1) alone (std_error_sigma)
+ * is the standard error and s2 ~ 1 says the model fits within the noise. */
+typedef struct vtm_calibrate_result vtm_calibrate_result;
+
+typedef enum {
+    VTM_GRADIENT_AUTO = 0,  /* IDAS sensitivities where a parameter has them, else FD */
+    VTM_GRADIENT_FD,        /* central finite differences of whole runs */
+    VTM_GRADIENT_SENS       /* sensitivities for every parameter, else VTM_EINVAL */
+} vtm_gradient;
+
+typedef struct vtm_calibrate_options {
+    const double *lower, *upper;     /* [nparams] bounds (SI); NULL or NaN entries: the
+                                        parameter's domain only */
+    const char *const *bounds;       /* [nparams] bounds as text, "LO..HI UNIT" ("10..100
+                                        W/K", "0.2..", "..5 kW", "10 degC..30 degC"; a
+                                        unit after HI also applies to a bare LO); NULL or
+                                        NULL entries: none. Narrowed with lower/upper. */
+    vtm_experiment *const *holdout;  /* experiments not fitted, only compared */
+    int nholdout;
+    vtm_gradient gradient;
+    int max_iterations;              /* 0: 100 */
+    double fd_step;                  /* relative finite-difference step; 0: cbrt(rtol) */
+    /* called after each accepted step (NULL: none); non-zero stops the fit */
+    int (*progress)(void *user, int iteration, const double *values, double rmse);
+    void *progress_user;
+} vtm_calibrate_options;
+
+/* Fit `params` ("comp.param", constant numeric parameters) of the model to the
+ * experiments; opts may be NULL. The model is left as it was (vtm_calibrate_apply
+ * sets the fitted values). Errors: VTM_ENOTFOUND (no such parameter; the message
+ * suggests the nearest name), VTM_EINVAL (not a constant number, named twice, start
+ * outside the bounds, fewer samples than parameters), VTM_EMODEL (an experiment does
+ * not fit the model), VTM_ESOLVER (no solution at the start values),
+ * VTM_EINTERRUPTED (vtm_interrupt), VTM_ENOMEM. A fit that did not converge is
+ * VTM_OK: see vtm_calibrate_summary.converged. On success *out owns the result. */
+VTM_API vtm_status vtm_calibrate(vtm_model *model, vtm_experiment *const *exps, int nexp,
+                                 const char *const *params, int nparams,
+                                 const vtm_calibrate_options *opts, vtm_calibrate_result **out);
+VTM_API void vtm_calibrate_free(vtm_calibrate_result *res);
+
+typedef struct vtm_calibrate_summary {
+    double rmse_before, rmse_after;  /* weighted-pooled rmse of the fitted rows [SI]:
+                                        sqrt(sum (r/sigma)^2 / sum 1/sigma^2) */
+    double cost_before, cost_after;  /* sum ((sim - meas) / sigma)^2 */
+    double s2;                       /* cost_after / (n_residuals - free parameters) */
+    double condition;                /* of the Jacobian with unit columns (inf: singular) */
+    long n_residuals;
+    int iterations, runs, converged;
+    const char *reason;              /* "small step", "small gradient", "zero residual",
+                                        "no progress", "iteration limit", ... */
+    const char *gradient;            /* "sensitivity", "finite_difference", "mixed" */
+    double fd_step;                  /* relative finite-difference step used */
+} vtm_calibrate_summary;
+VTM_API void vtm_calibrate_summary_of(const vtm_calibrate_result *res, vtm_calibrate_summary *out);
+
+typedef struct vtm_calibrate_param {
+    const char *name, *unit;         /* "skin.G", its SI unit "W/K" */
+    double start, value;             /* SI */
+    double std_error;                /* sqrt(s2 C_ii); NaN at an active bound, inf when
+                                        the data do not determine it */
+    double std_error_sigma;          /* sqrt(C_ii): the standard error if the sigmas are true */
+    double lower, upper;             /* the bounds used (-inf, inf: none) */
+    int at_bound;                    /* -1 on its lower bound, +1 upper, 0 inside */
+    int identifiable;                /* 0: in a combination the data cannot separate */
+    int sensitivity;                 /* 1: gradient from sensitivities, 0: finite differences */
+} vtm_calibrate_param;
+VTM_API int vtm_calibrate_param_count(const vtm_calibrate_result *res);
+VTM_API vtm_status vtm_calibrate_param_of(const vtm_calibrate_result *res, int i,
+                                          vtm_calibrate_param *out);
+/* Correlation of the estimates i and j (NaN: at a bound or undetermined). */
+VTM_API double vtm_calibrate_correlation(const vtm_calibrate_result *res, int i, int j);
+
+/* Combinations of parameters the data cannot separate (a singular value of the
+ * unit-column Jacobian below 0.1, or |correlation| > 0.99): a text ("skin.G +1,
+ * block.C -0.98 (relative changes that leave the fit nearly unchanged)") and the
+ * relative change of parameter i along it (largest +1; 0: not involved). */
+VTM_API int vtm_calibrate_weak_count(const vtm_calibrate_result *res);
+VTM_API const char *vtm_calibrate_weak_text(const vtm_calibrate_result *res, int k);
+VTM_API double vtm_calibrate_weak_coef(const vtm_calibrate_result *res, int k, int i);
+
+/* The experiments, fitted ones first, then the held-out ones: name, whether held
+ * out, and the weighted-pooled rmse [SI] with the start and the fitted values. */
+VTM_API int vtm_calibrate_experiment_count(const vtm_calibrate_result *res);
+VTM_API const char *vtm_calibrate_experiment_name(const vtm_calibrate_result *res, int e);
+VTM_API int vtm_calibrate_experiment_holdout(const vtm_calibrate_result *res, int e);
+VTM_API void vtm_calibrate_experiment_rmse(const vtm_calibrate_result *res, int e,
+                                           double *before, double *after);
+
+/* Set the fitted values on the model (vtm_model_set_param). */
+VTM_API vtm_status vtm_calibrate_apply(vtm_model *model, const vtm_calibrate_result *res);
+/* Write a parameter set: a model file that includes the model's file (relative to
+ * path's folder) and sets the fitted values (and the model's other set values) with
+ * their units, so that running it runs the fitted model and other models can include
+ * it. Refuses (VTM_EMODEL) a path that is an input of the model or one of the ninputs
+ * files given (experiments, data), compared by identity. */
+VTM_API vtm_status vtm_calibrate_write(vtm_model *model, const vtm_calibrate_result *res,
+                                       const char *path, const char *const *inputs, int ninputs);
+
 #ifdef __cplusplus
 }
 #endif
