@@ -5,7 +5,9 @@
  * Residuals over every fitted experiment e, measured variable k and data row i in the
  * window with a measured value (missing samples skipped):
  *     r_eki(p) = (sim_ek(t_i; p) - meas_eki) / sigma_ek                       [1]
- * minimised as sum r^2 by lsq.c (GSL trust region) within bounds: the parameter's
+ * minimised as sum r^2 by lsq.c (GSL trust region, plain Levenberg-Marquardt: the
+ * geodesic acceleration's second difference of f along the step amplifies the ODE
+ * solution's own error, about rtol, until every small step is rejected) within bounds: the parameter's
  * domain (vtm_param_desc.choices, domain.c; an open bound is moved in by 1e-12 of the
  * range or of the bound), narrowed by the caller's bounds.
  *
@@ -745,7 +747,7 @@ vtm_status vtm__calibrate(vtm_model *m, vtm__experiment *const *exps, int nexp,
     c.last_msg[0] = 0;
 
     /* the fit */
-    vtm__lsq_opts lo = {.method = VTM__LSQ_LM_ACCEL, .max_iter = o->max_iter, .names = params,
+    vtm__lsq_opts lo = {.method = VTM__LSQ_LM, .max_iter = o->max_iter, .names = params,
                         .progress = cal_progress, .progress_user = &c};
     st = vtm__lsq_solve(cal_fn, &c, (int)c.m_res, np, p0, c.lo, c.hi, &lo, &res->lsq);
     if (st == VTM_EINVAL && !res->lsq.p) {

@@ -285,6 +285,8 @@ struct vtm_model {
     int nchain;
     int nincludes;                   /* include files read so far */
     size_t bytes_read;               /* by all the model's files */
+    const char *read_dir;            /* the folder of the file being read (its tables and
+                                        inputs are relative to it), NULL after reading */
 };
 
 /* Default limit on the rows of a traces file (max_rows:, --max-rows). */

@@ -664,18 +664,50 @@ vtm_status vtm__lsq_solve(vtm__lsq_fn fn, void *user, int m, int n, const double
         else if (isfinite(h) && (h - p <= 1e-9 * scale || (h - p <= 1e-6 * scale && pushed_hi)))
             res->at_bound[j] = 1;
     }
+    /* a parameter found at its bound is put on it exactly (the sine map gets there only
+     * to the accuracy of the gradient, the log map only in the limit), when the cost
+     * there is no higher */
+    int snap = 0;
+    for (int j = 0; j < n; j++)
+        snap |= res->at_bound[j] && res->p[j] != (res->at_bound[j] < 0 ? blo[j] : bhi[j]);
+    if (snap && same && status == VTM_OK) {
+        for (int j = 0; j < n; j++)
+            st.p[j] = res->at_bound[j] ? (res->at_bound[j] < 0 ? blo[j] : bhi[j]) : res->p[j];
+        st.njev++;
+        int rc = fn(user, st.p, st.rJ, st.Jp);
+        if (rc < 0)
+            status = (vtm_status)-rc;
+        else if (rc == 0 && finite_all(st.rJ, (size_t)m) && finite_all(st.Jp, mn)) {
+            double c = sumsq(st.rJ, m);
+            if (c <= res->cost * (1 + 1e-6) + 1e-300) {
+                memcpy(res->p, st.p, sizeof *res->p * (size_t)n);
+                memcpy(res->r, st.rJ, sizeof *res->r * (size_t)m);
+                memcpy(res->J, st.Jp, sizeof *res->J * mn);
+                res->cost = c;
+            }
+        }
+    }
     if (same) {
         if (statistics(res, o)) {
             status = VTM_ENOMEM;
             snprintf(res->msg, sizeof res->msg, "out of memory");
         }
-        /* GSL gives up after 15 rejected steps; at a minimum (often on a bound, or with a
-         * Jacobian of limited accuracy) that is convergence: a Gauss-Newton step would
-         * lower the cost by less than 1e-6 (statistically nothing when r is weighted by
-         * 1/sigma) or 1e-9 of it */
-        if (!res->converged && !strcmp(res->reason, "no progress") &&
-            res->gn_decrease <= fmax(1e-6, 1e-9 * res->cost))
-            res->converged = 1;
+        /* GSL gives up after 15 rejected steps. At a minimum (often on a bound, or with
+         * residuals or a Jacobian of limited accuracy, such as those of an ODE solution)
+         * that is convergence: a full Gauss-Newton step would lower the cost by less than
+         * 1e-6 (statistically nothing when r is weighted by 1/sigma) or 1e-9 of it; or by
+         * less than s2/4, that is, the estimate is within half a standard error of the
+         * minimum, as close as the residuals' own accuracy lets the step tell */
+        if (!res->converged && !strcmp(res->reason, "no progress")) {
+            if (res->gn_decrease <= fmax(1e-6, 1e-9 * res->cost)) {
+                res->converged = 1;
+                res->reason = "no progress: at the minimum";
+            } else if (res->gn_decrease <= 0.25 * res->s2) {
+                res->converged = 1;
+                res->reason = "no progress: within half a standard error of the minimum "
+                              "(the accuracy of the residuals)";
+            }
+        }
     } else {
         for (int j = 0; j < n; j++) {
             res->stderr_s[j] = res->stderr_sigma[j] = NAN;

@@ -83,12 +83,13 @@ typedef struct vtm__lsq_result {
     int iterations;            /* accepted steps */
     int nfev, njev;            /* callback calls without and with the Jacobian */
     int nfail;                 /* trial points where the callback gave no value */
-    int converged;             /* 1: a convergence test held, or "no progress" where a
-                                  Gauss-Newton step would lower the cost by < max(1e-6,
-                                  1e-9 cost) */
+    int converged;             /* 1: a convergence test held, or GSL made no progress where
+                                  a Gauss-Newton step would lower the cost by < max(1e-6,
+                                  1e-9 cost) or by < s2/4 (within half a standard error) */
     const char *reason;        /* "small step", "small gradient", "zero residual",
-                                  "no progress", "iteration limit", "callback failed",
-                                  "stopped" */
+                                  "no progress: at the minimum", "no progress: within half
+                                  a standard error ...", "no progress", "iteration limit",
+                                  "callback failed", "stopped" (static strings) */
     double *r;                 /* [m] residuals at p */
     double *J;                 /* [m][n] Jacobian at p */
     char msg[512];             /* why vtm__lsq_solve failed */

@@ -303,7 +303,7 @@ static vtm_status read_table_file(vtm_model *m, vtm_table *t, const vtm__ynode *
         return st;
     if ((st = unit_factor(m, zu, t->name, &az, &bz, t->unit, sizeof t->unit)))
         return st;
-    char *path = path_join(m->dir, file->str);
+    char *path = path_join(m->read_dir ? m->read_dir : m->dir, file->str);
     vtm__csv csv = {0};
     if (!path)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -640,7 +640,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
         else
             return fail_at(m, ip, "input %s: interpolation must be linear or previous", k->str);
     }
-    char *path = path_join(m->dir, file->str);
+    char *path = path_join(m->read_dir ? m->read_dir : m->dir, file->str);
     if (!path)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     vtm__csv csv = {0};
@@ -1050,8 +1050,23 @@ static vtm_status read_include(vtm_model *m, const vtm__ynode *inc, const char *
     return st;
 }
 
+static vtm_status read_tree_in(vtm_model *m, const char *file, const char *text, size_t len,
+                               const char *dir, int depth, int top);
+
+/* Tables and inputs of a file are read relative to that file's folder (an included file's
+ * own, not the including one's): m->read_dir while the file is read. */
 static vtm_status read_tree(vtm_model *m, const char *file, const char *text, size_t len,
                             const char *dir, int depth, int top)
+{
+    const char *saved = m->read_dir;
+    m->read_dir = dir;
+    vtm_status st = read_tree_in(m, file, text, len, dir, depth, top);
+    m->read_dir = saved;
+    return st;
+}
+
+static vtm_status read_tree_in(vtm_model *m, const char *file, const char *text, size_t len,
+                               const char *dir, int depth, int top)
 {
     static const char *const keys[] = {"vtm", "name", "description", "include", "plugins",
                                        "media", "tables", "inputs", "components", "outputs",
