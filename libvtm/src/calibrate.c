@@ -873,11 +873,17 @@ typedef struct wval {
 
 static void write_value(FILE *f, const wval *w)
 {
-    char buf[128];
+    char num[40], buf[128];
+    /* the shortest of 15..17 digits that reads back as the same double */
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(num, sizeof num, "%.*g", digits, w->v);
+        if (strtod(num, NULL) == w->v)
+            break;
+    }
     if (!strcmp(w->unit, "1") || !w->unit[0])
-        snprintf(buf, sizeof buf, "%.17g", w->v);
+        snprintf(buf, sizeof buf, "%s", num);
     else
-        snprintf(buf, sizeof buf, "%.17g %s", w->v, w->unit);
+        snprintf(buf, sizeof buf, "%s %s", num, w->unit);
     yq(f, buf);
     if (isfinite(w->se))
         fprintf(f, "    # +- %.3g%s%s", w->se, strcmp(w->unit, "1") ? " " : "",
