@@ -300,6 +300,34 @@ static void test_errors(void **state)
     close_fixture(&fx);
 }
 
+/* With sensitivities (once the sens part is linked): the same fit and standard errors
+ * as with finite differences of whole runs, in fewer runs. */
+static void test_gradient_kinds(void **state)
+{
+    fixture fx;
+    open_fixture(&fx);
+    vtm__calopts ofd = {.gradient = VTM__GRAD_FD}, oauto = {.gradient = VTM__GRAD_AUTO};
+    vtm__calresult fd, au;
+    assert_int_equal(vtm__calibrate(fx.m, fx.e, 2, params, 2, &ofd, &fd), VTM_OK);
+    assert_int_equal(vtm__calibrate(fx.m, fx.e, 2, params, 2, &oauto, &au), VTM_OK);
+    assert_string_equal(fd.gradient, "finite_difference");
+    if (strcmp(au.gradient, "sensitivity")) {
+        print_message("no sensitivities in this build (%s): finite differences only\n",
+                      au.gradient);
+        assert_string_equal(au.gradient, "finite_difference");
+    } else {
+        assert_true(au.sens[0] && au.sens[1]);
+        for (int j = 0; j < 2; j++) {
+            assert_near(au.value[j], fd.value[j], 1e-6 * fd.value[j]);
+            assert_near(au.lsq.stderr_sigma[j], fd.lsq.stderr_sigma[j], 1e-4 * fd.lsq.stderr_sigma[j]);
+        }
+        assert_true(au.nruns < fd.nruns);
+    }
+    vtm__calresult_free(&fd);
+    vtm__calresult_free(&au);
+    close_fixture(&fx);
+}
+
 static void test_public_api(void **state)
 {
     fixture fx;
@@ -351,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_fit_and_rows),
         cmocka_unit_test(test_bounds_text),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_gradient_kinds),
         cmocka_unit_test(test_public_api),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
