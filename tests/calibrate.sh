@@ -13,6 +13,7 @@
 #     from another folder (the include is relative); it refuses to overwrite an input;
 #   - a bound that excludes the answer is active (G in 10..35 W/K -> 35, no stderr);
 #   - two conductors in parallel: the data see only their sum, named unidentifiable;
+#   - steady operating points (steady: true): G from T = Ta + Q/G, C undetermined;
 #   - bad command lines are exit 1 (usage) or 2 (a parameter the model lacks or that is
 #     not a number; more in tests/bad/calibrate_*.yaml).
 set -u
@@ -165,6 +166,33 @@ check "skin.G and skin2.G named as one unidentifiable combination, block.C not" 
 "$VTM" calibrate parallel.yaml exp_a.yaml --param skin.G --param skin2.G > table.txt 2> err.txt
 grep -q "the data cannot separate" table.txt && grep -q "skin2.G" table.txt \
     && ok "the table names what the data cannot separate" || bad "table lacks the combination" table.txt
+
+# ---- steady operating points: T = Ta + Q/G at each row, G alone is seen ------------------
+python3 - <<'EOF'
+with open("points.csv", "w") as f:
+    f.write("heat_W,T_C\n")
+    for Q in (500.0, 1000.0, 1500.0, 2000.0):
+        f.write(f"{Q:g},{20 + Q / 40.0:.6f}\n")
+    f.write("2500,\n")
+EOF
+cat > steady.yaml <<'Y'
+vtm-experiment: 1
+name: points
+steady: true
+data: {file: points.csv}
+drive:
+  load: {Q: {column: heat_W, unit: W}}
+measure:
+  block.T: {column: T_C, unit: degC, sigma: "0.01 K"}
+Y
+"$VTM" calibrate model.yaml steady.yaml --param skin.G --format json > out.json 2> err.txt \
+    || bad "steady fit failed" err.txt
+check "steady points: G = 40 W/K from T = Ta + Q/G (4 points, 1 missing)" \
+    "abs(j['params'][0]['value']-40) < 1e-3 and j['n_residuals'] == 4 and j['rmse_after'] < 1e-4"
+"$VTM" calibrate model.yaml steady.yaml --param skin.G --param block.C --format json > out.json 2> err.txt \
+    || bad "steady fit with C failed" err.txt
+check "steady points cannot see the heat capacity: block.C undetermined" \
+    "not j['params'][1]['identifiable'] and any('block.C' in u['params'] for u in j['unidentifiable'])"
 
 # ---- the table ------------------------------------------------------------------------
 "$VTM" calibrate model.yaml exp_a.yaml --param skin.G --param block.C --holdout exp_c.yaml > table.txt 2> err.txt

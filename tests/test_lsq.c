@@ -10,7 +10,8 @@
  *     that k (closed form), k's standard error is NaN;
  *   - a callback that gives no value (or NaN) at some trial points still converges.
  * Collinear parameters: y = (a + b) t + c, with a and b named as the combination the
- * data cannot separate (and c not); two nearly equal exponentials, |corr| > 0.99.
+ * data cannot separate (and c not); two nearly equal exponentials, |corr| > 0.99; a
+ * parameter seen at 1e-9 of the other, named as one the residuals do not depend on.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -269,6 +270,37 @@ static void test_nearly_collinear(void **state)
     vtm__lsq_result_free(&res);
 }
 
+/* r = a t + 1e-9 b t^2 - y: b is seen at 1e-9 of a (relative): named, stderr inf. */
+static int unseen_fn(void *user, const double *p, double *r, double *J)
+{
+    const double *y = user;
+    for (int i = 0; i < NT; i++) {
+        r[i] = p[0] * i + 1e-9 * p[1] * i * i - y[i];
+        if (J) {
+            J[i * 2] = i;
+            J[i * 2 + 1] = 1e-9 * i * i;
+        }
+    }
+    return 0;
+}
+static void test_unseen_parameter(void **state)
+{
+    double y[NT];
+    for (int i = 0; i < NT; i++)
+        y[i] = 2.0 * i + 0.01 * sin(1.3 * i);
+    double p0[2] = {1, 1};
+    const char *names[] = {"a", "b"};
+    vtm__lsq_opts o = {.names = names};
+    vtm__lsq_result res;
+    assert_int_equal(vtm__lsq_solve(unseen_fn, y, NT, 2, p0, NULL, NULL, &o, &res), VTM_OK);
+    assert_near(res.p[0], 2.0, 1e-3);
+    assert_true(res.weakly[1] && !res.weakly[0]);
+    assert_true(isinf(res.stderr_s[1]) && isfinite(res.stderr_s[0]));
+    assert_true(res.nweak >= 1);
+    assert_string_equal(res.weak[0].text, "b: the residuals do not depend on it");
+    vtm__lsq_result_free(&res);
+}
+
 /* Every third trial point and every k > 0.45 give no value; every fourth a NaN. */
 static void test_failing_callback(void **state)
 {
@@ -344,6 +376,7 @@ int main(void)
         cmocka_unit_test(test_active_lower_log),
         cmocka_unit_test(test_collinear),
         cmocka_unit_test(test_nearly_collinear),
+        cmocka_unit_test(test_unseen_parameter),
         cmocka_unit_test(test_failing_callback),
         cmocka_unit_test(test_errors),
     };

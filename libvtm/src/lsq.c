@@ -278,25 +278,34 @@ static int add_weak(vtm__lsq_result *res, const vtm__lsq_opts *o, const double *
         if (k > 0 && (size_t)k < sizeof w->text - len)
             len += (size_t)k;
     }
-    snprintf(w->text + len, sizeof w->text - len, " (relative changes that leave the fit %s)",
-             isnan(sv) ? "nearly unchanged" : sv < NULL_SV ? "unchanged" : "nearly unchanged");
+    int involved = 0;
+    for (int j = 0; j < n; j++)
+        involved += w->dir[j] != 0;
+    if (involved == 1) {
+        char nb[32];
+        snprintf(w->text, sizeof w->text, "%s: the residuals do not depend on it",
+                 pname(o, jbig, nb, sizeof nb));
+    } else {
+        snprintf(w->text + len, sizeof w->text - len, " (relative changes that leave the fit %s)",
+                 isnan(sv) ? "nearly unchanged" : sv < NULL_SV ? "unchanged" : "nearly unchanged");
+    }
     return 0;
 }
 
 /* Statistics at res->p from res->r, res->J (see the head of the file). */
-static int statistics(vtm__lsq_result *res, const vtm__lsq_opts *o)
+static int statistics(vtm__lsq_result *res, const vtm__lsq_opts *o, const double *p0)
 {
     int m = res->m, n = res->n;
     int nf = 0;
-    /* scratch: fidx, cidx, undet [n] ints; d, dir [n] and C [n*n] doubles */
-    int *ib = calloc((size_t)n * 3, sizeof *ib);
+    /* scratch: fidx, cidx, undet, unseen [n] ints; d, dir [n] and C [n*n] doubles */
+    int *ib = calloc((size_t)n * 4, sizeof *ib);
     double *db = calloc((size_t)n * (2 + (size_t)n), sizeof *db);
     if (!ib || !db) {
         free(ib);
         free(db);
         return -1;
     }
-    int *fidx = ib, *cidx = ib + n, *undet = ib + 2 * n;
+    int *fidx = ib, *cidx = ib + n, *undet = ib + 2 * n, *unseen = ib + 3 * n;
     double *d = db, *dir = db + n, *C = db + 2 * n;
     gsl_matrix *A = NULL, *V = NULL;
     gsl_vector *S = NULL, *work = NULL;
@@ -313,6 +322,30 @@ static int statistics(vtm__lsq_result *res, const vtm__lsq_opts *o)
     }
     res->cond = NAN;
     int nc = 0;
+
+    /* a parameter the residuals (nearly) do not depend on: its relative sensitivity
+     * |dr/dp_j| |p0_j| (|p_j| when p0_j = 0: the scale the caller gave) is below 1e-6 of
+     * the largest (a zero column, or one
+     * left by round-off or the solver's noise; such a parameter also drifts, often to a
+     * bound) */
+    double maxrel = 0;
+    for (int j = 0; j < n; j++) {
+        double s = 0;
+        for (int i = 0; i < m; i++)
+            s += res->J[(size_t)i * n + j] * res->J[(size_t)i * n + j];
+        double sc = p0[j] != 0 ? fabs(p0[j]) : fabs(res->p[j]);
+        d[j] = sqrt(s) * (sc > 0 ? sc : 1);
+        maxrel = fmax(maxrel, d[j]);
+    }
+    for (int j = 0; j < n; j++) {
+        unseen[j] = !(d[j] > 1e-6 * maxrel);
+        if (unseen[j] && res->at_bound[j]) {
+            memset(dir, 0, sizeof *dir * (size_t)n);
+            dir[j] = 1;
+            if (add_weak(res, o, dir, 0.0, NAN))
+                goto done;
+        }
+    }
     if (nf == 0) {
         rc = 0;
         goto done;
@@ -325,7 +358,7 @@ static int statistics(vtm__lsq_result *res, const vtm__lsq_opts *o)
         for (int i = 0; i < m; i++)
             s += res->J[(size_t)i * n + j] * res->J[(size_t)i * n + j];
         d[j] = sqrt(s);
-        if (d[j] > 0)
+        if (d[j] > 0 && !unseen[j])
             cidx[nc++] = j;
         else {
             res->stderr_s[j] = res->stderr_sigma[j] = INFINITY;
@@ -688,7 +721,7 @@ vtm_status vtm__lsq_solve(vtm__lsq_fn fn, void *user, int m, int n, const double
         }
     }
     if (same) {
-        if (statistics(res, o)) {
+        if (statistics(res, o, p0)) {
             status = VTM_ENOMEM;
             snprintf(res->msg, sizeof res->msg, "out of memory");
         }
