@@ -815,7 +815,7 @@ out:
     free(c.rp);
     free(c.rm);
     free(p0);
-    vtm__interrupt_requested(1);
+    /* the interrupt flag stays set (other fits in other threads must see it too) */
     return st;
 }
 
