@@ -478,6 +478,19 @@ int vtm_cli_calibrate(int argc, char **argv)
         rc = exit_of(st);
         goto done;
     }
+    /* --write onto an input is refused before the fit, not after it */
+    const char *inputs[2 * (MAXF + MAXF) + 2];
+    int nin = 0;
+    for (int i = 0; i < nexp + nholds; i++) {
+        inputs[nin++] = i < nexp ? files[i + 1] : holds[i - nexp];
+        inputs[nin++] = vtm_experiment_data_file(exps[i]);
+    }
+    if (write && (st = vtm_output_check(m, write, "--write", inputs, nin))) {
+        const char *msg = vtm_errmsg(ctx);
+        fprintf(stderr, "%s%s\n", strstr(msg, ": error: ") ? "" : "vtm: ", msg);
+        rc = exit_of(st);
+        goto done;
+    }
     progress_state ps = {!quiet && !json && isatty(STDERR_FILENO)};
     opts.bounds = bounds;
     opts.holdout = exps + nexp;
@@ -496,12 +509,6 @@ int vtm_cli_calibrate(int argc, char **argv)
         write_table(stdout, res);
     fflush(stdout);
     if (write) {
-        const char *inputs[2 * (MAXF + MAXF) + 2];
-        int nin = 0;
-        for (int i = 0; i < nexp + nholds; i++) {
-            inputs[nin++] = i < nexp ? files[i + 1] : holds[i - nexp];
-            inputs[nin++] = vtm_experiment_data_file(exps[i]);
-        }
         if ((st = vtm_calibrate_write(m, res, write, inputs, nin))) {
             const char *msg = vtm_errmsg(ctx);
             fprintf(stderr, "%s%s\n", strstr(msg, ": error: ") ? "" : "vtm: ", msg);

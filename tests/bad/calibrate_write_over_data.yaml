@@ -3,6 +3,8 @@
 # command: calibrate
 # args: calib_experiment.yaml --param skin.G --write calib_measured.csv
 # after: grep -q "^t_s,T_C" calib_measured.csv
+# after: test ! -s stdout.txt
+# Refused before the fit: nothing is printed.
 vtm: 1
 name: calibrate_write_over_data
 components:
