@@ -259,6 +259,8 @@ typedef struct cal {
     double h_rel;
     double *floor_;             /* [np] the finite-difference step's floor */
     double *rp, *rm, *pp;       /* scratch: r at p+h, p-h [m]; p [np] */
+    double *last_p, *last_r;    /* the last point evaluated without J [np] and its r [m] */
+    int have_last;
     int nruns;                  /* whole runs */
     vtm_status last_st;         /* of the last failed run */
     char last_msg[1024];
@@ -338,11 +340,25 @@ static int cal_fn(void *user, const double *p, double *r, double *J)
     if (interrupted())
         return -VTM_EINTERRUPTED;
     int nsens = J ? c->nsens : 0;
-    int v = residuals(c, p, r, J, nsens);
+    long m = c->m_res;
+    int v;
+    if (J && nsens == 0 && c->have_last && !memcmp(p, c->last_p, sizeof *p * (size_t)c->np)) {
+        /* GSL asks for the Jacobian at the point it just evaluated and accepted */
+        memcpy(r, c->last_r, sizeof *r * (size_t)m);
+        v = 0;
+    } else {
+        v = residuals(c, p, r, J, nsens);
+    }
+    if (!J) {
+        c->have_last = v == 0;
+        if (v == 0) {
+            memcpy(c->last_p, p, sizeof *p * (size_t)c->np);
+            memcpy(c->last_r, r, sizeof *r * (size_t)m);
+        }
+    }
     if (v || !J)
         return v;
     /* finite differences for the parameters in request order nsens.. */
-    long m = c->m_res;
     for (int a = nsens; a < c->np; a++) {
         int j = c->order[a];
         double h = c->h_rel * fmax(fabs(p[j]), c->floor_[j]);
@@ -653,7 +669,9 @@ vtm_status vtm__calibrate(vtm_model *m, vtm__experiment *const *exps, int nexp,
     }
     c.rp = vtm__alloc(sizeof *c.rp * (size_t)c.m_res);
     c.rm = vtm__alloc(sizeof *c.rm * (size_t)c.m_res);
-    if (!c.rp || !c.rm) {
+    c.last_r = vtm__alloc(sizeof *c.last_r * (size_t)c.m_res);
+    c.last_p = vtm__alloc(sizeof *c.last_p * (size_t)np);
+    if (!c.rp || !c.rm || !c.last_r || !c.last_p) {
         st = vtm__fail(ctx, VTM_ENOMEM, NULL, "out of memory");
         goto out;
     }
@@ -814,6 +832,8 @@ out:
     free(c.hi);
     free(c.rp);
     free(c.rm);
+    free(c.last_p);
+    free(c.last_r);
     free(p0);
     /* the interrupt flag stays set (other fits in other threads must see it too) */
     return st;
