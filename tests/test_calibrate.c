@@ -10,7 +10,9 @@
  * keeps (for diagnose) are sim - meas and (sim - meas) / sigma with NaN where a sample is
  * missing, their count is the fit's residual count, and the rmse values follow from them;
  * the start-value rows equal a direct vtm__run; the holdout is not fitted; the bounds
- * syntax; the error paths; the public API and vtm_calibrate_apply.
+ * syntax; the error paths; the public API and vtm_calibrate_apply; with sensitivities, the
+ * same fit as finite differences, and "mixed" when one parameter (an old-layout type) has
+ * none; G, C and Q fitted to one heat-up named as the combination the data cannot separate.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -328,6 +330,84 @@ static void test_gradient_kinds(void **state)
     close_fixture(&fx);
 }
 
+/* A parameter without exact dF/dp (a type of the old layout, before param_sens) next to
+ * one with it: finite differences for that one, sensitivities for the other ("mixed"),
+ * whatever their order; the same fit as with finite differences for both. */
+extern const vtm_type vtm__type_thermal_mass;
+static void test_mixed_gradient(void **state)
+{
+    static vtm_type old;
+    old = vtm__type_thermal_mass;
+    old.name = "old_mass";
+    old.struct_size = VTM_TYPE_SIZE_V1;
+    fixture fx;
+    open_fixture(&fx);
+    fx.ctx->reg.open = 1;
+    assert_int_equal(vtm__host_api.register_type(&fx.ctx->reg, &old), VTM_OK);
+    fx.ctx->reg.open = 0;
+    char *text = vtm__strdup(model_text);
+    char *t = strstr(text, "type: thermal_mass");
+    assert_non_null(t);
+    memcpy(t + 6, "old_mass    ", 12);   /* "type: old_mass    ," */
+    vtm_model *m2 = NULL;
+    if (vtm_model_load_string(fx.ctx, text, "old.yaml", dir, &m2) != VTM_OK)
+        fail_msg("%s", vtm_errmsg(fx.ctx));
+    free(text);
+    static const char *const order[] = {"block.C", "skin.G"};
+    vtm__calopts oauto = {.gradient = VTM__GRAD_AUTO}, ofd = {.gradient = VTM__GRAD_FD};
+    vtm__calresult au, fd;
+    if (vtm__calibrate(m2, fx.e, 2, order, 2, &oauto, &au) != VTM_OK)
+        fail_msg("%s", vtm_errmsg(fx.ctx));
+    assert_int_equal(vtm__calibrate(m2, fx.e, 2, order, 2, &ofd, &fd), VTM_OK);
+    if (!strcmp(au.gradient, "finite_difference")) {
+        print_message("no sensitivities in this build: finite differences only\n");
+    } else {
+        assert_string_equal(au.gradient, "mixed");
+        assert_int_equal(au.sens[0], 0);   /* block.C of old_mass */
+        assert_int_equal(au.sens[1], 1);   /* skin.G */
+        for (int j = 0; j < 2; j++) {
+            assert_near(au.value[j], fd.value[j], 1e-6 * fd.value[j]);
+            assert_near(au.lsq.stderr_sigma[j], fd.lsq.stderr_sigma[j], 1e-4 * fd.lsq.stderr_sigma[j]);
+        }
+    }
+    assert_near(au.value[0], 50e3, 0.5);
+    assert_near(au.value[1], 40.0, 4e-4);
+    vtm__calresult_free(&au);
+    vtm__calresult_free(&fd);
+    vtm_model_free(m2);
+    close_fixture(&fx);
+}
+
+/* Fitting Q, G and C together from a heat-up alone: T - Ta = Q/G (1 - exp(-G t / C))
+ * does not change when all three scale together, and that combination is named. */
+static void test_scaling_combination(void **state)
+{
+    fixture fx;
+    open_fixture(&fx);
+    char *text = vtm__strdup(model_text);
+    char *t = strstr(text, "Q: load.Q");
+    assert_non_null(t);
+    memcpy(t, "Q: 2000  ", 9);
+    vtm_model *m2 = NULL;
+    if (vtm_model_load_string(fx.ctx, text, "q.yaml", dir, &m2) != VTM_OK)
+        fail_msg("%s", vtm_errmsg(fx.ctx));
+    free(text);
+    static const char *const three[] = {"skin.G", "block.C", "heater.Q"};
+    vtm__calresult res;
+    if (vtm__calibrate(m2, fx.e, 1, three, 3, NULL, &res) != VTM_OK)
+        fail_msg("%s", vtm_errmsg(fx.ctx));
+    assert_true(res.lsq.nweak >= 1);
+    const vtm__lsq_weak *w = &res.lsq.weak[0];
+    for (int j = 0; j < 3; j++) {
+        assert_near(w->dir[j], 1.0, 1e-3);
+        assert_true(res.lsq.weakly[j]);
+    }
+    assert_true(res.rmse_after < 1e-4);
+    vtm__calresult_free(&res);
+    vtm_model_free(m2);
+    close_fixture(&fx);
+}
+
 static void test_public_api(void **state)
 {
     fixture fx;
@@ -380,6 +460,8 @@ int main(void)
         cmocka_unit_test(test_bounds_text),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_gradient_kinds),
+        cmocka_unit_test(test_mixed_gradient),
+        cmocka_unit_test(test_scaling_combination),
         cmocka_unit_test(test_public_api),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
