@@ -37,10 +37,13 @@
  * and "l" are exactly 0.001 m^3 (udunits' dm^3 is 0.1^3, two ulps off).
  *
  * The unit system is read once per context, on first use (ctx->units), and
- * freed by vtm__units_free. udunits is not thread-safe (its status and error
- * handler are process-wide), so neither is this file for one context. Its
- * messages on stderr are silenced during every call here, and numbers are
- * read in the C locale whatever the program's; both are put back afterwards.
+ * freed by vtm__units_free. udunits is not thread-safe (its parser, status
+ * and error handler are process-wide), so every call into it here runs under
+ * one process-wide mutex (enter/leave): threads may load and build models at
+ * once, in one context or in several (diagnose fits candidates in parallel).
+ * No function here calls another public one while holding it. Its messages
+ * on stderr are silenced during every call here, and numbers are read in the
+ * C locale whatever the program's; both are put back afterwards.
  */
 #if !defined(_POSIX_C_SOURCE) && !defined(_GNU_SOURCE)
 #define _POSIX_C_SOURCE 200809L /* newlocale, uselocale */
@@ -50,6 +53,7 @@
 #include <errno.h>
 #include <locale.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,6 +66,9 @@
 /* The longest unit or number text handled; longer ones are errors. */
 #define UNIT_MAX 256
 #define NUMBER_MAX 128
+
+/* Every call into udunits holds this (see the header). */
+static pthread_mutex_t udunits_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* ---- Messages --------------------------------------------------------------- */
 
@@ -218,7 +225,9 @@ void vtm__units_free(vtm_ctx *ctx)
 {
     if (!ctx || !ctx->units)
         return;
+    pthread_mutex_lock(&udunits_lock);
     ut_free_system(ctx->units);
+    pthread_mutex_unlock(&udunits_lock);
     ctx->units = NULL;
 }
 
@@ -235,6 +244,7 @@ typedef struct udunits_env {
 
 static void enter(udunits_env *env)
 {
+    pthread_mutex_lock(&udunits_lock);
     env->handler = ut_set_error_message_handler(ut_ignore);
     env->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
     env->old_locale = env->c_locale ? uselocale(env->c_locale) : (locale_t)0;
@@ -247,6 +257,7 @@ static void leave(udunits_env *env)
         freelocale(env->c_locale);
     }
     ut_set_error_message_handler(env->handler);
+    pthread_mutex_unlock(&udunits_lock);
 }
 
 vtm_status vtm__units_prepare(vtm_ctx *ctx)
