@@ -287,6 +287,15 @@ struct vtm_model {
     size_t bytes_read;               /* by all the model's files */
     const char *read_dir;            /* the folder of the file being read (its tables and
                                         inputs are relative to it), NULL after reading */
+
+    /* sensors: (model.c): an experiment that measures `var` reads `reads`
+     * instead (a sensor's own dynamics, e.g. a lag added by diagnose).
+     * Strings are the YAML tree's; a later file's entry for a var wins. */
+    struct vtm__sensor {
+        const char *var, *reads;
+        vtm__mark mark;              /* of the entry's value */
+    } *sensors;
+    int nsensors, cap_sensors;
 };
 
 /* Default limit on the rows of a traces file (max_rows:, --max-rows). */
@@ -304,6 +313,12 @@ int vtm__model_comp(const vtm_model *m, const char *name);
 int vtm__model_input(const vtm_model *m, const char *name);
 int vtm__model_table(const vtm_model *m, const char *name);
 int vtm__model_medium(const vtm_model *m, const char *name);
+/* What an experiment measuring variable `var` ("block.T") reads: the model's
+ * `sensors:` entry for it ("block_T_sensor.y"), or `var` itself. */
+const char *vtm__model_sensor(const vtm_model *m, const char *var);
+/* Both sides of every sensors: entry are variables of the built system s
+ * (VTM_EMODEL at the entry otherwise; part of checking a loaded model). */
+vtm_status vtm__model_check_sensors(vtm_model *m, vtm_sim *s);
 /* "did you mean": nearest of n names within distance 3, or NULL. */
 const char *vtm__nearest(const char *name, const char *const *names, int n);
 

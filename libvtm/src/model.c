@@ -990,6 +990,63 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
     return VTM_OK;
 }
 
+/* ---- sensors ---------------------------------------------------------------- */
+
+/* sensors: {block.T: block_T_sensor.y}: an experiment measuring block.T reads
+ * block_T_sensor.y (the model's picture of the sensor). Checked after the
+ * build: both sides must be variables of the model. */
+static vtm_status read_sensors(vtm_model *m, const vtm__ynode *n)
+{
+    if (n->kind != VTM__YMAP)
+        return fail_at(m, n, "sensors must be a mapping {measured.variable: what.it.reads}");
+    for (int i = 0; i < n->n; i++) {
+        const vtm__ynode *k = n->keys[i], *v = n->items[i];
+        if (k->kind != VTM__YSCALAR || !strchr(k->str, '.'))
+            return fail_at(m, k, "a sensors key is a variable COMPONENT.VARIABLE");
+        if (v->kind != VTM__YSCALAR || !strchr(v->str, '.'))
+            return fail_at(m, v, "sensor %s: what it reads is a variable COMPONENT.VARIABLE",
+                           k->kind == VTM__YSCALAR ? k->str : "?");
+        int j = 0;
+        while (j < m->nsensors && strcmp(m->sensors[j].var, k->str) != 0)
+            j++;
+        if (j == m->nsensors) {
+            struct vtm__sensor *ns =
+                vtm__grow(m->sensors, &m->cap_sensors, m->nsensors + 1, sizeof *ns);
+            if (!ns)
+                return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+            m->sensors = ns;
+            m->nsensors++;
+        }
+        m->sensors[j].var = k->str;
+        m->sensors[j].reads = v->str;
+        m->sensors[j].mark = v->mark;
+    }
+    return VTM_OK;
+}
+
+const char *vtm__model_sensor(const vtm_model *m, const char *var)
+{
+    for (int i = 0; m && var && i < m->nsensors; i++)
+        if (strcmp(m->sensors[i].var, var) == 0)
+            return m->sensors[i].reads;
+    return var;
+}
+
+vtm_status vtm__model_check_sensors(vtm_model *m, vtm_sim *s)
+{
+    for (int i = 0; i < m->nsensors; i++) {
+        const struct vtm__sensor *e = &m->sensors[i];
+        if (vtm__var_find(s, e->var) < 0)
+            return vtm__fail(m->ctx, VTM_EMODEL, &e->mark,
+                             "sensors: %s is no variable of the model", e->var);
+        if (vtm__var_find(s, e->reads) < 0)
+            return vtm__fail(m->ctx, VTM_EMODEL, &e->mark,
+                             "sensor %s reads %s, which is no variable of the model", e->var,
+                             e->reads);
+    }
+    return VTM_OK;
+}
+
 /* ---- files ------------------------------------------------------------------ */
 
 static vtm_status read_tree(vtm_model *m, const char *file, const char *text, size_t len,
@@ -1070,7 +1127,7 @@ static vtm_status read_tree_in(vtm_model *m, const char *file, const char *text,
 {
     static const char *const keys[] = {"vtm", "name", "description", "include", "plugins",
                                        "media", "tables", "inputs", "components", "outputs",
-                                       "simulation", NULL};
+                                       "simulation", "sensors", NULL};
     vtm__ynode *root;
     vtm_status st = vtm__yaml_load(m->ctx, file, text, len, &root);
     if (st)
@@ -1158,6 +1215,8 @@ static vtm_status read_tree_in(vtm_model *m, const char *file, const char *text,
     if ((n = vtm__ymap_get(root, "outputs")) && (st = read_outputs(m, n)))
         return st;
     if ((n = vtm__ymap_get(root, "simulation")) && (st = read_simulation(m, n)))
+        return st;
+    if ((n = vtm__ymap_get(root, "sensors")) && (st = read_sensors(m, n)))
         return st;
     return VTM_OK;
 }
@@ -1290,6 +1349,7 @@ void vtm_model_free(vtm_model *m)
     free(m->trace_file);
     free(m->energy_file);
     free(m->overrides);
+    free(m->sensors);
     vtm__index_free(&m->comp_ix);
     vtm__index_free(&m->table_ix);
     vtm__index_free(&m->input_ix);

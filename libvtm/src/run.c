@@ -37,6 +37,8 @@ void vtm__sim_free(vtm_sim *s)
 static vtm_status build_checked(vtm_model *m, vtm_sim **s)
 {
     vtm_status st = vtm__build(m, s);
+    if (!st)
+        st = vtm__model_check_sensors(m, *s);
     return st ? st : vtm__resolve_outputs(*s);
 }
 
