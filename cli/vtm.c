@@ -63,11 +63,14 @@ int vtm_cli_compare(int argc, char **argv);
 extern const char vtm_cli_compare_help[];
 int vtm_cli_calibrate(int argc, char **argv);
 extern const char vtm_cli_calibrate_help[];
+int vtm_cli_diagnose(int argc, char **argv);
+extern const char vtm_cli_diagnose_help[];
 
 static void usage(FILE *f)
 {
-    fprintf(f, "%s%s%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help,
-            types_help, vtm_cli_compare_help, vtm_cli_calibrate_help, status_help);
+    fprintf(f, "%s%s%s%s%s%s       vtm help [COMMAND], vtm --version\n%s", run_help, check_help,
+            types_help, vtm_cli_compare_help, vtm_cli_calibrate_help, vtm_cli_diagnose_help,
+            status_help);
 }
 
 /* `vtm help [COMMAND]`, `vtm COMMAND --help`: 0, or 1 for an unknown command. */
@@ -85,8 +88,10 @@ static int help(const char *cmd)
         printf("%s%s", vtm_cli_compare_help, status_help);
     else if (!strcmp(cmd, "calibrate"))
         printf("%s%s", vtm_cli_calibrate_help, status_help);
+    else if (!strcmp(cmd, "diagnose"))
+        printf("%s%s", vtm_cli_diagnose_help, status_help);
     else {
-        fprintf(stderr, "vtm: no command '%s' (run, check, types, compare, calibrate)\n", cmd);
+        fprintf(stderr, "vtm: no command '%s' (run, check, types, compare, calibrate, diagnose)\n", cmd);
         return 1;
     }
     return 0;
@@ -491,6 +496,10 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "calibrate")) {
         loading = 0; /* a signal stops the fit between runs (exit 3) */
         return finish_stdout(vtm_cli_calibrate(argc, argv));
+    }
+    if (!strcmp(cmd, "diagnose")) {
+        loading = 0;
+        return finish_stdout(vtm_cli_diagnose(argc, argv));
     }
     options o = {0};
     int is_types = !strcmp(cmd, "types");

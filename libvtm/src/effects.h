@@ -29,7 +29,7 @@ typedef struct vtm__effect {
     vtm__fxkind kind;
     char target[160];   /* "heater.Q", "block.T", "block", "radiator", "air_in" */
     char via[160];      /* heat_gain: the signal ("load.Q"); heat_loss: the ambient node */
-    char param[200];    /* the fitted parameter, "heater_Q_lag.tau" */
+    char param[400];    /* the fitted parameter, "heater_Q_lag.tau" */
     double start;       /* its value when the effect is first added [SI] */
     double lo, hi;      /* bounds [SI]; lo == hi: none */
     double starts[4];   /* multi-start values for a fit [SI] */

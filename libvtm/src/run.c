@@ -528,7 +528,8 @@ vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
         goto done;
     }
     for (int v = 0; v < rq->nvars; v++)
-        if ((vars[v] = vtm__var_find(s, rq->vars[v])) < 0) {
+        /* a measured variable the model's sensors: map redirects (model.c) */
+        if ((vars[v] = vtm__var_find(s, vtm__model_sensor(m, rq->vars[v]))) < 0) {
             st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", rq->vars[v]);
             goto done;
         }

@@ -414,6 +414,93 @@ VTM_API vtm_status vtm_calibrate_apply(vtm_model *model, const vtm_calibrate_res
 VTM_API vtm_status vtm_calibrate_write(vtm_model *model, const vtm_calibrate_result *res,
                                        const char *path, const char *const *inputs, int ninputs);
 
+/* ---- Diagnosis ---------------------------------------------------------------
+ * Look for an effect the model lacks (EXPERIMENT.md, docs/guide.md): every
+ * effect kind on every plausible target, each with its one parameter fitted
+ * to the experiments on top of the model; a candidate is accepted only when
+ * its drop in residual beats what an extra parameter buys on noise alone
+ * (likelihood ratio on the effective sample size of the autocorrelated
+ * residual, against BIC and a test at level alpha corrected for the number
+ * of candidates), greedily: the best, then the next best on top of it. */
+typedef struct vtm_diagnosis vtm_diagnosis;
+
+typedef struct vtm_diagnose_opts {
+    int threads;      /* candidate fits in parallel (0: one per core) */
+    int max_accept;   /* most effects accepted (0: 4) */
+    double alpha;     /* significance level of the test (0: 0.01) */
+} vtm_diagnose_opts;
+
+/* One candidate. Strings are borrowed from the diagnosis. */
+typedef struct vtm_diag_effect {
+    const char *kind;         /* "input_lag", "sensor_lag", "heat_loss", "heat_gain",
+                                 "gc_scale", "inlet_offset", "thermostat_shift" */
+    const char *target;       /* "heater.Q", "block.T", "block", "radiator", ... */
+    const char *param;        /* its parameter: "tau", "G", "k", "scale", "dT" */
+    const char *param_unit;   /* SI unit of it ("s"; "*" for heat_gain's k: W per SI
+                                 unit of the signal) */
+    const char *model_param;  /* the parameter in the written model ("heater_Q_lag.tau") */
+    const char *signal;       /* heat_gain: what the heat is proportional to, else NULL */
+    const char *ambient;      /* heat_loss: the node the heat goes to, else NULL */
+    int fitted;               /* 0: no fit (why says why), the numbers are NaN */
+    const char *why;
+    double value, stderr_value;      /* SI */
+    double rmse_before, rmse_after;  /* pooled RMSE (SI) without and with it */
+    double evidence, threshold;      /* n_eff ln(S0/S1) and what it must exceed */
+    double n_eff;                    /* effective sample size of the residual after it */
+    int accepted;
+    int round;                /* greedy round of its last fit (1: on the model as it is) */
+    int runs;                 /* model runs its fit took */
+} vtm_diag_effect;
+
+/* Correlation of the residual of the model as it is (simulated - measured)
+ * with an input column, its derivative and its best delayed copy u(t - lag). */
+typedef struct vtm_diag_signature {
+    char experiment[128], variable[128], signal[160];
+    double corr, corr_deriv, corr_lag, best_lag; /* best_lag [s] */
+} vtm_diag_signature;
+/* The residual's autocorrelation at a lag. */
+typedef struct vtm_diag_autocorr {
+    char experiment[128], variable[128];
+    double lag;               /* [s] */
+    int lag_samples;
+    double value;
+} vtm_diag_autocorr;
+
+/* Diagnose `model` (loaded from a file: the effects include it) on n
+ * experiments; opts NULL: defaults. VTM_EMODEL when an experiment does not fit
+ * the model, VTM_ESOLVER when the model itself does not run on them. A
+ * diagnosis that accepts nothing is a success. *out owns the result. */
+VTM_API vtm_status vtm_diagnose(vtm_model *model, vtm_experiment *const *exps, int n,
+                                const vtm_diagnose_opts *opts, vtm_diagnosis **out);
+VTM_API void vtm_diagnosis_free(vtm_diagnosis *d);
+/* Pooled RMSE (SI) of the model as it is, and with every accepted effect. */
+VTM_API double vtm_diagnosis_rmse_before(const vtm_diagnosis *d);
+VTM_API double vtm_diagnosis_rmse_after(const vtm_diagnosis *d);
+/* Candidates, best first, the accepted ones (in the order accepted) first. */
+VTM_API int vtm_diagnosis_count(const vtm_diagnosis *d);
+VTM_API int vtm_diagnosis_accepted(const vtm_diagnosis *d);
+VTM_API vtm_status vtm_diagnosis_effect(const vtm_diagnosis *d, int i, vtm_diag_effect *out);
+/* Samples counted, worker threads used, model runs made. */
+VTM_API int vtm_diagnosis_samples(const vtm_diagnosis *d);
+VTM_API int vtm_diagnosis_threads(const vtm_diagnosis *d);
+VTM_API long vtm_diagnosis_runs(const vtm_diagnosis *d);
+/* Residual signatures (borrowed until the diagnosis is freed) and the
+ * white-noise 95 % band of a correlation, 1.96/sqrt(n). */
+VTM_API int vtm_diagnosis_signature_count(const vtm_diagnosis *d);
+VTM_API const vtm_diag_signature *vtm_diagnosis_signature(const vtm_diagnosis *d, int i);
+VTM_API int vtm_diagnosis_autocorr_count(const vtm_diagnosis *d);
+VTM_API const vtm_diag_autocorr *vtm_diagnosis_autocorr(const vtm_diagnosis *d, int i);
+VTM_API double vtm_diagnosis_white_band(const vtm_diagnosis *d);
+/* Write a model file that includes `model` (the one diagnosed, by its path
+ * relative to the new file's folder when it lies below it) and adds the
+ * accepted effects at their fitted values (`vtm diagnose --apply`); with none
+ * accepted it only includes the model. Refuses (VTM_EMODEL) a path that is
+ * one of the model's input files or of the ninputs files given (experiment
+ * files and data, compared by identity). */
+VTM_API vtm_status vtm_diagnosis_write_model(const vtm_diagnosis *d, vtm_model *model,
+                                             const char *path, const char *const *inputs,
+                                             int ninputs);
+
 #ifdef __cplusplus
 }
 #endif
