@@ -317,31 +317,43 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
     int lg = f->logscale;
     double p = best.p, Sp = best.S, Jtj = 0;
     memcpy(w, wb, sizeof(double) * (size_t)n);
-    /* the finite-difference step: relative in log, absolute else */
-    double h = lg ? 1e-3 : fmax(1e-3 * fabs(p), f->kind == VTM__FX_HEAT_LOSS ? 1e-2 : 1e-3);
+    /* the finite-difference step: in log(p) for a time constant, absolute else;
+     * adapted so that the change it makes (RMS over the samples, in sigma) stands
+     * well above the solver's noise and stays in the linear range: 1e-2 .. 3 */
+    double h = lg ? 1e-2 : fmax(1e-3 * fabs(p), f->kind == VTM__FX_HEAT_LOSS ? 1e-2 : 1e-3);
     for (int it = 0; it < 25; it++) {
-        double ph = lg ? p * exp(h) : p + h, Sh;
-        if (bounded && ph > f->hi)
-            ph = lg ? p * exp(-h) : p - h;
-        double du = lg ? log(ph / p) : ph - p;
-        if (eval_at(wk, m, c, ph, w2, &Sh, &best, wb)) {
-            h *= 0.1;
-            continue;
-        }
         double jr = 0, jj = 0;
-        for (int i = 0; i < n; i++)
-            if (!isnan(w[i]) && !isnan(w2[i])) {
-                double J = (w2[i] - w[i]) / du;
-                jr += J * w[i];
-                jj += J * J;
-            }
-        if (!(jj > 0)) {
-            if (!lg && h < 1e6) { /* no effect at this step: a larger one */
-                h *= 10;
+        int got = 0;
+        for (int tries = 0; tries < 10 && !got; tries++) {
+            double ph = lg ? p * exp(h) : p + h, Sh;
+            if (bounded && ph > f->hi)
+                ph = lg ? p * exp(-h) : p - h;
+            double du = lg ? log(ph / p) : ph - p;
+            if (!(du != 0) || eval_at(wk, m, c, ph, w2, &Sh, &best, wb)) {
+                h *= 0.1;
                 continue;
             }
-            break;
+            double dd = 0;
+            int cnt = 0;
+            jr = jj = 0;
+            for (int i = 0; i < n; i++)
+                if (!isnan(w[i]) && !isnan(w2[i])) {
+                    double J = (w2[i] - w[i]) / du;
+                    jr += J * w[i];
+                    jj += J * J;
+                    dd += (w2[i] - w[i]) * (w2[i] - w[i]);
+                    cnt++;
+                }
+            dd = cnt ? sqrt(dd / cnt) : 0;
+            if (dd < 1e-2 && (lg ? h < 0.5 : h < 1e12))
+                h = lg ? fmin(10 * h, 0.5) : 10 * h;
+            else if (dd > 3 && h > (lg ? 1e-6 : 1e-12))
+                h *= 0.1;
+            else
+                got = 1;
         }
+        if (!(jj > 0))
+            break;
         Jtj = jj;
         double step = -jr / jj, u = lg ? log(p) : p;
         /* a lag's time constant moves at most a factor 10 per step */
@@ -369,8 +381,6 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
         }
         if (!improved)
             break;
-        if (!lg)
-            h = fmax(1e-3 * fabs(p), h * 0.5);
     }
     c->value = best.p;
     c->S1 = best.S;
