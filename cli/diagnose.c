@@ -104,7 +104,7 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
         jnum(f, e.threshold);
         fputs(", \"n_eff\": ", f);
         jnum(f, e.n_eff);
-        fprintf(f, ", \"round\": %d, \"model_param\": ", e.round);
+        fprintf(f, ", \"round\": %d, \"runs\": %d, \"model_param\": ", e.round, e.runs);
         jstr(f, e.model_param);
         if (!e.fitted) {
             fputs(", \"error\": ", f);

@@ -321,7 +321,7 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
      * adapted so that the change it makes (RMS over the samples, in sigma) stands
      * well above the solver's noise and stays in the linear range: 1e-2 .. 3 */
     double h = lg ? 1e-2 : fmax(1e-3 * fabs(p), f->kind == VTM__FX_HEAT_LOSS ? 1e-2 : 1e-3);
-    for (int it = 0; it < 25; it++) {
+    for (int it = 0; it < 12; it++) {
         double jr = 0, jj = 0;
         int got = 0;
         for (int tries = 0; tries < 10 && !got; tries++) {
@@ -352,8 +352,12 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
             else
                 got = 1;
         }
-        if (!(jj > 0))
+        /* the decrease a Gauss-Newton step promises, S - S_min = (J.r)^2 / J.J, is
+         * in units of the noise (chi-square): below 0.01 it cannot change a test */
+        if (!(jj > 0) || jr * jr / jj < 1e-2) {
+            Jtj = jj > 0 ? jj : Jtj;
             break;
+        }
         Jtj = jj;
         double step = -jr / jj, u = lg ? log(p) : p;
         /* a lag's time constant moves at most a factor 10 per step */
@@ -369,13 +373,13 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
                 break;
             double Sn;
             if (eval_at(wk, m, c, pn, w2, &Sn, &best, wb) == VTM_OK && Sn < Sp) {
-                double rel = (Sp - Sn) / (Sp > 0 ? Sp : 1);
+                double gain = Sp - Sn; /* in noise units: below 0.01, done */
                 double moved = lg ? fabs(log(pn / p)) : fabs(pn - p) / fmax(fabs(pn), 1e-12);
                 p = pn;
                 Sp = Sn;
                 memcpy(w, w2, sizeof(double) * (size_t)n);
                 improved = 1;
-                if (rel < 1e-9 || moved < 1e-6)
+                if (gain < 1e-2 || moved < 1e-6)
                     it = 1000;
             }
         }
