@@ -600,14 +600,23 @@ static vtm_status signatures(vtm_diagnosis *d, const problem *P, const double *w
             a->value = den > 0 ? num / den : NAN;
         }
         /* each input column, as the experiment drives it */
+        int nd = vtm__experiment_ndrive(x);
+        int *dix = vtm__alloc(sizeof(int) * (size_t)(nd + 1));
+        vtm__input **din = vtm__alloc(sizeof *din * (size_t)(nd + 1));
+        vtm_status bs = dix && din ? vtm__experiment_bind_inputs(x, m, dix, din) : VTM_ENOMEM;
+        if (bs) {
+            for (int q = 0; din && q < nd; q++)
+                vtm__input_free(din[q]);
+            free(dix);
+            free(din);
+            free(r);
+            return bs == VTM_ENOMEM ? vtm__fail(d->ctx, VTM_ENOMEM, NULL, "out of memory") : bs;
+        }
         for (int j = 0; j < m->ninputs; j++) {
             const vtm__input *in = m->inputs[j];
-            for (int dd = 0; dd < vtm__experiment_ndrive(x); dd++) {
-                int mj;
-                const vtm__input *di = vtm__experiment_drive(x, dd, &mj);
-                if (mj == j && di)
-                    in = di;
-            }
+            for (int dd = 0; dd < nd; dd++)
+                if (dix[dd] == j && din[dd])
+                    in = din[dd];
             for (int k = 0; k < in->ncol; k++) {
                 int hint = 0;
                 for (int i = 0; i < n; i++)
@@ -640,6 +649,10 @@ static vtm_status signatures(vtm_diagnosis *d, const problem *P, const double *w
                 }
                 vtm_diag_signature *ns = vtm__realloc(d->sig, sizeof *ns * (size_t)(d->nsig + 1));
                 if (!ns) {
+                    for (int q = 0; q < nd; q++)
+                        vtm__input_free(din[q]);
+                    free(dix);
+                    free(din);
                     free(r);
                     return vtm__fail(d->ctx, VTM_ENOMEM, NULL, "out of memory");
                 }
@@ -647,6 +660,10 @@ static vtm_status signatures(vtm_diagnosis *d, const problem *P, const double *w
                 d->sig[d->nsig++] = g;
             }
         }
+        for (int q = 0; q < nd; q++)
+            vtm__input_free(din[q]);
+        free(dix);
+        free(din);
         if (s == 0) {
             int cnt = 0;
             for (int i = 0; i < n; i++)

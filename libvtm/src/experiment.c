@@ -742,7 +742,8 @@ vtm_status vtm__experiment_check_vars(const vtm__experiment *e, vtm_sim *s, int 
     vtm_status st = VTM_OK;
     for (int i = 0; !st && i < e->nmeas; i++) {
         const xmeas *x = &e->meas[i];
-        int vi = vtm__var_find(s, x->c.key->str);
+        /* through the model's sensors: map (model.c), if it has one for the variable */
+        int vi = vtm__var_find(s, vtm__model_sensor(s->model, x->c.key->str));
         if (vi < 0) {
             const char **names = vtm__alloc(sizeof *names * (size_t)(s->nvars + 1));
             if (!names)
