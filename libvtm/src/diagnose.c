@@ -18,11 +18,13 @@
  * Acceptance. With the noise level unknown, the likelihood-ratio statistic of
  * a candidate against the model without it is  LR = n ln(S0 / S1).  Real
  * residuals are autocorrelated, so n is replaced by the effective sample size
- * of the residual after the fit, series by series (AR(1)):
- *     n_eff = sum_s n_s (1 - rho_s) / (1 + rho_s),
- *     rho_s = sum w_i w_{i+1} / sum w_i^2   (clamped to [0, 0.999]; no mean is
- *                                            removed, so a bias counts as
- *                                            correlation)
+ * of the residual after the fit, series by series, the smaller of an AR(1)
+ * estimate and Bartlett's (which also sees a slow drift under white noise):
+ *     n_eff = sum_s min(n_s (1 - rho_1) / (1 + rho_1), n_s / tau_s),
+ *     tau_s = 1 + 2 sum_{k=1..K} (1 - k/(K+1)) rho_k,  K = min(n/4, max(10, 2 sqrt n)),
+ *     rho_k = sum w_i w_{i+k} / sum w_i^2   (rho_1 clamped to [0, 0.999]; no
+ *                                            mean is removed, so a bias counts
+ *                                            as correlation)
  * A candidate is accepted when
  *     LR_eff = n_eff ln(S0 / S1) > max(p ln(n_eff), chi2_p^-1(1 - alpha / K))
  * (p = 1 parameter; K candidates in the round; alpha = 0.01): it must beat
@@ -125,20 +127,33 @@ static double cost_of(const problem *P, const double *w, double *n_eff)
     double S = 0, ne = 0;
     for (int s = 0; s < P->nser; s++) {
         const double *x = w + P->ser[s].off;
-        double ss = 0, sp = 0;
-        int cnt = 0;
-        for (int i = 0; i < P->ser[s].n; i++) {
-            if (isnan(x[i]))
-                continue;
-            ss += x[i] * x[i];
-            cnt++;
-            if (i + 1 < P->ser[s].n && !isnan(x[i + 1]))
-                sp += x[i] * x[i + 1];
-        }
+        int n = P->ser[s].n, cnt = 0;
+        double ss = 0;
+        for (int i = 0; i < n; i++)
+            if (!isnan(x[i])) {
+                ss += x[i] * x[i];
+                cnt++;
+            }
         S += ss;
-        double rho = ss > 0 ? sp / ss : 0;
-        rho = rho < 0 ? 0 : rho > 0.999 ? 0.999 : rho;
-        ne += cnt * (1 - rho) / (1 + rho);
+        if (!n_eff || cnt == 0)
+            continue;
+        /* rho_k = sum x_i x_{i+k} / sum x_i^2 (no mean removed), k = 1 .. K */
+        int K = (int)fmin(n / 4.0, fmax(10.0, 2 * sqrt((double)n)));
+        double rho1 = 0, tau = 1;
+        for (int k = 1; k <= K; k++) {
+            double sp = 0;
+            for (int i = 0; i + k < n; i++)
+                if (!isnan(x[i]) && !isnan(x[i + k]))
+                    sp += x[i] * x[i + k];
+            double rk = ss > 0 ? sp / ss : 0;
+            if (k == 1)
+                rho1 = rk;
+            tau += 2 * (1 - (double)k / (K + 1)) * rk; /* Bartlett window */
+        }
+        rho1 = rho1 < 0 ? 0 : rho1 > 0.999 ? 0.999 : rho1;
+        double ar1 = cnt * (1 - rho1) / (1 + rho1);
+        double bartlett = cnt / fmax(tau, 1.0);
+        ne += fmin(ar1, bartlett);
     }
     if (n_eff)
         *n_eff = ne;

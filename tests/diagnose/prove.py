@@ -13,8 +13,8 @@ as the "measured" data of an experiment. Then `vtm diagnose NOMINAL EXPERIMENT -
   - with its parameter within 20 % of the truth,
   - rmse after < 1.2 x the noise, rmse before > 5 x the noise,
 and `vtm compare OUT.yaml EXPERIMENT` must show that rmse after (within 1e-6 relative).
-For a noise case nothing may be accepted. The truth effects are written without the
-components diagnose uses where they can be (a table in place of a gain, shifted thresholds
+For a noise case (white, AR(1), white on a slow drift) nothing may be accepted. The truth
+effects are written without the components diagnose uses where they can be (a table in place of a gain, shifted thresholds
 in place of a shifted sensor), so a case does not prove an effect by its own construction.
 Prints one line per check and exits 1 when one failed. Python standard library only.
 """
@@ -23,7 +23,8 @@ import csv, json, math, os, random, subprocess, sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # name: nominal, truth (components and extras added to the nominal), traces to measure,
-# sampling interval, noise (sigma [K], rho of AR(1)), expected (kind, target, via, param, value)
+# sampling interval, noise (sigma [K], rho of AR(1), optional drift: amplitude [K] and period
+# [s] of a slow sinusoid added), expected (kind, target, via, param, value)
 CASES = {
     "input_lag": dict(
         model="two_mass", measure=["block.T"], dt=5, sigma=0.05, rho=0, seed=11,
@@ -57,6 +58,9 @@ components:
     "noise_correlated": dict(
         model="two_mass", measure=["block.T"], dt=5, sigma=0.1, rho=0.97, seed=16,
         truth="", want=None),
+    "noise_drift": dict(   # white noise on a slow sensor drift (0.15 K, 2500 s period)
+        model="two_mass", measure=["block.T"], dt=5, sigma=0.05, rho=0, seed=17,
+        drift=(0.15, 2500.0), truth="", want=None),
     "gc_scale": dict(
         model="loop", measure=["jacket.T", "tank.T"], dt=10, sigma=0.1, rho=0, seed=21,
         truth="""tables:
@@ -126,7 +130,9 @@ def make_case(vtm, work, name, c):
             for k in range(len(traced)):
                 # AR(1) with stationary standard deviation sigma (rho = 0: white)
                 noise[k] = rho * noise[k] + math.sqrt(1 - rho * rho) * rng.gauss(0, sigma)
-                cells.append(f"{float(r[k + 1]) - 273.15 + noise[k]:.4f}")
+                amp, period = c.get("drift", (0.0, 1.0))
+                drift = amp * math.sin(2 * math.pi * float(r[0]) / period + k)
+                cells.append(f"{float(r[k + 1]) - 273.15 + noise[k] + drift:.4f}")
             f.write(",".join(cells) + "\n")
     exp = os.path.join(work, name + "_experiment.yaml")
     with open(exp, "w") as f:
