@@ -77,11 +77,12 @@ static void test_candidates_two_mass(void **state)
     assert_int_equal(has(fx, n, VTM__FX_HEAT_LOSS, "shell", "ambient"), 1);
     assert_int_equal(has(fx, n, VTM__FX_HEAT_GAIN, "block", "load.Q"), 1);
     assert_int_equal(has(fx, n, VTM__FX_HEAT_GAIN, "shell", "load.Q"), 1);
-    /* lags start spread over 3 dt .. window/3, in log */
+    /* lags start spread over 3 dt .. window/3, in log, and at dt/3 */
     for (int i = 0; i < n; i++)
         if (fx[i].kind == VTM__FX_INPUT_LAG) {
-            assert_int_equal(fx[i].nstarts, 3);
+            assert_int_equal(fx[i].nstarts, 4);
             assert_true(fx[i].starts[0] > 15 && fx[i].starts[2] < 2000);
+            assert_float_equal(fx[i].starts[3], 5.0 / 3, 1e-12); /* about no lag */
             assert_true(fx[i].logscale);
         }
     free(fx);

@@ -230,16 +230,18 @@ static vtm__effect *add(list *l, vtm__fxkind k, const char *target, const char *
     return e;
 }
 
-/* Lags start at time scales spread over the data: 3 dt .. span/3. */
+/* Lags start at time scales spread over the data, 3 dt .. span/3, and at dt/3
+ * (as good as no lag: a fit is never worse than the model without it). */
 static void lag_starts(vtm__effect *e, double span, double dt)
 {
     double lo = fmax(3 * dt, span * 1e-3), hi = fmax(span / 3, 2 * lo);
-    e->nstarts = 3;
+    e->nstarts = 4;
     for (int i = 0; i < 3; i++)
         e->starts[i] = lo * pow(hi / lo, (i + 0.5) / 3.0);
     e->start = e->starts[1];
     e->lo = fmax(dt * 1e-2, 1e-6);
     e->hi = 10 * span;
+    e->starts[3] = fmax(dt / 3, e->lo);
     e->logscale = 1;
 }
 
