@@ -18,6 +18,7 @@
 #include "effects.h"
 
 double vtm__chi2_upper(int k, double a);
+double vtm__neff_series(const double *x, int n);
 
 #define LOOP "diagnose/loop.yaml"
 #define TWO "diagnose/two_mass.yaml"
@@ -288,6 +289,50 @@ static void test_chi2_quantile(void **state)
     assert_float_equal(vtm__chi2_upper(3, 0.05), 7.814728, 0.05); /* Wilson-Hilferty */
 }
 
+/* Effective sample size: about n for white noise, about n (1 - rho)/(1 + rho)
+ * for AR(1), small for white noise on a slow drift and for a bias. */
+static double gauss(unsigned *seed)
+{
+    double u = 0;
+    for (int i = 0; i < 12; i++) { /* Irwin-Hall: sum of 12 uniforms - 6 */
+        *seed = *seed * 1103515245u + 12345u;
+        u += ((*seed >> 8) & 0xffffff) / 16777216.0;
+    }
+    return u - 6;
+}
+
+static void test_effective_sample_size(void **state)
+{
+    enum { N = 4000 };
+    static double x[N];
+    unsigned seed = 7;
+    for (int i = 0; i < N; i++)
+        x[i] = gauss(&seed);
+    double ne = vtm__neff_series(x, N);
+    print_message("white: n_eff %.0f of %d\n", ne, N);
+    assert_true(ne > 0.75 * N && ne <= N);
+    double e = 0;
+    for (int i = 0; i < N; i++) {
+        e = 0.9 * e + sqrt(1 - 0.81) * gauss(&seed);
+        x[i] = e;
+    }
+    ne = vtm__neff_series(x, N);
+    print_message("AR(1) 0.9: n_eff %.0f, (1 - rho)/(1 + rho) n = %.0f\n", ne, N * 0.1 / 1.9);
+    assert_true(ne > 0.5 * N * 0.1 / 1.9 && ne < 1.5 * N * 0.1 / 1.9);
+    for (int i = 0; i < N; i++)
+        x[i] = 0.3 * gauss(&seed) + sin(2 * M_PI * i / 500.0);
+    ne = vtm__neff_series(x, N);
+    print_message("white on a drift: n_eff %.0f\n", ne);
+    assert_true(ne < 0.05 * N);
+    for (int i = 0; i < N; i++)
+        x[i] = 1.0 + 0.1 * gauss(&seed); /* a bias counts as correlation */
+    ne = vtm__neff_series(x, N);
+    print_message("bias: n_eff %.0f\n", ne);
+    assert_true(ne < 0.02 * N);
+    x[5] = NAN; /* missing samples are skipped */
+    assert_true(isfinite(vtm__neff_series(x, N)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -297,6 +342,7 @@ int main(void)
         cmocka_unit_test(test_merged_text),
         cmocka_unit_test(test_sensors),
         cmocka_unit_test(test_chi2_quantile),
+        cmocka_unit_test(test_effective_sample_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

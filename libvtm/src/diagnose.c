@@ -122,38 +122,48 @@ struct vtm_diagnosis {
 /* ---- statistics --------------------------------------------------------------- */
 
 /* S and rho per series of weighted residuals w (NaN: missing); n_eff. */
+/* The effective sample size of one series x [n] (NaN: missing): the smaller of
+ * the AR(1) and the Bartlett-window estimates (see the header). */
+double vtm__neff_series(const double *x, int n)
+{
+    double ss = 0;
+    int cnt = 0;
+    for (int i = 0; i < n; i++)
+        if (!isnan(x[i])) {
+            ss += x[i] * x[i];
+            cnt++;
+        }
+    if (cnt == 0 || !(ss > 0))
+        return cnt;
+    /* rho_k = sum x_i x_{i+k} / sum x_i^2 (no mean removed), k = 1 .. K */
+    int K = (int)fmin(n / 4.0, fmax(10.0, 2 * sqrt((double)n)));
+    double rho1 = 0, tau = 1;
+    for (int k = 1; k <= K; k++) {
+        double sp = 0;
+        for (int i = 0; i + k < n; i++)
+            if (!isnan(x[i]) && !isnan(x[i + k]))
+                sp += x[i] * x[i + k];
+        double rk = sp / ss;
+        if (k == 1)
+            rho1 = rk;
+        tau += 2 * (1 - (double)k / (K + 1)) * rk; /* Bartlett window */
+    }
+    rho1 = rho1 < 0 ? 0 : rho1 > 0.999 ? 0.999 : rho1;
+    return fmin(cnt * (1 - rho1) / (1 + rho1), cnt / fmax(tau, 1.0));
+}
+
+/* S = sum w^2 over every series of weighted residuals w (NaN: missing), and
+ * (n_eff not NULL) the pooled effective sample size. */
 static double cost_of(const problem *P, const double *w, double *n_eff)
 {
     double S = 0, ne = 0;
     for (int s = 0; s < P->nser; s++) {
         const double *x = w + P->ser[s].off;
-        int n = P->ser[s].n, cnt = 0;
-        double ss = 0;
-        for (int i = 0; i < n; i++)
-            if (!isnan(x[i])) {
-                ss += x[i] * x[i];
-                cnt++;
-            }
-        S += ss;
-        if (!n_eff || cnt == 0)
-            continue;
-        /* rho_k = sum x_i x_{i+k} / sum x_i^2 (no mean removed), k = 1 .. K */
-        int K = (int)fmin(n / 4.0, fmax(10.0, 2 * sqrt((double)n)));
-        double rho1 = 0, tau = 1;
-        for (int k = 1; k <= K; k++) {
-            double sp = 0;
-            for (int i = 0; i + k < n; i++)
-                if (!isnan(x[i]) && !isnan(x[i + k]))
-                    sp += x[i] * x[i + k];
-            double rk = ss > 0 ? sp / ss : 0;
-            if (k == 1)
-                rho1 = rk;
-            tau += 2 * (1 - (double)k / (K + 1)) * rk; /* Bartlett window */
-        }
-        rho1 = rho1 < 0 ? 0 : rho1 > 0.999 ? 0.999 : rho1;
-        double ar1 = cnt * (1 - rho1) / (1 + rho1);
-        double bartlett = cnt / fmax(tau, 1.0);
-        ne += fmin(ar1, bartlett);
+        for (int i = 0; i < P->ser[s].n; i++)
+            if (!isnan(x[i]))
+                S += x[i] * x[i];
+        if (n_eff)
+            ne += vtm__neff_series(x, P->ser[s].n);
     }
     if (n_eff)
         *n_eff = ne;
