@@ -19,7 +19,7 @@
 
 const char vtm_cli_diagnose_help[] =
     "usage: vtm diagnose MODEL EXPERIMENT... [--data CSV] [--format json|text]\n"
-    "                    [--apply OUT.yaml] [--threads N] [--plugin P]...\n"
+    "                    [--apply OUT.yaml] [--threads N] [--gradient fd|sens] [--plugin P]...\n"
     "  Look for an effect the model lacks: every effect kind (input_lag, sensor_lag,\n"
     "  heat_loss, heat_gain, gc_scale, inlet_offset, thermostat_shift) on every plausible\n"
     "  target, its parameter fitted; accepted only when the data support it. Candidates\n"
@@ -27,7 +27,9 @@ const char vtm_cli_diagnose_help[] =
     "  --data CSV           read the experiments' data from CSV instead of data.file\n"
     "  --format json|text   one JSON object on stdout, or a report (default)\n"
     "  --apply OUT.yaml     write a model that includes MODEL and adds the accepted effects\n"
-    "  --threads N          candidate fits in parallel (default: one per core)\n";
+    "  --threads N          candidate fits in parallel (default: one per core)\n"
+    "  --gradient fd|sens   a fit's slopes by finite differences of whole runs (default)\n"
+    "                       or IDAS sensitivities where the parameter has them\n";
 
 static int exit_of(vtm_status st)
 {
@@ -104,7 +106,8 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
         jnum(f, e.threshold);
         fputs(", \"n_eff\": ", f);
         jnum(f, e.n_eff);
-        fprintf(f, ", \"round\": %d, \"runs\": %d, \"model_param\": ", e.round, e.runs);
+        fprintf(f, ", \"round\": %d, \"runs\": %d, \"gradient\": \"%s\", \"model_param\": ",
+                e.round, e.runs, e.sensitivities ? "sensitivity" : "finite_difference");
         jstr(f, e.model_param);
         if (!e.fitted) {
             fputs(", \"error\": ", f);
@@ -222,7 +225,7 @@ int vtm_cli_diagnose(int argc, char **argv);
 int vtm_cli_diagnose(int argc, char **argv)
 {
     const char *files[256], *plugins[64];
-    const char *data = NULL, *format = NULL, *apply = NULL, *threads = NULL;
+    const char *data = NULL, *format = NULL, *apply = NULL, *threads = NULL, *gradient = NULL;
     int nfiles = 0, nplugins = 0;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -231,7 +234,7 @@ int vtm_cli_diagnose(int argc, char **argv)
             return 0;
         }
         int takes = !strcmp(a, "--data") || !strcmp(a, "--format") || !strcmp(a, "--apply") ||
-                    !strcmp(a, "--threads") || !strcmp(a, "--plugin");
+                    !strcmp(a, "--threads") || !strcmp(a, "--plugin") || !strcmp(a, "--gradient");
         if (takes) {
             if (!v) {
                 fprintf(stderr, "vtm: %s needs a value\n%s", a, vtm_cli_diagnose_help);
@@ -250,6 +253,8 @@ int vtm_cli_diagnose(int argc, char **argv)
                 apply = v;
             else if (!strcmp(a, "--threads"))
                 threads = v;
+            else if (!strcmp(a, "--gradient"))
+                gradient = v;
             else
                 plugins[nplugins++] = v;
         } else if (a[0] == '-' && a[1]) {
@@ -274,6 +279,11 @@ int vtm_cli_diagnose(int argc, char **argv)
     }
     int json = format && !strcmp(format, "json");
     vtm_diagnose_opts opts = {0};
+    if (gradient && strcmp(gradient, "fd") && strcmp(gradient, "sens")) {
+        fprintf(stderr, "vtm: --gradient takes fd or sens, not %s\n", gradient);
+        return 1;
+    }
+    opts.sensitivities = gradient && !strcmp(gradient, "sens");
     if (threads) {
         char *end;
         long t = strtol(threads, &end, 10);

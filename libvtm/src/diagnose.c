@@ -85,6 +85,7 @@ typedef struct problem {
     int ncount;                /* samples counted */
     double sumw;               /* sum 1/sigma^2 over counted samples */
     double span, dt;           /* longest window, smallest spacing [s] */
+    int sens;                  /* derivatives from sensitivities where they exist */
 } problem;
 
 /* ---- results ------------------------------------------------------------------ */
@@ -99,6 +100,7 @@ typedef struct cand {
     double S0, S1, rmse0, rmse1;
     double n_eff, lr, thr;
     int runs;
+    int sens;                  /* its slope came from sensitivities */
 } cand;
 
 struct vtm_diagnosis {
@@ -241,7 +243,8 @@ typedef struct worker {
 
 /* Weighted residuals w [P->n] of model m with parameter `pname` = v (pname NULL:
  * none), on the worker's experiments. */
-static vtm_status residuals(worker *wk, vtm_model *m, const char *pname, double v, double *w)
+static vtm_status residuals(worker *wk, vtm_model *m, const char *pname, double v, double *w,
+                            double *Jw)
 {
     const problem *P = wk->P;
     vtm_status st = VTM_OK;
@@ -255,7 +258,8 @@ static vtm_status residuals(worker *wk, vtm_model *m, const char *pname, double 
                 names[nv] = P->ser[s].name;
                 sidx[nv++] = s;
             }
-        double *vals = vtm__alloc(sizeof(double) * (size_t)(nv * nt + 1));
+        int sens = Jw && pname;
+        double *vals = vtm__alloc(sizeof(double) * (size_t)(nv * nt * (sens ? 2 : 1) + 1));
         if (!vals)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         vtm__runreq rq = {0};
@@ -268,15 +272,26 @@ static vtm_status residuals(worker *wk, vtm_model *m, const char *pname, double 
         rq.ntimes = nt;
         rq.times = vtm__experiment_times(x);
         rq.values = vals;
+        if (sens) { /* d values / d v from IDAS's forward sensitivities */
+            rq.nsens = 1;
+            rq.dvalues = vals + (size_t)nv * (size_t)nt;
+        }
         st = vtm__run(m, &rq, NULL);
         wk->runs++;
         for (int k = 0; k < nv && !st; k++) {
             const series *sr = &P->ser[sidx[k]];
             for (int i = 0; i < sr->n; i++) {
-                double sim = vals[(size_t)k * (size_t)nt + (size_t)i];
+                size_t at = (size_t)k * (size_t)nt + (size_t)i;
+                double sim = vals[at];
                 w[sr->off + i] = isnan(sr->meas[i]) ? NAN : (sim - sr->meas[i]) / sr->sigma;
                 if (!isnan(sr->meas[i]) && !isfinite(sim))
                     st = VTM_ESOLVER;
+                if (sens) {
+                    double d = rq.dvalues[at];
+                    Jw[sr->off + i] = isnan(sr->meas[i]) ? NAN : d / sr->sigma;
+                    if (!isnan(sr->meas[i]) && !isfinite(d))
+                        st = VTM_ESOLVER;
+                }
             }
         }
         free(vals);
@@ -292,9 +307,9 @@ typedef struct fitpt {
 
 /* Cost at p, remembering the best point; w receives the residuals. */
 static vtm_status eval_at(worker *wk, vtm_model *m, const cand *c, double p, double *w, double *S,
-                          fitpt *best, double *wbest)
+                          fitpt *best, double *wbest, double *Jw)
 {
-    vtm_status st = residuals(wk, m, c->fx.param, p, w);
+    vtm_status st = residuals(wk, m, c->fx.param, p, w, Jw);
     if (st) {
         *S = INFINITY;
         return st;
@@ -322,18 +337,18 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
     const problem *P = wk->P;
     const vtm__effect *f = &c->fx;
     int n = P->n, bounded = f->hi > f->lo;
-    double *w = vtm__alloc(sizeof(double) * (size_t)n * 3 + 1);
+    double *w = vtm__alloc(sizeof(double) * (size_t)n * 5 + 1);
     if (!w) {
         snprintf(c->why, sizeof c->why, "out of memory");
         return;
     }
-    double *w2 = w + n, *wb = w + 2 * n;
+    double *w2 = w + n, *wb = w + 2 * n, *Jw = w + 3 * n, *Jw2 = w + 4 * n;
     fitpt best = {NAN, INFINITY};
     double S;
     long runs0 = wk->runs;
     /* starts */
     for (int i = 0; i < (f->nstarts > 0 ? f->nstarts : 1); i++)
-        eval_at(wk, m, c, f->nstarts > 0 ? f->starts[i] : f->start, w, &S, &best, wb);
+        eval_at(wk, m, c, f->nstarts > 0 ? f->starts[i] : f->start, w, &S, &best, wb, NULL);
     if (!isfinite(best.S)) {
         snprintf(c->why, sizeof c->why, "no run succeeded: %s", vtm_errmsg(m->ctx));
         free(w);
@@ -342,6 +357,18 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
     int lg = f->logscale;
     double p = best.p, Sp = best.S, Jtj = 0;
     memcpy(w, wb, sizeof(double) * (size_t)n);
+    /* the derivative from sensitivities where the parameter has them (one run for
+     * value and slope), else from finite differences of whole runs */
+    int sens = P->sens;
+    if (sens) {
+        double Ss;
+        vtm_status ss = eval_at(wk, m, c, p, w, &Ss, &best, wb, Jw);
+        if (ss) {
+            sens = 0;
+            memcpy(w, wb, sizeof(double) * (size_t)n);
+        }
+    }
+    c->sens = sens;
     /* the finite-difference step: in log(p) for a time constant, absolute else;
      * adapted so that the change it makes (RMS over the samples, in sigma) stands
      * well above the solver's noise and stays in the linear range: 1e-2 .. 3 */
@@ -349,12 +376,21 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
     for (int it = 0; it < 12; it++) {
         double jr = 0, jj = 0;
         int got = 0;
+        if (sens) {
+            for (int i = 0; i < n; i++)
+                if (!isnan(w[i]) && !isnan(Jw[i])) {
+                    double J = lg ? Jw[i] * p : Jw[i]; /* d w / d log p */
+                    jr += J * w[i];
+                    jj += J * J;
+                }
+            got = 1;
+        }
         for (int tries = 0; tries < 10 && !got; tries++) {
             double ph = lg ? p * exp(h) : p + h, Sh;
             if (bounded && ph > f->hi)
                 ph = lg ? p * exp(-h) : p - h;
             double du = lg ? log(ph / p) : ph - p;
-            if (!(du != 0) || eval_at(wk, m, c, ph, w2, &Sh, &best, wb)) {
+            if (!(du != 0) || eval_at(wk, m, c, ph, w2, &Sh, &best, wb, NULL)) {
                 h *= 0.1;
                 continue;
             }
@@ -397,12 +433,15 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
             if (pn == p)
                 break;
             double Sn;
-            if (eval_at(wk, m, c, pn, w2, &Sn, &best, wb) == VTM_OK && Sn < Sp) {
+            if (eval_at(wk, m, c, pn, w2, &Sn, &best, wb, sens ? Jw2 : NULL) == VTM_OK &&
+                Sn < Sp) {
                 double gain = Sp - Sn; /* in noise units: below 0.01, done */
                 double moved = lg ? fabs(log(pn / p)) : fabs(pn - p) / fmax(fabs(pn), 1e-12);
                 p = pn;
                 Sp = Sn;
                 memcpy(w, w2, sizeof(double) * (size_t)n);
+                if (sens)
+                    memcpy(Jw, Jw2, sizeof(double) * (size_t)n);
                 improved = 1;
                 if (gain < 1e-2 || moved < 1e-6)
                     it = 1000;
@@ -743,6 +782,7 @@ vtm_status vtm_diagnose(vtm_model *m, vtm_experiment *const *exps, int nexp,
     P.exps = exps;
     P.nexp = nexp;
     P.dt = INFINITY;
+    P.sens = opts && opts->sensitivities;
     vtm_diagnosis *d = vtm__alloc(sizeof *d);
     worker wk[64];
     int nw = 0;
@@ -851,7 +891,7 @@ vtm_status vtm_diagnose(vtm_model *m, vtm_experiment *const *exps, int nexp,
     d->threads = nw;
 
     /* the model as it is */
-    if ((st = residuals(&wk[0], m, NULL, 0, w0))) {
+    if ((st = residuals(&wk[0], m, NULL, 0, w0, NULL))) {
         if (!vtm_errmsg(ctx)[0])
             vtm__fail(ctx, st, NULL, "diagnose: the model does not run on the experiments");
         goto fail;
@@ -1003,6 +1043,7 @@ vtm_status vtm_diagnosis_effect(const vtm_diagnosis *d, int i, vtm_diag_effect *
     out->accepted = c->accepted;
     out->round = c->round;
     out->runs = c->runs;
+    out->sensitivities = c->ok && c->sens;
     return VTM_OK;
 }
 

@@ -12,7 +12,7 @@ as the "measured" data of an experiment. Then `vtm diagnose NOMINAL EXPERIMENT -
     heat_gain: with the true signal),
   - with its parameter within 20 % of the truth,
   - rmse after < 1.2 x the noise, rmse before > 5 x the noise,
-and `vtm compare OUT.yaml EXPERIMENT` must show that rmse after (within 1e-6 relative).
+and `vtm compare OUT.yaml EXPERIMENT` must show that rmse after (within 1e-4 relative).
 For a noise case (white, AR(1), white on a slow drift) nothing may be accepted. The truth
 effects are written without the components diagnose uses where they can be (a table in place of a gain, shifted thresholds
 in place of a shifted sensor), so a case does not prove an effect by its own construction.
@@ -32,8 +32,9 @@ CASES = {
   heater_true_lag: {type: lag, input: load.Q, tau: "150 s"}
   heater: {Q: heater_true_lag.y}
 """, want=("input_lag", "heater.Q", None, "tau", 150.0)),
-    "sensor_lag": dict(
+    "sensor_lag": dict(   # slopes from IDAS sensitivities (--gradient sens)
         model="two_mass", measure=["block.T"], dt=5, sigma=0.05, rho=0, seed=12,
+        args=["--gradient", "sens"],
         reads={"block.T": "probe.y"},
         truth="""components:
   probe: {type: lag, input: block.T, tau: "90 s"}
@@ -43,8 +44,9 @@ CASES = {
         truth="""components:
   leak: {type: conductor, a: block, b: ambient, G: "6 W/K"}
 """, want=("heat_loss", "block", "ambient", "G", 6.0)),
-    "heat_gain": dict(
+    "heat_gain": dict(   # slopes from IDAS sensitivities (--gradient sens)
         model="two_mass", measure=["block.T", "shell.T"], dt=5, sigma=0.05, rho=0, seed=14,
+        args=["--gradient", "sens"],
         truth="""tables:
   stray_fraction:   # 12 % of the heater's power reaches the shell directly
     x: {unit: W, values: [0, 2000]}
@@ -147,7 +149,8 @@ def check_case(vtm, work, name):
     c = CASES[name]
     nominal, exp = make_case(vtm, work, name, c)
     out = os.path.join(work, name + "_diagnosed.yaml")
-    p = run([vtm, "diagnose", nominal, exp, "--format", "json", "--apply", out], work)
+    p = run([vtm, "diagnose", nominal, exp, "--format", "json", "--apply", out] + c.get("args", []),
+            work)
     if p.returncode != 0:
         report(False, f"{name}: vtm diagnose exit {p.returncode}: {p.stderr.strip()[:300]}")
         return
@@ -161,6 +164,8 @@ def check_case(vtm, work, name):
         return
     kind, target, via, pname, value = c["want"]
     top = eff[0] if eff else {}
+    if c.get("args") == ["--gradient", "sens"]:
+        report(top.get("gradient") == "sensitivity", f"{name}: slopes from {top.get('gradient')}")
     got_via = top.get("ambient") if kind == "heat_loss" else (top.get("params") or {}).get("signal")
     ok = top.get("accepted") is True and top.get("kind") == kind and top.get("target") == target \
         and (via is None or got_via == via)
@@ -182,7 +187,7 @@ def check_case(vtm, work, name):
     n = sum(v["n"] for v in cmp["variables"])
     rmse = math.sqrt(sum(v["rmse"] ** 2 * v["n"] for v in cmp["variables"]) / n)
     final = float(obj.get("rmse_after", float("nan")))
-    report(abs(rmse - final) <= 1e-6 * final + 1e-9,
+    report(abs(rmse - final) <= 1e-4 * final + 1e-9,  # runs with sensitivities step apart
            f"{name}: vtm compare on --apply's model: rmse {rmse:.6g} = diagnose's {final:.6g}")
 
 

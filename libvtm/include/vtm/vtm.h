@@ -428,6 +428,9 @@ typedef struct vtm_diagnose_opts {
     int threads;      /* candidate fits in parallel (0: one per core) */
     int max_accept;   /* most effects accepted (0: 4) */
     double alpha;     /* significance level of the test (0: 0.01) */
+    int sensitivities; /* 1: slopes from IDAS forward sensitivities where the parameter has
+                          them (fewer runs, each dearer: on tests/diagnose/loop.yaml 2.4 x
+                          the time); 0 (default): finite differences of whole runs */
 } vtm_diagnose_opts;
 
 /* One candidate. Strings are borrowed from the diagnosis. */
@@ -450,6 +453,7 @@ typedef struct vtm_diag_effect {
     int accepted;
     int round;                /* greedy round of its last fit (1: on the model as it is) */
     int runs;                 /* model runs its fit took */
+    int sensitivities;        /* 1: its slopes came from sensitivities, 0: finite differences */
 } vtm_diag_effect;
 
 /* Correlation of the residual of the model as it is (simulated - measured)
