@@ -16,9 +16,7 @@
 #include <cmocka.h>
 
 #include "effects.h"
-
-double vtm__chi2_upper(int k, double a);
-double vtm__neff_series(const double *x, int n);
+#include "study.h"
 
 #define LOOP "diagnose/loop.yaml"
 #define TWO "diagnose/two_mass.yaml"

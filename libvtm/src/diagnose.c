@@ -11,9 +11,14 @@
  * Candidates (effects.c): every kind on every target, each with one
  * parameter theta, fitted by least squares on top of the model and of the
  * effects accepted so far: 1-D Gauss-Newton on the runs' residuals, with the
- * derivative from a finite difference of whole runs, in log(theta) for time
- * constants, within the kind's bounds, from the best of several starts for
- * lags (time constants spread over the data's time scales).
+ * derivative from a finite difference of whole runs (its step adapted to the
+ * response) or, on request, from IDAS sensitivities through vtm__run, in
+ * log(theta) for time constants, within the kind's bounds, from the best of
+ * several starts for lags (time constants spread over the data's time scales,
+ * and one that is about no lag). A fit stops when a step promises or makes
+ * less than 0.01 of decrease of S (chi-square units: it cannot change a test).
+ * (Not vtm__calibrate: a one-parameter fit needs these starts, the zero start
+ * of additive parameters and the adaptive step, which a general fitter lacks.)
  *
  * Acceptance. With the noise level unknown, the likelihood-ratio statistic of
  * a candidate against the model without it is  LR = n ln(S0 / S1).  Real

@@ -246,5 +246,16 @@ int vtm__calib_bounds(vtm_ctx *ctx, const char *text, const char *unit, double *
  * one of m's inputs or of the extra files (experiments, data). */
 vtm_status vtm__calib_write(vtm_model *m, const vtm__calresult *res, const char *path,
                             const char *const *extra, int nextra);
+/* ---- Diagnosis (diagnose.c, effects.c) ----------------------------------------
+ * vtm_diagnose (vtm.h): the effect kinds as model text are in effects.h; the
+ * statistics of acceptance, exposed for the tests: */
+
+/* The chi-square quantile with k degrees of freedom at probability 1 - a (k = 1
+ * through the normal quantile, to 1e-9; k > 1 Wilson-Hilferty). */
+double vtm__chi2_upper(int k, double a);
+/* The effective sample size of one residual series x [n] (NaN: missing): the
+ * smaller of the AR(1) estimate n (1 - rho_1)/(1 + rho_1) and Bartlett's
+ * n / (1 + 2 sum_k (1 - k/(K+1)) rho_k), no mean removed. */
+double vtm__neff_series(const double *x, int n);
 
 #endif /* VTM_STUDY_H */
