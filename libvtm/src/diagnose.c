@@ -1064,6 +1064,31 @@ const vtm_diag_autocorr *vtm_diagnosis_autocorr(const vtm_diagnosis *d, int i)
 }
 double vtm_diagnosis_white_band(const vtm_diagnosis *d) { return d ? d->band : NAN; }
 
+/* Absolute path `to` as seen from absolute folder `from` ("../models/x.yaml"); NULL
+ * when they share only the root (the absolute path reads better then). */
+static char *relative_path(const char *to, const char *from)
+{
+    size_t common = 0, i = 0;
+    for (; to[i] && from[i] && to[i] == from[i]; i++)
+        if (to[i] == '/')
+            common = i;
+    if (!from[i] && to[i] == '/')
+        common = i; /* `from` is a folder above `to` */
+    if (common == 0)
+        return NULL;
+    int ups = 0;
+    for (const char *p = from + common; *p; p++)
+        ups += *p == '/';
+    size_t len = strlen(to + common + 1) + 3 * (size_t)ups + 1;
+    char *r = vtm__alloc(len);
+    if (!r)
+        return NULL;
+    for (int k = 0; k < ups; k++)
+        strcat(r, "../");
+    strcat(r, to + common + 1);
+    return r;
+}
+
 vtm_status vtm_diagnosis_write_model(const vtm_diagnosis *d, vtm_model *m, const char *path,
                                      const char *const *inputs, int ninputs)
 {
@@ -1079,12 +1104,7 @@ vtm_status vtm_diagnosis_write_model(const vtm_diagnosis *d, vtm_model *m, const
     }
     char *slash = strrchr(tmp, '/');
     char *odir = slash ? (slash[1] = 0, realpath(tmp, NULL)) : realpath(".", NULL);
-    char *inc = NULL;
-    if (odir) {
-        size_t k = strlen(odir);
-        if (!strncmp(mabs, odir, k) && mabs[k] == '/')
-            inc = vtm__strdup(mabs + k + 1);
-    }
+    char *inc = odir ? relative_path(mabs, odir) : NULL;
     if (!inc)
         inc = vtm__strdup(mabs);
     free(odir);

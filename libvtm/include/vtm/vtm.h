@@ -496,7 +496,7 @@ VTM_API int vtm_diagnosis_autocorr_count(const vtm_diagnosis *d);
 VTM_API const vtm_diag_autocorr *vtm_diagnosis_autocorr(const vtm_diagnosis *d, int i);
 VTM_API double vtm_diagnosis_white_band(const vtm_diagnosis *d);
 /* Write a model file that includes `model` (the one diagnosed, by its path
- * relative to the new file's folder when it lies below it) and adds the
+ * relative to the new file's folder; absolute when they share only the root) and adds the
  * accepted effects at their fitted values (`vtm diagnose --apply`); with none
  * accepted it only includes the model. Refuses (VTM_EMODEL) a path that is
  * one of the model's input files or of the ninputs files given (experiment
