@@ -16,7 +16,7 @@
  * log(theta) for time constants, within the kind's bounds, from the best of
  * several starts for lags (time constants spread over the data's time scales,
  * and one that is about no lag). A fit stops when a step promises or makes
- * less than 0.01 of decrease of S (chi-square units: it cannot change a test).
+ * less than 0.01 of evidence (below): a decrease of S under 0.01 S / n_eff.
  * (Not vtm__calibrate: a one-parameter fit needs these starts, the zero start
  * of additive parameters and the adaptive step, which a general fitter lacks.)
  *
@@ -374,6 +374,12 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
         }
     }
     c->sens = sens;
+    /* A change dS of S changes the evidence n_eff ln(S0/S) by n_eff dS / S: a fit
+     * stops when a step promises or makes less than 0.01 of evidence, that is
+     * dS < tol = 0.01 S / n_eff of the current residual (0.01 on white noise) */
+    double ne0, tol;
+    cost_of(P, w, &ne0);
+    tol = 1e-2 * fmax(1.0, Sp / fmax(ne0, 1.0));
     /* the finite-difference step: in log(p) for a time constant, absolute else;
      * adapted so that the change it makes (RMS over the samples, in sigma) stands
      * well above the solver's noise and stays in the linear range: 1e-2 .. 3 */
@@ -418,9 +424,8 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
             else
                 got = 1;
         }
-        /* the decrease a Gauss-Newton step promises, S - S_min = (J.r)^2 / J.J, is
-         * in units of the noise (chi-square): below 0.01 it cannot change a test */
-        if (!(jj > 0) || jr * jr / jj < 1e-2) {
+        /* the decrease a Gauss-Newton step promises, S - S_min = (J.r)^2 / J.J */
+        if (!(jj > 0) || jr * jr / jj < tol) {
             Jtj = jj > 0 ? jj : Jtj;
             break;
         }
@@ -440,7 +445,7 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
             double Sn;
             if (eval_at(wk, m, c, pn, w2, &Sn, &best, wb, sens ? Jw2 : NULL) == VTM_OK &&
                 Sn < Sp) {
-                double gain = Sp - Sn; /* in noise units: below 0.01, done */
+                double gain = Sp - Sn; /* below tol: done */
                 double moved = lg ? fabs(log(pn / p)) : fabs(pn - p) / fmax(fabs(pn), 1e-12);
                 p = pn;
                 Sp = Sn;
@@ -448,7 +453,10 @@ static void fit(worker *wk, vtm_model *m, cand *c, double S0)
                 if (sens)
                     memcpy(Jw, Jw2, sizeof(double) * (size_t)n);
                 improved = 1;
-                if (gain < 1e-2 || moved < 1e-6)
+                double ne;
+                cost_of(P, w, &ne);
+                tol = 1e-2 * fmax(1.0, Sp / fmax(ne, 1.0));
+                if (gain < tol || moved < 1e-6)
                     it = 1000;
             }
         }
