@@ -30,5 +30,5 @@ assert abs(tau - 150) < 30, tau
 assert any("delayed by" in l for l in lines), lines
 print("1 passed, 0 failed")
 P
-grep -qF 'include: [../models/two_mass.yaml]' "$work/out/with_lag.yaml"
+grep -qF 'include: [../models/two_mass.yaml]' "$work/out/with_lag.yaml" || { cat "$work/out/with_lag.yaml"; exit 1; }
 (cd / && "$VTM" check "$work/out/with_lag.yaml" > /dev/null)

@@ -104,7 +104,7 @@ static void put_scalar(buf *b, const char *s)
     int safe = *s != 0;
     for (const char *p = s; *p && safe; p++)
         safe = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||
-               *p == '_' || *p == '.' || *p == '+' || (*p == '-' && p != s) ||
+               *p == '_' || *p == '.' || *p == '+' || *p == '/' || (*p == '-' && p != s) ||
                (*p == '-' && p == s && p[1] >= '0' && p[1] <= '9');
     if (safe) {
         put(b, "%s", s);
