@@ -246,6 +246,7 @@ int vtm__calib_bounds(vtm_ctx *ctx, const char *text, const char *unit, double *
  * one of m's inputs or of the extra files (experiments, data). */
 vtm_status vtm__calib_write(vtm_model *m, const vtm__calresult *res, const char *path,
                             const char *const *extra, int nextra);
+
 /* ---- Diagnosis (diagnose.c, effects.c) ----------------------------------------
  * vtm_diagnose (vtm.h): the effect kinds as model text are in effects.h; the
  * statistics of acceptance, exposed for the tests: */
