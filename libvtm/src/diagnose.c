@@ -314,6 +314,10 @@ typedef struct fitpt {
 static vtm_status eval_at(worker *wk, vtm_model *m, const cand *c, double p, double *w, double *S,
                           fitpt *best, double *wbest, double *Jw)
 {
+    if (vtm__interrupt_requested(0)) { /* vtm_interrupt (a signal): stop between runs */
+        *S = INFINITY;
+        return VTM_EINTERRUPTED;
+    }
     vtm_status st = residuals(wk, m, c->fx.param, p, w, Jw);
     if (st) {
         *S = INFINITY;
@@ -575,7 +579,9 @@ static void *pool_main(void *arg)
     worker *wk = a[1];
     for (;;) {
         pthread_mutex_lock(&pl->lock);
-        int k = pl->next < pl->ntodo && !pl->fatal ? pl->todo[pl->next++] : -1;
+        int k = pl->next < pl->ntodo && !pl->fatal && !vtm__interrupt_requested(0)
+                    ? pl->todo[pl->next++]
+                    : -1;
         pthread_mutex_unlock(&pl->lock);
         if (k < 0)
             break;
@@ -926,6 +932,10 @@ vtm_status vtm_diagnose(vtm_model *m, vtm_experiment *const *exps, int nexp,
         pl.S0 = S0;
         pl.nacc = d->nacc;
         pool_run(&pl, wk, nw < pl.ntodo ? nw : pl.ntodo);
+        if (vtm__interrupt_requested(1)) {
+            st = vtm__fail(ctx, VTM_EINTERRUPTED, NULL, "diagnose: interrupted in round %d", round);
+            goto fail;
+        }
         int K = pl.ntodo, best = -1;
         double bscore = 0;
         for (int q = 0; q < pl.ntodo; q++) {
