@@ -12,7 +12,9 @@ as the "measured" data of an experiment. Then `vtm diagnose NOMINAL EXPERIMENT -
     heat_gain: with the true signal),
   - with its parameter within 20 % of the truth,
   - rmse after < 1.2 x the noise, rmse before > 5 x the noise,
-and `vtm compare OUT.yaml EXPERIMENT` must show that rmse after (within 1e-4 relative).
+and `vtm compare OUT.yaml EXPERIMENT` must show that rmse after (within 1e-4 relative), and
+`vtm calibrate OUT.yaml EXPERIMENT --param` of the effect's parameter must stay at diagnose's
+value (within 2 of its standard errors).
 For a noise case (white, AR(1), white on a slow drift) nothing may be accepted. The truth
 effects are written without the components diagnose uses where they can be (a table in place of a gain, shifted thresholds
 in place of a shifted sensor), so a case does not prove an effect by its own construction.
@@ -183,6 +185,19 @@ def check_case(vtm, work, name):
                       f"{p.stderr.strip()[:300]}")
         return
     cmp = json.loads(p.stdout)
+    # vtm calibrate, started from diagnose's value in the --apply model, stays there: the two
+    # fitters (diagnose's 1-D Gauss-Newton, calibrate's trust region) agree on the optimum
+    mp = top.get("model_param")
+    q = run([vtm, "calibrate", out, exp, "--param", mp, "--format", "json"], work)
+    if q.returncode != 0:
+        report(False, f"{name}: vtm calibrate --param {mp}: exit {q.returncode}: {q.stderr.strip()[:300]}")
+    else:
+        cal = json.loads(q.stdout)["params"][0]
+        se = float((top.get("stderr") or {}).get(pname) or 0)
+        cv = float(cal["value"])
+        report(abs(cv - got) <= max(2 * se, 1e-3 * abs(got)),
+               f"{name}: vtm calibrate --param {mp} gives {cv:.6g}, diagnose {got:.6g} "
+               f"(stderr {se:.2g})")
     # the pooled RMSE over the measured variables (one sigma for all of them)
     n = sum(v["n"] for v in cmp["variables"])
     rmse = math.sqrt(sum(v["rmse"] ** 2 * v["n"] for v in cmp["variables"]) / n)
