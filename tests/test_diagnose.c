@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include <unistd.h>
 
 #include "effects.h"
 #include "study.h"
@@ -245,6 +246,39 @@ static void test_merged_text(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* An effect whose component name the model uses already is refused (its
+ * definition would replace the model's component), naming it. */
+static void test_name_clash(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    char dir[] = "/tmp/vtm_diagnose_XXXXXX", path[512];
+    char *two = realpath(TWO, NULL);
+    assert_non_null(mkdtemp(dir));
+    assert_non_null(two);
+    snprintf(path, sizeof path, "%s/clash.yaml", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "vtm: 1\nname: clash\ninclude: [\"%s\"]\ncomponents:\n"
+               "  heater_Q_lag: {type: thermal_mass, C: 1000, T0: 300}\n", two);
+    fclose(f);
+    free(two);
+    vtm_model *m = load(ctx, path);
+    const char *meas[] = {"block.T"};
+    vtm__effect *fx = NULL;
+    int n = 0;
+    assert_int_equal(vtm__effects_enumerate(m, meas, 1, 6000, 5, &fx, &n), VTM_OK);
+    const vtm__effect *lag = find(fx, n, VTM__FX_INPUT_LAG, "heater.Q");
+    double tau = 100;
+    assert_null(vtm__effects_text(m, path, "x", NULL, lag, &tau, 1));
+    print_message("%s\n", vtm_errmsg(ctx));
+    assert_non_null(strstr(vtm_errmsg(ctx), "has a component heater_Q_lag already"));
+    free(fx);
+    vtm_model_free(m);
+    remove(path);
+    rmdir(dir);
+    vtm_ctx_free(ctx);
+}
+
 /* sensors: both sides must be variables, errors at the entry; the lookup. */
 static void test_sensors(void **state)
 {
@@ -339,6 +373,7 @@ int main(void)
         cmocka_unit_test(test_transformations_mean_their_kind),
         cmocka_unit_test(test_merged_text),
         cmocka_unit_test(test_sensors),
+        cmocka_unit_test(test_name_clash),
         cmocka_unit_test(test_chi2_quantile),
         cmocka_unit_test(test_effective_sample_size),
     };

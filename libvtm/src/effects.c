@@ -422,7 +422,7 @@ typedef struct edits {
     int ntab;
     int oom;
     int bad; /* a target is gone */
-    char why[256];
+    char why[512];
 } edits;
 
 /* The value (comp, key) has now: a patch made here, else as the model writes it.
@@ -529,6 +529,32 @@ static void signal_unit(vtm_model *m, const char *ref, char *unit, size_t size)
             snprintf(unit, size, "%s", m->comps[ci].type->vars[v].unit);
 }
 
+/* The components an effect adds must be new: a definition with a type would
+ * replace the model's own component of that name. 1: a clash (ed says it). */
+static int clashes(edits *ed, vtm_model *m, const vtm__effect *f, const char *t, const char *v)
+{
+    static const char *const fmt[VTM__FX_NKINDS][3] = {
+        [VTM__FX_INPUT_LAG] = {"%s_lag"},
+        [VTM__FX_SENSOR_LAG] = {"%s_sensor"},
+        [VTM__FX_HEAT_LOSS] = {"%s_loss_%s", "%s_loss_%s_T"},
+        [VTM__FX_HEAT_GAIN] = {"%s_gain_%s", "%s_gain_%s_k"},
+        [VTM__FX_GC_SCALE] = {"%s_Gc_scale"},
+        [VTM__FX_INLET_OFFSET] = {"%s_dT", "%s_T_offset"},
+        [VTM__FX_THERMOSTAT_SHIFT] = {"%s_shift", "%s_sensed_T", "%s_sensed"},
+    };
+    for (int i = 0; i < 3 && fmt[f->kind][i]; i++) {
+        char name[400];
+        snprintf(name, sizeof name, fmt[f->kind][i], t, v);
+        if (vtm__model_comp(m, name) >= 0) {
+            ed->bad = 1;
+            snprintf(ed->why, sizeof ed->why, "the model has a component %.100s already (%s on "
+                     "%.100s would replace it)", name, kinds[f->kind].name, f->target);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static void add_effect(edits *ed, vtm_model *m, const vtm__effect *f, double value)
 {
     char t[160], v[160], comp[128], num[64];
@@ -536,6 +562,8 @@ static void add_effect(edits *ed, vtm_model *m, const vtm__effect *f, double val
     ident(t, sizeof t, f->target);
     ident(v, sizeof v, f->via);
     snprintf(num, sizeof num, "%.17g", value);
+    if (clashes(ed, m, f, t, v))
+        return;
     buf *c = &ed->comps;
     put(c, "  # %s on %s%s%s\n", kinds[f->kind].name, f->target, f->via[0] ? " via " : "",
         f->via);
