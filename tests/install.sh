@@ -119,7 +119,7 @@ cc $CFLAGS_EXTRA -o "$TMP/embed_pc" "$EMBED_SRC" $(pkg-config --cflags --libs vt
 out=$(LD_LIBRARY_PATH="$libdir" "$TMP/embed_pc" "$TMP/plugged.yaml") \
     || { echo "FAIL: embed_pc could not run a model with a plugin"; exit 1; }
 echo "$out" | head -2
-echo "$out" | grep -q '^300,' || { echo "FAIL: embed_pc printed no row for 300 rad/s"; exit 1; }
+grep -q '^300,' <<<"$out" || { printf 'FAIL: embed_pc printed no row for 300 rad/s:\n%s\n' "$out"; exit 1; }
 "$MOVED/bin/vtm" check "$TMP/plugged.yaml" || { echo "FAIL: the moved vtm finds no plugin"; exit 1; }
 "$MOVED/bin/vtm" types ram_air | head -1 | grep -q '^ram_air:' \
     || { echo "FAIL: vtm types ram_air without --plugin"; exit 1; }
@@ -134,6 +134,6 @@ if pkg-config --exists vtm-static; then
     out=$(VTM_PLUGIN_PATH=$(pkg-config --variable=plugindir vtm-static) \
           "$TMP/embed_static" "$TMP/plugged.yaml") \
         || { echo "FAIL: embed_static could not run a model with a plugin"; exit 1; }
-    echo "$out" | grep -q '^300,' || { echo "FAIL: embed_static printed no row for 300 rad/s"; exit 1; }
+    grep -q '^300,' <<<"$out" || { printf 'FAIL: embed_static printed no row for 300 rad/s:\n%s\n' "$out"; exit 1; }
 fi
 echo "PASS"
