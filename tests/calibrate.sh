@@ -128,6 +128,14 @@ mkdir -p elsewhere
 if cmp -s elsewhere/set_run.csv direct_run.csv; then ok "vtm run on the parameter set = vtm run --set the fitted values"
 else bad "vtm run on the parameter set differs from --set the values"; fi
 
+# a set written into the model's own folder includes it by its bare name (the path's common
+# part is the whole folder: the count of ../ once read past the folder name's end)
+"$VTM" calibrate model.yaml exp_a.yaml --param skin.G --write same_folder.yaml > /dev/null 2> err.txt \
+    || bad "--write into the model's folder failed" err.txt
+grep -q '^include: \["model.yaml"\]' same_folder.yaml && "$VTM" check same_folder.yaml > /dev/null 2> err.txt \
+    && ok "parameter set in the model's folder includes model.yaml and builds" \
+    || bad "parameter set in the model's folder" same_folder.yaml
+
 # --write refuses to overwrite an input (the model, an experiment's data)
 cp model.yaml model.before
 for target in model.yaml meas_a.csv exp_a.yaml load.csv; do

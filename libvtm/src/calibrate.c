@@ -850,15 +850,19 @@ static char *relative_path(const char *from, const char *to)
             common = i + 1;
         i++;
     }
-    if (!from[i] && to[i] == '/')
+    int below = !from[i] && to[i] == '/';   /* `to` is inside `from` (or below it) */
+    if (below)
         common = i + 1;
     else if (!from[i] && !to[i])
         common = i;
+    /* the folders of `from` under the common one: none when `to` is below `from` (from +
+       common would then point past from's terminating NUL) */
+    const char *rest = below ? "" : from + common;
     int ups = 0;
-    for (const char *q = from + common; *q; q++)
+    for (const char *q = rest; *q; q++)
         if (*q == '/' && q[1])
             ups++;
-    if (from[common] && from[common] != '/')
+    if (rest[0] && rest[0] != '/')
         ups++;
     size_t len = (size_t)ups * 3 + strlen(to + common) + 1;
     char *s = vtm__alloc(len);
