@@ -70,6 +70,8 @@ static const char *all_controllers =
     "  h3: {type: heat_source, node: blk, Q: ctl.y}\n"
     "  lk: {type: lookup, table: tq, x: g.y}\n"
     "  h4: {type: heat_source, node: blk, Q: lk.y}\n"
+    "  pr: {type: product, inputs: [filt.y, blk.T, mn.y], k: \"-1e-6 W/K^3\"}\n"
+    "  h5: {type: heat_source, node: blk, Q: pr.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
