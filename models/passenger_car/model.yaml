@@ -68,18 +68,18 @@ components:
   grille_p: {type: sum, inputs: ["101325 Pa", "2 Pa", ram.y, fan.y]}
   grille:    {type: boundary, medium: air, p: grille_p.y, T: trip.amb}
   underhood: {type: boundary, medium: air, p: "101325 Pa", T: trip.amb}
-  # ---- cabin heater: min(core at the coolant temperature, climate-control demand) ----
-  heater_lock: {type: gain, input: "0.7 degC", k: -1}                    # core gives nothing below this
-  core_dT:    {type: sum, inputs: [jacket.T, heater_lock.y]}
-  core_pos:   {type: max, inputs: [core_dT.y, "0 K"]}
-  core:       {type: product, inputs: [core_pos.y], k: "139 W/K"}
-  cabin_set:  {type: gain, input: "4.9 degC", k: 1}                      # heating below this ambient
-  cabin_need: {type: sum, inputs: [cabin_set.y, amb_neg.y]}              # T_set - T_amb
-  amb_neg:    {type: gain, input: trip.amb, k: -1}
-  need_pos:   {type: max, inputs: [cabin_need.y, "0 K"]}
-  demand:     {type: product, inputs: [need_pos.y], k: "656 W/K"}
-  heater:     {type: min, inputs: [core.y, demand.y]}
-  heater_out: {type: gain, input: heater.y, k: -1}
+  # ---- cabin heater: min(what the core gives, what the climate control asks) ----
+  heater_lock: {type: gain, input: "0.7 degC", k: -1}                   # the core gives nothing below this
+  core_dT:     {type: sum, inputs: [jacket.T, heater_lock.y]}
+  core_pos:    {type: max, inputs: [core_dT.y, "0 K"]}
+  core:        {type: product, inputs: [core_pos.y], k: "139 W/K"}      # heater core at full blower
+  cabin_set:   {type: gain, input: "4.9 degC", k: 1}                    # heats below this ambient
+  amb_neg:     {type: gain, input: trip.amb, k: -1}
+  cabin_need:  {type: sum, inputs: [cabin_set.y, amb_neg.y]}            # T_set - T_amb
+  need_pos:    {type: max, inputs: [cabin_need.y, "0 K"]}
+  demand:      {type: product, inputs: [need_pos.y], k: "656 W/K"}      # climate control's ask
+  heater:      {type: min, inputs: [core.y, demand.y]}
+  heater_out:  {type: gain, input: heater.y, k: -1}
   heater_core: {type: heat_source, node: jacket, Q: heater_out.y}
 outputs:
   traces:
