@@ -37,13 +37,13 @@ inputs:
 components:
   # ---- engine heat: a share of the fuel power plus friction ----
   fuel_power: {type: product, inputs: [trip.maf], k: "2.92517 MJ/kg"}   # MAF / 14.7 x 43 MJ/kg
-  fuel_share: {type: gain, input: fuel_power.y, k: 0.114}                # heat-to-coolant fraction
-  friction:   {type: product, inputs: [trip.rpm], k: "4.49 W/rpm"}
+  fuel_share: {type: gain, input: fuel_power.y, k: 0.1470}                # heat-to-coolant fraction
+  friction:   {type: product, inputs: [trip.rpm], k: "2.229 W/rpm"}
   engine_heat: {type: sum, inputs: [fuel_share.y, friction.y]}
   combustion: {type: heat_source, node: head, Q: engine_heat.y}
   # ---- engine metal: head (fast) and block (slow) ----
-  head:   {type: thermal_mass, C: "37.4 kJ/K", T0: "20 degC"}
-  block:  {type: thermal_mass, C: "83 kJ/K", T0: "20 degC"}
+  head:   {type: thermal_mass, C: "66.3 kJ/K", T0: "20 degC"}
+  block:  {type: thermal_mass, C: "35.3 kJ/K", T0: "20 degC"}
   head_to_coolant:  {type: conductor, a: head, b: jacket, G: "3000 W/K"}
   block_to_coolant: {type: conductor, a: block, b: jacket, G: "8245 W/K"}
   ambient: {type: fixed_temperature, T: trip.amb}
@@ -54,13 +54,13 @@ components:
   radtop: {type: volume, medium: coolant, V: "1.5 L", T0: "20 degC"}
   pump:   {type: flow_source, from: tank, to: jacket, m_flow: pump_flow.y}
   pump_flow: {type: product, inputs: [trip.rpm], k: "0.00015 kg/s/rpm"}
-  thermostat: {type: thermostat, sensor: jacket, T_open: "86.5 degC", T_full: "103 degC", tau: "20 s"}
-  main:   {type: valve, from: jacket, to: radtop, c2: 2.0e9, opening: thermostat.opening, leakage: 0.004}
+  thermostat: {type: thermostat, sensor: jacket, T_open: "87.8 degC", T_full: "99.7 degC", tau: "20 s"}
+  main:   {type: valve, from: jacket, to: radtop, c2: 2.0e9, opening: thermostat.opening, leakage: 0.0077}
   bypass: {type: valve, from: jacket, to: tank, c2: 2.0e9, opening: thermostat.closing}
   radiator:
     type: heat_exchanger
     hot:  {from: radtop, to: tank, c2: 1.0e9}
-    cold: {from: grille, to: underhood, c: 140, e: 2}
+    cold: {from: grille, to: underhood, c: 2.956, e: 2}
     Gc: {lookup: radiator_gc, x: radiator.cold.m_flow, y: radiator.hot.m_flow}
   # ---- air: ram pressure from the vehicle speed, a natural draft, the fan ----
   ram:      {type: lookup, table: ram_pressure, x: trip.speed}
@@ -69,15 +69,15 @@ components:
   grille:    {type: boundary, medium: air, p: grille_p.y, T: trip.amb}
   underhood: {type: boundary, medium: air, p: "101325 Pa", T: trip.amb}
   # ---- cabin heater: min(what the core gives, what the climate control asks) ----
-  heater_lock: {type: gain, input: "0.7 degC", k: -1}                   # the core gives nothing below this
+  heater_lock: {type: gain, input: "13.8 degC", k: -1}                   # the core gives nothing below this
   core_dT:     {type: sum, inputs: [jacket.T, heater_lock.y]}
   core_pos:    {type: max, inputs: [core_dT.y, "0 K"]}
-  core:        {type: product, inputs: [core_pos.y], k: "139 W/K"}      # heater core at full blower
-  cabin_set:   {type: gain, input: "4.9 degC", k: 1}                    # heats below this ambient
+  core:        {type: product, inputs: [core_pos.y], k: "198.5 W/K"}      # heater core at full blower
+  cabin_set:   {type: gain, input: "8.0 degC", k: 1}                    # heats below this ambient
   amb_neg:     {type: gain, input: trip.amb, k: -1}
   cabin_need:  {type: sum, inputs: [cabin_set.y, amb_neg.y]}            # T_set - T_amb
   need_pos:    {type: max, inputs: [cabin_need.y, "0 K"]}
-  demand:      {type: product, inputs: [need_pos.y], k: "656 W/K"}      # climate control's ask
+  demand:      {type: product, inputs: [need_pos.y], k: "463.5 W/K"}      # climate control's ask
   heater:      {type: min, inputs: [core.y, demand.y]}
   heater_out:  {type: gain, input: heater.y, k: -1}
   heater_core: {type: heat_source, node: jacket, Q: heater_out.y}
