@@ -8,7 +8,8 @@
  * Units: y measures the product of what k was written in and what every input
  * measures, e.g. k "2.9 MJ/kg" times an air mass flow [kg/s] is a power [W]
  * that a heat_source's Q accepts. The unit is kept as the written product of
- * the SI units ("(J/kg)*(kg/s)"), which the unit checks compare by dimension.
+ * the SI units ("(J/kg)*(kg/s)"; one factor's unit alone when only one has
+ * a unit), which the unit checks compare by dimension.
  * No unknowns, no equations: y is derived, with its gradient.
  */
 #include <stdio.h>
@@ -57,13 +58,28 @@ static int append_unit(char *buf, size_t size, const char *un)
     return w < 0 || (size_t)w >= size - len ? -1 : 0;
 }
 
+/* Is `un` a unit (not a plain number's)? */
+static int has_unit(const char *un) { return un && *un && strcmp(un, "1") && strcmp(un, "*"); }
+
 static int pattern(vtm_comp *c)
 {
     product *p = api->data(c);
+    const char *only = NULL; /* the one factor with a unit, if just one has */
+    int nunits = 0;
+    if (has_unit(api->quantity_unit(c, P_K)))
+        nunits++, only = api->quantity_unit(c, P_K);
+    for (int i = 0; i < p->n; i++)
+        if (has_unit(api->signal_unit(p->u[i])))
+            nunits++, only = api->signal_unit(p->u[i]);
     p->unit[0] = '\0';
-    int bad = append_unit(p->unit, sizeof p->unit, api->quantity_unit(c, P_K));
-    for (int i = 0; i < p->n && !bad; i++)
-        bad = append_unit(p->unit, sizeof p->unit, api->signal_unit(p->u[i]));
+    int bad = 0;
+    if (nunits == 1) {
+        bad = snprintf(p->unit, sizeof p->unit, "%s", only) >= (int)sizeof p->unit;
+    } else {
+        bad = append_unit(p->unit, sizeof p->unit, api->quantity_unit(c, P_K));
+        for (int i = 0; i < p->n && !bad; i++)
+            bad = append_unit(p->unit, sizeof p->unit, api->signal_unit(p->u[i]));
+    }
     if (bad)
         return api->error(c, P_INPUTS, "the product of the units is too long");
     api->var_unit(c, V_Y, p->unit[0] ? p->unit : "1");
