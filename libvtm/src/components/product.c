@@ -10,7 +10,8 @@
  * that a heat_source's Q accepts. The unit is kept as the written product of
  * the SI units ("(J/kg)*(kg/s)"; one factor's unit alone when only one has
  * a unit), which the unit checks compare by dimension.
- * No unknowns, no equations: y is derived, with its gradient.
+ * No unknowns, no equations: y is derived, with its gradient, and dy/dk for
+ * IDAS forward sensitivities (param_sens).
  */
 #include <stdio.h>
 
@@ -106,6 +107,21 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     }
 }
 
+/* dy/dk = u_1 ... u_n (the sensitivity of the factor, for calibration) */
+static int param_sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    product *p = api->data(c);
+    if (rq->param != P_K)
+        return -1;
+    if (rq->what == VTM_SENS_DERIVED) {
+        double y = 1.0;
+        for (int i = 0; i < p->n; i++)
+            y *= api->value(ev, p->u[i]);
+        vtm_dual_add(rq->out, rq->col, y);
+    }
+    return 0;
+}
+
 const vtm_type vtm__type_product = {
     VTM_TYPE_HEAD("product"),
     .doc = "a constant times the product of a list of signals (fuel power from an air flow)",
@@ -117,4 +133,5 @@ const vtm_type vtm__type_product = {
     .pattern = pattern,
     .residual = residual,
     .derive = derive,
+    .param_sens = param_sens,
 };
