@@ -527,21 +527,77 @@ static void test_switch_event(void **state)
 }
 
 
+/* Initial values that depend on a parameter of another component, through
+ * its derived variables (the owner's init sets nothing of it): a lag of a
+ * chain of gains, and a flow_source forced by a product of the lag:
+ *   filt.y(0) = g2.k g1.k u = 3,  filt.y(t) = 3 (its input is constant),
+ *   src.m = pf.k 0.1 filt.y = 0.06 kg/s,
+ * so for all t  d(filt.y)/d(g1.k) = g2.k u = 6,  d(filt.y)/d(g2.k) = 1,
+ *   d(src.m)/d(g1.k) = 0.02 * 6 = 0.12,  d(src.m)/d(pf.k) = 0.3,
+ *   d(filt.y)/d(g1.input) = 1.5 (a signal constant: the control).
+ * Before the fix dy0/dp of the QUANTITY parameters was 0 here, so the lag's
+ * sensitivity rose as 6 (1 - e^(-t/10)) and vtm check --jacobian reported
+ * five dy0/dp entries. */
+static const char *chain =
+    "vtm: 1\nname: chain\n"
+    "media:\n  coolant: {kind: liquid, rho: \"1000 kg/m^3\", cp: \"4000 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:   {type: volume, medium: coolant, V: \"10 L\", T0: \"300 K\", p0: \"1 bar\", reference: true}\n"
+    "  jacket: {type: volume, medium: coolant, V: \"10 L\", T0: \"310 K\"}\n"
+    "  g1:     {type: gain, input: \"2 kg/s\", k: 0.5}\n"
+    "  g2:     {type: gain, input: g1.y, k: 3}\n"
+    "  filt:   {type: lag, input: g2.y, tau: \"10 s\"}\n"
+    "  pf:     {type: product, inputs: [filt.y, 0.1], k: 0.2}\n"
+    "  src:    {type: flow_source, from: tank, to: jacket, m_flow: pf.y}\n"
+    "  back:   {type: valve, from: jacket, to: tank, c2: 1e9, opening: 1}\n"
+    "simulation: {start: 0, stop: \"100 s\", rtol: 1e-8, atol: 1e-8}\n";
+
+static void test_init_through_signals(void **state)
+{
+    (void)state;
+    sensrun r;
+    open_model(&r, chain);
+    static const char *const names[] = {"g1.k", "g2.k", "pf.k", "g1.input"};
+    assert_int_equal(start_sens(&r, 4, names), VTM_OK);
+    int iy = vtm__var_find(r.s, "filt.y"), im = vtm__var_find(r.s, "src.m_flow");
+    assert_true(iy >= 0 && im >= 0);
+    const double wy[4] = {6, 1, 0, 1.5}, wm[4] = {0.12, 0.02, 0.3, 0.03};
+    const double times[] = {0, 1, 10, 100};
+    for (int j = 0; j < 4; j++) {
+        if (times[j] > 0)
+            run_to(&r, times[j]);
+        double dy[4], dm[4];
+        assert_int_equal(vtm__sens_var(r.s, times[j], iy, dy), VTM_OK);
+        assert_int_equal(vtm__sens_var(r.s, times[j], im, dm), VTM_OK);
+        for (int k = 0; k < 4; k++) {
+            if (fabs(dy[k] - wy[k]) > 1e-6 * fmax(wy[k], 1) ||
+                fabs(dm[k] - wm[k]) > 1e-6 * fmax(wm[k], 0.01))
+                print_error("t = %g: d(filt.y)/d(%s) = %.10g (want %g), d(src.m_flow) = %.10g "
+                            "(want %g)\n", times[j], names[k], dy[k], wy[k], dm[k], wm[k]);
+            assert_true(fabs(dy[k] - wy[k]) <= 1e-6 * fmax(wy[k], 1));
+            assert_true(fabs(dm[k] - wm[k]) <= 1e-6 * fmax(wm[k], 0.01));
+        }
+    }
+    close_run(&r);
+}
+
 /* vtm check --jacobian (with its dF/dp, d(derived)/dp and dy0/dp check) on
  * the repository's models and this file's: no entry disagrees. */
 static void test_check_models(void **state)
 {
     (void)state;
-    const char *const files[] = {"../models/car_udds.yaml", "fuzz/corpus/yaml/01_lumped_heatup.yaml",
+    const char *const files[] = {"../models/car_udds.yaml", "../models/passenger_car/model.yaml",
+                                 "fuzz/corpus/yaml/01_lumped_heatup.yaml",
                                  "fuzz/corpus/yaml/02_single_loop.yaml",
                                  "fuzz/corpus/yaml/03_fan_pi.yaml"};
-    const char *const texts[] = {lumped, loop, thermo_loop};
-    for (int i = 0; i < 7; i++) {
+    const char *const texts[] = {lumped, loop, thermo_loop, chain};
+    enum { NF = sizeof files / sizeof *files, NT = sizeof texts / sizeof *texts };
+    for (int i = 0; i < NF + NT; i++) {
         vtm_ctx *ctx = vtm_ctx_new();
         vtm_model *m = NULL;
         assert_non_null(ctx);
-        vtm_status st = i < 4 ? vtm_model_load_file(ctx, files[i], &m)
-                              : vtm_model_load_string(ctx, texts[i - 4], "test.yaml", ".", &m);
+        vtm_status st = i < NF ? vtm_model_load_file(ctx, files[i], &m)
+                               : vtm_model_load_string(ctx, texts[i - NF], "test.yaml", ".", &m);
         if (st)
             print_error("%s\n", vtm_errmsg(ctx));
         assert_int_equal(st, VTM_OK);
@@ -568,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_switch_event),
+        cmocka_unit_test(test_init_through_signals),
         cmocka_unit_test(test_check_models),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

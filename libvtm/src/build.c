@@ -1999,6 +1999,8 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
         vtm_dual_const(&v->val, 0);
     if (ev->sens)
         vtm__sens_derived(ev, v->comp, v->var, &v->val);
+    else if (ev->mode == VTM__EV_INIT && s->sens)
+        vtm__sens_init_shift(ev, v->comp, v->var, &v->val); /* vtm__sens_y0's differences */
     if (v->val.n > VTM_DUAL_MAX) {
         ev_misuse(ev, v->comp, "%s depends on more than %d unknowns; split it with a lag or gain",
                   v->name, VTM_DUAL_MAX);

@@ -651,6 +651,9 @@ int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double
 /* The derived variable's explicit d/dp (QUANTITY parameters of its owner),
  * added to out (build.c calls it from derived() when ev->sens). */
 void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out);
+/* In vtm__sens_y0's differences along a QUANTITY (init, derive of its owner):
+ * out->v += h * (explicit d(var)/dp); nothing otherwise. */
+void vtm__sens_init_shift(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out);
 /* Component c's QUANTITY sensitivity parameters' dF/dp (param_sens RESIDUAL). */
 void vtm__sens_residual(vtm_eval *ev, vtm_comp *c);
 /* dy0/dp_k of every sensitivity parameter into dy0 [np][n]. */

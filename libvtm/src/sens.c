@@ -26,7 +26,12 @@
  *     constant moved (exact for an init that copies a signal, y0 = u(0));
  *   a QUANTITY parameter (copied by setup into the component's data): through
  *     the type's param_sens callback (vtm_plugin.h), which adds dF/dp of its
- *     terms, d(derived variable)/dp, and dy0/dp.
+ *     terms, d(derived variable)/dp, and dy0/dp of the unknowns its own init
+ *     sets; dy0/dp of the others by central differences of every init with
+ *     those unknowns held at y0 + h dy0/dp and the owner's derived variables
+ *     read as v + h dv/dp (vtm__sens_init_shift), so an init that reads the
+ *     parameter through a signal chain (a flow_source forced by a gain's y,
+ *     a lag of a product) follows it.
  * Initial values: s_k(t0) from the above; the algebraic parts and s_k' are
  * made consistent by one direct solve at the consistent states
  * (vtm__sens_consistent), at the start and at every restart.
@@ -75,6 +80,10 @@ struct vtm__sens {
     double *sminus, *ypminus; /* [np][n] s before the event, [n] y' before */
     double *wy, *wyp, *g1, *g2; /* scratch: [n], [n], [nroots], [nroots] */
     int no_errcon;            /* sensitivities out of the error test (vtm__sens_errcon) */
+    /* vtm__sens_y0 of a QUANTITY: while the inits run, derived variables of its
+     * owner read as v + shift_h dv/dp (explicit part), shift_k the parameter */
+    int shift_k;
+    double shift_h;
     int active;               /* IDASensInit done */
 };
 
@@ -327,14 +336,45 @@ void vtm__sens_derived(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
         }
 }
 
+/* While vtm__sens_y0 differences the inits along a QUANTITY p_k (z->shift_h
+ * != 0): a derived variable of p_k's owner reads as v + h dv/dp_k, dv/dp_k its
+ * explicit part (param_sens VTM_SENS_DERIVED), so what an init reads of it,
+ * directly or through other derived variables (a flow_source's m_flow = a
+ * product's y, a lag of a gain), moves with p_k as in a system built with
+ * p_k + h. The dependence through the unknowns comes from init_held. */
+void vtm__sens_init_shift(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
+{
+    vtm__sens *z = ev->sim->sens;
+    if (!z || z->shift_h == 0 || z->comp[z->shift_k] != c->index || z->kind[z->shift_k] != 2)
+        return;
+    int k = z->shift_k, col = ev->sim->n + k;
+    vtm_dual d;
+    vtm_dual_const(&d, out->v);
+    vtm_sens_req rq = {.what = VTM_SENS_DERIVED, .var = var, .out = &d};
+    vtm_comp *save = ev->comp;
+    ev->comp = c;
+    ask(ev, c, k, &rq);
+    ev->comp = save;
+    double dv = 0;
+    for (int i = 0; i < d.n; i++)
+        if (d.idx[i] == col)
+            dv += d.d[i];
+    if (isfinite(dv))
+        out->v += z->shift_h * dv;
+}
+
 /* Every component's init into y (twice, like vtm__init_values), with the
  * unknowns where dir != 0 held at base + h dir after each one: what other
  * components' init reads of them (a pi's I(0) from its measured T(0), a lag's
  * y(0) from its input) follows them. */
-static vtm_status init_held(vtm_sim *s, double *y, double *yp, const double *base,
+static vtm_status init_held(vtm_sim *s, int k, double *y, double *yp, const double *base,
                             const double *dir, double h)
 {
-    for (int pass = 0; pass < 2; pass++)
+    vtm__sens *z = s->sens;
+    z->shift_k = k;
+    z->shift_h = h;
+    vtm_status st = VTM_OK;
+    for (int pass = 0; pass < 2 && !st; pass++)
         for (int i = 0; i < s->ncomps; i++) {
             vtm_comp *c = &s->comps[i];
             if (c->type->init) {
@@ -342,16 +382,19 @@ static vtm_status init_held(vtm_sim *s, double *y, double *yp, const double *bas
                 vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
                 ev.comp = c;
                 s->ctx->code = VTM_OK;
-                if (c->type->init(c, &ev, y) != VTM_OK)
-                    return s->ctx->code ? s->ctx->code
-                                        : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
-                                                    "%s: cannot set initial values", c->def->name);
+                if (c->type->init(c, &ev, y) != VTM_OK) {
+                    st = s->ctx->code ? s->ctx->code
+                                      : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                                                  "%s: cannot set initial values", c->def->name);
+                    break;
+                }
             }
             for (int u = 0; dir && u < s->n; u++)
                 if (dir[u] != 0)
                     y[u] = base[u] + h * dir[u];
         }
-    return VTM_OK;
+    z->shift_h = 0;
+    return st;
 }
 
 vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
@@ -402,22 +445,23 @@ vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
             int (*fn)(vtm_comp *, vtm_eval *, const vtm_sens_req *) = type_sens(c->type);
             if (fn)
                 fn(c, &ev, &rq);
+            /* h: a relative change of 1e-6 in the states the owner sets, or in
+             * p_k itself when it sets none (a gain's k: only what the others'
+             * init read of its derived variables moves) */
             int any = 0;
             double big = 0;
             for (int i = 0; i < n; i++) {
                 any |= row[i] != 0;
                 big = fmax(big, fabs(row[i]) / fmax(fabs(s->y0[i]), 1e-3));
             }
-            if (!any)
-                continue;
-            double h = 1e-6 / big;
+            double h = any ? 1e-6 / big : 1e-6 * z->pbar[k];
             memcpy(ya, s->y0, sizeof(double) * (size_t)n);
             memcpy(yb, s->y0, sizeof(double) * (size_t)n);
             memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
-            st = init_held(s, ya, yp, s->y0, row, h);
+            st = init_held(s, k, ya, yp, s->y0, row, h);
             if (!st) {
                 memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
-                st = init_held(s, yb, yp, s->y0, row, -h);
+                st = init_held(s, k, yb, yp, s->y0, row, -h);
             }
             memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
             memcpy(yc, s->y0, sizeof(double) * (size_t)n);
