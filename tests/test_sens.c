@@ -552,6 +552,24 @@ static const char *chain =
     "  back:   {type: valve, from: jacket, to: tank, c2: 1e9, opening: 1}\n"
     "simulation: {start: 0, stop: \"100 s\", rtol: 1e-8, atol: 1e-8}\n";
 
+/* Inits that read another component's QUANTITY through signals into the
+ * states they set: a thermostat sensing a fixed temperature T = off.y (a
+ * product of a gain), a pi whose setpoint is the gain (I(0) = y0 - kp e(0)),
+ * a lag of the thermostat's opening. For test_check_models. */
+static const char *chain_controls =
+    "vtm: 1\nname: ctl\n"
+    "components:\n"
+    "  block:  {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\"}\n"
+    "  sp:     {type: gain, input: \"300 K\", k: 1.1}\n"
+    "  off:    {type: product, inputs: [sp.y], k: 0.98}\n"
+    "  amb:    {type: fixed_temperature, T: off.y}\n"
+    "  thermo: {type: thermostat, sensor: amb, T_open: \"310 K\", T_full: \"330 K\", tau: \"5 s\"}\n"
+    "  ctl:    {type: pi, measured: block.T, setpoint: sp.y, kp: \"100 W/K\", ki: \"1 W/(K*s)\", y0: \"500 W\"}\n"
+    "  heater: {type: heat_source, node: block, Q: ctl.y}\n"
+    "  f2:     {type: lag, input: thermo.opening, tau: \"3 s\"}\n"
+    "  skin:   {type: conductor, a: block, b: amb, G: \"40 W/K\"}\n"
+    "simulation: {start: 0, stop: \"100 s\"}\n";
+
 static void test_init_through_signals(void **state)
 {
     (void)state;
@@ -590,7 +608,7 @@ static void test_check_models(void **state)
                                  "fuzz/corpus/yaml/01_lumped_heatup.yaml",
                                  "fuzz/corpus/yaml/02_single_loop.yaml",
                                  "fuzz/corpus/yaml/03_fan_pi.yaml"};
-    const char *const texts[] = {lumped, loop, thermo_loop, chain};
+    const char *const texts[] = {lumped, loop, thermo_loop, chain, chain_controls};
     enum { NF = sizeof files / sizeof *files, NT = sizeof texts / sizeof *texts };
     for (int i = 0; i < NF + NT; i++) {
         vtm_ctx *ctx = vtm_ctx_new();
