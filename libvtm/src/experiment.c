@@ -9,7 +9,17 @@
  *     measure: {COMP.VAR: {column: C, unit: U, sigma: "0.2 K"}}
  *     initial: {COMP.PARAM: {column: C, unit: U}}
  *     window:  {start: "1000 s", stop: "4000 s"}
+ *     mask:    {frozen: "60 s", columns: [C, ...], exclude: [[T0, T1], ...]}
  *
+ * mask: rows that hold no measurement. A logging freeze is a run of rows
+ * i..j in which every column but the time (or every listed column) has the
+ * same text as in row i, with t_j - t_i >= frozen: row i is the last real
+ * sample, rows i+1..j are stale copies and are masked. exclude masks the rows
+ * with T0 <= t <= T1. A masked row's measured and initial cells count as
+ * empty (missing samples); a drive column is bridged across each masked run
+ * a..b linearly in time from row a-1 to row b+1,
+ *     v(t) = v_{a-1} + (v_{b+1} - v_{a-1}) (t - t_{a-1}) / (t_{b+1} - t_{a-1}),
+ * and held at the one neighbour there is when the run starts or ends the data.
  * The YAML is read by yaml.c (marks, duplicate keys refused), the data by
  * input.c's CSV reader. A cell's SI value is written * a + b (units.c). sigma
  * is a difference: "0.2 degC" and "0.2 K" are both 0.2 K; a bare number is in
@@ -69,6 +79,8 @@ struct vtm_experiment {
     int ndrv;
     xcol *ini;
     int nini;
+    unsigned char *masked;      /* [nt] 1: the row is masked (mask:), NULL: none */
+    int nmasked;                /* masked rows in the window */
     int steady;                 /* steady: true: rows are operating points, t = 1..n */
     double settle;              /* steady: the longest run to a steady state [s] */
 };
@@ -221,6 +233,133 @@ static vtm_status column_values(vtm__experiment *e, const vtm__csv *csv, const c
                              c->key->str, csv->cell[0][c->field], r, cell);
         c->v[i] = v * c->a + c->b;
     }
+    if (e->masked && empty_ok) /* measured, initial: a masked row holds no sample */
+        for (int i = 0; i < e->nt; i++)
+            if (e->masked[i])
+                c->v[i] = NAN;
+    return VTM_OK;
+}
+
+/* A drive column across the masked runs: linear between the rows around each
+ * run, held at the one neighbour at the data's ends (the header's equation). */
+static void bridge(const vtm__experiment *e, double *v)
+{
+    for (int a = 0; e->masked && a < e->nt; a++) {
+        if (!e->masked[a])
+            continue;
+        int b = a;
+        while (b + 1 < e->nt && e->masked[b + 1])
+            b++;
+        int lo = a - 1, hi = b + 1 < e->nt ? b + 1 : -1;
+        for (int i = a; i <= b; i++) {
+            if (lo >= 0 && hi >= 0)
+                v[i] = v[lo] + (v[hi] - v[lo]) * (e->t[i] - e->t[lo]) / (e->t[hi] - e->t[lo]);
+            else if (lo >= 0 || hi >= 0)
+                v[i] = v[lo >= 0 ? lo : hi];
+        }
+        a = b;
+    }
+}
+
+/* mask: {frozen: DURATION, columns: [NAME, ...], exclude: [[T0, T1], ...]} -> e->masked */
+static vtm_status read_mask(vtm__experiment *e, const vtm__ynode *mk, const vtm__csv *csv, int tf)
+{
+    static const char *const keys[] = {"frozen", "columns", "exclude", NULL};
+    static const char form[] = "mask is {frozen: DURATION, columns: [NAME, ...], exclude: [[T0, T1], "
+                               "...]}";
+    char msg[512];
+    vtm_status st;
+    if (!mk)
+        return VTM_OK;
+    if (e->steady)
+        return fail_at(e, mk, "a steady experiment has no mask: its rows are operating points, "
+                       "not a log in time");
+    if (mk->kind != VTM__YMAP)
+        return fail_at(e, mk, "%s", form);
+    if ((st = check_keys(e, mk, "mask", keys)))
+        return st;
+    const vtm__ynode *fz = vtm__ymap_get(mk, "frozen"), *cols = vtm__ymap_get(mk, "columns"),
+                     *ex = vtm__ymap_get(mk, "exclude");
+    int nf = csv->nfields[0];
+    if (!(e->masked = vtm__alloc((size_t)e->nt + 1)))
+        return oom(e);
+    double dur = 0;
+    if (fz && (fz->kind != VTM__YSCALAR ||
+               vtm__quantity(e->ctx, fz->str, "s", &dur, NULL, 0, msg, sizeof msg) != 0 ||
+               !(dur > 0) || !isfinite(dur)))
+        return fail_at(e, fz, "mask frozen must be a positive time (\"60 s\"), not '%s'",
+                       fz->kind == VTM__YSCALAR ? fz->str : "a list or map");
+    if (cols && !fz)
+        return fail_at(e, vtm__ymap_key(mk, "columns"),
+                       "mask columns: says which columns a freeze is seen in; it needs frozen: "
+                       "DURATION");
+    unsigned char *use = vtm__alloc((size_t)nf + 1); /* the columns a freeze is seen in */
+    if (!use)
+        return oom(e);
+    for (int c = 0; c < nf; c++)
+        use[c] = !cols && c != tf;
+    if (cols && (cols->kind != VTM__YSEQ || cols->n == 0)) {
+        free(use);
+        return fail_at(e, cols, "mask columns is a list of the data's columns ([maf_gps, rpm])");
+    }
+    for (int k = 0; cols && k < cols->n; k++) {
+        const vtm__ynode *n = cols->items[k];
+        int c = n->kind == VTM__YSCALAR ? csv_field(csv, n->str) : -1;
+        if (c < 0 || c == tf) {
+            const char *near = n->kind == VTM__YSCALAR
+                ? vtm__nearest(n->str, (const char *const *)csv->cell[0], nf) : NULL;
+            free(use);
+            if (c == tf && c >= 0)
+                return fail_at(e, n, "mask columns: '%s' is the time column, which never repeats",
+                               n->str);
+            return fail_at(e, n, "mask columns: no column '%s' in %s%s%s%s",
+                           n->kind == VTM__YSCALAR ? n->str : "?", e->data_path, NEAR(near));
+        }
+        use[c] = 1;
+    }
+    for (int i = 0; fz && i < e->nt;) { /* runs i..j of the same text in every used column */
+        int j = i;
+        for (int same = 1; same && j + 1 < e->nt;) {
+            for (int c = 0; same && c < nf; c++)
+                same = !use[c] || strcmp(csv->cell[j + 2][c], csv->cell[i + 1][c]) == 0;
+            j += same;
+        }
+        if (j > i && e->t[j] - e->t[i] >= dur * (1 - 1e-12))
+            for (int r = i + 1; r <= j; r++)
+                e->masked[r] = 1;
+        i = j + 1;
+    }
+    free(use);
+    if (ex && ex->kind != VTM__YSEQ)
+        return fail_at(e, ex, "mask exclude is a list of time intervals: [[\"538 s\", \"1141 s\"], ...]");
+    for (int k = 0; ex && k < ex->n; k++) {
+        const vtm__ynode *iv = ex->items[k];
+        double tt[2];
+        if (iv->kind != VTM__YSEQ || iv->n != 2)
+            return fail_at(e, iv, "mask exclude: an interval is [T0, T1] ([\"538 s\", \"1141 s\"])");
+        for (int q = 0; q < 2; q++) {
+            const vtm__ynode *n = iv->items[q];
+            if (n->kind != VTM__YSCALAR ||
+                vtm__quantity(e->ctx, n->str, "s", &tt[q], NULL, 0, msg, sizeof msg) != 0 ||
+                !isfinite(tt[q]))
+                return fail_at(e, n, "mask exclude: %s", n->kind == VTM__YSCALAR ? msg : "not a time");
+        }
+        if (tt[1] < tt[0])
+            return fail_at(e, iv, "mask exclude: the interval ends (%g s) before it starts (%g s)",
+                           tt[1], tt[0]);
+        double eps = 1e-9 * fmax(1.0, fmax(fabs(tt[0]), fabs(tt[1])));
+        for (int r = 0; r < e->nt; r++)
+            if (e->t[r] >= tt[0] - eps && e->t[r] <= tt[1] + eps)
+                e->masked[r] = 1;
+    }
+    int all = 1;
+    for (int r = e->r0; r < e->r1; r++) {
+        e->nmasked += e->masked[r];
+        all &= e->masked[r];
+    }
+    if (all)
+        return fail_at(e, mk, "mask masks every row of the window (%g s to %g s) of %s", e->start,
+                       e->stop, e->data_path);
     return VTM_OK;
 }
 
@@ -398,7 +537,7 @@ static vtm_status load(vtm__experiment *e, const char *override)
 {
     static const char *const keys[] = {"vtm-experiment", "name", "description", "data", "drive",
                                        "measure", "initial", "window", "steady", "settle",
-                                       NULL};
+                                       "mask", NULL};
     vtm__csv csv = {0};
     const char *pf = NULL;
     int tf = 0;
@@ -447,7 +586,8 @@ static vtm_status load(vtm__experiment *e, const char *override)
         return fail_at(e, desc, "description must be text");
     if ((st = read_data(e, vtm__ymap_get(root, "data"), override, &csv, &pf, &tf, &ta, &tb)) ||
         (st = read_times(e, &csv, pf, tf, ta, tb)) ||
-        (st = read_window(e, vtm__ymap_get(root, "window"))))
+        (st = read_window(e, vtm__ymap_get(root, "window"))) ||
+        (st = read_mask(e, vtm__ymap_get(root, "mask"), &csv, tf)))
         goto done;
     const vtm__ynode *meas = vtm__ymap_get(root, "measure"), *drv = vtm__ymap_get(root, "drive"),
                      *ini = vtm__ymap_get(root, "initial");
@@ -503,6 +643,8 @@ static vtm_status load(vtm__experiment *e, const char *override)
                 if ((st = column_spec(e, role, cols->keys[k], cols->items[k], &csv, 0, &d->cols[k])) ||
                     (st = column_values(e, &csv, pf, &d->cols[k], 0, "drive")))
                     goto done;
+                else
+                    bridge(e, d->cols[k].v);
         }
     }
     if (ini && ini->kind != VTM__YMAP) {
@@ -590,6 +732,7 @@ void vtm__experiment_free(vtm__experiment *e)
     free(e->ini);
     free(e->t);
     free(e->line);
+    free(e->masked);
     vtm__yaml_free(e->tree);
     free(e->text);
     free(e->name);
@@ -818,6 +961,12 @@ const char *vtm__experiment_measured_si(const vtm__experiment *e, int k)
     return e->meas[k].var_si;
 }
 int vtm__experiment_measured_missing(const vtm__experiment *e, int k) { return e->meas[k].missing; }
+
+int vtm__experiment_masked_rows(const vtm__experiment *e) { return e->nmasked; }
+int vtm__experiment_masked(const vtm__experiment *e, int i)
+{
+    return e->masked && e->masked[e->r0 + i];
+}
 
 int vtm__experiment_ndrive(const vtm__experiment *e) { return e->ndrv; }
 int vtm__experiment_ninitial(const vtm__experiment *e) { return e->nini; }

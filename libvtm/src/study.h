@@ -72,6 +72,11 @@ const char *vtm__experiment_measured_unit(const vtm__experiment *e, int k, doubl
 const char *vtm__experiment_measured_si(const vtm__experiment *e, int k);
 /* Samples of measured variable k that are missing (empty cells) in the window. */
 int vtm__experiment_measured_missing(const vtm__experiment *e, int k);
+/* mask: (experiment.c's header): the masked rows in the window, and whether
+ * window row i is one. A masked row's measured values are NaN (missing, and
+ * counted in vtm__experiment_measured_missing); its drive values are bridged. */
+int vtm__experiment_masked_rows(const vtm__experiment *e);
+int vtm__experiment_masked(const vtm__experiment *e, int i);
 
 /* For run.c: the number of drive inputs, and the initial parameters: name
  * and value at the window start (0, or -1 when the column has no value

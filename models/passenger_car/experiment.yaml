@@ -25,3 +25,4 @@ initial:
   jacket.T0: {column: ect_C, unit: degC}
   tank.T0:   {column: ect_C, unit: degC}
   radtop.T0: {column: ect_C, unit: degC}
+mask: {frozen: "60 s"}   # a logging freeze (every column repeats >= 60 s): measured rows missing, drive bridged
