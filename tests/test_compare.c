@@ -418,6 +418,147 @@ static void test_errors(void **state)
     vtm_experiment_free(e);
 }
 
+/* ---- mask: logging freezes and excluded intervals ---------------------------- */
+
+/* data like write_data(q = 3000, Tstart = 30) whose rows 201..260 (2010..2600 s)
+ * repeat row 200's text: a logger frozen for 600 s (the heater column is
+ * constant over the whole log, the temperature is not) */
+static void write_frozen(const char *name)
+{
+    char path[512], row[200] = "";
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "t_s,heater_W,T_C\n");
+    for (int i = 0; i <= 500; i++) {
+        if (i <= 200 || i > 260)
+            snprintf(row, sizeof row, "%.17g,%.17g", 3000.0, closed(3000, 0, 30, 10.0 * i) + dev(i));
+        fprintf(f, "%.17g,%s\n", 10.0 * i, row);
+    }
+    fclose(f);
+}
+
+static void write_mask_exp(const char *file, const char *data, const char *mask)
+{
+    char text[2048];
+    snprintf(text, sizeof text, exp_text, file, data);
+    snprintf(text + strlen(text), sizeof text - strlen(text), "mask: %s\n", mask);
+    write_file(file, text);
+}
+
+/* the statistics of the window 1000..4000 s with the frozen rows' measured
+ * values: masked (NaN) or, unmasked, the stale copy of row 200 */
+static void expected_frozen(int masked, vtm__acc *acc)
+{
+    double T0 = closed(3000, 0, 30, 1000) + dev(100);
+    for (int i = 100; i <= 400; i++) {
+        int k = i > 200 && i <= 260 ? 200 : i;
+        double meas = closed(3000, 0, 30, 10.0 * k) + dev(k) + 273.15;
+        double sim = closed(3000, 1000, T0, 10.0 * i) + 273.15;
+        if (masked && k != i)
+            meas = NAN;
+        vtm__acc_add(acc, &sim, &meas, 1, 1.0, 273.15);
+    }
+}
+
+/* frozen: "300 s": the 60 stale rows are missing samples (n 241, n_missing 60)
+ * and every statistic is that of the other rows; "700 s" (longer than the
+ * 600 s freeze) masks nothing and the stale rows count; columns: [heater_W]
+ * (constant all along) would call the whole log a freeze: every window row
+ * masked, an error. So a column that is legitimately constant is no freeze
+ * while another column changes, which is why every column is the default. */
+static void test_mask_frozen(void **state)
+{
+    (void)state;
+    write_frozen("frozen.csv");
+    vtm_compare_stats got, want;
+    double rmse[2];
+    for (int pass = 0; pass < 2; pass++) {
+        write_mask_exp("frozen.yaml", "frozen.csv", pass ? "{frozen: \"700 s\"}" : "{frozen: \"5 min\"}");
+        vtm_experiment *e = load("frozen.yaml", NULL);
+        assert_int_equal(vtm__experiment_masked_rows(e), pass ? 0 : 60);
+        assert_int_equal(vtm__experiment_measured_missing(e, 0), pass ? 0 : 60);
+        /* window row k is data row 100 + k */
+        assert_int_equal(vtm__experiment_masked(e, 101), !pass); /* row 201: the first copy */
+        assert_int_equal(vtm__experiment_masked(e, 100), 0);     /* row 200: the last real one */
+        assert_int_equal(vtm__experiment_masked(e, 160), !pass); /* row 260: the last copy */
+        assert_int_equal(vtm__experiment_masked(e, 161), 0);
+        vtm__acc acc = {0};
+        compare_one(e, &got);
+        expected_frozen(!pass, &acc);
+        vtm__acc_end(&acc, 1.0, &want);
+        assert_int_equal(want.n, pass ? 301 : 241);
+        check_stats(&got, &want);
+        rmse[pass] = got.rmse;
+        vtm_experiment_free(e);
+    }
+    /* the stale rows are what the mask takes out: 0.23 K against 1.30 K */
+    assert_true(rmse[0] < 0.25 && rmse[1] > 1.2);
+    write_mask_exp("frozen.yaml", "frozen.csv", "{frozen: \"60 s\", columns: [heater_W]}");
+    char path[512];
+    vtm_experiment *e = NULL;
+    snprintf(path, sizeof path, "%s/frozen.yaml", dir);
+    assert_int_equal(vtm_experiment_load_file(ctx, path, NULL, &e), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "frozen.yaml:11:7: error: mask masks every row"));
+}
+
+/* the bridge: Q_i = 1000 + 2 i W and T_i = 30 + 0.01 i degC at t_i = 10 i s;
+ * rows 201..260 repeat row 200 (a freeze inside), rows 461..500 repeat row
+ * 460 (a 400 s freeze at the end), exclude [0 s, 50 s] masks rows 0..5 (the start).
+ * The drive is then linear from row 200 to row 261, which for a ramp is the
+ * ramp itself, 1000 + 2 i; held at row 460 (1920 W) at the end and at row 6
+ * (1012 W) at the start; measured values are NaN on the 106 masked rows; the
+ * initial value at the masked start is row 6's, 30.06 degC. */
+static void test_mask_bridge(void **state)
+{
+    (void)state;
+    char path[512];
+    snprintf(path, sizeof path, "%s/ramp.csv", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "t_s,heater_W,T_C\n");
+    for (int i = 0; i <= 500; i++) {
+        int k = i > 200 && i <= 260 ? 200 : i > 460 ? 460 : i;
+        fprintf(f, "%d,%d,%.2f\n", 10 * i, 1000 + 2 * k, 30 + 0.01 * k);
+    }
+    fclose(f);
+    write_file("ramp.yaml", "vtm-experiment: 1\n"
+                            "data: {file: ramp.csv, time: {column: t_s, unit: s}}\n"
+                            "drive:\n  load: {Q: {column: heater_W, unit: W}}\n"
+                            "measure:\n  block.T: {column: T_C, unit: degC}\n"
+                            "initial:\n  block.T0: {column: T_C, unit: degC}\n"
+                            "mask: {frozen: \"300 s\", exclude: [[\"0 s\", \"50 s\"]]}\n");
+    vtm_experiment *e = load("ramp.yaml", NULL);
+    assert_int_equal(vtm__experiment_nrows(e), 501);
+    assert_int_equal(vtm__experiment_masked_rows(e), 106);
+    int input;
+    vtm__input *in = NULL;
+    if (vtm__experiment_bind_inputs(e, model, &input, &in))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_int_equal(in->nt, 501);
+    const double *meas = vtm__experiment_measured_values(e, 0);
+    for (int i = 0; i <= 500; i++) {
+        double want = i <= 5 ? 1012 : i > 460 ? 1920 : 1000 + 2 * i;
+        int masked = i <= 5 || (i > 200 && i <= 260) || i > 460;
+        if (fabs(in->col[0][i] - want) > 1e-9 * want)
+            fail_msg("row %d: drive %.17g W, want %.17g W", i, in->col[0][i], want);
+        assert_int_equal(vtm__experiment_masked(e, i), masked);
+        assert_int_equal(isnan(meas[i]), masked);
+        if (!masked)
+            assert_true(fabs(meas[i] - (303.15 + 0.01 * i)) < 1e-9);
+    }
+    vtm__input_free(in);
+    double v;
+    int row;
+    assert_int_equal(vtm__experiment_initial_value(e, 0, &v, &row), 0);
+    assert_true(fabs(v - 303.21) < 1e-9);
+    vtm_compare_stats got;
+    compare_one(e, &got);
+    assert_int_equal(got.n, 395);
+    assert_int_equal(got.n_missing, 106);
+    vtm_experiment_free(e);
+}
+
 /* steady: true: each row's Q held, solved to steady state T = 20 degC + Q/G;
  * the statistics are those of the added pattern; parameters by name apply to
  * every point; a model with no steady state is an error naming the point */
@@ -547,6 +688,8 @@ int main(void)
         cmocka_unit_test(test_samples_cost_no_steps),
         cmocka_unit_test(test_model_unchanged),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_mask_frozen),
+        cmocka_unit_test(test_mask_bridge),
         cmocka_unit_test(test_steady),
         cmocka_unit_test(test_sensitivities),
     };

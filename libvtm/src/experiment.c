@@ -1000,6 +1000,12 @@ int vtm__experiment_initial_value(const vtm__experiment *e, int i, double *v, in
         }
     }
     *row = e->r0;
+    /* a masked stretch at the data's start or end: hold the one neighbour, as drives do */
+    int held = e->masked && e->r0 < e->nt && e->masked[e->r0];
+    if (held && lo < 0 && hi >= 0)
+        lo = hi;
+    if (held && hi < 0 && lo >= 0)
+        hi = lo;
     if (lo < 0 || hi < 0)
         return -1;
     *v = hi == lo ? y[lo] : y[lo] + (y[hi] - y[lo]) * (t - e->t[lo]) / (e->t[hi] - e->t[lo]);

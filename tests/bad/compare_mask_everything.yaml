@@ -1,0 +1,17 @@
+# expect: 2
+# message: mask masks every row of the window
+# where: exp.yaml:11:7
+# command: compare
+# args: exp.yaml
+# setup: cp cmp_exp.yaml exp.yaml && printf '%s\n' 'mask: {exclude: [["0 s", "100 s"]]}' >> exp.yaml
+# A mask that leaves no row of the window is an error, not an empty comparison.
+vtm: 1
+name: cmp
+inputs:
+  load: {file: cmp_load.csv, time: {column: time, unit: s}, columns: {Q: {column: Q_W, unit: W}}}
+components:
+  block:   {type: thermal_mass, C: "50 kJ/K", T0: "20 degC"}
+  ambient: {type: fixed_temperature, T: "20 degC"}
+  heater:  {type: heat_source, node: block, Q: load.Q}
+  skin:    {type: conductor, a: block, b: ambient, G: "40 W/K"}
+simulation: {stop: "100 s"}
