@@ -4,8 +4,8 @@ vtm-experiment: 1
 # coolant temperature ect_C is compared with the engine outlet (jacket.T). Any other trip
 # of the data set, in the same columns, runs with
 #   vtm compare models/passenger_car/model.yaml models/passenger_car/experiment.yaml --data TRIP.csv
-# No window: the whole log counts (see docs/passenger_car.md for the frozen stretch of
-# 2017-07-11 and the per-trip files in trips/ that leave it out).
+# No window: the whole log counts, but for a logging freeze (mask: at the end; 2017-07-11
+# forward-fills every column from 538 s to 1141 s, see docs/passenger_car.md).
 name: kit_seat_leon_trip
 data: {file: ../../data/measured/kit_seat_leon/kit_2017-07-06_Seat_Leon_KA_RT_Normal_1Hz.csv,
        time: {column: t_s, unit: s}}
@@ -25,4 +25,7 @@ initial:
   jacket.T0: {column: ect_C, unit: degC}
   tank.T0:   {column: ect_C, unit: degC}
   radtop.T0: {column: ect_C, unit: degC}
-mask: {frozen: "60 s"}   # a logging freeze (every column repeats >= 60 s): measured rows missing, drive bridged
+# A logging freeze: a run of rows in which every column repeats its text for 60 s or more
+# (no real standstill of these trips keeps every column for over 12 s). Its stale coolant
+# readings are missing samples and the drive columns are interpolated across it.
+mask: {frozen: "60 s"}
