@@ -78,7 +78,8 @@ static void json_vars(FILE *f, const vtm_compare_result *r, int e)
         jstr(f, vtm_compare_var_unit(r, e, v));
         fputs(", \"data_unit\": ", f);
         jstr(f, vtm_compare_var_data_unit(r, e, v));
-        fprintf(f, ", \"n\": %ld, \"n_missing\": %ld, \"rmse\": ", s.n, s.n_missing);
+        fprintf(f, ", \"n\": %ld, \"n_missing\": %ld, \"n_masked\": %ld, \"rmse\": ", s.n,
+                s.n_missing, vtm_compare_var_masked(r, e, v));
         jnum(f, s.rmse);
         fputs(", \"max_abs\": ", f);
         jnum(f, s.max_abs);

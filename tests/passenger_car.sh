@@ -23,7 +23,7 @@ out, trip, rows, rmse, bias = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(
 missing = int(sys.argv[6]) if len(sys.argv) > 6 else 0
 v = json.loads(out)["experiments"][0]["variables"][0]
 assert v["name"] == "jacket.T" and v["unit"] == "K", v
-assert v["n"] == rows and v["n_missing"] == missing, (trip, v)
+assert v["n"] == rows and v["n_missing"] == missing and v["n_masked"] == missing, (trip, v)
 assert v["rmse"] < rmse, ("rmse", trip, v["rmse"], rmse)
 assert abs(v["mean"]) < bias, ("mean", trip, v["mean"], bias)
 assert v["max_abs"] >= v["rmse"] >= abs(v["mean"]), v

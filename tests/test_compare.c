@@ -160,6 +160,8 @@ static vtm_experiment *load(const char *file, const char *data)
     return e;
 }
 
+static long masked_of_last; /* compare_one: vtm_compare_var_masked of its result */
+
 static void compare_one(vtm_experiment *e, vtm_compare_stats *out)
 {
     vtm_compare_result *r = NULL;
@@ -171,6 +173,8 @@ static void compare_one(vtm_experiment *e, vtm_compare_stats *out)
     assert_string_equal(vtm_compare_var_unit(r, 0, 0), "K");
     assert_string_equal(vtm_compare_var_data_unit(r, 0, 0), "degC");
     assert_int_equal(vtm_compare_stats_of(r, 0, 0, out), VTM_OK);
+    masked_of_last = vtm_compare_var_masked(r, 0, 0);
+    assert_int_equal(vtm_compare_var_masked(r, -1, 0), masked_of_last); /* pooled: the same one */
     vtm_compare_free(r);
 }
 
@@ -206,6 +210,7 @@ static void test_missing_samples(void **state)
     assert_int_equal(want.n_missing, 43); /* i in 100..400 with i % 7 == 3 */
     assert_int_equal(want.n + want.n_missing, 301);
     check_stats(&got, &want);
+    assert_int_equal(masked_of_last, 0); /* empty cells: missing, not masked */
     vtm_experiment_free(e);
 }
 
@@ -488,6 +493,7 @@ static void test_mask_frozen(void **state)
         expected_frozen(!pass, &acc);
         vtm__acc_end(&acc, 1.0, &want);
         assert_int_equal(want.n, pass ? 301 : 241);
+        assert_int_equal(masked_of_last, pass ? 0 : 60);
         check_stats(&got, &want);
         rmse[pass] = got.rmse;
         vtm_experiment_free(e);
@@ -556,6 +562,7 @@ static void test_mask_bridge(void **state)
     compare_one(e, &got);
     assert_int_equal(got.n, 395);
     assert_int_equal(got.n_missing, 106);
+    assert_int_equal(masked_of_last, 106);
     vtm_experiment_free(e);
 }
 

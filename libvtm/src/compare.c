@@ -2,7 +2,9 @@
  * compare.c -- a model against experiments: residual statistics per measured
  * variable, per experiment and pooled over all experiments (EXPERIMENT.md).
  *
- * For the n samples counted (missing ones skipped), r_i = sim_i - meas_i:
+ * For the n samples counted (missing ones skipped: empty cells and the rows
+ * the experiment's mask: takes out, which are also counted apart as masked),
+ * r_i = sim_i - meas_i:
  *     rmse = sqrt(sum r_i^2 / n),  max_abs = max |r_i|,  mean = sum r_i / n   [SI]
  *     pct_of_mean = 100 (mean / a) / mean_i((meas_i - b) / a)
  * with si = written * a + b the unit the experiment wrote for the column, so
@@ -25,6 +27,7 @@ typedef struct cvar {
     double *sim;               /* [nrows] (per experiment only) */
     double *meas;              /* [nrows] (per experiment only) */
     vtm__acc acc;              /* pooled only */
+    long masked;               /* missing samples that the mask took out */
 } cvar;
 
 typedef struct cexp {
@@ -160,6 +163,8 @@ static vtm_status compare_one(vtm_model *m, const vtm__experiment *x, cexp *ce)
         vtm__acc acc = {0};
         vtm__acc_add(&acc, cv->sim, cv->meas, nr, cv->a, cv->b);
         vtm__acc_end(&acc, cv->a, &cv->st);
+        for (int i = 0; i < nr; i++)
+            cv->masked += vtm__experiment_masked(x, i);
     }
     free(names);
     free(vals);
@@ -210,6 +215,7 @@ vtm_status vtm_compare(vtm_model *m, vtm_experiment *const *exps, int n, vtm_com
             }
             vtm__acc_add(&r->pool[p].acc, cv->sim, cv->meas, r->exps[e].nrows, r->pool[p].a,
                          r->pool[p].b);
+            r->pool[p].masked += cv->masked;
         }
     for (int p = 0; !st && p < r->npool; p++)
         vtm__acc_end(&r->pool[p].acc, r->pool[p].a, &r->pool[p].st);
@@ -281,6 +287,11 @@ vtm_status vtm_compare_stats_of(const vtm_compare_result *r, int e, int v, vtm_c
         return VTM_EINVAL;
     *out = c->st;
     return VTM_OK;
+}
+long vtm_compare_var_masked(const vtm_compare_result *r, int e, int v)
+{
+    const cvar *c = var_of(r, e, v);
+    return c ? c->masked : -1;
 }
 int vtm_compare_series(const vtm_compare_result *r, int e, int v, const double **time,
                        const double **simulated, const double **measured)

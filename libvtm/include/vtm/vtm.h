@@ -290,6 +290,9 @@ VTM_API vtm_status vtm_compare_var_data_conversion(const vtm_compare_result *res
                                                    double *a, double *b);
 VTM_API vtm_status vtm_compare_stats_of(const vtm_compare_result *res, int e, int v,
                                         vtm_compare_stats *out);
+/* Of the n_missing samples, those the experiment's mask: took out (a logging
+ * freeze, an excluded interval) rather than empty cells; -1 for a bad index. */
+VTM_API long vtm_compare_var_masked(const vtm_compare_result *res, int e, int v);
 /* The series of variable v of experiment e (e >= 0): the number of data rows
  * in the window, and (each may be NULL) their times [s], simulated and
  * measured values (SI; measured NaN where missing). Borrowed from res. */
