@@ -352,7 +352,7 @@ static vtm_status read_mask(vtm__experiment *e, const vtm__ynode *mk, const vtm_
             if (e->t[r] >= tt[0] - eps && e->t[r] <= tt[1] + eps)
                 e->masked[r] = 1;
     }
-    int all = 1;
+    int all = e->r1 > e->r0; /* a window between two rows has none to mask */
     for (int r = e->r0; r < e->r1; r++) {
         e->nmasked += e->masked[r];
         all &= e->masked[r];
