@@ -19,7 +19,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "vtm/vtm.h"
+#include "study.h"
 
 const char vtm_cli_calibrate_help[] =
     "usage: vtm calibrate MODEL EXPERIMENT... --param COMP.PARAM[=LO..HI [UNIT]]...\n"
@@ -43,39 +43,6 @@ const char vtm_cli_calibrate_help[] =
     "  --fd-step REL        relative finite-difference step (default cbrt(rtol))\n"
     "  --quiet, -q          no progress lines on stderr\n";
 
-static int exit_of(vtm_status st)
-{
-    switch (st) {
-    case VTM_OK: return 0;
-    case VTM_ESOLVER: case VTM_EINTERRUPTED: return 3;
-    case VTM_ENOMEM: case VTM_EINTERNAL: return 4;
-    default: return 2;
-    }
-}
-
-/* A JSON number; NaN and infinities are null (JSON has none). */
-static void jnum(FILE *f, double v)
-{
-    if (isfinite(v))
-        fprintf(f, "%.17g", v);
-    else
-        fputs("null", f);
-}
-
-static void jstr(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
 static void write_json(FILE *f, const vtm_calibrate_result *r)
 {
     vtm_calibrate_summary s;
@@ -86,30 +53,30 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
         vtm_calibrate_param p;
         vtm_calibrate_param_of(r, i, &p);
         fprintf(f, "%s{\"name\": ", i ? ",\n            " : "");
-        jstr(f, p.name);
+        vtm_cli_jstr(f, p.name);
         fputs(", \"value\": ", f);
-        jnum(f, p.value);
+        vtm_cli_jnum(f, p.value);
         fputs(", \"stderr\": ", f);
-        jnum(f, p.std_error);
+        vtm_cli_jnum(f, p.std_error);
         fputs(", \"unit\": ", f);
-        jstr(f, p.unit);
+        vtm_cli_jstr(f, p.unit);
         fputs(", \"start\": ", f);
-        jnum(f, p.start);
+        vtm_cli_jnum(f, p.start);
         fputs(", \"stderr_sigma\": ", f);
-        jnum(f, p.std_error_sigma);
+        vtm_cli_jnum(f, p.std_error_sigma);
         fputs(", \"lower\": ", f);
-        jnum(f, p.lower);
+        vtm_cli_jnum(f, p.lower);
         fputs(", \"upper\": ", f);
-        jnum(f, p.upper);
+        vtm_cli_jnum(f, p.upper);
         fprintf(f, ", \"at_bound\": %s, \"identifiable\": %s, \"gradient\": \"%s\"}",
                 p.at_bound < 0 ? "\"lower\"" : p.at_bound > 0 ? "\"upper\"" : "null",
                 p.identifiable ? "true" : "false",
                 p.sensitivity ? "sensitivity" : "finite_difference");
     }
     fputs("],\n \"rmse_before\": ", f);
-    jnum(f, s.rmse_before);
+    vtm_cli_jnum(f, s.rmse_before);
     fputs(", \"rmse_after\": ", f);
-    jnum(f, s.rmse_after);
+    vtm_cli_jnum(f, s.rmse_after);
     fputs(",\n \"holdout\": [", f);
     int first = 1;
     for (int e = 0; e < ne; e++) {
@@ -118,11 +85,11 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
         double b, a;
         vtm_calibrate_experiment_rmse(r, e, &b, &a);
         fprintf(f, "%s{\"name\": ", first ? "" : ", ");
-        jstr(f, vtm_calibrate_experiment_name(r, e));
+        vtm_cli_jstr(f, vtm_calibrate_experiment_name(r, e));
         fputs(", \"rmse_before\": ", f);
-        jnum(f, b);
+        vtm_cli_jnum(f, b);
         fputs(", \"rmse_after\": ", f);
-        jnum(f, a);
+        vtm_cli_jnum(f, a);
         fputc('}', f);
         first = 0;
     }
@@ -131,12 +98,12 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
         double b, a;
         vtm_calibrate_experiment_rmse(r, e, &b, &a);
         fprintf(f, "%s{\"name\": ", e ? ", " : "");
-        jstr(f, vtm_calibrate_experiment_name(r, e));
+        vtm_cli_jstr(f, vtm_calibrate_experiment_name(r, e));
         fprintf(f, ", \"holdout\": %s, \"rmse_before\": ",
                 vtm_calibrate_experiment_holdout(r, e) ? "true" : "false");
-        jnum(f, b);
+        vtm_cli_jnum(f, b);
         fputs(", \"rmse_after\": ", f);
-        jnum(f, a);
+        vtm_cli_jnum(f, a);
         fputc('}', f);
     }
     fputs("],\n \"correlation\": [", f);
@@ -145,7 +112,7 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
         for (int j = 0; j < np; j++) {
             if (j)
                 fputs(", ", f);
-            jnum(f, vtm_calibrate_correlation(r, i, j));
+            vtm_cli_jnum(f, vtm_calibrate_correlation(r, i, j));
         }
         fputc(']', f);
     }
@@ -158,7 +125,7 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
                 vtm_calibrate_param p;
                 vtm_calibrate_param_of(r, i, &p);
                 fputs(n++ ? ", " : "", f);
-                jstr(f, p.name);
+                vtm_cli_jstr(f, p.name);
             }
         fputs("], \"direction\": {", f);
         n = 0;
@@ -169,29 +136,29 @@ static void write_json(FILE *f, const vtm_calibrate_result *r)
             vtm_calibrate_param p;
             vtm_calibrate_param_of(r, i, &p);
             fputs(n++ ? ", " : "", f);
-            jstr(f, p.name);
+            vtm_cli_jstr(f, p.name);
             fputs(": ", f);
-            jnum(f, c);
+            vtm_cli_jnum(f, c);
         }
         fputs("}, \"text\": ", f);
-        jstr(f, vtm_calibrate_weak_text(r, k));
+        vtm_cli_jstr(f, vtm_calibrate_weak_text(r, k));
         fputc('}', f);
     }
     fprintf(f, "],\n \"iterations\": %d, \"runs\": %d, \"converged\": %s, \"reason\": ",
             s.iterations, s.runs, s.converged ? "true" : "false");
-    jstr(f, s.reason);
+    vtm_cli_jstr(f, s.reason);
     fputs(", \"gradient\": ", f);
-    jstr(f, s.gradient);
+    vtm_cli_jstr(f, s.gradient);
     fputs(", \"fd_step\": ", f);
-    jnum(f, s.fd_step);
+    vtm_cli_jnum(f, s.fd_step);
     fprintf(f, ",\n \"n_residuals\": %ld, \"cost_before\": ", s.n_residuals);
-    jnum(f, s.cost_before);
+    vtm_cli_jnum(f, s.cost_before);
     fputs(", \"cost_after\": ", f);
-    jnum(f, s.cost_after);
+    vtm_cli_jnum(f, s.cost_after);
     fputs(", \"s2\": ", f);
-    jnum(f, s.s2);
+    vtm_cli_jnum(f, s.s2);
     fputs(", \"condition\": ", f);
-    jnum(f, s.condition);
+    vtm_cli_jnum(f, s.condition);
     fputs("}\n", f);
 }
 
@@ -306,95 +273,40 @@ static int progress(void *user, int iter, const double *values, double rmse)
     return 0;
 }
 
-int vtm_cli_calibrate(int argc, char **argv);
 int vtm_cli_calibrate(int argc, char **argv)
 {
-    enum { MAXF = 256 };
-    const char *files[MAXF], *sets[MAXF], *plugins[64], *params[MAXF], *holds[MAXF];
-    char *pnames[MAXF];
-    const char *bounds[MAXF];
-    const char *data = NULL, *format = NULL, *write = NULL, *gradient = NULL, *max_iter = NULL,
-               *fd_step = NULL;
-    int nfiles = 0, nsets = 0, nplugins = 0, nparams = 0, nholds = 0, quiet = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("%s", vtm_cli_calibrate_help);
-            return 0;
-        }
-        if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-            quiet = 1;
-            continue;
-        }
-        int takes = !strcmp(a, "--param") || !strcmp(a, "--holdout") || !strcmp(a, "--format") ||
-                    !strcmp(a, "--write") || !strcmp(a, "--data") || !strcmp(a, "--set") ||
-                    !strcmp(a, "--plugin") || !strcmp(a, "--gradient") ||
-                    !strcmp(a, "--max-iter") || !strcmp(a, "--fd-step");
-        if (takes) {
-            if (!v) {
-                fprintf(stderr, "vtm: %s needs a value\n%s", a, vtm_cli_calibrate_help);
-                return 1;
-            }
-            i++;
-            if ((!strcmp(a, "--set") && nsets >= MAXF) || (!strcmp(a, "--plugin") && nplugins >= 64) ||
-                (!strcmp(a, "--param") && nparams >= MAXF) || (!strcmp(a, "--holdout") && nholds >= MAXF)) {
-                fprintf(stderr, "vtm: too many %s\n", a);
-                return 1;
-            }
-            if (!strcmp(a, "--param"))
-                params[nparams++] = v;
-            else if (!strcmp(a, "--holdout"))
-                holds[nholds++] = v;
-            else if (!strcmp(a, "--format"))
-                format = v;
-            else if (!strcmp(a, "--write"))
-                write = v;
-            else if (!strcmp(a, "--data"))
-                data = v;
-            else if (!strcmp(a, "--set"))
-                sets[nsets++] = v;
-            else if (!strcmp(a, "--plugin"))
-                plugins[nplugins++] = v;
-            else if (!strcmp(a, "--gradient"))
-                gradient = v;
-            else if (!strcmp(a, "--max-iter"))
-                max_iter = v;
-            else
-                fd_step = v;
-        } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "vtm: %s is not an option of vtm calibrate\n%s", a,
-                    vtm_cli_calibrate_help);
-            return 1;
-        } else if (nfiles >= MAXF) {
-            fprintf(stderr, "vtm: too many experiments (at most %d)\n", MAXF - 1);
-            return 1;
-        } else {
-            files[nfiles++] = a;
-        }
-    }
-    if (nfiles < 2) {
-        fprintf(stderr, "vtm: calibrate needs a model and at least one experiment\n%s",
-                vtm_cli_calibrate_help);
-        return 1;
-    }
+    enum { MAXP = 256 };
+    const char *params[MAXP], *holds[MAXP], *bounds[MAXP];
+    char *pnames[MAXP];
+    const char *write = NULL, *gradient = NULL, *max_iter = NULL, *fd_step = NULL, *quiet = NULL;
+    int nparams = 0, nholds = 0;
+    const vtm_cli_option opts[] = {
+        {"--param", NULL, 1, MAXP, params, &nparams},
+        {"--holdout", NULL, 1, MAXP, holds, &nholds},
+        {"--write", NULL, 1, 0, &write, NULL},
+        {"--gradient", NULL, 1, 0, &gradient, NULL},
+        {"--max-iter", NULL, 1, 0, &max_iter, NULL},
+        {"--fd-step", NULL, 1, 0, &fd_step, NULL},
+        {"--quiet", "-q", 0, 0, &quiet, NULL},
+    };
+    vtm_cli_study s;
+    int rc;
+    if (vtm_cli_study_args(&s, "calibrate", vtm_cli_calibrate_help, argc, argv, opts,
+                           (int)(sizeof opts / sizeof *opts), &rc))
+        return rc;
     if (nparams < 1) {
         fprintf(stderr, "vtm: calibrate needs at least one --param COMP.PARAM to fit\n%s",
                 vtm_cli_calibrate_help);
         return 1;
     }
-    if (format && strcmp(format, "json") && strcmp(format, "text")) {
-        fprintf(stderr, "vtm: --format takes json or text, not %s\n", format);
-        return 1;
-    }
-    int json = format && !strcmp(format, "json");
-    vtm_calibrate_options opts = {0};
+    vtm_calibrate_options copts = {0};
     if (gradient) {
         if (!strcmp(gradient, "auto"))
-            opts.gradient = VTM_GRADIENT_AUTO;
+            copts.gradient = VTM_GRADIENT_AUTO;
         else if (!strcmp(gradient, "sensitivity") || !strcmp(gradient, "sens"))
-            opts.gradient = VTM_GRADIENT_SENS;
+            copts.gradient = VTM_GRADIENT_SENS;
         else if (!strcmp(gradient, "fd") || !strcmp(gradient, "finite_difference"))
-            opts.gradient = VTM_GRADIENT_FD;
+            copts.gradient = VTM_GRADIENT_FD;
         else {
             fprintf(stderr, "vtm: --gradient takes auto, sensitivity or fd, not %s\n", gradient);
             return 1;
@@ -408,7 +320,7 @@ int vtm_cli_calibrate(int argc, char **argv)
                     max_iter);
             return 1;
         }
-        opts.max_iterations = (int)n;
+        copts.max_iterations = (int)n;
     }
     if (fd_step) {
         char *end;
@@ -417,7 +329,7 @@ int vtm_cli_calibrate(int argc, char **argv)
             fprintf(stderr, "vtm: --fd-step takes a relative step in (0, 0.5), not %s\n", fd_step);
             return 1;
         }
-        opts.fd_step = h;
+        copts.fd_step = h;
     }
     for (int i = 0; i < nparams; i++) {
         const char *eq = strchr(params[i], '=');
@@ -434,103 +346,45 @@ int vtm_cli_calibrate(int argc, char **argv)
         bounds[i] = eq ? eq + 1 : NULL;
     }
 
-    vtm_ctx *ctx = vtm_ctx_new();
-    if (!ctx) {
-        for (int k = 0; k < nparams; k++)
-            free(pnames[k]);
-        fprintf(stderr, "vtm: out of memory\n");
-        return 4;
-    }
-    vtm_model *m = NULL;
-    int nexp = nfiles - 1;
-    vtm_experiment **exps = calloc((size_t)(nexp + nholds + 1), sizeof *exps);
     vtm_calibrate_result *res = NULL;
-    vtm_status st = exps ? VTM_OK : VTM_ENOMEM;
-    int rc = 0;
-    for (int i = 0; !st && i < nplugins; i++)
-        st = vtm_plugin_load(ctx, plugins[i]);
-    if (!st)
-        st = vtm_model_load_file(ctx, files[0], &m);
-    for (int i = 0; !st && i < nsets; i++) {
-        const char *eq = strchr(sets[i], '=');
-        char name[256];
-        if (!eq || (size_t)(eq - sets[i]) >= sizeof name) {
-            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", sets[i]);
-            rc = 1;
-            goto done;
-        }
-        memcpy(name, sets[i], (size_t)(eq - sets[i]));
-        name[eq - sets[i]] = 0;
-        if ((st = vtm_model_set_param_text(m, name, eq + 1))) {
-            fprintf(stderr, "vtm: --set %s: %s\n", sets[i], vtm_errmsg(ctx));
-            rc = exit_of(st);
-            goto done;
-        }
-    }
-    if (!st && nsets)
-        st = vtm_model_check(m);
-    for (int i = 0; !st && i < nexp; i++)
-        st = vtm_experiment_load_file(ctx, files[i + 1], data, &exps[i]);
-    for (int i = 0; !st && i < nholds; i++)
-        st = vtm_experiment_load_file(ctx, holds[i], NULL, &exps[nexp + i]);
-    if (st) {
-        fprintf(stderr, "%s\n", st == VTM_ENOMEM && !exps ? "vtm: out of memory" : vtm_errmsg(ctx));
-        rc = exit_of(st);
-        goto done;
-    }
+    vtm_status st;
     /* --write onto an input is refused before the fit, not after it */
-    const char *inputs[2 * (MAXF + MAXF) + 2];
-    int nin = 0;
-    for (int i = 0; i < nexp + nholds; i++) {
-        inputs[nin++] = i < nexp ? files[i + 1] : holds[i - nexp];
-        inputs[nin++] = vtm_experiment_data_file(exps[i]);
-    }
-    if (write && (st = vtm_output_check(m, write, "--write", inputs, nin))) {
-        const char *msg = vtm_errmsg(ctx);
-        fprintf(stderr, "%s%s\n", strstr(msg, ": error: ") ? "" : "vtm: ", msg);
-        rc = exit_of(st);
+    if ((rc = vtm_cli_study_open(&s, holds, nholds)) ||
+        (write && (rc = vtm_cli_study_output_check(&s, write, "--write"))))
+        goto done;
+    progress_state ps = {!quiet && !s.json && isatty(STDERR_FILENO)};
+    copts.bounds = bounds;
+    copts.holdout = s.exps + s.nexp;
+    copts.nholdout = nholds;
+    copts.progress = progress;
+    copts.progress_user = &ps;
+    if ((st = vtm_calibrate(s.model, s.exps, s.nexp, (const char *const *)pnames, nparams, &copts,
+                            &res))) {
+        rc = vtm_cli_study_fail(&s, st);
         goto done;
     }
-    progress_state ps = {!quiet && !json && isatty(STDERR_FILENO)};
-    opts.bounds = bounds;
-    opts.holdout = exps + nexp;
-    opts.nholdout = nholds;
-    opts.progress = progress;
-    opts.progress_user = &ps;
-    if ((st = vtm_calibrate(m, exps, nexp, (const char *const *)pnames, nparams, &opts, &res))) {
-        const char *msg = vtm_errmsg(ctx);
-        fprintf(stderr, "%s%s\n", strstr(msg, ": error: ") ? "" : "vtm: ", msg);
-        rc = exit_of(st);
-        goto done;
-    }
-    if (json)
+    if (s.json)
         write_json(stdout, res);
     else
         write_table(stdout, res);
     fflush(stdout);
     if (write) {
-        if ((st = vtm_calibrate_write(m, res, write, inputs, nin))) {
-            const char *msg = vtm_errmsg(ctx);
-            fprintf(stderr, "%s%s\n", strstr(msg, ": error: ") ? "" : "vtm: ", msg);
-            rc = exit_of(st);
+        if ((st = vtm_calibrate_write(s.model, res, write, s.inputs, s.ninputs))) {
+            rc = vtm_cli_study_fail(&s, st);
             goto done;
         }
-        if (!quiet && !json)
+        if (!quiet && !s.json)
             printf("\nwrote %s (vtm run %s runs the fitted model)\n", write, write);
     }
     {
-        vtm_calibrate_summary s;
-        vtm_calibrate_summary_of(res, &s);
-        if (!s.converged)
-            fprintf(stderr, "vtm: warning: the fit did not converge (%s)\n", s.reason);
+        vtm_calibrate_summary sum;
+        vtm_calibrate_summary_of(res, &sum);
+        if (!sum.converged)
+            fprintf(stderr, "vtm: warning: the fit did not converge (%s)\n", sum.reason);
     }
 done:
     vtm_calibrate_free(res);
-    for (int i = 0; exps && i < nexp + nholds; i++)
-        vtm_experiment_free(exps[i]);
-    free(exps);
-    vtm_model_free(m);
-    vtm_ctx_free(ctx);
+    vtm_cli_study_close(&s);
     for (int k = 0; k < nparams; k++)
         free(pnames[k]);
     return rc;

@@ -19,7 +19,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "vtm/vtm.h"
+#include "study.h"
 
 const char vtm_cli_compare_help[] =
     "usage: vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text] [--out F.csv]\n"
@@ -33,39 +33,6 @@ const char vtm_cli_compare_help[] =
     "  --plot F.svg|F.png   simulated and measured against time, residual below (gnuplot)\n"
     "  --set NAME=VALUE     a parameter for the runs, as for vtm run\n";
 
-static int exit_of(vtm_status st)
-{
-    switch (st) {
-    case VTM_OK: return 0;
-    case VTM_ESOLVER: case VTM_EINTERRUPTED: return 3;
-    case VTM_ENOMEM: case VTM_EINTERNAL: return 4;
-    default: return 2;
-    }
-}
-
-/* A JSON number; NaN and infinities are null (JSON has none). */
-static void jnum(FILE *f, double v)
-{
-    if (isfinite(v))
-        fprintf(f, "%.17g", v);
-    else
-        fputs("null", f);
-}
-
-static void jstr(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
 static void json_vars(FILE *f, const vtm_compare_result *r, int e)
 {
     fputc('[', f);
@@ -73,20 +40,20 @@ static void json_vars(FILE *f, const vtm_compare_result *r, int e)
         vtm_compare_stats s;
         vtm_compare_stats_of(r, e, v, &s);
         fprintf(f, "%s{\"name\": ", v ? ", " : "");
-        jstr(f, vtm_compare_var_name(r, e, v));
+        vtm_cli_jstr(f, vtm_compare_var_name(r, e, v));
         fputs(", \"unit\": ", f);
-        jstr(f, vtm_compare_var_unit(r, e, v));
+        vtm_cli_jstr(f, vtm_compare_var_unit(r, e, v));
         fputs(", \"data_unit\": ", f);
-        jstr(f, vtm_compare_var_data_unit(r, e, v));
+        vtm_cli_jstr(f, vtm_compare_var_data_unit(r, e, v));
         fprintf(f, ", \"n\": %ld, \"n_missing\": %ld, \"n_masked\": %ld, \"rmse\": ", s.n,
                 s.n_missing, vtm_compare_var_masked(r, e, v));
-        jnum(f, s.rmse);
+        vtm_cli_jnum(f, s.rmse);
         fputs(", \"max_abs\": ", f);
-        jnum(f, s.max_abs);
+        vtm_cli_jnum(f, s.max_abs);
         fputs(", \"mean\": ", f);
-        jnum(f, s.mean);
+        vtm_cli_jnum(f, s.mean);
         fputs(", \"pct_of_mean\": ", f);
-        jnum(f, s.pct_of_mean);
+        vtm_cli_jnum(f, s.pct_of_mean);
         fputc('}', f);
     }
     fputc(']', f);
@@ -97,7 +64,7 @@ static void write_json(FILE *f, const vtm_compare_result *r)
     fputs("{\"experiments\": [", f);
     for (int e = 0; e < vtm_compare_experiment_count(r); e++) {
         fprintf(f, "%s{\"name\": ", e ? ",\n                 " : "");
-        jstr(f, vtm_compare_experiment_name(r, e));
+        vtm_cli_jstr(f, vtm_compare_experiment_name(r, e));
         fputs(", \"variables\": ", f);
         json_vars(f, r, e);
         fputc('}', f);
@@ -282,63 +249,18 @@ static int plot(const vtm_compare_result *r, const char *path)
     return 0;
 }
 
-int vtm_cli_compare(int argc, char **argv);
 int vtm_cli_compare(int argc, char **argv)
 {
-    const char *files[256], *sets[256], *plugins[64];
-    const char *data = NULL, *format = NULL, *out = NULL, *plot_path = NULL;
-    int nfiles = 0, nsets = 0, nplugins = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("%s", vtm_cli_compare_help);
-            return 0;
-        }
-        int takes = !strcmp(a, "--data") || !strcmp(a, "--format") || !strcmp(a, "--out") ||
-                    !strcmp(a, "--plot") || !strcmp(a, "--set") || !strcmp(a, "--plugin");
-        if (takes) {
-            if (!v) {
-                fprintf(stderr, "vtm: %s needs a value\n%s", a, vtm_cli_compare_help);
-                return 1;
-            }
-            i++;
-            if ((!strcmp(a, "--set") && nsets >= 256) || (!strcmp(a, "--plugin") && nplugins >= 64)) {
-                fprintf(stderr, "vtm: too many %s\n", a);
-                return 1;
-            }
-            if (!strcmp(a, "--data"))
-                data = v;
-            else if (!strcmp(a, "--format"))
-                format = v;
-            else if (!strcmp(a, "--out"))
-                out = v;
-            else if (!strcmp(a, "--plot"))
-                plot_path = v;
-            else if (!strcmp(a, "--set"))
-                sets[nsets++] = v;
-            else
-                plugins[nplugins++] = v;
-        } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "vtm: %s is not an option of vtm compare\n%s", a, vtm_cli_compare_help);
-            return 1;
-        } else if (nfiles >= 256) {
-            fprintf(stderr, "vtm: too many experiments (at most 255)\n");
-            return 1;
-        } else {
-            files[nfiles++] = a;
-        }
-    }
-    if (nfiles < 2) {
-        fprintf(stderr, "vtm: compare needs a model and at least one experiment\n%s",
-                vtm_cli_compare_help);
-        return 1;
-    }
-    int json = 0;
-    if (format && strcmp(format, "json") && strcmp(format, "text")) {
-        fprintf(stderr, "vtm: --format takes json or text, not %s\n", format);
-        return 1;
-    }
-    json = format && !strcmp(format, "json");
+    const char *out = NULL, *plot_path = NULL;
+    const vtm_cli_option opts[] = {
+        {"--out", NULL, 1, 0, &out, NULL},
+        {"--plot", NULL, 1, 0, &plot_path, NULL},
+    };
+    vtm_cli_study s;
+    int rc;
+    if (vtm_cli_study_args(&s, "compare", vtm_cli_compare_help, argc, argv, opts,
+                           (int)(sizeof opts / sizeof *opts), &rc))
+        return rc;
     if (plot_path) {
         const char *dot = strrchr(plot_path, '.');
         if (!dot || (strcmp(dot, ".svg") && strcmp(dot, ".png"))) {
@@ -346,78 +268,30 @@ int vtm_cli_compare(int argc, char **argv)
             return 1;
         }
     }
-    vtm_ctx *ctx = vtm_ctx_new();
-    if (!ctx) {
-        fprintf(stderr, "vtm: out of memory\n");
-        return 4;
-    }
-    vtm_model *m = NULL;
-    vtm_experiment **exps = calloc((size_t)nfiles, sizeof *exps);
     vtm_compare_result *res = NULL;
-    vtm_status st = exps ? VTM_OK : VTM_ENOMEM;
-    int rc = 0;
-    for (int i = 0; !st && i < nplugins; i++)
-        st = vtm_plugin_load(ctx, plugins[i]);
-    if (!st)
-        st = vtm_model_load_file(ctx, files[0], &m);
-    for (int i = 0; !st && i < nsets; i++) {
-        const char *eq = strchr(sets[i], '=');
-        char name[256];
-        if (!eq || (size_t)(eq - sets[i]) >= sizeof name) {
-            fprintf(stderr, "vtm: --set takes NAME=VALUE (COMP.PARAM=VALUE), not %s\n", sets[i]);
-            rc = 1;
-            goto done;
-        }
-        memcpy(name, sets[i], (size_t)(eq - sets[i]));
-        name[eq - sets[i]] = 0;
-        if ((st = vtm_model_set_param_text(m, name, eq + 1))) {
-            fprintf(stderr, "vtm: --set %s: %s\n", sets[i], vtm_errmsg(ctx));
-            rc = exit_of(st);
-            goto done;
-        }
-    }
-    if (!st && nsets)
-        st = vtm_model_check(m);
-    for (int i = 1; !st && i < nfiles; i++)
-        st = vtm_experiment_load_file(ctx, files[i], data, &exps[i - 1]);
+    vtm_status st;
     /* outputs that would overwrite an input are refused before any run */
-    const char *inputs[514];
-    int nin = 0;
-    for (int i = 1; !st && i < nfiles; i++) {
-        inputs[nin++] = files[i];
-        inputs[nin++] = vtm_experiment_data_file(exps[i - 1]);
-    }
-    if (!st && out)
-        st = vtm_output_check(m, out, "--out", inputs, nin);
-    if (!st && plot_path)
-        st = vtm_output_check(m, plot_path, "--plot", inputs, nin);
-    if (!st)
-        st = vtm_compare(m, exps, nfiles - 1, &res);
-    if (st) {
-        fprintf(stderr, "%s\n", st == VTM_ENOMEM && !exps ? "vtm: out of memory" : vtm_errmsg(ctx));
-        rc = exit_of(st);
+    if ((rc = vtm_cli_study_open(&s, NULL, 0)) ||
+        (out && (rc = vtm_cli_study_output_check(&s, out, "--out"))) ||
+        (plot_path && (rc = vtm_cli_study_output_check(&s, plot_path, "--plot"))))
+        goto done;
+    if ((st = vtm_compare(s.model, s.exps, s.nexp, &res))) {
+        rc = vtm_cli_study_fail(&s, st);
         goto done;
     }
-    if (json)
+    if (s.json)
         write_json(stdout, res);
     else
         write_table(stdout, res);
     fflush(stdout);
-    if (out) {
-        if ((st = vtm_compare_write_csv(m, res, out, inputs, nin))) {
-            fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-            rc = exit_of(st);
-            goto done;
-        }
+    if (out && (st = vtm_compare_write_csv(s.model, res, out, s.inputs, s.ninputs))) {
+        rc = vtm_cli_study_fail(&s, st);
+        goto done;
     }
     if (plot_path)
         rc = plot(res, plot_path);
 done:
     vtm_compare_free(res);
-    for (int i = 0; exps && i < nfiles - 1; i++)
-        vtm_experiment_free(exps[i]);
-    free(exps);
-    vtm_model_free(m);
-    vtm_ctx_free(ctx);
+    vtm_cli_study_close(&s);
     return rc;
 }

@@ -1,6 +1,7 @@
 /*
  * diagnose.c -- `vtm diagnose MODEL EXPERIMENT... [--data CSV] [--format json|text]
- *               [--apply OUT.yaml] [--threads N] [--plugin P]...`
+ *               [--apply OUT.yaml] [--threads N] [--gradient fd|sens] [--set NAME=VALUE]...
+ *               [--plugin P]...`
  *
  * Looks for an effect the model lacks through the library (vtm_diagnose):
  * every effect kind of EXPERIMENT.md on every plausible target, fitted and
@@ -15,11 +16,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "vtm/vtm.h"
+#include "study.h"
 
 const char vtm_cli_diagnose_help[] =
     "usage: vtm diagnose MODEL EXPERIMENT... [--data CSV] [--format json|text]\n"
-    "                    [--apply OUT.yaml] [--threads N] [--gradient fd|sens] [--plugin P]...\n"
+    "                    [--apply OUT.yaml] [--threads N] [--gradient fd|sens]\n"
+    "                    [--set NAME=VALUE]... [--plugin P]...\n"
     "  Look for an effect the model lacks: every effect kind (input_lag, sensor_lag,\n"
     "  heat_loss, heat_gain, gc_scale, inlet_offset, thermostat_shift) on every plausible\n"
     "  target, its parameter fitted; accepted only when the data support it. Candidates\n"
@@ -29,40 +31,11 @@ const char vtm_cli_diagnose_help[] =
     "  --apply OUT.yaml     write a model that includes MODEL and adds the accepted effects\n"
     "  --threads N          candidate fits in parallel (default: one per core)\n"
     "  --gradient fd|sens   a fit's slopes by finite differences of whole runs (default)\n"
-    "                       or IDAS sensitivities where the parameter has them\n";
+    "                       or IDAS sensitivities where the parameter has them\n"
+    "  --set NAME=VALUE     a parameter for the runs, as for vtm run (--apply writes it too)\n";
 
-static int exit_of(vtm_status st)
-{
-    switch (st) {
-    case VTM_OK: return 0;
-    case VTM_ESOLVER: case VTM_EINTERRUPTED: return 3;
-    case VTM_ENOMEM: case VTM_EINTERNAL: return 4;
-    case VTM_EINVAL: return 1;
-    default: return 2;
-    }
-}
-
-static void jnum(FILE *f, double v)
-{
-    if (isfinite(v))
-        fprintf(f, "%.10g", v);
-    else
-        fputs("null", f);
-}
-
-static void jstr(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
+/* diagnose's numbers: 10 significant digits (fitted effects and correlations) */
+static void jnum(FILE *f, double v) { vtm_cli_jnum_digits(f, v, 10); }
 
 static void write_json(FILE *f, const vtm_diagnosis *d)
 {
@@ -76,16 +49,16 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
         vtm_diag_effect e;
         vtm_diagnosis_effect(d, i, &e);
         fprintf(f, "%s{\"kind\": ", i ? ",\n             " : "");
-        jstr(f, e.kind);
+        vtm_cli_jstr(f, e.kind);
         fputs(", \"target\": ", f);
-        jstr(f, e.target);
+        vtm_cli_jstr(f, e.target);
         fputs(", \"params\": {", f);
-        jstr(f, e.param);
+        vtm_cli_jstr(f, e.param);
         fputs(": ", f);
         jnum(f, e.value);
         if (e.signal) {
             fputs(", \"signal\": ", f);
-            jstr(f, e.signal);
+            vtm_cli_jstr(f, e.signal);
         }
         fputs("}, \"rmse_before\": ", f);
         jnum(f, e.rmse_before);
@@ -94,10 +67,10 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
         fprintf(f, ", \"accepted\": %s", e.accepted ? "true" : "false");
         if (e.ambient) {
             fputs(", \"ambient\": ", f);
-            jstr(f, e.ambient);
+            vtm_cli_jstr(f, e.ambient);
         }
         fputs(", \"stderr\": {", f);
-        jstr(f, e.param);
+        vtm_cli_jstr(f, e.param);
         fputs(": ", f);
         jnum(f, e.stderr_value);
         fputs("}, \"evidence\": ", f);
@@ -108,10 +81,10 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
         jnum(f, e.n_eff);
         fprintf(f, ", \"round\": %d, \"runs\": %d, \"gradient\": \"%s\", \"model_param\": ",
                 e.round, e.runs, e.sensitivities ? "sensitivity" : "finite_difference");
-        jstr(f, e.model_param);
+        vtm_cli_jstr(f, e.model_param);
         if (!e.fitted) {
             fputs(", \"error\": ", f);
-            jstr(f, e.why);
+            vtm_cli_jstr(f, e.why);
         }
         fputc('}', f);
     }
@@ -119,11 +92,11 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
     for (int i = 0; i < vtm_diagnosis_signature_count(d); i++) {
         const vtm_diag_signature *g = vtm_diagnosis_signature(d, i);
         fprintf(f, "%s{\"experiment\": ", i ? ",\n                " : "");
-        jstr(f, g->experiment);
+        vtm_cli_jstr(f, g->experiment);
         fputs(", \"variable\": ", f);
-        jstr(f, g->variable);
+        vtm_cli_jstr(f, g->variable);
         fputs(", \"signal\": ", f);
-        jstr(f, g->signal);
+        vtm_cli_jstr(f, g->signal);
         fputs(", \"corr\": ", f);
         jnum(f, g->corr);
         fputs(", \"corr_derivative\": ", f);
@@ -138,9 +111,9 @@ static void write_json(FILE *f, const vtm_diagnosis *d)
     for (int i = 0; i < vtm_diagnosis_autocorr_count(d); i++) {
         const vtm_diag_autocorr *a = vtm_diagnosis_autocorr(d, i);
         fprintf(f, "%s{\"experiment\": ", i ? ", " : "");
-        jstr(f, a->experiment);
+        vtm_cli_jstr(f, a->experiment);
         fputs(", \"variable\": ", f);
-        jstr(f, a->variable);
+        vtm_cli_jstr(f, a->variable);
         fputs(", \"lag\": ", f);
         jnum(f, a->lag);
         fputs(", \"value\": ", f);
@@ -221,69 +194,25 @@ static void write_text(FILE *f, const vtm_diagnosis *d, const char *model, int n
               "model's other errors explain.\n", f);
 }
 
-int vtm_cli_diagnose(int argc, char **argv);
 int vtm_cli_diagnose(int argc, char **argv)
 {
-    const char *files[256], *plugins[64];
-    const char *data = NULL, *format = NULL, *apply = NULL, *threads = NULL, *gradient = NULL;
-    int nfiles = 0, nplugins = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("%s", vtm_cli_diagnose_help);
-            return 0;
-        }
-        int takes = !strcmp(a, "--data") || !strcmp(a, "--format") || !strcmp(a, "--apply") ||
-                    !strcmp(a, "--threads") || !strcmp(a, "--plugin") || !strcmp(a, "--gradient");
-        if (takes) {
-            if (!v) {
-                fprintf(stderr, "vtm: %s needs a value\n%s", a, vtm_cli_diagnose_help);
-                return 1;
-            }
-            i++;
-            if (!strcmp(a, "--plugin") && nplugins >= 64) {
-                fprintf(stderr, "vtm: too many %s\n", a);
-                return 1;
-            }
-            if (!strcmp(a, "--data"))
-                data = v;
-            else if (!strcmp(a, "--format"))
-                format = v;
-            else if (!strcmp(a, "--apply"))
-                apply = v;
-            else if (!strcmp(a, "--threads"))
-                threads = v;
-            else if (!strcmp(a, "--gradient"))
-                gradient = v;
-            else
-                plugins[nplugins++] = v;
-        } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "vtm: %s is not an option of vtm diagnose\n%s", a,
-                    vtm_cli_diagnose_help);
-            return 1;
-        } else if (nfiles >= 256) {
-            fprintf(stderr, "vtm: too many experiments (at most 255)\n");
-            return 1;
-        } else {
-            files[nfiles++] = a;
-        }
-    }
-    if (nfiles < 2) {
-        fprintf(stderr, "vtm: diagnose needs a model and at least one experiment\n%s",
-                vtm_cli_diagnose_help);
-        return 1;
-    }
-    if (format && strcmp(format, "json") && strcmp(format, "text")) {
-        fprintf(stderr, "vtm: --format takes json or text, not %s\n", format);
-        return 1;
-    }
-    int json = format && !strcmp(format, "json");
-    vtm_diagnose_opts opts = {0};
+    const char *apply = NULL, *threads = NULL, *gradient = NULL;
+    const vtm_cli_option opts[] = {
+        {"--apply", NULL, 1, 0, &apply, NULL},
+        {"--threads", NULL, 1, 0, &threads, NULL},
+        {"--gradient", NULL, 1, 0, &gradient, NULL},
+    };
+    vtm_cli_study s;
+    int rc;
+    if (vtm_cli_study_args(&s, "diagnose", vtm_cli_diagnose_help, argc, argv, opts,
+                           (int)(sizeof opts / sizeof *opts), &rc))
+        return rc;
+    vtm_diagnose_opts dopts = {0};
     if (gradient && strcmp(gradient, "fd") && strcmp(gradient, "sens")) {
         fprintf(stderr, "vtm: --gradient takes fd or sens, not %s\n", gradient);
         return 1;
     }
-    opts.sensitivities = gradient && !strcmp(gradient, "sens");
+    dopts.sensitivities = gradient && !strcmp(gradient, "sens");
     if (threads) {
         char *end;
         long t = strtol(threads, &end, 10);
@@ -291,7 +220,7 @@ int vtm_cli_diagnose(int argc, char **argv)
             fprintf(stderr, "vtm: --threads takes a number from 1 to 64, not %s\n", threads);
             return 1;
         }
-        opts.threads = (int)t;
+        dopts.threads = (int)t;
     }
     if (apply) {
         size_t l = strlen(apply);
@@ -300,52 +229,24 @@ int vtm_cli_diagnose(int argc, char **argv)
             return 1;
         }
     }
-    vtm_ctx *ctx = vtm_ctx_new();
-    if (!ctx) {
-        fprintf(stderr, "vtm: out of memory\n");
-        return 4;
-    }
-    vtm_model *m = NULL;
-    vtm_experiment **exps = calloc((size_t)nfiles, sizeof *exps);
     vtm_diagnosis *d = NULL;
-    vtm_status st = exps ? VTM_OK : VTM_ENOMEM;
-    int rc = 0;
-    for (int i = 0; !st && i < nplugins; i++)
-        st = vtm_plugin_load(ctx, plugins[i]);
-    if (!st)
-        st = vtm_model_load_file(ctx, files[0], &m);
-    for (int i = 1; !st && i < nfiles; i++)
-        st = vtm_experiment_load_file(ctx, files[i], data, &exps[i - 1]);
+    vtm_status st;
     /* --apply must not overwrite an input: refused before the work */
-    const char *inputs[514];
-    int nin = 0;
-    for (int i = 1; !st && i < nfiles; i++) {
-        inputs[nin++] = files[i];
-        inputs[nin++] = vtm_experiment_data_file(exps[i - 1]);
-    }
-    if (!st)
-        st = vtm_diagnose(m, exps, nfiles - 1, &opts, &d);
-    if (st) {
-        fprintf(stderr, "%s\n", st == VTM_ENOMEM && !exps ? "vtm: out of memory" : vtm_errmsg(ctx));
-        rc = exit_of(st);
+    if ((rc = vtm_cli_study_open(&s, NULL, 0)) ||
+        (apply && (rc = vtm_cli_study_output_check(&s, apply, "--apply"))))
+        goto done;
+    if ((st = vtm_diagnose(s.model, s.exps, s.nexp, &dopts, &d)) ||
+        (apply && (st = vtm_diagnosis_write_model(d, s.model, apply, s.inputs, s.ninputs)))) {
+        rc = vtm_cli_study_fail(&s, st);
         goto done;
     }
-    if (apply && (st = vtm_diagnosis_write_model(d, m, apply, inputs, nin))) {
-        fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-        rc = exit_of(st);
-        goto done;
-    }
-    if (json)
+    if (s.json)
         write_json(stdout, d);
     else
-        write_text(stdout, d, files[0], nfiles - 1, apply);
+        write_text(stdout, d, s.files[0], s.nexp, apply);
     fflush(stdout);
 done:
     vtm_diagnosis_free(d);
-    for (int i = 0; exps && i < nfiles - 1; i++)
-        vtm_experiment_free(exps[i]);
-    free(exps);
-    vtm_model_free(m);
-    vtm_ctx_free(ctx);
+    vtm_cli_study_close(&s);
     return rc;
 }

@@ -7,6 +7,9 @@
  *   vtm types [--markdown] [TYPE...] [--plugin P]...
  *   vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text] [--out F.csv]
  *               [--plot F.svg|F.png] [--set NAME=VALUE]... [--plugin P]...   (cli/compare.c)
+ *   vtm calibrate MODEL EXPERIMENT... --param COMP.PARAM[=LO..HI]... ...    (cli/calibrate.c)
+ *   vtm diagnose MODEL EXPERIMENT... [--apply OUT.yaml] [--set NAME=VALUE]... (cli/diagnose.c)
+ *     (the study commands' shared options and session: cli/study.c)
  *   vtm help [COMMAND]
  *
  * Exit status: 0 success; 1 bad command line; 2 the model cannot be built
@@ -28,6 +31,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "study.h"
 #include "vtm/vtm.h"
 
 static const char run_help[] =
@@ -58,13 +62,7 @@ static const char status_help[] =
     "  memory; 5 an output could not be written (disk full, file size limit); 6 vtm check\n"
     "  --jacobian found analytic Jacobian entries that disagree with finite differences.\n";
 
-/* The study commands, each in its own file of cli/. */
-int vtm_cli_compare(int argc, char **argv);
-extern const char vtm_cli_compare_help[];
-int vtm_cli_calibrate(int argc, char **argv);
-extern const char vtm_cli_calibrate_help[];
-int vtm_cli_diagnose(int argc, char **argv);
-extern const char vtm_cli_diagnose_help[];
+/* The study commands, each in its own file of cli/, are declared in study.h. */
 
 static void usage(FILE *f)
 {
@@ -95,16 +93,6 @@ static int help(const char *cmd)
         return 1;
     }
     return 0;
-}
-
-static int exit_code(vtm_status st)
-{
-    switch (st) {
-    case VTM_OK: return 0;
-    case VTM_ESOLVER: case VTM_EINTERRUPTED: return 3;
-    case VTM_ENOMEM: case VTM_EINTERNAL: return 4;
-    default: return 2;
-    }
 }
 
 /* Signals: while loading nothing has been written, so SIGINT, SIGTERM and
@@ -314,7 +302,7 @@ static int apply_options(vtm_ctx *ctx, const options *o, vtm_model *m, int check
         }
         if ((st = vtm_model_set_param(m, "outputs.traces.max_rows", n))) {
             set_error(ctx, "--max-rows", o->max_rows);
-            return exit_code(st);
+            return vtm_cli_exit_of(st);
         }
     }
     for (int i = 0; i < o->nsets; i++) {
@@ -345,7 +333,7 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
     vtm_status st = vtm_model_load_file(ctx, o->file, m);
     if (st) {
         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-        return exit_code(st);
+        return vtm_cli_exit_of(st);
     }
     int rc = apply_options(ctx, o, *m, 0);
     if (rc)
@@ -370,7 +358,7 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
     }
     if (st)
         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-    return exit_code(st);
+    return vtm_cli_exit_of(st);
 }
 
 static int cmd_run(vtm_ctx *ctx, const options *o)
@@ -410,7 +398,7 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
                 t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
                 stats.jacobians, stats.residuals, stats.events, energy);
     vtm_model_free(m);
-    return st == VTM_EIO ? 5 : exit_code(st);
+    return st == VTM_EIO ? 5 : vtm_cli_exit_of(st);
 }
 
 /* vtm check --jacobian[=RTOL]: every component's analytic Jacobian against
@@ -428,7 +416,7 @@ static int check_jacobian(vtm_ctx *ctx, vtm_model *m, const char *arg)
     vtm_status st = vtm_model_check_jacobian(m, rtol, stdout, &bad);
     if (st) {
         fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-        return exit_code(st);
+        return vtm_cli_exit_of(st);
     }
     return bad ? 6 : 0;
 }
@@ -529,7 +517,7 @@ int main(int argc, char **argv)
         vtm_status st = VTM_OK;
         if (!rc && (st = vtm_types_write(ctx, stdout, o.markdown, o.types, o.ntypes))) {
             fprintf(stderr, "%s\n", vtm_errmsg(ctx));
-            rc = exit_code(st);
+            rc = vtm_cli_exit_of(st);
         }
     }
     vtm_ctx_free(ctx);

@@ -655,6 +655,13 @@ char *vtm__effects_text(vtm_model *m, const char *model_path, const char *name,
                         const char *header, const vtm__effect *fx, const double *values, int n)
 {
     edits ed = {0};
+    /* the values set on the model (vtm_model_set_param, --set) first, as patches: the
+     * written model runs with them and the effects apply to them */
+    for (int i = 0; i < m->noverrides; i++) {
+        const vtm__override *ov = &m->overrides[i];
+        set_patch(&ed, m->comps[ov->comp].name, m->comps[ov->comp].type->params[ov->param].name,
+                  vtm__strfmt("%.17g", ov->value));
+    }
     for (int i = 0; i < n && !ed.bad; i++)
         add_effect(&ed, m, &fx[i], values[i]);
     buf out = {0};

@@ -53,7 +53,8 @@ vtm_status vtm__effects_enumerate(vtm_model *m, const char *const *measured, int
 
 /* Model text that includes `model_path` and adds effects fx[0..n-1] with
  * their parameters at values[0..n-1] (SI), patches of one component merged.
- * `m` is the model loaded from model_path (to read the values effects wrap).
+ * `m` is the model loaded from model_path (to read the values effects wrap); the
+ * values set on it (vtm_model_set_param, --set) are written as patches too.
  * `header` (NULL: none) is a comment written at the top. NULL when out of
  * memory or when an effect's target is gone (the context says why). The
  * caller frees the text. */
