@@ -1834,24 +1834,33 @@ int vtm__sens_eval(vtm_sim *s, int only, double t, const double *y, const double
     return 0;
 }
 
-vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp)
+vtm_status vtm__init_values_held(vtm_sim *s, double *y, double *yp, const double *base,
+                                 const double *dir, double h)
 {
     /* twice, so a component may read what another wrote */
     for (int pass = 0; pass < 2; pass++)
         for (int i = 0; i < s->ncomps; i++) {
             vtm_comp *c = &s->comps[i];
-            if (!c->type->init)
-                continue;
-            vtm_eval ev;
-            vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
-            ev.comp = c;
-            s->ctx->code = VTM_OK;
-            if (c->type->init(c, &ev, y) != VTM_OK)
-                return s->ctx->code ? s->ctx->code
-                                    : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
-                                                "%s: cannot set initial values", c->def->name);
+            if (c->type->init) {
+                vtm_eval ev;
+                vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
+                ev.comp = c;
+                s->ctx->code = VTM_OK;
+                if (c->type->init(c, &ev, y) != VTM_OK)
+                    return s->ctx->code ? s->ctx->code
+                                        : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
+                                                    "%s: cannot set initial values", c->def->name);
+            }
+            for (int u = 0; dir && u < s->n; u++)
+                if (dir[u] != 0)
+                    y[u] = base[u] + h * dir[u];
         }
     return VTM_OK;
+}
+
+vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp)
+{
+    return vtm__init_values_held(s, y, yp, NULL, NULL, 0);
 }
 
 vtm_status vtm__trial_eval(vtm_sim *s, double t, const double *y, const double *yp)

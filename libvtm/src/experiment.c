@@ -149,14 +149,6 @@ static char *path_join_dir(const char *file, const char *rel)
 
 /* ---- columns ------------------------------------------------------------------- */
 
-static int csv_field(const vtm__csv *csv, const char *name)
-{
-    for (int c = 0; c < csv->nfields[0]; c++)
-        if (strcmp(csv->cell[0][c], name) == 0)
-            return c;
-    return -1;
-}
-
 /* {column: NAME, unit: UNIT[, sigma: S]} of target `key` */
 static vtm_status column_spec(vtm__experiment *e, const char *role, const vtm__ynode *key,
                               const vtm__ynode *spec, const vtm__csv *csv, int sigma_ok, xcol *c)
@@ -176,7 +168,7 @@ static vtm_status column_spec(vtm__experiment *e, const char *role, const vtm__y
     c->unitnode = vtm__ymap_get(spec, "unit");
     if (!c->colnode || c->colnode->kind != VTM__YSCALAR)
         return fail_at(e, c->colnode ? c->colnode : spec, "%s needs column: NAME", what);
-    c->field = csv_field(csv, c->colnode->str);
+    c->field = vtm__csv_column(csv, c->colnode->str);
     if (c->field < 0) {
         const char *near =
             vtm__nearest(c->colnode->str, (const char *const *)csv->cell[0], csv->nfields[0]);
@@ -304,7 +296,7 @@ static vtm_status read_mask(vtm__experiment *e, const vtm__ynode *mk, const vtm_
     }
     for (int k = 0; cols && k < cols->n; k++) {
         const vtm__ynode *n = cols->items[k];
-        int c = n->kind == VTM__YSCALAR ? csv_field(csv, n->str) : -1;
+        int c = n->kind == VTM__YSCALAR ? vtm__csv_column(csv, n->str) : -1;
         if (c < 0 || c == tf) {
             const char *near = n->kind == VTM__YSCALAR
                 ? vtm__nearest(n->str, (const char *const *)csv->cell[0], nf) : NULL;

@@ -291,6 +291,14 @@ int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg,
     return rc;
 }
 
+int vtm__csv_column(const vtm__csv *csv, const char *name)
+{
+    for (int c = 0; c < csv->nfields[0]; c++)
+        if (strcmp(csv->cell[0][c], name) == 0)
+            return c;
+    return -1;
+}
+
 void vtm__csv_free(vtm__csv *csv)
 {
     if (!csv)

@@ -212,6 +212,8 @@ int vtm__csv_read(const char *path, vtm__csv *csv, char *msg, size_t msgsize);
 /* The same with a smaller cap (bytes; a file bigger is refused). */
 int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg, size_t msgsize);
 void vtm__csv_free(vtm__csv *csv);
+/* The index of the header field `name` (row 0), or -1. */
+int vtm__csv_column(const vtm__csv *csv, const char *name);
 
 /* ---- The model (model.c) -------------------------------------------------- */
 
@@ -589,6 +591,11 @@ double vtm__var_value_sens(vtm_sim *s, int i, int sens_lo, int sens, double t, c
                            const double *yp, vtm_dual *grad);
 /* Every component's init into y (twice, so one may read what another wrote). */
 vtm_status vtm__init_values(vtm_sim *s, double *y, double *yp);
+/* The same with the unknowns where dir != 0 held at base + h dir after each
+ * component (dir NULL: none): what other components' init reads of them (a pi's
+ * I(0) from its measured T(0), a lag's y(0) from its input) follows them. */
+vtm_status vtm__init_values_held(vtm_sim *s, double *y, double *yp, const double *base,
+                                 const double *dir, double h);
 /* Find "comp.var" */
 int vtm__var_find(const vtm_sim *s, const char *name);
 double vtm__stored(vtm_sim *s, int comp, double t, const double *y, const double *yp);

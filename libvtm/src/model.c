@@ -559,14 +559,6 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
 
 /* ---- inputs --------------------------------------------------------------- */
 
-static int csv_col(const vtm__csv *csv, const char *name)
-{
-    for (int c = 0; c < csv->nfields[0]; c++)
-        if (strcmp(csv->cell[0][c], name) == 0)
-            return c;
-    return -1;
-}
-
 static vtm_status input_column_spec(vtm_model *m, const char *iname, const vtm__ynode *spec,
                                     const vtm__csv *csv, const char *file, int *col, double *a,
                                     double *b, char *si, size_t sisz)
@@ -579,7 +571,7 @@ static vtm_status input_column_spec(vtm_model *m, const char *iname, const vtm__
     }
     if (!cn || cn->kind != VTM__YSCALAR)
         return fail_at(m, spec, "input %s: a column is {column: NAME, unit: UNIT}", iname);
-    *col = csv_col(csv, cn->str);
+    *col = vtm__csv_column(csv, cn->str);
     if (*col < 0) {
         const char *near = vtm__nearest(cn->str, (const char *const *)csv->cell[0], csv->nfields[0]);
         return fail_at(m, cn, "input %s: no column '%s' in %s%s%s%s", iname, cn->str, file,
@@ -686,7 +678,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
                          tsi);
             goto done;
         }
-    } else if ((tcol = csv_col(&csv, "time")) < 0) {
+    } else if ((tcol = vtm__csv_column(&csv, "time")) < 0) {
         st = fail_at(m, d, "input %s: no time: {column: ..., unit: s} and no column 'time'", k->str);
         goto done;
     }

@@ -363,36 +363,16 @@ void vtm__sens_init_shift(vtm_eval *ev, vtm_comp *c, int var, vtm_dual *out)
         out->v += z->shift_h * dv;
 }
 
-/* Every component's init into y (twice, like vtm__init_values), with the
- * unknowns where dir != 0 held at base + h dir after each one: what other
- * components' init reads of them (a pi's I(0) from its measured T(0), a lag's
- * y(0) from its input) follows them. */
+/* vtm__init_values_held (the unknowns where dir != 0 held at base + h dir after
+ * each component's init) with the derived variables of p_k's owner shifted by h
+ * too (vtm__sens_init_shift). */
 static vtm_status init_held(vtm_sim *s, int k, double *y, double *yp, const double *base,
                             const double *dir, double h)
 {
     vtm__sens *z = s->sens;
     z->shift_k = k;
     z->shift_h = h;
-    vtm_status st = VTM_OK;
-    for (int pass = 0; pass < 2 && !st; pass++)
-        for (int i = 0; i < s->ncomps; i++) {
-            vtm_comp *c = &s->comps[i];
-            if (c->type->init) {
-                vtm_eval ev;
-                vtm__eval_begin(s, &ev, VTM__EV_INIT, s->model->start, y, yp);
-                ev.comp = c;
-                s->ctx->code = VTM_OK;
-                if (c->type->init(c, &ev, y) != VTM_OK) {
-                    st = s->ctx->code ? s->ctx->code
-                                      : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark,
-                                                  "%s: cannot set initial values", c->def->name);
-                    break;
-                }
-            }
-            for (int u = 0; dir && u < s->n; u++)
-                if (dir[u] != 0)
-                    y[u] = base[u] + h * dir[u];
-        }
+    vtm_status st = vtm__init_values_held(s, y, yp, base, dir, h);
     z->shift_h = 0;
     return st;
 }
