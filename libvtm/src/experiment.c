@@ -101,26 +101,6 @@ static vtm_status oom(vtm__experiment *e) { return vtm__fail(e->ctx, VTM_ENOMEM,
 
 #define NEAR(near) (near) ? " (did you mean '" : "", (near) ? (near) : "", (near) ? "'?)" : ""
 
-static vtm_status check_keys(vtm__experiment *e, const vtm__ynode *map, const char *what,
-                             const char *const *allowed)
-{
-    int na = 0;
-    while (allowed[na])
-        na++;
-    for (int i = 0; i < map->n; i++) {
-        const vtm__ynode *k = map->keys[i];
-        int ok = 0;
-        for (int j = 0; j < na; j++)
-            ok |= k->kind == VTM__YSCALAR && strcmp(k->str, allowed[j]) == 0;
-        if (!ok) {
-            const char *near = k->kind == VTM__YSCALAR ? vtm__nearest(k->str, allowed, na) : NULL;
-            return fail_at(e, k, "unknown key '%s' in %s%s%s%s",
-                           k->kind == VTM__YSCALAR ? k->str : "?", what, NEAR(near));
-        }
-    }
-    return VTM_OK;
-}
-
 static char *stem_of(const char *path)
 {
     char *tmp = vtm__strdup(path);
@@ -161,7 +141,7 @@ static vtm_status column_spec(vtm__experiment *e, const char *role, const vtm__y
     snprintf(c->what, sizeof c->what, "%s", what);
     if (spec->kind != VTM__YMAP)
         return fail_at(e, spec, "%s: a column is {column: NAME, unit: UNIT}", what);
-    if ((st = check_keys(e, spec, what, sigma_ok ? k_sigma : k_plain)))
+    if ((st = vtm__check_keys(e->ctx, spec, what, sigma_ok ? k_sigma : k_plain)))
         return st;
     c->key = key;
     c->colnode = vtm__ymap_get(spec, "column");
@@ -268,7 +248,7 @@ static vtm_status read_mask(vtm__experiment *e, const vtm__ynode *mk, const vtm_
                        "not a log in time");
     if (mk->kind != VTM__YMAP)
         return fail_at(e, mk, "%s", form);
-    if ((st = check_keys(e, mk, "mask", keys)))
+    if ((st = vtm__check_keys(e->ctx, mk, "mask", keys)))
         return st;
     const vtm__ynode *fz = vtm__ymap_get(mk, "frozen"), *cols = vtm__ymap_get(mk, "columns"),
                      *ex = vtm__ymap_get(mk, "exclude");
@@ -400,7 +380,7 @@ static vtm_status read_window(vtm__experiment *e, const vtm__ynode *w)
         goto rows;
     if (w->kind != VTM__YMAP)
         return fail_at(e, w, "window is {start: TIME, stop: TIME}");
-    if ((st = check_keys(e, w, "window", keys)))
+    if ((st = vtm__check_keys(e->ctx, w, "window", keys)))
         return st;
     for (int i = 0; i < 2; i++) {
         const vtm__ynode *n = vtm__ymap_get(w, i ? "stop" : "start");
@@ -439,7 +419,7 @@ static vtm_status read_data(vtm__experiment *e, const vtm__ynode *data, const ch
     if (!data || data->kind != VTM__YMAP)
         return fail_at(e, data ? data : e->tree,
                        "an experiment needs data: {file: F.csv, time: {column: NAME, unit: s}}");
-    if ((st = check_keys(e, data, "data", keys)))
+    if ((st = vtm__check_keys(e->ctx, data, "data", keys)))
         return st;
     const vtm__ynode *file = vtm__ymap_get(data, "file"), *time = vtm__ymap_get(data, "time");
     if (!override && (!file || file->kind != VTM__YSCALAR))
@@ -545,7 +525,7 @@ static vtm_status load(vtm__experiment *e, const char *override)
     if (ver->kind != VTM__YSCALAR || strcmp(ver->str, "1") != 0)
         return fail_at(e, ver, "vtm-experiment: %s is not a version this vtm reads (1)",
                        ver->kind == VTM__YSCALAR ? ver->str : "?");
-    if ((st = check_keys(e, root, "an experiment", keys)))
+    if ((st = vtm__check_keys(e->ctx, root, "an experiment", keys)))
         return st;
     const vtm__ynode *name = vtm__ymap_get(root, "name");
     if (name && name->kind != VTM__YSCALAR)

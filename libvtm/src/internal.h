@@ -323,6 +323,10 @@ const char *vtm__model_sensor(const vtm_model *m, const char *var);
 vtm_status vtm__model_check_sensors(vtm_model *m, vtm_sim *s);
 /* "did you mean": nearest of n names within distance 3, or NULL. */
 const char *vtm__nearest(const char *name, const char *const *names, int n);
+/* Every key of `map` is one of allowed[] (NULL-terminated), else VTM_EMODEL at the key:
+ * "unknown key 'K' in WHAT (did you mean 'X'?)" (model.c; experiment.c reads with it too). */
+vtm_status vtm__check_keys(vtm_ctx *ctx, const vtm__ynode *map, const char *what,
+                           const char *const *allowed);
 
 /* ---- The built system (build.c) ------------------------------------------- */
 

@@ -137,8 +137,8 @@ static vtm_status node_quantity(vtm_model *m, const vtm__ynode *n, const char *w
     return VTM_OK;
 }
 
-static vtm_status check_keys(vtm_model *m, const vtm__ynode *map, const char *what,
-                             const char *const *allowed)
+vtm_status vtm__check_keys(vtm_ctx *ctx, const vtm__ynode *map, const char *what,
+                           const char *const *allowed)
 {
     int na = 0;
     while (allowed[na])
@@ -150,9 +150,9 @@ static vtm_status check_keys(vtm_model *m, const vtm__ynode *map, const char *wh
             ok |= k->kind == VTM__YSCALAR && strcmp(k->str, allowed[j]) == 0;
         if (!ok) {
             const char *near = k->kind == VTM__YSCALAR ? vtm__nearest(k->str, allowed, na) : NULL;
-            return fail_at(m, k, "unknown key '%s' in %s%s%s%s", k->kind == VTM__YSCALAR ? k->str : "?",
-                           what, near ? " (did you mean '" : "", near ? near : "",
-                           near ? "'?)" : "");
+            return vtm__fail(ctx, VTM_EMODEL, &k->mark, "unknown key '%s' in %s%s%s%s",
+                             k->kind == VTM__YSCALAR ? k->str : "?", what,
+                             near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
         }
     }
     return VTM_OK;
@@ -172,7 +172,7 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
             return fail_at(m, k, "'%s' is not a valid medium name", k->str);
         if (d->kind != VTM__YMAP)
             return fail_at(m, d, "medium %s must be a mapping", k->str);
-        if ((st = check_keys(m, d, "a medium", keys)))
+        if ((st = vtm__check_keys(m->ctx, d, "a medium", keys)))
             return st;
         vtm_medium med = {0};
         const vtm__ynode *kind = vtm__ymap_get(d, "kind");
@@ -441,7 +441,7 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
             return fail_at(m, k, "'%s' is not a valid table name", k->str);
         if (d->kind != VTM__YMAP)
             return fail_at(m, d, "table %s must be a mapping", k->str);
-        if ((st = check_keys(m, d, "a table", keys)))
+        if ((st = vtm__check_keys(m->ctx, d, "a table", keys)))
             return st;
         vtm_table *t = vtm__alloc(sizeof *t);
         if (!t)
@@ -594,7 +594,7 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
         return fail_at(m, k, "'%s' is not a valid input name", k->str);
     if (d->kind != VTM__YMAP)
         return fail_at(m, d, "input %s must be a mapping", k->str);
-    if ((st = check_keys(m, d, "an input", keys)))
+    if ((st = vtm__check_keys(m->ctx, d, "an input", keys)))
         return st;
     const vtm__ynode *file = vtm__ymap_get(d, "file"), *time = vtm__ymap_get(d, "time"),
                      *cols = vtm__ymap_get(d, "columns"), *ip = vtm__ymap_get(d, "interpolation");
@@ -845,13 +845,13 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
     vtm_status st;
     if (o->kind != VTM__YMAP)
         return fail_at(m, o, "outputs must be a mapping");
-    if ((st = check_keys(m, o, "outputs", okeys)))
+    if ((st = vtm__check_keys(m->ctx, o, "outputs", okeys)))
         return st;
     const vtm__ynode *tr = vtm__ymap_get(o, "traces"), *en = vtm__ymap_get(o, "energy");
     if (tr) {
         if (tr->kind != VTM__YMAP)
             return fail_at(m, tr, "traces must be a mapping");
-        if ((st = check_keys(m, tr, "traces", tkeys)))
+        if ((st = vtm__check_keys(m->ctx, tr, "traces", tkeys)))
             return st;
         const vtm__ynode *f = vtm__ymap_get(tr, "file"), *iv = vtm__ymap_get(tr, "interval"),
                          *vars = vtm__ymap_get(tr, "variables");
@@ -892,7 +892,7 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
                 const vtm__ynode *v = vars->items[i], *name = v, *unit = NULL;
                 if (v->kind == VTM__YMAP) {
                     static const char *const vkeys[] = {"var", "unit", NULL};
-                    if ((st = check_keys(m, v, "a trace variable", vkeys)))
+                    if ((st = vtm__check_keys(m->ctx, v, "a trace variable", vkeys)))
                         return st;
                     name = vtm__ymap_get(v, "var");
                     unit = vtm__ymap_get(v, "unit");
@@ -913,7 +913,7 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
     if (en) {
         if (en->kind != VTM__YMAP)
             return fail_at(m, en, "energy must be a mapping {file: PATH}");
-        if ((st = check_keys(m, en, "energy", ekeys)))
+        if ((st = vtm__check_keys(m->ctx, en, "energy", ekeys)))
             return st;
         const vtm__ynode *f = vtm__ymap_get(en, "file");
         if (!f || f->kind != VTM__YSCALAR)
@@ -932,7 +932,7 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
     vtm_status st;
     if (s->kind != VTM__YMAP)
         return fail_at(m, s, "simulation must be a mapping");
-    if ((st = check_keys(m, s, "simulation", keys)))
+    if ((st = vtm__check_keys(m->ctx, s, "simulation", keys)))
         return st;
     const vtm__ynode *n;
     if ((n = vtm__ymap_get(s, "start")) && (st = node_quantity(m, n, "start", "s", &m->start)))
@@ -1130,7 +1130,7 @@ static vtm_status read_tree_in(vtm_model *m, const char *file, const char *text,
     }
     if (root->kind != VTM__YMAP)
         return fail_at(m, root, "a model file is a mapping with vtm, name and components");
-    if ((st = check_keys(m, root, "a model file", keys)))
+    if ((st = vtm__check_keys(m->ctx, root, "a model file", keys)))
         return st;
     const vtm__ynode *v = vtm__ymap_get(root, "vtm");
     double ver;
