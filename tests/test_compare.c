@@ -684,10 +684,37 @@ static void test_sensitivities(void **state)
     assert_int_equal(vtm__run(model, &rq, NULL), VTM_EINVAL);
 }
 
+/* A model input's column is a variable (build.c): measured, it shows the
+ * experiment's drive data (3000 W), not the model's own input (2000 W); a
+ * harmless check of the data against itself. */
+static void test_measure_driven_input(void **state)
+{
+    (void)state;
+    write_file("q.yaml", "vtm-experiment: 1\nname: run_q\n"
+                         "data: {file: a.csv, time: {column: t_s, unit: s}}\n"
+                         "drive:\n  load: {Q: {column: heater_W, unit: W}}\n"
+                         "measure:\n  load.Q: {column: heater_W, unit: W}\n");
+    vtm_experiment *e = load("q.yaml", NULL);
+    vtm_compare_result *r = NULL;
+    if (vtm_compare(model, &e, 1, &r))
+        fail_msg("%s", vtm_errmsg(ctx));
+    assert_string_equal(vtm_compare_var_name(r, 0, 0), "load.Q");
+    assert_string_equal(vtm_compare_var_unit(r, 0, 0), "W");
+    vtm_compare_stats st;
+    assert_int_equal(vtm_compare_stats_of(r, 0, 0, &st), VTM_OK);
+    /* every row, and no residual (the model's 2000 W would leave 1000 W) */
+    assert_int_equal(st.n, 501);
+    assert_int_equal(st.n_missing, 0);
+    assert_true(st.max_abs < 1e-9);
+    vtm_compare_free(r);
+    vtm_experiment_free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_form),
+        cmocka_unit_test(test_measure_driven_input),
         cmocka_unit_test(test_missing_samples),
         cmocka_unit_test(test_data_override),
         cmocka_unit_test(test_pooled),

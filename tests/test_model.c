@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "vtm/vtm.h"
+#include "fixture.h"
 
 static char dir[] = "/tmp/vtm_model_XXXXXX";
 
@@ -306,6 +307,103 @@ static void test_two_names_one_column(void **state)
     remove(path);
 }
 
+/* An input's columns are variables (build.c): in the traces with a unit
+ * conversion, in "all", and through the API. The CSV is in km/h, so the
+ * variable is m/s and the trace in km/h gives the CSV's numbers back, linear
+ * and previous (step) interpolated at output times that hit no knot but 0. */
+static const double cyc_t[] = {0, 7, 20, 31}, cyc_v[] = {0, 35, 50, 10}; /* s, km/h */
+
+static double cyc_linear(double t)
+{
+    int i = 0;
+    while (i < 2 && t > cyc_t[i + 1])
+        i++;
+    return cyc_v[i] + (cyc_v[i + 1] - cyc_v[i]) * (t - cyc_t[i]) / (cyc_t[i + 1] - cyc_t[i]);
+}
+
+static double cyc_previous(double t)
+{
+    int i = 0;
+    while (i < 3 && t >= cyc_t[i + 1])
+        i++;
+    return cyc_v[i];
+}
+
+static const char cyc_model[] =
+    "vtm: 1\nname: traced\n"
+    "inputs:\n"
+    "  cycle: {file: cyc.csv, columns: {speed: {column: v, unit: km/h}}}\n"
+    "  steps: {file: cyc.csv, columns: {speed: {column: v, unit: km/h}}, interpolation: previous}\n"
+    "components:\n"
+    "  block: {type: thermal_mass, C: \"10 kJ/K\", T0: \"20 degC\"}\n"
+    "outputs:\n"
+    "  traces: {file: cyc_out.csv, interval: \"3 s\",\n"
+    "           variables: [{var: cycle.speed, unit: km/h}, {var: steps.speed, unit: km/h}, "
+    "cycle.speed]}\n"
+    "simulation: {stop: \"30 s\"}\n";
+
+static void test_input_traced(void **state)
+{
+    (void)state;
+    put("cyc.csv", "time,v\n0,0\n7,35\n20,50\n31,10\n");
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, cyc_model, "traced.yaml", dir, &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    char out[256], energy[256];
+    snprintf(out, sizeof out, "%s/cyc_out.csv", dir);
+    snprintf(energy, sizeof energy, "%s/cyc_energy.csv", dir);
+    st = vtm_model_run(m, out, energy, 0, NULL, NULL, NULL, NULL);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    FILE *f = fopen(out, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line,
+                        "time [s],cycle.speed [km/h],steps.speed [km/h],cycle.speed [m/s]\n");
+    int rows = 0;
+    double t, a, b, c;
+    while (fgets(line, sizeof line, f) && sscanf(line, "%lf,%lf,%lf,%lf", &t, &a, &b, &c) == 4) {
+        assert_float_equal(t, 3.0 * rows, 1e-9);
+        assert_float_equal(a, cyc_linear(t), 1e-6);
+        assert_float_equal(b, cyc_previous(t), 1e-6);
+        assert_float_equal(c, cyc_linear(t) / 3.6, 1e-6);
+        rows++;
+    }
+    fclose(f);
+    assert_int_equal(rows, 11); /* 0, 3, ..., 30 s */
+    remove(out);
+    remove(energy);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
+static void test_input_api(void **state)
+{
+    (void)state;
+    put("cyc.csv", "time,v\n0,0\n7,35\n20,50\n31,10\n");
+    fixture f;
+    start_in(&f, cyc_model, dir);
+    int i = index_of(&f, "cycle.speed"), j = index_of(&f, "steps.speed");
+    assert_string_equal(vtm_sim_var_unit(f.sim, i), "m/s");
+    assert_string_equal(vtm_sim_var_name(f.sim, j), "steps.speed");
+    assert_true(vtm_sim_var_index(f.sim, "cycle.sped") < 0);
+    /* listed among all variables, after the component's */
+    int n = vtm_sim_var_count(f.sim), found = 0;
+    for (int k = 0; k < n; k++)
+        found += !strcmp(vtm_sim_var_name(f.sim, k), "cycle.speed");
+    assert_int_equal(found, 1);
+    assert_float_equal(vtm_sim_var_value(f.sim, i), 0, 1e-12);
+    run_to(&f, 13.5);
+    assert_float_equal(vtm_sim_var_value(f.sim, i), cyc_linear(13.5) / 3.6, 1e-9);
+    assert_float_equal(vtm_sim_var_value(f.sim, j), 35 / 3.6, 1e-9);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -316,6 +414,8 @@ int main(void)
         cmocka_unit_test(test_include_diamond),
         cmocka_unit_test(test_many_components),
         cmocka_unit_test(test_two_names_one_column),
+        cmocka_unit_test(test_input_traced),
+        cmocka_unit_test(test_input_api),
     };
     return cmocka_run_group_tests(tests, setup_files, remove_files);
 }

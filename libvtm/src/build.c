@@ -1508,6 +1508,35 @@ static vtm_status check_networks(vtm_sim *s)
 
 /* ---- build -------------------------------------------------------------------- */
 
+/* Every column of every model input is a variable `INPUT.COLUMN` in the
+ * column's SI unit, after the components' own (traces, the API, measure).
+ * It reads the input the model holds at build time: an experiment's drive
+ * data when the experiment replaced it. The model refuses a component named
+ * like an input, so the names cannot clash. */
+static vtm_status add_input_vars(vtm_sim *s)
+{
+    const vtm_model *m = s->model;
+    for (int i = 0; i < m->ninputs; i++) {
+        const vtm__input *in = m->inputs[i];
+        for (int k = 0; k < in->ncol; k++) {
+            vtm__var *nv = vtm__grow(s->vars, &s->cap_vars, s->nvars + 1, sizeof *nv);
+            if (!nv)
+                return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+            s->vars = nv;
+            vtm__var *v = &s->vars[s->nvars];
+            memset(v, 0, sizeof *v);
+            v->unknown = -1;
+            v->input = in;
+            v->col = k;
+            if (!(v->name = vtm__strfmt("%s.%s", in->name, in->colname[k])))
+                return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+            snprintf(v->unit, sizeof v->unit, "%s", in->unit[k]);
+            s->nvars++;
+        }
+    }
+    return VTM_OK;
+}
+
 vtm_status vtm__build(vtm_model *m, vtm_sim **out)
 {
     vtm_status st;
@@ -1539,6 +1568,8 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     for (int i = 0; i < s->ncomps; i++)
         if ((st = comp_setup(s, &s->comps[i])))
             return st;
+    if ((st = add_input_vars(s)))
+        return st;
     /* references to variables, now that every component declared its own */
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
@@ -1998,6 +2029,11 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
                   v->name);
         static vtm_dual nan_dual = {.v = NAN};
         return &nan_dual;
+    }
+    if (!v->comp) { /* an input's column: a value of time alone */
+        vtm_dual_const(&v->val, vtm__input_eval(v->input, v->col, ev->t, &v->hint));
+        v->stamp = ev->stamp;
+        return &v->val;
     }
     v->busy = 1;
     vtm_comp *save = ev->comp;

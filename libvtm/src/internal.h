@@ -346,11 +346,13 @@ typedef struct vtm__pvalue {
 } vtm__pvalue;
 
 typedef struct vtm__var {
-    vtm_comp *comp;
+    vtm_comp *comp;            /* NULL: a column of a model input (input, col) */
     int var;                   /* index into type->vars */
-    char *name;                /* "comp.var" */
+    char *name;                /* "comp.var" or "input.column" */
     char unit[64];
     vtm_index unknown;         /* or -1: derived */
+    const vtm__input *input;   /* comp == NULL: its input and column, */
+    int col, hint;             /* and the last interval (vtm__input_eval) */
     /* derived evaluation cache */
     unsigned stamp;
     int busy;

@@ -49,14 +49,29 @@ vtm_status vtm__resolve_outputs(vtm_sim *s)
                 memcpy(head, tv->name, (size_t)(dot - tv->name));
                 head[dot - tv->name] = 0;
             }
+            int ii = vtm__model_input(m, head);
+            if (ii >= 0) { /* an input's columns are variables too (build.c) */
+                const vtm__input *in = m->inputs[ii];
+                const char *near = vtm__nearest(dot ? dot + 1 : "",
+                                                (const char *const *)in->colname, in->ncol);
+                return vtm__fail(s->ctx, VTM_EMODEL, &tv->mark,
+                                 "trace variable %s: input %s has no column '%s'%s%s%s", tv->name,
+                                 head, dot ? dot + 1 : "", near ? " (did you mean '" : "",
+                                 near ? near : "", near ? "'?)" : "");
+            }
             int ci = vtm__model_comp(m, head);
             if (ci < 0) {
-                const char **names = vtm__alloc(sizeof *names * (size_t)(m->ncomps + 1));
+                const char **names =
+                    vtm__alloc(sizeof *names * (size_t)(m->ncomps + m->ninputs + 1));
+                int nn = 0;
                 for (int k = 0; names && k < m->ncomps; k++)
-                    names[k] = m->comps[k].name;
-                const char *near = names ? vtm__nearest(head, names, m->ncomps) : NULL;
+                    names[nn++] = m->comps[k].name;
+                for (int k = 0; names && k < m->ninputs; k++)
+                    names[nn++] = m->inputs[k]->name;
+                const char *near = names ? vtm__nearest(head, names, nn) : NULL;
                 vtm_status st = vtm__fail(s->ctx, VTM_EMODEL, &tv->mark,
-                                          "trace variable %s: no component '%s'%s%s%s", tv->name,
+                                          "trace variable %s: no component '%s'%s%s%s",
+                                          tv->name,
                                           head, near ? " (did you mean '" : "", near ? near : "",
                                           near ? "'?)" : "");
                 free(names);
