@@ -72,6 +72,8 @@ static const char *all_controllers =
     "  h4: {type: heat_source, node: blk, Q: lk.y}\n"
     "  pr: {type: product, inputs: [filt.y, blk.T, mn.y], k: \"-1e-6 W/K^3\"}\n"
     "  h5: {type: heat_source, node: blk, Q: pr.y}\n"
+    "  qu: {type: quotient, u1: filt.y, u2: blk.T, k: \"-2 W\"}\n"
+    "  h6: {type: heat_source, node: blk, Q: qu.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one

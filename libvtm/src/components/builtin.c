@@ -10,7 +10,8 @@ const vtm_api *vtm__api;
     X(volume) X(boundary) X(thermal_mass) X(fixed_temperature) X(resistance) X(pump) X(fan)  \
     X(flow_source)                                                                           \
     X(valve) X(thermostat) X(heat_exchanger) X(conductor) X(heat_source) X(lookup) X(pi)     \
-    X(max) X(min) X(sum) X(gain) X(lag) X(switch) X(product)
+    X(max) X(min) X(sum) X(gain) X(lag) X(switch) X(product) \
+    X(quotient)
 
 #define DECLARE(n) extern const vtm_type vtm__type_##n;
 BUILTIN_TYPES(DECLARE)

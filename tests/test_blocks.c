@@ -1,0 +1,120 @@
+/*
+ * test_blocks -- the signal blocks of issue 7 against closed forms:
+ * quotient (y = k u1 / u2: a heat input falling as 1/t, its units, u2 = 0
+ * reported invalid with the component's name).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "vtm/vtm.h"
+#include "fixture.h"
+
+/* Load and build `text`; the status, with the message in `msg`. */
+static vtm_status build_status(const char *text, char *msg, size_t size)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, text, "test.yaml", ".", &m);
+    if (st == VTM_OK) {
+        vtm_sim *s = NULL;
+        st = vtm_sim_new(m, &s);
+        vtm_sim_free(s);
+    }
+    snprintf(msg, size, "%s", vtm_errmsg(ctx));
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+    return st;
+}
+
+/* Q = k u1 / u2 = 2 kJ * 1 / (t + 10 s): C dT/dt = 2000 / (t + 10),
+ * T = T0 + 2000 ln((t + 10) / 10) / C. */
+static void test_quotient_ramp(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: q\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  den: {type: sum, inputs: [time, \"10 s\"]}\n"
+              "  q: {type: quotient, u1: 1, u2: den.y, k: \"2 kJ\"}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 90, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 90);
+    assert_float_equal(var(&f, "q.y"), 20.0, 1e-9);
+    assert_float_equal(var(&f, "blk.T"), 300.0 + 2.0 * log(10.0), 1e-5);
+    finish(&f);
+}
+
+/* Q = k T / T_ref with T_ref = 300 K (units cancel: k carries the W):
+ * Q = -3 W * T / 300 K = -0.01 W/K T, T = T0 exp(-0.01 t / C). */
+static void test_quotient_decay(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: qd\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"100 J/K\", T0: \"300 K\"}\n"
+              "  q: {type: quotient, u1: blk.T, u2: \"300 K\", k: \"-3 W\"}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 5000, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 5000);
+    assert_float_equal(var(&f, "blk.T"), 300.0 * exp(-0.01 * 5000 / 100.0), 1e-4);
+    assert_float_equal(var(&f, "q.y"), -0.01 * var(&f, "blk.T"), 1e-9);
+    finish(&f);
+}
+
+/* A power over a temperature is a conductance, not a power. */
+static void test_quotient_unit_mismatch(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: quotient, u1: \"5 W\", u2: blk.T}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "takes W"));
+}
+
+/* u2 reaches 0 at t = 5 s: the run fails there, naming the component. */
+static void test_quotient_zero(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    vtm_status st = vtm_model_load_string(
+        ctx,
+        "vtm: 1\nname: z\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  ng: {type: gain, input: time, k: -1}\n"
+        "  den: {type: sum, inputs: [\"5 s\", ng.y]}\n"
+        "  q: {type: quotient, u1: \"1 J\", u2: den.y}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n"
+        "simulation: {start: 0, stop: 10}\n",
+        "z.yaml", ".", &m);
+    if (st)
+        print_error("%s\n", vtm_errmsg(ctx));
+    assert_int_equal(st, VTM_OK);
+    assert_int_equal(vtm_sim_new(m, &s), VTM_OK);
+    st = vtm_sim_run(s, 10.0);
+    assert_int_not_equal(st, VTM_OK);
+    assert_non_null(strstr(vtm_errmsg(ctx), "q"));
+    assert_non_null(strstr(vtm_errmsg(ctx), "u2 = 0"));
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_quotient_ramp),
+        cmocka_unit_test(test_quotient_decay),
+        cmocka_unit_test(test_quotient_unit_mismatch),
+        cmocka_unit_test(test_quotient_zero),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
