@@ -1,7 +1,8 @@
 /*
  * test_blocks -- the signal blocks of issue 7 against closed forms:
  * quotient (y = k u1 / u2: a heat input falling as 1/t, its units, u2 = 0
- * reported invalid with the component's name).
+ * reported invalid with the component's name); clamp (a ramp held at both
+ * limits: the heat it delivers).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -108,6 +109,43 @@ static void test_quotient_zero(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* Q = clamp(10 W/s t, 100 W, 300 W): 100 W to t = 10 s, 10 t to 30 s, then
+ * 300 W; energy to 50 s: 1000 + 5 (30^2 - 10^2) + 6000 = 11000 J. */
+static void test_clamp_ramp(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: c\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  r: {type: product, inputs: [time], k: \"10 W/s\"}\n"
+              "  q: {type: clamp, input: r.y, limits: [\"100 W\", \"300 W\"]}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 50, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 5);
+    assert_float_equal(var(&f, "q.y"), 100.0, 1e-12);
+    run_to(&f, 20);
+    assert_float_equal(var(&f, "q.y"), 200.0, 1e-9);
+    assert_float_equal(var(&f, "blk.T"), 300.0 + (1000.0 + 5.0 * (400 - 100)) / 1000.0, 1e-6);
+    run_to(&f, 50);
+    assert_float_equal(var(&f, "q.y"), 300.0, 1e-12);
+    assert_float_equal(var(&f, "blk.T"), 311.0, 1e-6);
+    assert_float_equal(energy(&f, "h", "heat_in"), 11000.0, 1e-3);
+    finish(&f);
+}
+
+/* Limits in kelvin for an input that is a power. */
+static void test_clamp_unit_mismatch(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: clamp, input: \"5 W\", limits: [\"0 K\", \"10 K\"]}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "clamp"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -115,6 +153,8 @@ int main(void)
         cmocka_unit_test(test_quotient_decay),
         cmocka_unit_test(test_quotient_unit_mismatch),
         cmocka_unit_test(test_quotient_zero),
+        cmocka_unit_test(test_clamp_ramp),
+        cmocka_unit_test(test_clamp_unit_mismatch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

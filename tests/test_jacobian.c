@@ -74,6 +74,9 @@ static const char *all_controllers =
     "  h5: {type: heat_source, node: blk, Q: pr.y}\n"
     "  qu: {type: quotient, u1: filt.y, u2: blk.T, k: \"-2 W\"}\n"
     "  h6: {type: heat_source, node: blk, Q: qu.y}\n"
+    "  cl: {type: clamp, input: g.y, limits: [\"800 K\", \"2000 K\"]}\n"
+    "  cq: {type: product, inputs: [cl.y], k: \"0.1 W/K\"}\n"
+    "  h7: {type: heat_source, node: blk, Q: cq.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
