@@ -2,7 +2,8 @@
  * test_blocks -- the signal blocks of issue 7 against closed forms:
  * quotient (y = k u1 / u2: a heat input falling as 1/t, its units, u2 = 0
  * reported invalid with the component's name); clamp (a ramp held at both
- * limits: the heat it delivers).
+ * limits: the heat it delivers); dead_band (a ramp through the band from
+ * below to above).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -146,6 +147,45 @@ static void test_clamp_unit_mismatch(void **state)
     assert_non_null(strstr(msg, "clamp"));
 }
 
+/* u = 10 W/s t - 200 W through the band [-100 W, 100 W]: y = 10 t - 100 to
+ * t = 10 s, 0 to 30 s, 10 t - 300 after; energy to 50 s:
+ * (500 - 1000) + (5 (50^2 - 30^2) - 300 * 20) = 1500 J. */
+static void test_dead_band_ramp(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: d\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  r: {type: product, inputs: [time], k: \"10 W/s\"}\n"
+              "  u: {type: sum, inputs: [r.y, \"-200 W\"]}\n"
+              "  q: {type: dead_band, input: u.y, limits: [\"-100 W\", \"100 W\"]}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 50, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 5);
+    assert_float_equal(var(&f, "q.y"), -50.0, 1e-9);
+    run_to(&f, 20);
+    assert_float_equal(var(&f, "q.y"), 0.0, 1e-12);
+    assert_float_equal(var(&f, "blk.T"), 300.0 - 0.5, 1e-6);
+    run_to(&f, 50);
+    assert_float_equal(var(&f, "q.y"), 200.0, 1e-9);
+    assert_float_equal(var(&f, "blk.T"), 301.5, 1e-6);
+    assert_float_equal(energy(&f, "h", "heat_in"), 1500.0, 1e-3);
+    finish(&f);
+}
+
+/* A band in kelvin for an input that is a power. */
+static void test_dead_band_unit_mismatch(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: dead_band, input: \"5 W\", limits: [\"0 K\", \"10 K\"]}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "dead_band"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -155,6 +195,8 @@ int main(void)
         cmocka_unit_test(test_quotient_zero),
         cmocka_unit_test(test_clamp_ramp),
         cmocka_unit_test(test_clamp_unit_mismatch),
+        cmocka_unit_test(test_dead_band_ramp),
+        cmocka_unit_test(test_dead_band_unit_mismatch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

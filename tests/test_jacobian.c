@@ -77,6 +77,9 @@ static const char *all_controllers =
     "  cl: {type: clamp, input: g.y, limits: [\"800 K\", \"2000 K\"]}\n"
     "  cq: {type: product, inputs: [cl.y], k: \"0.1 W/K\"}\n"
     "  h7: {type: heat_source, node: blk, Q: cq.y}\n"
+    "  db: {type: dead_band, input: blk.T, limits: [\"10 degC\", \"20 degC\"]}\n"
+    "  dq: {type: product, inputs: [db.y], k: \"-0.5 W/K\"}\n"
+    "  h8: {type: heat_source, node: blk, Q: dq.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
