@@ -3,7 +3,7 @@
  * quotient (y = k u1 / u2: a heat input falling as 1/t, its units, u2 = 0
  * reported invalid with the component's name); clamp (a ramp held at both
  * limits: the heat it delivers); dead_band (a ramp through the band from
- * below to above).
+ * below to above); select (a heat input picked by time).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -186,6 +186,38 @@ static void test_dead_band_unit_mismatch(void **state)
     assert_non_null(strstr(msg, "dead_band"));
 }
 
+/* Q = 300 W while t > 10 s, else 100 W: T(30 s) = 300 K + (1000 + 6000) J / C. */
+static void test_select_time(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: s\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  q: {type: select, condition: time, threshold: \"10 s\", a: \"300 W\", b: \"100 W\"}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 30, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 9.5);
+    assert_float_equal(var(&f, "q.y"), 100.0, 1e-12);
+    run_to(&f, 30);
+    assert_float_equal(var(&f, "q.y"), 300.0, 1e-12);
+    assert_float_equal(var(&f, "blk.T"), 307.0, 1e-6);
+    assert_float_equal(energy(&f, "h", "heat_in"), 7000.0, 1e-3);
+    finish(&f);
+}
+
+/* The two choices measure different things. */
+static void test_select_unit_mismatch(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: select, condition: time, a: \"5 W\", b: blk.T}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "select"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -197,6 +229,8 @@ int main(void)
         cmocka_unit_test(test_clamp_unit_mismatch),
         cmocka_unit_test(test_dead_band_ramp),
         cmocka_unit_test(test_dead_band_unit_mismatch),
+        cmocka_unit_test(test_select_time),
+        cmocka_unit_test(test_select_unit_mismatch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -80,6 +80,8 @@ static const char *all_controllers =
     "  db: {type: dead_band, input: blk.T, limits: [\"10 degC\", \"20 degC\"]}\n"
     "  dq: {type: product, inputs: [db.y], k: \"-0.5 W/K\"}\n"
     "  h8: {type: heat_source, node: blk, Q: dq.y}\n"
+    "  se: {type: select, condition: blk.T, threshold: \"0 degC\", a: pr.y, b: 0}\n"
+    "  h9: {type: heat_source, node: blk, Q: se.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
