@@ -3,7 +3,8 @@
  * quotient (y = k u1 / u2: a heat input falling as 1/t, its units, u2 = 0
  * reported invalid with the component's name); clamp (a ramp held at both
  * limits: the heat it delivers); dead_band (a ramp through the band from
- * below to above); select (a heat input picked by time).
+ * below to above); select (a heat input picked by time); rate_limiter (a
+ * step followed at the rate, against the smoothed form's closed solution).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -218,6 +219,42 @@ static void test_select_unit_mismatch(void **state)
     assert_non_null(strstr(msg, "select"));
 }
 
+/* y' = r tanh(e / (r tau)), e = u - y, u = 100 W constant, y0 = 0, r = 10 W/s,
+ * tau = 0.5 s: sinh(e / (r tau)) = sinh(20) exp(-t / tau). At 5 s y is near
+ * the ramp r t = 50 W, and never above it. */
+static void test_rate_limiter_step(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: r\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  q: {type: rate_limiter, input: \"100 W\", rate: \"10 W/s\", tau: \"0.5 s\", y0: \"0 W\"}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 14, rtol: 1e-10, atol: 1e-10}\n");
+    const double ts[] = {1, 5, 9.5, 11, 14};
+    for (int i = 0; i < 5; i++) {
+        run_to(&f, ts[i]);
+        double e = 5.0 * asinh(sinh(20.0) * exp(-ts[i] / 0.5));
+        assert_float_equal(var(&f, "q.y"), 100.0 - e, 1e-5);
+        assert_true(var(&f, "q.y") <= 10.0 * ts[i] + 1e-9);
+    }
+    assert_float_equal(var(&f, "q.y"), 100.0, 1e-3);
+    finish(&f);
+}
+
+/* Its output measures what its input does: a power is not a temperature. */
+static void test_rate_limiter_unit_mismatch(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: rate_limiter, input: blk.T, rate: \"1 K/s\"}\n"
+        "  h: {type: heat_source, node: blk, Q: q.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "takes W"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -231,6 +268,8 @@ int main(void)
         cmocka_unit_test(test_dead_band_unit_mismatch),
         cmocka_unit_test(test_select_time),
         cmocka_unit_test(test_select_unit_mismatch),
+        cmocka_unit_test(test_rate_limiter_step),
+        cmocka_unit_test(test_rate_limiter_unit_mismatch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -82,6 +82,8 @@ static const char *all_controllers =
     "  h8: {type: heat_source, node: blk, Q: dq.y}\n"
     "  se: {type: select, condition: blk.T, threshold: \"0 degC\", a: pr.y, b: 0}\n"
     "  h9: {type: heat_source, node: blk, Q: se.y}\n"
+    "  rl: {type: rate_limiter, input: pr.y, rate: \"20 W/s\", tau: \"3 s\", y0: \"-40 W\"}\n"
+    "  h10: {type: heat_source, node: blk, Q: rl.y}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
