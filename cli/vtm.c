@@ -361,6 +361,22 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
     return vtm_cli_exit_of(st);
 }
 
+/* One line per engine (a component with a fuel account) after the summary:
+ * the fuel burnt in kg and its energy at the engine's LHV. */
+static void print_fuel(const vtm_model *m)
+{
+    for (int i = 0; i < vtm_model_fuel_count(m); i++) {
+        const char *name;
+        double J, kg;
+        vtm_model_fuel(m, i, &name, &J, &kg);
+        if (isnan(kg))
+            fprintf(stderr, "vtm: fuel used by %s: %.6g MJ\n", name, J * 1e-6);
+        else
+            fprintf(stderr, "vtm: fuel used by %s: %.6g kg, %.6g MJ at its LHV\n", name, kg,
+                    J * 1e-6);
+    }
+}
+
 static int cmd_run(vtm_ctx *ctx, const options *o)
 {
     vtm_model *m = NULL;
@@ -397,6 +413,8 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
                 "%ld residuals, %ld events%s\n",
                 t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
                 stats.jacobians, stats.residuals, stats.events, energy);
+    if (!o->quiet)
+        print_fuel(m);
     vtm_model_free(m);
     return st == VTM_EIO ? 5 : vtm_cli_exit_of(st);
 }

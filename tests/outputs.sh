@@ -132,7 +132,7 @@ expect "stderr a broken pipe" 3 "$st"
 python3 - <<'P' && ok "largest heat or work term is the largest of those rows" || bad "largest term" err.txt
 import csv, re
 rows = [r for r in csv.reader(open("good_energy.csv")) if not r[0].startswith("#")][1:]
-want = max(abs(float(r[2])) for r in rows if r[1] in ("heat_in", "heat_out", "work_in", "fuel", "stored"))
+want = max(abs(float(r[2])) for r in rows if r[1] in ("heat_in", "heat_out", "work_in", "work_out", "fuel", "stored"))
 m = re.search(r"energy residual (\S+) J of largest heat or work term (\S+) J", open("err.txt").read())
 assert m and abs(float(m.group(2)) - want) <= 1e-3 * want, (m and m.group(2), want)
 P

@@ -2409,7 +2409,7 @@ static vtm_index api_account(vtm_comp *c, vtm_energy_kind kind, const char *row)
 {
     if (!in_setup(c, "account"))
         return -1;
-    if (kind < VTM_HEAT_IN || kind > VTM_TRANSFER) {
+    if (kind < VTM_HEAT_IN || kind > VTM_WORK_OUT) {
         misuse(c, "account: kind %d is not an energy kind", (int)kind);
         return -1;
     }

@@ -272,6 +272,9 @@ struct vtm_model {
     double start, stop, rtol, atol, max_step;
     int has_stop;
     double t_reached;          /* where the last vtm_model_run stopped [s] */
+    /* fuel burnt in the last vtm_model_run: one entry per `fuel` account */
+    struct vtm__fuel { char *comp; double joules, kg; } *fuel;
+    int nfuel;
 
     vtm__override *overrides;
     int noverrides, cap_overrides;
@@ -740,6 +743,9 @@ vtm_status vtm__traces_end_run(vtm__traces *tr, vtm_status st);
 vtm_status vtm__traces_close(vtm__traces *tr, vtm_status st);
 /* The energy residual and the largest heat or work term so far (summary). */
 void vtm__balance_numbers(vtm_sim *s, double *res, double *big);
+/* The model's fuel entries (vtm_model_fuel) from a run's accounts; free them. */
+vtm_status vtm__fuel_take(vtm_model *m, vtm_sim *s);
+void vtm__fuel_clear(vtm_model *m);
 
 /* Open `path` for writing (truncated) like vtm_model_run's outputs: refused
  * (VTM_EMODEL) when it is one of the model's input files, a plugin, or one of

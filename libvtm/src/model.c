@@ -1341,6 +1341,7 @@ void vtm_model_free(vtm_model *m)
     free(m->trace_file);
     free(m->energy_file);
     free(m->overrides);
+    vtm__fuel_clear(m);
     free(m->sensors);
     vtm__index_free(&m->comp_ix);
     vtm__index_free(&m->table_ix);

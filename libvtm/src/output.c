@@ -193,11 +193,12 @@ static vtm_status write_energy_file(vtm_sim *s, FILE *f, const char *path, int p
 }
 
 /* The energy residual and the largest heat or work term, for the summary:
- * heat_in, heat_out, work_in, fuel, stored. Advected enthalpy (absolute, so
+ * heat_in, heat_out, work_in, work_out, fuel, stored. Advected enthalpy (absolute, so
  * large for any air path) and transfers would make a residual look small. */
 void vtm__balance_numbers(vtm_sim *s, double *res, double *big)
 {
-    static const char *const kinds[] = {"heat_in", "heat_out", "work_in", "fuel", "stored"};
+    static const char *const kinds[] = {"heat_in", "heat_out", "work_in", "work_out", "fuel",
+                                        "stored"};
     const char **comp, **kind;
     double *j;
     int n = vtm__energy_rows(s, &comp, &kind, &j);

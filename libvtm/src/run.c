@@ -186,8 +186,78 @@ done:
     }
     if (wall_seconds)
         *wall_seconds = now_seconds() - wall0;
+    vtm__fuel_clear(m);
+    if (s->started) {
+        vtm_status fs = vtm__fuel_take(m, s);
+        if (!st)
+            st = fs;
+    }
     vtm__sim_free(s);
     return st;
+}
+
+void vtm__fuel_clear(vtm_model *m)
+{
+    for (int i = 0; i < m->nfuel; i++)
+        free(m->fuel[i].comp);
+    free(m->fuel);
+    m->fuel = NULL;
+    m->nfuel = 0;
+}
+
+/* One entry per fuel account: its energy so far, and the mass from the
+ * component's fuel_used variable when it has one. */
+vtm_status vtm__fuel_take(vtm_model *m, vtm_sim *s)
+{
+    const char **comp, **kind;
+    double *j;
+    int n = vtm__energy_rows(s, &comp, &kind, &j), nf = 0;
+    if (n < 0)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < n; i++)
+        nf += !strcmp(kind[i], "fuel");
+    if (nf > 0 && !(m->fuel = vtm__alloc(sizeof *m->fuel * (size_t)nf))) {
+        free(comp);
+        free(kind);
+        free(j);
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
+    vtm_status st = VTM_OK;
+    for (int i = 0; i < n && !st; i++) {
+        if (strcmp(kind[i], "fuel"))
+            continue;
+        struct vtm__fuel *f = &m->fuel[m->nfuel];
+        char var[512];
+        snprintf(var, sizeof var, "%s.fuel_used", comp[i]);
+        /* vtm_sim_var_index sets the error on a miss: look the name up quietly */
+        int k = -1;
+        for (int v = 0; v < vtm_sim_var_count(s) && k < 0; v++)
+            if (!strcmp(vtm_sim_var_name(s, v), var))
+                k = v;
+        f->joules = j[i];
+        f->kg = k >= 0 ? vtm_sim_var_value(s, k) : NAN;
+        if (!(f->comp = vtm__strdup(comp[i])))
+            st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        else
+            m->nfuel++;
+    }
+    free(comp);
+    free(kind);
+    free(j);
+    return st;
+}
+
+int vtm_model_fuel_count(const vtm_model *m) { return m ? m->nfuel : 0; }
+
+void vtm_model_fuel(const vtm_model *m, int i, const char **component, double *joules, double *kg)
+{
+    int ok = m && i >= 0 && i < m->nfuel;
+    if (component)
+        *component = ok ? m->fuel[i].comp : NULL;
+    if (joules)
+        *joules = ok ? m->fuel[i].joules : NAN;
+    if (kg)
+        *kg = ok ? m->fuel[i].kg : NAN;
 }
 
 /* ---- vtm__run: the study layer's run ------------------------------------------------ */

@@ -891,6 +891,7 @@ static const char *kind_name(vtm_energy_kind k)
     case VTM_ADVECTED_OUT: return "advected_out";
     case VTM_STORED: return "stored";
     case VTM_TRANSFER: return "transfer";
+    case VTM_WORK_OUT: return "work_out";
     }
     return "?";
 }
@@ -937,7 +938,7 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
         (*joules)[r] = e;
         switch (s->acc[i].kind) {
         case VTM_HEAT_IN: case VTM_WORK_IN: case VTM_FUEL: bal += e; break;
-        case VTM_HEAT_OUT: case VTM_ADVECTED_OUT: bal -= e; break;
+        case VTM_HEAT_OUT: case VTM_ADVECTED_OUT: case VTM_WORK_OUT: bal -= e; break;
         default: break;
         }
     }

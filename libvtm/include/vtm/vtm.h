@@ -191,7 +191,7 @@ VTM_API void vtm_sim_stats(const vtm_sim *sim, vtm_stats *out);
 
 /* Energy balance so far: rows (component, kind, energy [J]); the last row is
  * ("balance", "residual", ...). Kinds: heat_in, heat_out, work_in, fuel,
- * advected_out, stored, transfer. */
+ * advected_out, stored, transfer, work_out. */
 VTM_API int vtm_sim_energy_count(vtm_sim *sim);
 VTM_API void vtm_sim_energy_row(vtm_sim *sim, int i, const char **component,
                                 const char **kind, double *joules);
@@ -212,10 +212,20 @@ VTM_API void vtm_interrupt(void);
  * marks the energy file "# partial" until the end. VTM_EIO: an output could
  * not be opened or written (disk full, file size limit), reported at the row
  * that failed, which ends the run. energy_largest: the largest heat or work
- * term (heat_in, heat_out, work_in, fuel, stored) to judge the residual by. */
+ * term (heat_in, heat_out, work_in, work_out, fuel, stored) to judge the residual by. */
 VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *energy,
                                  int progress, vtm_stats *stats, double *wall_seconds,
                                  double *energy_residual, double *energy_largest);
+
+/* Fuel burnt in the last vtm_model_run (what `vtm run` prints after its
+ * summary): one entry per component with a `fuel` energy account (an engine),
+ * in the order of the energy CSV. *component is borrowed until the next run
+ * or vtm_model_free; *joules the fuel energy [J] (the energy CSV's row); *kg
+ * the fuel mass [kg] from the component's `fuel_used` variable, NaN when it
+ * has none. Count 0 before a run; an index out of range gives NULL and NaN. */
+VTM_API int vtm_model_fuel_count(const vtm_model *model);
+VTM_API void vtm_model_fuel(const vtm_model *model, int i, const char **component,
+                            double *joules, double *kg);
 
 /* For plugin authors (`vtm check --jacobian`): compare every component's
  * analytic Jacobian with central finite differences of its residual terms,

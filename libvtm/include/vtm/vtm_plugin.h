@@ -231,7 +231,11 @@ typedef enum vtm_energy_kind {
     VTM_FUEL,          /* chemical energy of fuel burnt */
     VTM_ADVECTED_OUT,  /* net enthalpy carried out through boundary nodes */
     VTM_STORED,        /* change of stored energy (core-managed, from `stored`) */
-    VTM_TRANSFER       /* heat moved inside the model (shown, not summed) */
+    VTM_TRANSFER,      /* heat moved inside the model (shown, not summed) */
+    /* appended to ABI 1 (a host that predates it refuses the kind at `account`) */
+    VTM_WORK_OUT       /* shaft or traction work delivered out of the thermal system
+                        * (an engine's brake work, a motor's shaft work that nothing
+                        * in the model takes) */
 } vtm_energy_kind;
 
 /* ---- Media and nodes ----------------------------------------------------- */
