@@ -84,6 +84,10 @@ static const char *all_controllers =
     "  h9: {type: heat_source, node: blk, Q: se.y}\n"
     "  rl: {type: rate_limiter, input: pr.y, rate: \"20 W/s\", tau: \"3 s\", y0: \"-40 W\"}\n"
     "  h10: {type: heat_source, node: blk, Q: rl.y}\n"
+    "  hot: {type: thermal_mass, C: \"10 kJ/K\", T0: \"90 degC\"}\n"
+    "  cool: {type: conductor, a: hot, b: amb, G: \"50 W/K\"}\n"
+    "  thh: {type: thermostat, sensor: hot, T_open: \"60 degC\", T_full: \"95 degC\", tau: \"5 s\", hysteresis: \"5 K\"}\n"
+    "  tho: {type: thermostat, sensor: blk, T_open: \"25 degC\", T_full: \"45 degC\", tau: \"5 s\", hysteresis: \"2 K\"}\n"
     "simulation: {start: 0, stop: 100}\n";
 
 /* Machines in both modes (FORMAT.md 1.1): flow sources pumping (a liquid one
