@@ -2,7 +2,10 @@
  * test_aux -- the auxiliary parts of issue 7 against closed forms: the
  * thermostat with hysteresis (heated into its band and cooled back out: the
  * opening against the lag of the heating curve, the value it is held at, and
- * the lag of the cooling curve).
+ * the lag of the cooling curve); the viscous fan clutch (fan speed, slip lag,
+ * slip heat P s / (1 - s) and the energy it books); the relief valve in a
+ * fuel circuit (seed 002 section 3: the rail pressure it holds, the flow it
+ * returns, a closed one's leakage) with the supply pump's heat.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -15,6 +18,18 @@
 
 #include "vtm/vtm.h"
 #include "fixture.h"
+
+/* |a - b| <= tol in double precision (cmocka's assert_float_equal rounds to
+ * float: 313.2185 K is then only known to 3e-5 K). */
+#define assert_close(a, b, tol) assert_close_((a), (b), (tol), #a, __FILE__, __LINE__)
+static void assert_close_(double a, double b, double tol, const char *what, const char *file,
+                          int line)
+{
+    if (!(fabs(a - b) <= tol)) {
+        print_error("%s:%d: %s = %.12g, want %.12g (+- %g)\n", file, line, what, a, b, tol);
+        fail();
+    }
+}
 
 /* Load and build `text`; the status, with the message in `msg`. */
 static vtm_status build_status(const char *text, char *msg, size_t size)
@@ -64,27 +79,27 @@ static void test_thermostat_hysteresis(void **state)
     start(&f, hyst_model);
     const double tau = 2, xh = 0.6 - 0.01 * tau * log(2.0), tc = 160 + 100 * (1 - xh);
     run_to(&f, 99);
-    assert_float_equal(var(&f, "th.opening"), 0.0, 1e-12);
+    assert_close(var(&f, "th.opening"), 0.0, 1e-12);
     run_to(&f, 150);
     double u = 50, heat = 0.01 * (u - tau * (1 - exp(-u / tau)));
-    assert_float_equal(var(&f, "th.opening"), heat, 1e-6);
-    assert_float_equal(var(&f, "plain.opening"), heat, 1e-6);
+    assert_close(var(&f, "th.opening"), heat, 1e-6);
+    assert_close(var(&f, "plain.opening"), heat, 1e-6);
     run_to(&f, 190); /* held; the plain one closes along the heating curve */
-    assert_float_equal(var(&f, "th.opening"), xh, 1e-6);
-    assert_float_equal(var(&f, "th.closing"), 1 - xh, 1e-6);
+    assert_close(var(&f, "th.opening"), xh, 1e-6);
+    assert_close(var(&f, "th.closing"), 1 - xh, 1e-6);
     assert_true(var(&f, "plain.opening") < xh - 0.25);
     run_to(&f, 200);
-    assert_float_equal(var(&f, "th.opening"), xh, 1e-6);
+    assert_close(var(&f, "th.opening"), xh, 1e-6);
     const double ts[] = {210, 230, 255};
     for (int i = 0; i < 3; i++) {
         run_to(&f, ts[i]);
         double sc = 1 - 0.01 * (ts[i] - 160);
         double x = sc + 0.01 * tau * (1 - exp(-(ts[i] - tc) / tau));
-        assert_float_equal(var(&f, "th.opening"), x, 1e-6);
+        assert_close(var(&f, "th.opening"), x, 1e-6);
     }
     run_to(&f, 270);
     double x260 = 0.01 * tau * (1 - exp(-(260 - tc) / tau));
-    assert_float_equal(var(&f, "th.opening"), x260 * exp(-10 / tau), 1e-6);
+    assert_close(var(&f, "th.opening"), x260 * exp(-10 / tau), 1e-6);
     finish(&f);
 }
 
@@ -103,11 +118,146 @@ static void test_thermostat_hysteresis_domain(void **state)
     assert_non_null(strstr(msg, "hysteresis"));
 }
 
+/* ---- fan_clutch --------------------------------------------------------------- */
+
+/* A fan driven through a clutch at 2000 rpm, blowing into a box vented to the
+ * ambient; the slip steps from 0.8 to 0.1 at t = 10 s, lagged with tau = 2 s:
+ * s = 0.1 + 0.7 exp(-(t - 10)/tau). The slip heat goes into a 5 kJ/K body. */
+static const char *clutch_model =
+    "vtm: 1\nname: fc\n"
+    "media:\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  box: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  fan: {type: fan, from: air_in, to: box, speed: clutch.speed, R1: 0.005, R2: 0, R3: 20, "
+    "efficiency: 0.5}\n"
+    "  vent: {type: resistance, from: box, to: air_out, c: 75, e: 2}\n"
+    "  step: {type: select, condition: time, threshold: \"10 s\", a: 0.1, b: 0.8}\n"
+    "  clutch: {type: fan_clutch, speed_in: \"2000 rpm\", slip: step.y, load_power: fan.power, "
+    "node: body, tau: \"2 s\"}\n"
+    "  body: {type: thermal_mass, C: \"5 kJ/K\", T0: \"25 degC\"}\n"
+    "simulation: {start: 0, stop: 30, rtol: 1e-9, atol: 1e-9}\n";
+
+static void test_fan_clutch(void **state)
+{
+    fixture f;
+    start(&f, clutch_model);
+    const double w_in = 2000 * M_PI / 30, ts[] = {5, 11, 12, 16, 30};
+    for (int i = 0; i < 5; i++) {
+        run_to(&f, ts[i]);
+        double s = ts[i] < 10 ? 0.8 : 0.1 + 0.7 * exp(-(ts[i] - 10) / 2.0);
+        double P = var(&f, "fan.power");
+        assert_true(P > 1);
+        assert_close(var(&f, "clutch.slip"), s, 1e-6);
+        assert_close(var(&f, "clutch.speed"), w_in * (1 - s), 1e-6 * w_in);
+        assert_close(var(&f, "fan.speed"), var(&f, "clutch.speed"), 1e-12);
+        /* torque P / w_fan times slip speed w_in s */
+        double Q = P / (w_in * (1 - var(&f, "clutch.slip"))) * w_in * var(&f, "clutch.slip");
+        assert_close(var(&f, "clutch.Q"), Q, 1e-9 * Q);
+        assert_close(var(&f, "clutch.power_in"), P + Q, 1e-9 * (P + Q));
+    }
+    /* the clutch's work is its slip heat, all of it in the body */
+    double W = energy(&f, "clutch", "work_in");
+    assert_true(W > 1000);
+    assert_close(energy(&f, "body", "stored"), W, 1e-6 * W);
+    assert_close(var(&f, "body.T"), 298.15 + W / 5000.0, 1e-9);
+    assert_true(fabs(energy(&f, "balance", "residual")) < 1e-6 * energy(&f, "fan", "work_in"));
+    finish(&f);
+}
+
+/* A slip of 1 passes no torque: outside the slip's domain [0, 1). */
+static void test_fan_clutch_slip_one(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  body: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  clutch: {type: fan_clutch, speed_in: \"2000 rpm\", slip: 1, load_power: \"100 W\", "
+        "node: body}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "slip"));
+}
+
+/* ---- relief_valve and pump heat (seed 002 fuel circuit, eq. 7) --------------- */
+
+/* A supply pump forcing 4 L/min from the tank (1 bar, 40 degC) into a rail;
+ * the injectors take 0.01 kg/s to the engine, the rest returns through a
+ * relief valve (p_set 4 bar, k 1e9 Pa s/m^3, leakage 1e-4) to the tank:
+ * q_r = 4 L/min - 0.01 / 830 m^3/s = 5.4618e-5 m^3/s, dp = p_set (1 - L) + k q_r
+ * = 454578 Pa. The pump's heat stays in the rail's fuel (the relief valve
+ * throttles it isenthalpically back to the tank): rho q cp (T_rail - T_tank) =
+ * P - dp q, so T_rail - T_tank = dp (1/eta - 1) / (rho cp). */
+static const char *fuel_fmt =
+    "vtm: 1\nname: fuel\n"
+    "media:\n"
+    "  diesel: {kind: liquid, rho: \"830 kg/m^3\", cp: \"2000 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
+    "  supply: {type: flow_source, from: tank, to: rail, V_flow: \"4 L/min\", efficiency: 0.8%s}\n"
+    "  rail: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
+    "  injectors: {type: flow_source, from: rail, to: engine, m_flow: \"0.01 kg/s\"}\n"
+    "  engine: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
+    "  relief: {type: relief_valve, from: rail, to: tank, p_set: \"4 bar\", k: \"1e9 Pa*s/m^3\"}\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-9, atol: 1e-9}\n";
+
+static void fuel_run(const char *loss, double heat_factor)
+{
+    char text[2048];
+    snprintf(text, sizeof text, fuel_fmt, loss);
+    fixture f;
+    start(&f, text);
+    run_to(&f, 100);
+    const double q = 4e-3 / 60, qr = q - 0.01 / 830, dp = 4e5 * (1 - 1e-4) + 1e9 * qr;
+    assert_close(var(&f, "relief.open"), 1, 0);
+    assert_close(var(&f, "relief.V_flow"), qr, 1e-9 * qr);
+    assert_close(var(&f, "relief.dp"), dp, 1e-6 * dp);
+    assert_close(var(&f, "supply.dp"), dp, 1e-6 * dp);
+    double x = dp * q; /* hydraulic power */
+    assert_close(var(&f, "supply.power"), x * (1 + heat_factor), 1e-6 * x);
+    assert_close(var(&f, "rail.T") - 313.15, dp * heat_factor / (830 * 2000.0), 1e-7);
+    assert_close(energy(&f, "supply", "work_in"), 100 * x * (1 + heat_factor), 1e-5 * x);
+    finish(&f);
+}
+
+static void test_fuel_circuit_shaft(void **state) { fuel_run("", 1 / 0.8 - 1); }
+
+/* Below its set pressure the valve leaks: a rail fed from 1.5 bar through a
+ * pipe (c2 1e10) relieving to 1 bar with p_set 1 bar passes q = L dp / k with
+ * dp the rest of 0.5 bar after the pipe: 5e4 = 1e10 q^2 + (k / L) q. */
+static void test_relief_closed(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: shut\n"
+              "media:\n"
+              "  diesel: {kind: liquid, rho: \"830 kg/m^3\", cp: \"2000 J/(kg*K)\"}\n"
+              "components:\n"
+              "  low: {type: boundary, medium: diesel, p: \"1.5 bar\", T: \"40 degC\"}\n"
+              "  pipe: {type: resistance, from: low, to: rail, c2: 1e10}\n"
+              "  rail: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
+              "  shut: {type: relief_valve, from: rail, to: tank, p_set: \"1 bar\", "
+              "k: \"1e9 Pa*s/m^3\"}\n"
+              "  tank: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
+              "simulation: {start: 0, stop: 10, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 10);
+    double b = 1e9 / 1e-4, q = (-b + sqrt(b * b + 4 * 1e10 * 5e4)) / (2 * 1e10);
+    assert_close(var(&f, "shut.open"), 0, 0);
+    assert_close(var(&f, "shut.V_flow"), q, 1e-6 * q);
+    assert_close(var(&f, "shut.dp"), b * q, 1e-6 * b * q);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thermostat_hysteresis),
         cmocka_unit_test(test_thermostat_hysteresis_domain),
+        cmocka_unit_test(test_fan_clutch),
+        cmocka_unit_test(test_fan_clutch_slip_one),
+        cmocka_unit_test(test_fuel_circuit_shaft),
+        cmocka_unit_test(test_relief_closed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -122,6 +122,44 @@ static const char *all_machines =
     "  msrc: {type: flow_source, from: push, to: box2, m_flow: \"0.05 kg/s\"}\n"
     "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
 
+/* The auxiliary parts (issue 7): fans driven through viscous clutches (slip
+ * from a table of a body's temperature, one lagged), the slip heat into a
+ * thermal mass and into an air volume; relief valves open (a fuel rail fed by
+ * a flow source, relieving to the tank), closed (a
+ * rail below its set pressure) and on a gas. */
+static const char *all_aux =
+    "vtm: 1\n"
+    "name: jac_aux\n"
+    "media:\n"
+    "  diesel: {kind: liquid, rho: \"830 kg/m^3\", cp: \"2000 J/(kg*K)\"}\n"
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "tables:\n"
+    "  sl: {x: {unit: degC, values: [20, 60, 80]}, y: {values: [0.9, 0.5, 0.05]}}\n"
+    "components:\n"
+    "  body: {type: thermal_mass, C: \"2 kJ/K\", T0: \"50 degC\", heat: \"100 W\"}\n"
+    "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  box: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"30 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  fan1: {type: fan, from: air_in, to: box, speed: clutch1.speed, R1: 0.005, R2: 0.01, R3: 20, efficiency: 0.5}\n"
+    "  box2: {type: volume, medium: air, V: \"0.03 m^3\", p0: \"101325 Pa\", T0: \"30 degC\"}\n"
+    "  fan2: {type: fan, from: air_in, to: box2, speed: clutch2.speed, R1: 0.004, R2: 0, R3: 25, efficiency: 0.6}\n"
+    "  clutch1: {type: fan_clutch, speed_in: \"2000 rpm\", slip: {lookup: sl, x: body.T}, load_power: fan1.power, node: body}\n"
+    "  clutch2: {type: fan_clutch, speed_in: \"1500 rpm\", slip: {lookup: sl, x: body.T}, load_power: fan2.power, node: box2, tau: \"3 s\"}\n"
+    "  vent: {type: resistance, from: box, to: air_out, c: 75, e: 2}\n"
+    "  vent2: {type: resistance, from: box2, to: air_out, c: 150, e: 2}\n"
+    "  gas_relief: {type: relief_valve, from: box2, to: air_out, p_set: \"10 Pa\", k: \"500 Pa*s/m^3\"}\n"
+    "  tank: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
+    "  supply: {type: flow_source, from: tank, to: rail, V_flow: \"4 L/min\", efficiency: 0.8}\n"
+    "  rail: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
+    "  injectors: {type: flow_source, from: rail, to: engine, m_flow: \"0.01 kg/s\"}\n"
+    "  engine: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
+    "  relief: {type: relief_valve, from: rail, to: tank, p_set: \"4 bar\", k: \"1e9 Pa*s/m^3\"}\n"
+    "  low: {type: boundary, medium: diesel, p: \"1.5 bar\", T: \"45 degC\"}\n"
+    "  pipe: {type: resistance, from: low, to: rail2, c2: 1e10}\n"
+    "  rail2: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
+    "  shut: {type: relief_valve, from: rail2, to: tank, p_set: \"1 bar\", k: \"1e9 Pa*s/m^3\"}\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
+
 /* Variables that must be positive / exactly zero at the reached state (so
  * that each mode is really checked). */
 static void check_signs(vtm_sim *s, const char *const *positive, const char *const *zero)
@@ -198,6 +236,9 @@ static void check_model(const char *text, const char *name, double t_run)
 
 static const char *const machines_pumping[] = {"src.power", "gsrc.power", "part.opening", NULL};
 static const char *const machines_idle[] = {"idle.power", "stopped.power", "msrc.power", NULL};
+static const char *const aux_positive[] = {"relief.open", "gas_relief.open", "clutch1.Q",
+                                           "clutch2.Q", "supply.power", "shut.m_flow", NULL};
+static const char *const aux_zero[] = {"shut.open", NULL};
 
 /* A constant Gc of 1.2 kW/K: at the reached state the air side's C = m cp is
  * close to Gc, so the smooth minimum's band is in use. */
@@ -535,6 +576,10 @@ static void test_hx_table(void **state) { check_hx_flows(all_fluid, "jac_fluid")
 static void test_hx_constant(void **state) { check_hx_flows(hx_const, "jac_hx"); }
 static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
 static void test_controllers_late(void **state) { check_model(all_controllers, "jac_controllers", 99); }
+static void test_aux(void **state)
+{
+    check_model_signs(all_aux, "jac_aux", 30, aux_positive, aux_zero);
+}
 
 
 /* vtm check --jacobian on each model above: the Jacobian at its six states and
@@ -543,8 +588,9 @@ static void test_controllers_late(void **state) { check_model(all_controllers, "
 static void test_model_check_all(void **state)
 {
     (void)state;
-    const char *const texts[] = {all_fluid, all_controllers, all_machines, hx_const, on_switch};
-    for (int i = 0; i < 5; i++) {
+    const char *const texts[] = {all_fluid, all_controllers, all_machines, hx_const, on_switch,
+                                 all_aux};
+    for (int i = 0; i < 6; i++) {
         vtm_ctx *ctx = vtm_ctx_new();
         vtm_model *m = NULL;
         assert_non_null(ctx);
@@ -572,6 +618,7 @@ int main(void)
         cmocka_unit_test(test_hx_constant),
         cmocka_unit_test(test_controllers),
         cmocka_unit_test(test_controllers_late),
+        cmocka_unit_test(test_aux),
         cmocka_unit_test(test_zero_flow),
         cmocka_unit_test(test_fan_switch),
         cmocka_unit_test(test_fan_rise_through_zero),

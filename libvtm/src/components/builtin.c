@@ -11,7 +11,8 @@ const vtm_api *vtm__api;
     X(flow_source)                                                                           \
     X(valve) X(thermostat) X(heat_exchanger) X(conductor) X(heat_source) X(lookup) X(pi)     \
     X(max) X(min) X(sum) X(gain) X(lag) X(switch) X(product) \
-    X(quotient) X(clamp) X(dead_band) X(select) X(rate_limiter)
+    X(quotient) X(clamp) X(dead_band) X(select) X(rate_limiter) X(fan_clutch) \
+    X(relief_valve)
 
 #define DECLARE(n) extern const vtm_type vtm__type_##n;
 BUILTIN_TYPES(DECLARE)
