@@ -70,7 +70,16 @@ if(VTM_LIB_SOURCES)
     set(VTM_HAVE_LIB TRUE)
 
     # One set of objects, compiled once with -fPIC and hidden visibility, for both libraries.
-    add_library(vtm_objects OBJECT ${VTM_LIB_SOURCES})
+    # The library media (data/media/*.csv) compiled in as text (cmake/VtmMedia.cmake).
+    file(GLOB VTM_MEDIA_CSVS CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/data/media/*.csv")
+    set(VTM_MEDIA_C "${CMAKE_BINARY_DIR}/generated/media_data.c")
+    add_custom_command(OUTPUT "${VTM_MEDIA_C}"
+        COMMAND "${CMAKE_COMMAND}" "-DMEDIA_DIR=${CMAKE_SOURCE_DIR}/data/media"
+                "-DOUT=${VTM_MEDIA_C}" -P "${CMAKE_SOURCE_DIR}/cmake/VtmMedia.cmake"
+        DEPENDS ${VTM_MEDIA_CSVS} "${CMAKE_SOURCE_DIR}/cmake/VtmMedia.cmake"
+        COMMENT "Compiling data/media/*.csv into the library"
+        VERBATIM)
+    add_library(vtm_objects OBJECT ${VTM_LIB_SOURCES} "${VTM_MEDIA_C}")
     set_target_properties(vtm_objects PROPERTIES
         POSITION_INDEPENDENT_CODE ON
         C_VISIBILITY_PRESET hidden)

@@ -49,6 +49,42 @@ static const char *all_fluid =
     "  warm: {type: heat_source, node: plenum, Q: \"200 W\"}\n"
     "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
 
+/* The fluid components on media with property tables of T (issue 7 item 2):
+ * water-glycol cp(T), rho(T) in the coolant loop (volumes, pump, resistance,
+ * valve, heat exchanger), engine oil through a volume-flow source (rho(T) of
+ * its inlet), air with cp(T) in a gas volume. No start temperature sits on a
+ * table row, where cp and rho have kinks. */
+static const char *table_media =
+    "vtm: 1\n"
+    "name: jac_table_media\n"
+    "media:\n"
+    "  wg: {kind: liquid, library: water_glycol_50}\n"
+    "  oil: {kind: liquid, library: engine_oil, T_ref: \"90 degC\"}\n"
+    "  air: {kind: ideal_gas, library: air}\n"
+    "components:\n"
+    "  tank: {type: volume, medium: wg, V: \"2 L\", T0: \"81.3 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket: {type: volume, medium: wg, V: \"8 L\", T0: \"86.7 degC\", heat: \"30 kW\", C_wall: \"5 kJ/K\"}\n"
+    "  radtop: {type: volume, medium: wg, V: \"3 L\", T0: \"84.2 degC\"}\n"
+    "  pump: {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 3000, R3: 2.0e9, efficiency: 0.6}\n"
+    "  hose: {type: resistance, from: jacket, to: radtop, c2: 3.0e9, c1: 1.0e5}\n"
+    "  thermo: {type: thermostat, sensor: jacket, T_open: \"80 degC\", T_full: \"95 degC\", tau: \"5 s\"}\n"
+    "  bypass: {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: thermo.closing}\n"
+    "  air_in: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  plenum: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"101325 Pa\", T0: \"31.2 degC\", C_wall: \"1 kJ/K\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot: {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: plenum, c: 75, e: 1.8}\n"
+    "    Gc: \"1.5 kW/K\"\n"
+    "  fan: {type: fan, from: plenum, to: air_out, speed: \"150 rad/s\", R1: 0.005, R2: 0.01, R3: 20, efficiency: 0.5}\n"
+    "  sump: {type: volume, medium: oil, V: \"6 L\", T0: \"95.5 degC\", reference: true}\n"
+    "  gallery: {type: volume, medium: oil, V: \"1 L\", T0: \"97.3 degC\", heat: \"3 kW\"}\n"
+    "  oil_pump: {type: flow_source, from: sump, to: gallery, V_flow: \"30 L/min\", efficiency: 0.5}\n"
+    "  oil_back: {type: resistance, from: gallery, to: sump, c2: 4.0e10, c1: 2.0e7}\n"
+    "  oil_cooler: {type: conductor, a: gallery, b: jacket, G: \"200 W/K\"}\n"
+    "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
+
 static const char *all_controllers =
     "vtm: 1\n"
     "name: jac_controllers\n"
@@ -572,6 +608,7 @@ static void test_machines_late(void **state)
     check_model_signs(all_machines, "jac_machines", 95, machines_pumping, machines_idle);
 }
 static void test_fluid_components_late(void **state) { check_model(all_fluid, "jac_fluid", 95); }
+static void test_table_media(void **state) { check_model(table_media, "jac_table_media", 30); }
 static void test_hx_table(void **state) { check_hx_flows(all_fluid, "jac_fluid"); }
 static void test_hx_constant(void **state) { check_hx_flows(hx_const, "jac_hx"); }
 static void test_controllers(void **state) { check_model(all_controllers, "jac_controllers", 40); }
@@ -589,8 +626,8 @@ static void test_model_check_all(void **state)
 {
     (void)state;
     const char *const texts[] = {all_fluid, all_controllers, all_machines, hx_const, on_switch,
-                                 all_aux};
-    for (int i = 0; i < 6; i++) {
+                                 all_aux, table_media};
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
         vtm_ctx *ctx = vtm_ctx_new();
         vtm_model *m = NULL;
         assert_non_null(ctx);
@@ -614,6 +651,7 @@ int main(void)
         cmocka_unit_test(test_fluid_components_late),
         cmocka_unit_test(test_machines),
         cmocka_unit_test(test_machines_late),
+        cmocka_unit_test(test_table_media),
         cmocka_unit_test(test_hx_table),
         cmocka_unit_test(test_hx_constant),
         cmocka_unit_test(test_controllers),

@@ -2805,6 +2805,21 @@ static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
         vtm_dual_const(&o->rho, 0);
         return;
     }
+    if (md->table) {
+        /* h = e(T) (+ p/rho_ref for a liquid), e the exact integral of cp(T):
+         * dh/dT = cp(T); a liquid's rho(T) is its table's, a gas's p/(R T) */
+        double cp, e = vtm__medium_e(md, o->T.v, &cp);
+        if (md->kind == VTM_LIQUID) {
+            double drho, rho = vtm__medium_rho(md, o->T.v, &drho);
+            vtm_dual_chain2(&o->h, e + o->p.v / md->rho, cp, &o->T, 1.0 / md->rho, &o->p);
+            vtm_dual_chain2(&o->rho, rho, drho, &o->T, 0, NULL);
+        } else {
+            double T = o->T.v, p = o->p.v, rho = p / (md->R * T);
+            vtm_dual_chain2(&o->h, e, cp, &o->T, 0, NULL);
+            vtm_dual_chain2(&o->rho, rho, 1.0 / (md->R * T), &o->p, -rho / T, &o->T);
+        }
+        return;
+    }
     if (md->kind == VTM_LIQUID) {
         vtm_dual_lin2(&o->h, md->cp, &o->T, 1.0 / md->rho, &o->p);
         vtm_dual_const(&o->rho, md->rho);
@@ -2924,6 +2939,9 @@ static double node_h(vtm_eval *ev, const vtm_node *n)
 {
     const vtm_medium *md = n->def.medium;
     double T = api_node_T(ev, n);
+    if (md->table)
+        return vtm__medium_e(md, T, NULL) +
+               (md->kind == VTM_LIQUID ? api_node_p(ev, n) / md->rho : 0);
     return md->kind == VTM_LIQUID ? md->cp * T + api_node_p(ev, n) / md->rho : md->cp * T;
 }
 
@@ -3111,4 +3129,5 @@ const vtm_api vtm__host_api = {
     .quantity_unit = api_quantity_unit,
     .table_axis_unit = api_table_axis_unit,
     .require_unit = api_require_unit,
+    .medium_prop = vtm__medium_prop,
 };

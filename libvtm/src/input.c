@@ -291,6 +291,17 @@ int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg,
     return rc;
 }
 
+int vtm__csv_parse(const char *path, const char *text, size_t len, vtm__csv *csv, char *msg,
+                   size_t msgsize)
+{
+    memset(csv, 0, sizeof *csv);
+    int rc = parse(path, text, len, csv, msg, msgsize);
+    csv->bytes = len;
+    if (rc)
+        vtm__csv_free(csv);
+    return rc;
+}
+
 int vtm__csv_column(const vtm__csv *csv, const char *name)
 {
     for (int c = 0; c < csv->nfields[0]; c++)

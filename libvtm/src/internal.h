@@ -214,6 +214,49 @@ int vtm__csv_read_capped(const char *path, size_t max, vtm__csv *csv, char *msg,
 void vtm__csv_free(vtm__csv *csv);
 /* The index of the header field `name` (row 0), or -1. */
 int vtm__csv_column(const vtm__csv *csv, const char *name);
+/* Parse CSV text already in memory (`path` names it in messages). */
+int vtm__csv_parse(const char *path, const char *text, size_t len, vtm__csv *csv, char *msg,
+                   size_t msgsize);
+
+/* ---- Media with property tables of T (medium.c) --------------------------- */
+
+/* Tables of cp, rho (liquids) and mu against T, linear in T (ln mu linear in
+ * T), held outside [T[0], T[n-1]]. e[i] is the exact integral of the
+ * piecewise-linear cp from 0 K to T[i] (cp held at cp[0] below T[0]), so the
+ * enthalpy e(T) is piecewise quadratic and de/dT = cp(T) everywhere. */
+struct vtm_medium_table {
+    int n;
+    double *T, *cp, *rho, *lnmu, *e; /* rho NULL: gas; lnmu NULL: no viscosity */
+};
+/* cp(T) [J/(kg*K)] with dcp/dT (NULL allowed); constants for md->table NULL. */
+double vtm__medium_cp(const vtm_medium *md, double T, double *dcp);
+/* e(T) = integral of cp from 0 K [J/kg] (cp T for a constant medium); de/dT = cp. */
+double vtm__medium_e(const vtm_medium *md, double T, double *de);
+/* A liquid's rho(T) [kg/m^3] (md->rho for a constant medium) with drho/dT. */
+double vtm__medium_rho(const vtm_medium *md, double T, double *drho);
+/* mu(T) [Pa*s] with dmu/dT, or NaN when the medium has no viscosity. */
+double vtm__medium_mu(const vtm_medium *md, double T, double *dmu);
+/* The public api->medium_prop. */
+double vtm__medium_prop(const vtm_medium *md, vtm_medium_prop prop, double T, double p,
+                        double *d_dT);
+/* Read a property table for medium `mname` (kind in med->kind) from a parsed
+ * CSV (`file` for marks: an interned path or a library name) into med->table,
+ * and set med->rho, med->cp at med->T_ref. Errors at FILE:LINE:COL. */
+vtm_status vtm__medium_read_csv(vtm_ctx *ctx, vtm_medium *med, const vtm__csv *csv,
+                                const char *file);
+/* A built-in library medium by name: its CSV text (data/media/NAME.csv,
+ * compiled in), kind, molar mass (gas), or NULL. */
+typedef struct vtm__media_lib {
+    const char *name;
+    vtm_medium_kind kind;
+    double molar_mass; /* [kg/mol], gas */
+    const char *file;  /* "data/media/NAME.csv" for marks */
+    const char *text;
+} vtm__media_lib;
+const vtm__media_lib *vtm__media_library(const char *name);
+/* The library names (NULL-terminated), for did-you-mean. */
+const char *const *vtm__media_library_names(int *n);
+void vtm__medium_table_free(struct vtm_medium_table *t);
 
 /* ---- The model (model.c) -------------------------------------------------- */
 

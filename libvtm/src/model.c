@@ -160,9 +160,70 @@ vtm_status vtm__check_keys(vtm_ctx *ctx, const vtm__ynode *map, const char *what
 
 /* ---- media ---------------------------------------------------------------- */
 
+/* The property table of a `library:` or `table:` medium into med (kind,
+ * name and T_ref set): a library medium's compiled-in CSV, or a user's file
+ * relative to the model file. */
+static vtm_status read_medium_table(vtm_model *m, vtm_medium *med, const vtm__ynode *lib,
+                                    const vtm__ynode *file, const vtm__ynode *molar_mass)
+{
+    char msg[1024];
+    vtm__csv csv = {0};
+    const char *pf;
+    if (lib) {
+        const vtm__media_lib *L = lib->kind == VTM__YSCALAR ? vtm__media_library(lib->str) : NULL;
+        if (!L) {
+            int nn;
+            const char *const *names = vtm__media_library_names(&nn);
+            const char *near = lib->kind == VTM__YSCALAR ? vtm__nearest(lib->str, names, nn) : NULL;
+            char list[512] = "";
+            for (int i = 0; i < nn; i++)
+                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "",
+                         names[i]);
+            return fail_at(m, lib, "medium %s: no library medium '%s'%s%s%s (the library has %s)",
+                           med->name, lib->kind == VTM__YSCALAR ? lib->str : "?",
+                           near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "",
+                           list);
+        }
+        if (L->kind != med->kind)
+            return fail_at(m, lib, "medium %s: library medium %s is %s, not %s", med->name,
+                           L->name, L->kind == VTM_LIQUID ? "a liquid" : "an ideal gas",
+                           med->kind == VTM_LIQUID ? "a liquid" : "an ideal gas");
+        if (molar_mass)
+            return fail_at(m, molar_mass, "medium %s: molar_mass comes from library medium %s; "
+                                          "remove it", med->name, L->name);
+        if (med->kind == VTM_IDEAL_GAS) {
+            med->molar_mass = L->molar_mass;
+            med->R = 8.314462618 / med->molar_mass;
+        }
+        if (vtm__csv_parse(L->file, L->text, strlen(L->text), &csv, msg, sizeof msg) != 0)
+            return fail_at(m, lib, "medium %s: library medium %s: %s", med->name, L->name, msg);
+        pf = L->file;
+    } else {
+        if (file->kind != VTM__YSCALAR)
+            return fail_at(m, file, "medium %s: table must be a file name", med->name);
+        char *path = path_join(m->read_dir ? m->read_dir : m->dir, file->str);
+        if (!path)
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        if (csv_read(m, path, &csv, msg, sizeof msg) != 0) {
+            free(path);
+            return fail_at(m, file, "medium %s: %s", med->name, msg);
+        }
+        pf = intern_file(m, path);
+        free(path);
+        if (!pf) {
+            vtm__csv_free(&csv);
+            return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+        }
+    }
+    vtm_status st = vtm__medium_read_csv(m->ctx, med, &csv, pf);
+    vtm__csv_free(&csv);
+    return st;
+}
+
 static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
 {
-    static const char *const keys[] = {"kind", "rho", "cp", "molar_mass", NULL};
+    static const char *const keys[] = {"kind", "rho", "cp", "molar_mass", "library", "table",
+                                       "T_ref", NULL};
     if (media->kind != VTM__YMAP)
         return fail_at(m, media, "media must be a mapping of names to media");
     for (int i = 0; i < media->n; i++) {
@@ -175,32 +236,70 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
         if ((st = vtm__check_keys(m->ctx, d, "a medium", keys)))
             return st;
         vtm_medium med = {0};
+        med.name = k->str; /* owned by the tree */
         const vtm__ynode *kind = vtm__ymap_get(d, "kind");
+        const vtm__ynode *lib = vtm__ymap_get(d, "library"), *file = vtm__ymap_get(d, "table");
+        const vtm__ynode *tref = vtm__ymap_get(d, "T_ref");
         if (!kind || kind->kind != VTM__YSCALAR)
             return fail_at(m, d, "medium %s needs kind: liquid or ideal_gas", k->str);
-        if (strcmp(kind->str, "liquid") == 0) {
+        if (strcmp(kind->str, "liquid") == 0)
             med.kind = VTM_LIQUID;
-            if ((st = node_quantity(m, vtm__ymap_get(d, "rho") ? vtm__ymap_get(d, "rho") : d,
-                                    "rho", "kg/m^3", &med.rho)))
-                return st;
-            if (!(med.rho > 0))
-                return fail_at(m, vtm__ymap_get(d, "rho"), "rho must be positive");
-        } else if (strcmp(kind->str, "ideal_gas") == 0) {
+        else if (strcmp(kind->str, "ideal_gas") == 0)
             med.kind = VTM_IDEAL_GAS;
-            if ((st = node_quantity(m, vtm__ymap_get(d, "molar_mass") ? vtm__ymap_get(d, "molar_mass") : d,
-                                    "molar_mass", "kg/mol", &med.molar_mass)))
-                return st;
-            if (!(med.molar_mass > 0))
-                return fail_at(m, vtm__ymap_get(d, "molar_mass"), "molar_mass must be positive");
-            med.R = 8.314462618 / med.molar_mass;
-        } else {
+        else
             return fail_at(m, kind, "unknown medium kind '%s' (liquid or ideal_gas)", kind->str);
+        if (lib && file)
+            return fail_at(m, file, "medium %s: give library or table, not both", k->str);
+        if (lib || file) {
+            /* properties from a table of T; rho and cp at T_ref are its constant fields */
+            static const char *const own[] = {"rho", "cp"};
+            for (int j = 0; j < 2; j++)
+                if (vtm__ymap_get(d, own[j]))
+                    return fail_at(m, vtm__ymap_get(d, own[j]), "medium %s: %s comes from its %s; "
+                                   "remove it", k->str, own[j], lib ? "library table" : "table");
+            med.T_ref = 293.15;
+            if (tref) {
+                if ((st = node_quantity(m, tref, "T_ref", "K", &med.T_ref)))
+                    return st;
+                if (!(med.T_ref > 0))
+                    return fail_at(m, tref, "T_ref must be above absolute zero");
+            }
+            const vtm__ynode *mm = vtm__ymap_get(d, "molar_mass");
+            if (med.kind == VTM_IDEAL_GAS && !lib) {
+                if ((st = node_quantity(m, mm ? mm : d, "molar_mass", "kg/mol", &med.molar_mass)))
+                    return st;
+                if (!(med.molar_mass > 0))
+                    return fail_at(m, mm, "molar_mass must be positive");
+                med.R = 8.314462618 / med.molar_mass;
+            } else if (med.kind == VTM_LIQUID && mm) {
+                return fail_at(m, mm, "medium %s: molar_mass is for an ideal gas", k->str);
+            }
+            if ((st = read_medium_table(m, &med, lib, file, med.kind == VTM_IDEAL_GAS ? mm : NULL)))
+                return st;
+        } else {
+            if (tref)
+                return fail_at(m, tref, "medium %s: T_ref is where a table medium's constant "
+                               "properties hold; this medium has constant properties", k->str);
+            if (med.kind == VTM_LIQUID) {
+                if ((st = node_quantity(m, vtm__ymap_get(d, "rho") ? vtm__ymap_get(d, "rho") : d,
+                                        "rho", "kg/m^3", &med.rho)))
+                    return st;
+                if (!(med.rho > 0))
+                    return fail_at(m, vtm__ymap_get(d, "rho"), "rho must be positive");
+            } else {
+                if ((st = node_quantity(m, vtm__ymap_get(d, "molar_mass") ? vtm__ymap_get(d, "molar_mass") : d,
+                                        "molar_mass", "kg/mol", &med.molar_mass)))
+                    return st;
+                if (!(med.molar_mass > 0))
+                    return fail_at(m, vtm__ymap_get(d, "molar_mass"), "molar_mass must be positive");
+                med.R = 8.314462618 / med.molar_mass;
+            }
+            if ((st = node_quantity(m, vtm__ymap_get(d, "cp") ? vtm__ymap_get(d, "cp") : d, "cp",
+                                    "J/(kg*K)", &med.cp)))
+                return st;
+            if (!(med.cp > 0))
+                return fail_at(m, vtm__ymap_get(d, "cp"), "cp must be positive");
         }
-        if ((st = node_quantity(m, vtm__ymap_get(d, "cp") ? vtm__ymap_get(d, "cp") : d, "cp",
-                                "J/(kg*K)", &med.cp)))
-            return st;
-        if (!(med.cp > 0))
-            return fail_at(m, vtm__ymap_get(d, "cp"), "cp must be positive");
         int j = vtm__model_medium(m, k->str);
         if (j < 0) {
             vtm_medium *nm = vtm__realloc(m->media, sizeof *nm * (size_t)(m->nmedia + 1));
@@ -209,11 +308,14 @@ static vtm_status read_media(vtm_model *m, const vtm__ynode *media)
                 m->media = nm;
             if (mk)
                 m->media_marks = mk;
-            if (!nm || !mk)
+            if (!nm || !mk) {
+                vtm__medium_table_free((struct vtm_medium_table *)med.table);
                 return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+            }
             j = m->nmedia++;
+        } else {
+            vtm__medium_table_free((struct vtm_medium_table *)m->media[j].table);
         }
-        med.name = k->str; /* owned by the tree */
         m->media[j] = med;
         m->media_marks[j] = k->mark;
         if (vtm__index_put(&m->medium_ix, med.name, j))
@@ -1322,6 +1424,8 @@ void vtm_model_free(vtm_model *m)
     for (int i = 0; i < m->nfiles; i++)
         free(m->files[i]);
     free(m->files);
+    for (int i = 0; i < m->nmedia; i++)
+        vtm__medium_table_free((struct vtm_medium_table *)m->media[i].table);
     free(m->media);
     free(m->media_marks);
     for (int i = 0; i < m->ntables; i++)

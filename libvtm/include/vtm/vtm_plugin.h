@@ -242,14 +242,34 @@ typedef enum vtm_energy_kind {
 
 typedef enum vtm_medium_kind { VTM_LIQUID = 1, VTM_IDEAL_GAS = 2 } vtm_medium_kind;
 
+/* A fluid. The host owns every medium a component gets (api->medium,
+ * node_info), so fields appended here are safe to read for a plugin built
+ * against this header. rho and cp are constants for a medium with constant
+ * properties; for a medium with property tables of T (`library:` or `table:`
+ * in the model) they are the values at its reference temperature T_ref, and
+ * api->medium_prop gives the properties at any temperature. */
+struct vtm_medium_table; /* host-private property tables */
 typedef struct vtm_medium {
     const char *name;
     vtm_medium_kind kind;
-    double rho;        /* [kg/m^3] liquid density */
-    double cp;         /* [J/(kg*K)] */
+    double rho;        /* [kg/m^3] liquid density (at T_ref for a table medium) */
+    double cp;         /* [J/(kg*K)] (at T_ref for a table medium) */
     double molar_mass; /* [kg/mol] ideal gas */
     double R;          /* [J/(kg*K)] specific gas constant, 8.314462618/M */
+    /* ---- appended to ABI 1 ---- */
+    double T_ref;      /* [K] where rho and cp hold for a table medium (0: constant medium) */
+    const struct vtm_medium_table *table; /* NULL: constant properties */
 } vtm_medium;
+
+/* What api->medium_prop returns (appended to ABI 1). */
+typedef enum vtm_medium_prop {
+    VTM_PROP_CP = 1, /* specific heat cp(T) [J/(kg*K)] */
+    VTM_PROP_RHO,    /* density [kg/m^3]: a liquid's rho(T) (p ignored), a gas's p/(R T) */
+    VTM_PROP_MU,     /* dynamic viscosity mu(T) [Pa*s]; NaN when the medium has none */
+    VTM_PROP_H       /* specific enthalpy that flows carry [J/kg]: liquid e(T) + p/rho_ref,
+                        gas e(T), where e(T) is the integral of cp from 0 K (cp held below
+                        the table) and rho_ref the constant field rho */
+} vtm_medium_prop;
 
 typedef enum vtm_node_kind {
     VTM_NODE_FLUID = 1,  /* has T and p; flow elements connect to it */
@@ -412,6 +432,16 @@ typedef struct vtm_api {
      * "<what> takes K, but this gives W". Call it in setup or pattern. */
     void (*require_unit)(vtm_comp *c, const vtm_signal *s, const char *unit,
                          const vtm_signal *like, const char *what);
+
+    /* Property `prop` of medium md at temperature T [K] and pressure p [Pa]
+     * (p matters only for a gas's density and a liquid's enthalpy), with its
+     * derivative in T (d_dT may be NULL); the partial in p is 1/rho_ref for
+     * a liquid's h and rho/p for a gas's density. A constant medium gives its
+     * constants. Tables interpolate cp and rho linearly in T and ln(mu)
+     * linearly in T, and hold the end values outside their range. Check
+     * VTM_API_HAS(api, api_size, medium_prop) before calling it. */
+    double (*medium_prop)(const vtm_medium *md, vtm_medium_prop prop, double T, double p,
+                          double *d_dT);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

@@ -91,9 +91,18 @@ static int pattern(vtm_comp *c)
     /* a gas's inlet density depends on both nodes' states; a liquid's is a
      * constant, and its forced flow depends on no pressure (reserving them
      * would hide a structurally singular network: two sources in series) */
-    if (f->br.medium->kind == VTM_LIQUID)
+    if (f->br.medium->kind == VTM_LIQUID) {
         api->branch_pattern(c, &f->br);
-    else
+        /* a table liquid's inlet density is rho(T) of the upwind node */
+        if (f->br.medium->table && f->volume)
+            for (int k = 0; k < 2; k++) {
+                const vtm_node_def *d = api->node_info(k ? f->br.b : f->br.a);
+                if (d->external)
+                    api->reserve_signal(c, f->br.eq, d->T_signal);
+                else
+                    api->reserve(c, f->br.eq, d->T);
+            }
+    } else
         vtm__law_pattern(c, &f->br);
     api->reserve_signal(c, f->br.eq, f->set);
     return 0;

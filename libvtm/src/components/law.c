@@ -7,8 +7,8 @@
  *
  * dp is the drop p_from - p_to; the momentum equation of a branch is
  *   F = p_a - p_b - dp(m, rho_up) = 0.
- * rho_up is the density of the node the fluid leaves (for a liquid a
- * constant; for a gas p/(R T) of that node). The zero-flow regularisation
+ * rho_up is the density of the node the fluid leaves (for a liquid its
+ * constant, or rho(T) of a table medium; for a gas p/(R T) of that node). The zero-flow regularisation
  * width is d (comp.h) times `flow_scale` when a law sets it (a valve).
  */
 #include "comp.h"
@@ -103,8 +103,10 @@ const vtm_node *vtm__upwind(const vtm_branch *br, double m) { return m >= 0 ? br
 
 double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
 {
-    if (br->medium->kind == VTM_LIQUID)
-        return br->medium->rho;
+    if (br->medium->kind == VTM_LIQUID) /* rho(T) of a table medium, else its constant */
+        return br->medium->table
+                   ? api->medium_prop(br->medium, VTM_PROP_RHO, api->node_T(ev, n), 0, NULL)
+                   : br->medium->rho;
     return api->node_p(ev, n) / (br->medium->R * api->node_T(ev, n));
 }
 

@@ -15,6 +15,20 @@
  *
  * Q is `heat` (W into the fluid, may be a reference) plus whatever heat
  * exchangers and conductors give the node.
+ *
+ * A medium with property tables of T (docs/guide.md, Media) replaces cp T by
+ * e(T), the exact integral of its piecewise-linear cp(T) from 0 K:
+ *   liquid  (rho V cp(T) + C_wall) dT/dt = ...,   stored rho V e(T) + C_wall T,
+ *           with rho the medium's reference density rho(T_ref): the mass of a
+ *           volume is constant and mass balances exactly; rho(T) is the
+ *           density of volume flows (resistance laws, pumps, flow sources);
+ *   gas     E = m u(T), m = p V/(R T), u = e(T) - R T:
+ *           dE/dt = u dm/dt + m cv(T) dT/dt, cv = cp(T) - R,
+ *           written  a(T) dp/dt + b(T, p) dT/dt + C_wall dT/dt
+ *           with a = V u/(R T), b = p V (cv T - u)/(R T^2).
+ * h = e(T) + p/rho (liquid), e(T) (gas) at the node, so what one node's
+ * energy equation loses another gains and the stored energy changes by
+ * exactly the integrated equation: the balance closes to solver tolerance.
  */
 #include "comp.h"
 
@@ -48,6 +62,37 @@ typedef struct volume {
     vtm_index T, p, e_energy, e_mass, acc_heat;
     const vtm_signal *heat;
 } volume;
+
+/* A liquid's cp(T) and dcp/dT (the constant and 0 for a constant medium). */
+static double liquid_cp(const volume *v, double T, double *dcp)
+{
+    if (!v->md->table) {
+        if (dcp)
+            *dcp = 0;
+        return v->md->cp;
+    }
+    return api->medium_prop(v->md, VTM_PROP_CP, T, 0, dcp);
+}
+
+/* A table gas's energy equation dE/dt = a dp/dt + b dT/dt and the partials of
+ * a and b (see the top of the file). */
+typedef struct gas_coef {
+    double a, b, da_dT, db_dT, db_dp;
+} gas_coef;
+
+static void gas_energy(const volume *v, double T, double p, gas_coef *g)
+{
+    double R = v->md->R, V = v->V, cp, dcp;
+    double e = api->medium_prop(v->md, VTM_PROP_H, T, 0, &cp);
+    api->medium_prop(v->md, VTM_PROP_CP, T, 0, &dcp);
+    double u = e - R * T, cv = cp - R, w = cv * T - u; /* w = T^2 d(u/T)/dT */
+    g->a = V * u / (R * T);
+    g->da_dT = V * w / (R * T * T);
+    g->b = p * V * w / (R * T * T);
+    g->db_dp = V * w / (R * T * T);
+    /* dw/dT = dcp T */
+    g->db_dT = p * V / R * (dcp / T - 2 * w / (T * T * T));
+}
 
 static int setup(vtm_comp *c)
 {
@@ -114,10 +159,17 @@ static void residual(vtm_comp *c, vtm_eval *ev)
         api->invalid(ev, "gas pressure %g Pa is not positive", p);
     if (v->gas) {
         double R = v->md->R;
-        api->res_add(ev, v->e_energy, v->V * (v->md->cp / R - 1) * yp[v->p] + v->C_wall * yp[v->T] - Q);
+        if (v->md->table) {
+            gas_coef gc;
+            gas_energy(v, T, p, &gc);
+            api->res_add(ev, v->e_energy, gc.a * yp[v->p] + (gc.b + v->C_wall) * yp[v->T] - Q);
+        } else {
+            api->res_add(ev, v->e_energy, v->V * (v->md->cp / R - 1) * yp[v->p] + v->C_wall * yp[v->T] - Q);
+        }
         api->res_add(ev, v->e_mass, v->V * (yp[v->p] / (R * T) - p * yp[v->T] / (R * T * T)));
     } else {
-        api->res_add(ev, v->e_energy, (v->md->rho * v->V * v->md->cp + v->C_wall) * yp[v->T] - Q);
+        double cp = liquid_cp(v, T, NULL);
+        api->res_add(ev, v->e_energy, (v->md->rho * v->V * cp + v->C_wall) * yp[v->T] - Q);
         if (v->reference)
             api->res_add(ev, v->e_mass, p - v->p0);
     }
@@ -133,14 +185,24 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     api->jac_add_dual(ev, v->e_energy, &dQ, -1.0);
     if (v->gas) {
         double R = v->md->R, T = y[v->T], p = y[v->p];
-        api->jac_add(ev, v->e_energy, v->p, 0, v->V * (v->md->cp / R - 1));
-        api->jac_add(ev, v->e_energy, v->T, 0, v->C_wall);
+        if (v->md->table) {
+            gas_coef gc;
+            gas_energy(v, T, p, &gc);
+            api->jac_add(ev, v->e_energy, v->p, gc.db_dp * yp[v->T], gc.a);
+            api->jac_add(ev, v->e_energy, v->T, gc.da_dT * yp[v->p] + gc.db_dT * yp[v->T],
+                         gc.b + v->C_wall);
+        } else {
+            api->jac_add(ev, v->e_energy, v->p, 0, v->V * (v->md->cp / R - 1));
+            api->jac_add(ev, v->e_energy, v->T, 0, v->C_wall);
+        }
         api->jac_add(ev, v->e_mass, v->p, -v->V * yp[v->T] / (R * T * T), v->V / (R * T));
         api->jac_add(ev, v->e_mass, v->T,
                      v->V * (-yp[v->p] / (R * T * T) + 2 * p * yp[v->T] / (R * T * T * T)),
                      -v->V * p / (R * T * T));
     } else {
-        api->jac_add(ev, v->e_energy, v->T, 0, v->md->rho * v->V * v->md->cp + v->C_wall);
+        double dcp, cp = liquid_cp(v, y[v->T], &dcp);
+        api->jac_add(ev, v->e_energy, v->T, v->md->rho * v->V * dcp * yp[v->T],
+                     v->md->rho * v->V * cp + v->C_wall);
         if (v->reference)
             api->jac_add(ev, v->e_mass, v->p, 1.0, 0);
     }
@@ -170,9 +232,16 @@ static double stored(vtm_comp *c, vtm_eval *ev)
 {
     volume *v = api->data(c);
     const double *y = api->y(ev);
+    double T = y[v->T];
+    if (v->md->table) { /* m e(T) (liquid), m (e(T) - R T) (gas): the integral of cp(T) */
+        double e = api->medium_prop(v->md, VTM_PROP_H, T, 0, NULL);
+        if (v->gas)
+            return y[v->p] * v->V / (v->md->R * T) * (e - v->md->R * T) + v->C_wall * T;
+        return v->md->rho * v->V * e + v->C_wall * T;
+    }
     if (v->gas)
-        return y[v->p] * v->V * (v->md->cp / v->md->R - 1) + v->C_wall * y[v->T];
-    return (v->md->rho * v->V * v->md->cp + v->C_wall) * y[v->T];
+        return y[v->p] * v->V * (v->md->cp / v->md->R - 1) + v->C_wall * T;
+    return (v->md->rho * v->V * v->md->cp + v->C_wall) * T;
 }
 
 /* dF/dV, dF/dC_wall from the accumulation terms; p = p0 of a reference;
@@ -202,10 +271,16 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
     if (p == P_C_WALL)
         api->jac_add(ev, v->e_energy, rq->col, yp[v->T], 0);
     else if (p == P_V && v->gas) {
-        api->jac_add(ev, v->e_energy, rq->col, (v->md->cp / R - 1) * yp[v->p], 0);
+        if (v->md->table) { /* a and b are proportional to V */
+            gas_coef gc;
+            gas_energy(v, T, pr, &gc);
+            api->jac_add(ev, v->e_energy, rq->col, (gc.a * yp[v->p] + gc.b * yp[v->T]) / v->V, 0);
+        } else {
+            api->jac_add(ev, v->e_energy, rq->col, (v->md->cp / R - 1) * yp[v->p], 0);
+        }
         api->jac_add(ev, v->e_mass, rq->col, yp[v->p] / (R * T) - pr * yp[v->T] / (R * T * T), 0);
     } else if (p == P_V)
-        api->jac_add(ev, v->e_energy, rq->col, v->md->rho * v->md->cp * yp[v->T], 0);
+        api->jac_add(ev, v->e_energy, rq->col, v->md->rho * liquid_cp(v, T, NULL) * yp[v->T], 0);
     else if (p == P_P0 && v->reference)
         api->jac_add(ev, v->e_mass, rq->col, -1.0, 0);
     return 0;
