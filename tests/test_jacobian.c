@@ -52,7 +52,8 @@ static const char *all_fluid =
 /* The fluid components on media with property tables of T (issue 7 item 2):
  * water-glycol cp(T), rho(T) in the coolant loop (volumes, pump, resistance,
  * valve, heat exchanger), engine oil through a volume-flow source (rho(T) of
- * its inlet), air with cp(T) in a gas volume. No start temperature sits on a
+ * its inlet) and a resistance with the viscosity correction, air with cp(T)
+ * in a gas volume. No start temperature sits on a
  * table row, where cp and rho have kinks. */
 static const char *table_media =
     "vtm: 1\n"
@@ -81,7 +82,7 @@ static const char *table_media =
     "  sump: {type: volume, medium: oil, V: \"6 L\", T0: \"95.5 degC\", reference: true}\n"
     "  gallery: {type: volume, medium: oil, V: \"1 L\", T0: \"97.3 degC\", heat: \"3 kW\"}\n"
     "  oil_pump: {type: flow_source, from: sump, to: gallery, V_flow: \"30 L/min\", efficiency: 0.5}\n"
-    "  oil_back: {type: resistance, from: gallery, to: sump, c2: 4.0e10, c1: 2.0e7}\n"
+    "  oil_back: {type: resistance, from: gallery, to: sump, c2: 4.0e10, c1: 2.0e7, T_visc: \"90 degC\", n_visc: 0.25}\n"
     "  oil_cooler: {type: conductor, a: gallery, b: jacket, G: \"200 W/K\"}\n"
     "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
 

@@ -277,6 +277,39 @@ static void volume_flow_at_rho_T(void **state)
     finish(&f);
 }
 
+/* The viscosity correction: an oil flow forced through a resistance whose
+ * c1, c2 hold at 40 degC, at 100 degC: dp = c2 r^n q^2 + c1 r q with
+ * r = mu(100 degC)/mu(40 degC) of the table. */
+static void viscosity_correction(void **state)
+{
+    rows r;
+    read_rows("engine_oil", &r);
+    fixture f;
+    start(&f, "vtm: 1\nname: visc\nmedia:\n  oil: {kind: liquid, library: engine_oil}\n"
+              "components:\n"
+              "  sump: {type: volume, medium: oil, V: \"5 L\", T0: \"100 degC\", reference: true}\n"
+              "  gallery: {type: volume, medium: oil, V: \"1 L\", T0: \"100 degC\"}\n"
+              "  pump: {type: flow_source, from: sump, to: gallery, V_flow: \"40 L/min\"}\n"
+              "  back: {type: resistance, from: gallery, to: sump, c2: 2.0e10, c1: 4.0e7, "
+              "T_visc: \"40 degC\", n_visc: 0.25}\n"
+              "simulation: {rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 1);
+    double T = var(&f, "gallery.T"), q = var(&f, "back.V_flow");
+    assert_true(T > 373.15 && T < 373.2); /* the friction heat warms it a little */
+    double mu40 = r.v[6][3], rho = 0;    /* row 6: 40 degC */
+    assert_near(r.v[6][0], 40, 0);
+    const vtm_medium *md = medium_of(&f, "oil");
+    double ratio = vtm__medium_mu(md, T, NULL) / (mu40 * 1e-3);
+    rho = vtm__medium_rho(md, T, NULL);
+    assert_near(q, var(&f, "back.m_flow") / rho, 1e-12);
+    assert_near(q * 60000, 40 * vtm__medium_rho(md, var(&f, "sump.T"), NULL) / rho, 1e-6);
+    /* q |q| regularised as q sqrt(q^2 + d^2), d = 1e-5 m^3/s (docs/guide.md, Equations) */
+    double dp = 2.0e10 * pow(ratio, 0.25) * q * sqrt(q * q + 1e-10) + 4.0e7 * ratio * q;
+    assert_near(var(&f, "back.dp"), dp, 1e-6 * dp);
+    assert_true(ratio < 0.15); /* oil at 100 degC: 8x thinner than at 40 degC */
+    finish(&f);
+}
+
 /* ---- a user's own table ------------------------------------------------------ */
 
 static const char *write_tmp(const char *name, const char *text)
@@ -363,7 +396,7 @@ int main(void)
         cmocka_unit_test(library_holds_the_data), cmocka_unit_test(liquid_volume_heated),
         cmocka_unit_test(gas_volume_heated),      cmocka_unit_test(loop_energy_closed),
         cmocka_unit_test(volume_flow_at_rho_T),   cmocka_unit_test(user_table),
-        cmocka_unit_test(bad_tables),
+        cmocka_unit_test(bad_tables),           cmocka_unit_test(viscosity_correction),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
