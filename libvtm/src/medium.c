@@ -336,10 +336,10 @@ vtm_status vtm__medium_read_csv(vtm_ctx *ctx, vtm_medium *med, const vtm__csv *c
                                  med->name, colname[k], k == C_T ? " (above absolute zero)" : "");
             }
             if (k == C_T && i > 0 && !(v > t->T[i - 1])) {
-                double before = t->T[i - 1];
                 vtm__medium_table_free(t);
                 return vtm__fail(ctx, VTM_EMODEL, &mk, "medium %s: T values must increase "
-                                 "strictly (%g K after %g K)", med->name, v, before);
+                                 "strictly (%s after %s)", med->name, csv->cell[r][col[k]],
+                                 csv->cell[r - 1][col[k]]);
             }
             dst[k][i] = k == C_MU ? log(v) : v;
         }
