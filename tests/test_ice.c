@@ -256,12 +256,15 @@ static void jac_case(const char *engine_keys, double t_stop)
              "  oil: {type: thermal_mass, C: \"20 kJ/K\", T0: \"127 degC\"}\n"
              "  air: {type: thermal_mass, C: \"5 kJ/K\", T0: \"40 degC\"}\n"
              "  eng: {type: engine, speed: \"6000 rpm\", full_load: full,\n"
-             "        coolant: cool, coolant_heat: qc, oil: oil, oil_fraction: 0.05,\n"
+             "        coolant: cool, oil: oil, oil_fraction: 0.05,\n"
              "        charge_air: air, charge_air_fraction: 0.02, derate_coolant: dc,\n"
              "        derate_oil: do, %s}\n"
              /* consumers of every derived variable, so their gradients are checked */
-             "  s1: {type: sum, inputs: [eng.power, eng.power_lost, eng.Q_exhaust, eng.fuel_power,\n"
-             "       eng.Q_coolant, eng.Q_oil, eng.Q_charge_air]}\n"
+             /* (weights, so no derivative cancels to a finite-difference noise) */
+             "  gx: {type: gain, input: eng.Q_exhaust, k: 0.5}\n"
+             "  go: {type: gain, input: eng.Q_oil, k: 2}\n"
+             "  s1: {type: sum, inputs: [eng.power, eng.power_lost, gx.y, eng.fuel_power,\n"
+             "       eng.Q_coolant, go.y, eng.Q_charge_air]}\n"
              "  g1: {type: gain, input: s1.y, k: 1e-3}\n"
              "  p1: {type: product, inputs: [eng.derate, eng.load, eng.derate_coolant, eng.derate_oil],\n"
              "       k: \"100 W\"}\n"
@@ -289,17 +292,28 @@ static void jac_case(const char *engine_keys, double t_stop)
     assert_int_equal(jaccheck(s, t_stop, y, yp, engine_keys), 0);
     free(y);
     free(yp);
+    /* the library's check (as vtm check --jacobian): Jacobian in both flow
+     * directions and the parameter sensitivities of tau, LHV and the
+     * fractions (dF/dp, d(derived)/dp, dy0/dp) against finite differences.
+     * rtol 1e-3, not 1e-4: its y' step is 1e-6 |y'| (1e-9 near steady state),
+     * so a lag row tau Q' - (Q_map - Q) holding 1e5 W differences by 2e-9
+     * and rounds to 2e-4 of tau (a wrong entry is off by O(1)) */
+    int mismatches = -1;
+    assert_int_equal(vtm_model_check_jacobian(f.model, 1e-3, stdout, &mismatches), VTM_OK);
+    assert_int_equal(mismatches, 0);
     finish(&f);
 }
 
 static void test_jacobian(void **state)
 {
-    jac_case("fuel_rate: fuel, torque: \"100 N*m\"", 1);           /* below the limit */
-    jac_case("fuel_rate: fuel, torque: \"290 N*m\"", 1);           /* limited, oil rules */
-    jac_case("fuel_rate: fuel, throttle: 0.8", 1);
-    jac_case("fuel_rate: fuel, throttle: 0.8, derate_combine: product", 1);
-    jac_case("fuel_rate: fuel, torque: \"290 N*m\", tau: \"3 s\"", 2);
-    jac_case("bsfc: bsfc, throttle: 0.6, tau: \"1 s\"", 1);
+    jac_case("coolant_heat: qc, fuel_rate: fuel, torque: \"100 N*m\"", 1); /* below the limit */
+    jac_case("coolant_heat: qc, fuel_rate: fuel, torque: \"290 N*m\"", 1); /* limited, oil rules */
+    jac_case("coolant_heat: qc, fuel_rate: fuel, throttle: 0.8", 1);
+    jac_case("coolant_heat: qc, fuel_rate: fuel, throttle: 0.8, derate_combine: product", 1);
+    jac_case("coolant_heat: qc, fuel_rate: fuel, torque: \"290 N*m\", tau: \"3 s\"", 2);
+    jac_case("coolant_heat: qc, bsfc: bsfc, throttle: 0.6, tau: \"1 s\"", 1);
+    jac_case("coolant_fraction: 0.2, fuel_rate: fuel, throttle: 0.7", 1);
+    jac_case("coolant_fraction: 0.2, bsfc: bsfc, torque: \"150 N*m\", tau: \"2 s\"", 1);
 }
 
 static vtm_status build_msg(const char *keys, char *msg, size_t size)

@@ -580,6 +580,75 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     return changed;
 }
 
+/* ---- parameter sensitivities (calibration): tau, LHV and the heat fractions -------- */
+
+/* d(Q_k,map)/dp for a fraction path k: p = fraction_k: P_fuel; p = LHV: fraction_k m_fuel */
+static double dQmap(const engine *e, const point *pt, int k, int param)
+{
+    static const int pfrac[NPATH] = {P_COOLANT_FRACTION, P_OIL_FRACTION, P_CHARGE_AIR_FRACTION};
+    if (!e->node[k] || e->heat[k].t)
+        return 0;
+    if (param == pfrac[k])
+        return pt->Pf.v;
+    if (param == P_LHV)
+        return e->fraction[k] * pt->mf.v;
+    return 0;
+}
+
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    engine *e = api->data(c);
+    int p = rq->param;
+    if (p == P_TAU) {
+        if (!(e->tau > 0))
+            return -1;
+        if (rq->what == VTM_SENS_RESIDUAL)
+            for (int k = 0; k < NPATH; k++)
+                if (e->Ql[k] >= 0)
+                    api->jac_add(ev, e->lag_eq[k], rq->col, api->yp(ev)[e->Ql[k]], 0);
+        return 0;
+    }
+    int fraction = p == P_COOLANT_FRACTION || p == P_OIL_FRACTION || p == P_CHARGE_AIR_FRACTION;
+    if (!fraction && p != P_LHV)
+        return -1;
+    if (fraction && !api->given(c, p))
+        return -1;
+    if (rq->what == VTM_SENS_QUERY)
+        return 0;
+    point pt;
+    operating_point(e, ev, &pt, 0);
+    static const int qvar[NPATH] = {V_Q_COOLANT, V_Q_OIL, V_Q_CHARGE_AIR};
+    double dsum = 0;
+    for (int k = 0; k < NPATH; k++) {
+        double d = dQmap(e, &pt, k, p);
+        dsum += d;
+        if (d == 0)
+            continue;
+        if (rq->what == VTM_SENS_RESIDUAL) {
+            if (e->Ql[k] >= 0) {
+                api->jac_add(ev, e->lag_eq[k], rq->col, -d, 0);
+            } else {
+                vtm_dual g;
+                vtm_dual_var(&g, 0, rq->col);
+                g.d[0] = d;
+                api->node_heat_jac(ev, e->node[k], &g);
+            }
+        } else if (rq->what == VTM_SENS_DERIVED && rq->var == qvar[k] && e->Ql[k] < 0) {
+            vtm_dual_add(rq->out, rq->col, d);
+        } else if (rq->what == VTM_SENS_INIT && e->Ql[k] >= 0) {
+            rq->dy0[e->Ql[k]] = d;
+        }
+    }
+    if (rq->what == VTM_SENS_DERIVED) {
+        double dPf = p == P_LHV ? pt.mf.v : 0;
+        if (rq->var == V_FUEL_POWER)
+            vtm_dual_add(rq->out, rq->col, dPf);
+        else if (rq->var == V_Q_EXHAUST)
+            vtm_dual_add(rq->out, rq->col, dPf - dsum);
+    }
+    return 0;
+}
+
 /* The engine structure's heat held back by the lag: tau sum_k Q_k [J]. */
 static double stored(vtm_comp *c, vtm_eval *ev)
 {
@@ -614,6 +683,7 @@ static const vtm_type engine_type = {
     .roots = roots,
     .event = event,
     .stored = stored,
+    .param_sens = sens,
 };
 
 VTM_PLUGIN_EXPORT int vtm_plugin_init(vtm_registry *reg, const vtm_api *host, size_t host_size)
