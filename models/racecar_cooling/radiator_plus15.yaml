@@ -1,0 +1,10 @@
+vtm: 1
+name: racecar_cooling_radiator_plus15
+description: >
+  Outing 3 with radiator cores 15 % larger (seed 001 sec. 5): Gc and the air flow through
+  each core scale with its face area; everything else as model.yaml. Keep model.yaml's
+  outputs apart with: vtm run models/racecar_cooling/radiator_plus15.yaml --out
+  radiator_plus15.csv --energy radiator_plus15_energy.csv
+include: [model.yaml]
+components:
+  radiator_scale: {k: 1.15}
