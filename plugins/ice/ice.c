@@ -350,7 +350,7 @@ static void map_eval(const map *m, const point *pt, vtm_dual *out)
     vtm_dual_chain2(out, z, fx, &pt->w, fy, y);
 }
 
-static void derate_eval(engine *e, vtm_eval *ev, int k, vtm_dual *out)
+static void derate_eval(engine *e, vtm_eval *ev, int k, int check, vtm_dual *out)
 {
     if (!e->derate[k]) {
         vtm_dual_const(out, 1.0);
@@ -360,6 +360,8 @@ static void derate_eval(engine *e, vtm_eval *ev, int k, vtm_dual *out)
     double dz = 0;
     api->node_state(ev, e->node[k], &ns);
     double z = api->table_eval(e->derate[k], ns.T.v, 0, &dz, NULL);
+    if (check)
+        api->table_check(ev, e->derate[k], ns.T.v, 0);
     vtm_dual_chain2(out, z, dz, &ns.T, 0, NULL);
 }
 
@@ -370,8 +372,8 @@ static void operating_point(engine *e, vtm_eval *ev, point *pt, int check)
     map_eval(&e->full_load, pt, &pt->Tfull);
     if (check)
         api->table_check(ev, e->full_load.t, pt->w.v, 0);
-    derate_eval(e, ev, 0, &pt->dc);
-    derate_eval(e, ev, 1, &pt->dor);
+    derate_eval(e, ev, 0, check, &pt->dc);
+    derate_eval(e, ev, 1, check, &pt->dor);
     if (e->product)
         vtm_dual_mul(&pt->d, &pt->dc, &pt->dor);
     else if (e->derate[0] && e->derate[1])
@@ -563,21 +565,27 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
                : 1.0;
 }
 
+/* At a located root the crossing's direction sets the mode; at any other call
+ * (dir all 0: after consistent initial conditions, or another root of this
+ * engine) the values do, a tie keeping the current mode. */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     engine *e = api->data(c);
-    int changed = 0;
-    if (dir[1]) {
-        int m = dir[1] > 0;
-        changed |= m != e->oil_rules;
-        e->oil_rules = m;
+    int oil0 = e->oil_rules, lim0 = e->limited;
+    point pt;
+    operating_point(e, ev, &pt, 0);
+    if (dir[1])
+        e->oil_rules = dir[1] > 0;
+    else if (pt.dc.v != pt.dor.v)
+        e->oil_rules = pt.dor.v < pt.dc.v;
+    operating_point(e, ev, &pt, 0); /* T_max under that limit */
+    if (e->torque) {
+        if (dir[0])
+            e->limited = dir[0] > 0;
+        else if (pt.Treq.v != pt.Tmax.v)
+            e->limited = pt.Treq.v > pt.Tmax.v;
     }
-    if (dir[0]) {
-        int m = dir[0] > 0;
-        changed |= m != e->limited;
-        e->limited = m;
-    }
-    return changed;
+    return e->oil_rules != oil0 || e->limited != lim0;
 }
 
 /* ---- parameter sensitivities (calibration): tau, LHV and the heat fractions -------- */
