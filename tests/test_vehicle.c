@@ -6,7 +6,14 @@
  * an hour (no creep) and the same with too little brake (rolls back at the
  * closed-form rate), a frictionless climb up a road table (turns round at v0^2/2g
  * and comes back), headwind; driver: the UDDS cycle of models/vehicle_udds
- * (tracking error, energy balance, the distance of the cycle).
+ * (tracking error, energy balance, the distance of the cycle, the gearbox's
+ * P_in = P_out + Q at every second); gearbox: the tractor's power shift
+ * transmission of seed 002 (appendix B1 ratios and efficiencies, B2 windage) in
+ * 9th gear at 2200 rpm, driving and braking, a reverse gear with windage on the
+ * input shaft; final_drive with seed 002 Table 13's rear values;
+ * shift_schedule: a speed ramp up and down (the shifts at the up and down
+ * speeds, the hysteresis between them); retarder: a demand over its cap, the
+ * fade at low speed, and braking a truck downhill with the energy closed.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -21,6 +28,14 @@
 #include "fixture.h"
 
 #define G0 9.80665
+
+/* |a - b| <= tol in double precision (cmocka's assert_float_equal compares floats) */
+#define assert_near(a, b, tol)                                                              \
+    do {                                                                                   \
+        double a_ = (a), b_ = (b), t_ = (tol);                                             \
+        if (!(fabs(a_ - b_) <= t_))                                                        \
+            fail_msg("%s = %.12g, want %.12g within %.3g", #a, a_, b_, t_);                \
+    } while (0)
 
 /* The model's analytic Jacobian against finite differences at its state. */
 static void check_jacobian(fixture *f, const char *what)
@@ -68,18 +83,18 @@ static void test_coast_down(void **state)
     double ts = th0 / sqrt(a * b), xs = -log(cos(th0)) / b;
     run_to(&f, 100);
     double th = th0 - sqrt(a * b) * 100;
-    assert_float_equal(var(&f, "car.v"), sqrt(a / b) * tan(th), 1e-6);
-    assert_float_equal(var(&f, "car.x"), (log(cos(th)) - log(cos(th0))) / b, 1e-5);
-    assert_float_equal(var(&f, "car.F_roll"), 0.01 * 1500 * G0, 1e-9);
+    assert_near(var(&f, "car.v"), sqrt(a / b) * tan(th), 1e-6);
+    assert_near(var(&f, "car.x"), (log(cos(th)) - log(cos(th0))) / b, 1e-5);
+    assert_near(var(&f, "car.F_roll"), 0.01 * 1500 * G0, 1e-9);
     check_jacobian(&f, "coasting");
     run_to(&f, 400);
     assert_true(ts > 190 && ts < 195);
-    assert_float_equal(var(&f, "car.x"), xs, 1e-4);
-    assert_float_equal(var(&f, "car.moving"), 0, 0);
+    assert_near(var(&f, "car.x"), xs, 1e-4);
+    assert_near(var(&f, "car.moving"), 0, 0);
     assert_true(fabs(var(&f, "car.v")) < 1e-12);
     check_jacobian(&f, "stopped");
     double big, res = balance(&f, &big);
-    assert_float_equal(energy(&f, "car", "stored"), -0.5 * 1500 * 900, 1e-3);
+    assert_near(energy(&f, "car", "stored"), -0.5 * 1500 * 900, 1e-3);
     assert_true(fabs(res) < 1e-6 * big);
     finish(&f);
 }
@@ -102,10 +117,10 @@ static void test_hill_hold(void **state)
     run_to(&f, 3600);
     assert_true(fabs(var(&f, "car.x")) < 1e-12);
     assert_true(fabs(var(&f, "car.v")) < 1e-12);
-    assert_float_equal(var(&f, "car.moving"), 0, 0);
+    assert_near(var(&f, "car.moving"), 0, 0);
     /* the static friction takes the grade force */
-    assert_float_equal(var(&f, "car.F_brake"), -1500 * G0 * sa, 1e-6);
-    assert_float_equal(var(&f, "car.grade"), 0.08, 1e-12);
+    assert_near(var(&f, "car.F_brake"), -1500 * G0 * sa, 1e-6);
+    assert_near(var(&f, "car.grade"), 0.08, 1e-12);
     check_jacobian(&f, "held on a hill");
     finish(&f);
 
@@ -113,10 +128,10 @@ static void test_hill_hold(void **state)
     start(&f, text);
     run_to(&f, 4);
     double a = (1500 * G0 * sa - 1000 - 0.01 * 1500 * G0 * ca) / 1500;
-    assert_float_equal(var(&f, "car.moving"), -1, 0);
+    assert_near(var(&f, "car.moving"), -1, 0);
     /* aero drag is 0.42 v^2: at 0.07 m/s a 1e-6 m/s^2 effect */
-    assert_float_equal(var(&f, "car.v"), -a * 4, 1e-5);
-    assert_float_equal(var(&f, "car.elevation"), -0.5 * a * 16 * sa, 1e-5);
+    assert_near(var(&f, "car.v"), -a * 4, 1e-5);
+    assert_near(var(&f, "car.elevation"), -0.5 * a * 16 * sa, 1e-5);
     check_jacobian(&f, "rolling back");
     double big, res = balance(&f, &big);
     assert_true(fabs(res) < 1e-6 * big);
@@ -142,11 +157,11 @@ static void test_road_table(void **state)
     check_jacobian(&f, "on a road table");
     run_to(&f, tu);
     assert_true(fabs(var(&f, "car.v")) < 1e-6);
-    assert_float_equal(var(&f, "car.elevation"), 400 / (2 * G0), 1e-6);
-    assert_float_equal(var(&f, "car.x"), 400 / (2 * G0 * sa), 1e-4);
+    assert_near(var(&f, "car.elevation"), 400 / (2 * G0), 1e-6);
+    assert_near(var(&f, "car.x"), 400 / (2 * G0 * sa), 1e-4);
     run_to(&f, 2 * tu);
-    assert_float_equal(var(&f, "car.moving"), -1, 0);
-    assert_float_equal(var(&f, "car.v"), -20, 1e-6);
+    assert_near(var(&f, "car.moving"), -1, 0);
+    assert_near(var(&f, "car.v"), -20, 1e-6);
     assert_true(fabs(var(&f, "car.x")) < 1e-4);
     finish(&f);
 
@@ -164,13 +179,13 @@ static void test_road_table(void **state)
     double x = var(&f, "car.x");
     assert_true(x > 95 && x < 105);
     double s = 0.06 * (x + 5 - 100) / 10;
-    assert_float_equal(var(&f, "car.grade"), s / sqrt(1 - s * s), 1e-9);
+    assert_near(var(&f, "car.grade"), s / sqrt(1 - s * s), 1e-9);
     check_jacobian(&f, "a push and a headwind");
     run_to(&f, 60);
     double big, res = balance(&f, &big);
     assert_true(var(&f, "car.x") > 200);
     /* the road is 6 % beyond the window: the climb is the table's */
-    assert_float_equal(var(&f, "car.elevation"), 0.06 * (var(&f, "car.x") - 100), 1e-3);
+    assert_near(var(&f, "car.elevation"), 0.06 * (var(&f, "car.x") - 100), 1e-3);
     assert_true(fabs(res) < 1e-6 * big);
     finish(&f);
 }
@@ -196,6 +211,13 @@ static void test_driver_udds(void **state)
         worst = fmax(worst, e);
         sq += e * e;
         n++;
+        /* the gearbox from its shafts: engine torque x input speed = output torque x
+         * output speed + heat */
+        double P_in = var(&f, "engine.y") * var(&f, "gearbox.speed_in");
+        double P_out = var(&f, "gearbox.torque_out") * var(&f, "final.speed_in");
+        /* the shaft speeds are unknowns, solved to the tolerance */
+        assert_near(P_in, P_out + var(&f, "gearbox.Q"), 1e-6 * fabs(P_in) + 1e-3);
+        assert_true(var(&f, "gearbox.Q") >= -1e-6 && var(&f, "final.Q") >= -1e-6);
         double u = var(&f, "driver.u"), acc = var(&f, "driver.accel"), brk = var(&f, "driver.brake");
         assert_true(acc >= 0 && acc <= 1 && brk >= 0 && brk <= 1 && acc * brk == 0);
         int k = u > 1 ? 4 : u > 0.01 ? 3 : u >= -0.01 ? 2 : u >= -1 ? 1 : 0;
@@ -210,9 +232,211 @@ static void test_driver_udds(void **state)
     assert_true(worst < 2.0);
     assert_true(sqrt(sq / n) < 0.5);
     assert_true(seen[1] && seen[2] && seen[3]);
-    assert_float_equal(var(&f, "car.x"), 11990, 15);
+    assert_near(var(&f, "car.x"), 11990, 15);
     double big, res = balance(&f, &big);
     assert_true(fabs(res) < 1e-5 * big);
+    finish(&f);
+}
+
+
+/* Seed 002 appendix B1: the PST's forward gears, output over input speed, and
+ * their efficiencies. */
+#define PST_RATIOS "[0.0863, 0.1156, 0.1538, 0.2061, 0.2311, 0.2664, 0.3095, 0.3569, 0.4121, " \
+                   "0.4751, 0.5519, 0.6364, 0.75, 1.0045, 1.3374, 1.7913]"
+#define PST_EFF "[0.951, 0.951, 0.951, 0.951, 0.97, 0.97, 0.97, 0.97, 0.97, 0.97, 0.97, 0.97, " \
+                "0.97, 0.97, 0.97, 0.97]"
+
+/* The PST in 9th gear (the axle test's, seed 002) with the engine at
+ * 2200 rpm: output 0.4121 x 2200 = 906.62 rpm; 500 N*m in. Gear heat
+ * (1 - eta) P_in (eq. 3), windage T_w w (eq. 4) with T_w interpolated in B2
+ * between 500 and 1000 rpm; all of it into the oil: T rises by Q t / C. */
+static void test_gearbox_pst(void **state)
+{
+    const char *fmt = "vtm: 1\nname: pst\nplugins: [vehicle]\n"
+                      "tables:\n  wd3: {file: ../data/tables/pst_windage.csv, x_unit: rpm, "
+                      "y_unit: N*m}\n"
+                      "components:\n"
+                      "  oil: {type: thermal_mass, C: \"20 kJ/K\", T0: \"300 K\"}\n"
+                      "  pst: {type: gearbox, gear: 9, ratios: " PST_RATIOS ", ratio_of: out_in, "
+                      "efficiency: " PST_EFF ", windage: wd3, torque: \"%s\", "
+                      "speed: \"906.62 rpm\", oil: oil}\n"
+                      "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n";
+    char text[2048];
+    double rpm = M_PI / 30, w_in = 2200 * rpm, w_out = 906.62 * rpm, r = 1 / 0.4121, eta = 0.97;
+    double Tw = 4.78 + (9.56 - 4.78) * (906.62 - 500) / 500, Pw = Tw * w_out;
+    for (int braking = 0; braking < 2; braking++) {
+        double T = braking ? -500 : 500, P_in = T * w_in;
+        double T_out = (braking ? r * T / eta : r * T * eta) - Tw;
+        double Q = (braking ? (1 / eta - 1) * -P_in : (1 - eta) * P_in) + Pw;
+        snprintf(text, sizeof text, fmt, braking ? "-500 N*m" : "500 N*m");
+        fixture f;
+        start(&f, text);
+        run_to(&f, 100);
+        assert_near(var(&f, "pst.gear"), 9, 0);
+        assert_near(var(&f, "pst.speed_in"), w_in, 1e-9 * w_in);
+        assert_near(var(&f, "pst.Q_windage"), Pw, 1e-9 * Pw);
+        assert_near(var(&f, "pst.torque_out"), T_out, 1e-9 * fabs(T_out));
+        assert_near(var(&f, "pst.Q"), Q, 1e-9 * Q);
+        assert_near(var(&f, "pst.P_in") - var(&f, "pst.P_out"), Q, 1e-9 * Q);
+        assert_near(var(&f, "oil.T"), 300 + Q * 100 / 20000, 1e-6);
+        assert_near(energy(&f, "pst", "work_in"), Q * 100, 1e-6 * Q * 100);
+        check_jacobian(&f, braking ? "PST braking" : "PST driving");
+        finish(&f);
+    }
+    /* driving, 9th gear: 3456 W of gear heat and 823 W of windage (seed 002 eq. 3, 4) */
+    assert_near((1 - eta) * 500 * w_in, 3455.7, 0.1);
+    assert_near(Pw, 822.9, 0.1);
+}
+
+/* A reverse gear (ratio -3) backing up at 50 rad/s of the output, windage on
+ * the input shaft (150 rad/s): T_w at the output = T_wi(150) |r| sign(w_out);
+ * no oil node: the heat leaves (heat_out = work_in). The final drive of seed
+ * 002 Table 13 (rear: 6.4286, 0.975) in front of it. */
+static void test_reverse_and_final_drive(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: rev\nplugins: [vehicle]\n"
+              "tables:\n  wd: {x: {unit: rad/s, values: [0, 100, 200]}, "
+              "y: {unit: N*m, values: [0, 2, 6]}}\n"
+              "components:\n"
+              "  gb: {type: gearbox, gear: 1, ratios: [-3, 2], efficiency: [0.95], windage: wd, "
+              "windage_shaft: input, torque: \"100 N*m\", speed: fd.speed_in}\n"
+              "  fd: {type: final_drive, ratio: 6.4286, efficiency: 0.975, torque: gb.torque_out, "
+              "speed: \"-7.777746 rad/s\"}\n"
+              "simulation: {stop: 10}\n");
+    run_to(&f, 10);
+    double w_out = -7.777746 * 6.4286, w_in = -3 * w_out, Twi = 2 + 4 * (w_in - 100) / 100;
+    double T_out = -3 * 0.95 * 100 - Twi * 3 * -1;
+    assert_near(var(&f, "gb.speed_in"), w_in, 1e-9 * w_in);
+    assert_near(var(&f, "gb.torque_out"), T_out, 1e-9 * fabs(T_out));
+    assert_near(var(&f, "gb.Q"), 0.05 * 100 * w_in + Twi * w_in, 1e-8 * 100 * w_in);
+    /* the final drive: the gearbox's torque, opposing its speed? T_out < 0 with
+     * w < 0 drives: 6.4286 x 0.975 x T */
+    assert_near(var(&f, "fd.torque_out"), 6.4286 * 0.975 * T_out, 1e-9 * fabs(T_out) * 7);
+    double Qf = 0.025 * T_out * w_out;
+    assert_near(var(&f, "fd.Q"), Qf, 1e-8 * fabs(Qf));
+    assert_near(energy(&f, "fd", "heat_out"), energy(&f, "fd", "work_in"), 1e-9);
+    assert_near(energy(&f, "gb", "heat_out"), 10 * var(&f, "gb.Q"), 1e-6 * var(&f, "gb.Q"));
+    check_jacobian(&f, "reverse gear, windage on the input shaft");
+    finish(&f);
+}
+
+/* Speed 0 -> 100 km/h in 100 s and back: up at 15, 30, 50, 70 km/h, down at
+ * 60, 40, 22, 10 km/h (t = 200 - v). At 25 km/h the gear is 2 rising and 3
+ * falling. */
+static void test_shift_hysteresis(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: shift\nplugins: [vehicle]\n"
+              "tables:\n  tri: {x: {unit: s, values: [0, 100, 200]}, "
+              "y: {unit: km/h, values: [0, 100, 0]}}\n"
+              "components:\n"
+              "  v: {type: lookup, table: tri, x: time}\n"
+              "  shift: {type: shift_schedule, speed: v.y, up: [\"15 km/h\", \"30 km/h\", "
+              "\"50 km/h\", \"70 km/h\"], down: [\"10 km/h\", \"22 km/h\", \"40 km/h\", "
+              "\"60 km/h\"]}\n"
+              "  blk: {type: thermal_mass, C: 1, T0: 300}\n"
+              "simulation: {stop: 200}\n");
+    const double up[] = {15, 30, 50, 70}, down[] = {10, 22, 40, 60};
+    assert_near(var(&f, "shift.gear"), 1, 0);
+    for (int k = 0; k < 4; k++) {
+        run_to(&f, up[k] - 1e-3);
+        assert_near(var(&f, "shift.gear"), k + 1, 0);
+        run_to(&f, up[k] + 1e-3);
+        assert_near(var(&f, "shift.gear"), k + 2, 0);
+    }
+    run_to(&f, 100);
+    assert_near(var(&f, "shift.gear"), 5, 0);
+    for (int k = 3; k >= 0; k--) {
+        run_to(&f, 200 - down[k] - 1e-3);
+        assert_near(var(&f, "shift.gear"), k + 2, 0);
+        run_to(&f, 200 - down[k] + 1e-3);
+        assert_near(var(&f, "shift.gear"), k + 1, 0);
+    }
+    finish(&f);
+    /* between the thresholds: the way it came decides */
+    start(&f, "vtm: 1\nname: shift\nplugins: [vehicle]\n"
+              "tables:\n  tri: {x: {unit: s, values: [0, 100, 200]}, "
+              "y: {unit: km/h, values: [0, 100, 0]}}\n"
+              "components:\n"
+              "  v: {type: lookup, table: tri, x: time}\n"
+              "  shift: {type: shift_schedule, speed: v.y, up: [\"15 km/h\", \"30 km/h\"], "
+              "down: [\"10 km/h\", \"22 km/h\"]}\n"
+              "  blk: {type: thermal_mass, C: 1, T0: 300}\n"
+              "simulation: {stop: 200}\n");
+    run_to(&f, 25);
+    assert_near(var(&f, "shift.gear"), 2, 0);
+    run_to(&f, 175);
+    assert_near(var(&f, "shift.gear"), 3, 0);
+    finish(&f);
+}
+
+/* Demand 4 kW/s x t against a 250 kW cap: the coolant gets
+ * 250k^2/(2 x 4k) + 250k (100 - 62.5) = 17.1875 MJ in 100 s; at 2.5 m/s with a
+ * fade speed of 5 m/s it gets s(0.5) = 1/2 of that, and the force is P / v. */
+static void test_retarder(void **state)
+{
+    const char *fmt = "vtm: 1\nname: ret\nplugins: [vehicle]\n"
+                      "tables:\n  ramp: {x: {unit: s, values: [0, 100]}, "
+                      "y: {unit: kW, values: [0, 400]}}\n"
+                      "components:\n"
+                      "  coolant: {type: thermal_mass, C: \"100 kJ/K\", T0: \"300 K\"}\n"
+                      "  demand: {type: lookup, table: ramp, x: time}\n"
+                      "  ret: {type: retarder, demand: demand.y, max_power: \"250 kW\", "
+                      "node: coolant%s}\n"
+                      "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n";
+    char text[2048];
+    for (int fade = 0; fade < 2; fade++) {
+        snprintf(text, sizeof text, fmt, fade ? ", speed: \"2.5 m/s\", fade_speed: \"5 m/s\"" : "");
+        fixture f;
+        start(&f, text);
+        run_to(&f, 50);
+        double s = fade ? 0.5 : 1;
+        assert_near(var(&f, "ret.P"), 200e3 * s, 1e-6);
+        assert_near(var(&f, "ret.limited"), 0, 0);
+        check_jacobian(&f, "retarder below its cap");
+        run_to(&f, 100);
+        double E = (250e3 * 250e3 / 8e3 + 250e3 * 37.5) * s;
+        assert_near(var(&f, "ret.Q"), 250e3 * s, 1e-6);
+        assert_near(var(&f, "ret.limited"), 1, 0);
+        assert_near(var(&f, "coolant.T"), 300 + E / 1e5, 1e-5);
+        assert_near(energy(&f, "ret", "work_in"), E, 1e-6 * E);
+        if (fade)
+            assert_near(var(&f, "ret.force"), 250e3 * s / 2.5, 1e-6);
+        check_jacobian(&f, "retarder at its cap");
+        finish(&f);
+    }
+}
+
+/* A 20 t truck rolls down a 6 % grade from 15 m/s; the retarder's demand is
+ * the grade's pull at its speed (m g sin a v), capped at 150 kW, its force
+ * taken off the traction. At 15 m/s the pull is 176 kW: the cap holds and
+ * the truck gathers speed; the retarder's heat is the coolant's, the
+ * vehicle's work_in is minus the same, and the balance closes. */
+static void test_retarder_downhill(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: downhill\nplugins: [vehicle]\n"
+              "components:\n"
+              "  coolant: {type: thermal_mass, C: \"200 kJ/K\", T0: \"350 K\"}\n"
+              "  pull: {type: product, inputs: [truck.v, \"11754 N\"]}\n"
+              "  ret: {type: retarder, demand: pull.y, max_power: \"150 kW\", node: coolant, "
+              "speed: truck.v, fade_speed: \"3 m/s\"}\n"
+              "  back: {type: gain, input: ret.force, k: -1}\n"
+              "  truck: {type: vehicle, mass: \"20000 kg\", Crr: 0.006, CdA: \"6 m^2\", "
+              "grade: -0.06, force: back.y, v0: \"15 m/s\"}\n"
+              "simulation: {stop: 60, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 30);
+    assert_near(var(&f, "ret.limited"), 1, 0);
+    assert_near(var(&f, "ret.force"), 150e3 / var(&f, "truck.v"), 1e-6);
+    check_jacobian(&f, "retarder holding a truck downhill");
+    run_to(&f, 60);
+    double Er = energy(&f, "ret", "work_in");
+    assert_near(Er, 150e3 * 60, 1e-3);
+    assert_near(energy(&f, "truck", "work_in"), -Er, 1e-6 * Er);
+    assert_near(energy(&f, "coolant", "stored"), Er, 1e-6 * Er);
+    double big, res = balance(&f, &big);
+    assert_true(fabs(res) < 1e-6 * big);
     finish(&f);
 }
 
@@ -223,6 +447,11 @@ int main(void)
         cmocka_unit_test(test_hill_hold),
         cmocka_unit_test(test_road_table),
         cmocka_unit_test(test_driver_udds),
+        cmocka_unit_test(test_gearbox_pst),
+        cmocka_unit_test(test_reverse_and_final_drive),
+        cmocka_unit_test(test_shift_hysteresis),
+        cmocka_unit_test(test_retarder),
+        cmocka_unit_test(test_retarder_downhill),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,6 +3,7 @@
  *
  *   (m + m_rot) dv/dt = F_t - F_aero - F_grade - F_fric           [N]
  *   dx/dt = v,   dz/dt = v sin(a)                                 [m/s]
+ *   wheel_speed = v / wheel_radius (an algebraic unknown)         [rad/s]
  *
  *   F_t     = force + torque / wheel_radius      traction at the wheels
  *   F_aero  = rho_air/2 CdA |v + w| (v + w)      w: headwind (positive against);
@@ -122,6 +123,7 @@ typedef struct vehicle {
     const vtm_signal *wind, *grade, *force, *torque, *brake;
     const vtm_table *road;
     vtm_index v, x, z, eq_v, eq_x, eq_z;
+    vtm_index ww, eq_w; /* wheel speed (algebraic, with wheel_radius), its equation */
     vtm_index acc_trac, acc_brake, acc_roll, acc_aero;
     int mode;
 } vehicle;
@@ -269,6 +271,15 @@ static int setup(vtm_comp *c)
     api->var_unknown(c, V_V, w->v);
     api->var_unknown(c, V_X, w->x);
     api->var_unknown(c, V_ELEV, w->z);
+    /* the wheel speed is an unknown, ww = v / r: a final drive reads it and
+     * the vehicle reads the final drive's torque; a derived wheel speed would
+     * make the two depend on each other (an algebraic loop to the core) */
+    w->ww = w->eq_w = -1;
+    if (w->r) {
+        w->ww = api->unknown(c, "wheel_speed", 0);
+        w->eq_w = api->equation(c, "wheel_speed");
+        api->var_unknown(c, V_WSPEED, w->ww);
+    }
     api->roots(c, 3);
     char row[256];
     const char *nm = api->name(c);
@@ -291,6 +302,8 @@ static int pattern(vtm_comp *c)
     api->reserve(c, w->eq_x, w->v);
     api->reserve(c, w->eq_z, w->z);
     api->reserve(c, w->eq_z, w->v);
+    api->reserve(c, w->eq_w, w->ww);
+    api->reserve(c, w->eq_w, w->v);
     if (w->road) {
         api->reserve(c, w->eq_v, w->x);
         api->reserve(c, w->eq_z, w->x);
@@ -309,6 +322,8 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     y[w->v] = w->v0;
     y[w->x] = w->x0;
     y[w->z] = w->road ? api->table_eval(w->road, w->x0, 0, NULL, NULL) : 0.0;
+    if (w->ww >= 0)
+        y[w->ww] = w->v0 / w->r;
     /* at rest the start is stuck until the forces say otherwise (the core
      * calls event with no root crossed after the consistent start) */
     w->mode = w->v0 > 0 ? M_FWD : w->v0 < 0 ? M_BWD : M_STUCK;
@@ -327,6 +342,8 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     api->res_add(ev, w->eq_v, me * yp[w->v] - (f.Fn.v - ff.v));
     api->res_add(ev, w->eq_x, yp[w->x] - v);
     api->res_add(ev, w->eq_z, yp[w->z] - v * f.s.v);
+    if (w->ww >= 0)
+        api->res_add(ev, w->eq_w, y[w->ww] - v / w->r);
     friction_parts(w, &f, &fb, &fr);
     api->account_add(ev, w->acc_trac, f.Ft.v * v);
     api->account_add(ev, w->acc_brake, fb.v * v);
@@ -351,6 +368,10 @@ static void jacobian(vtm_comp *c, vtm_eval *ev)
     api->jac_add(ev, w->eq_z, w->z, 0, 1.0);
     api->jac_add(ev, w->eq_z, w->v, -f.s.v, 0);
     api->jac_add_dual(ev, w->eq_z, &f.s, -v);
+    if (w->ww >= 0) {
+        api->jac_add(ev, w->eq_w, w->ww, 1.0, 0);
+        api->jac_add(ev, w->eq_w, w->v, -1.0 / w->r, 0);
+    }
 }
 
 static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)

@@ -26,5 +26,9 @@ static inline int vtm_veh_set_mode(int *mode, int m)
 
 extern const vtm_type vtm_veh_type_vehicle;
 extern const vtm_type vtm_veh_type_driver;
+extern const vtm_type vtm_veh_type_gearbox;
+extern const vtm_type vtm_veh_type_final_drive;
+extern const vtm_type vtm_veh_type_shift_schedule;
+extern const vtm_type vtm_veh_type_retarder;
 
 #endif
