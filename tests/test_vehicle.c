@@ -440,6 +440,64 @@ static void test_retarder_downhill(void **state)
     finish(&f);
 }
 
+/* The ice plugin's engine drives the car of models/vehicle_udds through a
+ * clutch that slips below 800 rpm idle: the engine's work_out is exactly what
+ * the clutch, the gearbox, the final drive and the car take (their work_in),
+ * the fuel is bsfc x work (250 g/kWh), and the balance closes. */
+static void test_engine_chain(void **state)
+{
+    fixture f;
+    start_in(&f, "vtm: 1\nname: chain\nplugins: [vehicle, ice]\n"
+              "tables:\n"
+              "  wot: {x: {unit: rpm, values: [0, 6000]}, y: {unit: N*m, values: [250, 250]}}\n"
+              "  bsfc: {x: {unit: rpm, values: [0, 6000]}, y: {unit: N*m, values: [0, 300]},\n"
+              "         z: {unit: g/kWh, values: [[250, 250], [250, 250]]}}\n"
+              "inputs:\n  cycle: {file: ../data/cycles/fastsim_udds.csv, time: {column: time_s, "
+              "unit: s}, columns: {speed: {column: speed_mps, unit: m/s}}}\n"
+              "components:\n"
+              "  driver: {type: driver, target: cycle.speed, measured: car.v, kp: \"1 s/m\", "
+              "ki: \"0.5 1/m\"}\n"
+              "  engine: {type: engine, speed: clutch.speed_engine, throttle: driver.accel, "
+              "full_load: wot, bsfc: bsfc, coolant: block, coolant_fraction: 0.3}\n"
+              "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"25 degC\"}\n"
+              "  clutch: {type: clutch, speed: gearbox.speed_in, torque: engine.torque, "
+              "idle: \"800 rpm\", node: block}\n"
+              "  brakes: {type: gain, input: driver.brake, k: \"12000 N\"}\n"
+              "  shift: {type: shift_schedule, speed: car.v, up: [\"15 km/h\", \"30 km/h\", "
+              "\"50 km/h\", \"70 km/h\"], down: [\"10 km/h\", \"22 km/h\", \"40 km/h\", "
+              "\"60 km/h\"]}\n"
+              "  gearbox: {type: gearbox, gear: shift.gear, ratios: [3.6, 2.1, 1.4, 1.0, 0.8], "
+              "efficiency: [0.97], torque: clutch.torque_out, speed: final.speed_in, oil: oil}\n"
+              "  final: {type: final_drive, ratio: 3.9, efficiency: 0.975, torque: "
+              "gearbox.torque_out, speed: car.wheel_speed, oil: oil}\n"
+              "  car: {type: vehicle, mass: \"1500 kg\", Crr: 0.009, CdA: \"0.65 m^2\", "
+              "torque: final.torque_out, brake_force: brakes.y, wheel_radius: \"0.31 m\"}\n"
+              "  oil: {type: thermal_mass, C: \"5.4 kJ/K\", T0: \"25 degC\"}\n"
+              "simulation: {stop: 1369, rtol: 1e-7, atol: 1e-7}\n",
+              ".");
+    int slipped = 0;
+    for (int t = 10; t <= 1369; t += 10) {
+        run_to(&f, t > 1369 ? 1369 : t);
+        assert_true(var(&f, "engine.speed") >= 800 * M_PI / 30 * (1 - 1e-9));
+        if (var(&f, "clutch.slipping") && var(&f, "clutch.Q") > 100 && !slipped++)
+            check_jacobian(&f, "clutch slipping");
+        if (t == 300)
+            check_jacobian(&f, "engine, clutch, gearbox, final drive, car");
+    }
+    run_to(&f, 1369);
+    assert_true(slipped);
+    double W = energy(&f, "engine", "work_out");
+    double taken = energy(&f, "clutch", "work_in") + energy(&f, "gearbox", "work_in") +
+                   energy(&f, "final", "work_in") + energy(&f, "car", "work_in");
+    assert_near(taken, W, 1e-6 * W);
+    assert_true(energy(&f, "clutch", "work_in") > 0);
+    assert_near(var(&f, "engine.fuel_used"), 250e-3 / 3.6e6 * W, 1e-6 * var(&f, "engine.fuel_used"));
+    assert_near(var(&f, "car.x"), 11990, 15);
+    double big, res = balance(&f, &big);
+    assert_true(fabs(res) < 1e-5 * big);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -452,6 +510,7 @@ int main(void)
         cmocka_unit_test(test_shift_hysteresis),
         cmocka_unit_test(test_retarder),
         cmocka_unit_test(test_retarder_downhill),
+        cmocka_unit_test(test_engine_chain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

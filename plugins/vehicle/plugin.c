@@ -1,6 +1,6 @@
 /*
  * plugin.c -- the vehicle plugin's entry point: registers its types
- * (vehicle.c, driver.c, gearbox.c, shift.c,
+ * (vehicle.c, driver.c, gearbox.c, shift.c, clutch.c,
  * retarder.c) through the host table.
  */
 #include <stddef.h>
@@ -19,7 +19,7 @@ VTM_PLUGIN_EXPORT int vtm_plugin_init(vtm_registry *reg, const vtm_api *host, si
     vtm_veh_api = host;
     const vtm_type *types[] = {&vtm_veh_type_vehicle, &vtm_veh_type_driver, &vtm_veh_type_gearbox,
                                 &vtm_veh_type_final_drive, &vtm_veh_type_shift_schedule,
-                                &vtm_veh_type_retarder};
+                                &vtm_veh_type_retarder, &vtm_veh_type_clutch};
     for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
         int st = host->register_type(reg, types[i]);
         if (st)

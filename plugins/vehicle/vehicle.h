@@ -30,5 +30,6 @@ extern const vtm_type vtm_veh_type_gearbox;
 extern const vtm_type vtm_veh_type_final_drive;
 extern const vtm_type vtm_veh_type_shift_schedule;
 extern const vtm_type vtm_veh_type_retarder;
+extern const vtm_type vtm_veh_type_clutch;
 
 #endif
