@@ -42,4 +42,4 @@ outputs:
                 driver.accel, driver.brake, shift.gear, gearbox.speed_in, car.x,
                 car.P_traction, car.P_brake, gearbox.Q, final.Q, {var: oil.T, unit: degC}]
   energy: {file: vehicle_udds_energy.csv}
-simulation: {start: 0, stop: "1369 s", rtol: 1e-6, atol: 1e-6}
+simulation: {start: 0, stop: "1369 s", rtol: 1e-7, atol: 1e-7}
