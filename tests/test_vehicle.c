@@ -239,6 +239,111 @@ static void test_driver_udds(void **state)
 }
 
 
+/* A tailwind of 10 m/s behind a car at 5 m/s pushes it (u = v + w < 0): the
+ * aero row is negative, the balance closes, the Jacobian holds there. */
+static void test_tailwind(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: tail\nplugins: [vehicle]\ncomponents:\n"
+              "  car: {type: vehicle, mass: \"1000 kg\", Crr: 0.001, CdA: \"1 m^2\", "
+              "wind: \"-10 m/s\", v0: \"5 m/s\"}\n"
+              "simulation: {stop: 20, rtol: 1e-9, atol: 1e-9}\n");
+    /* a = (0.6 (10 - v)^2 - 9.80665) / 1000 > 0 at 5 m/s */
+    assert_near(var(&f, "car.a"), (0.6 * 25 - 9.80665) / 1000, 1e-12);
+    check_jacobian(&f, "tailwind");
+    run_to(&f, 20);
+    assert_true(var(&f, "car.v") > 5);
+    assert_true(energy(&f, "car.aero", "heat_out") < 0);
+    double big, res = balance(&f, &big);
+    assert_true(fabs(res) < 1e-7 * big);
+    finish(&f);
+}
+
+/* The driver's feed-forward: at 20 m/s on the flat the road load is
+ * Crr m g + rho/2 CdA v^2 = 132.4 + 156 N; with 5 kN per pedal and a dead band
+ * of 0.01 the command that holds it is u = 0.01 + 0.99 F / 5000. Given as the
+ * feed-forward, the speed stays at 20 m/s and the integral at 0. */
+static void test_driver_feedforward(void **state)
+{
+    double F = 0.009 * 1500 * G0 + 0.6 * 0.65 * 400, u = 0.01 + 0.99 * F / 5000;
+    char text[2048];
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: ff\nplugins: [vehicle]\ncomponents:\n"
+             "  driver: {type: driver, target: \"20 m/s\", measured: car.v, kp: \"1 s/m\", "
+             "ki: \"0.5 1/m\", feedforward: %.17g}\n"
+             "  traction: {type: gain, input: driver.accel, k: \"5000 N\"}\n"
+             "  car: {type: vehicle, mass: \"1500 kg\", Crr: 0.009, CdA: \"0.65 m^2\", "
+             "force: traction.y, v0: \"20 m/s\"}\n"
+             "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n",
+             u);
+    fixture f;
+    start(&f, text);
+    run_to(&f, 100);
+    assert_near(var(&f, "car.v"), 20, 1e-7);
+    assert_near(var(&f, "driver.I"), 0, 1e-7);
+    assert_near(var(&f, "car.P_traction"), F * 20, 1e-4);
+    check_jacobian(&f, "driver with feed-forward");
+    finish(&f);
+}
+
+/* Anti-windup: a target of 30 m/s that a car with 500 N reaches only slowly holds
+ * the accelerator at 1 for a minute; the tracking term keeps the command
+ * within Tt (ki e + kp de/dt) = 0.01 s x 3/s of the limit (|u - 1| < 0.05
+ * while saturated, where a free integrator would have wound up to ki e t ~
+ * 100), so when the target drops to 10 m/s the brake comes on at once. */
+static void test_driver_windup(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: windup\nplugins: [vehicle]\n"
+              "tables:\n  tgt: {x: {unit: s, values: [0, 60, 60.001, 200]}, "
+              "y: {unit: m/s, values: [30, 30, 10, 10]}}\n"
+              "components:\n"
+              "  target: {type: lookup, table: tgt, x: time}\n"
+              "  driver: {type: driver, target: target.y, measured: car.v, kp: \"0.2 s/m\", "
+              "ki: \"0.1 1/m\"}\n"
+              "  traction: {type: gain, input: driver.accel, k: \"500 N\"}\n"
+              "  brakes: {type: gain, input: driver.brake, k: \"8000 N\"}\n"
+              "  car: {type: vehicle, mass: \"1500 kg\", Crr: 0.009, CdA: \"0.65 m^2\", "
+              "force: traction.y, brake_force: brakes.y}\n"
+              "simulation: {stop: 200, rtol: 1e-8, atol: 1e-8}\n");
+    for (int t = 5; t <= 60; t += 5) {
+        run_to(&f, t);
+        assert_near(var(&f, "driver.accel"), 1, 0);
+        assert_true(fabs(var(&f, "driver.u") - 1) < 0.05);
+    }
+    check_jacobian(&f, "accelerator held at its limit");
+    double v60 = var(&f, "car.v");
+    assert_true(v60 > 12 && v60 < 20);
+    run_to(&f, 61);
+    assert_true(var(&f, "driver.brake") > 0);
+    run_to(&f, 200);
+    assert_near(var(&f, "car.v"), 10, 0.01);
+    finish(&f);
+}
+
+/* A gear signal that is not a step (a ramp from 1 to 3 in 10 s): the ratio
+ * changes at the instants it passes 1.5 and 2.5, and only there. */
+static void test_gear_from_ramp(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: ramp\nplugins: [vehicle]\n"
+              "tables:\n  g: {x: {unit: s, values: [0, 10]}, y: {unit: 1, values: [1, 3]}}\n"
+              "components:\n"
+              "  gear: {type: lookup, table: g, x: time}\n"
+              "  gb: {type: gearbox, gear: gear.y, ratios: [3, 2, 1], torque: \"10 N*m\", "
+              "speed: \"10 rad/s\"}\n"
+              "simulation: {stop: 10}\n");
+    const double at[] = {0, 2.4999, 2.5001, 7.4999, 7.5001, 10}, r[] = {3, 3, 2, 2, 1, 1};
+    for (int i = 0; i < 6; i++) {
+        if (at[i] > 0)
+            run_to(&f, at[i]);
+        assert_near(var(&f, "gb.ratio"), r[i], 0);
+        assert_near(var(&f, "gb.speed_in"), 10 * r[i], 1e-6);
+        assert_near(var(&f, "gb.gear"), r[i] == 3 ? 1 : r[i] == 2 ? 2 : 3, 0);
+    }
+    finish(&f);
+}
+
 /* Seed 002 appendix B1: the PST's forward gears, output over input speed, and
  * their efficiencies. */
 #define PST_RATIOS "[0.0863, 0.1156, 0.1538, 0.2061, 0.2311, 0.2664, 0.3095, 0.3569, 0.4121, " \
@@ -504,6 +609,10 @@ int main(void)
         cmocka_unit_test(test_coast_down),
         cmocka_unit_test(test_hill_hold),
         cmocka_unit_test(test_road_table),
+        cmocka_unit_test(test_tailwind),
+        cmocka_unit_test(test_driver_feedforward),
+        cmocka_unit_test(test_driver_windup),
+        cmocka_unit_test(test_gear_from_ramp),
         cmocka_unit_test(test_driver_udds),
         cmocka_unit_test(test_gearbox_pst),
         cmocka_unit_test(test_reverse_and_final_drive),
