@@ -5,7 +5,8 @@
  * the lag of the cooling curve); the viscous fan clutch (fan speed, slip lag,
  * slip heat P s / (1 - s) and the energy it books); the relief valve in a
  * fuel circuit (seed 002 section 3: the rail pressure it holds, the flow it
- * returns, a closed one's leakage) with the supply pump's heat.
+ * returns, a closed one's leakage) with the supply pump's heat on either
+ * reading of its efficiency (seed 002 eq. 7).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -189,7 +190,8 @@ static void test_fan_clutch_slip_one(void **state)
  * q_r = 4 L/min - 0.01 / 830 m^3/s = 5.4618e-5 m^3/s, dp = p_set (1 - L) + k q_r
  * = 454578 Pa. The pump's heat stays in the rail's fuel (the relief valve
  * throttles it isenthalpically back to the tank): rho q cp (T_rail - T_tank) =
- * P - dp q, so T_rail - T_tank = dp (1/eta - 1) / (rho cp). */
+ * P - dp q, so T_rail - T_tank = dp (1/eta - 1) / (rho cp) (loss: shaft) or
+ * dp (1 - eta) / (rho cp) (loss: hydraulic, seed 002 eq. 7). */
 static const char *fuel_fmt =
     "vtm: 1\nname: fuel\n"
     "media:\n"
@@ -223,6 +225,7 @@ static void fuel_run(const char *loss, double heat_factor)
 }
 
 static void test_fuel_circuit_shaft(void **state) { fuel_run("", 1 / 0.8 - 1); }
+static void test_fuel_circuit_eq7(void **state) { fuel_run(", loss: hydraulic", 1 - 0.8); }
 
 /* Below its set pressure the valve leaks: a rail fed from 1.5 bar through a
  * pipe (c2 1e10) relieving to 1 bar with p_set 1 bar passes q = L dp / k with
@@ -257,6 +260,7 @@ int main(void)
         cmocka_unit_test(test_fan_clutch),
         cmocka_unit_test(test_fan_clutch_slip_one),
         cmocka_unit_test(test_fuel_circuit_shaft),
+        cmocka_unit_test(test_fuel_circuit_eq7),
         cmocka_unit_test(test_relief_closed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

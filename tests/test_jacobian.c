@@ -162,8 +162,8 @@ static const char *all_machines =
 /* The auxiliary parts (issue 7): fans driven through viscous clutches (slip
  * from a table of a body's temperature, one lagged), the slip heat into a
  * thermal mass and into an air volume; relief valves open (a fuel rail fed by
- * a flow source, relieving to the tank), closed (a
- * rail below its set pressure) and on a gas. */
+ * a flow source, on seed 002 eq. 7's loss, relieving to the tank), closed (a
+ * rail below its set pressure, fed by a pump on eq. 7's loss too) and on a gas. */
 static const char *all_aux =
     "vtm: 1\n"
     "name: jac_aux\n"
@@ -186,7 +186,7 @@ static const char *all_aux =
     "  vent2: {type: resistance, from: box2, to: air_out, c: 150, e: 2}\n"
     "  gas_relief: {type: relief_valve, from: box2, to: air_out, p_set: \"10 Pa\", k: \"500 Pa*s/m^3\"}\n"
     "  tank: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
-    "  supply: {type: flow_source, from: tank, to: rail, V_flow: \"4 L/min\", efficiency: 0.8}\n"
+    "  supply: {type: flow_source, from: tank, to: rail, V_flow: \"4 L/min\", efficiency: 0.8, loss: hydraulic}\n"
     "  rail: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
     "  injectors: {type: flow_source, from: rail, to: engine, m_flow: \"0.01 kg/s\"}\n"
     "  engine: {type: boundary, medium: diesel, p: \"1 bar\", T: \"40 degC\"}\n"
@@ -194,7 +194,8 @@ static const char *all_aux =
     "  low: {type: boundary, medium: diesel, p: \"1.5 bar\", T: \"45 degC\"}\n"
     "  pipe: {type: resistance, from: low, to: rail2, c2: 1e10}\n"
     "  rail2: {type: volume, medium: diesel, V: \"0.1 L\", T0: \"40 degC\"}\n"
-    "  shut: {type: relief_valve, from: rail2, to: tank, p_set: \"1 bar\", k: \"1e9 Pa*s/m^3\"}\n"
+    "  boost: {type: pump, from: low, to: rail2, speed: \"300 rad/s\", R1: 2, R3: 2e9, efficiency: 0.7, loss: hydraulic}\n"
+    "  shut: {type: relief_valve, from: rail2, to: tank, p_set: \"3 bar\", k: \"1e9 Pa*s/m^3\"}\n"
     "simulation: {start: 0, stop: 100, rtol: 1e-7, atol: 1e-7}\n";
 
 /* Variables that must be positive / exactly zero at the reached state (so
@@ -274,7 +275,7 @@ static void check_model(const char *text, const char *name, double t_run)
 static const char *const machines_pumping[] = {"src.power", "gsrc.power", "part.opening", NULL};
 static const char *const machines_idle[] = {"idle.power", "stopped.power", "msrc.power", NULL};
 static const char *const aux_positive[] = {"relief.open", "gas_relief.open", "clutch1.Q",
-                                           "clutch2.Q", "supply.power", "shut.m_flow", NULL};
+                                           "clutch2.Q", "supply.power", "shut.m_flow", "boost.power", NULL};
 static const char *const aux_zero[] = {"shut.open", NULL};
 
 /* A constant Gc of 1.2 kW/K: at the reached state the air side's C = m cp is

@@ -56,6 +56,16 @@ typedef struct vtm__law {
     {P "c", VTM_PARAM_QUANTITY, "1", "", "power-law coefficient: dp = c sign(m) |m|^e, m in kg/s, dp in Pa", ">= 0"}, \
     {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent", "> 0"}
 
+/* How a machine's efficiency turns its hydraulic power x = dp q into shaft
+ * power P, all of which goes into the fluid (pump, fan, flow_source):
+ *   shaft      P = x / efficiency: the heat beyond x is (1/efficiency - 1) x
+ *   hydraulic  the heat is (1 - efficiency) x (seed 002 eq. 5-7, Q_Pump =
+ *              (1 - eta_Vol) P q_Vol), so P = (2 - efficiency) x */
+#define VTM__LOSS_PARAM                                                                      \
+    {"loss", VTM_PARAM_CHOICE, NULL, "shaft",                                                \
+     "shaft: power = dp q / efficiency; hydraulic: the heat is (1 - efficiency) dp q "      \
+     "(seed 002 eq. 7), power = (2 - efficiency) dp q", "shaft|hydraulic"}
+
 /* Read the law whose first row (c2) is param index p0; errors name the component. */
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
 /* Regularised x |x|^(e-1) and its derivative. */

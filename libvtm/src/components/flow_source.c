@@ -23,7 +23,8 @@
  * so P is C1 and never negative. When the network pushes the flow through it
  * (dp q < 0) it is a resistance: in the enthalpy form the pressure drop heats
  * a liquid (h = cp T + p/rho) and leaves a gas isenthalpic; while it pumps,
- * the part of P above dp q heats the fluid the same way. eps = 1e-3 W (times
+ * the part of P above dp q heats the fluid the same way. `loss: hydraulic`
+ * reads the efficiency as seed 002 eq. 7 does (pump.c, VTM__LOSS_PARAM). eps = 1e-3 W (times
  * the IC continuation's widening): a source has no head of its own to scale
  * it by, and below a milliwatt the smoothing moves at most 1e-3 J in 1000 s
  * per source. Why not a mode switched at roots of dp times the setting (as
@@ -35,7 +36,7 @@
 #define FS_EPS 1e-3 /* [W] */
 #include "comp.h"
 
-enum { P_FROM, P_TO, P_V_FLOW, P_M_FLOW, P_EFF };
+enum { P_FROM, P_TO, P_V_FLOW, P_M_FLOW, P_EFF, P_LOSS };
 enum { V_M_FLOW, V_V_FLOW, V_DP, V_POWER };
 
 static const vtm_param_desc params[] = {
@@ -45,6 +46,7 @@ static const vtm_param_desc params[] = {
      "volume flow at the inlet density (give V_flow or m_flow)", NULL},
     {"m_flow", VTM_PARAM_SIGNAL, "kg/s", "", "mass flow (give V_flow or m_flow)", NULL},
     {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", "(0, 1]"},
+    VTM__LOSS_PARAM,
     {0},
 };
 
@@ -61,6 +63,7 @@ typedef struct flow_source {
     const vtm_signal *set; /* m_set [kg/s] or V_set [m^3/s] */
     int volume;            /* 1: the setting is a volume flow */
     double eff;            /* [1] */
+    double div;            /* [1] P = shaft(dp q) / div: eff, or 1/(2 - eff) (loss: hydraulic) */
     vtm_index acc;
 } flow_source;
 
@@ -77,6 +80,7 @@ static int setup(vtm_comp *c)
     f->eff = api->quantity(c, P_EFF);
     if (!(f->eff > 0 && f->eff <= 1))
         return api->error(c, P_EFF, "efficiency must be in (0, 1]");
+    f->div = api->flag(c, P_LOSS) ? 1.0 / (2.0 - f->eff) : f->eff;
     int st = api->branch_setup(c, &f->br, P_FROM, P_TO, NULL, 1);
     if (st)
         return st;
@@ -131,7 +135,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     double rho = inlet_rho(f, ev, m);
     api->res_add(ev, f->br.eq, m - (f->volume ? rho * s : s));
     double rise = api->node_p(ev, f->br.b) - api->node_p(ev, f->br.a), dx, de;
-    double P = vtm__shaft_power(rise * m / rho, FS_EPS * api->regularization(ev), &dx, &de) / f->eff;
+    double P = vtm__shaft_power(rise * m / rho, FS_EPS * api->regularization(ev), &dx, &de) / f->div;
     api->branch_residual(ev, &f->br, P);
     api->account_add(ev, f->acc, P);
 }
@@ -147,7 +151,7 @@ static void volume_flow(flow_source *f, vtm_eval *ev, vtm_dual *q, const vtm_nod
     vtm_dual_chain2(q, m / rho->v, 1.0 / rho->v, &dm, -m / (rho->v * rho->v), rho);
 }
 
-/* Shaft power as a dual: shaft(x, eps) / eff with x = (p_b - p_a) q. */
+/* Shaft power as a dual: shaft(x, eps) / div with x = (p_b - p_a) q. */
 static void power(flow_source *f, vtm_eval *ev, vtm_dual *P, const vtm_node_state *sa,
                   const vtm_node_state *sb)
 {
@@ -157,7 +161,7 @@ static void power(flow_source *f, vtm_eval *ev, vtm_dual *P, const vtm_node_stat
     vtm_dual_mul(&x, &rise, &q);
     double dx, de;
     double v = vtm__shaft_power(x.v, FS_EPS * api->regularization(ev), &dx, &de);
-    vtm_dual_chain2(P, v / f->eff, dx / f->eff, &x, 0.0, NULL);
+    vtm_dual_chain2(P, v / f->div, dx / f->div, &x, 0.0, NULL);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)

@@ -27,7 +27,9 @@
  * resistance on its own law. In the enthalpy form its pressure drop then
  * heats a liquid (h = cp T + p/rho) and leaves a gas isenthalpic; while it
  * pumps, the part of P above dp q (the internal loss, (1/efficiency - 1)
- * dp q) heats the fluid the same way.
+ * dp q) heats the fluid the same way. With `loss: hydraulic` the efficiency
+ * is read as seed 002 eq. 5-7 reads its pump's: the heat is (1 - efficiency)
+ * times the hydraulic power dp q, so P = (2 - efficiency) dp q (VTM__LOSS_PARAM).
  *
  * eps [W] is the power of the speed-driven head at the zero-flow
  * regularisation width: eps = (R1 w^2 + 2 |R2 w| q_d) q_d with q_d = 1e-5
@@ -42,7 +44,7 @@
  */
 #include "comp.h"
 
-enum { P_FROM, P_TO, P_SPEED, P_R1, P_R2, P_R3, P_EFF };
+enum { P_FROM, P_TO, P_SPEED, P_R1, P_R2, P_R3, P_EFF, P_LOSS };
 enum { V_M_FLOW, V_V_FLOW, V_DP, V_POWER, V_SPEED };
 
 #define MACHINE_PARAMS(r1unit, r1doc, r2unit, r3unit)                                        \
@@ -53,6 +55,7 @@ enum { V_M_FLOW, V_V_FLOW, V_DP, V_POWER, V_SPEED };
     {"R2", VTM_PARAM_QUANTITY, r2unit, "0", "speed-flow coefficient", NULL},                 \
     {"R3", VTM_PARAM_QUANTITY, r3unit, NULL, "flow coefficient (internal loss)", ">= 0"},     \
     {"efficiency", VTM_PARAM_QUANTITY, "1", "1", "hydraulic power / shaft power", "(0, 1]"},    \
+    VTM__LOSS_PARAM,                                                                         \
     {0}
 
 static const vtm_param_desc pump_params[] = {
@@ -77,6 +80,7 @@ typedef struct machine {
     vtm_branch br;
     int fan;
     double R1, R2, R3, eff;
+    double div; /* [1] P = shaft(dp q) / div: eff (loss: shaft), 1/(2 - eff) (hydraulic) */
     const vtm_signal *speed;
     vtm_index acc;
 } machine;
@@ -92,6 +96,7 @@ static int setup(vtm_comp *c, int fan)
     p->speed = api->signal(c, P_SPEED);
     if (!(p->eff > 0 && p->eff <= 1))
         return api->error(c, P_EFF, "efficiency must be in (0, 1]");
+    p->div = api->flag(c, P_LOSS) ? 1.0 / (2.0 - p->eff) : p->eff;
     if (p->R3 < 0)
         return api->error(c, P_R3, "R3 must not be negative");
     int st = api->branch_setup(c, &p->br, P_FROM, P_TO, NULL, 1);
@@ -196,12 +201,12 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
     api->res_add(ev, p->br.eq, rise - law_rise(p, w, m, rho, rh, reg, &dw, &dm, &dr, &drh));
     double eps = power_scale(p, w, rho, reg, &dw, &dr);
-    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->eff;
+    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->div;
     api->branch_residual(ev, &p->br, P);
     api->account_add(ev, p->acc, P);
 }
 
-/* Shaft power as a dual: x = (p_b - p_a) m / rho_up, P = shaft(x, eps) / eff. */
+/* Shaft power as a dual: x = (p_b - p_a) m / rho_up, P = shaft(x, eps) / div. */
 static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm_node_state *sb)
 {
     double m = api->branch_m(ev, &p->br), dw, dr, dx, de;
@@ -216,7 +221,7 @@ static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm
     double e = power_scale(p, w.v, rho, api->regularization(ev), &dw, &dr);
     vtm_dual_chain2(&eps, e, dw, &w, dr, &su->rho);
     double v = vtm__shaft_power(x.v, e, &dx, &de);
-    vtm_dual_chain2(P, v / p->eff, dx / p->eff, &x, de / p->eff, &eps);
+    vtm_dual_chain2(P, v / p->div, dx / p->div, &x, de / p->div, &eps);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
@@ -295,7 +300,7 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
                           vtm__branch_rho(ev, &p->br, p->br.b), &dsm, &wa);
     double rise = api->node_p(ev, p->br.b) - api->node_p(ev, p->br.a);
     double eps = power_scale(p, w, rho, reg, &dw, &dr);
-    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->eff;
+    double P = vtm__shaft_power(rise * m / rho, eps, &dx, &de) / p->div;
     /* d(law_rise)/dR and d(eps)/dR */
     double dlaw = 0, deps = 0, sr2 = p->R2 > 0 ? 1 : p->R2 < 0 ? -1 : 0;
     double small = p->fan ? VTM_M_SMALL * reg : VTM_Q_SMALL * reg;
@@ -308,7 +313,9 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
     } else if (k == P_R3) {
         dlaw = p->fan ? -vtm__reg(m, 2.0, small, &d) / rho : -vtm__reg(m / rho, 2.0, small, &d);
     }
-    double dP = k == P_EFF ? -P / p->eff : de * deps / p->eff;
+    /* P = shaft / eff, or shaft (2 - eff) with loss: hydraulic */
+    double dP = k == P_EFF ? (api->flag(c, P_LOSS) ? -P / (2.0 - p->eff) : -P / p->eff)
+                           : de * deps / p->div;
     if (rq->what == VTM_SENS_DERIVED) {
         if (rq->var == V_POWER)
             vtm_dual_add(rq->out, rq->col, dP);
