@@ -4,7 +4,9 @@
  * reported invalid with the component's name); clamp (a ramp held at both
  * limits: the heat it delivers); dead_band (a ramp through the band from
  * below to above); select (a heat input picked by time); rate_limiter (a
- * step followed at the rate, against the smoothed form's closed solution).
+ * step followed at the rate, against the smoothed form's closed solution, and
+ * a rate that is not the input's unit per second); select with hysteresis (a
+ * two-level heater cycling through its band).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -255,6 +257,56 @@ static void test_rate_limiter_unit_mismatch(void **state)
     assert_non_null(strstr(msg, "takes W"));
 }
 
+/* A rate in W/s for an input that is a temperature: the rate must be the
+ * input's unit per second. */
+static void test_rate_limiter_rate_unit(void **state)
+{
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: rate_limiter, input: blk.T, rate: \"10 W/s\"}\n"
+        "  k: {type: product, inputs: [q.y], k: \"1 W/K\"}\n"
+        "  h: {type: heat_source, node: blk, Q: k.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "its rate is in"));
+    /* K/min is a temperature per time: accepted */
+    st = build_status(
+        "vtm: 1\nname: ok\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  q: {type: rate_limiter, input: blk.T, rate: \"10 K/min\"}\n"
+        "  k: {type: product, inputs: [q.y], k: \"1 W/K\"}\n"
+        "  h: {type: heat_source, node: blk, Q: k.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_OK);
+}
+
+/* Heater 200 W while T <= 310 K, cooler -100 W once above, back to heating
+ * only below 305 K (hysteresis 5 K), C = 1 kJ/K from 300 K: up at 0.2 K/s to
+ * 310 K (t = 50 s), down at 0.1 K/s to 305 K (t = 100 s), up to 310 K
+ * (t = 125 s), down again: a cycle of 75 s (without the band it chatters). */
+static void test_select_hysteresis(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: sh\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+              "  q: {type: select, condition: blk.T, threshold: \"310 K\", hysteresis: \"5 K\", "
+              "a: \"-100 W\", b: \"200 W\"}\n"
+              "  h: {type: heat_source, node: blk, Q: q.y}\n"
+              "simulation: {start: 0, stop: 300, rtol: 1e-9, atol: 1e-9}\n");
+    const double ts[] = {40, 75, 110, 140, 215};
+    const double Ts[] = {308, 307.5, 307, 308.5, 308.5};
+    for (int i = 0; i < 5; i++) {
+        run_to(&f, ts[i]);
+        assert_true(fabs(var(&f, "blk.T") - Ts[i]) < 1e-6);
+    }
+    run_to(&f, 300);
+    assert_true(fabs(var(&f, "q.y") + 100) < 1e-12); /* cooling again from 275 s */
+    assert_true(fabs(var(&f, "blk.T") - 307.5) < 1e-6);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -270,6 +322,8 @@ int main(void)
         cmocka_unit_test(test_select_unit_mismatch),
         cmocka_unit_test(test_rate_limiter_step),
         cmocka_unit_test(test_rate_limiter_unit_mismatch),
+        cmocka_unit_test(test_rate_limiter_rate_unit),
+        cmocka_unit_test(test_select_hysteresis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

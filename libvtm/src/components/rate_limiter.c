@@ -9,14 +9,17 @@
  * y ramps at +-r. With e = u - y and u constant it has the closed form
  * sinh(e / (r tau)) = sinh(e0 / (r tau)) exp(-t / tau).
  * u is a quantity, reference or lookup; y is in its unit; rate r > 0 in u's
- * SI unit per second (not checked against u's unit: it is written as a number
- * or a quantity in that unit per second); tau > 0 [s], small against the
- * times of interest (default 0.1 s).
+ * unit per second: a rate written with a unit ("10 W/s") must measure what u
+ * measures per second, checked when the model is built; a plain number is
+ * taken in u's SI unit per second. tau > 0 [s], small against the times of
+ * interest (default 0.1 s).
  * Unknown: y (differential). Written as F = y' - r tanh(z) = 0, z = (u - y)/(r tau):
  *   dF/dy = sech^2(z) / tau    dF/du = -sech^2(z) / tau    dF/dy' = 1
  *   dF/dr = z sech^2(z) - tanh(z)    dF/dtau = r z sech^2(z) / tau
  */
 #include "comp.h"
+
+#include <stdio.h>
 
 enum { P_INPUT, P_RATE, P_TAU, P_Y0 };
 enum { V_Y };
@@ -63,6 +66,14 @@ static int pattern(vtm_comp *c)
     api->reserve(c, l->eq, l->y);
     api->reserve_signal(c, l->eq, l->u);
     api->var_unit(c, V_Y, api->signal_unit(l->u));
+    /* the rate measures the input per second: the input must measure rate * s */
+    const char *ru = api->quantity_unit(c, P_RATE);
+    if (strcmp(ru, "1") && strcmp(ru, "*")) {
+        char want[128], what[192];
+        snprintf(want, sizeof want, "(%s)*s", ru);
+        snprintf(what, sizeof what, "input (its rate is in %s, so the input in that times s)", ru);
+        api->require_unit(c, l->u, want, NULL, what);
+    }
     return 0;
 }
 

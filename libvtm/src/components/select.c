@@ -10,15 +10,20 @@
  * unknowns, no equations. The choice is a mode: the root g = c - threshold
  * stops IDAS where c crosses the threshold and the mode is switched there, so
  * no step straddles the jump. At t0 and at each event the mode is taken from
- * the values; c exactly at the threshold selects b. No hysteresis: a c that
- * dithers about the threshold switches at every crossing.
+ * the values; c exactly at the threshold selects b. Without `hysteresis` a c
+ * that dithers about the threshold switches at every crossing; with
+ * hysteresis h > 0 (in c's unit: "2 K" for a temperature, not "2 degC") the
+ * choice is a with memory: a once c rises above threshold, b again only when
+ * c falls below threshold - h (the root g = c - threshold while b is taken,
+ * g = c - threshold + h while a is), like a `switch`; at t0 inside the band
+ * it takes b.
  * The threshold has no param_sens: y depends on it only through the switching
  * time, which forward sensitivities do not follow (calibration falls back to
  * finite differences of whole runs).
  */
 #include "comp.h"
 
-enum { P_COND, P_THRESHOLD, P_A, P_B };
+enum { P_COND, P_THRESHOLD, P_A, P_B, P_HYST };
 enum { V_Y };
 
 static const vtm_param_desc params[] = {
@@ -27,6 +32,8 @@ static const vtm_param_desc params[] = {
      NULL},
     {"a", VTM_PARAM_SIGNAL, "*", NULL, "the output while c > threshold", NULL},
     {"b", VTM_PARAM_SIGNAL, "*", NULL, "the output while c <= threshold (in a's unit)", NULL},
+    {"hysteresis", VTM_PARAM_QUANTITY, "*", "0",
+     "once a is taken, b again only below threshold - hysteresis (in c's unit)", ">= 0"},
     {0},
 };
 static const vtm_var_desc vars[] = {
@@ -36,7 +43,7 @@ static const vtm_var_desc vars[] = {
 
 typedef struct select {
     const vtm_signal *c, *a, *b;
-    double threshold;
+    double threshold, hyst;
     int on; /* 1: y = a */
 } select_;
 
@@ -47,6 +54,7 @@ static int setup(vtm_comp *c)
     s->a = api->signal(c, P_A);
     s->b = api->signal(c, P_B);
     s->threshold = api->quantity(c, P_THRESHOLD);
+    s->hyst = api->quantity(c, P_HYST);
     api->roots(c, 1);
     return 0;
 }
@@ -59,6 +67,9 @@ static int pattern(vtm_comp *c)
     const char *tu = api->quantity_unit(c, P_THRESHOLD);
     if (!plain(tu))
         api->require_unit(c, s->c, tu, NULL, "condition of a select (in its threshold's unit)");
+    const char *hu = api->quantity_unit(c, P_HYST);
+    if (s->hyst > 0 && !plain(hu))
+        api->require_unit(c, s->c, hu, NULL, "condition of a select (in its hysteresis' unit)");
     const char *ua = api->signal_unit(s->a), *ub = api->signal_unit(s->b);
     if (!plain(ua))
         api->require_unit(c, s->b, ua, NULL, "b of a select (in a's unit)");
@@ -86,19 +97,33 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
 static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     select_ *s = api->data(c);
-    g[0] = vtm__tie(api->value(ev, s->c) - s->threshold, s->on ? 1 : -1);
+    double u = api->value(ev, s->c);
+    g[0] = s->on ? vtm__tie(u - s->threshold + s->hyst, 1) : vtm__tie(u - s->threshold, -1);
 }
 
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     select_ *s = api->data(c);
-    return vtm__set_mode(&s->on, api->value(ev, s->c) > s->threshold);
+    double u = api->value(ev, s->c);
+    if (!(s->hyst > 0))
+        return vtm__set_mode(&s->on, u > s->threshold);
+    int on = s->on;
+    if (dir[0] > 0)
+        on = 1; /* only crosses up while b is taken */
+    else if (dir[0] < 0)
+        on = 0; /* only crosses down while a is */
+    else if (!on && u > s->threshold)
+        on = 1;
+    else if (on && u < s->threshold - s->hyst)
+        on = 0;
+    return vtm__set_mode(&s->on, on);
 }
 
 const vtm_type vtm__type_select = {
     VTM_TYPE_HEAD("select"),
     .doc = "one of two signals, a while a condition signal is above a threshold, else b",
-    .equations = "y = a (c > threshold); y = b (c <= threshold)",
+    .equations = "y = a (c > threshold); y = b (c <= threshold); with hysteresis h: a from c "
+                 "rising above threshold until c falls below threshold - h",
     .params = params,
     .vars = vars,
     .instance_size = sizeof(select_),

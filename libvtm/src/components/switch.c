@@ -15,8 +15,9 @@
  * without feedback would run with a zero band, but nothing tells the two
  * apart before the run; a comparator is a switch with a small band.)
  *
- * u, on_above and off_below share one unit; on and off are in the output's
- * unit. At t0 the switch is on if u > on_above, else off (also inside the
+ * u, on_above and off_below share one unit (a threshold written with a unit
+ * must measure what u measures: checked when the model is built); on and
+ * off are in the output's unit. At t0 the switch is on if u > on_above, else off (also inside the
  * band off_below < u <= on_above: it starts off). No unknowns, no equations;
  * the switching is exact: the root is g = u - on_above while off and
  * g = u - off_below while on, acted on only when it crosses the right way
@@ -66,6 +67,23 @@ static int setup(vtm_comp *c)
     /* the output's unit as its values were written ("250 rad/s") */
     const char *u = api->quantity_unit(c, P_ON);
     api->var_unit(c, V_Y, strcmp(u, "1") ? u : api->quantity_unit(c, P_OFF));
+    return 0;
+}
+
+static int plain(const char *un) { return !un || !*un || !strcmp(un, "1") || !strcmp(un, "*"); }
+
+/* The thresholds are in the input's unit. */
+static int pattern(vtm_comp *c)
+{
+    sw *s = api->data(c);
+    const int ps[2] = {P_ON_ABOVE, P_OFF_BELOW};
+    for (int i = 0; i < 2; i++) {
+        const char *tu = api->quantity_unit(c, ps[i]);
+        if (!plain(tu)) {
+            api->require_unit(c, s->u, tu, NULL, "input of a switch (in its thresholds' unit)");
+            break;
+        }
+    }
     return 0;
 }
 
@@ -126,6 +144,7 @@ const vtm_type vtm__type_switch = {
     .vars = vars,
     .instance_size = sizeof(sw),
     .setup = setup,
+    .pattern = pattern,
     .init = init,
     .residual = residual,
     .derive = derive,
