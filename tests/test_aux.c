@@ -6,7 +6,11 @@
  * slip heat P s / (1 - s) and the energy it books); the relief valve in a
  * fuel circuit (seed 002 section 3: the rail pressure it holds, the flow it
  * returns, a closed one's leakage) with the supply pump's heat on either
- * reading of its efficiency (seed 002 eq. 7).
+ * reading of its efficiency (seed 002 eq. 7); the model fragments of
+ * docs/guide.md in tests/fragments/ (fan control as the max of PI controllers
+ * and the A/C demand, seed 002 Tables 5-6; the grill recirculation of Table
+ * 12; recirculation as a mass flow; the oil pumps of Table 7) and a heat input
+ * from a table of a signal.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -252,6 +256,152 @@ static void test_relief_closed(void **state)
     finish(&f);
 }
 
+/* ---- model fragments (tests/fragments, docs/guide.md) ---------------------------- */
+
+/* Load tests/fragments/NAME.yaml (the tests run in tests/) with parameters set
+ * as a model would write them ({name, value} pairs, NULL-terminated). */
+static void start_fragment(fixture *f, const char *name, const char *const *sets)
+{
+    char path[256];
+    snprintf(path, sizeof path, "fragments/%s.yaml", name);
+    f->ctx = vtm_ctx_new();
+    assert_non_null(f->ctx);
+    vtm_status st = vtm_model_load_file(f->ctx, path, &f->model);
+    for (; st == VTM_OK && sets && sets[0]; sets += 2)
+        st = vtm_model_set_param_text(f->model, sets[0], sets[1]);
+    if (st == VTM_OK)
+        st = vtm_sim_new(f->model, &f->sim);
+    if (st)
+        print_error("%s\n", vtm_errmsg(f->ctx));
+    assert_int_equal(st, VTM_OK);
+}
+
+static double rpm(double w) { return w * 30 / M_PI; }
+
+/* Seed 002 Tables 5-6 with KP 120, KI 2: the top tank takes 60 kW and is cooled
+ * to 25 degC through G = 4 W s/(K rad) x fan speed. At steady state the top-tank
+ * PI holds its set point (Table 6 at 1400 rpm: 95 degC; Table 5 with the PTO:
+ * 104 degC) and the fan turns at w = Q / (g (T_set - T_amb)) = 2046.28 rpm
+ * (1813.16 rpm with the PTO), above the A/C's 1200 rpm; the manifold and oil PIs,
+ * below their set points, sit at their lower limit. With 20 kW and the A/C on,
+ * the A/C's 1200 rpm is the largest demand and the tank settles below its set
+ * point at T_amb + Q / (g w) = 64.79 degC. */
+static void test_fan_control(void **state)
+{
+    static const struct {
+        const char *pto, *heat;
+        double T_set, fan;
+    } cases[] = {
+        {"0", "60 kW", 95, 60000 / (4 * 70.0)},
+        {"1", "60 kW", 104, 60000 / (4 * 79.0)},
+        {"0", "20 kW", -1, 1200 * M_PI / 30},
+    };
+    for (int i = 0; i < 3; i++) {
+        const char *const sets[] = {"pto.input", cases[i].pto, "toptank.heat", cases[i].heat, NULL};
+        fixture f;
+        start_fragment(&f, "fan_control", sets);
+        run_to(&f, 3000);
+        assert_close(var(&f, "fan_speed.y"), cases[i].fan, 1e-6 * cases[i].fan);
+        if (cases[i].T_set > 0) {
+            assert_close(var(&f, "toptank.T"), 273.15 + cases[i].T_set, 1e-6);
+            assert_close(var(&f, "fan_speed.y"), var(&f, "pi_toptank.y"), 1e-9);
+        } else {
+            assert_close(var(&f, "toptank.T"), 298.15 + 20000 / (4 * cases[i].fan), 1e-6);
+            assert_close(var(&f, "pi_toptank.y"), 0, 1e-6);
+        }
+        assert_close(var(&f, "pi_manifold.y"), 0, 1e-6);
+        assert_close(var(&f, "pi_oil.y"), 0, 1e-6);
+        finish(&f);
+    }
+    assert_close(rpm(cases[0].fan), 2046.2778, 1e-4);
+}
+
+/* Seed 002 Table 12 at wind speeds between and on its points: the grill is at
+ * 25 degC + dT(v), linear between the points (-4 km/h: 7.7 K; 2 km/h: 0.6 (3.5
+ * - 2)/2.1 = 0.4286 K; 0: 2.3 K; 5 km/h: 0); the core behind it 10 kW and the
+ * flow source's shaft power above it at 1 kg/s. */
+static void test_grill_recirculation(void **state)
+{
+    static const struct {
+        const char *wind;
+        double dT;
+    } cases[] = {{"-4 km/h", 7.7}, {"2 km/h", 0.6 * 1.5 / 2.1}, {"0 km/h", 2.3}, {"5 km/h", 0},
+                 {"-11 km/h", 11.9}};
+    for (int i = 0; i < 5; i++) {
+        const char *const sets[] = {"wind.input", cases[i].wind, NULL};
+        fixture f;
+        start_fragment(&f, "grill_recirculation", sets);
+        run_to(&f, 100);
+        assert_close(var(&f, "grill_T.y"), 298.15 + cases[i].dT, 1e-9);
+        double Q = 10000 + var(&f, "fan.power");
+        assert_close(var(&f, "core.T"), 298.15 + cases[i].dT + Q / 1006, 1e-6);
+        finish(&f);
+    }
+}
+
+/* A tenth of the fan's flow back from the outlet to the inlet: the inlet mixes
+ * T_in = 0.9 T_amb + 0.1 T_out at steady state, and the balance closes. */
+static void test_recirculation_flow(void **state)
+{
+    fixture f;
+    start_fragment(&f, "recirculation_flow", NULL);
+    run_to(&f, 200);
+    double To = var(&f, "outlet.T"), m = var(&f, "fan.m_flow");
+    assert_true(m > 0.5 && To > 298.15 + 20);
+    assert_close(var(&f, "recirculation.m_flow"), 0.1 * m, 1e-12);
+    assert_close(var(&f, "inlet.T"), 0.9 * 298.15 + 0.1 * To, 1e-6);
+    assert_true(fabs(energy(&f, "balance", "residual")) < 1e-6 * 30000 * 200);
+    finish(&f);
+}
+
+/* Seed 002 Table 7 at rated speed (2200 rpm) and at half of it; the return
+ * carries the sum of the four. */
+static void test_oil_pumps(void **state)
+{
+    static const char *const names[] = {"scavenge", "charge", "steering", "implement"};
+    static const double table7[] = {1.3, 1.7, 1.3, 0.1}; /* L/s at 2200 rpm */
+    static const char *const speeds[] = {"2200 rpm", "1100 rpm"};
+    for (int k = 0; k < 2; k++) {
+        const char *const sets[] = {"engine_speed.input", speeds[k], NULL};
+        fixture f;
+        start_fragment(&f, "oil_pumps", sets);
+        run_to(&f, 10);
+        double sum = 0, scale = k ? 0.5 : 1;
+        for (int i = 0; i < 4; i++) {
+            char v[64];
+            snprintf(v, sizeof v, "%s_pump.V_flow", names[i]);
+            assert_close(var(&f, v), 1e-3 * table7[i] * scale, 1e-12);
+            sum += 1e-3 * table7[i] * scale;
+        }
+        assert_close(var(&f, "return.m_flow"), 850 * sum, 1e-9);
+        finish(&f);
+    }
+}
+
+/* A heat input from a table of a signal: Q = table(speed), speed = 10 rpm/s t,
+ * table 0 W at 0 rpm, 1000 W at 1000 rpm, 500 W at 2000 rpm: to 200 s the mass
+ * (10 kJ/K) takes 50 kJ + 75 kJ = 125 kJ. */
+static void test_heat_from_table(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: ht\n"
+              "tables:\n"
+              "  qt: {x: {unit: rpm, values: [0, 1000, 2000]}, y: {unit: W, values: [0, 1000, 500]}}\n"
+              "components:\n"
+              "  speed: {type: product, inputs: [time], k: \"10 rpm/s\"}\n"
+              "  blk: {type: thermal_mass, C: \"10 kJ/K\", T0: \"300 K\"}\n"
+              "  h: {type: heat_source, node: blk, Q: {lookup: qt, x: speed.y}}\n"
+              "simulation: {start: 0, stop: 200, rtol: 1e-10, atol: 1e-10}\n");
+    run_to(&f, 50);
+    assert_close(var(&f, "h.Q"), 500, 1e-9);
+    assert_close(var(&f, "blk.T"), 300 + 12500 / 1e4, 1e-6);
+    run_to(&f, 200);
+    assert_close(var(&f, "h.Q"), 500, 1e-9);
+    assert_close(var(&f, "blk.T"), 312.5, 1e-6);
+    assert_close(energy(&f, "h", "heat_in"), 125000, 1e-3);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -262,6 +412,11 @@ int main(void)
         cmocka_unit_test(test_fuel_circuit_shaft),
         cmocka_unit_test(test_fuel_circuit_eq7),
         cmocka_unit_test(test_relief_closed),
+        cmocka_unit_test(test_fan_control),
+        cmocka_unit_test(test_grill_recirculation),
+        cmocka_unit_test(test_recirculation_flow),
+        cmocka_unit_test(test_oil_pumps),
+        cmocka_unit_test(test_heat_from_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
