@@ -1,0 +1,11 @@
+# expect: 2
+# message: the table's x axis must be the state of charge
+# at: 11:46
+vtm: 1
+name: ev_battery_table_axis
+plugins: [ev]
+tables:
+  ocv: {x: {unit: degC, values: [0, 40]}, y: {unit: V, values: [3.2, 4.1]}}
+  r: {x: {unit: "1", values: [0, 1]}, y: {unit: mOhm, values: [2, 1]}}
+components:
+  cell: {type: battery, power: "10 kW", ocv: ocv, R: r, capacity: "50 A*h", C: "100 kJ/K", SOC0: 0.9, T0: "25 degC"}

@@ -1,0 +1,9 @@
+# expect: 2
+# message: continuous_power must not exceed peak_power
+vtm: 1
+name: ev_motor_continuous_above_peak
+plugins: [ev]
+tables:
+  eff: {x: {unit: rpm, values: [0, 10000]}, y: {unit: N*m, values: [0, 300]}, z: {unit: "1", values: [[0.8, 0.9], [0.9, 0.95]]}}
+components:
+  mot: {type: motor, speed: "3000 rpm", command: 0.5, efficiency: eff, max_torque: "300 N*m", peak_power: "150 kW", continuous_power: "180 kW", C: "10 kJ/K", T0: "40 degC"}
