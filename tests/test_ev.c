@@ -333,7 +333,8 @@ static void test_chiller_cop(void **state)
 }
 
 /* A 4-way valve between four pressure boundaries: each path passes the flow
- * of its opening o at its pressure drop, q = o z with z sqrt(z^2 + d^2) =
+ * of its opening o (l + (1 - l) s, s = x^2 (3 - 2 x) crossed, of 1 - x
+ * straight) at its pressure drop, q = o z with z sqrt(z^2 + d^2) =
  * dp / c2 (d = 1e-5 m^3/s, solved exactly): a at 2 bar, b 1 bar, c 2 bar,
  * d 2.5 bar, so a -> d and c -> d run backwards. At position 0.3 every path
  * is partly open; at 0 and 1 the closed paths pass their leakage. */
@@ -363,7 +364,8 @@ static void test_valve4_paths(void **state)
         fixture f;
         start(&f, text);
         run_to(&f, 1);
-        double l = 1e-4, os = l + (1 - l) * (1 - xs[k]), oc = l + (1 - l) * xs[k];
+        double l = 1e-4, z = 1 - xs[k], os = l + (1 - l) * z * z * (3 - 2 * z);
+        double oc = l + (1 - l) * xs[k] * xs[k] * (3 - 2 * xs[k]);
         double want[4] = {path_flow(1e5, 1e10, os), path_flow(-0.5e5, 1e10, os),
                           path_flow(-0.5e5, 1e10, oc), path_flow(1e5, 1e10, oc)};
         const char *vn[4] = {"v.ab.m_flow", "v.cd.m_flow", "v.ad.m_flow", "v.cb.m_flow"};

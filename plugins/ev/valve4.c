@@ -11,14 +11,18 @@
  * open coefficient c2:
  *
  *   p_from - p_to = c2 |q| q / o^2,   q = m / rho                [Pa]
- *   o_ab = o_cd = l + (1 - l)(1 - x),  o_ad = o_cb = l + (1 - l) x
+ *   o_ab = o_cd = l + (1 - l) s(1 - x),  o_ad = o_cb = l + (1 - l) s(x)
+ *   s(z) = z^2 (3 - 2 z) on [0, 1], 0 below, 1 above
  *
  * x the position (0..1, a reference: a controller's output, through a lag
  * or rate_limiter for the actuator's travel time), l the leakage (fraction
  * of the full-open area left when closed, default 1e-4). Between 0 and 1
- * all four paths are partly open, as in a real valve on its way; a position
- * outside [0, 1] (a lag's round-off past its target) is taken as the nearer
- * end, with slope 0 (no mode: the ends are where the valve rests). |q| q is
+ * all four paths are partly open, as in a real valve on its way. The area
+ * moves along the C1 step s (slowly near the ends, where a valve's area
+ * changes least with its travel), so that at the ends, where it rests, the
+ * opening has no slope: a lag's round-off past its target, or a position
+ * outside [0, 1], is the nearer end, and 1/o^2 at the closed end (o = l)
+ * does not vary with x. |q| q is
  * regularised as in `valve`: dp = c2 f(q / o) with f(z) = z sqrt(z^2 +
  * d^2), d = 1e-5 m^3/s, so a closed path passes its leakage flow. Flow may
  * reverse in every path (upwind enthalpy). For a liquid only (rho constant).
@@ -38,7 +42,7 @@ static const vtm_param_desc params[] = {
     {"c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", NULL,
      "quadratic coefficient of one open path: dp = c2 |q| q / o^2", "> 0"},
     {"position", VTM_PARAM_SIGNAL, "1", NULL,
-     "0 straight, 1 crossed (usually a reference); outside [0, 1] the nearer end", NULL},
+     "0 straight, 1 crossed (usually a reference; outside [0, 1]: the nearer end)", NULL},
     {"leakage", VTM_PARAM_QUANTITY, "1", "1e-4", "fraction of the full-open area left when closed",
      "(0, 1)"},
     {0},
@@ -112,16 +116,12 @@ static double path_dp(const valve4 *v, double m, double o, double reg, double *d
     return dp;
 }
 
-/* Opening of path k and its slope in x (x clamped to [0, 1]). */
+/* Opening of path k and its slope in x. */
 static double opening(const valve4 *v, int k, double x, double *dx)
 {
-    double s = k < 2 ? -1 : 1;
-    *dx = s * (1 - v->leak);
-    if (x < 0 || x > 1) {
-        x = x < 0 ? 0 : 1;
-        *dx = 0;
-    }
-    return v->leak + (1 - v->leak) * (k < 2 ? 1 - x : x);
+    double ds, z = k < 2 ? 1 - x : x, s = ev_smooth_step(z, &ds);
+    *dx = (k < 2 ? -1 : 1) * (1 - v->leak) * ds;
+    return v->leak + (1 - v->leak) * s;
 }
 
 static void residual(vtm_comp *c, vtm_eval *ev)
@@ -167,8 +167,8 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
 const vtm_type ev_type_valve4 = {
     EV_TYPE_HEAD("valve4"),
     .doc = "4-way coolant valve: paths a->b, c->d (straight) or a->d, c->b (crossed) (plugin ev)",
-    .equations = "four valves: dp = c2 |q| q / o^2, o = l + (1 - l)(1 - x) straight, "
-                 "l + (1 - l) x crossed",
+    .equations = "four valves: dp = c2 |q| q / o^2, o = l + (1 - l) s(1 - x) straight, "
+                 "l + (1 - l) s(x) crossed, s(z) = z^2 (3 - 2 z) on [0, 1]",
     .params = params,
     .vars = vars,
     .instance_size = sizeof(valve4),
