@@ -499,6 +499,48 @@ static void test_thermostat_event(void **state)
 }
 
 
+/* The thermostat with hysteresis heated into its band and cooled back out:
+ * the opening while it opens, while it is held (its value set where dx/dt came
+ * to 0) and while it closes along the shifted curve, against whole runs for
+ * T_open, T_full, tau and the hysteresis. dx/dt is 0 on both sides of each
+ * switch, so the sensitivities do not jump there. Sensed twice: as a mass
+ * heated at 100 W from 70 degC to 86 degC and cooled at 100 W, and as a fixed
+ * temperature ramped the same way (test_aux.c), where the opening is the only
+ * state and every y' is 0 as it is held: the time step for dg/dt at that root,
+ * 1e-7 max|y| / max|y'|, was then 9e4 s, the jump it gave wrong and the held
+ * sensitivity 0 (sens.c now bounds the step by 1e-7 max(1, |t|) too). */
+static void test_thermostat_hysteresis(void **state)
+{
+    (void)state;
+    const char *const texts[] = {
+        "vtm: 1\nname: th\n"
+        "components:\n"
+        "  sensed: {type: thermal_mass, C: \"1 kJ/K\", T0: \"70 degC\", heat: q.y}\n"
+        "  q: {type: select, condition: time, threshold: \"160 s\", a: \"-100 W\", b: \"100 W\"}\n"
+        "  th: {type: thermostat, sensor: sensed, T_open: \"80 degC\", T_full: \"90 degC\", "
+        "tau: \"2 s\", hysteresis: \"4 K\"}\n"
+        "simulation: {start: 0, stop: 320, rtol: 1e-12, atol: 1e-12}\n",
+        "vtm: 1\nname: th\n"
+        "tables:\n"
+        "  ramp: {x: {unit: s, values: [0, 160, 320]}, y: {unit: degC, values: [70, 86, 70]}}\n"
+        "components:\n"
+        "  sensed: {type: fixed_temperature, T: {lookup: ramp, x: time}}\n"
+        "  th: {type: thermostat, sensor: sensed, T_open: \"80 degC\", T_full: \"90 degC\", "
+        "tau: \"2 s\", hysteresis: \"4 K\"}\n"
+        "simulation: {start: 0, stop: 320, rtol: 1e-12, atol: 1e-12}\n"};
+    static const char *const names[] = {"th.T_open", "th.T_full", "th.tau", "th.hysteresis"};
+    static const char *const vars[] = {"th.opening"};
+    const double times[] = {150, 190, 230};
+    for (int i = 0; i < 2; i++) {
+        int bad;
+        double worst = compare_fd(texts[i], 4, names, 1, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
+        print_message("thermostat with hysteresis (%s): worst relative difference to whole "
+                      "runs %.3g\n", i ? "fixed temperature" : "mass", worst);
+        assert_int_equal(bad, 0);
+        assert_true(worst <= 1e-4);
+    }
+}
+
 /* A switch steps its output (a fan taking 1500 W at 30 degC, off at 25 degC;
  * it cycles from about 320 s): the switching time moves with p, so the
  * differential sensitivities jump there (sens.c, vtm__sens_event); without
@@ -641,6 +683,7 @@ int main(void)
         cmocka_unit_test(test_old_layout),
         cmocka_unit_test(test_loop_against_runs),
         cmocka_unit_test(test_thermostat_event),
+        cmocka_unit_test(test_thermostat_hysteresis),
         cmocka_unit_test(test_switch_event),
         cmocka_unit_test(test_init_through_signals),
         cmocka_unit_test(test_check_models),

@@ -632,8 +632,11 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
         ymax = fmax(ymax, fabs(y[i]));
         ypmax = fmax(ypmax, fabs(yp[i]));
     }
-    /* dg/dt along the trajectory */
-    double et = 1e-7 * fmax(1e-3, ypmax > 0 ? ymax / ypmax : 1.0);
+    /* dg/dt along the trajectory, over a time step small against the time
+     * scale of the states (max|y| / max|y'|) and against t itself: where every
+     * y' vanishes at the root (a thermostat's opening held as its sensor comes
+     * back, the only state) the first alone was 9e4 s and dg/dt garbage */
+    double et = 1e-7 * fmax(1e-3, fmin(ypmax > 0 ? ymax / ypmax : 1.0, fmax(1.0, fabs(t))));
     double gp = root_at(s, j, t + et, y, yp, yp, NULL, et, -1);
     double gm = root_at(s, j, t - et, y, yp, yp, NULL, -et, -1);
     double dgdt = (gp - gm) / (2 * et);
