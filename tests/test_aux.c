@@ -53,6 +53,8 @@ static vtm_status build_status(const char *text, char *msg, size_t size)
     return st;
 }
 
+static void start_fragment(fixture *f, const char *name, const char *const *sets);
+
 /* ---- thermostat with hysteresis ------------------------------------------------ */
 
 /* The sensed temperature rises at 0.1 K/s from 70 degC to 86 degC (t = 160 s)
@@ -105,6 +107,28 @@ static void test_thermostat_hysteresis(void **state)
     run_to(&f, 270);
     double x260 = 0.01 * tau * (1 - exp(-(260 - tc) / tau));
     assert_close(var(&f, "th.opening"), x260 * exp(-10 / tau), 1e-6);
+    finish(&f);
+}
+
+/* A coolant loop settling inside the band (tests/fragments/thermostat_loop.yaml):
+ * from cold the element opens past the opening it then holds, the jacket
+ * settles between the curves (T_open - H < T < T_open + D x), and from there
+ * to 20000 s nothing switches: no events at the steady state. */
+static void test_thermostat_loop(void **state)
+{
+    fixture f;
+    start_fragment(&f, "thermostat_loop", NULL);
+    run_to(&f, 5000);
+    vtm_stats a, b;
+    vtm_sim_stats(f.sim, &a);
+    double x = var(&f, "thermo.opening"), T = var(&f, "jacket.T");
+    assert_true(x > 0.05 && x < 0.95);
+    assert_true(T > 353.15 - 3 && T < 353.15 + 15 * x);
+    run_to(&f, 20000);
+    vtm_sim_stats(f.sim, &b);
+    assert_int_equal(b.events, a.events);
+    assert_true(a.events <= 10);
+    assert_close(var(&f, "thermo.opening"), x, 1e-9);
     finish(&f);
 }
 
@@ -407,6 +431,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thermostat_hysteresis),
         cmocka_unit_test(test_thermostat_hysteresis_domain),
+        cmocka_unit_test(test_thermostat_loop),
         cmocka_unit_test(test_fan_clutch),
         cmocka_unit_test(test_fan_clutch_slip_one),
         cmocka_unit_test(test_fuel_circuit_shaft),
