@@ -234,17 +234,18 @@ static void gas_volume_heated(void **state)
 
 /* ---- a heated loop closes its energy balance -------------------------------- */
 
-#define LOOP(extra)                                                                           \
+#define LOOP_AT(speed, extra)                                                                         \
     "vtm: 1\nname: loop\nmedia:\n  wg: {kind: liquid, library: water_glycol_50}\n"            \
     "components:\n"                                                                           \
     "  engine: {type: volume, medium: wg, V: \"4 L\", T0: \"20 degC\", reference: true, "     \
     "p0: \"1.5 bar\", heat: \"30 kW\"}\n"                                                      \
     "  radiator: {type: volume, medium: wg, V: \"3 L\", T0: \"20 degC\"}\n"                    \
-    "  pump: {type: pump, from: radiator, to: engine, speed: \"3000 rpm\", R1: 0.01, R2: 0, "  \
+    "  pump: {type: pump, from: radiator, to: engine, speed: \"" speed "\", R1: 0.01, R2: 0, "  \
     "R3: 1e8}\n"                                                                              \
     "  hose: {type: resistance, from: engine, to: radiator, c2: 1e9, c1: 1e5}\n"              \
     "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"                                        \
     "  rad: {type: conductor, a: radiator, b: amb, G: \"400 W/K\"}\n" extra
+#define LOOP(extra) LOOP_AT("3000 rpm", extra)
 
 static void loop_energy_closed(void **state)
 {
@@ -258,6 +259,20 @@ static void loop_energy_closed(void **state)
     assert_true(fabs(res) < 1e-6 * heat);
     /* the coolant ran through the table: the engine ends above 60 degC */
     assert_true(var(&f, "engine.T") > 333.15);
+    finish(&f);
+}
+
+/* The same loop with the pump turning backwards: the flow runs engine ->
+ * pump -> radiator -> hose -> engine, each element's upwind node swapped. */
+static void loop_energy_closed_reversed(void **state)
+{
+    fixture f;
+    start(&f, LOOP_AT("-3000 rpm", "simulation: {rtol: 1e-8, atol: 1e-8}\n"));
+    run_to(&f, 900);
+    double res = energy(&f, "balance", "residual"), heat = energy(&f, "engine", "heat_in");
+    assert_true(var(&f, "hose.m_flow") < -0.1);
+    assert_true(var(&f, "engine.T") > 333.15);
+    assert_true(fabs(res) < 1e-6 * heat);
     finish(&f);
 }
 
@@ -394,7 +409,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(library_holds_the_data), cmocka_unit_test(liquid_volume_heated),
-        cmocka_unit_test(gas_volume_heated),      cmocka_unit_test(loop_energy_closed),
+        cmocka_unit_test(gas_volume_heated),      cmocka_unit_test(loop_energy_closed),     cmocka_unit_test(loop_energy_closed_reversed),
         cmocka_unit_test(volume_flow_at_rho_T),   cmocka_unit_test(user_table),
         cmocka_unit_test(bad_tables),           cmocka_unit_test(viscosity_correction),
     };
