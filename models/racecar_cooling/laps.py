@@ -6,7 +6,7 @@
       traces CSV of one; prints one row per lap: the maximum coolant (engine outlet) and
       oil (engine outlet) temperature, the largest power derating (1 - min derate), the
       mean brake power as a share of the full power (399.6 kW), the mean power lost to
-      derating and the energy it takes, and a lap-time estimate (below).
+      derating and the energy it takes, a lap-time estimate (below) and the fuel burnt.
   python3 models/racecar_cooling/laps.py --study [--vtm PATH]
       runs the outings and the radiator variants and prints the Markdown tables of
       README.md (section racecar_cooling) beside the seed's Fig. 13, and the heat
@@ -72,6 +72,15 @@ def energy_closure(path):
     return res, big
 
 
+def at(col, data, name, t):
+    """variable `name` at time t, linear between the trace's rows"""
+    c = col[name]
+    for a, b in zip(data, data[1:]):
+        if a[0] <= t <= b[0]:
+            return a[c] + (b[c] - a[c]) * (t - a[0]) / (b[0] - a[0])
+    return data[-1][c]
+
+
 def per_lap(col, data, T):
     laps = []
     base_time = make_data.lap_time()
@@ -95,6 +104,7 @@ def per_lap(col, data, T):
             'lost': mean('eng.power_lost'),
             'lost_MJ': mean('eng.power_lost') * 1e3 * span * 1e-6,
             'dt_lap': make_data.lap_time(P_FULL * d_full) - base_time,
+            'fuel': at(col, data, 'eng.fuel_used', (k + 1) * T) - at(col, data, 'eng.fuel_used', k * T),
         })
     return laps
 
@@ -107,12 +117,12 @@ def laps_of(vtm, model, sets, work):
 
 def print_laps(laps):
     print('| lap | max coolant [degC] | max oil [degC] | max derating [%] | mean power [%] '
-          '| mean power lost [kW] | energy lost [MJ] | lap time estimate [s] |')
-    print('|---|---|---|---|---|---|---|---|')
+          '| mean power lost [kW] | energy lost [MJ] | lap time estimate [s] | fuel [kg] |')
+    print('|---|---|---|---|---|---|---|---|---|')
     for l in laps:
-        print('| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | REF%+.1f |' %
+        print('| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | REF%+.1f | %.3f |' %
               (l['lap'], l['Tc'], l['To'], l['derate'], l['power'], l['lost'], l['lost_MJ'],
-               l['dt_lap']))
+               l['dt_lap'], l['fuel']))
 
 
 # seed 001 Fig. 13: max power derating [%] and mean ICE power [%] in laps 1, 2, 3, 10;
