@@ -34,6 +34,7 @@ P
 python3 - "$VTM" "$SRC" "$work" <<'P' && ok "per-lap numbers as documented" || bad "per-lap numbers"
 import os, sys
 vtm, src, work = sys.argv[1:4]
+sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(src, 'models/racecar_cooling'))
 import laps
 fails = []

@@ -24,6 +24,7 @@ import argparse, csv, math, os, re, subprocess, sys, tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.dont_write_bytecode = True  # no __pycache__ in the model folder
 sys.path.insert(0, HERE)
 import make_data  # noqa: E402  (the lap and its car)
 
