@@ -279,6 +279,23 @@ static const char *domain_word(const vtm_param_desc *p)
     }
 }
 
+/* A Markdown table cell: '|' written as "\\|" so that a choice ("min|product")
+ * or a doc with |m| stays in its cell. */
+static void md_cell3(FILE *f, const char *a, const char *b, const char *c)
+{
+    const char *part[3] = {a, b, c};
+    fputs("| ", f);
+    for (int k = 0; k < 3; k++)
+        for (const char *s = part[k]; s && *s; s++) {
+            if (*s == '|')
+                fputc('\\', f);
+            fputc(*s, f);
+        }
+    fputc(' ', f);
+}
+
+static void md_cell(FILE *f, const char *a, const char *b) { md_cell3(f, a, b, NULL); }
+
 static void write_type(FILE *f, const vtm_type *t, int md)
 {
     if (md) {
@@ -290,14 +307,21 @@ static void write_type(FILE *f, const vtm_type *t, int md)
         for (int i = 0; t->params[i].name; i++) {
             const vtm_param_desc *p = &t->params[i];
             const char *ch = p->kind == VTM_PARAM_CHOICE ? p->choices : NULL;
-            fprintf(f, "| `%s` | %s%s%s | %s | %s | %s | %s |\n", p->name, kind_word(p->kind),
-                    ch ? ": " : "", ch ? ch : "", unit_word(p->unit), domain_word(p),
-                    !p->def ? "required" : !*p->def ? "optional" : p->def, p->doc ? p->doc : "");
+            fprintf(f, "| `%s` ", p->name);
+            md_cell3(f, kind_word(p->kind), ch ? ": " : "", ch);
+            md_cell(f, unit_word(p->unit), NULL);
+            md_cell(f, domain_word(p), NULL);
+            md_cell(f, !p->def ? "required" : !*p->def ? "optional" : p->def, NULL);
+            md_cell(f, p->doc, NULL);
+            fputs("|\n", f);
         }
         fprintf(f, "\n| variable | unit | meaning |\n|---|---|---|\n");
-        for (int i = 0; t->vars[i].name; i++)
-            fprintf(f, "| `%s` | %s | %s |\n", t->vars[i].name, unit_word(t->vars[i].unit),
-                    t->vars[i].doc ? t->vars[i].doc : "");
+        for (int i = 0; t->vars[i].name; i++) {
+            fprintf(f, "| `%s` ", t->vars[i].name);
+            md_cell(f, unit_word(t->vars[i].unit), NULL);
+            md_cell(f, t->vars[i].doc, NULL);
+            fputs("|\n", f);
+        }
         fprintf(f, "\n");
         return;
     }
