@@ -117,7 +117,7 @@ typedef struct pair {
     vtm_node *oil;
     vtm_index acc_work, acc_out;
     vtm_index w_in, eq;               /* unknown speed_in (algebraic), its equation */
-    int k;                            /* mode: gear index 0..n-1 */
+    int k;                            /* mode: gear index 0..n-1 (always within) */
     int mode;                         /* mode: M_DRIVE, M_BRAKE */
 } pair;
 
@@ -303,21 +303,12 @@ static int drive_mode(const pair *p, vtm_eval *ev, const int *dir)
 /* The gear index (0-based) of the gear signal's value. */
 static int gear_index(const pair *p, double g) { return (int)floor(g + 0.5) - 1; }
 
-static int check_gear(pair *p, vtm_eval *ev)
-{
-    if (p->k < 0 || p->k >= p->n) {
-        api->invalid(ev, "gear %d is not one of the %d gears", p->k + 1, p->n);
-        return 0;
-    }
-    return 1;
-}
-
 static int init(vtm_comp *c, vtm_eval *ev, double *y)
 {
     pair *p = api->data(c);
     p->k = p->gear ? gear_index(p, api->value(ev, p->gear)) : 0;
     if (p->k < 0 || p->k >= p->n)
-        p->k = p->k < 0 ? 0 : p->n - 1; /* reported at the first residual */
+        p->k = p->k < 0 ? 0 : p->n - 1; /* the residual reports the gear signal */
     p->mode = M_DRIVE;
     p->mode = drive_mode(p, ev, NULL);
     double r = api->value(ev, p->ratio[p->k]);
@@ -335,8 +326,6 @@ static void residual(vtm_comp *c, vtm_eval *ev)
             return;
         }
     }
-    if (!check_gear(p, ev))
-        return;
     flows f;
     eval_flows(p, ev, &f);
     if (!(f.r.v != 0 && isfinite(f.r.v))) {
@@ -344,8 +333,6 @@ static void residual(vtm_comp *c, vtm_eval *ev)
         return;
     }
     api->res_add(ev, p->eq, api->y(ev)[p->w_in] - f.w_in.v);
-    if (p->windage)
-        api->table_check(ev, p->windage, fabs(p->input_shaft ? f.w_in.v : f.w.v), 0);
     if (p->oil)
         api->node_heat(ev, p->oil, f.Q.v);
     else
@@ -356,8 +343,6 @@ static void residual(vtm_comp *c, vtm_eval *ev)
 static void jacobian(vtm_comp *c, vtm_eval *ev)
 {
     pair *p = api->data(c);
-    if (p->k < 0 || p->k >= p->n)
-        return;
     flows f;
     eval_flows(p, ev, &f);
     api->jac_add(ev, p->eq, p->w_in, 1.0, 0);
@@ -371,10 +356,6 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     pair *p = api->data(c);
     if (var == V_GEAR) {
         vtm_dual_const(out, p->k + 1);
-        return;
-    }
-    if (!check_gear(p, ev)) {
-        vtm_dual_const(out, 0);
         return;
     }
     flows f;
@@ -392,7 +373,7 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     /* the side of each root that the current mode is on (a tie stays there) */
     int sw = w > W_REST ? 1 : w < -W_REST ? -1 : 0;
     int sT = p->mode == M_DRIVE ? (sw >= 0 ? 1 : -1) : (sw >= 0 ? -1 : 1);
-    if (p->k >= 0 && p->k < p->n && api->value(ev, p->ratio[p->k]) < 0)
+    if (api->value(ev, p->ratio[p->k]) < 0)
         sT = -sT; /* a reverse gear: the input turns against the output */
     g[0] = vtm_veh_tie(T, sT);
     g[1] = vtm_veh_tie(w - W_REST, sw > 0 ? 1 : -1);
