@@ -4,9 +4,9 @@
  *
  *   w_in  = r w_out                                   [rad/s] (an algebraic unknown)
  *   P_in  = T_in w_in                                 [W] from the input shaft
- *   T_out = r T_in eta - T_w        driving  (power flows in -> out)
- *   T_out = r T_in / eta - T_w      braking  (power flows out -> in)
- *   Q     = P_in - T_out w_out = (1 - eta) P_in  or  (1/eta - 1) |P_in|, plus P_w
+ *   T_out = r T_in k - T_w,   k = eta driving (power flows in -> out),
+ *                                 1/eta braking (power flows out -> in)
+ *   Q     = P_in - T_out w_out = (1 - k) P_in + P_w  >= 0
  *
  * `torque` is the input (engine side) torque T_in, `speed` the output (wheel
  * side) speed w_out; r the ratio of the current gear (input over output
@@ -31,14 +31,27 @@
  * power P_in is whatever drives it (an engine's work_out), the output power
  * P_out what it drives (a vehicle's work_in), and P_in = P_out + Q exactly.
  *
- * Modes (exact, switched at roots, so no step straddles a jump):
- *   gear    the gear k (1..n) of the `gear` signal, rounded; roots at
- *           gear = k +- 1/2, so a shift (a shift_schedule's output, an input
- *           held between samples) changes the ratio at one instant;
- *   drive   driving (T_in r w_out > 0) or braking: roots at T_in = 0 and w_out = +-w_rest
- *           (1e-6 rad/s): at rest (|w_out| <= w_rest) it drives, so a
- *           vehicle held by its brakes passes eta r T_in to its wheels and
- *           pulls away with it.
+ * At rest the factor k cannot jump from eta to 1/eta: a vehicle stopped on
+ * a hill with the engine pulling would see its traction change by a factor
+ * 1/eta^2 as its speed changes sign, break away backwards, stick again, and
+ * chatter without end (a 40 t truck on NREL2VAIL did). A gear at rest passes
+ * its torque within [eta r T, r T / eta] (static friction); here it passes
+ * r T at rest and k moves to eta or 1/eta as the shaft turns one way or the
+ * other, over `blend_speed` (default 0.1 rad/s of the output shaft):
+ *   xi = sign(r T_in) w_out  (> 0: driving)
+ *   k  = 1 - (1 - eta) s(xi / w_b)   for xi >= 0,   1 + (1/eta - 1) s(-xi / w_b) below
+ * with s(z) = z^2 (3 - 2 z) up to z = 1 (C1; (1 - k) xi >= 0, so Q >= 0).
+ *
+ * T_out is continuous in T_in (0 at T_in = 0 whichever way the power would
+ * flow) with a kink there (its slope is r k(w) on one side, r k(-w) on the
+ * other); no mode: a root at T_in = 0 fires without end where the torque
+ * sits at zero (a coasting car: the windage torque of a shaft at rest, of the
+ * order of the solver's noise in its speed, changes sign at every step).
+ *
+ * The gear is a mode (exact, switched at roots, so no step straddles the
+ * jump of the ratio): the gear k (1..n) of the `gear` signal, rounded; roots
+ * at gear = k +- 1/2, so a shift (a shift_schedule's output, an input held
+ * between samples) changes the ratio at one instant.
  *
  * final_drive is the same with one ratio (seed 002 D7: GR, drive shaft over
  * axle speed, EFF; Table 13: 6.0 front, 6.4286 rear, both 0.975).
@@ -48,14 +61,12 @@
 
 #include "vehicle.h"
 
-#define W_REST 1e-6 /* [rad/s] output speed below which the pair counts as at rest */
 
 /* gearbox parameters */
-enum { G_GEAR, G_RATIOS, G_RATIO_OF, G_EFF, G_WINDAGE, G_SHAFT, G_TORQUE, G_SPEED, G_OIL };
+enum { G_GEAR, G_RATIOS, G_RATIO_OF, G_EFF, G_WINDAGE, G_SHAFT, G_TORQUE, G_SPEED, G_OIL, G_BLEND };
 /* final_drive parameters */
-enum { F_RATIO, F_EFF, F_WINDAGE, F_SHAFT, F_TORQUE, F_SPEED, F_OIL };
+enum { F_RATIO, F_EFF, F_WINDAGE, F_SHAFT, F_TORQUE, F_SPEED, F_OIL, F_BLEND };
 enum { V_SPEED_IN, V_TORQUE_OUT, V_Q, V_P_IN, V_P_OUT, V_RATIO, V_EFF, V_Q_WINDAGE, V_GEAR };
-enum { M_DRIVE, M_BRAKE };
 enum { MAX_GEARS = 64 };
 
 static const vtm_param_desc gearbox_params[] = {
@@ -75,6 +86,8 @@ static const vtm_param_desc gearbox_params[] = {
     {"torque", VTM_PARAM_SIGNAL, "N*m", NULL, "input (engine side) torque", NULL},
     {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "output (wheel side) shaft speed", NULL},
     {"oil", VTM_PARAM_NODE, NULL, "", "node that takes the loss heat (without: it leaves)", NULL},
+    {"blend_speed", VTM_PARAM_QUANTITY, "rad/s", "0.1 rad/s",
+     "output speed over which the efficiency factor goes from 1 at rest to eta or 1/eta", "> 0"},
     {0},
 };
 
@@ -89,6 +102,8 @@ static const vtm_param_desc final_params[] = {
     {"torque", VTM_PARAM_SIGNAL, "N*m", NULL, "drive shaft (input) torque", NULL},
     {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "axle (output) speed", NULL},
     {"oil", VTM_PARAM_NODE, NULL, "", "node that takes the loss heat (without: it leaves)", NULL},
+    {"blend_speed", VTM_PARAM_QUANTITY, "rad/s", "0.1 rad/s",
+     "output speed over which the efficiency factor goes from 1 at rest to eta or 1/eta", "> 0"},
     {0},
 };
 
@@ -118,7 +133,7 @@ typedef struct pair {
     vtm_index acc_work, acc_out;
     vtm_index w_in, eq;               /* unknown speed_in (algebraic), its equation */
     int k;                            /* mode: gear index 0..n-1 (always within) */
-    int mode;                         /* mode: M_DRIVE, M_BRAKE */
+    double wb;                        /* [rad/s] blend speed */
 } pair;
 
 /* The losses and the output at the evaluation point, with gradients. */
@@ -142,12 +157,16 @@ static void eval_flows(pair *p, vtm_eval *ev, flows *f)
         vtm_dual_const(&f->eta, 1.0);
     vtm_dual_mul(&f->w_in, &f->r, &f->w);
     vtm_dual_mul(&f->P_in, &f->T, &f->w_in);
-    /* the efficiency factor: eta driving, 1/eta braking */
+    /* the efficiency factor k(xi), xi = sign(r T) w: eta driving, 1/eta
+     * braking, 1 at rest */
     vtm_dual kf, rT, t;
-    if (p->mode == M_DRIVE)
-        kf = f->eta;
-    else
-        vtm_dual_chain2(&kf, 1.0 / f->eta.v, -1.0 / (f->eta.v * f->eta.v), &f->eta, 0, NULL);
+    double sg = f->r.v * f->T.v >= 0 ? 1.0 : -1.0, z = sg * f->w.v / p->wb, e = f->eta.v;
+    double az = fmin(fabs(z), 1.0), sm = az * az * (3 - 2 * az), dsm = az < 1 ? 6 * az * (1 - az) : 0;
+    if (z >= 0) /* k = 1 - (1 - eta) s(z): dk/deta = s, dk/dw = -(1 - eta) s' sg / wb */
+        vtm_dual_chain2(&kf, 1 - (1 - e) * sm, sm, &f->eta, -(1 - e) * dsm * sg / p->wb, &f->w);
+    else /* k = 1 + (1/eta - 1) s(-z): dk/deta = -s/eta^2, dk/dw = -(1/eta - 1) s' sg / wb */
+        vtm_dual_chain2(&kf, 1 + (1 / e - 1) * sm, -sm / (e * e), &f->eta,
+                        -(1 / e - 1) * dsm * sg / p->wb, &f->w);
     vtm_dual_mul(&rT, &f->r, &f->T);
     vtm_dual_mul(&t, &rT, &kf);
     /* windage power and its torque at the output shaft */
@@ -180,8 +199,9 @@ static void eval_flows(pair *p, vtm_eval *ev, flows *f)
 
 /* Shared setup; the type's parameter indices. */
 static int pair_setup(vtm_comp *c, pair *p, int P_torque, int P_speed, int P_windage, int P_shaft,
-                      int P_oil)
+                      int P_oil, int P_blend)
 {
+    p->wb = api->quantity(c, P_blend);
     p->torque = api->signal(c, P_torque);
     p->speed = api->signal(c, P_speed);
     p->input_shaft = api->flag(c, P_shaft) == 1;
@@ -238,8 +258,8 @@ static int gearbox_setup(vtm_comp *c)
         return api->error(c, G_EFF,
                           "give one efficiency for every gear or one per gear (%d), not %d",
                           p->n, p->neff);
-    api->roots(c, 5);
-    return pair_setup(c, p, G_TORQUE, G_SPEED, G_WINDAGE, G_SHAFT, G_OIL);
+    api->roots(c, 2);
+    return pair_setup(c, p, G_TORQUE, G_SPEED, G_WINDAGE, G_SHAFT, G_OIL, G_BLEND);
 }
 
 static int final_setup(vtm_comp *c)
@@ -251,8 +271,7 @@ static int final_setup(vtm_comp *c)
     p->eff = &p->one_eff;
     p->n = p->neff = 1;
     p->gear = NULL;
-    api->roots(c, 3);
-    return pair_setup(c, p, F_TORQUE, F_SPEED, F_WINDAGE, F_SHAFT, F_OIL);
+    return pair_setup(c, p, F_TORQUE, F_SPEED, F_WINDAGE, F_SHAFT, F_OIL, F_BLEND);
 }
 
 static int pattern(vtm_comp *c)
@@ -276,30 +295,6 @@ static int pattern(vtm_comp *c)
     return 0;
 }
 
-static int sign_of(double x) { return x > 0 ? 1 : x < 0 ? -1 : 0; }
-
-/* Driving or braking from the signs of T_in and of the input shaft's speed
- * r w_out (w_out relative to the rest band): driving while T_in r w_out > 0;
- * dir (may be NULL) overrides the sign of a root that just crossed. A torque
- * exactly 0 keeps the current mode. */
-static int drive_mode(const pair *p, vtm_eval *ev, const int *dir)
-{
-    double T = api->value(ev, p->torque), w = api->value(ev, p->speed);
-    /* the input shaft turns as r w: a reverse gear turns it the other way */
-    double r = api->value(ev, p->ratio[p->k]);
-    if (r < 0)
-        T = -T;
-    int sT = dir && dir[0] ? (r < 0 ? -dir[0] : dir[0]) : sign_of(T);
-    int hi = dir && dir[1] ? dir[1] : sign_of(w - W_REST);
-    int lo = dir && dir[2] ? dir[2] : sign_of(w + W_REST);
-    int sw = hi > 0 ? 1 : lo < 0 ? -1 : 0;
-    if (sw == 0)
-        return M_DRIVE;
-    if (sT == 0)
-        return p->mode;
-    return sT * sw > 0 ? M_DRIVE : M_BRAKE;
-}
-
 /* The gear index (0-based) of the gear signal's value. */
 static int gear_index(const pair *p, double g) { return (int)floor(g + 0.5) - 1; }
 
@@ -309,8 +304,6 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     p->k = p->gear ? gear_index(p, api->value(ev, p->gear)) : 0;
     if (p->k < 0 || p->k >= p->n)
         p->k = p->k < 0 ? 0 : p->n - 1; /* the residual reports the gear signal */
-    p->mode = M_DRIVE;
-    p->mode = drive_mode(p, ev, NULL);
     double r = api->value(ev, p->ratio[p->k]);
     y[p->w_in] = (p->inverse ? 1.0 / r : r) * api->value(ev, p->speed);
     return 0;
@@ -364,51 +357,32 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     *out = *d[var];
 }
 
-/* g0 = T_in, g1,2 = w_out -+ w_rest (driving/braking); gearbox: g3,4 = gear
- * - (k + 1 +- 1/2) (the next gear up and down). */
+/* gearbox: g0,1 = gear - (k + 1 +- 1/2) (the next gear up and down). */
 static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 {
     pair *p = api->data(c);
-    double T = api->value(ev, p->torque), w = api->value(ev, p->speed);
-    /* the side of each root that the current mode is on (a tie stays there) */
-    int sw = w > W_REST ? 1 : w < -W_REST ? -1 : 0;
-    int sT = p->mode == M_DRIVE ? (sw >= 0 ? 1 : -1) : (sw >= 0 ? -1 : 1);
-    if (api->value(ev, p->ratio[p->k]) < 0)
-        sT = -sT; /* a reverse gear: the input turns against the output */
-    g[0] = vtm_veh_tie(T, sT);
-    g[1] = vtm_veh_tie(w - W_REST, sw > 0 ? 1 : -1);
-    g[2] = vtm_veh_tie(w + W_REST, sw < 0 ? -1 : 1);
-    if (p->gear) {
-        double gr = api->value(ev, p->gear);
-        g[3] = vtm_veh_tie(gr - (p->k + 1.5), -1);
-        g[4] = vtm_veh_tie(gr - (p->k + 0.5), 1);
-    }
+    double gr = api->value(ev, p->gear);
+    g[0] = vtm_veh_tie(gr - (p->k + 1.5), -1);
+    g[1] = vtm_veh_tie(gr - (p->k + 0.5), 1);
 }
 
+/* At a crossing of k + 1/2 or k - 1/2 the next gear up or down; then (and at
+ * a consistent start, no root crossed) the gear signal's value decides. */
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     pair *p = api->data(c);
-    int changed = 0;
-    if (p->gear) {
-        int k = gear_index(p, api->value(ev, p->gear));
-        if (dir[3] > 0 && k <= p->k)
-            k = p->k + 1;
-        if (dir[4] < 0 && k >= p->k)
-            k = p->k - 1;
-        if (k >= 0 && k < p->n)
-            changed |= vtm_veh_set_mode(&p->k, k);
-        else
-            changed |= vtm_veh_set_mode(&p->k, k < 0 ? 0 : p->n - 1);
-    }
-    int m = drive_mode(p, ev, dir);
-    changed |= vtm_veh_set_mode(&p->mode, m);
-    return changed;
+    int k = gear_index(p, api->value(ev, p->gear));
+    if (dir[0] > 0 && k <= p->k)
+        k = p->k + 1;
+    if (dir[1] < 0 && k >= p->k)
+        k = p->k - 1;
+    return vtm_veh_set_mode(&p->k, k < 0 ? 0 : k >= p->n ? p->n - 1 : k);
 }
 
 #define PAIR_TYPE_COMMON                                                                     \
     .abi_version = VTM_ABI_VERSION, .struct_size = sizeof(vtm_type), .vars = vars,           \
     .instance_size = sizeof(pair), .pattern = pattern, .init = init, .residual = residual,   \
-    .jacobian = jacobian, .derive = derive, .roots = roots, .event = event
+    .jacobian = jacobian, .derive = derive
 
 const vtm_type vtm_veh_type_gearbox = {
     PAIR_TYPE_COMMON,
@@ -420,6 +394,8 @@ const vtm_type vtm_veh_type_gearbox = {
                  "T_w w_out = T_wind(|w_s|) |w_s|",
     .params = gearbox_params,
     .setup = gearbox_setup,
+    .roots = roots,
+    .event = event,
 };
 
 const vtm_type vtm_veh_type_final_drive = {
