@@ -545,6 +545,53 @@ static void test_retarder_downhill(void **state)
     finish(&f);
 }
 
+/* A 40 t truck at rest on a 6 % grade, its engine pulling through a gear
+ * (14.9 x 3.08, 0.5 m wheels: 91.8 N per N*m at rest) against 23.5 kN of
+ * grade and 2.35 kN of rolling resistance. With 240 N*m (22.0 kN) it stays;
+ * with 229 N*m (21.0 kN) it rolls back, the gears' factor rising from 1
+ * towards 1/eta as they turn backwards, until the traction balances at a
+ * creep within the blend (|v| < 1 cm/s): no stick-slip chatter, no events. */
+static void test_truck_pulling_on_hill(void **state)
+{
+    const char *fmt = "vtm: 1\nname: hillpull\nplugins: [vehicle]\ncomponents:\n"
+                      "  gearbox: {type: gearbox, gear: 1, ratios: [14.9], efficiency: [0.97], "
+                      "torque: \"%d N*m\", speed: final.speed_in}\n"
+                      "  final: {type: final_drive, ratio: 3.08, efficiency: 0.975, "
+                      "torque: gearbox.torque_out, speed: truck.wheel_speed}\n"
+                      "  truck: {type: vehicle, mass: \"40000 kg\", Crr: 0.006, CdA: \"5.5 m^2\", "
+                      "grade: 0.06, torque: final.torque_out, wheel_radius: \"0.5 m\"}\n"
+                      "simulation: {stop: 60, rtol: 1e-8, atol: 1e-8}\n";
+    char text[1024];
+    fixture f;
+    snprintf(text, sizeof text, fmt, 240);
+    start(&f, text);
+    run_to(&f, 60);
+    assert_near(var(&f, "truck.moving"), 0, 0);
+    assert_near(var(&f, "truck.F_traction"), 240 * 14.9 * 3.08 / 0.5, 1e-6);
+    assert_true(fabs(var(&f, "truck.x")) < 1e-9);
+    finish(&f);
+
+    snprintf(text, sizeof text, fmt, 229);
+    start(&f, text);
+    run_to(&f, 30);
+    check_jacobian(&f, "truck creeping back within the blend");
+    run_to(&f, 60);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    assert_true(st.events <= 2);
+    assert_near(var(&f, "truck.moving"), -1, 0);
+    double v = var(&f, "truck.v");
+    assert_true(v < 0 && v > -0.01);
+    /* steady: traction and rolling resistance (uphill while it rolls back)
+     * balance the grade (the drag at 4 mm/s is below 0.1 N) */
+    assert_near(var(&f, "truck.F_traction") + 0.006 * 40000 * G0 / sqrt(1.0036),
+                var(&f, "truck.F_grade"), 0.1);
+    assert_true(var(&f, "gearbox.Q") >= 0 && var(&f, "final.Q") >= 0);
+    double big, res = balance(&f, &big);
+    assert_true(fabs(res) < 1e-6 * big);
+    finish(&f);
+}
+
 /* The ice plugin's engine drives the car of models/vehicle_udds through a
  * clutch that slips below 800 rpm idle: the engine's work_out is exactly what
  * the clutch, the gearbox, the final drive and the car take (their work_in),
@@ -619,6 +666,7 @@ int main(void)
         cmocka_unit_test(test_shift_hysteresis),
         cmocka_unit_test(test_retarder),
         cmocka_unit_test(test_retarder_downhill),
+        cmocka_unit_test(test_truck_pulling_on_hill),
         cmocka_unit_test(test_engine_chain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
