@@ -38,9 +38,10 @@
  *   BWD    v < 0:  F_fric = -(F_brake + F_roll)
  *   STUCK  v = 0:  the static friction balances the net force F_n = F_t -
  *          F_aero - F_grade as long as |F_n| <= F_brake + F_roll; the equation
- *          is (m + m_rot) (dv/dt + v / hold_tau) = 0, which holds v at 0 (v
- *          at the located stop, of the order of the solver tolerance, decays
- *          with hold_tau instead of staying).
+ *          is (m + m_rot) (dv/dt + v / hold_tau) = 0, which holds v at 0: the
+ *          speed left at the located stop decays with hold_tau instead of
+ *          staying (far below the tolerances it is noise the corrector does
+ *          not resolve: |v| < 2e-11 m/s at every stop of models/vehicle_udds).
  * Roots: g0 = v (FWD, BWD: the vehicle stops), g1 = F_n - F_c and g2 = F_n +
  * F_c (STUCK: it breaks away forward or backward), F_c = F_brake + F_roll.
  * A vehicle braked on a hill stays at x to the solver's round-off, and one
