@@ -476,6 +476,36 @@ static void test_shift_hysteresis(void **state)
     finish(&f);
 }
 
+/* Thresholds that are signals: the 1-2 up speed a lookup of the pedal
+ * (15 km/h released, 25 km/h at full pedal: a kick-down schedule). The
+ * pedal is 1 from 0 to 40 s, then 0; speed rises 1 km/h per second. At full
+ * pedal it shifts at 25 km/h (t = 25 s), not at 15. */
+static void test_shift_kickdown(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: kick\nplugins: [vehicle]\n"
+              "tables:\n"
+              "  ramp: {x: {unit: s, values: [0, 100]}, y: {unit: km/h, values: [0, 100]}}\n"
+              "  pedal_t: {x: {unit: s, values: [0, 40, 40.001, 100]}, y: {unit: 1, values: [1, 1, 0, 0]}}\n"
+              "  up12: {x: {unit: 1, values: [0, 1]}, y: {unit: km/h, values: [15, 25]}}\n"
+              "components:\n"
+              "  v: {type: lookup, table: ramp, x: time}\n"
+              "  pedal: {type: lookup, table: pedal_t, x: time}\n"
+              "  shift: {type: shift_schedule, speed: v.y, up: [{lookup: up12, x: pedal.y}, "
+              "\"60 km/h\"], down: [\"10 km/h\", \"40 km/h\"]}\n"
+              "  blk: {type: thermal_mass, C: 1, T0: 300}\n"
+              "simulation: {stop: 100}\n");
+    run_to(&f, 24.999);
+    assert_near(var(&f, "shift.gear"), 1, 0);
+    run_to(&f, 25.001);
+    assert_near(var(&f, "shift.gear"), 2, 0);
+    run_to(&f, 59.999);
+    assert_near(var(&f, "shift.gear"), 2, 0);
+    run_to(&f, 60.001);
+    assert_near(var(&f, "shift.gear"), 3, 0);
+    finish(&f);
+}
+
 /* Demand 4 kW/s x t against a 250 kW cap: the coolant gets
  * 250k^2/(2 x 4k) + 250k (100 - 62.5) = 17.1875 MJ in 100 s; at 2.5 m/s with a
  * fade speed of 5 m/s it gets s(0.5) = 1/2 of that, and the force is P / v. */
@@ -664,6 +694,7 @@ int main(void)
         cmocka_unit_test(test_gearbox_pst),
         cmocka_unit_test(test_reverse_and_final_drive),
         cmocka_unit_test(test_shift_hysteresis),
+        cmocka_unit_test(test_shift_kickdown),
         cmocka_unit_test(test_retarder),
         cmocka_unit_test(test_retarder_downhill),
         cmocka_unit_test(test_truck_pulling_on_hill),
