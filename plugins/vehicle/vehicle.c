@@ -478,6 +478,79 @@ static double stored(vtm_comp *c, vtm_eval *ev)
     return 0.5 * (w->m + w->m_rot) * v * v + w->m * w->g * y[w->z];
 }
 
+/* Parameter sensitivities (calibrating mass, m_rot, Crr, CdA or rho_air on a
+ * coast-down, say): the partials of the forces in p, then of the momentum
+ * residual F = me v' - F_n + F_fric and of the derived forces. */
+static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
+{
+    vehicle *w = api->data(c);
+    int p = rq->param;
+    /* not v0 or x0: at rest a changed v0 changes the starting mode */
+    if (p != P_MASS && p != P_MROT && p != P_CRR && p != P_CDA && p != P_RHO)
+        return -1;
+    if (rq->what == VTM_SENS_QUERY || rq->what == VTM_SENS_INIT)
+        return 0;
+    forces f;
+    eval_forces(w, ev, &f);
+    const double *y = api->y(ev), *yp = api->yp(ev);
+    double v = y[w->v], me = w->m + w->m_rot, dq;
+    double q = abs_square(v + api->value(ev, w->wind), &dq); /* F_aero = rho/2 CdA q */
+    double ca = sqrt(1.0 - f.s.v * f.s.v);
+    double dFa = 0, dFg = 0, dFr = 0, dme = 0;
+    if (p == P_CDA)
+        dFa = 0.5 * w->rho * q;
+    else if (p == P_RHO)
+        dFa = 0.5 * w->CdA * q;
+    else if (p == P_CRR)
+        dFr = w->m * w->g * ca;
+    else if (p == P_MASS) {
+        dFg = w->g * f.s.v;
+        dFr = w->Crr * w->g * ca;
+        dme = 1;
+    } else /* P_MROT */
+        dme = 1;
+    double dFn = -dFa - dFg, dff;
+    if (w->mode == M_FWD)
+        dff = dFr;
+    else if (w->mode == M_BWD)
+        dff = -dFr;
+    else
+        dff = dFn + dme * v / w->tau;
+    if (rq->what == VTM_SENS_RESIDUAL) {
+        api->jac_add(ev, w->eq_v, rq->col, dme * yp[w->v] - dFn + dff, 0);
+        return 0;
+    }
+    /* VTM_SENS_DERIVED */
+    double d = 0;
+    switch (rq->var) {
+    case V_A: {
+        vtm_dual ff;
+        friction(w, &f, &ff);
+        d = (dFn - dff) / me - (f.Fn.v - ff.v) / me * dme / me;
+        break;
+    }
+    case V_FROLL:
+        d = w->mode == M_FWD ? dFr : w->mode == M_BWD ? -dFr : 0;
+        break;
+    case V_FAERO:
+        d = dFa;
+        break;
+    case V_FGRADE:
+        d = dFg;
+        break;
+    case V_FBRAKE:
+        d = w->mode == M_STUCK ? dff : 0;
+        break;
+    case V_PBRAKE:
+        d = w->mode == M_STUCK ? dff * v : 0;
+        break;
+    default:
+        return 0;
+    }
+    vtm_dual_add(rq->out, rq->col, d);
+    return 0;
+}
+
 const vtm_type vtm_veh_type_vehicle = {
     .abi_version = VTM_ABI_VERSION,
     .struct_size = sizeof(vtm_type),
@@ -500,4 +573,5 @@ const vtm_type vtm_veh_type_vehicle = {
     .roots = roots,
     .event = event,
     .stored = stored,
+    .param_sens = sens,
 };
