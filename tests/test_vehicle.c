@@ -344,6 +344,57 @@ static void test_gear_from_ramp(void **state)
     finish(&f);
 }
 
+/* A real trip with grade (FASTSim's TSDC 42648: speed and grade against
+ * time, the grade an input column): the car climbs what the recording
+ * climbs, the trapezoidal integral of v g / sqrt(1 + g^2) of its samples
+ * (28.85 m over 300 s), within 0.5 m; the driver within 3 km/h of a trip
+ * with harder accelerations than UDDS's; the balance closed. */
+static void test_trip_with_grade(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: tsdc\nplugins: [vehicle]\n"
+              "inputs:\n  cycle: {file: ../data/cycles/fastsim_TSDC_tripno_42648_cycle.csv, "
+              "time: {column: time_s, unit: s}, columns: {speed: {column: speed_mps, unit: m/s}, "
+              "grade: {column: grade, unit: 1}}}\n"
+              "components:\n"
+              "  driver: {type: driver, target: cycle.speed, measured: car.v, kp: \"1 s/m\", "
+              "ki: \"0.5 1/m\"}\n"
+              "  traction: {type: gain, input: driver.accel, k: \"5000 N\"}\n"
+              "  brakes: {type: gain, input: driver.brake, k: \"12000 N\"}\n"
+              "  car: {type: vehicle, mass: \"1500 kg\", Crr: 0.009, CdA: \"0.65 m^2\", "
+              "grade: cycle.grade, force: traction.y, brake_force: brakes.y}\n"
+              "simulation: {stop: 300, rtol: 1e-7, atol: 1e-7}\n");
+    FILE *fp = fopen("../data/cycles/fastsim_TSDC_tripno_42648_cycle.csv", "r");
+    assert_non_null(fp);
+    char line[256];
+    double t0 = 0, f0 = 0, z = 0, worst = 0;
+    int first = 1;
+    assert_non_null(fgets(line, sizeof line, fp)); /* header */
+    while (fgets(line, sizeof line, fp)) {
+        double t, v, g, kmh;
+        if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &v, &g, &kmh) != 4 || t > 300)
+            break;
+        double fz = v * g / sqrt(1 + g * g);
+        if (!first)
+            z += 0.5 * (fz + f0) * (t - t0);
+        first = 0;
+        t0 = t;
+        f0 = fz;
+    }
+    fclose(fp);
+    for (int t = 1; t <= 300; t++) {
+        run_to(&f, t);
+        worst = fmax(worst, fabs(var(&f, "driver.e")) * 3.6);
+    }
+    assert_near(z, 28.85, 0.01);
+    assert_near(var(&f, "car.elevation"), z, 0.5);
+    assert_true(worst < 3.0);
+    check_jacobian(&f, "a trip with grade");
+    double big, res = balance(&f, &big);
+    assert_true(fabs(res) < 1e-6 * big);
+    finish(&f);
+}
+
 /* Seed 002 appendix B1: the PST's forward gears, output over input speed, and
  * their efficiencies. */
 #define PST_RATIOS "[0.0863, 0.1156, 0.1538, 0.2061, 0.2311, 0.2664, 0.3095, 0.3569, 0.4121, " \
@@ -691,6 +742,7 @@ int main(void)
         cmocka_unit_test(test_driver_windup),
         cmocka_unit_test(test_gear_from_ramp),
         cmocka_unit_test(test_driver_udds),
+        cmocka_unit_test(test_trip_with_grade),
         cmocka_unit_test(test_gearbox_pst),
         cmocka_unit_test(test_reverse_and_final_drive),
         cmocka_unit_test(test_shift_hysteresis),
