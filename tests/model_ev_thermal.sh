@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # model_ev_thermal.sh -- models/ev_thermal (seed 003) keeps the numbers README.md's
 # ev_thermal section documents (made by scripts/ev_thermal_study, whose functions this
-# reuses): NEDC and US06 range with and without the thermal loads, the thermal loads' share,
-# top speed, a closed energy balance, and the fast-charge cooling table at 100 and 150 kW.
-# Tolerances: +-3 km on NEDC (530 km), +-4 km on US06 (375 km), 0.05 kW on the 100 kW heats,
-# 0.1 kW at 150 kW; the compressor power is the chiller's heat over the COP 1.3 exactly.
+# reuses): NEDC, US06 and dimensioning range with and without the thermal loads, the thermal
+# loads' share, top speed, a closed energy balance, the dimensioning cycle's compressor energy
+# and configurations (1 and 2, no thermal derating), and the fast-charge cooling table at 100
+# and 150 kW. Tolerances: +-3 km on NEDC (530 km), +-4 km on US06 (375 km) and dimensioning
+# (165 km), 0.1 kWh on the compressor energy, 0.05 kW on the 100 kW heats, 0.1 kW at 150 kW;
+# the compressor power is the chiller's heat over the COP 1.3 exactly.
 set -eu
 : "${VTM_EXE:?VTM_EXE not set}"
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -40,6 +42,13 @@ near("battery work_out - motors - pumps - chiller [kWh]",
 us06 = st.extrapolated(st.run("us06.yaml", work, "us06")[0], e_avail)
 near("US06 range with thermal loads [km]", us06["with"], 375, 4)
 near("US06 / NEDC range", us06["with"] / nedc["with"], 0.708, 0.01)
+
+dim = st.dimensioning(work, "dim")
+near("dimensioning range with thermal loads [km]", dim["with"], 165, 4)
+near("dimensioning range without thermal loads [km]", dim["without"], 167, 4)
+near("dimensioning compressor energy [kWh]", dim["compressor"], 0.54, 0.1)
+near("dimensioning top speed [km/h]", dim["top"], 220, 1)
+assert dim["configs"] == [1, 2] and dim["derate_first"] is None, dim
 
 for P, heat, chill in ((100, 3.81, 0.09), (150, 8.00, 4.28)):
     r = st.run("fast_charge.yaml", work, "fc%d" % P, ["battery.power=-%d kW" % P])[0][-1]

@@ -162,7 +162,8 @@ static void test_motor_map_point(void **state)
 
 /* Braking at command -0.5 with regen_share 0.1: torque -0.05 x 286.5 N*m;
  * the electrical power is the shaft power times the efficiency, bilinear
- * between 0.80 (0 N*m) and 0.95 (100 N*m) at 5000 rpm; below 1000 rpm the
+ * between 0.80 (0 N*m) and 0.95 (100 N*m) at 5000 rpm; the same shaft turned
+ * backwards against a positive torque generates too; below 1000 rpm the
  * 300 N*m torque limit holds instead. */
 static void test_motor_generating(void **state)
 {
@@ -171,6 +172,9 @@ static void test_motor_generating(void **state)
               "  mot: {type: motor, speed: \"5000 rpm\", command: -0.5, efficiency: eff,\n"
               "        max_torque: \"300 N*m\", peak_power: \"150 kW\", continuous_power: \"80 kW\",\n"
               "        regen_share: 0.1, C: \"10 kJ/K\", T0: \"40 degC\"}\n"
+              "  back: {type: motor, speed: \"-5000 rpm\", command: 0.5, efficiency: eff,\n"
+              "        max_torque: \"300 N*m\", peak_power: \"150 kW\", continuous_power: \"80 kW\",\n"
+              "        C: \"10 kJ/K\", T0: \"40 degC\"}\n"
               "  slow: {type: motor, speed: \"500 rpm\", command: 0.5, efficiency: eff,\n"
               "        max_torque: \"300 N*m\", peak_power: \"150 kW\", continuous_power: \"80 kW\",\n"
               "        C: \"10 kJ/K\", T0: \"40 degC\"}\n"
@@ -183,6 +187,13 @@ static void test_motor_generating(void **state)
     assert_float_equal(var(&f, "mot.Q"), -P * (1 - eta), 1e-6);
     /* the loss heats the winding: 10 s x Q / C */
     assert_float_equal(var(&f, "mot.T"), 313.15 + 10 * (-P * (1 - eta)) / 10e3, 1e-6);
+    /* rolling backwards against a positive torque: generating, P_elec = P eta with the
+     * map read at |w|, |torque| (between 100 and 300 N*m at 5000 rpm) */
+    double Tb = 0.5 * 150e3 / W5000, etab = 0.95 - 0.05 * (Tb - 100) / 200, Pb = -Tb * W5000;
+    assert_float_equal(var(&f, "back.torque"), Tb, 1e-9);
+    assert_float_equal(var(&f, "back.power"), Pb, 1e-6);
+    assert_float_equal(var(&f, "back.efficiency"), etab, 1e-12);
+    assert_float_equal(var(&f, "back.P_elec"), Pb * etab, 1e-6);
     assert_float_equal(var(&f, "slow.torque_max"), 300, 1e-12);
     assert_float_equal(var(&f, "slow.torque"), 150, 1e-12);
     finish(&f);

@@ -77,7 +77,12 @@ typedef struct battery {
     const vtm_signal *P, *G;
     const vtm_table *ocv, *R;
     vtm_node *plate, *self;
-    double cap, ns, np, C, soc0, T0, escale; /* escale [A*s]: E = escale e */
+    double cap;    /* [A*s] pack charge from SOC 0 to 1 (parallel x cell) */
+    double ns, np; /* [1] cells in series, in parallel */
+    double C;      /* [J/K] heat capacity of the cells */
+    double soc0;   /* [1] */
+    double T0;     /* [K] */
+    double escale; /* [A*s] cap x series: E [J] = escale e, e the unknown [V] */
     vtm_index soc, T, E, eq_soc, eq_T, eq_E, acc_out;
 } battery;
 
@@ -139,8 +144,6 @@ static int setup(vtm_comp *c)
                        .mass_eq = -1};
     if (!(b->self = api->node_define(c, &nd)))
         return -1;
-    if (b->plate == b->self)
-        return api->error(c, P_PLATE, "the plate is the battery itself");
     return 0;
 }
 

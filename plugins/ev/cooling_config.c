@@ -53,7 +53,8 @@ static const vtm_var_desc vars[] = {
 
 typedef struct config {
     const vtm_signal *Tb, *Tp;
-    double bon, boff, pon, poff, band;
+    double bon, boff, pon, poff; /* [K] thresholds */
+    double band;                 /* [K] a difference of margins */
     int bhot, phot, config;
 } config;
 

@@ -20,7 +20,10 @@
  * available torque the driver asks for, in [-1, 1]; `regen_share` scales the
  * braking torque (seed 003 section 3.2: "the motors assist the mechanical
  * brakes by providing a torque of up to 10% that available in normal driving
- * conditions", regen_share 0.1). The min and the sign of the command are
+ * conditions", regen_share 0.1; a negative command asks for negative torque
+ * in either direction of rotation, so backwards it drives at regen_share:
+ * scaling by the sign of the power instead would jump the torque at w = 0
+ * under a held brake). The min and the sign of the command are
  * exact modes switched at roots (max_torque |w| = P_avail, command = 0), so
  * no step straddles a corner. The sign of the speed (|w|, and whether the
  * shaft power is positive) is taken from its value: both sides give 0 at
@@ -84,7 +87,11 @@ typedef struct motor {
     const vtm_signal *w, *cmd, *G;
     const vtm_table *eff;
     vtm_node *coolant, *self;
-    double tmax, peak, cont, regen, C, T0, Td, Tl;
+    double tmax;       /* [N*m] peak torque */
+    double peak, cont; /* [W] peak and continuous power */
+    double regen;      /* [1] braking torque share */
+    double C;          /* [J/K] winding heat capacity */
+    double T0, Td, Tl; /* [K] initial, derating start, winding limit */
     int derates;
     vtm_index T, eq, acc_in, acc_out;
     int lim, cmd_neg; /* modes */
@@ -145,8 +152,6 @@ static int setup(vtm_comp *c)
                        .mass_eq = -1};
     if (!(m->self = api->node_define(c, &nd)))
         return -1;
-    if (m->coolant == m->self)
-        return api->error(c, P_COOLANT, "the coolant node is the motor itself");
     api->roots(c, 2);
     return 0;
 }

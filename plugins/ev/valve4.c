@@ -59,7 +59,8 @@ static const vtm_var_desc vars[] = {
 
 typedef struct valve4 {
     vtm_branch br[4]; /* ab, cd, ad, cb */
-    double c2, leak;
+    double c2;   /* [Pa*s^2/m^6] one open path */
+    double leak; /* [1] area fraction left when closed */
     const vtm_signal *x;
 } valve4;
 
