@@ -199,6 +199,49 @@ static void test_motor_generating(void **state)
     finish(&f);
 }
 
+/* Every unknown's Jacobian column against central differences at the
+ * simulation's current state. */
+static void check_jacobian_at(fixture *f, const char *what, double t)
+{
+    vtm_sim *s = f->sim;
+    int n = s->n;
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    memcpy(y, vtm__sim_y(s), sizeof(double) * n);
+    memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
+    assert_int_equal(jaccheck(s, t, y, yp, what), 0);
+    free(y);
+    free(yp);
+}
+
+/* A torque request ramping from -200 to +400 N*m over 600 s at 5000 rpm: held
+ * at the braking limit -0.1 x 286.5 N*m until the request passes it, as
+ * asked in between, at T_lim = 150 kW / w above; the shaft work is w times
+ * the integral of that clamped ramp. The Jacobian agrees in all three modes. */
+static void test_motor_torque_request(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: req\nplugins: [ev]\ntables:\n" MAP "components:\n"
+              "  ramp: {type: product, inputs: [time], k: \"1 N*m/s\"}\n"
+              "  req: {type: sum, inputs: [ramp.y, \"-200 N*m\"]}\n"
+              "  cool: {type: fixed_temperature, T: \"60 degC\"}\n"
+              "  mot: {type: motor, speed: \"5000 rpm\", torque: req.y, efficiency: eff,\n"
+              "        max_torque: \"300 N*m\", peak_power: \"150 kW\", continuous_power: \"80 kW\",\n"
+              "        regen_share: 0.1, C: \"10 kJ/K\", coolant: cool, G: \"50 W/K\", T0: \"60 degC\"}\n"
+              "simulation: {stop: 600, rtol: 1e-9, atol: 1e-9}\n");
+    double tlim = 150e3 / W5000, lo = -0.1 * tlim, t1 = 200 + lo, t2 = 200 + tlim;
+    const double at[3] = {100, 300, 550}, want[3] = {lo, 100, tlim};
+    for (int i = 0; i < 3; i++) {
+        run_to(&f, at[i]);
+        assert_float_equal(var(&f, "mot.torque"), want[i], 1e-9);
+        check_jacobian_at(&f, "torque request", at[i]);
+    }
+    run_to(&f, 600);
+    double W = W5000 * (lo * t1 + (0.5 * (t2 * t2 - t1 * t1) - 200 * (t2 - t1)) + tlim * (600 - t2));
+    assert_float_equal(energy(&f, "mot", "work_out"), W, 1e-6 * fabs(W));
+    assert_true(fabs(energy(&f, "balance", "residual")) < 1e-6 * fabs(W));
+    finish(&f);
+}
+
 /* Derating: a winding held (C huge) at the middle of T_derate..T_max has
  * P_avail = (peak + continuous) / 2 (s(1/2) = 1/2); above T_max only the
  * continuous power is left; full command then gives P_avail at 5000 rpm. */
@@ -268,21 +311,9 @@ static void test_drive_energy(void **state)
     finish(&f);
 }
 
-/* Every unknown's Jacobian column against central differences, at the end
- * of a run and at states moved into the other modes (generating, speed
- * reversed, torque-limited). */
-static void check_jacobian_at(fixture *f, const char *what, double t)
-{
-    vtm_sim *s = f->sim;
-    int n = s->n;
-    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
-    memcpy(y, vtm__sim_y(s), sizeof(double) * n);
-    memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
-    assert_int_equal(jaccheck(s, t, y, yp, what), 0);
-    free(y);
-    free(yp);
-}
 
+/* The drive's Jacobian at three points of three runs: motoring, generating,
+ * and turning backwards (command and speed both negative). */
 static void test_jacobians(void **state)
 {
     const char *cmds[] = {"0.6", "-0.7", "spd2.y"};
@@ -434,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_battery_beyond_max),
         cmocka_unit_test(test_motor_map_point),
         cmocka_unit_test(test_motor_generating),
+        cmocka_unit_test(test_motor_torque_request),
         cmocka_unit_test(test_motor_derating),
         cmocka_unit_test(test_drive_energy),
         cmocka_unit_test(test_jacobians),

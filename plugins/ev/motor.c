@@ -9,6 +9,7 @@
  *   T_lim    = min(max_torque, P_avail / |w|)                     [N*m]
  *   torque   = command T_lim          (command >= 0, motoring)
  *            = command regen_share T_lim   (command < 0, braking)
+ *        or  = min(max(torque asked, -regen_share T_lim), T_lim)   (`torque`)
  *   P_shaft  = torque w
  *   P_elec   = P_shaft / eta   when P_shaft >= 0 (motoring)
  *            = P_shaft eta     when P_shaft < 0  (generating)
@@ -16,16 +17,18 @@
  *   C dT_w/dt = (P_elec - P_shaft) - G (T_w - T_coolant)
  *
  * s is the C1 step z^2 (3 - 2 z) (Figure 8: "the available power switches
- * gradually from peak to continuous"). `command` is the fraction of the
- * available torque the driver asks for, in [-1, 1]; `regen_share` scales the
- * braking torque (seed 003 section 3.2: "the motors assist the mechanical
- * brakes by providing a torque of up to 10% that available in normal driving
- * conditions", regen_share 0.1; a negative command asks for negative torque
- * in either direction of rotation, so backwards it drives at regen_share:
- * scaling by the sign of the power instead would jump the torque at w = 0
- * under a held brake). The min and the sign of the command are
- * exact modes switched at roots (max_torque |w| = P_avail, command = 0), so
- * no step straddles a corner. The sign of the speed (|w|, and whether the
+ * gradually from peak to continuous"). A model gives one of `command`, the
+ * fraction of the available torque a driver asks for in [-1, 1], or
+ * `torque`, a torque request (as the engine type takes). `regen_share`
+ * scales the braking torque (seed 003 section 3.2: "the motors assist the
+ * mechanical brakes by providing a torque of up to 10% that available in
+ * normal driving conditions", regen_share 0.1). A negative command asks for
+ * negative torque in either direction of rotation, so backwards it drives at
+ * regen_share: scaling by the sign of the power instead would jump the
+ * torque at w = 0 under a held brake. The min, the sign of the command and
+ * the limits of a torque request are exact modes switched at roots
+ * (max_torque |w| = P_avail, command = 0, torque = T_lim, torque =
+ * -regen_share T_lim), so no step straddles a corner. The sign of the speed (|w|, and whether the
  * shaft power is positive) is taken from its value: both sides give 0 at
  * w = 0, and a vehicle held at rest leaves w at round-off around 0, where a
  * root would fire at every step.
@@ -39,15 +42,17 @@
  */
 #include "ev.h"
 
-enum { P_SPEED, P_COMMAND, P_EFF, P_TMAX, P_PEAK, P_CONT, P_REGEN, P_C, P_COOLANT, P_G, P_T0,
-       P_TDERATE, P_TLIMIT };
+enum { P_SPEED, P_COMMAND, P_TORQUE, P_EFF, P_TMAX, P_PEAK, P_CONT, P_REGEN, P_C, P_COOLANT, P_G,
+       P_T0, P_TDERATE, P_TLIMIT };
 enum { V_TORQUE, V_SPEED, V_POWER, V_P_ELEC, V_EFF, V_Q, V_Q_COOLANT, V_T, V_TORQUE_MAX,
        V_P_AVAIL };
 
 static const vtm_param_desc params[] = {
     {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "shaft speed", NULL},
-    {"command", VTM_PARAM_SIGNAL, "1", NULL,
-     "fraction of the available torque asked for: 0..1 motoring, -1..0 braking", "[-1, 1]"},
+    {"command", VTM_PARAM_SIGNAL, "1", "",
+     "fraction of the available torque asked for: 0..1 motoring, -1..0 braking (or torque)", "[-1, 1]"},
+    {"torque", VTM_PARAM_SIGNAL, "N*m", "",
+     "torque asked for, held within -regen_share T_lim .. T_lim (or command)", NULL},
     {"efficiency", VTM_PARAM_TABLE, NULL, NULL,
      "motor and inverter efficiency [1] over |speed| [rad/s] (x) and |torque| [N*m] (y)", NULL},
     {"max_torque", VTM_PARAM_QUANTITY, "N*m", NULL, "peak torque at low speed", "> 0"},
@@ -94,7 +99,9 @@ typedef struct motor {
     double T0, Td, Tl; /* [K] initial, derating start, winding limit */
     int derates;
     vtm_index T, eq, acc_in, acc_out;
-    int lim, cmd_neg; /* modes */
+    int use_torque;   /* 1: `torque` given, 0: `command` */
+    int lim, cmd_neg; /* modes: power-limited, command below 0 */
+    int clamp;        /* torque mode: 0 as asked, 1 at T_lim, -1 at -regen_share T_lim */
 } motor;
 
 typedef struct mstate {
@@ -105,7 +112,11 @@ static int setup(vtm_comp *c)
 {
     motor *m = api->data(c);
     m->w = api->signal(c, P_SPEED);
-    m->cmd = api->signal(c, P_COMMAND);
+    if (api->given(c, P_COMMAND) == api->given(c, P_TORQUE))
+        return api->error(c, api->given(c, P_TORQUE) ? P_TORQUE : -1,
+                          "give one of command (a fraction of the available torque) or torque");
+    m->use_torque = api->given(c, P_TORQUE);
+    m->cmd = api->signal(c, m->use_torque ? P_TORQUE : P_COMMAND);
     m->eff = api->table(c, P_EFF);
     if (!m->eff)
         return -1;
@@ -152,7 +163,7 @@ static int setup(vtm_comp *c)
                        .mass_eq = -1};
     if (!(m->self = api->node_define(c, &nd)))
         return -1;
-    api->roots(c, 2);
+    api->roots(c, 3);
     return 0;
 }
 
@@ -175,30 +186,48 @@ static int pattern(vtm_comp *c)
     return 0;
 }
 
-/* Root functions: g0 = max_torque |w| - P_avail (> 0: power-limited),
- * g1 = command. */
+/* Root functions: g0 = max_torque |w| - P_avail (> 0: power-limited);
+ * command mode: g1 = command, g2 = 1 (none); torque mode: g1 = T_req - T_lim
+ * (> 0: held at T_lim), g2 = T_req + regen_share T_lim (< 0: held at the
+ * braking limit). */
 static void root_values(motor *m, vtm_eval *ev, double *g)
 {
-    double w = api->value(ev, m->w), Tw = api->y(ev)[m->T], ds;
+    double w = fabs(api->value(ev, m->w)), Tw = api->y(ev)[m->T], ds;
     double pav = m->peak;
     if (m->derates)
         pav -= (m->peak - m->cont) * ev_smooth_step((Tw - m->Td) / (m->Tl - m->Td), &ds);
-    g[0] = m->tmax * fabs(w) - pav;
-    g[1] = api->value(ev, m->cmd);
+    g[0] = m->tmax * w - pav;
+    double u = api->value(ev, m->cmd);
+    if (!m->use_torque) {
+        g[1] = u;
+        g[2] = 1;
+        return;
+    }
+    double tlim = m->tmax * w > pav ? pav / w : m->tmax;
+    g[1] = u - tlim;
+    g[2] = u + m->regen * tlim;
+}
+
+/* The side of root k: 1 above, 0 below, -1 on it (a tie: keep the mode). */
+static int side_of(const int *dir, const double *g, int k)
+{
+    return dir && dir[k] ? dir[k] > 0 : g[k] > 0 ? 1 : g[k] < 0 ? 0 : -1;
 }
 
 static void classify(motor *m, vtm_eval *ev, const int *dir)
 {
-    double g[2];
-    int *mode[2] = {&m->lim, &m->cmd_neg};
+    double g[3];
     root_values(m, ev, g);
-    for (int k = 0; k < 2; k++) {
-        /* lim is 1 above its root, the sign modes 1 below theirs */
-        int up = dir && dir[k] ? dir[k] > 0 : g[k] > 0 ? 1 : g[k] < 0 ? 0 : -1;
-        if (up < 0)
-            continue; /* a tie keeps the side */
-        *mode[k] = k == 0 ? up : !up;
+    int s0 = side_of(dir, g, 0), s1 = side_of(dir, g, 1), s2 = side_of(dir, g, 2);
+    if (s0 >= 0)
+        m->lim = s0;
+    if (!m->use_torque) {
+        if (s1 >= 0)
+            m->cmd_neg = !s1;
+        return;
     }
+    int up = s1 >= 0 ? s1 : m->clamp == 1, low = s2 >= 0 ? !s2 : m->clamp == -1;
+    m->clamp = up ? 1 : low ? -1 : 0;
 }
 
 static int init(vtm_comp *c, vtm_eval *ev, double *y)
@@ -207,6 +236,7 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     y[m->T] = m->T0;
     m->lim = M_TORQUE;
     m->cmd_neg = 0;
+    m->clamp = 0;
     classify(m, ev, NULL);
     return 0;
 }
@@ -242,14 +272,21 @@ static void state(motor *m, vtm_eval *ev, int grad, mstate *s)
                         &aw);
     else
         vtm_dual_const(&s->tlim, m->tmax);
-    double k = m->cmd_neg ? m->regen : 1;
-    vtm_dual_mul(&s->torque, &s->cmd, &s->tlim);
-    ev_dual_scale(&s->torque, k, &s->torque);
+    if (!m->use_torque) {
+        vtm_dual_mul(&s->torque, &s->cmd, &s->tlim);
+        ev_dual_scale(&s->torque, m->cmd_neg ? m->regen : 1, &s->torque);
+    } else if (m->clamp == 1)
+        s->torque = s->tlim;
+    else if (m->clamp == -1)
+        ev_dual_scale(&s->torque, -m->regen, &s->tlim);
+    else
+        s->torque = s->cmd;
     vtm_dual_mul(&s->power, &s->torque, &s->w);
-    /* efficiency at (|w|, |torque|); generating when command and speed differ in sign */
-    int gen = m->cmd_neg != w_neg;
+    /* efficiency at (|w|, |torque|); generating when torque and speed differ in sign
+     * (both sides give 0 at torque 0 or w 0) */
+    int t_neg = s->torque.v < 0, gen = t_neg != w_neg;
     vtm_dual at;
-    ev_dual_scale(&at, m->cmd_neg ? -1 : 1, &s->torque);
+    ev_dual_scale(&at, t_neg ? -1 : 1, &s->torque);
     double ex, ey, e = api->table_eval(m->eff, aw.v, at.v, &ex, &ey);
     api->table_check(ev, m->eff, aw.v, at.v);
     vtm_dual_chain2(&s->eta, e, ex, &aw, ey, &at);
@@ -329,8 +366,9 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     root_values(m, ev, g);
     /* IDAS ignores a function that is zero where it restarts: a tie is put
      * on the side of the current mode */
-    int side[2] = {m->lim ? 1 : -1, m->cmd_neg ? -1 : 1};
-    for (int k = 0; k < 2; k++)
+    int side[3] = {m->lim ? 1 : -1, m->use_torque ? (m->clamp == 1 ? 1 : -1) : (m->cmd_neg ? -1 : 1),
+                   m->clamp == -1 ? -1 : 1};
+    for (int k = 0; k < 3; k++)
         if (g[k] == 0)
             g[k] = side[k] * 1e-30;
 }
@@ -338,9 +376,9 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
 static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     motor *m = api->data(c);
-    int before[2] = {m->lim, m->cmd_neg};
+    int before[3] = {m->lim, m->cmd_neg, m->clamp};
     classify(m, ev, dir);
-    return before[0] != m->lim || before[1] != m->cmd_neg;
+    return before[0] != m->lim || before[1] != m->cmd_neg || before[2] != m->clamp;
 }
 
 static double stored(vtm_comp *c, vtm_eval *ev)
