@@ -31,7 +31,7 @@ near("NEDC thermal loads' share [%]", 100 * (1 - nedc["with"] / nedc["without"])
 near("NEDC top speed [km/h]", nedc["top"], 120, 1)
 near("NEDC largest speed shortfall [km/h]", nedc["lag"], 1.7, 1.0)
 terms = [abs(v) for k, v in e.items() if k[1] != "residual"]
-near("NEDC energy residual / largest term", abs(e[("balance", "residual")]) / max(terms), 0, 1e-3)
+near("NEDC energy residual / largest term", abs(e[("balance", "residual")]) / max(terms), 0, 1e-4)
 # the pack's terminal work = what the motors, pumps and compressor took as work_in (the
 # fans, an electrical load no component books, stay off in the NEDC: coolant below 45 degC)
 assert max(r["thermal_loads.y"] for r in rows) < 0.3, "fans on in the NEDC"

@@ -226,4 +226,4 @@ outputs:
                        {var: traction.y, unit: kW}, {var: thermal_loads.y, unit: kW},
                        {var: battery.Q_loss, unit: kW}, derate.y, derate_b.y, derate_p.y]}
   energy: {file: ev_thermal_energy.csv}
-simulation: {stop: "4720 s", rtol: 1e-5, atol: 1e-5}
+simulation: {stop: "4720 s", rtol: 1e-6, atol: 1e-6}
