@@ -1,0 +1,55 @@
+vtm: 1
+name: truck_cooling_electric
+description: >
+  The truck cooling module of model.yaml with an electrically driven fan and water pump:
+  their speeds are set from the coolant temperature at the thermostat instead of the
+  crankshaft, and their power is drawn from the engine through the alternator. Seed 000
+  (sections 1 and 4) asks exactly this: the fuel saving of electrically driven
+  auxiliaries against today's crankshaft pump and viscous-clutch fan.
+include: [model.yaml]
+tables:
+  # fan speed against the coolant temperature: the same band as the viscous clutch's
+  # engagement (88 to 96 degC), so the two differ in the drive, not in the control
+  # law; 2100 rpm at most (what the mechanical fan reaches at ~1730 engine rpm)
+  efan_speed:
+    x: {unit: degC, values: [88, 96]}
+    y: {unit: rpm, values: [0, 2100]}
+  # pump speed against the coolant temperature: 1000 rpm while the thermostat is shut
+  # (enough for the bypass flow), 2300 rpm from 95 degC (about the mechanical pump's
+  # speed at 1640 engine rpm), assumed
+  epump_speed:
+    x: {unit: degC, values: [82, 95]}
+    y: {unit: rpm, values: [1000, 2300]}
+components:
+  pump_speed: {type: lookup, table: epump_speed, x: housing.T}
+  fan_speed:  {type: lookup, table: efan_speed, x: housing.T}
+  # electric power from the crankshaft through the alternator: efficiency 0.70 (a 24 V
+  # claw-pole alternator at its usual operating point, assumed) times 0.85 for motor and
+  # controller (brushless, assumed): 0.595 shaft-to-shaft; the losses heat the air in the
+  # engine compartment (drive_heat in model.yaml)
+  pump_load:  {type: gain, input: pump.power, k: 1.6807}       # 1 / 0.595
+  fan_load:   {type: gain, input: fan.power, k: 1.6807}
+outputs:
+  traces:
+    file: truck_cooling_electric.csv
+    interval: "10 s"
+    variables:
+      - {var: road.speed, unit: km/h}
+      - {var: road.elevation, unit: m}
+      - {var: road.rpm, unit: rpm}
+      - {var: housing.T, unit: degC}
+      - {var: jacket.T, unit: degC}
+      - thermostat.opening
+      - {var: radiator.Q, unit: kW}
+      - {var: cac.Q, unit: kW}
+      - {var: manifold.T, unit: degC}
+      - radiator.cold.m_flow
+      - pump.m_flow
+      - {var: fan.speed, unit: rpm}
+      - {var: fan.power, unit: kW}
+      - {var: pump.power, unit: kW}
+      - {var: aux_load.y, unit: kW}
+      - {var: brake_power.y, unit: kW}
+      - {var: ret_heat.y, unit: kW}
+      - fuel.y
+  energy: {file: truck_cooling_electric_energy.csv}
