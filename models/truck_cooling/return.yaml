@@ -1,0 +1,29 @@
+vtm: 1
+name: truck_cooling_return
+description: The mechanical fan and pump of model.yaml on the way back (return_road.yaml).
+include: [model.yaml, return_road.yaml]
+components: {}
+outputs:
+  traces:
+    file: truck_cooling_return.csv
+    interval: "10 s"
+    variables:
+      - {var: road.speed, unit: km/h}
+      - {var: road.elevation, unit: m}
+      - {var: road.rpm, unit: rpm}
+      - {var: housing.T, unit: degC}
+      - {var: jacket.T, unit: degC}
+      - thermostat.opening
+      - {var: radiator.Q, unit: kW}
+      - {var: cac.Q, unit: kW}
+      - {var: manifold.T, unit: degC}
+      - radiator.cold.m_flow
+      - pump.m_flow
+      - {var: fan.speed, unit: rpm}
+      - {var: fan.power, unit: kW}
+      - {var: pump.power, unit: kW}
+      - {var: aux_load.y, unit: kW}
+      - {var: brake_power.y, unit: kW}
+      - {var: ret_heat.y, unit: kW}
+      - fuel.y
+  energy: {file: truck_cooling_return_energy.csv}
