@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# model_truck_cooling.sh -- the truck cooling study of models/truck_cooling/ (seed 000):
+# the documented command `scripts/truck_cooling_study` must reproduce the README's table
+# (README.md, "### truck_cooling") within the tolerances below, close every run's energy
+# balance, and keep the ranking the study reports. About 15 s (six runs of ~2 h of road).
+set -eu
+VTM=${VTM_EXE:?VTM_EXE not set}
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+out=$(python3 scripts/truck_cooling_study --vtm "$VTM" --json)
+python3 - "$out" <<'P'
+import json, sys
+d = json.loads(sys.argv[1])
+runs = {(r['road'], r['variant']): r for r in d['runs']}
+# The README's table: fuel [kg], fan and pump shaft work [kWh] per road and variant.
+# Tolerances: fuel 0.3 % (a change of one fan or pump parameter by 10 % moves the fuel by
+# more than the 0.4 % electric-mechanical gap only when it matters, so 0.3 % keeps that
+# gap meaningful); fan and pump work 2 %.
+DOC = {
+    ('NREL2VAIL', 'mechanical'):                (83.79, 2.64, 1.63),
+    ('NREL2VAIL', 'electric'):                  (84.16, 2.90, 1.72),
+    ('NREL2VAIL', 'electric, loss-free drive'): (83.67, 2.82, 1.71),
+    ('VAIL2NREL', 'mechanical'):                (56.63, 1.84, 1.42),
+    ('VAIL2NREL', 'electric'):                  (56.86, 2.12, 1.43),
+    ('VAIL2NREL', 'electric, loss-free drive'): (56.54, 2.07, 1.43),
+}
+K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
+for key, (fuel, fan, pump) in DOC.items():
+    r = runs[key]
+    name = '%s, %s' % key
+    assert r['residual_rel'] < 1e-5, (name, 'energy residual', r['residual_rel'])
+    assert abs(r['fuel_kg'] / fuel - 1) < 0.003, (name, 'fuel', r['fuel_kg'], fuel)
+    assert abs(r['fan_kWh'] / fan - 1) < 0.02, (name, 'fan', r['fan_kWh'], fan)
+    assert abs(r['pump_kWh'] / pump - 1) < 0.02, (name, 'pump', r['pump_kWh'], pump)
+    assert 139.0 < r['km'] < 140.5, (name, 'distance', r['km'])     # the 139.8 km road
+    assert r['T_max_degC'] < 101.0, (name, 'coolant', r['T_max_degC'])
+    if key[1] == 'electric':
+        # the electric drive's losses are exactly (1/eta - 1) of the fan and pump work
+        want = (K - 1) * (r['fan_kWh'] + r['pump_kWh'])
+        assert abs(r['drive_loss_kWh'] / want - 1) < 1e-3, (name, 'drive loss', r['drive_loss_kWh'], want)
+    elif key[1] == 'mechanical':
+        # the viscous clutch's slip heat: positive, less than the fan's work
+        assert 0 < r['drive_loss_kWh'] < r['fan_kWh'], (name, 'slip', r['drive_loss_kWh'])
+    else:
+        assert abs(r['drive_loss_kWh']) < 1e-6, (name, 'loss-free drive', r['drive_loss_kWh'])
+    print('PASS %s: fuel %.2f kg (doc %.2f), fan %.2f kWh, pump %.2f kWh, saving %+.2f %%, residual %.1e'
+          % (name, r['fuel_kg'], fuel, r['fan_kWh'], r['pump_kWh'], r['saving_pct'], r['residual_rel']))
+for road in ('NREL2VAIL', 'VAIL2NREL'):
+    mech, el, free = (runs[(road, v)] for v in ('mechanical', 'electric', 'electric, loss-free drive'))
+    # the ranking the study reports: the electric drive with its alternator costs fuel, the
+    # same control with a loss-free drive saves a little; the climb uses more than the return
+    assert free['fuel_kg'] < mech['fuel_kg'] < el['fuel_kg'], (road, 'ranking')
+    assert 0.80 < d['break_even_eta'][road] < 0.90, (road, 'break-even', d['break_even_eta'][road])
+    print('PASS %s ranking: loss-free %.2f < mechanical %.2f < electric %.2f kg; break-even eta %.3f'
+          % (road, free['fuel_kg'], mech['fuel_kg'], el['fuel_kg'], d['break_even_eta'][road]))
+assert runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] > runs[('VAIL2NREL', 'mechanical')]['fuel_kg']
+P
