@@ -2,7 +2,8 @@
 # model_truck_cooling.sh -- the truck cooling study of models/truck_cooling/ (seed 000):
 # the documented command `scripts/truck_cooling_study` must reproduce the README's table
 # (README.md, "### truck_cooling") within the tolerances below, close every run's energy
-# balance, and keep the ranking the study reports. About 15 s (six runs of ~2 h of road).
+# balance, keep the ranking the study reports, and give seed 000's inverse-square law of the
+# coolant temperature against the air flow. About 15 s (six runs of ~2 h of road, ten short ones).
 set -eu
 VTM=${VTM_EXE:?VTM_EXE not set}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -54,4 +55,15 @@ for road in ('NREL2VAIL', 'VAIL2NREL'):
     print('PASS %s ranking: loss-free %.2f < mechanical %.2f < electric %.2f kg; break-even eta %.3f'
           % (road, free['fuel_kg'], mech['fuel_kg'], el['fuel_kg'], d['break_even_eta'][road]))
 assert runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] > runs[('VAIL2NREL', 'mechanical')]['fuel_kg']
+# seed 000 section 5: in steady state dT/dm of the coolant goes with m^-2 (the inverse square
+# of the air flow); steady.yaml's sweep of the clutch engagement must be steady (the last two
+# rows, 100 s apart, within 1 mK), keep the thermostat fully open, and give n = -2 +- 0.25
+# (the model's Gc tables are bilinear, so the local slopes scatter by about 0.2)
+a = d['airflow']
+for p in a['points']:
+    assert p['drift'] < 1e-3 and p['opening'] > 0.999, ('steady sweep', p)
+ms = [p['m_air'] for p in a['points']]
+assert all(x < y for x, y in zip(ms, ms[1:])), ('air flow grows with engagement', ms)
+assert abs(a['exponent'] + 2) < 0.25, ('airflow exponent', a['exponent'])
+print('PASS steady sweep: air flow %.2f..%.2f kg/s, |dT/dm| ~ m^%.2f (seed: m^-2)' % (ms[0], ms[-1], a['exponent']))
 P
