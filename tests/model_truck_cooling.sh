@@ -18,12 +18,12 @@ runs = {(r['road'], r['variant']): r for r in d['runs']}
 # more than the 0.4 % electric-mechanical gap only when it matters, so 0.3 % keeps that
 # gap meaningful); fan and pump work 2 %.
 DOC = {
-    ('NREL2VAIL', 'mechanical'):                (83.79, 2.64, 1.63),
-    ('NREL2VAIL', 'electric'):                  (84.16, 2.90, 1.72),
-    ('NREL2VAIL', 'electric, loss-free drive'): (83.67, 2.82, 1.71),
-    ('VAIL2NREL', 'mechanical'):                (56.63, 1.84, 1.42),
-    ('VAIL2NREL', 'electric'):                  (56.86, 2.12, 1.43),
-    ('VAIL2NREL', 'electric, loss-free drive'): (56.54, 2.07, 1.43),
+    ('NREL2VAIL', 'mechanical'):                 (83.79, 2.69, 1.63),
+    ('NREL2VAIL', 'electric'):                   (84.17, 3.03, 1.75),
+    ('NREL2VAIL', 'electric, loss-free drive'):  (83.67, 2.96, 1.74),
+    ('VAIL2NREL', 'mechanical'):                 (56.64, 1.92, 1.42),
+    ('VAIL2NREL', 'electric'):                   (56.87, 2.30, 1.48),
+    ('VAIL2NREL', 'electric, loss-free drive'):  (56.55, 2.25, 1.47),
 }
 K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
 for key, (fuel, fan, pump) in DOC.items():

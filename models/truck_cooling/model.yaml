@@ -30,6 +30,7 @@ tables:
   q_coolant: {file: q_coolant.csv, x_unit: rpm, y_unit: N*m, z_unit: kW}
   q_charge:  {file: q_charge.csv,  x_unit: rpm, y_unit: N*m, z_unit: kW}
   m_charge:  {file: m_charge.csv,  x_unit: rpm, y_unit: N*m, z_unit: kg/s}
+  motoring:  {file: motoring.csv,  x_unit: rpm, y_unit: N*m}
   # heat per entrance temperature difference, from scripts/truck_cooling_tables
   # (cross-flow eps-NTU from an assumed design point; seed 000 Table 1: rig tests)
   radiator_gc: {file: radiator_gc.csv, x_unit: kg/s, y_unit: kg/s, z_unit: kW/K}
@@ -62,17 +63,19 @@ inputs:
     interpolation: linear
 components:
   # ================= engine: load, fuel, heat =================
-  # brake power = traction (from the drive) + the cooling auxiliaries' shaft load
+  # brake power = traction (from the drive) + the cooling auxiliaries' shaft load; on a
+  # descent (road.fuelling 0) the engine is motored: fuel cut off, its brake torque minus
+  # its friction torque, and the auxiliaries are driven by the truck's momentum
   aux_load:    {type: sum, inputs: [pump_load.y, fan_load.y]}
   brake_power: {type: sum, inputs: [road.traction, aux_load.y]}
   torque:      {type: quotient, u1: brake_power.y, u2: road.rpm, k: "1 rad"}   # W/(rad/s) = N*m
-  fuel_map:    {type: lookup, table: fuel_rate, x: road.rpm, y: torque.y}
-  fuel:        {type: product, inputs: [fuel_map.y, road.fuelling]}   # no fuel while motored
+  friction:    {type: lookup, table: motoring, x: road.rpm}
+  motored:     {type: gain, input: friction.y, k: -1}
+  torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: torque.y, b: motored.y}
+  fuel:        {type: lookup, table: fuel_rate, x: road.rpm, y: torque_req.y}
   fuel_power:  {type: product, inputs: [fuel.y], k: "42.55 MJ/kg"}     # LHV, seed 002 eq. 2
-  q_cool_map:  {type: lookup, table: q_coolant, x: road.rpm, y: torque.y}
-  q_cool:      {type: product, inputs: [q_cool_map.y, road.fuelling]}
-  q_ca_map:    {type: lookup, table: q_charge, x: road.rpm, y: torque.y}
-  q_ca:        {type: product, inputs: [q_ca_map.y, road.fuelling]}
+  q_cool:      {type: lookup, table: q_coolant, x: road.rpm, y: torque_req.y}
+  q_ca:        {type: lookup, table: q_charge, x: road.rpm, y: torque_req.y}
   combustion:  {type: heat_source, node: jacket, Q: q_cool.y}          # seed 000 4.2: from a table
   compression: {type: heat_source, node: boost, Q: q_ca.y}
   # ================= coolant path (seed 000 Fig. 5) =================
@@ -147,7 +150,7 @@ components:
   # ================= charge air =================
   # the engine's air flow through the compressor (its heat: `compression` above), the CAC
   # and the manifold into the cylinders
-  compressor: {type: flow_source, from: air_in, to: boost, m_flow: {lookup: m_charge, x: road.rpm, y: torque.y}}
+  compressor: {type: flow_source, from: air_in, to: boost, m_flow: {lookup: m_charge, x: road.rpm, y: torque_req.y}}
   air_in:   {type: boundary, medium: air, p: road.p_amb, T: road.T_amb}
   boost:    {type: volume, medium: air, V: "0.02 m^3", p0: "82373 Pa", T0: "25 degC"}
   manifold: {type: volume, medium: air, V: "0.015 m^3", p0: "82373 Pa", T0: "25 degC"}
