@@ -18,18 +18,18 @@ runs = {(r['road'], r['variant']): r for r in d['runs']}
 # more than the 0.4 % electric-mechanical gap only when it matters, so 0.3 % keeps that
 # gap meaningful); fan and pump work 2 %.
 DOC = {
-    ('NREL2VAIL', 'mechanical'):                 (83.79, 2.69, 1.63),
-    ('NREL2VAIL', 'electric'):                   (84.17, 3.03, 1.75),
-    ('NREL2VAIL', 'electric, loss-free drive'):  (83.67, 2.96, 1.74),
-    ('VAIL2NREL', 'mechanical'):                 (56.64, 1.92, 1.42),
-    ('VAIL2NREL', 'electric'):                   (56.87, 2.30, 1.48),
-    ('VAIL2NREL', 'electric, loss-free drive'):  (56.55, 2.25, 1.47),
+    ('NREL2VAIL', 'mechanical'):                 (83.58, 2.70, 1.63),
+    ('NREL2VAIL', 'electric'):                   (83.96, 3.03, 1.74),
+    ('NREL2VAIL', 'electric, loss-free drive'):  (83.46, 2.96, 1.73),
+    ('VAIL2NREL', 'mechanical'):                 (56.72, 1.91, 1.41),
+    ('VAIL2NREL', 'electric'):                   (56.95, 2.27, 1.46),
+    ('VAIL2NREL', 'electric, loss-free drive'):  (56.62, 2.23, 1.46),
 }
 K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
 for key, (fuel, fan, pump) in DOC.items():
     r = runs[key]
     name = '%s, %s' % key
-    assert r['residual_rel'] < 1e-5, (name, 'energy residual', r['residual_rel'])
+    assert r['residual_rel'] < 5e-5, (name, 'energy residual', r['residual_rel'])   # rtol 1e-4: 7e-6 at most
     assert abs(r['fuel_kg'] / fuel - 1) < 0.003, (name, 'fuel', r['fuel_kg'], fuel)
     assert abs(r['fan_kWh'] / fan - 1) < 0.02, (name, 'fan', r['fan_kWh'], fan)
     assert abs(r['pump_kWh'] / pump - 1) < 0.02, (name, 'pump', r['pump_kWh'], pump)

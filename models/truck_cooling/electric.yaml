@@ -22,13 +22,20 @@ tables:
     y: {unit: rpm, values: [1000, 2300]}
 components:
   pump_speed: {type: lookup, table: epump_speed, x: housing.T}
-  fan_speed:  {type: lookup, table: efan_speed, x: housing.T}
+  # no clutch: the fan's motor turns it at the speed the controller asks for
+  fan_drive:  {type: lookup, table: efan_speed, x: housing.T}
+  fan:        {speed: fan_drive.y}
   # electric power from the crankshaft through the alternator: efficiency 0.70 (a 24 V
   # claw-pole alternator at its usual operating point, assumed) times 0.85 for motor and
-  # controller (brushless, assumed): 0.595 shaft-to-shaft; the losses heat the air in the
-  # engine compartment (drive_heat in model.yaml)
+  # controller (brushless, assumed): 0.595 shaft-to-shaft. (Up to ~14 kW electric at full
+  # fan speed: more than a 24 V alternator gives today, so a larger generator is assumed.)
   pump_load:  {type: gain, input: pump.power, k: 1.6807}       # 1 / 0.595
   fan_load:   {type: gain, input: fan.power, k: 1.6807}
+  # the losses of alternator and motors heat the air in the engine compartment
+  drive_loss: {type: sum, inputs: [fan_load.y, pump_load.y, fan_power_neg.y, pump_power_neg.y]}
+  fan_power_neg:  {type: gain, input: fan.power, k: -1}
+  pump_power_neg: {type: gain, input: pump.power, k: -1}
+  drive_heat: {type: heat_source, node: bay, Q: drive_loss.y}
 outputs:
   traces:
     file: truck_cooling_electric.csv
@@ -51,5 +58,7 @@ outputs:
       - {var: aux_load.y, unit: kW}
       - {var: brake_power.y, unit: kW}
       - {var: ret_heat.y, unit: kW}
-      - fuel.y
+      - {var: engine.power, unit: kW}
+      - engine.fuel_rate
+      - engine.fuel_used
   energy: {file: truck_cooling_electric_energy.csv}

@@ -17,15 +17,16 @@ description: >
   design); electric.yaml swaps in electrically driven fan and pump.
   Numbers the seed does not give are assumptions for a 40 t truck with a 13 L, 300 kW
   engine, each stated in a comment where it is used.
-plugins: [ram_air]
+plugins: [ram_air, ice]
 media:
-  # 50 % water-glycol near 90 degC (assumed constant: rho 1030 kg/m^3, cp 3500 J/(kg K))
-  coolant: {kind: liquid, rho: "1030 kg/m^3", cp: "3500 J/(kg*K)"}
-  # seed 000 eq. 2: air as an ideal gas, M = 28.97 g/mol
-  air:     {kind: ideal_gas, molar_mass: "28.97 g/mol", cp: "1006 J/(kg*K)"}
+  # 50 % water-glycol, cp(T) and rho(T) from data/media/water_glycol_50.csv (CoolProp MEG-50%)
+  coolant: {kind: liquid, library: water_glycol_50, T_ref: "90 degC"}
+  # seed 000 eq. 2: air as an ideal gas; cp(T) from data/media/air.csv
+  air:     {kind: ideal_gas, library: air}
 tables:
   # engine maps over speed x brake torque, from scripts/truck_cooling_drive (assumed 13 L,
   # 300 kW diesel; seed 000 section 4.2 uses test-cell tables it does not print)
+  full_load: {file: full_load.csv, x_unit: rpm, y_unit: N*m}
   fuel_rate: {file: fuel_rate.csv, x_unit: rpm, y_unit: N*m, z_unit: kg/s}
   q_coolant: {file: q_coolant.csv, x_unit: rpm, y_unit: N*m, z_unit: kW}
   q_charge:  {file: q_charge.csv,  x_unit: rpm, y_unit: N*m, z_unit: kW}
@@ -35,13 +36,13 @@ tables:
   # (cross-flow eps-NTU from an assumed design point; seed 000 Table 1: rig tests)
   radiator_gc: {file: radiator_gc.csv, x_unit: kg/s, y_unit: kg/s, z_unit: kW/K}
   cac_gc:      {file: cac_gc.csv,      x_unit: kg/s, y_unit: kg/s, z_unit: kW/K}
-  # viscous clutch, electronically controlled: engagement (fan speed / input speed)
-  # against the coolant temperature at the thermostat. Assumed: 0.15 when disengaged
-  # (the residual drag of the silicone fluid), 0.97 when fully engaged (3 % slip),
-  # the ramp from 88 to 96 degC. Seed 000 Table 1: "slip characteristics, rig test".
-  clutch_engagement:
+  # viscous clutch, electronically controlled: slip (1 - fan speed / input speed)
+  # against the coolant temperature at the thermostat. Assumed: 0.85 when disengaged
+  # (the residual drag of the silicone fluid turns the fan at 15 %), 0.03 when fully
+  # engaged, the ramp from 88 to 96 degC. Seed 000 Table 1: "slip characteristics, rig test".
+  clutch_slip:
     x: {unit: degC, values: [88, 96]}
-    y: {unit: "1", values: [0.15, 0.97]}
+    y: {unit: "1", values: [0.85, 0.03]}
   # the retarder's braking power allowed against the coolant temperature (assumed:
   # full below 95 degC, none at 105 degC; the rest goes to the service brakes)
   retarder_derate:
@@ -63,21 +64,30 @@ inputs:
     interpolation: linear
 components:
   # ================= engine: load, fuel, heat =================
-  # brake power = traction (from the drive) + the cooling auxiliaries' shaft load; on a
-  # descent (road.fuelling 0) the engine is motored: fuel cut off, its brake torque minus
-  # its friction torque, and the auxiliaries are driven by the truck's momentum
+  # brake power = traction (from the drive) + the cooling auxiliaries' shaft load. On a
+  # descent (road.fuelling 0) the fuel is cut off and the truck's momentum drags the
+  # engine and its auxiliaries: the engine is asked for 0 N*m (the maps' motored column:
+  # no fuel) and its friction heat is booked by `motoring_heat`; fuelled, it is asked for
+  # at least 1 N*m (the maps' first fuelled column)
   aux_load:    {type: sum, inputs: [pump_load.y, fan_load.y]}
   brake_power: {type: sum, inputs: [road.traction, aux_load.y]}
   torque:      {type: quotient, u1: brake_power.y, u2: road.rpm, k: "1 rad"}   # W/(rad/s) = N*m
-  friction:    {type: lookup, table: motoring, x: road.rpm}
-  motored:     {type: gain, input: friction.y, k: -1}
-  torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: torque.y, b: motored.y}
-  fuel:        {type: lookup, table: fuel_rate, x: road.rpm, y: torque_req.y}
-  fuel_power:  {type: product, inputs: [fuel.y], k: "42.55 MJ/kg"}     # LHV, seed 002 eq. 2
-  q_cool:      {type: lookup, table: q_coolant, x: road.rpm, y: torque_req.y}
-  q_ca:        {type: lookup, table: q_charge, x: road.rpm, y: torque_req.y}
-  combustion:  {type: heat_source, node: jacket, Q: q_cool.y}          # seed 000 4.2: from a table
-  compression: {type: heat_source, node: boost, Q: q_ca.y}
+  fuelled:     {type: max, inputs: [torque.y, "1 N*m"]}
+  torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: fuelled.y, b: "0 N*m"}
+  engine:
+    type: engine                 # plugins/ice: fuel, brake work, heat to coolant and charge air
+    speed: road.rpm
+    torque: torque_req.y
+    full_load: full_load
+    fuel_rate: fuel_rate
+    coolant: jacket              # seed 000 4.2: heat to the coolant from a table
+    coolant_heat: q_coolant
+    charge_air: boost            # seed 000 4.2: heat emitted through the charge air
+    charge_air_heat: q_charge
+  friction:      {type: lookup, table: motoring, x: road.rpm}
+  friction_heat: {type: product, inputs: [friction.y, road.rpm], k: "0.5 rad^-1"}  # half into the coolant
+  motoring:      {type: select, condition: road.fuelling, threshold: 0.5, a: "0 W", b: friction_heat.y}
+  motoring_heat: {type: heat_source, node: jacket, Q: motoring.y}
   # ================= coolant path (seed 000 Fig. 5) =================
   # ~45 L of coolant in all (assumed for a 13 L engine); the expansion tank fixes the pressure
   tank:   {type: volume, medium: coolant, V: "14 L", T0: "85 degC", reference: true, p0: "1.6 bar"}
@@ -100,10 +110,11 @@ components:
   ret_heat:   {type: product, inputs: [road.retarder, ret_derate.y]}
   retarder:   {type: heat_source, node: ret, Q: ret_heat.y}
   # thermostat housing: the sensed coolant temperature. Opening 80 degC (seed 000 5:
-  # the oscillations around 80 degC at the thermostat's opening), fully open 90 degC and
-  # a 20 s wax element (assumed)
+  # the oscillations around 80 degC at the thermostat's opening), fully open 90 degC, a
+  # 20 s wax element and 2 K of hysteresis between opening and closing (assumed; the
+  # seed's own thermostat model had none and missed those oscillations)
   housing: {type: volume, medium: coolant, V: "2 L", T0: "85 degC"}
-  thermostat: {type: thermostat, sensor: housing, T_open: "80 degC", T_full: "90 degC", tau: "20 s"}
+  thermostat: {type: thermostat, sensor: housing, T_open: "80 degC", T_full: "90 degC", tau: "20 s", hysteresis: "2 K"}
   main:   {type: valve, from: housing, to: radtop, c2: 0.6e9, opening: thermostat.opening, leakage: 0.005}
   bypass: {type: valve, from: housing, to: tank, c2: 2.5e9, opening: thermostat.closing, leakage: 0.02}
   radtop: {type: volume, medium: coolant, V: "4 L", T0: "85 degC"}
@@ -130,19 +141,14 @@ components:
   shroud:  {type: volume, medium: air, V: "0.05 m^3", p0: "82373 Pa", T0: "25 degC"}
   # fan, eq. 6: 750 mm, R1 = 0.0208 m^2 (800 Pa shut-off at 1875 rpm and 1.0 kg/m^3),
   # R3 = 8.0 (10 m^3/s free flow at 1875 rpm), efficiency 0.55 (all assumed)
-  # mechanical: fan speed = engine speed x 1.25 (drive ratio, assumed) x clutch engagement
-  engagement: {type: lookup, table: clutch_engagement, x: housing.T}
-  clutch:     {type: lag, input: engagement.y, tau: "10 s"}             # fluid fill time (assumed)
-  fan_speed:  {type: product, inputs: [road.rpm, clutch.y], k: 1.25}
-  fan:     {type: fan, from: shroud, to: bay, speed: fan_speed.y, R1: 0.0208, R2: 0, R3: 8.0, efficiency: 0.55}
-  # the engine drives the clutch at its input speed with the fan's torque: load = fan power
-  # / engagement; the slip loss (load - fan power) heats the air in the clutch's housing
-  fan_load:   {type: quotient, u1: fan.power, u2: clutch.y}
-  # losses of the drives (here the clutch's slip) heat the air in the engine compartment
-  drive_loss: {type: sum, inputs: [fan_load.y, pump_load.y, fan_power_neg.y, pump_power_neg.y]}
-  fan_power_neg:  {type: gain, input: fan.power, k: -1}
-  pump_power_neg: {type: gain, input: pump.power, k: -1}
-  drive_heat: {type: heat_source, node: bay, Q: drive_loss.y}
+  fan:     {type: fan, from: shroud, to: bay, speed: fan_drive.speed, R1: 0.0208, R2: 0, R3: 8.0, efficiency: 0.55}
+  # mechanical: the clutch's input turns at 1.25 x engine speed (drive ratio, assumed); the
+  # fan at that x (1 - slip); the engine gives the fan's torque at the input speed
+  # (power_in = fan power / (1 - slip)), the slip loss heats the air around the clutch
+  fan_pulley: {type: gain, input: road.rpm, k: 1.25}
+  fan_slip:   {type: lookup, table: clutch_slip, x: housing.T}
+  fan_drive:  {type: fan_clutch, speed_in: fan_pulley.y, slip: fan_slip.y, load_power: fan.power, node: bay, tau: "10 s"}
+  fan_load:   {type: gain, input: fan_drive.power_in, k: 1}
   bay:     {type: volume, medium: air, V: "0.4 m^3", p0: "82373 Pa", T0: "25 degC"}
   # engine compartment (150 Pa at 7 kg/s) and the outlet under the cab, whose suction is
   # eq. 7 with CD 0.15 (assumed; seed 000 Table 1: slack parameter)
@@ -172,11 +178,14 @@ outputs:
       - radiator.cold.m_flow
       - pump.m_flow
       - {var: fan.speed, unit: rpm}
+      - fan_drive.slip
       - {var: fan.power, unit: kW}
       - {var: pump.power, unit: kW}
       - {var: aux_load.y, unit: kW}
       - {var: brake_power.y, unit: kW}
       - {var: ret_heat.y, unit: kW}
-      - fuel.y
+      - {var: engine.power, unit: kW}
+      - engine.fuel_rate
+      - engine.fuel_used
   energy: {file: truck_cooling_energy.csv}
-simulation: {start: 0, stop: "7540 s", rtol: 1e-5, atol: 1e-5}
+simulation: {start: 0, stop: "7540 s", rtol: 1e-4, atol: 1e-4}   # fuel within 2e-6 of rtol 1e-5, in half the time

@@ -20,10 +20,13 @@ outputs:
       - radiator.cold.m_flow
       - pump.m_flow
       - {var: fan.speed, unit: rpm}
+      - fan_drive.slip
       - {var: fan.power, unit: kW}
       - {var: pump.power, unit: kW}
       - {var: aux_load.y, unit: kW}
       - {var: brake_power.y, unit: kW}
       - {var: ret_heat.y, unit: kW}
-      - fuel.y
+      - {var: engine.power, unit: kW}
+      - engine.fuel_rate
+      - engine.fuel_used
   energy: {file: truck_cooling_return_energy.csv}

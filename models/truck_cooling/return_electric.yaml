@@ -25,5 +25,7 @@ outputs:
       - {var: aux_load.y, unit: kW}
       - {var: brake_power.y, unit: kW}
       - {var: ret_heat.y, unit: kW}
-      - fuel.y
+      - {var: engine.power, unit: kW}
+      - engine.fuel_rate
+      - engine.fuel_used
   energy: {file: truck_cooling_return_electric_energy.csv}

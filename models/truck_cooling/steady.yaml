@@ -2,8 +2,8 @@ vtm: 1
 name: truck_cooling_steady
 description: >
   The cooling module of model.yaml held at one operating point (steady_point.csv: 60 km/h,
-  1400 rpm, full load, sea level, 25 degC) with the fan clutch's engagement fixed by
-  `clutch.k` instead of the coolant temperature, so that the air flow can be set: seed
+  1400 rpm, full load, sea level, 25 degC) with the fan clutch's slip fixed by
+  `fan_drive.slip` instead of the coolant temperature, so that the air flow can be set: seed
   000 section 5 says that in steady state the coolant temperature's change for a small
   change of the air flow is proportional to the inverse square of the air flow.
   scripts/truck_cooling_study runs it at several engagements and fits the exponent.
@@ -22,7 +22,7 @@ inputs:
       p_amb:     {column: p_amb_Pa, unit: Pa}
       T_amb:     {column: T_amb_K, unit: K}
 components:
-  clutch:   {type: gain, input: "1", k: 0.6}        # engagement, set with --set clutch.k=...
+  fan_drive: {slip: 0.4}                  # the clutch's slip, set with --set fan_drive.slip=...
   front:    {p0: "101325 Pa"}
   mid:      {p0: "101325 Pa"}
   shroud:   {p0: "101325 Pa"}
