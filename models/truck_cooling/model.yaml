@@ -63,6 +63,13 @@ inputs:
       T_amb:     {column: T_amb_K, unit: K}
     interpolation: linear
 components:
+  # ================= the drive: what the cooling module reads of it =================
+  # (forward.yaml takes these from a simulated truck instead of road.csv)
+  n_engine:  {type: gain, input: road.rpm, k: 1}         # engine speed
+  v_truck:   {type: gain, input: road.speed, k: 1}       # vehicle speed (ram air)
+  elevation: {type: gain, input: road.elevation, k: 1}
+  p_amb:     {type: gain, input: road.p_amb, k: 1}       # ambient pressure and temperature
+  T_amb:     {type: gain, input: road.T_amb, k: 1}
   # ================= engine: load, fuel, heat =================
   # brake power = traction (from the drive) + the cooling auxiliaries' shaft load. On a
   # descent (road.fuelling 0) the fuel is cut off and the truck's momentum drags the
@@ -71,12 +78,12 @@ components:
   # at least 1 N*m (the maps' first fuelled column)
   aux_load:    {type: sum, inputs: [pump_load.y, fan_load.y]}
   brake_power: {type: sum, inputs: [road.traction, aux_load.y]}
-  torque:      {type: quotient, u1: brake_power.y, u2: road.rpm, k: "1 rad"}   # W/(rad/s) = N*m
+  torque:      {type: quotient, u1: brake_power.y, u2: n_engine.y, k: "1 rad"}   # W/(rad/s) = N*m
   fuelled:     {type: max, inputs: [torque.y, "1 N*m"]}
   torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: fuelled.y, b: "0 N*m"}
   engine:
     type: engine                 # plugins/ice: fuel, brake work, heat to coolant and charge air
-    speed: road.rpm
+    speed: n_engine.y
     torque: torque_req.y
     full_load: full_load
     fuel_rate: fuel_rate
@@ -84,8 +91,8 @@ components:
     coolant_heat: q_coolant
     charge_air: boost            # seed 000 4.2: heat emitted through the charge air
     charge_air_heat: q_charge
-  friction:      {type: lookup, table: motoring, x: road.rpm}
-  friction_heat: {type: product, inputs: [friction.y, road.rpm], k: "0.5 rad^-1"}  # half into the coolant
+  friction:      {type: lookup, table: motoring, x: n_engine.y}
+  friction_heat: {type: product, inputs: [friction.y, n_engine.y], k: "0.5 rad^-1"}  # half into the coolant
   motoring:      {type: select, condition: road.fuelling, threshold: 0.5, a: "0 W", b: friction_heat.y}
   motoring_heat: {type: heat_source, node: jacket, Q: motoring.y}
   # ================= coolant path (seed 000 Fig. 5) =================
@@ -93,7 +100,7 @@ components:
   tank:   {type: volume, medium: coolant, V: "14 L", T0: "85 degC", reference: true, p0: "1.6 bar"}
   # water pump on the crankshaft, ratio 1.4 (assumed); eq. 5 with R1 = 3.2 Pa s^2
   # (2.5 bar at shut-off at 2660 rpm), R3 = 1.7e9 Pa s^2/m^6 (12 L/s free flow), eta 0.6
-  pump_speed: {type: product, inputs: [road.rpm], k: 1.4}
+  pump_speed: {type: gain, input: n_engine.y, k: 1.4}
   pump:   {type: pump, from: tank, to: jacket, speed: pump_speed.y, R1: 3.2, R2: 0, R3: 1.7e9, efficiency: 0.6}
   pump_load: {type: gain, input: pump.power, k: 1}                     # straight off the crankshaft
   # engine water jacket; C_wall lumps the metal wetted by the coolant (~500 kg of iron,
@@ -119,10 +126,10 @@ components:
   bypass: {type: valve, from: housing, to: tank, c2: 2.5e9, opening: thermostat.closing, leakage: 0.02}
   radtop: {type: volume, medium: coolant, V: "4 L", T0: "85 degC"}
   # ================= air path (seed 000 Fig. 5) =================
-  outside: {type: boundary, medium: air, p: road.p_amb, T: road.T_amb}
+  outside: {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   # intake: ram pressure, eq. 7 (CD 0.5 assumed; seed 000 Table 1: slack parameter),
   # grille loss eq. 3 (50 Pa at 7 kg/s, e = 1.8 assumed)
-  intake:  {type: ram_air, from: outside, to: front, speed: road.speed, CD: 0.5, c: 1.51, e: 1.8}
+  intake:  {type: ram_air, from: outside, to: front, speed: v_truck.y, CD: 0.5, c: 1.51, e: 1.8}
   front:   {type: volume, medium: air, V: "0.05 m^3", p0: "82373 Pa", T0: "25 degC"}
   # charge air cooler and radiator in series on the air side: the air passes the CAC
   # first (seed 000 4.1); air-side dp eq. 3: 180 Pa (CAC) and 220 Pa (radiator) at
@@ -145,19 +152,19 @@ components:
   # mechanical: the clutch's input turns at 1.25 x engine speed (drive ratio, assumed); the
   # fan at that x (1 - slip); the engine gives the fan's torque at the input speed
   # (power_in = fan power / (1 - slip)), the slip loss heats the air around the clutch
-  fan_pulley: {type: gain, input: road.rpm, k: 1.25}
+  fan_pulley: {type: gain, input: n_engine.y, k: 1.25}
   fan_slip:   {type: lookup, table: clutch_slip, x: housing.T}
   fan_drive:  {type: fan_clutch, speed_in: fan_pulley.y, slip: fan_slip.y, load_power: fan.power, node: bay, tau: "10 s"}
   fan_load:   {type: gain, input: fan_drive.power_in, k: 1}
   bay:     {type: volume, medium: air, V: "0.4 m^3", p0: "82373 Pa", T0: "25 degC"}
   # engine compartment (150 Pa at 7 kg/s) and the outlet under the cab, whose suction is
   # eq. 7 with CD 0.15 (assumed; seed 000 Table 1: slack parameter)
-  outlet:  {type: ram_air, from: bay, to: outside, speed: road.speed, CD: 0.15, c: 4.52, e: 1.8}
+  outlet:  {type: ram_air, from: bay, to: outside, speed: v_truck.y, CD: 0.15, c: 4.52, e: 1.8}
   # ================= charge air =================
   # the engine's air flow through the compressor (its heat: `compression` above), the CAC
   # and the manifold into the cylinders
-  compressor: {type: flow_source, from: air_in, to: boost, m_flow: {lookup: m_charge, x: road.rpm, y: torque_req.y}}
-  air_in:   {type: boundary, medium: air, p: road.p_amb, T: road.T_amb}
+  compressor: {type: flow_source, from: air_in, to: boost, m_flow: {lookup: m_charge, x: n_engine.y, y: engine.torque}}
+  air_in:   {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   boost:    {type: volume, medium: air, V: "0.02 m^3", p0: "82373 Pa", T0: "25 degC"}
   manifold: {type: volume, medium: air, V: "0.015 m^3", p0: "82373 Pa", T0: "25 degC"}
   cylinders: {type: resistance, from: manifold, to: air_in, c: 2800, e: 2}   # 1 kPa at 0.6 kg/s
@@ -166,9 +173,9 @@ outputs:
     file: truck_cooling.csv
     interval: "10 s"
     variables:
-      - {var: road.speed, unit: km/h}
-      - {var: road.elevation, unit: m}
-      - {var: road.rpm, unit: rpm}
+      - {var: v_truck.y, unit: km/h}
+      - {var: elevation.y, unit: m}
+      - {var: n_engine.y, unit: rpm}
       - {var: housing.T, unit: degC}
       - {var: jacket.T, unit: degC}
       - thermostat.opening

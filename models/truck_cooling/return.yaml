@@ -8,9 +8,9 @@ outputs:
     file: truck_cooling_return.csv
     interval: "10 s"
     variables:
-      - {var: road.speed, unit: km/h}
-      - {var: road.elevation, unit: m}
-      - {var: road.rpm, unit: rpm}
+      - {var: v_truck.y, unit: km/h}
+      - {var: elevation.y, unit: m}
+      - {var: n_engine.y, unit: rpm}
       - {var: housing.T, unit: degC}
       - {var: jacket.T, unit: degC}
       - thermostat.opening
