@@ -18,12 +18,12 @@ runs = {(r['road'], r['variant']): r for r in d['runs']}
 # more than the 0.4 % electric-mechanical gap only when it matters, so 0.3 % keeps that
 # gap meaningful); fan and pump work 2 %.
 DOC = {
-    ('NREL2VAIL', 'mechanical'):                 (83.58, 2.70, 1.63),
-    ('NREL2VAIL', 'electric'):                   (83.96, 3.03, 1.74),
-    ('NREL2VAIL', 'electric, loss-free drive'):  (83.46, 2.96, 1.73),
-    ('VAIL2NREL', 'mechanical'):                 (56.72, 1.91, 1.41),
-    ('VAIL2NREL', 'electric'):                   (56.95, 2.27, 1.46),
-    ('VAIL2NREL', 'electric, loss-free drive'):  (56.62, 2.23, 1.46),
+    ('NREL2VAIL', 'mechanical'):                 (82.25, 2.63, 1.61),
+    ('NREL2VAIL', 'electric'):                   (82.61, 2.96, 1.72),
+    ('NREL2VAIL', 'electric, loss-free drive'):  (82.13, 2.89, 1.71),
+    ('VAIL2NREL', 'mechanical'):                 (55.85, 1.90, 1.41),
+    ('VAIL2NREL', 'electric'):                   (56.08, 2.27, 1.47),
+    ('VAIL2NREL', 'electric, loss-free drive'):  (55.76, 2.22, 1.46),
 }
 K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
 for key, (fuel, fan, pump) in DOC.items():

@@ -195,4 +195,4 @@ outputs:
       - engine.fuel_rate
       - engine.fuel_used
   energy: {file: truck_cooling_energy.csv}
-simulation: {start: 0, stop: "7540 s", rtol: 1e-4, atol: 1e-4}   # fuel within 2e-6 of rtol 1e-5, in half the time
+simulation: {start: 0, stop: "7506 s", rtol: 1e-4, atol: 1e-4}   # fuel within 2e-6 of rtol 1e-5, in half the time

@@ -26,4 +26,4 @@ components:
   bay:      {p0: "74361 Pa", T0: "19.6 degC"}
   boost:    {p0: "74361 Pa", T0: "19.6 degC"}
   manifold: {p0: "74361 Pa", T0: "19.6 degC"}
-simulation: {start: 0, stop: "7700 s", rtol: 1e-4, atol: 1e-4}
+simulation: {start: 0, stop: "7691 s", rtol: 1e-4, atol: 1e-4}
