@@ -126,6 +126,8 @@ components:
   bypass: {type: valve, from: housing, to: tank, c2: 2.5e9, opening: thermostat.closing, leakage: 0.02}
   radtop: {type: volume, medium: coolant, V: "4 L", T0: "85 degC"}
   # ================= air path (seed 000 Fig. 5) =================
+  # air-side friction: libvtm's dp = c sign(m)|m|^e, seed 000 eq. 3 (c|q|m^e) with the
+  # density folded into c at ~1.0 kg/m^3 (the air at ~2400 m)
   outside: {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   # intake: ram pressure, eq. 7 (CD 0.5 assumed; seed 000 Table 1: slack parameter),
   # grille loss eq. 3 (50 Pa at 7 kg/s, e = 1.8 assumed)
@@ -161,8 +163,9 @@ components:
   # eq. 7 with CD 0.15 (assumed; seed 000 Table 1: slack parameter)
   outlet:  {type: ram_air, from: bay, to: outside, speed: v_truck.y, CD: 0.15, c: 4.52, e: 1.8}
   # ================= charge air =================
-  # the engine's air flow through the compressor (its heat: `compression` above), the CAC
-  # and the manifold into the cylinders
+  # the engine's air flow (m_charge.csv) through the compressor, which the engine's
+  # charge-air heat (q_charge.csv) warms in `boost`, the CAC and the manifold into the
+  # cylinders; the boost pressure is not modelled (the CAC's Gc depends on mass flows)
   compressor: {type: flow_source, from: air_in, to: boost, m_flow: {lookup: m_charge, x: n_engine.y, y: engine.torque}}
   air_in:   {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   boost:    {type: volume, medium: air, V: "0.02 m^3", p0: "82373 Pa", T0: "25 degC"}
