@@ -1,0 +1,28 @@
+vtm-experiment: 1
+# Seed 002 (A. Zora, 2004), Table 17, PTO test: PTO engaged at 2200 rpm, dyno torque on the PTO shaft, head wind 1.3-5.1 km/h, A/C off.
+# Each of the six readings is a steady operating point: the model runs to its steady state at
+# the row's conditions (engine speed, wind, upwind ambient, set-up) and is compared there.
+# sigma: 1 % of the six readings' mean (rounded), so that calibration weighs every quantity
+# by its percentage error, the measure of the thesis (Tables 18, 20, 22) and of the aim.
+name: pto
+steady: true
+data: {file: ../../data/measured/tractor_cem/pto_test.csv}
+drive:
+  test:
+    rpm:       {column: engine_rpm, unit: rpm}
+    wind:      {column: wind_kmh, unit: km/h}
+    wind_sign: {column: wind_sign, unit: "1"}
+    amb:       {column: amb_front_C, unit: degC}   # the upwind ambient (Table 12)
+    pto:       {column: pto, unit: "1"}
+    ac:        {column: ac, unit: "1"}
+    gear:      {column: gear, unit: "1"}
+    housing:   {column: housing, unit: "1"}
+measure:
+  top_tank.T:        {column: toptank_C, unit: degC, sigma: "0.97 K"}
+  manifold.T:        {column: manifold_C, unit: degC, sigma: "0.56 K"}
+  oil_cooler_in.T:   {column: oc_in_C, unit: degC, sigma: "0.67 K"}
+  oil_cooler_out.T:  {column: oc_out_C, unit: degC, sigma: "0.58 K"}
+  fuel_return.T:     {column: fc_in_C, unit: degC, sigma: "0.49 K"}
+  fuel_cooler_out.T: {column: fc_out_C, unit: degC, sigma: "0.37 K"}
+  fan.y:             {column: fan_rpm, unit: rpm, sigma: "16 rpm"}
+  pto_torque.y:      {column: pto_torque_Nm, unit: N*m, sigma: "18 N*m"}

@@ -1,0 +1,27 @@
+vtm-experiment: 1
+# Seed 002 (A. Zora, 2004), Table 21, high-speed wind tunnel transport test: 16th gear, dyno on the rear axle, head wind 21.9 km/h, 40 degC, A/C on, fuel from the 40 degC housing.
+# Each of the six readings is a steady operating point: the model runs to its steady state at
+# the row's conditions (engine speed, wind, upwind ambient, set-up) and is compared there.
+# sigma: 1 % of the six readings' mean (rounded), so that calibration weighs every quantity
+# by its percentage error, the measure of the thesis (Tables 18, 20, 22) and of the aim.
+name: wind_tunnel
+steady: true
+data: {file: ../../data/measured/tractor_cem/wind_tunnel_test.csv}
+drive:
+  test:
+    rpm:       {column: engine_rpm, unit: rpm}
+    wind:      {column: wind_kmh, unit: km/h}
+    wind_sign: {column: wind_sign, unit: "1"}
+    amb:       {column: amb_front_C, unit: degC}   # the upwind ambient (Table 12)
+    pto:       {column: pto, unit: "1"}
+    ac:        {column: ac, unit: "1"}
+    gear:      {column: gear, unit: "1"}
+    housing:   {column: housing, unit: "1"}
+measure:
+  top_tank.T:        {column: toptank_C, unit: degC, sigma: "0.95 K"}
+  manifold.T:        {column: manifold_C, unit: degC, sigma: "0.59 K"}
+  oil_cooler_in.T:   {column: oc_in_C, unit: degC, sigma: "1 K"}
+  oil_cooler_out.T:  {column: oc_out_C, unit: degC, sigma: "0.82 K"}
+  fuel_return.T:     {column: fc_in_C, unit: degC, sigma: "0.44 K"}
+  fuel_cooler_out.T: {column: fc_out_C, unit: degC, sigma: "0.45 K"}
+  fan.y:             {column: fan_rpm, unit: rpm, sigma: "23 rpm"}
