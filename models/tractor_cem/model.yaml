@@ -98,49 +98,68 @@ components:
   radiator:
     type: heat_exchanger
     hot:  {from: top_tank, to: bottom_tank, c2: 3.0e9}
-    cold: {from: plenum, to: fan_inlet, c2: 5.55}
+    cold: {from: radiator_in, to: outside, c2: 0, c1: 28.86}
     Gc: {lookup: radiator_gc, x: radiator.cold.m_flow, y: radiator.hot.m_flow}
   # =========================== charge air ===========================
   # ASSUMED: compressor pressure ratio 2.5 (the thesis: "about 2.5 bar") at an efficiency of 0.72:
-  # T2 = T1 (1 + (2.5^0.2857 - 1) / 0.72) = 1.4157 T1, T1 the grill air.
-  compressor_T: {type: gain, input: grill.T, k: 1.4157}
+  # T2 = T1 (1 + (2.5^0.2857 - 1) / 0.72) = 1.4157 T1, T1 the grill air. The charge air flows from
+  # the compressor through the CAC into the engine (both boundaries: the intake manifold holds no
+  # heat in a steady state); its pressure drop (a linear law c1 q, ~10 kPa: the pressure drop
+  # does not enter the heat) sets the engine side's pressure so that the CAC passes exactly the
+  # charge air flow.
+  compressor_T: {type: gain, input: grill_T.y, k: 1.4157}
   compressor:   {type: boundary, medium: air, p: "2.5 bar", T: compressor_T.y}
   cac:
     type: heat_exchanger
-    hot:  {from: compressor, to: manifold, c2: 4.7e5}
-    cold: {from: grill, to: plenum, c2: 18.7}
+    hot:  {from: compressor, to: engine_air, c2: 0, c1: 6.85e4}
+    cold: {from: grill, to: outside, c2: 0, c1: 43.29}
     Gc: cac_gc.y
   cac_gc:       {type: product, inputs: [cac_gc_table.y], k: 1.0}             # calibrated scale
   cac_gc_table: {type: lookup, table: cac_gc, x: cac.cold.m_flow, y: cac.hot.m_flow}
-  manifold:   {type: volume, medium: air, V: "10 L", p0: "2.45 bar", T0: "60 degC"}   # measured: intake manifold
-  cylinders:  {type: flow_source, from: manifold, to: engine_air, m_flow: charge_flow.y}
-  engine_air: {type: boundary, medium: air, p: "2.45 bar", T: "60 degC"}
+  cac_dp:       {type: product, inputs: [charge_flow.y, compressor_T.y], k: "78.64 Pa*s/(kg*K)"}  # c1 m R T2 / p
+  minus_cac_dp: {type: gain, input: cac_dp.y, k: -1}
+  engine_air_p: {type: sum, inputs: ["2.5 bar", minus_cac_dp.y]}
+  engine_air:   {type: boundary, medium: air, p: engine_air_p.y, T: "60 degC"}
+  # intake manifold temperature: the CAC's outlet, T2 - Q / (m cp)
+  cac_cooling:  {type: quotient, u1: cac.Q, u2: charge_flow.y, k: "0.000993 kg*K/J"}   # 1 / 1007 J/(kg K)
+  minus_cac_cooling: {type: gain, input: cac_cooling.y, k: -1}
+  manifold:     {type: sum, inputs: [compressor_T.y, minus_cac_cooling.y]}              # measured: intake manifold
   # =========================== cooling air ===========================
   # Grill screen = upwind ambient + Table 12's recirculation (the thesis's method). ASSUMED layout:
   # oil cooler (0.546 x 0.357 m, chapter 4), combo cooler (fuel cooler 0.591 x 0.076 m + A/C
   # condenser, 0.591 x 0.305 m overall, chapter 4) and CAC (0.3 m^2) side by side in front of the
-  # radiator (0.675 m^2), all the air through both rows; the front cores share the flow by face
-  # area (resistances c2 = 100 Pa / (A x 7.7 m/s)^2), the fan behind the radiator moves
-  # fan_flow_per_speed x the effective fan speed (fan + ram air) at its inlet.
+  # radiator (0.675 m^2, their sum), all the air through both rows at one face velocity v =
+  # face_velocity x the effective fan speed (fan and ram air, tables/fan_effective.csv).
+  # Each core's air side runs from a boundary to the outside, its pressure set so that its
+  # resistance passes q = A v: a linear law dp = c1 q (the pressure drop does not enter the heat;
+  # linear, the boundary's pressure is linear in the flow) with c1 = 100 Pa / (A x 7.7 m/s) for
+  # the front cores, which share the grill's pressure p_amb + 100 Pa x v / 7.7 m/s; the radiator
+  # gets all of their air, warmed by their heat (its inlet T_mix = T_grill + sum Q / (m cp)),
+  # through c1 = 150 Pa / (0.675 m^2 x 7.7 m/s).
   wind_signed: {type: product, inputs: [test.wind, test.wind_sign]}
   recirc:  {type: lookup, table: recirculation, x: wind_signed.y}
-  grill_T: {type: sum, inputs: [test.amb, recirc.y]}
-  grill:   {type: boundary, medium: air, p: "101325 Pa", T: grill_T.y}
-  plenum:  {type: volume, medium: air, V: "0.3 m^3", p0: "101225 Pa", T0: "50 degC"}
-  fan_inlet: {type: volume, medium: air, V: "0.3 m^3", p0: "101075 Pa", T0: "60 degC"}
-  fan_air: {type: flow_source, from: fan_inlet, to: outside, V_flow: fan_flow.y, efficiency: 0.5}
-  fan_flow: {type: product, inputs: [fan_eff_speed.y], k: "0.0227 m^3/rad"}      # calibrated: 5.7 m^3/s at 2400 rpm
+  grill_T: {type: sum, inputs: [test.amb, recirc.y]}                         # measured: grill screen
   fan_eff_speed: {type: lookup, table: fan_effective, x: fan.y, y: wind_signed.y}
-  outside: {type: boundary, medium: air, p: "101325 Pa", T: grill_T.y}
-  condenser_path: {type: resistance, from: grill, to: plenum, c2: 92.6}      # the condenser's own core
-  # ASSUMED: the A/C condenser rejects 4 kW (calibrated) while the A/C is on; the fuel cooler's strip
-  # (0.0449 of the combo's 0.1803 m^2) lies behind the condenser and gets its share of it.
+  face_velocity: {type: product, inputs: [fan_eff_speed.y], k: "0.03064 m/rad"}   # calibrated: 7.7 m/s at 2400 rpm
+  grill_dp: {type: product, inputs: [face_velocity.y], k: "12.987 Pa*s/m"}   # 100 Pa x v / 7.7 m/s
+  grill_p:  {type: sum, inputs: ["101325 Pa", grill_dp.y]}
+  grill:    {type: boundary, medium: air, p: grill_p.y, T: grill_T.y}
+  outside:  {type: boundary, medium: air, p: "101325 Pa", T: grill_T.y}
+  # all the front air: rho_grill x 0.675 m^2 x v = (p_amb 0.675 / R) v / T_grill
+  front_flow: {type: quotient, u1: face_velocity.y, u2: grill_T.y, k: "238.3 kg*K/m^3*m^2"}
+  # ASSUMED: the A/C condenser rejects 4 kW (calibrated) while the A/C is on, into the combo
+  # cooler's air (0.1803 m^2); the fuel cooler's strip lies behind it and gets that air.
   condenser_heat: {type: product, inputs: [test.ac], k: "4 kW"}
-  condenser_fuel_share: {type: gain, input: condenser_heat.y, k: 0.249}
-  condenser_rest: {type: gain, input: condenser_heat.y, k: 0.751}
-  condenser_to_plenum: {type: heat_source, node: plenum, Q: condenser_rest.y}
-  fuel_strip_in: {type: resistance, from: grill, to: fuel_strip, c2: 83.7}
-  fuel_strip: {type: volume, medium: air, V: "5 L", p0: "101315 Pa", T0: "45 degC", heat: condenser_fuel_share.y}
+  combo_heat_T:   {type: product, inputs: [condenser_heat.y, grill_T.y], k: "1"}
+  combo_dT:       {type: quotient, u1: combo_heat_T.y, u2: face_velocity.y, k: "1.5604e-5 s^2/(kg*m)"}   # Q R T / (p_amb 0.1803 m^2 v cp)
+  fuel_strip_T:   {type: sum, inputs: [grill_T.y, combo_dT.y]}
+  fuel_strip:     {type: boundary, medium: air, p: grill_p.y, T: fuel_strip_T.y}
+  front_heat: {type: sum, inputs: [oil_cooler.Q, cac.Q, fuel_cooler.Q, condenser_heat.y]}
+  mix_dT:     {type: quotient, u1: front_heat.y, u2: front_flow.y, k: "0.000993 kg*K/J"}   # 1 / 1007 J/(kg K)
+  mix_T:      {type: sum, inputs: [grill_T.y, mix_dT.y]}
+  radiator_dp: {type: product, inputs: [front_flow.y, mix_T.y], k: "0.08175 Pa*s/(kg*K)"}   # c1 m R T_mix / p_amb
+  radiator_p: {type: sum, inputs: ["101325 Pa", radiator_dp.y]}
+  radiator_in: {type: boundary, medium: air, p: radiator_p.y, T: mix_T.y}
   # =========================== oil circuit ===========================
   # The five reservoirs lumped into one sump (ASSUMED). The steering and transmission pump (Table 7:
   # 1.3 L/s at 2200 rpm) feeds the oil cooler; ASSUMED 20 bar, 2 bar of it across the cooler,
@@ -155,7 +174,7 @@ components:
   oil_cooler:
     type: heat_exchanger
     hot:  {from: oil_cooler_in, to: oil_cooler_out, c2: 1.18e11}
-    cold: {from: grill, to: plenum, c2: 44.4}
+    cold: {from: grill, to: outside, c2: 0, c1: 66.63}
     Gc: oil_cooler_Gc.y
   # Table 9 is rated at 97 degC oil (Table 8); colder oil is more viscous, its film conductance
   # lower: Gc = Table 9 x (1 + viscosity x (T_oil,in - 97 degC)), viscosity calibrated (ASSUMED
@@ -231,7 +250,7 @@ components:
   fuel_cooler:
     type: heat_exchanger
     hot:  {from: fuel_return, to: fuel_cooler_out, c2: 1.0e10}
-    cold: {from: fuel_strip, to: plenum, c2: 753}
+    cold: {from: fuel_strip, to: outside, c2: 0, c1: 289.2}
     Gc: {lookup: fuel_cooler_gc, x: fuel_cooler.cold.m_flow, y: fuel_cooler.hot.m_flow}
   fuel_back:  {type: resistance, from: fuel_cooler_out, to: tank, c2: 1.0e10}
   tank_heat:  {type: conductor, a: sump, b: tank, G: tank_heat_G.y}
@@ -251,14 +270,17 @@ components:
   toptank_target: {type: select, condition: test.pto, threshold: 0.5, a: toptank_target_pto.y, b: toptank_target_nopto.y}
   pi_toptank:  {type: pi, measured: top_tank.T, setpoint: toptank_target.y, kp: "120 rpm/K", ki: "2 rpm/(K*s)",
                 action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "1500 rpm"}
-  pi_manifold: {type: pi, measured: manifold.T, setpoint: "75 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
+  pi_manifold: {type: pi, measured: manifold.y, setpoint: "75 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
                 action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "0 rpm"}
   pi_oil:      {type: pi, measured: oil_cooler_in.T, setpoint: "90 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
                 action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "0 rpm"}
   fan_ac:     {type: select, condition: test.ac, threshold: 0.5, a: "1200 rpm", b: "650 rpm"}
   fan_demand: {type: max, inputs: [pi_toptank.y, pi_manifold.y, pi_oil.y, fan_ac.y]}
   fan_max:    {type: product, inputs: [test.rpm], k: 1.088}                   # calibrated
-  fan:        {type: min, inputs: [fan_demand.y, fan_max.y]}                  # measured: fan speed
+  fan_cmd:    {type: min, inputs: [fan_demand.y, fan_max.y]}
+  # the drive follows the demand with a lag (ASSUMED 3 s; it breaks the loop controller -> fan ->
+  # air -> temperature -> controller, which has no state otherwise)
+  fan:        {type: lag, input: fan_cmd.y, tau: "3 s"}                         # measured: fan speed
 outputs:
   traces:
     file: tractor_cem.csv
@@ -267,12 +289,12 @@ outputs:
       - {var: test.rpm, unit: rpm}
       - {var: fan.y, unit: rpm}
       - {var: top_tank.T, unit: degC}
-      - {var: manifold.T, unit: degC}
+      - {var: manifold.y, unit: degC}
       - {var: oil_cooler_in.T, unit: degC}
       - {var: oil_cooler_out.T, unit: degC}
       - {var: fuel_return.T, unit: degC}
       - {var: fuel_cooler_out.T, unit: degC}
-      - {var: grill.T, unit: degC}
+      - {var: grill_T.y, unit: degC}
       - {var: pto_torque.y, unit: N*m}
       - {var: axle_torque.y, unit: kN*m}
       - {var: brake_power.y, unit: kW}
@@ -285,7 +307,7 @@ outputs:
       - {var: fuel_cooler.Q, unit: kW}
       - {var: oil_heat.y, unit: kW}
       - {var: fan_drive_power.y, unit: kW}
-      - {var: fan_air.V_flow, unit: m^3/s}
+      - {var: face_velocity.y, unit: m/s}
       - {var: fuel_rate.y, unit: g/s}
   energy: {file: tractor_cem_energy.csv}
-simulation: {start: 0, stop: "1 h", rtol: 1e-6, atol: 1e-6}
+simulation: {start: 0, stop: "1 h", rtol: 1e-5, atol: 1e-5}

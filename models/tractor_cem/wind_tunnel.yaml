@@ -19,7 +19,7 @@ drive:
     housing:   {column: housing, unit: "1"}
 measure:
   top_tank.T:        {column: toptank_C, unit: degC, sigma: "0.95 K"}
-  manifold.T:        {column: manifold_C, unit: degC, sigma: "0.59 K"}
+  manifold.y:        {column: manifold_C, unit: degC, sigma: "0.59 K"}
   oil_cooler_in.T:   {column: oc_in_C, unit: degC, sigma: "1 K"}
   oil_cooler_out.T:  {column: oc_out_C, unit: degC, sigma: "0.82 K"}
   fuel_return.T:     {column: fc_in_C, unit: degC, sigma: "0.44 K"}
