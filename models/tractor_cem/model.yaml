@@ -269,11 +269,11 @@ components:
   toptank_target_nopto: {type: lookup, table: toptank_nopto, x: test.rpm}
   toptank_target: {type: select, condition: test.pto, threshold: 0.5, a: toptank_target_pto.y, b: toptank_target_nopto.y}
   pi_toptank:  {type: pi, measured: top_tank.T, setpoint: toptank_target.y, kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "1500 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "1500 rpm"}
   pi_manifold: {type: pi, measured: manifold.y, setpoint: "75 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "0 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
   pi_oil:      {type: pi, measured: oil_cooler_in.T, setpoint: "90 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["0 rpm", "3000 rpm"], y0: "0 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
   fan_ac:     {type: select, condition: test.ac, threshold: 0.5, a: "1200 rpm", b: "650 rpm"}
   fan_demand: {type: max, inputs: [pi_toptank.y, pi_manifold.y, pi_oil.y, fan_ac.y]}
   fan_max:    {type: product, inputs: [test.rpm], k: 1.088}                   # calibrated
