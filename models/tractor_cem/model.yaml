@@ -16,12 +16,16 @@ description: >
   Every number without a seed citation is an ASSUMPTION, said so where it is written; the
   calibrated values (calibrated.yaml, scripts/tractor_cem_table) replace the marked ones.
 media:
-  # ASSUMED constant properties (the thesis gives the oil's density at 97 degC, 826.85 kg/m^3,
-  # eq. 9, and the air's at 51 degC, 1.07491 kg/m^3, eq. 8; nothing else).
-  coolant: {kind: liquid, rho: "1030 kg/m^3", cp: "3600 J/(kg*K)"}     # 50 % water-glycol near 100 degC
-  oil:     {kind: liquid, rho: "826.85 kg/m^3", cp: "2100 J/(kg*K)"}   # eq. 9's density; cp assumed
-  diesel:  {kind: liquid, rho: "810 kg/m^3", cp: "2050 J/(kg*K)"}      # No. 2 diesel near 50 degC
-  air:     {kind: ideal_gas, molar_mass: "28.97 g/mol", cp: "1007 J/(kg*K)"}
+  # The thesis gives no properties but the oil's density at 97 degC (826.85 kg/m^3, eq. 9) and the
+  # air's at 51 degC (eq. 8). The liquids take libvtm's property tables (data/media/*.csv, sources
+  # in their headers) at the middle of the tests' temperatures, as constants: with the tables
+  # themselves (library: transmission_oil, diesel) the AXLE test's first point stalls IDAS
+  # (IDA_TOO_MUCH_WORK at oil_cooler_out.p near t = 92 s, as the oil passes 80 degC, a row of
+  # the table); the air, which has no state here, takes its table.
+  coolant: {kind: liquid, rho: "1011.52 kg/m^3", cp: "3646.3 J/(kg*K)"}  # water_glycol_50 at 100 degC
+  oil:     {kind: liquid, rho: "837.78 kg/m^3", cp: "2085.2 J/(kg*K)"}   # transmission_oil at 80 degC
+  diesel:  {kind: liquid, rho: "807.41 kg/m^3", cp: "2031.3 J/(kg*K)"}   # diesel at 50 degC
+  air:     {kind: ideal_gas, library: air}
 tables:
   # --- transcribed from seed 002 (tables/*.csv, each with its citation) ---
   toptank_pto:   {file: tables/toptank_target_pto.csv, x_unit: rpm, y_unit: degC}     # Table 5
@@ -54,6 +58,7 @@ inputs:
       wind:      {column: wind_kmh, unit: km/h}
       wind_sign: {column: wind_sign, unit: "1"}   # +1 head wind, -1 tail wind
       amb:       {column: amb_front_C, unit: degC} # the upwind ambient (Table 12's convention)
+      amb_front: {column: amb_front_C, unit: degC} # the air at the engine's air filter (front)
       pto:       {column: pto, unit: "1"}         # 1: PTO engaged (Table 5 targets), 0: not (Table 6)
       ac:        {column: ac, unit: "1"}          # A/C on (1) or off (0)
       gear:      {column: gear, unit: "1"}        # PST gear (App. B1), used with the PTO off
@@ -63,12 +68,14 @@ components:
   # =========================== engine: eq. 2 ===========================
   # Full throttle at the test's speed (the tests hold 2200 rpm with the dyno; the thesis ran its
   # engine at full throttle). ASSUMED: the full-load brake torque does not change between 2138 and
-  # 2214 rpm and falls linearly with the temperature of the air the engine breathes (the grill
-  # air), T_b = torque_base - derate x T_grill (both calibrated; an ambient derate as SAE J1349
-  # corrects for); bsfc 211 g/kWh (a brake efficiency of 0.40, typical of such an engine at rated
-  # power; the thesis took the fuel rate from its WAVE model); air-fuel ratio 25.
-  torque_base:  {type: product, inputs: [1], k: "1240 N*m"}                # calibrated
-  derate:       {type: product, inputs: [grill_T.y], k: "-1.0 N*m/K"}      # calibrated
+  # 2214 rpm and falls linearly with the temperature of the air the engine breathes (the front
+  # ambient, at its air filter), T_b = torque_base - derate x T_front (both calibrated; an ambient
+  # derate as SAE J1349 corrects for); bsfc 211 g/kWh (a brake efficiency of 0.40, typical of such
+  # an engine at rated power; the thesis took the fuel rate from its WAVE model); air-fuel ratio
+  # 25. (Written with signal blocks, not plugins/ice's `engine`: that type integrates the fuel
+  # used, a state that never settles, so a steady experiment cannot reach its steady state.)
+  torque_base:  {type: product, inputs: [1], k: "1510 N*m"}                # calibrated
+  derate:       {type: product, inputs: [test.amb_front], k: "-1.9 N*m/K"} # calibrated
   brake_torque: {type: sum, inputs: [torque_base.y, derate.y]}
   brake_power:  {type: product, inputs: [brake_torque.y, test.rpm], k: "1 rad^-1"}   # rad/s x N*m = W
   fuel_rate:    {type: product, inputs: [brake_power.y], k: "211 g/(kW*h)"}
@@ -102,12 +109,13 @@ components:
     Gc: {lookup: radiator_gc, x: radiator.cold.m_flow, y: radiator.hot.m_flow}
   # =========================== charge air ===========================
   # ASSUMED: compressor pressure ratio 2.5 (the thesis: "about 2.5 bar") at an efficiency of 0.72:
-  # T2 = T1 (1 + (2.5^0.2857 - 1) / 0.72) = 1.4157 T1, T1 the grill air. The charge air flows from
+  # T2 = T1 (1 + (2.5^0.2857 - 1) / 0.72) = 1.4157 T1, T1 the front ambient (the engine's air
+  # filter draws at the front of the hood, not through the grill screen). The charge air flows from
   # the compressor through the CAC into the engine (both boundaries: the intake manifold holds no
   # heat in a steady state); its pressure drop (a linear law c1 q, ~10 kPa: the pressure drop
   # does not enter the heat) sets the engine side's pressure so that the CAC passes exactly the
   # charge air flow.
-  compressor_T: {type: gain, input: grill_T.y, k: 1.4157}
+  compressor_T: {type: gain, input: test.amb_front, k: 1.4157}
   compressor:   {type: boundary, medium: air, p: "2.5 bar", T: compressor_T.y}
   cac:
     type: heat_exchanger
@@ -116,12 +124,12 @@ components:
     Gc: cac_gc.y
   cac_gc:       {type: product, inputs: [cac_gc_table.y], k: 1.0}             # calibrated scale
   cac_gc_table: {type: lookup, table: cac_gc, x: cac.cold.m_flow, y: cac.hot.m_flow}
-  cac_dp:       {type: product, inputs: [charge_flow.y, compressor_T.y], k: "78.64 Pa*s/(kg*K)"}  # c1 m R T2 / p
+  cac_dp:       {type: product, inputs: [charge_flow.y, compressor_T.y], k: "78.67 Pa*s/(kg*K)"}  # c1 m R T2 / p
   minus_cac_dp: {type: gain, input: cac_dp.y, k: -1}
   engine_air_p: {type: sum, inputs: ["2.5 bar", minus_cac_dp.y]}
   engine_air:   {type: boundary, medium: air, p: engine_air_p.y, T: "60 degC"}
   # intake manifold temperature: the CAC's outlet, T2 - Q / (m cp)
-  cac_cooling:  {type: quotient, u1: cac.Q, u2: charge_flow.y, k: "0.000993 kg*K/J"}   # 1 / 1007 J/(kg K)
+  cac_cooling:  {type: quotient, u1: cac.Q, u2: charge_flow.y, k: "0.00098814 kg*K/J"}  # 1 / cp, cp 1012 J/(kg K): air at 60-170 degC (data/media/air.csv)
   minus_cac_cooling: {type: gain, input: cac_cooling.y, k: -1}
   manifold:     {type: sum, inputs: [compressor_T.y, minus_cac_cooling.y]}              # measured: intake manifold
   # =========================== cooling air ===========================
@@ -140,24 +148,24 @@ components:
   recirc:  {type: lookup, table: recirculation, x: wind_signed.y}
   grill_T: {type: sum, inputs: [test.amb, recirc.y]}                         # measured: grill screen
   fan_eff_speed: {type: lookup, table: fan_effective, x: fan.y, y: wind_signed.y}
-  face_velocity: {type: product, inputs: [fan_eff_speed.y], k: "0.03064 m/rad"}   # calibrated: 7.7 m/s at 2400 rpm
+  face_velocity: {type: product, inputs: [fan_eff_speed.y], k: "0.0301 m/rad"}   # calibrated
   grill_dp: {type: product, inputs: [face_velocity.y], k: "12.987 Pa*s/m"}   # 100 Pa x v / 7.7 m/s
   grill_p:  {type: sum, inputs: ["101325 Pa", grill_dp.y]}
   grill:    {type: boundary, medium: air, p: grill_p.y, T: grill_T.y}
   outside:  {type: boundary, medium: air, p: "101325 Pa", T: grill_T.y}
   # all the front air: rho_grill x 0.675 m^2 x v = (p_amb 0.675 / R) v / T_grill
-  front_flow: {type: quotient, u1: face_velocity.y, u2: grill_T.y, k: "238.3 kg*K/m^3*m^2"}
+  front_flow: {type: quotient, u1: face_velocity.y, u2: grill_T.y, k: "238.21 kg*K/m"}
   # ASSUMED: the A/C condenser rejects 4 kW (calibrated) while the A/C is on, into the combo
   # cooler's air (0.1803 m^2); the fuel cooler's strip lies behind it and gets that air.
   condenser_heat: {type: product, inputs: [test.ac], k: "4 kW"}
   combo_heat_T:   {type: product, inputs: [condenser_heat.y, grill_T.y], k: "1"}
-  combo_dT:       {type: quotient, u1: combo_heat_T.y, u2: face_velocity.y, k: "1.5604e-5 s^2/(kg*m)"}   # Q R T / (p_amb 0.1803 m^2 v cp)
+  combo_dT:       {type: quotient, u1: combo_heat_T.y, u2: face_velocity.y, k: "1.5618e-5 s^2/(kg*m)"}   # Q R T / (p_amb 0.1803 m^2 v cp), R 287.12, cp 1006.5
   fuel_strip_T:   {type: sum, inputs: [grill_T.y, combo_dT.y]}
   fuel_strip:     {type: boundary, medium: air, p: grill_p.y, T: fuel_strip_T.y}
   front_heat: {type: sum, inputs: [oil_cooler.Q, cac.Q, fuel_cooler.Q, condenser_heat.y]}
-  mix_dT:     {type: quotient, u1: front_heat.y, u2: front_flow.y, k: "0.000993 kg*K/J"}   # 1 / 1007 J/(kg K)
+  mix_dT:     {type: quotient, u1: front_heat.y, u2: front_flow.y, k: "0.00099354 kg*K/J"}  # 1 / cp, cp 1006.5 J/(kg K): air at 40-80 degC
   mix_T:      {type: sum, inputs: [grill_T.y, mix_dT.y]}
-  radiator_dp: {type: product, inputs: [front_flow.y, mix_T.y], k: "0.08175 Pa*s/(kg*K)"}   # c1 m R T_mix / p_amb
+  radiator_dp: {type: product, inputs: [front_flow.y, mix_T.y], k: "0.08178 Pa*s/(kg*K)"}   # c1 m R T_mix / p_amb
   radiator_p: {type: sum, inputs: ["101325 Pa", radiator_dp.y]}
   radiator_in: {type: boundary, medium: air, p: radiator_p.y, T: mix_T.y}
   # =========================== oil circuit ===========================
@@ -183,17 +191,17 @@ components:
   oil_cooler_table: {type: lookup, table: oil_cooler_gc, x: oil_cooler.cold.m_flow, y: oil_cooler.hot.m_flow}
   oil_cooler_dT: {type: sum, inputs: [oil_cooler_in.T, minus_97C.y]}
   minus_97C:     {type: product, inputs: [1], k: "-370.15 K"}
-  oil_viscosity: {type: product, inputs: [oil_cooler_dT.y], k: "0.004 1/K"}   # calibrated
+  oil_viscosity: {type: product, inputs: [oil_cooler_dT.y], k: "0.0074 1/K"}   # calibrated
   oil_cooler_factor: {type: sum, inputs: [1, oil_viscosity.y]}
   oil_cooler_Gc: {type: product, inputs: [oil_cooler_table.y, oil_cooler_factor.y]}
   oil_return: {type: resistance, from: oil_cooler_out, to: sump, c2: 1.065e12}
-  other_pumps: {type: product, inputs: [test.rpm], k: "50 W*s/rad"}          # calibrated: 11.5 kW at 2200 rpm
+  other_pumps: {type: product, inputs: [test.rpm], k: "45 W*s/rad"}          # calibrated
   # --- drivetrain: torques and losses (App. B, Table 13, eqs. 3-4) ---
   # The engine's power less the fan drive, the A/C compressor (ASSUMED 4 kW while on) and the
   # hydraulic pumps goes to the PTO (PTO test) or the transmission (AXLE and wind-tunnel tests).
   # Fan drive: ASSUMED c_fan w_fan^2 w_engine (a fan's torque ~ speed^2 through a viscous drive
   # whose input turns with the engine), c_fan calibrated.
-  fan_drive_power: {type: product, inputs: [fan.y, fan.y, test.rpm], k: "0.00147 kg*m^2*rad^-3"}
+  fan_drive_power: {type: product, inputs: [fan.y, fan.y, test.rpm], k: "0.0004 kg*m^2*rad^-3"}
   ac_power:        {type: product, inputs: [test.ac], k: "4 kW"}
   accessories: {type: sum, inputs: [fan_drive_power.y, ac_power.y, oil_pump.power, other_pumps.y]}
   minus_accessories: {type: gain, input: accessories.y, k: -1}
@@ -244,7 +252,7 @@ components:
   tank:       {type: volume, medium: diesel, V: "50 L", T0: "45 degC", reference: true, p0: "1 bar"}
   fuel_pump:  {type: flow_source, from: tank, to: fuel_return, V_flow: fuel_pump_flow.y}
   fuel_pump_flow: {type: product, inputs: [test.rpm], k: "3.4001e-7 m^3/rad"}   # 4.7 L/min at 2200 rpm
-  fuel_heat:  {type: product, inputs: [test.rpm], k: "2.6 W*s/rad"}            # calibrated: 0.6 kW at 2200 rpm
+  fuel_heat:  {type: product, inputs: [test.rpm], k: "1.5 W*s/rad"}            # calibrated
   fuel_return: {type: volume, medium: diesel, V: "1 L", T0: "50 degC", heat: fuel_heat.y}   # measured: fuel cooler inlet
   fuel_cooler_out: {type: volume, medium: diesel, V: "0.5 L", T0: "40 degC"}                # measured: fuel cooler outlet
   fuel_cooler:
@@ -254,7 +262,7 @@ components:
     Gc: {lookup: fuel_cooler_gc, x: fuel_cooler.cold.m_flow, y: fuel_cooler.hot.m_flow}
   fuel_back:  {type: resistance, from: fuel_cooler_out, to: tank, c2: 1.0e10}
   tank_heat:  {type: conductor, a: sump, b: tank, G: tank_heat_G.y}
-  tank_heat_G: {type: product, inputs: [no_housing.y], k: "60 W/K"}   # calibrated; none with the housing
+  tank_heat_G: {type: product, inputs: [no_housing.y], k: "50 W/K"}   # calibrated; none with the housing
   minus_housing: {type: gain, input: test.housing, k: -1}
   no_housing: {type: sum, inputs: [1, minus_housing.y]}
   housing:    {type: fixed_temperature, T: "40 degC"}

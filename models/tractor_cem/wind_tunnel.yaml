@@ -13,6 +13,7 @@ drive:
     wind:      {column: wind_kmh, unit: km/h}
     wind_sign: {column: wind_sign, unit: "1"}
     amb:       {column: amb_front_C, unit: degC}   # the upwind ambient (Table 12)
+    amb_front: {column: amb_front_C, unit: degC}   # the air at the engine's air filter
     pto:       {column: pto, unit: "1"}
     ac:        {column: ac, unit: "1"}
     gear:      {column: gear, unit: "1"}
