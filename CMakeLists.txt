@@ -96,10 +96,30 @@ if(VTM_LIB_SOURCES)
 
     set(_vtm_private_deps vtm_sundials vtm_klu vtm_yaml vtm_udunits vtm_gsl ${CMAKE_DL_LIBS} m)
 
+    # UDUNITS-2's answers for the units of libvtm/src/units_cache.txt (units_cache.h): a
+    # program made of the library's objects asks udunits for each, at build time.
+    add_executable(units_cache_gen "${CMAKE_SOURCE_DIR}/libvtm/gen/units_cache_gen.c"
+                   $<TARGET_OBJECTS:vtm_objects>)
+    target_include_directories(units_cache_gen PRIVATE "${CMAKE_SOURCE_DIR}/libvtm/src"
+                               "${CMAKE_SOURCE_DIR}/libvtm/include")
+    target_link_libraries(units_cache_gen PRIVATE ${_vtm_private_deps})
+    set_target_properties(units_cache_gen PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/generated")
+    set(VTM_UNITS_CACHE_C "${CMAKE_BINARY_DIR}/generated/units_cache.c")
+    add_custom_command(OUTPUT "${VTM_UNITS_CACHE_C}"
+        COMMAND units_cache_gen "${CMAKE_SOURCE_DIR}/libvtm/src/units_cache.txt" "${VTM_UNITS_CACHE_C}"
+        DEPENDS units_cache_gen "${CMAKE_SOURCE_DIR}/libvtm/src/units_cache.txt"
+        COMMENT "Asking UDUNITS-2 for the units of libvtm/src/units_cache.txt"
+        VERBATIM)
+    add_library(vtm_cache_objects OBJECT "${VTM_UNITS_CACHE_C}")
+    set_target_properties(vtm_cache_objects PROPERTIES
+        POSITION_INDEPENDENT_CODE ON
+        C_VISIBILITY_PRESET hidden)
+    target_include_directories(vtm_cache_objects PRIVATE "${CMAKE_SOURCE_DIR}/libvtm/src")
+
     # Shared library. The static SUNDIALS goes inside it; --exclude-libs keeps those
     # symbols out of the dynamic symbol table, so a program that also loads another
     # SUNDIALS cannot get ours or clash with it.
-    add_library(vtm SHARED $<TARGET_OBJECTS:vtm_objects>)
+    add_library(vtm SHARED $<TARGET_OBJECTS:vtm_objects> $<TARGET_OBJECTS:vtm_cache_objects>)
     set_target_properties(vtm PROPERTIES
         OUTPUT_NAME vtm
         VERSION ${PROJECT_VERSION}
@@ -114,7 +134,7 @@ if(VTM_LIB_SOURCES)
     # Static library: same objects. Its link dependencies differ between the build tree
     # (our INTERFACE targets) and an installed copy (the SUNDIALS archives installed under
     # lib/vtm/sundials, system libraries by full path).
-    add_library(vtm_static STATIC $<TARGET_OBJECTS:vtm_objects>)
+    add_library(vtm_static STATIC $<TARGET_OBJECTS:vtm_objects> $<TARGET_OBJECTS:vtm_cache_objects>)
     set_target_properties(vtm_static PROPERTIES
         OUTPUT_NAME vtm
         ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")

@@ -528,10 +528,14 @@ static void test_units_lifetime(void **state)
     vtm__units_free(&c); /* never loaded */
     double v;
     char msg[256];
+    /* a cached unit needs no database (units_cache.h); one the cache lacks loads it */
     assert_int_equal(vtm__quantity(&c, "8 L", "m^3", &v, NULL, 0, msg, sizeof msg), 0);
+    assert_true(v == 0.008);
+    assert_null(c.units);
+    assert_int_equal(vtm__quantity(&c, "2 fathom", "m", &v, NULL, 0, msg, sizeof msg), 0);
     assert_non_null(c.units);
     struct ut_system *first = c.units;
-    assert_int_equal(vtm__quantity(&c, "2 L", "m^3", &v, NULL, 0, msg, sizeof msg), 0);
+    assert_int_equal(vtm__quantity(&c, "3 fathom", "m", &v, NULL, 0, msg, sizeof msg), 0);
     assert_ptr_equal(c.units, first); /* loaded once */
     vtm__units_free(&c);
     assert_null(c.units);
@@ -607,6 +611,138 @@ static void test_zero_factor_and_stray_paren(void **state)
         fail_msg("500 refused units kept %zu bytes", after - before);
 }
 
+/* ---- The cache of udunits' answers (units_cache.h) ------------------------------ */
+
+static int same_double(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+/* Every entry is what udunits answers now, field for field and bit for bit; between every
+ * two entries of one dimension the conversion is ut_get_converter's, bit for bit, and
+ * udunits finds them convertible; a cached unit's SI name is cached too. */
+static void test_cache_agrees_with_udunits(void **state)
+{
+    (void)state;
+    char msg[512], si[256];
+    assert_true(vtm__units_cache_count > 100);
+    vtm__cached_unit u;
+    for (int i = 0; i < vtm__units_cache_count; i++) {
+        const vtm__cached_unit *c = &vtm__units_cache[i];
+        if (i > 0)
+            assert_true(strcmp(vtm__units_cache[i - 1].text, c->text) < 0); /* sorted */
+        assert_ptr_equal(vtm__units_cached(&ctx, c->text), c); /* valid here, found */
+        if (vtm__units_answer(&ctx, c->text, 0, &u, si, sizeof si, msg, sizeof msg))
+            fail_msg("\"%s\": %s", c->text, msg);
+        for (int k = 0; k < 8; k++)
+            if (u.e[k] != c->e[k])
+                fail_msg("\"%s\": power %d is %d, cached %d", c->text, k, u.e[k], c->e[k]);
+        if (u.other != c->other || u.galilean != c->galilean || !same_double(u.a, c->a) ||
+            !same_double(u.b, c->b) || !same_double(u.scale, c->scale) ||
+            !same_double(u.offset, c->offset))
+            fail_msg("\"%s\": udunits says a %a b %a scale %a offset %a, cached %a %a %a %a",
+                     c->text, u.a, u.b, u.scale, u.offset, c->a, c->b, c->scale, c->offset);
+        if (si[0] && !vtm__units_cached(&ctx, si))
+            fail_msg("\"%s\": its SI name %s is not cached", c->text, si);
+    }
+    assert_non_null(ctx.units); /* the uncached answers loaded the database */
+    static const double values[] = {0, 1, -1, 0.1, 8, 25, -40, 85, 298.15, 1e-3, 2000,
+                                    12345.678, 1.5e5, 3.6e6, 1e-9, 6.02e23};
+    int pairs = 0;
+    for (int i = 0; i < vtm__units_cache_count; i++) {
+        const vtm__cached_unit *a = &vtm__units_cache[i];
+        ut_unit *ua = ut_parse(ctx.units, a->text, UT_UTF8);
+        assert_non_null(ua);
+        for (int j = 0; j < vtm__units_cache_count; j++) {
+            const vtm__cached_unit *b = &vtm__units_cache[j];
+            int same = !a->other && !b->other;
+            for (int k = 0; k < 7; k++) /* the radian aside, as units.c */
+                same = same && a->e[k] == b->e[k];
+            if (!same)
+                continue;
+            ut_unit *ub = ut_parse(ctx.units, b->text, UT_UTF8);
+            assert_non_null(ub);
+            if (!ut_are_convertible(ua, ub))
+                fail_msg("udunits: \"%s\" and \"%s\" are not convertible", a->text, b->text);
+            cv_converter *cv = ut_get_converter(ua, ub);
+            assert_non_null(cv);
+            for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) {
+                double want = cv_convert_double(cv, values[k]);
+                double got = vtm__units_convert(a, b, values[k]);
+                if (!same_double(got, want))
+                    fail_msg("%.17g %s in %s: %.17g, udunits %.17g", values[k], a->text,
+                             b->text, got, want);
+            }
+            cv_free(cv);
+            ut_free(ub);
+            pairs++;
+        }
+        ut_free(ua);
+    }
+    assert_true(pairs > vtm__units_cache_count);
+}
+
+/* The units of every built-in type's descriptors are cached: building a model of them
+ * never loads the database. */
+static void test_cache_holds_descriptor_units(void **state)
+{
+    (void)state;
+    vtm_ctx *c = vtm_ctx_new();
+    assert_non_null(c);
+    int missing = 0;
+    for (int t = 0; t < c->reg.ntypes; t++) {
+        const vtm_type *ty = c->reg.types[t];
+        for (const vtm_param_desc *p = ty->params; p && p->name; p++)
+            if (p->unit && strcmp(p->unit, "*") != 0 && !vtm__units_cached(c, p->unit)) {
+                print_error("%s.%s: unit \"%s\" is not in units_cache.txt\n", ty->name, p->name,
+                            p->unit);
+                missing++;
+            }
+        for (const vtm_var_desc *v = ty->vars; v && v->name; v++)
+            if (v->unit && strcmp(v->unit, "*") != 0 && !vtm__units_cached(c, v->unit)) {
+                print_error("%s.%s: unit \"%s\" is not in units_cache.txt\n", ty->name, v->name,
+                            v->unit);
+                missing++;
+            }
+    }
+    assert_null(c->units);
+    vtm_ctx_free(c);
+    assert_int_equal(missing, 0);
+}
+
+/* With another database than the one the cache was made from, udunits answers. */
+static void test_cache_off_for_another_database(void **state)
+{
+    (void)state;
+    const char *saved = getenv("UDUNITS2_XML_PATH");
+    char *keep = saved ? strdup(saved) : NULL;
+    char dir[] = "/tmp/vtm_units_XXXXXX", path[128], cmd[512];
+    assert_non_null(mkdtemp(dir));
+    ut_status st;
+    const char *db = ut_get_path_xml(NULL, &st);
+    snprintf(path, sizeof path, "%s/udunits2.xml", dir);
+    /* a copy of the installed database is another file: the cache does not vouch for it */
+    snprintf(cmd, sizeof cmd, "cp \"$(dirname '%s')\"/udunits2*.xml '%s'/", db, dir);
+    assert_int_equal(system(cmd), 0);
+    setenv("UDUNITS2_XML_PATH", path, 1);
+    vtm_ctx c;
+    memset(&c, 0, sizeof c);
+    char msg[256];
+    double v;
+    int rc = vtm__quantity(&c, "8 L", "m^3", &v, NULL, 0, msg, sizeof msg);
+    const vtm__cached_unit *hit = vtm__units_cached(&c, "L");
+    int loaded = c.units != NULL;
+    vtm__units_free(&c);
+    if (keep)
+        setenv("UDUNITS2_XML_PATH", keep, 1);
+    else
+        unsetenv("UDUNITS2_XML_PATH");
+    free(keep);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(rc, 0);
+    assert_true(v == 0.008);
+    assert_null(hit);
+    assert_true(loaded);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -628,6 +764,9 @@ int main(void)
         cmocka_unit_test(test_units_lifetime),
         cmocka_unit_test(test_missing_database),
         cmocka_unit_test(test_zero_factor_and_stray_paren),
+        cmocka_unit_test(test_cache_agrees_with_udunits),
+        cmocka_unit_test(test_cache_holds_descriptor_units),
+        cmocka_unit_test(test_cache_off_for_another_database),
     };
     return cmocka_run_group_tests(tests, NULL, teardown);
 }

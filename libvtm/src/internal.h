@@ -52,6 +52,7 @@ struct vtm_ctx {
     vtm__plugin *plugins;
     int nplugins;
     struct ut_system *units;
+    int units_cache; /* units.c: the cache of udunits' answers 1 valid, -1 not, 0 unchecked */
 };
 
 /* Record an error. With a mark the message reads "FILE:LINE:COL: error: ...". */
@@ -66,6 +67,10 @@ void *vtm__realloc(void *p, size_t n); /* realloc, through the fault injection *
 extern long vtm__fault_countdown;
 void *vtm__grow(void *p, int *cap, int need, size_t elem); /* NULL on failure */
 char *vtm__strdup(const char *s);
+/* printf("%.*g", prec, x) into buf (size >= 40 for the fast path), with `point` the
+ * decimal point of LC_NUMERIC (localeconv): the same characters, at a tenth of the
+ * cost (numfmt.c). Returns the length, as snprintf. */
+int vtm__format_g(char *buf, size_t size, double x, int prec, const char *point);
 /* A run from start to stop can be stepped in double precision (finite, resolvable). */
 int vtm__span_resolvable(double start, double stop);
 char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);

@@ -58,10 +58,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <udunits2.h>
 
 #include "internal.h"
 #include "units.h"
+#include "units_cache.h"
 
 /* The longest unit or number text handled; longer ones are errors. */
 #define UNIT_MAX 256
@@ -168,6 +170,55 @@ int vtm__is_number(const char *text, double *value)
 
 /* ---- The unit system ---------------------------------------------------- */
 
+/* What every call into udunits needs around it. udunits reports through a
+ * process-wide handler that writes to stderr by default: keep it quiet while
+ * we work, then restore the caller's. And udunits reads numbers with the
+ * locale's decimal point: under a decimal comma (de_DE) ut_read_xml fails on
+ * the installed database and "0.001 m^3" misparses, so the calling thread
+ * runs in the C locale meanwhile (uselocale: this thread only). */
+typedef struct udunits_env {
+    int on; /* set up for udunits (quiet, C locale) since enter */
+    ut_error_message_handler handler;
+    locale_t c_locale, old_locale;
+} udunits_env;
+
+/* Only one thread is between enter and leave (the mutex), so one environment. A call
+ * answered from the cache (below) never reaches udunits and skips the set-up. */
+static udunits_env udunits_now;
+
+static void udunits_on(void)
+{
+    udunits_env *env = &udunits_now;
+    if (env->on)
+        return;
+    env->on = 1;
+    env->handler = ut_set_error_message_handler(ut_ignore);
+    env->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+    env->old_locale = env->c_locale ? uselocale(env->c_locale) : (locale_t)0;
+}
+
+static void enter(udunits_env *unused)
+{
+    (void)unused;
+    pthread_mutex_lock(&udunits_lock);
+    udunits_now.on = 0;
+}
+
+static void leave(udunits_env *unused)
+{
+    udunits_env *env = &udunits_now;
+    (void)unused;
+    if (env->on) {
+        if (env->c_locale) {
+            uselocale(env->old_locale);
+            freelocale(env->c_locale);
+        }
+        ut_set_error_message_handler(env->handler);
+        env->on = 0;
+    }
+    pthread_mutex_unlock(&udunits_lock);
+}
+
 /* Map `symbol` to the unit `definition` in sys, so that prefixes work on it
  * too ("Wh" gives "kWh"). Failure only loses the alias. */
 static void add_alias(ut_system *sys, const char *symbol, const char *definition)
@@ -190,6 +241,7 @@ static int units_load(vtm_ctx *ctx, char *msg, size_t msgsize)
         return say(msg, msgsize, "no context to hold the unit system");
     if (ctx->units)
         return 0;
+    udunits_on();
     errno = 0;
     ut_system *sys = ut_read_xml(NULL);
     if (!sys) {
@@ -231,41 +283,14 @@ void vtm__units_free(vtm_ctx *ctx)
     ctx->units = NULL;
 }
 
-/* What every call into udunits needs around it. udunits reports through a
- * process-wide handler that writes to stderr by default: keep it quiet while
- * we work, then restore the caller's. And udunits reads numbers with the
- * locale's decimal point: under a decimal comma (de_DE) ut_read_xml fails on
- * the installed database and "0.001 m^3" misparses, so the calling thread
- * runs in the C locale meanwhile (uselocale: this thread only). */
-typedef struct udunits_env {
-    ut_error_message_handler handler;
-    locale_t c_locale, old_locale;
-} udunits_env;
-
-static void enter(udunits_env *env)
-{
-    pthread_mutex_lock(&udunits_lock);
-    env->handler = ut_set_error_message_handler(ut_ignore);
-    env->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
-    env->old_locale = env->c_locale ? uselocale(env->c_locale) : (locale_t)0;
-}
-
-static void leave(udunits_env *env)
-{
-    if (env->c_locale) {
-        uselocale(env->old_locale);
-        freelocale(env->c_locale);
-    }
-    ut_set_error_message_handler(env->handler);
-    pthread_mutex_unlock(&udunits_lock);
-}
+static int cache_valid(vtm_ctx *ctx);
 
 vtm_status vtm__units_prepare(vtm_ctx *ctx)
 {
     char msg[512];
     udunits_env env;
     enter(&env);
-    int rc = units_load(ctx, msg, sizeof msg);
+    int rc = ctx && cache_valid(ctx) ? 0 : units_load(ctx, msg, sizeof msg);
     leave(&env);
     return rc == -2 ? vtm__fail(ctx, VTM_ENOMEM, NULL, "%s", msg) : VTM_OK;
 }
@@ -390,6 +415,8 @@ typedef struct unit_dims {
     double a, b;      /* affine map to the base */
     int other;        /* a basic unit outside dim_symbol (a user-defined base) */
     int nonlinear;    /* a time stamp or a logarithmic unit */
+    int galilean;     /* udunits' Galilean unit over a product: its scale and offset */
+    double scale, offset;
 } unit_dims;
 
 /* Readable SI names, with the dimension in words for messages. The first
@@ -513,6 +540,9 @@ static ut_status visit_galilean(const ut_unit *u, double scale, const ut_unit *u
     double au = d->a, bu = d->b;
     d->a = au * scale;
     d->b = au * scale * offset + bu;
+    d->galilean = 1;
+    d->scale = scale;
+    d->offset = offset;
     return st;
 }
 
@@ -521,6 +551,7 @@ static int unit_dims_of(const ut_unit *u, unit_dims *d)
     memset(d, 0, sizeof *d);
     d->a = 1;
     d->b = 0;
+    d->scale = 1;
     if (ut_accept_visitor(u, &dims_visitor, d) != UT_SUCCESS)
         return -1;
     return isfinite(d->a) && d->a != 0 && isfinite(d->b) ? 0 : -1;
@@ -586,14 +617,15 @@ enum angle_rule {
                            one, "Pa*s^2" (pump R1, really Pa*s^2/rad^2) does not */
 };
 
-/* Can a value in `written` be converted into `declared`? udunits' test, plus
- * equal powers of every basic unit, and of the radian as `rule` says. Where
- * the radian powers differ the conversion is still right: udunits takes the
- * radian as 1 and rpm as 2*pi/60 rad/s. */
-static int dims_compatible(const ut_unit *written, const unit_dims *dw, const ut_unit *declared,
-                           const unit_dims *dd, enum angle_rule rule)
+/* Can a value in `written` be converted into `declared`? Equal powers of every
+ * basic unit, and of the radian as `rule` says. Where the radian powers differ
+ * the conversion is still right: udunits takes the radian as 1 and rpm as
+ * 2*pi/60 rad/s. (udunits' own test, ut_are_convertible, compares the same
+ * powers but for its dimensionless basic units, the radian, and also accepts
+ * reciprocals: equal powers imply it; test_units checks that on the cache.) */
+static int dims_compatible(const unit_dims *dw, const unit_dims *dd, enum angle_rule rule)
 {
-    if (dw->other || dd->other || !ut_are_convertible(written, declared))
+    if (dw->other || dd->other)
         return 0;
     for (int i = 0; i < NDIM; i++)
         if (i != DIM_RAD && dw->e[i] != dd->e[i])
@@ -623,37 +655,185 @@ static void describe_mismatch(const unit_dims *dt, const char *to, char *buf, si
         snprintf(buf, size, "does not convert to %s", to);
 }
 
+/* ---- The cache of udunits' answers (units_cache.h) -------------------------------- */
+
+/* Is the database udunits would read now the one the cache was made from? Checked once
+ * per context (under the lock): the path, then each file's size and time. */
+static int cache_valid(vtm_ctx *ctx)
+{
+    if (ctx->units_cache)
+        return ctx->units_cache > 0;
+    ctx->units_cache = -1;
+    if (!vtm__units_cache_count || !vtm__units_cache_db[0])
+        return 0;
+    ut_status st;
+    const char *path = ut_get_path_xml(NULL, &st);
+    if (!path || strcmp(path, vtm__units_cache_db) != 0)
+        return 0;
+    const char *slash = strrchr(path, '/');
+    size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
+    for (int i = 0; i < vtm__units_cache_nfiles; i++) {
+        const vtm__cached_file *f = &vtm__units_cache_files[i];
+        char name[1024];
+        struct stat sb;
+        if (dir + strlen(f->name) >= sizeof name)
+            return 0;
+        memcpy(name, path, dir);
+        strcpy(name + dir, f->name);
+        if (stat(name, &sb) != 0 || (long long)sb.st_size != f->size ||
+            (long long)sb.st_mtim.tv_sec != f->mtime_sec ||
+            (long long)sb.st_mtim.tv_nsec != f->mtime_nsec)
+            return 0;
+    }
+    ctx->units_cache = 1;
+    return 1;
+}
+
+static const vtm__cached_unit *cache_find(const char *text)
+{
+    int lo = 0, hi = vtm__units_cache_count - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2, c = strcmp(vtm__units_cache[mid].text, text);
+        if (!c)
+            return &vtm__units_cache[mid];
+        if (c < 0)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return NULL;
+}
+
+static void dims_of_cached(const vtm__cached_unit *c, unit_dims *d)
+{
+    memset(d, 0, sizeof *d);
+    for (int i = 0; i < NDIM; i++)
+        d->e[i] = c->e[i];
+    d->other = c->other;
+    d->galilean = c->galilean;
+    d->a = c->a;
+    d->b = c->b;
+    d->scale = c->scale;
+    d->offset = c->offset;
+}
+
 /* A unit parsed with its dimension, and checked to be linear. */
 typedef struct parsed_unit {
-    ut_unit *u;
     unit_dims d;
 } parsed_unit;
 
-static int parsed_get(vtm_ctx *ctx, const char *text, const char *in, parsed_unit *p, char *msg,
-                      size_t msgsize)
+/* text's unit from the cache when `cached` and the cache holds it, else from udunits
+ * (loading the database first if need be). */
+static int parsed_lookup(vtm_ctx *ctx, const char *text, const char *in, parsed_unit *p,
+                         int cached, char *msg, size_t msgsize)
 {
-    p->u = unit_parse(ctx, text, in, msg, msgsize);
-    if (!p->u)
+    char buf[UNIT_MAX];
+    const vtm__cached_unit *c;
+    if (cached && ctx && unit_text(text, buf, sizeof buf) && cache_valid(ctx) &&
+        (c = cache_find(buf))) {
+        dims_of_cached(c, &p->d);
+        return 0;
+    }
+    if (units_load(ctx, msg, msgsize))
         return -1;
-    if (unit_dims_of(p->u, &p->d) != 0 || p->d.nonlinear) {
-        ut_free(p->u);
-        p->u = NULL;
+    ut_unit *u = unit_parse(ctx, text, in, msg, msgsize);
+    if (!u)
+        return -1;
+    int bad = unit_dims_of(u, &p->d) != 0 || p->d.nonlinear;
+    ut_free(u);
+    if (bad)
         return say(msg, msgsize, "unit \"%s\" cannot be used: only units that scale (and for "
                    "temperatures shift) are, not time stamps or logarithmic units", text);
-    }
     /* an origin ("@ 20", "from 3") means something only for a temperature; for any
      * other unit it silently added to the value ("40 W/K @ 20" read as 60 W/K) */
     int pure_temperature = p->d.e[DIM_K] == 1 && !p->d.other;
     for (int i = 0; i < NDIM; i++)
         if (i != DIM_K && p->d.e[i])
             pure_temperature = 0;
-    if (p->d.b != 0 && !pure_temperature) {
-        ut_free(p->u);
-        p->u = NULL;
+    if (p->d.b != 0 && !pure_temperature)
         return say(msg, msgsize, "unit \"%s\" has an origin (a shift such as '@ 20'): only a "
                    "temperature may be shifted (degC, degF)", text);
-    }
     return 0;
+}
+
+static int parsed_get(vtm_ctx *ctx, const char *text, const char *in, parsed_unit *p, char *msg,
+                      size_t msgsize)
+{
+    return parsed_lookup(ctx, text, in, p, 1, msg, msgsize);
+}
+
+/* ---- Conversion as udunits does it --------------------------------------------------- */
+
+/* ut_get_converter(from, to) for two linear units of equal dimension combines from's
+ * converter to its product unit with to's from it (udunits 2.2, unitcore.c and
+ * converter.c): a Galilean unit (scale s, offset o) goes to its product by s*v + o*s and
+ * back by v/s... as (1/s)*v - o; each converter is simplified as cv_get_galilean does
+ * (slope 1: an offset, intercept 0: a scale, both: nothing), and two are combined by
+ * conv_combine's rules. The same arithmetic, in the same order, gives the same doubles
+ * (test_units compares it with ut_get_converter on every pair of the cache). */
+enum { CV_TRIVIAL, CV_SCALE, CV_OFFSET, CV_GALILEAN };
+typedef struct conv {
+    int kind;
+    double slope, intercept; /* scale: slope; offset: intercept */
+} conv;
+
+static conv conv_galilean(double slope, double intercept)
+{
+    conv c = {CV_GALILEAN, slope, intercept};
+    if (slope == 1)
+        c = (conv){intercept == 0 ? CV_TRIVIAL : CV_OFFSET, 1, intercept};
+    else if (intercept == 0)
+        c = (conv){CV_SCALE, slope, 0};
+    return c;
+}
+
+static conv conv_combine(conv f, conv s)
+{
+    if (f.kind == CV_TRIVIAL)
+        return s;
+    if (s.kind == CV_TRIVIAL)
+        return f;
+    switch (f.kind) {
+    case CV_SCALE:
+        if (s.kind == CV_SCALE) /* cv_get_scale: a product of 1 is trivial */
+            return conv_galilean(f.slope * s.slope, 0);
+        if (s.kind == CV_OFFSET)
+            return conv_galilean(f.slope, s.intercept);
+        return conv_galilean(f.slope * s.slope, s.intercept);
+    case CV_OFFSET:
+        if (s.kind == CV_SCALE)
+            return conv_galilean(s.slope, f.intercept * s.slope);
+        if (s.kind == CV_OFFSET)
+            return conv_galilean(1, f.intercept + s.intercept);
+        return conv_galilean(s.slope, f.intercept * s.slope + s.intercept);
+    default: /* Galilean */
+        if (s.kind == CV_SCALE)
+            return conv_galilean(s.slope * f.slope, s.slope * f.intercept);
+        if (s.kind == CV_OFFSET)
+            return conv_galilean(f.slope, f.intercept + s.intercept);
+        return conv_galilean(s.slope * f.slope, s.slope * f.intercept + s.intercept);
+    }
+}
+
+static double conv_apply(conv c, double v)
+{
+    switch (c.kind) {
+    case CV_SCALE: return c.slope * v;
+    case CV_OFFSET: return c.intercept + v;
+    case CV_GALILEAN: return c.slope * v + c.intercept;
+    default: return v;
+    }
+}
+
+/* v in `from` as a value in `to` (units of equal dimension). */
+static double convert_value(const unit_dims *from, const unit_dims *to, double v)
+{
+    conv to_product = {CV_TRIVIAL, 1, 0}, from_product = {CV_TRIVIAL, 1, 0};
+    if (from->galilean)
+        to_product = conv_galilean(from->scale, from->offset * from->scale);
+    if (to->galilean)
+        from_product = conv_galilean(1.0 / to->scale, -to->offset);
+    return conv_apply(conv_combine(to_product, from_product), v);
 }
 
 /* ---- Quantities ------------------------------------------------------------------ */
@@ -684,49 +864,35 @@ static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *va
             *value = num;
         return 0;
     }
-    if (units_load(ctx, msg, msgsize))
-        return -1;
     parsed_unit from, to;
     if (parsed_get(ctx, utext, whole, &from, msg, msgsize))
         return -1;
     if (any) {
-        if (from.d.other) {
-            ut_free(from.u);
+        if (from.d.other)
             return say(msg, msgsize, "unit \"%s\" of \"%s\" has no SI form", utext, whole);
-        }
         si_name(&from.d, si, sizeof si);
     } else {
         snprintf(si, sizeof si, "%s", unit);
     }
-    if (parsed_get(ctx, si, NULL, &to, why, sizeof why)) {
-        ut_free(from.u);
+    if (parsed_get(ctx, si, NULL, &to, why, sizeof why))
         return say(msg, msgsize, "internal: the parameter's unit: %s", why);
-    }
     int rc = 0;
-    if (!dims_compatible(from.u, &from.d, to.u, &to.d, ANGLES_OF_DECLARED)) {
+    if (!dims_compatible(&from.d, &to.d, ANGLES_OF_DECLARED)) {
         char ubuf[UNIT_MAX];
         unit_text(utext, ubuf, sizeof ubuf);
         describe_mismatch(&to.d, si, why, sizeof why);
         rc = say(msg, msgsize, "unit \"%s\" of %s %s", ubuf, whole, why);
     } else {
-        cv_converter *cv = ut_get_converter(from.u, to.u);
-        if (!cv) {
-            rc = say(msg, msgsize, "cannot convert \"%s\" into %s", whole, si);
-        } else {
-            double v = cv_convert_double(cv, num);
-            cv_free(cv);
-            if (!isfinite(v))
-                rc = say(msg, msgsize, "\"%s\" is out of range in %s", whole, si);
-            else {
-                if (value)
-                    *value = v;
-                if (si_unit && si_size)
-                    snprintf(si_unit, si_size, "%s", si);
-            }
+        double v = convert_value(&from.d, &to.d, num);
+        if (!isfinite(v))
+            rc = say(msg, msgsize, "\"%s\" is out of range in %s", whole, si);
+        else {
+            if (value)
+                *value = v;
+            if (si_unit && si_size)
+                snprintf(si_unit, si_size, "%s", si);
         }
     }
-    ut_free(from.u);
-    ut_free(to.u);
     return rc;
 }
 
@@ -749,14 +915,11 @@ static int unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double
     char why[UNIT_MAX + 64];
     si = si ? si : "";
     unit = unit ? unit : "";
-    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, si, NULL, &from, msg, msgsize))
+    if (parsed_get(ctx, si, NULL, &from, msg, msgsize) ||
+        parsed_get(ctx, unit, NULL, &to, msg, msgsize))
         return -1;
-    if (parsed_get(ctx, unit, NULL, &to, msg, msgsize)) {
-        ut_free(from.u);
-        return -1;
-    }
     int rc = 0;
-    if (!dims_compatible(to.u, &to.d, from.u, &from.d, ANGLES_OF_DECLARED)) {
+    if (!dims_compatible(&to.d, &from.d, ANGLES_OF_DECLARED)) {
         char ubuf[UNIT_MAX], sbuf[UNIT_MAX];
         unit_text(unit, ubuf, sizeof ubuf);
         unit_text(si, sbuf, sizeof sbuf);
@@ -765,8 +928,6 @@ static int unit_converter(vtm_ctx *ctx, const char *si, const char *unit, double
     } else {
         affine(&from.d, &to.d, a, b);
     }
-    ut_free(from.u);
-    ut_free(to.u);
     return rc;
 }
 
@@ -786,19 +947,15 @@ static int unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, dou
     parsed_unit from, to;
     char name[UNIT_MAX], why[UNIT_MAX + 64];
     unit = unit ? unit : "";
-    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, unit, NULL, &from, msg, msgsize))
+    if (parsed_get(ctx, unit, NULL, &from, msg, msgsize))
         return -1;
-    if (from.d.other) {
-        ut_free(from.u);
+    if (from.d.other)
         return say(msg, msgsize, "unit \"%s\" has no SI form", unit);
-    }
     si_name(&from.d, name, sizeof name);
-    if (parsed_get(ctx, name, NULL, &to, why, sizeof why)) {
-        ut_free(from.u);
+    if (parsed_get(ctx, name, NULL, &to, why, sizeof why))
         return say(msg, msgsize, "internal: SI form \"%s\" of \"%s\": %s", name, unit, why);
-    }
     int rc = 0;
-    if (!dims_compatible(from.u, &from.d, to.u, &to.d, ANGLES_MATCH))
+    if (!dims_compatible(&from.d, &to.d, ANGLES_MATCH))
         rc = say(msg, msgsize, "internal: \"%s\" does not convert to its SI form %s", unit, name);
     else if (si && si_size && strlen(name) >= si_size)
         rc = say(msg, msgsize, "the SI form of \"%s\", %s, is too long", unit, name);
@@ -807,8 +964,6 @@ static int unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, dou
         if (si && si_size)
             snprintf(si, si_size, "%s", name);
     }
-    ut_free(from.u);
-    ut_free(to.u);
     return rc;
 }
 
@@ -827,16 +982,9 @@ static int unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg
     parsed_unit pa, pb;
     a = a ? a : "";
     b = b ? b : "";
-    if (units_load(ctx, msg, msgsize) || parsed_get(ctx, a, NULL, &pa, msg, msgsize))
+    if (parsed_get(ctx, a, NULL, &pa, msg, msgsize) || parsed_get(ctx, b, NULL, &pb, msg, msgsize))
         return -1;
-    if (parsed_get(ctx, b, NULL, &pb, msg, msgsize)) {
-        ut_free(pa.u);
-        return -1;
-    }
-    int ok = dims_compatible(pa.u, &pa.d, pb.u, &pb.d, ANGLES_MATCH);
-    ut_free(pa.u);
-    ut_free(pb.u);
-    return ok;
+    return dims_compatible(&pa.d, &pb.d, ANGLES_MATCH);
 }
 
 int vtm__unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg, size_t msgsize)
@@ -846,4 +994,55 @@ int vtm__unit_compatible(vtm_ctx *ctx, const char *a, const char *b, char *msg, 
     int rc = unit_compatible(ctx, a, b, msg, msgsize);
     leave(&env);
     return rc;
+}
+
+/* ---- The cache's maker and its test (units.h) ------------------------------------- */
+
+int vtm__units_answer(vtm_ctx *ctx, const char *text, int cached, vtm__cached_unit *out,
+                      char *si, size_t si_size, char *msg, size_t msgsize)
+{
+    parsed_unit p;
+    udunits_env env;
+    enter(&env);
+    int rc = parsed_lookup(ctx, text, NULL, &p, cached, msg, msgsize);
+    leave(&env);
+    if (rc)
+        return rc;
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < NDIM; i++)
+        out->e[i] = (signed char)p.d.e[i];
+    out->other = (unsigned char)p.d.other;
+    out->galilean = (unsigned char)p.d.galilean;
+    out->a = p.d.a;
+    out->b = p.d.b;
+    out->scale = p.d.scale;
+    out->offset = p.d.offset;
+    if (si && si_size) {
+        si[0] = 0;
+        if (!p.d.other)
+            si_name(&p.d, si, si_size);
+    }
+    return 0;
+}
+
+const char *vtm__units_named(int i) { return i >= 0 && i < NNAMED ? named_units[i].name : NULL; }
+
+double vtm__units_convert(const vtm__cached_unit *from, const vtm__cached_unit *to, double v)
+{
+    unit_dims f, t;
+    dims_of_cached(from, &f);
+    dims_of_cached(to, &t);
+    return convert_value(&f, &t, v);
+}
+
+const vtm__cached_unit *vtm__units_cached(vtm_ctx *ctx, const char *text)
+{
+    char buf[UNIT_MAX];
+    const vtm__cached_unit *c = NULL;
+    udunits_env env;
+    enter(&env);
+    if (ctx && unit_text(text, buf, sizeof buf) && cache_valid(ctx))
+        c = cache_find(buf);
+    leave(&env);
+    return c;
 }
