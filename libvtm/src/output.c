@@ -20,6 +20,7 @@
  */
 #include <errno.h>
 #include <fcntl.h>
+#include <locale.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -140,10 +141,26 @@ static int write_row(void *user, double t, const double *v, int n)
     writer *w = user;
     w->last_t = t;
     if (w->f) {
-        int bad = fprintf(w->f, "%.10g", t) < 0;
-        for (int i = 0; i < n && !bad; i++)
-            bad = fprintf(w->f, ",%.10g", v[i] * w->cols[i].a + w->cols[i].b) < 0;
-        bad = bad || fputc('\n', w->f) == EOF;
+        /* the row as fprintf's "%.10g" and "," would write it, made in a buffer
+         * (vtm__format_g: the same characters, a tenth of the cost) */
+        char line[4096];
+        const char *point = localeconv()->decimal_point;
+        size_t o = 0;
+        int bad = 0;
+        for (int i = -1; i < n && !bad; i++) {
+            if (o + 48 > sizeof line) {
+                bad = fwrite(line, 1, o, w->f) != o;
+                o = 0;
+            }
+            if (i >= 0)
+                line[o++] = ',';
+            double x = i < 0 ? t : v[i] * w->cols[i].a + w->cols[i].b;
+            int len = vtm__format_g(line + o, sizeof line - o, x, 10, point);
+            bad = bad || len < 0 || (size_t)len >= sizeof line - o;
+            o += bad ? 0 : (size_t)len;
+        }
+        line[o++] = '\n';
+        bad = bad || fwrite(line, 1, o, w->f) != o;
         /* a failure or SIGINT closes the file properly; flushing now and then
          * also keeps the rows if the process is killed outright */
         double now = now_seconds();
