@@ -328,7 +328,7 @@ static int apply_options(vtm_ctx *ctx, const options *o, vtm_model *m, int check
  * build fails is the model loaded afresh and built after each --set, to name
  * the option whose value broke it (building after every option on every run
  * cost a build per --set: seconds for a large model). */
-static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
+static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m, int running)
 {
     vtm_status st = vtm_model_load_file(ctx, o->file, m);
     if (st) {
@@ -338,6 +338,10 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m)
     int rc = apply_options(ctx, o, *m, 0);
     if (rc)
         return rc;
+    /* loading built the model once; unchanged, it needs no second build before a run
+     * (vtm_model_run checks the rows itself) */
+    if (running && o->nsets == 0 && !o->max_rows)
+        return 0;
     if (!(st = vtm_model_check(*m))) {
         for (int i = 0; i < o->nsets; i++) {
             char name[256];
@@ -382,7 +386,7 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     vtm_model *m = NULL;
     int rc = load_plugins(ctx, o);
     if (!rc)
-        rc = load_model(ctx, o, &m);
+        rc = load_model(ctx, o, &m, 1);
     if (rc) {
         vtm_model_free(m);
         return rc;
@@ -444,7 +448,7 @@ static int cmd_check(vtm_ctx *ctx, const options *o)
     vtm_model *m = NULL;
     int rc = load_plugins(ctx, o);
     if (!rc)
-        rc = load_model(ctx, o, &m);
+        rc = load_model(ctx, o, &m, 0);
     if (!rc && o->jacobian)
         rc = check_jacobian(ctx, m, o->jacobian);
     if (!rc)
