@@ -234,7 +234,7 @@ static void gas_volume_heated(void **state)
 
 /* ---- a heated loop closes its energy balance -------------------------------- */
 
-#define LOOP_AT(speed, extra)                                                                         \
+#define LOOP_AT(speed, extra)                                                                 \
     "vtm: 1\nname: loop\nmedia:\n  wg: {kind: liquid, library: water_glycol_50}\n"            \
     "components:\n"                                                                           \
     "  engine: {type: volume, medium: wg, V: \"4 L\", T0: \"20 degC\", reference: true, "     \
