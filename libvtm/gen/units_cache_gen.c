@@ -181,6 +181,8 @@ int main(int argc, char **argv)
                     (long long)sb.st_mtim.tv_sec, (long long)sb.st_mtim.tv_nsec);
             nfiles++;
         }
+        for (int i = 0; i < nn; i++)
+            free(names[i]);
     }
     if (!nfiles)
         fprintf(f, "    {\"\", 0, 0, 0},\n");
