@@ -8,7 +8,8 @@
 #   plugin_<name>  build/plugins/<name>.so        from plugins/<name>/*.c
 #   test_<name>    build/tests/test_<name>        from tests/test_<name>.c (cmocka)
 #   example_<name> build/examples/<name>          from examples/<name>.c
-#   floor_ring     build/bench/floor_ring         the hand-written IDAS benchmark floor
+#   floor_ring     build/bench/floor_ring         the hand-written IDAS benchmark floor (3N)
+#   floor_ring1    build/bench/floor_ring1        the same with one flow unknown (N+1)
 #
 # The usual entry point is the top-level Makefile (`make`, `make test`, ...).
 cmake_minimum_required(VERSION 3.25)
@@ -254,6 +255,11 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/bench/floor_ring.c")
     add_executable(floor_ring "${CMAKE_SOURCE_DIR}/bench/floor_ring.c")
     set_target_properties(floor_ring PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
     target_link_libraries(floor_ring PRIVATE vtm_klu vtm_sundials m)
+endif()
+if(EXISTS "${CMAKE_SOURCE_DIR}/bench/floor_ring1.c")
+    add_executable(floor_ring1 "${CMAKE_SOURCE_DIR}/bench/floor_ring1.c")
+    set_target_properties(floor_ring1 PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+    target_link_libraries(floor_ring1 PRIVATE vtm_klu vtm_sundials m)
 endif()
 
 # ---------------------------------------------------------------------------------------

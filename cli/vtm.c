@@ -414,9 +414,9 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
                 "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "
-                "%ld residuals, %ld events%s\n",
+                "%ld residuals, %ld events, %ld error-test failures%s\n",
                 t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
-                stats.jacobians, stats.residuals, stats.events, energy);
+                stats.jacobians, stats.residuals, stats.events, stats.error_test_failures, energy);
     if (!o->quiet)
         print_fuel(m);
     vtm_model_free(m);
