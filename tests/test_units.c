@@ -611,6 +611,56 @@ static void test_zero_factor_and_stray_paren(void **state)
         fail_msg("500 refused units kept %zu bytes", after - before);
 }
 
+/* The exact fast path of number parsing gives strtod's double, bit for bit: random
+ * decimals of 1-25 digits, with points and exponents, and the edges of the fast path
+ * (2^53, 19 digits, 10^22). */
+static void test_numbers_as_strtod(void **state)
+{
+    (void)state;
+    uint64_t x = 0x2545f4914f6cdd1dull;
+    char text[96];
+    int bad = 0;
+    const char *edges[] = {"9007199254740992", "9007199254740993", "9007199254740991.5",
+                           "1234567890123456789", "12345678901234567890", "1e22", "1e23",
+                           "4.9e-324", "1.7976931348623157e308", "-0", "-0.0", "0e5",
+                           "000000000000000000000000012.5", "0.0000000000000000000000123",
+                           "123456789012345678e-22", "1.5e-22", "1.5e-23", "+7.25", "298.15",
+                           "1e-400", "3.141592653589793238462643383279"};
+    for (size_t i = 0; i < sizeof edges / sizeof edges[0]; i++) {
+        double v = NAN, want = strtod(edges[i], NULL);
+        int ok = vtm__is_number(edges[i], &v);
+        if (isfinite(want) && (!ok || memcmp(&v, &want, sizeof v) != 0)) {
+            print_error("%s: %.17g, strtod %.17g\n", edges[i], v, want);
+            bad++;
+        }
+    }
+    for (int i = 0; i < 200000; i++) {
+        x ^= x >> 12, x ^= x << 25, x ^= x >> 27;
+        uint64_t r = x * 2685821657736338717ull;
+        int nd = 1 + (int)(r % 25), point = (int)((r >> 5) % (nd + 2)), o = 0;
+        if (r >> 63)
+            text[o++] = '-';
+        uint64_t d = r;
+        for (int k = 0; k < nd; k++) {
+            if (k == point)
+                text[o++] = '.';
+            if (k % 12 == 11)
+                d = d * 6364136223846793005ull + 1442695040888963407ull;
+            text[o++] = (char)('0' + (d >> 20) % 10);
+            d /= 10;
+        }
+        if ((r >> 40) % 3 == 0)
+            o += snprintf(text + o, sizeof text - o, "e%d", (int)((r >> 44) % 61) - 30);
+        text[o] = 0;
+        double v = NAN, want = strtod(text, NULL);
+        if (!vtm__is_number(text, &v) || memcmp(&v, &want, sizeof v) != 0) {
+            if (bad++ < 10)
+                print_error("%s: %.17g, strtod %.17g\n", text, v, want);
+        }
+    }
+    assert_int_equal(bad, 0);
+}
+
 /* ---- The cache of udunits' answers (units_cache.h) ------------------------------ */
 
 static int same_double(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
@@ -764,6 +814,7 @@ int main(void)
         cmocka_unit_test(test_units_lifetime),
         cmocka_unit_test(test_missing_database),
         cmocka_unit_test(test_zero_factor_and_stray_paren),
+        cmocka_unit_test(test_numbers_as_strtod),
         cmocka_unit_test(test_cache_agrees_with_udunits),
         cmocka_unit_test(test_cache_holds_descriptor_units),
         cmocka_unit_test(test_cache_off_for_another_database),

@@ -68,6 +68,22 @@ static int scratch_char(row_scratch *s, char c)
     return 0;
 }
 
+/* Room for n more characters. */
+static int scratch_reserve(row_scratch *s, size_t n)
+{
+    if (s->len + n < s->cap)
+        return 0;
+    size_t nc = s->cap ? s->cap : 256;
+    while (s->len + n >= nc)
+        nc *= 2;
+    char *t = vtm__realloc(s->text, nc);
+    if (!t)
+        return -1;
+    s->text = t;
+    s->cap = nc;
+    return 0;
+}
+
 static int scratch_field(row_scratch *s)
 {
     if (s->n >= s->cap_fields) {
@@ -203,9 +219,14 @@ static int parse(const char *path, const char *buf, size_t len, vtm__csv *csv, c
                 }
             } else {
                 size_t first = s.len;
-                while (p < end && *p != ',' && !eol_len(p, end))
-                    if (scratch_char(&s, *p++))
-                        goto nomem;
+                const char *q = p; /* the field's end: a comma or a line end */
+                while (q < end && *q != ',' && *q != '\n' && *q != '\r')
+                    q++;
+                if (scratch_reserve(&s, (size_t)(q - p)))
+                    goto nomem;
+                memcpy(s.text + s.len, p, (size_t)(q - p));
+                s.len += (size_t)(q - p);
+                p = q;
                 while (s.len > first && is_blank(s.text[s.len - 1]))
                     s.len--;
             }

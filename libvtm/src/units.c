@@ -54,6 +54,7 @@
 #include <locale.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -120,11 +121,68 @@ static size_t number_span(const char *s)
     return i;
 }
 
+/* The exact fast path of decimal conversion: a number of at most 19 significant digits w
+ * <= 2^53 and a decimal exponent |E| <= 22 is w * 10^E or w / 10^-E, both exact doubles,
+ * so the one rounding of that operation gives the correctly rounded value strtod gives
+ * (in any rounding mode). The traces and inputs CSVs are nearly all such numbers: a
+ * tenth of strtod's cost. 0 when the number needs strtod. */
+static int number_fast(const char *s, size_t n, double *v)
+{
+    static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    size_t i = 0;
+    int neg = 0, digits = 0, scale = 0;
+    uint64_t w = 0;
+    if (s[i] == '+' || s[i] == '-')
+        neg = s[i++] == '-';
+    for (; i < n && isdigit((unsigned char)s[i]); i++)
+        if (w || s[i] != '0') {
+            if (++digits > 19)
+                return 0;
+            w = w * 10 + (uint64_t)(s[i] - '0');
+        }
+    if (i < n && s[i] == '.')
+        for (i++; i < n && isdigit((unsigned char)s[i]); i++) {
+            if (w || s[i] != '0') {
+                if (++digits > 19)
+                    return 0;
+                w = w * 10 + (uint64_t)(s[i] - '0');
+            }
+            scale--;
+        }
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        int eneg = 0, e = 0;
+        i++;
+        if (i < n && (s[i] == '+' || s[i] == '-'))
+            eneg = s[i++] == '-';
+        for (; i < n && isdigit((unsigned char)s[i]); i++)
+            if ((e = e * 10 + (s[i] - '0')) > 9999)
+                return 0;
+        scale += eneg ? -e : e;
+    }
+    if (i != n || w > (1ull << 53))
+        return 0;
+    double x = (double)w;
+    if (w == 0)
+        x = 0;
+    else if (scale >= 0 && scale <= 22)
+        x *= p10[scale];
+    else if (scale < 0 && scale >= -22)
+        x /= p10[-scale];
+    else
+        return 0;
+    *v = neg ? -x : x;
+    return 1;
+}
+
 /* Convert the n characters at s (a number_span) to a double. strtod follows
  * the C locale's decimal point; an embedding program may have set another
  * one, so the '.' is swapped for it. Returns 0 when the value is not finite. */
 static int number_parse(const char *s, size_t n, double *v)
 {
+    if (n <= NUMBER_MAX && number_fast(s, n, v))
+        return 1;
     char buf[NUMBER_MAX + 8];
     const char *point = localeconv()->decimal_point;
     size_t plen = point && *point ? strlen(point) : 1, o = 0;
