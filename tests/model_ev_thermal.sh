@@ -3,7 +3,8 @@
 # ev_thermal section documents (made by scripts/ev_thermal_study, whose functions this
 # reuses): NEDC, US06 and dimensioning range with and without the thermal loads, the thermal
 # loads' share, top speed, a closed energy balance, the dimensioning cycle's compressor energy
-# and configurations (1 and 2, no thermal derating), and the fast-charge cooling table at 100
+# and configurations (1 and 2, no thermal derating), the motors' against the battery's heat at
+# low and high power (seed Fig. 26; +-10 %), and the fast-charge cooling table at 100
 # and 150 kW. Tolerances: +-3 km on NEDC (530 km), +-4 km on US06 (375 km) and dimensioning
 # (165 km), 0.1 kWh on the compressor energy, 0.05 kW on the 100 kW heats, 0.1 kW at 150 kW;
 # the compressor power is the chiller's heat over the COP 1.3 exactly.
@@ -49,6 +50,12 @@ near("dimensioning range without thermal loads [km]", dim["without"], 167, 4)
 near("dimensioning compressor energy [kWh]", dim["compressor"], 0.54, 0.1)
 near("dimensioning top speed [km/h]", dim["top"], 220, 1)
 assert dim["configs"] == [1, 2] and dim["derate_first"] is None, dim
+# seed Fig. 26: the motors' heat above the battery's at low power, below it at high power
+lo, hi = dim["split"]["low"], dim["split"]["high"]
+near("dimensioning, traction < 150 kW: motors' heat [kW]", lo[1], 13.4, 1)
+near("dimensioning, traction < 150 kW: battery heat [kW]", lo[2], 3.3, 0.5)
+near("dimensioning, traction > 250 kW: motors' heat [kW]", hi[1], 29.8, 3)
+near("dimensioning, traction > 250 kW: battery heat [kW]", hi[2], 78.3, 8)
 
 for P, heat, chill in ((100, 3.81, 0.09), (150, 8.00, 4.28)):
     r = st.run("fast_charge.yaml", work, "fc%d" % P, ["battery.power=-%d kW" % P])[0][-1]

@@ -148,6 +148,7 @@ components:
   traction: {type: sum, inputs: [front.P_elec, rear_1.P_elec, rear_2.P_elec]}
   thermal_loads: {type: sum, inputs: [pump_b.power, pump_p.power, fans.y, chiller.W]}
   load: {type: sum, inputs: [traction.y, thermal_loads.y]}
+  motor_heat: {type: sum, inputs: [front.Q, rear_1.Q, rear_2.Q]}  # powertrain heat rejection (traced)
   # the same pack without the thermal loads, for "range without thermal loads": its cells
   # follow the real pack's temperature (a fixed temperature at battery.T, 1 MW/K)
   pack_only: {type: fixed_temperature, T: battery.T}
@@ -224,6 +225,7 @@ outputs:
                        {var: pt_out.T, unit: degC}, {var: front.T, unit: degC},
                        config.config, {var: chiller.Q, unit: kW}, {var: chiller.W, unit: kW},
                        {var: traction.y, unit: kW}, {var: thermal_loads.y, unit: kW},
-                       {var: battery.Q_loss, unit: kW}, derate.y, derate_b.y, derate_p.y]}
+                       {var: battery.Q_loss, unit: kW}, {var: motor_heat.y, unit: kW},
+                       derate.y, derate_b.y, derate_p.y]}
   energy: {file: ev_thermal_energy.csv}
 simulation: {stop: "4720 s", rtol: 1e-6, atol: 1e-6}
