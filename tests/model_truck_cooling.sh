@@ -3,7 +3,7 @@
 # the documented command `scripts/truck_cooling_study` must reproduce the README's table
 # (README.md, "### truck_cooling") within the tolerances below, close every run's energy
 # balance, keep the ranking the study reports, and give seed 000's inverse-square law of the
-# coolant temperature against the air flow. About 15 s (six runs of ~2 h of road, ten short ones).
+# coolant temperature against the air flow. About 20 s (eight runs of ~2 h of road, two at a time, and ten short ones).
 set -eu
 VTM=${VTM_EXE:?VTM_EXE not set}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -24,6 +24,8 @@ DOC = {
     ('VAIL2NREL', 'mechanical'):                 (55.85, 1.90, 1.41),
     ('VAIL2NREL', 'electric'):                   (56.08, 2.27, 1.47),
     ('VAIL2NREL', 'electric, loss-free drive'):  (55.76, 2.22, 1.46),
+    ('NREL2VAIL, forward', 'mechanical'):        (79.41, 2.01, 1.11),
+    ('NREL2VAIL, forward', 'electric'):          (79.80, 2.18, 1.65),
 }
 K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
 for key, (fuel, fan, pump) in DOC.items():
@@ -33,8 +35,8 @@ for key, (fuel, fan, pump) in DOC.items():
     assert abs(r['fuel_kg'] / fuel - 1) < 0.003, (name, 'fuel', r['fuel_kg'], fuel)
     assert abs(r['fan_kWh'] / fan - 1) < 0.02, (name, 'fan', r['fan_kWh'], fan)
     assert abs(r['pump_kWh'] / pump - 1) < 0.02, (name, 'pump', r['pump_kWh'], pump)
-    assert 139.0 < r['km'] < 140.5, (name, 'distance', r['km'])     # the 139.8 km road
-    assert r['T_max_degC'] < 101.0, (name, 'coolant', r['T_max_degC'])
+    assert 139.0 < r['km'] < 140.5, (name, 'distance', r['km'])     # the 139.7 km road
+    assert r['T_max_degC'] < 102.0, (name, 'coolant', r['T_max_degC'])      # the retarder derates from 95
     if key[1] == 'electric':
         # the electric drive's losses are exactly (1/eta - 1) of the fan and pump work
         want = (K - 1) * (r['fan_kWh'] + r['pump_kWh'])
@@ -55,6 +57,15 @@ for road in ('NREL2VAIL', 'VAIL2NREL'):
     print('PASS %s ranking: loss-free %.2f < mechanical %.2f < electric %.2f kg; break-even eta %.3f'
           % (road, free['fuel_kg'], mech['fuel_kg'], el['fuel_kg'], d['break_even_eta'][road]))
 assert runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] > runs[('VAIL2NREL', 'mechanical')]['fuel_kg']
+# the forward truck (plugins/vehicle): the same ranking, and with the electric drive's larger
+# load at full throttle on the climbs the truck takes longer to the end of the road
+fm, fe = runs[('NREL2VAIL, forward', 'mechanical')], runs[('NREL2VAIL, forward', 'electric')]
+assert fm['fuel_kg'] < fe['fuel_kg'] and fm['time_s'] < fe['time_s'], ('forward ranking', fm, fe)
+# and it agrees with the drive of road.csv within 5 % (it shifts by speed alone, lower in the
+# engine's speed range, and the engine is not dragged on descents)
+assert abs(fm['fuel_kg'] / runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] - 1) < 0.05, ('forward vs road.csv', fm)
+print('PASS forward: mechanical %.2f kg in %.0f s < electric %.2f kg in %.0f s'
+      % (fm['fuel_kg'], fm['time_s'], fe['fuel_kg'], fe['time_s']))
 # seed 000 section 5: in steady state dT/dm of the coolant goes with m^-2 (the inverse square
 # of the air flow); steady.yaml's sweep of the clutch engagement must be steady (the last two
 # rows, 100 s apart, within 1 mK), keep the thermostat fully open, and give n = -2 +- 0.25
