@@ -76,7 +76,7 @@ components:
     m_rot: "2000 kg"           # rotating inertia, +5 % (assumed)
     Crr: 0.0055
     CdA: "6.0 m^2"
-    rho_air: "1.0 kg/m^3"      # the air at ~2400 m, the middle of the road (as road.csv)
+    rho_air: "1.0 kg/m^3"      # as road.csv (the road's air is 0.96 to 0.82 kg/m^3)
     road: road
     road_window: "100 m"
     wheel_radius: "0.49 m"

@@ -127,7 +127,7 @@ components:
   radtop: {type: volume, medium: coolant, V: "4 L", T0: "85 degC"}
   # ================= air path (seed 000 Fig. 5) =================
   # air-side friction: libvtm's dp = c sign(m)|m|^e, seed 000 eq. 3 (c|q|m^e) with the
-  # density folded into c at ~1.0 kg/m^3 (the air at ~2400 m)
+  # density folded into c at 1.0 kg/m^3 (the road's air: 0.96 at 1712 m, 0.82 at 3384 m)
   outside: {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   # intake: ram pressure, eq. 7 (CD 0.5 assumed; seed 000 Table 1: slack parameter),
   # grille loss eq. 3 (50 Pa at 7 kg/s, e = 1.8 assumed)
