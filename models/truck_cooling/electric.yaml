@@ -27,8 +27,9 @@ components:
   fan:        {speed: fan_drive.y}
   # electric power from the crankshaft through the alternator: efficiency 0.70 (a 24 V
   # claw-pole alternator at its usual operating point, assumed) times 0.85 for motor and
-  # controller (brushless, assumed): 0.595 shaft-to-shaft. (Up to ~14 kW electric at full
-  # fan speed: more than a 24 V alternator gives today, so a larger generator is assumed.)
+  # controller (brushless, assumed): 0.595 shaft-to-shaft. (At most ~8 kW
+  # electric on the climb, 5.5 kW fan and 1.2 kW pump at their shafts: more than a 24 V
+  # alternator's 3-4 kW, so a larger generator is assumed.)
   pump_load:  {type: gain, input: pump.power, k: 1.6807}       # 1 / 0.595
   fan_load:   {type: gain, input: fan.power, k: 1.6807}
   # the losses of alternator and motors heat the air in the engine compartment
