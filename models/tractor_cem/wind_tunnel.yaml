@@ -26,3 +26,16 @@ measure:
   fuel_return.T:     {column: fc_in_C, unit: degC, sigma: "0.44 K"}
   fuel_cooler_out.T: {column: fc_out_C, unit: degC, sigma: "0.45 K"}
   fan.y:             {column: fan_rpm, unit: rpm, sigma: "23 rpm"}
+# Start values only (the steady state does not depend on them): each point starts from its own
+# readings, so that it settles in fewer steps and without a large start-up transient.
+initial:
+  jacket.T0:          {column: toptank_C, unit: degC}
+  top_tank.T0:        {column: toptank_C, unit: degC}
+  bottom_tank.T0:     {column: toptank_C, unit: degC}
+  sump.T0:            {column: oc_in_C, unit: degC}
+  oil_cooler_in.T0:   {column: oc_in_C, unit: degC}
+  oil_cooler_out.T0:  {column: oc_out_C, unit: degC}
+  fuel_return.T0:     {column: fc_in_C, unit: degC}
+  fuel_cooler_out.T0: {column: fc_out_C, unit: degC}
+  tank.T0:            {column: fc_out_C, unit: degC}
+  pi_toptank.y0:      {column: fan_rpm, unit: rpm}
