@@ -2,8 +2,9 @@
 # model_tractor_cem.sh -- models/tractor_cem (seed 002, the tractor thesis) against the numbers
 # docs/tractor_cem.md documents (made by scripts/tractor_cem_table):
 #   - the transcribed tests (data/measured/tractor_cem/) average to the thesis's own "Average
-#     Test Data" of Tables 18, 20, 22 (to their printed digits; Table 20's axle torque is the
-#     known exception: 29.83 printed, 30.00 the mean of Table 19);
+#     Test Data" of Tables 18, 20, 22 (to their printed digits; two known exceptions: Table 20's
+#     axle torque, 29.83 printed, 30.00 the mean of Table 19, and Table 22's intake manifold,
+#     59.18 printed, 59.17 the mean of Table 21);
 #   - the derived tables are what scripts/tractor_cem_tables writes, and Table 9 is Table 8 by
 #     the thesis's eqs. 8-10;
 #   - `vtm run models/tractor_cem/model.yaml` runs from the repository root in seconds, closes its
@@ -32,21 +33,24 @@ import csv, sys, os
 root = sys.argv[1]
 d = os.path.join(root, 'data/measured/tractor_cem')
 rows = lambda f: list(csv.DictReader(l for l in open(os.path.join(d, f)) if not l.startswith('#')))
-th = {(r['test'], r['quantity']): float(r['test_avg']) for r in rows('thesis_errors.csv')}
+th = {(r['test'], r['quantity']): r['test_avg'] for r in rows('thesis_errors.csv')}   # as printed
 col = {'toptank': 'toptank_C', 'manifold': 'manifold_C', 'oc_in': 'oc_in_C', 'oc_out': 'oc_out_C',
        'fc_in': 'fc_in_C', 'fc_out': 'fc_out_C', 'fan': 'fan_rpm', 'pto_torque': 'pto_torque_Nm',
        'axle_torque': 'axle_torque_kNm', 'engine_speed': 'engine_rpm'}
 files = {'pto': 'pto_test.csv', 'axle': 'axle_test.csv', 'wind_tunnel': 'wind_tunnel_test.csv'}
 bad = 0
-for (test, q), v in sorted(th.items()):
+for (test, q), text in sorted(th.items()):
     r = rows(files[test])
     m = sum(float(x[col[q]]) for x in r) / len(r)
-    digits = len(str(v).split('.')[1]) if '.' in str(v) else 0
+    v = float(text)
+    digits = len(text.split('.')[1]) if '.' in text else 0
     tol = 0.5 * 10 ** -digits + 0.006      # printed digits, and the thesis's own rounding
-    known = (test, q) == ('axle', 'axle_torque')
     good = abs(m - v) <= tol
-    if known:
-        good = abs(m - 30.003) < 0.001 and v == 29.83     # the one misprint, documented
+    # the thesis's two averages that are not its readings' (documented in thesis_errors.csv)
+    if (test, q) == ('axle', 'axle_torque'):
+        good = abs(m - 30.0033) < 0.001 and v == 29.83
+    if (test, q) == ('wind_tunnel', 'manifold'):
+        good = abs(m - 59.1667) < 0.001 and v == 59.18
     print('%-12s %-12s mean %.4f  thesis %g  %s' % (test, q, m, v, 'ok' if good else 'MISMATCH'))
     bad += not good
 sys.exit(1 if bad else 0)
@@ -84,12 +88,9 @@ P
 python3 - "$work/c.json" > "$work/cmp.txt" 2>&1 <<'P' && ok "percentage errors as documented (+-0.1)" || bad "percentage errors" "$work/cmp.txt"
 import json, sys
 doc = {  # test -> variable -> documented % error after calibration (docs/tractor_cem.md)
-    'pto': {'top_tank.T': 0.12, 'manifold.y': 0, 'oil_cooler_in.T': 0, 'oil_cooler_out.T': 0,
-            'fuel_return.T': 0, 'fuel_cooler_out.T': 0, 'fan.y': 0, 'pto_torque.y': 0},
-    'axle': {'top_tank.T': 0, 'manifold.y': 0, 'oil_cooler_in.T': 0, 'oil_cooler_out.T': 0,
-             'fuel_return.T': 0, 'fuel_cooler_out.T': 0, 'fan.y': 0, 'axle_torque.y': 0},
-    'wind_tunnel': {'top_tank.T': 0, 'manifold.y': 0, 'oil_cooler_in.T': 0, 'oil_cooler_out.T': 0,
-                    'fuel_return.T': 0, 'fuel_cooler_out.T': 0, 'fan.y': 0},
+    'pto': {'top_tank.T': 0.12, 'manifold.y': -1.30, 'oil_cooler_in.T': -0.97, 'oil_cooler_out.T': 0.54, 'fuel_return.T': -0.13, 'fuel_cooler_out.T': 0.49, 'fan.y': -0.75, 'pto_torque.y': 1.04},
+    'axle': {'top_tank.T': 0.29, 'manifold.y': 1.48, 'oil_cooler_in.T': -0.08, 'oil_cooler_out.T': 1.57, 'fuel_return.T': -0.47, 'fuel_cooler_out.T': 0.28, 'fan.y': 0.76, 'axle_torque.y': -0.61},
+    'wind_tunnel': {'top_tank.T': 2.90, 'manifold.y': -2.37, 'oil_cooler_in.T': -2.65, 'oil_cooler_out.T': -2.64, 'fuel_return.T': 6.64, 'fuel_cooler_out.T': -1.84, 'fan.y': 0.83},
 }
 got = {e['name']: {v['name']: v for v in e['variables']} for e in json.load(open(sys.argv[1]))['experiments']}
 bad = 0

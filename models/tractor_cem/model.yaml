@@ -74,8 +74,8 @@ components:
   # an engine at rated power; the thesis took the fuel rate from its WAVE model); air-fuel ratio
   # 25. (Written with signal blocks, not plugins/ice's `engine`: that type integrates the fuel
   # used, a state that never settles, so a steady experiment cannot reach its steady state.)
-  torque_base:  {type: product, inputs: [1], k: "1510 N*m"}                # calibrated
-  derate:       {type: product, inputs: [test.amb_front], k: "-1.9 N*m/K"} # calibrated
+  torque_base:  {type: product, inputs: [1], k: "1240 N*m"}                # calibrated; start 942 N*m at 25 degC
+  derate:       {type: product, inputs: [test.amb_front], k: "-1.0 N*m/K"} # calibrated
   brake_torque: {type: sum, inputs: [torque_base.y, derate.y]}
   brake_power:  {type: product, inputs: [brake_torque.y, test.rpm], k: "1 rad^-1"}   # rad/s x N*m = W
   fuel_rate:    {type: product, inputs: [brake_power.y], k: "211 g/(kW*h)"}
@@ -148,16 +148,16 @@ components:
   recirc:  {type: lookup, table: recirculation, x: wind_signed.y}
   grill_T: {type: sum, inputs: [test.amb, recirc.y]}                         # measured: grill screen
   fan_eff_speed: {type: lookup, table: fan_effective, x: fan.y, y: wind_signed.y}
-  face_velocity: {type: product, inputs: [fan_eff_speed.y], k: "0.0301 m/rad"}   # calibrated
+  face_velocity: {type: product, inputs: [fan_eff_speed.y], k: "0.03064 m/rad"}   # calibrated; start 7.7 m/s at 2400 rpm (Table 8 spans 6.16-8.4 m/s)
   grill_dp: {type: product, inputs: [face_velocity.y], k: "12.987 Pa*s/m"}   # 100 Pa x v / 7.7 m/s
   grill_p:  {type: sum, inputs: ["101325 Pa", grill_dp.y]}
   grill:    {type: boundary, medium: air, p: grill_p.y, T: grill_T.y}
   outside:  {type: boundary, medium: air, p: "101325 Pa", T: grill_T.y}
   # all the front air: rho_grill x 0.675 m^2 x v = (p_amb 0.675 / R) v / T_grill
   front_flow: {type: quotient, u1: face_velocity.y, u2: grill_T.y, k: "238.21 kg*K/m"}
-  # ASSUMED: the A/C condenser rejects 4 kW (calibrated) while the A/C is on, into the combo
+  # ASSUMED: the A/C condenser rejects a calibrated heat while the A/C is on, into the combo
   # cooler's air (0.1803 m^2); the fuel cooler's strip lies behind it and gets that air.
-  condenser_heat: {type: product, inputs: [test.ac], k: "4 kW"}
+  condenser_heat: {type: product, inputs: [test.ac], k: "4 kW"}     # calibrated
   combo_heat_T:   {type: product, inputs: [condenser_heat.y, grill_T.y], k: "1"}
   combo_dT:       {type: quotient, u1: combo_heat_T.y, u2: face_velocity.y, k: "1.5618e-5 s^2/(kg*m)"}   # Q R T / (p_amb 0.1803 m^2 v cp), R 287.12, cp 1006.5
   fuel_strip_T:   {type: sum, inputs: [grill_T.y, combo_dT.y]}
@@ -191,17 +191,20 @@ components:
   oil_cooler_table: {type: lookup, table: oil_cooler_gc, x: oil_cooler.cold.m_flow, y: oil_cooler.hot.m_flow}
   oil_cooler_dT: {type: sum, inputs: [oil_cooler_in.T, minus_97C.y]}
   minus_97C:     {type: product, inputs: [1], k: "-370.15 K"}
-  oil_viscosity: {type: product, inputs: [oil_cooler_dT.y], k: "0.0074 1/K"}   # calibrated
+  oil_viscosity: {type: product, inputs: [oil_cooler_dT.y], k: "0.004 1/K"}   # calibrated
   oil_cooler_factor: {type: sum, inputs: [1, oil_viscosity.y]}
   oil_cooler_Gc: {type: product, inputs: [oil_cooler_table.y, oil_cooler_factor.y]}
   oil_return: {type: resistance, from: oil_cooler_out, to: sump, c2: 1.065e12}
-  other_pumps: {type: product, inputs: [test.rpm], k: "45 W*s/rad"}          # calibrated
+  other_pumps: {type: product, inputs: [test.rpm], k: "26 W*s/rad"}            # calibrated; start 6 kW at 2200 rpm: Table 7 at 5, 20, 200 bar (scavenge, charge, implement)
   # --- drivetrain: torques and losses (App. B, Table 13, eqs. 3-4) ---
   # The engine's power less the fan drive, the A/C compressor (ASSUMED 4 kW while on) and the
   # hydraulic pumps goes to the PTO (PTO test) or the transmission (AXLE and wind-tunnel tests).
   # Fan drive: ASSUMED c_fan w_fan^2 w_engine (a fan's torque ~ speed^2 through a viscous drive
-  # whose input turns with the engine), c_fan calibrated.
-  fan_drive_power: {type: product, inputs: [fan.y, fan.y, test.rpm], k: "0.0004 kg*m^2*rad^-3"}
+  # whose input turns with the engine: fan_clutch's input power for a fan power ~ w_fan^3), c_fan
+  # from the air path assumed above: 250 Pa x 0.675 m^2 x 7.7 m/s / 0.5 (fan efficiency) = 2.6 kW
+  # at 2400 rpm, with the engine at 2200 rpm. (Calibrated, it is not identified: the two tests'
+  # torques are explained as well by the derate.)
+  fan_drive_power: {type: product, inputs: [fan.y, fan.y, test.rpm], k: "1.80e-4 kg*m^2*rad^-3"}
   ac_power:        {type: product, inputs: [test.ac], k: "4 kW"}
   accessories: {type: sum, inputs: [fan_drive_power.y, ac_power.y, oil_pump.power, other_pumps.y]}
   minus_accessories: {type: gain, input: accessories.y, k: -1}
@@ -252,7 +255,7 @@ components:
   tank:       {type: volume, medium: diesel, V: "50 L", T0: "45 degC", reference: true, p0: "1 bar"}
   fuel_pump:  {type: flow_source, from: tank, to: fuel_return, V_flow: fuel_pump_flow.y}
   fuel_pump_flow: {type: product, inputs: [test.rpm], k: "3.4001e-7 m^3/rad"}   # 4.7 L/min at 2200 rpm
-  fuel_heat:  {type: product, inputs: [test.rpm], k: "1.5 W*s/rad"}            # calibrated
+  fuel_heat:  {type: product, inputs: [test.rpm], k: "2.6 W*s/rad"}            # calibrated; start 0.6 kW at 2200 rpm
   fuel_return: {type: volume, medium: diesel, V: "1 L", T0: "50 degC", heat: fuel_heat.y}   # measured: fuel cooler inlet
   fuel_cooler_out: {type: volume, medium: diesel, V: "0.5 L", T0: "40 degC"}                # measured: fuel cooler outlet
   fuel_cooler:
@@ -273,18 +276,22 @@ components:
   # Table 5 with the PTO engaged, Table 6 without), the intake manifold (75 degC) and the oil
   # cooler inlet (90 degC), and the A/C demand (1200 rpm on, 650 rpm off), limited by what the
   # drive can give: fan_max x engine speed (calibrated: the axle test runs at it).
+  # Limits +-3000 rpm: a demand may go below zero (the max picks the largest); a limit at 0 held a
+  # controller at its limit exactly where its error is zero (an event storm). Tt 10 s (default
+  # 0.01 s): held at a limit, u stays ki |e| Tt beyond it, well above kp times the temperatures'
+  # solver noise (0.4 rpm at rtol 1e-5), which otherwise crosses the limit back and forth.
   toptank_target_pto:   {type: lookup, table: toptank_pto, x: test.rpm}
   toptank_target_nopto: {type: lookup, table: toptank_nopto, x: test.rpm}
   toptank_target: {type: select, condition: test.pto, threshold: 0.5, a: toptank_target_pto.y, b: toptank_target_nopto.y}
   pi_toptank:  {type: pi, measured: top_tank.T, setpoint: toptank_target.y, kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "1500 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "1500 rpm", Tt: "10 s"}
   pi_manifold: {type: pi, measured: manifold.y, setpoint: "75 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm", Tt: "10 s"}
   pi_oil:      {type: pi, measured: oil_cooler_in.T, setpoint: "90 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm", Tt: "10 s"}
   fan_ac:     {type: select, condition: test.ac, threshold: 0.5, a: "1200 rpm", b: "650 rpm"}
   fan_demand: {type: max, inputs: [pi_toptank.y, pi_manifold.y, pi_oil.y, fan_ac.y]}
-  fan_max:    {type: product, inputs: [test.rpm], k: 1.088}                   # calibrated
+  fan_max:    {type: product, inputs: [test.rpm], k: 1.088}                    # calibrated; start: the AXLE test's fan / engine speed
   fan_cmd:    {type: min, inputs: [fan_demand.y, fan_max.y]}
   # the drive follows the demand with a lag (ASSUMED 3 s; it breaks the loop controller -> fan ->
   # air -> temperature -> controller, which has no state otherwise)
