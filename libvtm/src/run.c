@@ -406,14 +406,51 @@ params:
  * that oscillates or drifts (no loss to ambient) has no steady state: an
  * error naming the point, its time and the unknown furthest from settled. */
 
-static int settled(vtm_sim *s, double t, int *worst, double *ratio)
+/* The differential unknowns that are integrals nothing reads back (an
+ * engine's fuel used, an energy counter): no residual depends on their value
+ * (dF/dy's column is zero at the state reached) and no measured variable reads
+ * them. They grow at a steady point for ever, so settled() leaves them out.
+ * skip[i] = 1 for those; returns -1 when an evaluation failed. */
+static int pure_integrals(vtm_sim *s, double t, const int *vars, int nvars, char *skip)
+{
+    const double *y = vtm__sim_y(s), *yp = vtm__sim_yp(s);
+    double *J = vtm__alloc(sizeof(double) * (size_t)(s->nnz + 1));
+    vtm_dual *g = vtm__alloc(sizeof *g);
+    int rc = 0;
+    if (!J || !g || !y) {
+        rc = -1;
+        goto out;
+    }
+    if (vtm__jacobian(s, t, y, yp, 0.0, J)) { /* cj = 0: dF/dy alone */
+        rc = -1;
+        goto out;
+    }
+    for (int i = 0; i < s->n; i++) {
+        skip[i] = (char)s->udiff[i];
+        for (long k = s->colptr[i]; skip[i] && k < s->colptr[i + 1]; k++)
+            if (J[k] != 0)
+                skip[i] = 0;
+    }
+    for (int v = 0; v < nvars; v++) {
+        vtm__var_value(s, vars[v], t, y, yp, g);
+        for (int k = 0; k < g->n; k++)
+            if (g->idx[k] >= 0 && g->idx[k] < s->n && g->d[k] != 0)
+                skip[g->idx[k]] = 0;
+    }
+out:
+    free(J);
+    free(g);
+    return rc;
+}
+
+static int settled(vtm_sim *s, double t, const char *skip, int *worst, double *ratio)
 {
     const double *y = vtm__sim_y(s), *yp = vtm__sim_yp(s);
     vtm_model *m = s->model;
     *worst = -1;
     *ratio = 0;
     for (int i = 0; y && i < s->n; i++) {
-        if (!s->udiff[i])
+        if (!s->udiff[i] || (skip && skip[i]))
             continue;
         double q = fabs(yp[i]) * t / (m->rtol * fabs(y[i]) + m->atol);
         if (!(q <= *ratio)) {
@@ -489,7 +526,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
         vtm_sim *s = NULL;
         if (!st && !(st = vtm__build(m, &s)) && !(k == 0 && (st = vtm__experiment_check_vars(e, s, NULL))))
             for (int v = 0; !st && v < rq->nvars; v++)
-                if ((vars[v] = vtm__var_find(s, rq->vars[v])) < 0)
+                if ((vars[v] = vtm__var_find(s, vtm__model_sensor(m, rq->vars[v]))) < 0)
                     st = vtm__fail(m->ctx, VTM_ENOTFOUND, NULL, "no variable '%s'", rq->vars[v]);
         if (!st && rq->nsens > 0)
             st = sens_params(s, rq);
@@ -498,10 +535,19 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
         double t = fmin(1.0, m->stop);
         int worst = -1;
         double ratio = 0;
+        char *skip = NULL;
         while (!st) {
             if ((st = vtm_sim_run(s, t)))
                 break;
-            if (settled(s, t, &worst, &ratio))
+            if (!skip) {
+                if (!(skip = vtm__alloc((size_t)s->n + 1))) {
+                    st = vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+                    break;
+                }
+                if (pure_integrals(s, t, vars, rq->nvars, skip) < 0)
+                    memset(skip, 0, (size_t)s->n + 1); /* then every state must settle */
+            }
+            if (settled(s, t, skip, &worst, &ratio))
                 break;
             if (t >= m->stop) {
                 st = vtm__fail(m->ctx, VTM_ESOLVER, NULL,
@@ -514,6 +560,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
             }
             t = fmin(2 * t, m->stop);
         }
+        free(skip);
         if (!st)
             for (int v = 0; v < rq->nvars; v++)
                 rq->values[(size_t)v * (size_t)rq->ntimes + (size_t)k] = vtm_sim_var_value(s, vars[v]);
