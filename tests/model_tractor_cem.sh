@@ -60,12 +60,10 @@ P
 (cd "$SRC" && python3 scripts/tractor_cem_tables --check) > "$work/tab.txt" 2>&1 \
     && ok "derived tables up to date, Table 9 = Table 8 by eqs. 8-10" || bad "tables" "$work/tab.txt"
 
-# 3. the plain run: seconds, energy closed, toptank at its target
-start=$(date +%s.%N)
+# 3. the plain run: energy closed, toptank at its target (its speed is bench's business,
+# never asserted here: a sanitizer build or a loaded machine is many times slower)
 (cd "$SRC" && "$VTM" run $M/model.yaml --out "$work/r.csv" --energy "$work/e.csv") 2> "$work/err.txt" \
     || bad "vtm run $M/model.yaml" "$work/err.txt"
-secs=$(python3 -c "import time; print('%.1f' % (time.time() - $start))")
-python3 -c "import sys; sys.exit(0 if $secs < 20 else 1)" && ok "vtm run model.yaml in $secs s (< 20 s)" || bad "took $secs s"
 python3 - "$work/e.csv" "$work/r.csv" > "$work/bal.txt" 2>&1 <<'P' && ok "energy balance closed, toptank at Table 5's target" || bad "balance or toptank" "$work/bal.txt"
 import csv, sys
 e = [r for r in csv.reader(l for l in open(sys.argv[1]) if not l.startswith('#'))][1:]

@@ -43,16 +43,37 @@ static int setup_files(void **state)
                         "  heater: {Q: \"2 kW\"}\n"                       /* a patch */
                         "  skin: {type: conductor, a: block, b: amb, G: \"20 W/K\"}\n" /* a replacement */
                         "simulation: {stop: 100000}\n");
+    /* a heat input looked up from a table of an input column, and a variant that
+     * replaces both the table and the input (they are named by their old keys
+     * until the index holds the new ones: replacing freed them first) */
+    put("one.csv", "t,x\n0,1\n100000,1\n");
+    put("two.csv", "t,x\n0,2\n100000,2\n");
+    put("looked_up.yaml", "vtm: 1\nname: looked_up\ninclude: [base.yaml]\n"
+                          "tables:\n"
+                          "  f: {x: {unit: \"1\", values: [1, 2]}, y: {unit: W, values: [1000, 3000]}}\n"
+                          "inputs:\n"
+                          "  drive: {file: one.csv, time: {column: t, unit: s},\n"
+                          "          columns: {x: {column: x, unit: \"1\"}}}\n"
+                          "components:\n"
+                          "  heater: {Q: {lookup: f, x: drive.x}}\n");
+    put("replaced.yaml", "vtm: 1\nname: replaced\ninclude: [looked_up.yaml]\n"
+                         "tables:\n"
+                         "  f: {x: {unit: \"1\", values: [1, 2]}, y: {unit: W, values: [500, 1500]}}\n"
+                         "inputs:\n"
+                         "  drive: {file: two.csv, time: {column: t, unit: s},\n"
+                         "          columns: {x: {column: x, unit: \"1\"}}}\n");
     return 0;
 }
 
 static int remove_files(void **state)
 {
+    const char *const files[] = {"base.yaml", "variant.yaml", "one.csv", "two.csv",
+                                 "looked_up.yaml", "replaced.yaml"};
     char path[256];
-    snprintf(path, sizeof path, "%s/base.yaml", dir);
-    remove(path);
-    snprintf(path, sizeof path, "%s/variant.yaml", dir);
-    remove(path);
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        remove(path);
+    }
     rmdir(dir);
     return 0;
 }
@@ -65,6 +86,30 @@ static double steady_T(vtm_model *m)
     double T = vtm_sim_var_value(s, vtm_sim_var_index(s, "block.T"));
     vtm_sim_free(s);
     return T;
+}
+
+/* block.T settles at 20 degC + Q / (10 W/K): Q = f(1) = 1000 W in looked_up.yaml,
+ * f'(2) = 1500 W with replaced.yaml's table and input */
+static void test_include_replaces_table_and_input(void **state)
+{
+    (void)state;
+    const char *const names[] = {"looked_up.yaml", "replaced.yaml"};
+    const double want[] = {293.15 + 100, 293.15 + 150};
+    for (int i = 0; i < 2; i++) {
+        char path[256];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        vtm_status st = vtm_model_load_file(ctx, path, &m);
+        if (st)
+            print_error("%s\n", vtm_errmsg(ctx));
+        assert_int_equal(st, VTM_OK);
+        double T = steady_T(m);
+        if (fabs(T - want[i]) > 1e-6)
+            fail_msg("%s: block.T %.9g K, want %.9g K", names[i], T, want[i]);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
 }
 
 static void test_include_patch_and_replace(void **state)
@@ -408,6 +453,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_include_patch_and_replace),
+        cmocka_unit_test(test_include_replaces_table_and_input),
         cmocka_unit_test(test_set_param_between_runs),
         cmocka_unit_test(test_variables_by_name),
         cmocka_unit_test(test_merge_keys),

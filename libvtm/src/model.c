@@ -556,8 +556,9 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
         }
         /* replace an earlier table of the same name, else append */
         int j = vtm__model_table(m, k->str);
+        vtm_table *old = NULL; /* freed once the index holds the new name */
         if (j >= 0) {
-            vtm__table_free(m->tables[j]);
+            old = m->tables[j];
         } else {
             vtm_table **nt = vtm__realloc(m->tables, sizeof *nt * (size_t)(m->ntables + 1));
             if (!nt) {
@@ -568,7 +569,9 @@ static vtm_status read_tables(vtm_model *m, const vtm__ynode *tabs)
             j = m->ntables++;
         }
         m->tables[j] = t;
-        if (vtm__index_put(&m->table_ix, t->name, j))
+        int full = vtm__index_put(&m->table_ix, t->name, j);
+        vtm__table_free(old);
+        if (full)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
         const vtm__ynode *ex = vtm__ymap_get(d, "extrapolation");
         if (ex) {
@@ -709,8 +712,9 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     if (!in)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     int j = vtm__model_input(m, k->str);
+    vtm__input *old = NULL; /* freed once the index holds the new name */
     if (j >= 0) {
-        vtm__input_free(m->inputs[j]);
+        old = m->inputs[j];
     } else {
         vtm__input **ni = vtm__realloc(m->inputs, sizeof *ni * (size_t)(m->ninputs + 1));
         if (!ni) {
@@ -722,7 +726,9 @@ static vtm_status read_input(vtm_model *m, const vtm__ynode *k, const vtm__ynode
     }
     m->inputs[j] = in;
     in->name = vtm__strdup(k->str);
-    if (!in->name || vtm__index_put(&m->input_ix, in->name, j))
+    int full = !in->name || vtm__index_put(&m->input_ix, in->name, j);
+    vtm__input_free(old);
+    if (full)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     in->mark = k->mark;
     if (ip) {
