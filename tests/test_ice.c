@@ -45,7 +45,9 @@
     "    y: {unit: N*m, values: [0, 400]}\n"                                            \
     "    z: {unit: g/kWh, values: [[250, 250], [250, 250]]}\n"                          \
     "  dc: {x: {unit: degC, values: [100, 110]}, y: {unit: \"1\", values: [1, 0.5]}}\n"  \
-    "  do: {x: {unit: degC, values: [120, 130]}, y: {unit: \"1\", values: [1, 0.6]}}\n"
+    "  do: {x: {unit: degC, values: [120, 130]}, y: {unit: \"1\", values: [1, 0.6]}}\n" \
+    "  fric: {x: {unit: rpm, values: [1000, 9000]}, y: {unit: N*m, values: [20, 100]}}\n" \
+    "  idle: {x: {unit: rpm, values: [1000, 9000]}, y: {unit: kg/h, values: [1.8, 7.2]}}\n"
 
 /* z of a bilinear table on the unit square at (u, v) */
 static double bilin(double z00, double z01, double z10, double z11, double u, double v)
@@ -241,6 +243,119 @@ static void test_lag_step(void **state)
     finish(&f);
 }
 
+/* Motored (friction 20 N*m at 1000 rpm to 100 N*m at 9000 rpm: 60 N*m at
+ * 5000 rpm): a request of -50 N*m is delivered, -200 N*m is floored at -60,
+ * throttle -0.5 is half the motoring torque. Fuel is cut, the absorbed work
+ * -P is heat, friction_coolant into the coolant and the rest into the oil;
+ * no exhaust; work_out is signed (negative: the engine receives work). */
+static void motored_case(const char *load, const char *split, double want_T, double share)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: e\nplugins: [ice]\n" TABLES
+             "components:\n"
+             "  cool: {type: fixed_temperature, T: \"90 degC\"}\n"
+             "  oil: {type: thermal_mass, C: \"100 kJ/K\", T0: \"90 degC\"}\n"
+             "  eng: {type: engine, speed: \"5000 rpm\", %s, full_load: full,\n"
+             "        fuel_rate: fuel, coolant: cool, coolant_heat: qc, oil: oil,\n"
+             "        oil_fraction: 0.05, friction: fric%s}\n"
+             "simulation: {stop: 10, rtol: 1e-9, atol: 1e-9}\n",
+             load, split);
+    fixture f;
+    start(&f, text);
+    run_to(&f, 10);
+    double w = 5000 * RPM, P = want_T * w, Q = -P;
+    assert_float_equal(var(&f, "eng.friction_torque"), 60, 1e-9);
+    assert_float_equal(var(&f, "eng.motored"), 1, 0);
+    assert_float_equal(var(&f, "eng.torque"), want_T, 1e-9);
+    assert_float_equal(var(&f, "eng.power"), P, 1e-6);
+    assert_float_equal(var(&f, "eng.fuel_rate"), 0, 0);
+    assert_float_equal(var(&f, "eng.fuel_used"), 0, 1e-12);
+    assert_float_equal(var(&f, "eng.Q_coolant"), share * Q, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_oil"), (1 - share) * Q, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_exhaust"), 0, 1e-6);
+    assert_float_equal(energy(&f, "eng", "work_out"), P * 10, 1e-4);
+    assert_float_equal(energy(&f, "eng", "fuel"), 0, 0);
+    assert_float_equal(energy(&f, "cool", "heat_out"), share * Q * 10, 1e-4);
+    assert_float_equal(energy(&f, "oil", "stored"), (1 - share) * Q * 10, 1e-3);
+    double big, res = energy_sum(&f, &big);
+    assert_true(big > 0.9 * fabs(P) * 10);
+    assert_true(fabs(res) < 1e-9 * big);
+    finish(&f);
+}
+
+static void test_motored(void **state)
+{
+    motored_case("torque: \"-50 N*m\"", "", -50, 0.5);
+    motored_case("torque: \"-200 N*m\"", ", friction_coolant: 0.7", -60, 0.7);
+    motored_case("throttle: -0.5", ", friction_coolant: 0.2", -30, 0.2);
+}
+
+/* fmep 2 bar x 13 L / (4 pi) = 206.9 N*m at any speed; all the friction
+ * heat into the coolant without an oil node. */
+static void test_fmep(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: e\nplugins: [ice]\n" TABLES
+              "components:\n"
+              "  cool: {type: fixed_temperature, T: \"90 degC\"}\n"
+              "  eng: {type: engine, speed: \"1500 rpm\", torque: \"-1000 N*m\", full_load: full,\n"
+              "        fuel_rate: fuel, coolant: cool, coolant_fraction: 0.3,\n"
+              "        fmep: \"2 bar\", displacement: \"13 L\"}\n"
+              "simulation: {stop: 5, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 5);
+    double Tf = 2e5 * 0.013 / (4 * PI), P = -Tf * 1500 * RPM;
+    assert_float_equal(var(&f, "eng.friction_torque"), Tf, 1e-9);
+    assert_float_equal(var(&f, "eng.torque"), -Tf, 1e-9);
+    assert_float_equal(var(&f, "eng.Q_coolant"), -P, 1e-6);
+    assert_float_equal(energy(&f, "cool", "heat_out"), -P * 5, 1e-4);
+    finish(&f);
+}
+
+/* A bsfc map gives no fuel at zero torque; idle_fuel 1.8 kg/h at 1000 rpm to
+ * 7.2 kg/h at 9000 rpm (4.5 kg/h = 1.25 g/s at 5000 rpm) fuels the heat of
+ * the map there. The request ramps 20 -> -40 N*m (t = 0..10 s): the bsfc
+ * map (250 g/kWh) would give 4.5 kg/h at 34.4 N*m, so from 20 N*m the engine
+ * idles on idle_fuel until the request crosses 0 at t = 10/3 s, then is
+ * motored (the request delivered: the friction's 60 N*m is not reached). */
+static void test_idle_and_ramp(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: e\nplugins: [ice]\n" TABLES
+              "components:\n"
+              "  tt: {type: product, inputs: [time], k: \"-6 N*m/s\"}\n"
+              "  Treq: {type: sum, inputs: [tt.y, \"20 N*m\"]}\n"
+              "  cool: {type: fixed_temperature, T: \"90 degC\"}\n"
+              "  eng: {type: engine, speed: \"5000 rpm\", torque: Treq.y, full_load: full,\n"
+              "        bsfc: bsfc, coolant: cool, coolant_heat: qc, friction: fric,\n"
+              "        idle_fuel: idle}\n"
+              "simulation: {stop: 10, rtol: 1e-9, atol: 1e-9}\n");
+    double w = 5000 * RPM, mi = 4.5 / 3600;
+    run_to(&f, 1); /* T = 14 N*m: bsfc x P = 250/3.6e9 x 14 w = 0.51 g/s < idle */
+    assert_float_equal(var(&f, "eng.torque"), 14, 1e-9);
+    assert_float_equal(var(&f, "eng.fuel_rate"), mi, 1e-12);
+    assert_float_equal(var(&f, "eng.motored"), 0, 0);
+    /* load 14/300: Q_c at 5000 rpm = 10 + 40 load kW */
+    assert_float_equal(var(&f, "eng.Q_coolant"), 1e3 * (10 + 40 * 14.0 / 300), 1e-6);
+    run_to(&f, 10); /* T = -40 N*m */
+    assert_float_equal(var(&f, "eng.torque"), -40, 1e-9);
+    assert_float_equal(var(&f, "eng.motored"), 1, 0);
+    assert_float_equal(var(&f, "eng.Q_coolant"), 40 * w, 1e-6);
+    /* fuel: idle until t = 10/3 s, cut after */
+    assert_float_equal(var(&f, "eng.fuel_used"), mi * 10.0 / 3.0, 1e-9);
+    /* work: T = 20 - 6t from 0 to 10, -100 w J. Not asserted tighter than
+     * 1 %: the accounts' quadrature evaluates only the account components
+     * (build.c vtm__accounts), so a signal fed by blocks of time (here the
+     * ramp) lags by about a step there (-0.49 % at this run's steps). */
+    assert_float_equal(energy(&f, "eng", "work_out"), w * (200 - 300), 1e-2 * 100 * w);
+    double big, res = energy_sum(&f, &big);
+    assert_true(fabs(res) < 1e-7 * big);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    assert_true(st.events >= 1);
+    finish(&f);
+}
+
 /* The Jacobian (and derived gradients, through the core's checker) against
  * finite differences: torque below and at the limit, the throttle load,
  * min with either limit ruling, the product, lagged heats, volumes and
@@ -314,6 +429,13 @@ static void test_jacobian(void **state)
     jac_case("coolant_heat: qc, bsfc: bsfc, throttle: 0.6, tau: \"1 s\"", 1);
     jac_case("coolant_fraction: 0.2, fuel_rate: fuel, throttle: 0.7", 1);
     jac_case("coolant_fraction: 0.2, bsfc: bsfc, torque: \"150 N*m\", tau: \"2 s\"", 1);
+    /* motored: the request, floored at -friction, the throttle share; idle fuel */
+    jac_case("coolant_heat: qc, fuel_rate: fuel, torque: \"-40 N*m\", friction: fric", 1);
+    jac_case("coolant_heat: qc, fuel_rate: fuel, torque: \"-400 N*m\", friction: fric,"
+             " friction_coolant: 0.3, tau: \"2 s\"", 1);
+    jac_case("coolant_fraction: 0.2, bsfc: bsfc, throttle: -0.4, fmep: \"1.5 bar\","
+             " displacement: \"2 L\"", 1);
+    jac_case("coolant_heat: qc, bsfc: bsfc, torque: \"5 N*m\", friction: fric, idle_fuel: idle", 1);
 }
 
 static vtm_status build_msg(const char *keys, char *msg, size_t size)
@@ -369,6 +491,14 @@ static void test_errors(void **state)
     expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
                  "derate_coolant: full", "derate_coolant: its x axis must be a temperature");
     expect_error("throttle: 1.5, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3", "throttle");
+    expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
+                 "friction: fric, fmep: \"1 bar\", displacement: \"1 L\"", "not both");
+    expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
+                 "fmep: \"1 bar\"", "fmep and displacement go together");
+    expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
+                 "friction_coolant: 0.5", "friction_coolant needs friction");
+    expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
+                 "idle_fuel: qc", "idle_fuel must be a 1-D table");
 }
 
 int main(void)
@@ -377,7 +507,8 @@ int main(void)
         cmocka_unit_test(test_constant_point),  cmocka_unit_test(test_bsfc_throttle),
         cmocka_unit_test(test_derate_between_points), cmocka_unit_test(test_derate_engages),
         cmocka_unit_test(test_lag_step),        cmocka_unit_test(test_jacobian),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_errors),          cmocka_unit_test(test_motored),
+        cmocka_unit_test(test_fmep),            cmocka_unit_test(test_idle_and_ramp),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

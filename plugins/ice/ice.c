@@ -49,6 +49,24 @@
  * torque limit has a root at T_req = T_max, so the integrator never steps
  * over a corner.
  *
+ * Motoring (with `friction`, a table of the motoring torque T_f(w) >= 0, or
+ * `fmep` and `displacement`: T_f = fmep V_d / (4 pi), a four-stroke): a
+ * request below 0 motors the engine (coasting, engine braking):
+ *
+ *   torque = max(T_req, -T_f)    (torque input)   or  throttle T_f (throttle < 0)
+ *   m_fuel = 0 (fuel cut),  P = torque w < 0,  Q_exh = 0
+ *   Q_coolant = s (-P),  Q_oil = (1 - s)(-P)     s = friction_coolant (0.5;
+ *                                                 1 without an oil node)
+ *
+ * The work the engine receives goes as heat into its fluids; `work_out` stays
+ * signed (negative while motored), as the vehicle's `work_in` is, so engine
+ * work_out = vehicle work_in holds both ways and fuel = 0 = P + sum Q exactly.
+ * The switch at a zero request and the floor at -T_f are roots (modes).
+ *
+ * Idle (`idle_fuel`, kg/s against speed): fired, m_fuel = max(map, idle_fuel),
+ * so a bsfc map (0 fuel at 0 torque) fuels the heat its maps give at no load;
+ * the max is a root too.
+ *
  * fuel_used [kg] is a state: d(fuel_used)/dt = m_fuel, from 0.
  * Units: SI inside (rad/s, N*m, W, kg/s, kg/J, K).
  */
@@ -68,12 +86,13 @@ enum {
     P_COOLANT, P_COOLANT_HEAT, P_COOLANT_FRACTION,
     P_OIL, P_OIL_HEAT, P_OIL_FRACTION,
     P_CHARGE_AIR, P_CHARGE_AIR_HEAT, P_CHARGE_AIR_FRACTION,
-    P_DERATE_COOLANT, P_DERATE_OIL, P_DERATE_COMBINE, P_TAU
+    P_DERATE_COOLANT, P_DERATE_OIL, P_DERATE_COMBINE, P_TAU,
+    P_FRICTION, P_FMEP, P_DISPLACEMENT, P_FRICTION_COOLANT, P_IDLE_FUEL
 };
 enum {
     V_SPEED, V_TORQUE, V_TORQUE_MAX, V_POWER, V_POWER_LOST, V_LOAD, V_FUEL_RATE, V_FUEL_POWER,
     V_Q_COOLANT, V_Q_OIL, V_Q_CHARGE_AIR, V_Q_EXHAUST, V_DERATE, V_DERATE_COOLANT,
-    V_DERATE_OIL, V_FUEL_USED
+    V_DERATE_OIL, V_FUEL_USED, V_FRICTION_TORQUE, V_MOTORED
 };
 
 #define NPATH 3 /* heat paths: coolant, oil, charge air */
@@ -82,9 +101,11 @@ static const char *const path_name[NPATH] = {"coolant", "oil", "charge_air"};
 static const vtm_param_desc params[] = {
     {"speed", VTM_PARAM_SIGNAL, "rad/s", NULL, "engine speed", ">= 0"},
     {"torque", VTM_PARAM_SIGNAL, "N*m", "",
-     "requested brake torque, limited by the derated full load (give torque or throttle)", ">= 0"},
+     "requested brake torque, limited by the derated full load (give torque or throttle); "
+     "below 0 (with friction) the engine is motored, down to -friction(speed)", NULL},
     {"throttle", VTM_PARAM_SIGNAL, "1", "",
-     "load as a fraction of the derated full load (give torque or throttle)", "[0, 1]"},
+     "load as a fraction of the derated full load (give torque or throttle); below 0 (with "
+     "friction) a fraction of the motoring torque", "[-1, 1]"},
     {"full_load", VTM_PARAM_TABLE, NULL, NULL, "full-load brake torque [N*m] against speed", NULL},
     {"fuel_rate", VTM_PARAM_TABLE, NULL, "",
      "fuel mass flow [kg/s] over speed x torque (or x load); give fuel_rate or bsfc", NULL},
@@ -114,6 +135,20 @@ static const vtm_param_desc params[] = {
      "min: the more restrictive limit applies; product: the fractions multiply", "min|product"},
     {"tau", VTM_PARAM_QUANTITY, "s", "",
      "first-order lag of every heat path (seed 001 sec. 4); none when not given", "> 0"},
+    {"friction", VTM_PARAM_TABLE, NULL, "",
+     "motoring (friction) torque [N*m, >= 0] against speed: a request below 0 is allowed down "
+     "to -friction, fuel cut, the absorbed work as heat (give friction or fmep)", NULL},
+    {"fmep", VTM_PARAM_QUANTITY, "Pa", "",
+     "friction mean effective pressure: friction torque fmep displacement / (4 pi), a "
+     "four-stroke (needs displacement)", ">= 0"},
+    {"displacement", VTM_PARAM_QUANTITY, "m^3", "", "swept volume of all cylinders (for fmep)",
+     "> 0"},
+    {"friction_coolant", VTM_PARAM_QUANTITY, "1", "0.5",
+     "share of the friction heat (motored) into the coolant, the rest into the oil (all into "
+     "the coolant without an oil node)", "[0, 1]"},
+    {"idle_fuel", VTM_PARAM_TABLE, NULL, "",
+     "fuel mass flow [kg/s] against speed at least burnt when fired: m_fuel = max(map, "
+     "idle_fuel) (a bsfc map gives 0 at 0 torque)", NULL},
     {0},
 };
 
@@ -135,6 +170,8 @@ static const vtm_var_desc vars[] = {
     {"derate_coolant", "1", "allowed fraction by coolant temperature (1 without its table)"},
     {"derate_oil", "1", "allowed fraction by oil temperature (1 without its table)"},
     {"fuel_used", "kg", "fuel burnt since the start"},
+    {"friction_torque", "N*m", "motoring torque friction(speed) (0 without friction)"},
+    {"motored", "1", "1 while motored (request below 0: fuel cut, brake power -friction work)"},
     {0},
 };
 
@@ -161,6 +198,14 @@ typedef struct engine {
     vtm_index acc_fuel, acc_work, acc_exhaust;
     int limited;                      /* torque input: 1 when T_req > T_max */
     int oil_rules;                    /* min combine with both tables: 1 when d_o < d_c */
+    int friction;                     /* 1: friction table or fmep given */
+    map fric;                         /* friction torque vs speed (NULL: fmep) */
+    double Tf_const;                  /* [N*m] fmep displacement / (4 pi) */
+    double split;                     /* [1] friction heat share into the coolant */
+    map idle;                         /* idle fuel [kg/s] vs speed (t NULL: none) */
+    int motored;                      /* 1: request < 0 (fuel cut) */
+    int floored;                      /* torque input, motored: T_req < -T_f */
+    int idling;                       /* fired with idle_fuel: map < idle_fuel(w) */
 } engine;
 
 /* The operating point with gradients. */
@@ -168,6 +213,7 @@ typedef struct point {
     vtm_dual w, Tfull, dc, dor, d, Tmax, Treq, torque, P, load, mf, Pf;
     vtm_dual Q[NPATH]; /* from the maps */
     vtm_dual Qex, lost;
+    vtm_dual Tf, req, mfmap, mfidle; /* friction torque; the request; fuel from map and idle */
 } point;
 
 /* ---- setup -------------------------------------------------------------------- */
@@ -274,6 +320,23 @@ static int setup(vtm_comp *c)
         return api->error(c, P_DERATE_OIL, "derate_oil needs the oil node (oil: NODE)");
     e->product = api->flag(c, P_DERATE_COMBINE) == 1;
     e->tau = api->given(c, P_TAU) ? api->quantity(c, P_TAU) : 0;
+    int gfr = api->given(c, P_FRICTION), gfm = api->given(c, P_FMEP);
+    if (gfr && gfm)
+        return api->error(c, P_FMEP, "give the friction as a table or as fmep, not both");
+    if (gfm != api->given(c, P_DISPLACEMENT))
+        return api->error(c, gfm ? P_FMEP : P_DISPLACEMENT,
+                          "fmep and displacement go together (friction torque fmep "
+                          "displacement / (4 pi))");
+    if (api->given(c, P_FRICTION_COOLANT) && !gfr && !gfm)
+        return api->error(c, P_FRICTION_COOLANT, "friction_coolant needs friction or fmep");
+    e->friction = gfr || gfm;
+    if ((st = read_map(c, P_FRICTION, 1, SI_TORQUE, "a torque (N*m)", &e->fric)))
+        return st;
+    e->Tf_const = gfm ? api->quantity(c, P_FMEP) * api->quantity(c, P_DISPLACEMENT) / (4 * 3.14159265358979323846)
+                      : 0;
+    e->split = e->node[1] ? api->quantity(c, P_FRICTION_COOLANT) : 1.0;
+    if ((st = read_map(c, P_IDLE_FUEL, 1, "kg/s", "a mass flow (kg/s, g/s, kg/h)", &e->idle)))
+        return st;
 
     e->fuel_used = api->unknown(c, "fuel_used", 1);
     e->fuel_eq = api->equation(c, "fuel_used");
@@ -289,7 +352,7 @@ static int setup(vtm_comp *c)
         e->lag_eq[k] = api->equation(c, name);
         api->var_unknown(c, qvar[k], e->Ql[k]);
     }
-    api->roots(c, 2);
+    api->roots(c, 5);
     e->acc_fuel = api->account(c, VTM_FUEL, NULL);
     e->acc_work = api->account(c, VTM_WORK_OUT, NULL);
     e->acc_exhaust = api->account(c, VTM_HEAT_OUT, NULL);
@@ -381,7 +444,44 @@ static void operating_point(engine *e, vtm_eval *ev, point *pt, int check)
     else
         pt->d = e->derate[0] ? pt->dc : pt->dor;
     vtm_dual_mul(&pt->Tmax, &pt->d, &pt->Tfull);
+    if (e->fric.t)
+        map_eval(&e->fric, pt, &pt->Tf);
+    else
+        vtm_dual_const(&pt->Tf, e->Tf_const);
+    if (check && e->fric.t)
+        api->table_check(ev, e->fric.t, pt->w.v, 0);
+    api->grad(ev, e->torque ? e->torque : e->throttle, &pt->req);
     double Tf = pt->Tfull.v;
+    if (e->motored) {
+        /* fuel cut: the engine absorbs its friction work, all of it heat */
+        if (e->torque) {
+            pt->Treq = pt->req;
+            if (e->floored)
+                dual_scale(&pt->torque, -1.0, &pt->Tf);
+            else
+                pt->torque = pt->req;
+        } else {
+            pt->Treq = pt->req;
+            vtm_dual_mul(&pt->torque, &pt->req, &pt->Tf);
+        }
+        vtm_dual_chain2(&pt->load, Tf > 0 ? pt->torque.v / Tf : 0, Tf > 0 ? 1 / Tf : 0,
+                        &pt->torque, Tf > 0 ? -pt->torque.v / (Tf * Tf) : 0, &pt->Tfull);
+        vtm_dual_const(&pt->lost, 0);
+        vtm_dual_mul(&pt->P, &pt->torque, &pt->w);
+        vtm_dual_const(&pt->mf, 0);
+        vtm_dual_const(&pt->mfmap, 0);
+        vtm_dual_const(&pt->mfidle, 0);
+        vtm_dual_const(&pt->Pf, 0);
+        vtm_dual heat; /* -P >= 0 */
+        dual_scale(&heat, -1.0, &pt->P);
+        for (int k = 0; k < NPATH; k++)
+            vtm_dual_const(&pt->Q[k], 0);
+        dual_scale(&pt->Q[0], e->split, &heat);
+        if (e->node[1]) /* the rest, so that the two add up to -P */
+            vtm_dual_lin2(&pt->Q[1], 1.0, &heat, -1.0, &pt->Q[0]);
+        vtm_dual_const(&pt->Qex, 0); /* no fuel, no exhaust */
+        return;
+    }
     if (e->torque) {
         api->grad(ev, e->torque, &pt->Treq);
         pt->torque = e->limited ? pt->Tmax : pt->Treq;
@@ -412,9 +512,17 @@ static void operating_point(engine *e, vtm_eval *ev, point *pt, int check)
         api->table_check(ev, e->fuel.t, pt->w.v,
                          e->fuel.yaxis == AXIS_TORQUE ? pt->torque.v : pt->load.v);
     if (e->bsfc)
-        vtm_dual_mul(&pt->mf, &z, &pt->P);
+        vtm_dual_mul(&pt->mfmap, &z, &pt->P);
     else
-        pt->mf = z;
+        pt->mfmap = z;
+    if (e->idle.t) {
+        map_eval(&e->idle, pt, &pt->mfidle);
+        if (check)
+            api->table_check(ev, e->idle.t, pt->w.v, 0);
+    } else {
+        vtm_dual_const(&pt->mfidle, 0);
+    }
+    pt->mf = e->idling ? pt->mfidle : pt->mfmap;
     dual_scale(&pt->Pf, e->LHV, &pt->mf);
     vtm_dual rest;
     vtm_dual_lin2(&rest, 1.0, &pt->Pf, -1.0, &pt->P);
@@ -454,11 +562,16 @@ static void pick_modes(engine *e, vtm_eval *ev)
     point pt;
     e->limited = 0;
     e->oil_rules = 0;
+    e->motored = e->floored = e->idling = 0;
     operating_point(e, ev, &pt, 0);
     e->oil_rules = pt.dor.v < pt.dc.v;
     operating_point(e, ev, &pt, 0);
     if (e->torque)
         e->limited = pt.Treq.v > pt.Tmax.v;
+    e->motored = e->friction && pt.req.v < 0;
+    e->floored = e->motored && e->torque && pt.req.v < -pt.Tf.v;
+    operating_point(e, ev, &pt, 0);
+    e->idling = !e->motored && e->idle.t && pt.mfmap.v < pt.mfidle.v;
 }
 
 static int init(vtm_comp *c, vtm_eval *ev, double *y)
@@ -482,6 +595,9 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     if (!(pt.Tfull.v > 0))
         api->invalid(ev, "full_load gives %g N*m at %g rad/s: the full-load torque must be positive",
                      pt.Tfull.v, pt.w.v);
+    if (e->friction && pt.Tf.v < 0)
+        api->invalid(ev, "friction gives %g N*m at %g rad/s: the motoring torque must be >= 0",
+                     pt.Tf.v, pt.w.v);
     double scale = fabs(pt.Pf.v) + fabs(pt.P.v);
     if (pt.Qex.v < -1e-9 * scale - 1e-9)
         api->invalid(ev,
@@ -546,6 +662,8 @@ static void derive(vtm_comp *c, int var, vtm_eval *ev, vtm_dual *out)
     case V_DERATE: *out = pt.d; break;
     case V_DERATE_COOLANT: *out = pt.dc; break;
     case V_DERATE_OIL: *out = pt.dor; break;
+    case V_FRICTION_TORQUE: *out = pt.Tf; break;
+    case V_MOTORED: vtm_dual_const(out, e->motored); break;
     default: vtm_dual_const(out, 0); break;
     }
 }
@@ -563,6 +681,11 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     g[1] = !e->product && e->derate[0] && e->derate[1]
                ? tie(pt.dc.v - pt.dor.v, e->oil_rules ? 1 : -1)
                : 1.0;
+    /* motored below a zero request; floored below -T_f; idling while the map
+     * gives less than idle_fuel (fired only) */
+    g[2] = e->friction ? tie(-pt.req.v, e->motored ? 1 : -1) : 1.0;
+    g[3] = e->friction && e->torque ? tie(-pt.Tf.v - pt.req.v, e->floored ? 1 : -1) : 1.0;
+    g[4] = e->idle.t && !e->motored ? tie(pt.mfidle.v - pt.mfmap.v, e->idling ? 1 : -1) : 1.0;
 }
 
 /* At a located root the crossing's direction sets the mode; at any other call
@@ -572,6 +695,7 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 {
     engine *e = api->data(c);
     int oil0 = e->oil_rules, lim0 = e->limited;
+    int mot0 = e->motored, flo0 = e->floored, idl0 = e->idling;
     point pt;
     operating_point(e, ev, &pt, 0);
     if (dir[1])
@@ -585,7 +709,27 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
         else if (pt.Treq.v != pt.Tmax.v)
             e->limited = pt.Treq.v > pt.Tmax.v;
     }
-    return e->oil_rules != oil0 || e->limited != lim0;
+    if (e->friction) {
+        if (dir[2])
+            e->motored = dir[2] > 0;
+        else if (pt.req.v != 0)
+            e->motored = pt.req.v < 0;
+        if (e->torque) {
+            if (dir[3])
+                e->floored = dir[3] > 0;
+            else if (pt.req.v != -pt.Tf.v)
+                e->floored = pt.req.v < -pt.Tf.v;
+        }
+    }
+    operating_point(e, ev, &pt, 0); /* the fired point for the idle root */
+    if (e->idle.t && !e->motored) {
+        if (dir[4])
+            e->idling = dir[4] > 0;
+        else if (pt.mfmap.v != pt.mfidle.v)
+            e->idling = pt.mfmap.v < pt.mfidle.v;
+    }
+    return e->oil_rules != oil0 || e->limited != lim0 || e->motored != mot0 ||
+           e->floored != flo0 || e->idling != idl0;
 }
 
 /* ---- parameter sensitivities (calibration): tau, LHV and the heat fractions -------- */
@@ -678,7 +822,10 @@ static const vtm_type engine_type = {
                  "d_o(T_oil)); P = torque w; m_fuel = fuel_rate(w, y) or bsfc(w, y) P; "
                  "P_fuel = LHV m_fuel; Q_k = heat_k(w, y) or fraction_k P_fuel; "
                  "Q_exhaust = P_fuel - P - sum Q_k; tau dQ_k,lag/dt = Q_k - Q_k,lag; "
-                 "d fuel_used/dt = m_fuel (y: torque, or load = torque/T_full for a dimensionless axis)",
+                 "d fuel_used/dt = m_fuel (y: torque, or load = torque/T_full for a dimensionless axis); "
+                 "with friction, request < 0: torque = max(T_req, -T_f(w)) or throttle T_f, "
+                 "m_fuel = 0, Q_coolant = s (-P), Q_oil = (1 - s)(-P), Q_exhaust = 0; "
+                 "with idle_fuel: m_fuel = max(map, idle_fuel(w)) when fired",
     .params = params,
     .vars = vars,
     .instance_size = sizeof(engine),
