@@ -43,7 +43,8 @@ extern const vtm_api *vtm__api;
 #define VTM_M_SMALL 1e-3 /* [kg/s] */
 
 typedef struct vtm__law {
-    int power;      /* 0: quadratic in q; 1: power law in m */
+    int power;      /* 0: quadratic in q; 1: power law in m (or volume-mass, vq) */
+    int vq;         /* with power: dp = c q |m|^e, q = m / rho_up (seed 000 eq. 3) */
     double c2, c1;  /* [Pa*s^2/m^6], [Pa*s/m^3] */
     double c, e;    /* [Pa/(kg/s)^e], [1] */
     double flow_scale; /* [1] regularisation width as a multiple of d (0: 1) */
@@ -54,7 +55,9 @@ typedef struct vtm__law {
     {P "c2", VTM_PARAM_QUANTITY, "Pa*s^2/m^6", "", "quadratic coefficient: dp = c2 |q| q + c1 q", ">= 0"}, \
     {P "c1", VTM_PARAM_QUANTITY, "Pa*s/m^3", "0", "linear coefficient of the quadratic law", ">= 0"},      \
     {P "c", VTM_PARAM_QUANTITY, "1", "", "power-law coefficient: dp = c sign(m) |m|^e, m in kg/s, dp in Pa", ">= 0"}, \
-    {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent", "> 0"}
+    {P "e", VTM_PARAM_QUANTITY, "1", "", "power-law exponent (of |m|, with c or c_q)", "> 0"}, \
+    {P "c_q", VTM_PARAM_QUANTITY, "1", "", "volume-mass law (seed 000 eq. 3): dp = c_q q |m|^e, "   \
+     "q = m/rho_upwind in m^3/s, m in kg/s, dp in Pa (with e; instead of c)", ">= 0"}
 
 /* How a machine's efficiency turns its hydraulic power x = dp q into shaft
  * power P, all of which goes into the fluid (pump, fan, flow_source):

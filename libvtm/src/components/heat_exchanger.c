@@ -46,8 +46,8 @@
  */
 #include "comp.h"
 
-enum { P_HOT_FROM, P_HOT_TO, P_HOT_C2, P_HOT_C1, P_HOT_C, P_HOT_E,
-       P_COLD_FROM, P_COLD_TO, P_COLD_C2, P_COLD_C1, P_COLD_C, P_COLD_E, P_GC };
+enum { P_HOT_FROM, P_HOT_TO, P_HOT_C2, P_HOT_C1, P_HOT_C, P_HOT_E, P_HOT_CQ,
+       P_COLD_FROM, P_COLD_TO, P_COLD_C2, P_COLD_C1, P_COLD_C, P_COLD_E, P_COLD_CQ, P_GC };
 enum { V_Q, V_HOT_M, V_COLD_M, V_HOT_DP, V_COLD_DP, V_GC, V_G };
 
 #define HX_M_SMALL VTM_M_SMALL /* [kg/s] m_s: where C = m cp turns into m^2 cp / m_s */

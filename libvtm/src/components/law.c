@@ -4,6 +4,8 @@
  *
  *   quadratic: dp = c2 |q| q + c1 q,  q = m / rho_up   [Pa], q [m^3/s]
  *   power:     dp = c sign(m) |m|^e                     [Pa], m [kg/s]
+ *   volume-mass (seed 000 eq. 3, dp = c |q| m^e):
+ *              dp = c_q q |m|^e = c_q sign(m) |m|^(e+1) / rho_up
  *
  * dp is the drop p_from - p_to; the momentum equation of a branch is
  *   F = p_a - p_b - dp(m, rho_up) = 0.
@@ -28,10 +30,30 @@ double vtm__reg(double x, double e, double d, double *dfdx)
     return x * base * s;
 }
 
+/* The volume-mass law is |m|^(e+1) near zero: regularised at the power law's
+ * width d = 1 g/s its slope there (c d^e / rho, ~4e-6 c for e = 1.8) is so
+ * flat that the solver's pressure noise at rtol makes kg/s of flow noise, and
+ * a start at rest stalls. 30 d (30 g/s of air) gives the slope of the power
+ * law at e = 1.8; above 1 kg/s dp differs from c_q q |m|^e by less than 0.1 %
+ * ((1 + (d/m)^2)^(e/2) - 1), above 3 kg/s by less than 0.01 %. */
+#define VQ_WIDTH 30.0
+
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
 {
     int has_c2 = api->given(c, p0), has_c = api->given(c, p0 + 2), has_e = api->given(c, p0 + 3);
+    int has_cq = api->given(c, p0 + 4);
     memset(law, 0, sizeof *law);
+    if (has_cq && (has_c2 || has_c))
+        return api->error(c, p0 + 4, "give one law: c_q (with e), c (with e) or c2 (and c1)");
+    if (has_cq) {
+        if (!has_e)
+            return api->error(c, p0 + 4, "the volume-mass law c_q needs its exponent e");
+        law->power = law->vq = 1;
+        law->flow_scale = VQ_WIDTH;
+        law->c = api->quantity(c, p0 + 4);
+        law->e = api->quantity(c, p0 + 3);
+        return 0;
+    }
     if (has_c2 && (has_c || has_e))
         return api->error(c, p0 + 2, "give either c2 (and c1) or c and e, not both");
     if (has_c2) {
@@ -47,7 +69,7 @@ int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
     }
     if (has_c || has_e)
         return api->error(c, has_c ? p0 + 2 : p0 + 3, "the power law needs both c and e");
-    return api->error(c, -1, "needs a resistance law: c2 (with optional c1), or c and e");
+    return api->error(c, -1, "needs a resistance law: c2 (with optional c1), c and e, or c_q and e");
 }
 
 double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
@@ -55,6 +77,13 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
 {
     if (law->flow_scale > 0)
         reg *= law->flow_scale;
+    if (law->vq) { /* c_q sign(m)|m|^(e+1) / rho, regularised as the power law */
+        double d;
+        double dp = law->c * vtm__reg(m, law->e + 1, VTM_M_SMALL * reg, &d) / rho;
+        *ddp_dm = law->c * d / rho;
+        *ddp_drho = -dp / rho;
+        return dp;
+    }
     if (law->power) {
         double d;
         double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, &d);

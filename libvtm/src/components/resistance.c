@@ -3,6 +3,8 @@
  *
  *   p_from - p_to = dp(m),  dp = c2 |q| q + c1 q  (q = m / rho_upwind)
  *                      or   dp = c sign(m) |m|^e
+ *                      or   dp = c_q q |m|^e      (seed 000 eq. 3, c |q| m^e:
+ *                                                  the air side's density kept)
  *
  * Unknown: m_flow [kg/s], positive from `from` to `to`. The flow carries the
  * upwind node's enthalpy; in a liquid, h = cp T + p/rho, so the friction loss
@@ -18,7 +20,7 @@
  */
 #include "comp.h"
 
-enum { P_FROM, P_TO, P_C2, P_C1, P_C, P_E, P_T_VISC, P_N_VISC };
+enum { P_FROM, P_TO, P_C2, P_C1, P_C, P_E, P_CQ, P_T_VISC, P_N_VISC };
 enum { V_M_FLOW, V_V_FLOW, V_DP };
 
 static const vtm_param_desc params[] = {
@@ -160,7 +162,7 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
 {
     resistance *r = api->data(c);
     int k = rq->param;
-    int ok = r->law.power ? k == P_C2 + 2 : (k == P_C2 || k == P_C2 + 1);
+    int ok = r->law.vq ? k == P_CQ : r->law.power ? k == P_C : (k == P_C2 || k == P_C1);
     if (!ok)
         return -1;
     if (rq->what != VTM_SENS_RESIDUAL)
@@ -178,8 +180,9 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
 
 const vtm_type vtm__type_resistance = {
     VTM_TYPE_HEAD("resistance"),
-    .doc = "flow resistance between two fluid nodes (quadratic or power law)",
-    .equations = "p_from - p_to = c2 |q| q + c1 q  (q = m/rho_upwind), or = c sign(m) |m|^e; "
+    .doc = "flow resistance between two fluid nodes (quadratic, power or volume-mass law)",
+    .equations = "p_from - p_to = c2 |q| q + c1 q  (q = m/rho_upwind), or = c sign(m) |m|^e, "
+                 "or = c_q q |m|^e (seed 000 eq. 3); "
                  "with T_visc: c2 r^n_visc |q| q + c1 r q, r = mu(T_upwind)/mu(T_visc)",
     .params = params,
     .vars = vars,
