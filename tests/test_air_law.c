@@ -24,18 +24,19 @@
 #define R_AIR (8.314462618 / 0.02897) /* [J/(kg*K)] molar mass 28.97 g/mol */
 
 /* Boundary a at p_a, 25 degC, to boundary b at p_b, 5 degC. */
-static void between_boundaries(double p_a, double p_b, double cq, double e)
+static void between(const char *type, double p_a, double p_b, double cq, double e)
 {
+    int ram = !strcmp(type, "ram_air");
     char text[2048];
     snprintf(text, sizeof text,
-             "vtm: 1\nname: q\n"
+             "vtm: 1\nname: q\nplugins: [ram_air]\n"
              "media:\n  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
              "components:\n"
              "  a: {type: boundary, medium: air, p: \"%.17g Pa\", T: \"25 degC\"}\n"
              "  b: {type: boundary, medium: air, p: \"%.17g Pa\", T: \"5 degC\"}\n"
-             "  r: {type: resistance, from: a, to: b, c_q: %.17g, e: %.17g}\n"
+             "  r: {type: %s, from: a, to: b, c_q: %.17g, e: %.17g%s}\n"
              "simulation: {stop: 1, rtol: 1e-10, atol: 1e-12}\n",
-             p_a, p_b, cq, e);
+             p_a, p_b, type, cq, e, ram ? ", speed: 0, CD: 0.5" : "");
     fixture f;
     start(&f, text);
     run_to(&f, 1);
@@ -47,8 +48,10 @@ static void between_boundaries(double p_a, double p_b, double cq, double e)
     double tol = pow(0.03 / m, 2);
     assert_true(fabs(got - m) < tol * fabs(m));
     assert_true(fabs(got - m) > 0.05 * tol * fabs(m)); /* and it is that, not 0 */
-    assert_true(fabs(var(&f, "r.V_flow") - got / rho) < 1e-9 * fabs(m / rho));
-    assert_float_equal(var(&f, "r.dp"), dp, 1e-9);
+    if (!ram) {
+        assert_true(fabs(var(&f, "r.V_flow") - got / rho) < 1e-9 * fabs(m / rho));
+        assert_float_equal(var(&f, "r.dp"), dp, 1e-9);
+    }
     /* against the power law with the density folded into c at 1.0 kg/m^3
      * (what a model without c_q did): the flow differs by rho^(1/(e+1)) */
     double m1 = copysign(pow(fabs(dp) / cq, 1 / (e + 1)), dp);
@@ -58,22 +61,27 @@ static void between_boundaries(double p_a, double p_b, double cq, double e)
 
 static void test_closed_form(void **state)
 {
-    between_boundaries(101525, 101325, 80, 1);   /* 200 Pa forward, e = 1: |q| m */
-    between_boundaries(101325, 101625, 80, 1);   /* 300 Pa reversed: b upwind */
-    between_boundaries(82573, 82373, 5.42, 1.8); /* the truck CAC's law at 1712 m */
-    between_boundaries(82373, 82673, 5.42, 1.8);
+    static const char *const types[] = {"resistance", "ram_air"}; /* ram_air at rest */
+    for (int k = 0; k < 2; k++) {
+        between(types[k], 101525, 101325, 80, 1);   /* 200 Pa forward, e = 1: |q| m */
+        between(types[k], 101325, 101625, 80, 1);   /* 300 Pa reversed: b upwind */
+        between(types[k], 82573, 82373, 5.42, 1.8); /* the truck CAC's law at 1712 m */
+        between(types[k], 82373, 82673, 5.42, 1.8);
+    }
 }
 
-/* The law in a circuit: a fan-less air path boundary -> volume -> resistance
+/* The law in a circuit: a fan-less air path boundary -> ram_air intake (at
+ * 5 m/s: 6 Pa of ram) -> volume -> resistance
  * -> volume -> heat exchanger cold side -> boundary, pushed forward by an
- * inlet pressure rising 25 Pa/s from the outlet's (a start at rest: at m = 0
+ * inlet pressure rising 25 Pa/s from the outlet's (the ram the same way:
+ * reversed, the vehicle backs at 5 m/s) (a start at rest: at m = 0
  * the law's slope is ~0, so a step in pressure has no consistent start),
  * then (second model) falling; the coolant side
  * between two boundaries. vtm_model_check_jacobian compares the analytic
  * Jacobian with central differences at forward and reversed flows and
  * perturbed states, and the sensitivity of dF to c_q. */
 static const char *const path =
-    "vtm: 1\nname: jac_air_law\n"
+    "vtm: 1\nname: jac_air_law\nplugins: [ram_air]\n"
     "media:\n"
     "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
     "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
@@ -81,7 +89,7 @@ static const char *const path =
     "  rise: {type: product, inputs: [time], k: \"%s Pa/s\"}\n"
     "  p_in: {type: sum, inputs: [rise.y, \"82373 Pa\"]}\n"
     "  inlet: {type: boundary, medium: air, p: p_in.y, T: \"25 degC\"}\n"
-    "  grille: {type: resistance, from: inlet, to: front, c_q: 1.51, e: 1.8}\n"
+    "  grille: {type: ram_air, from: inlet, to: front, speed: \"%s m/s\", CD: 0.5, c_q: 1.51, e: 1.8}\n"
     "  front: {type: volume, medium: air, V: \"0.05 m^3\", p0: \"82373 Pa\", T0: \"30 degC\"}\n"
     "  core: {type: resistance, from: front, to: mid, c_q: 5.42, e: 1.8}\n"
     "  mid: {type: volume, medium: air, V: \"0.03 m^3\", p0: \"82373 Pa\", T0: \"35 degC\"}\n"
@@ -98,7 +106,7 @@ static const char *const path =
 static void check_path(const char *rate, double sign)
 {
     char text[4096];
-    snprintf(text, sizeof text, path, rate);
+    snprintf(text, sizeof text, path, rate, sign > 0 ? "5" : "-5");
     fixture f;
     start(&f, text);
     run_to(&f, 20);
@@ -124,7 +132,7 @@ static void check_path(const char *rate, double sign)
     int checked = 0;
     for (int i = 0; i < sm->ncomps; i++) {
         const char *type = sm->comps[i].type->name;
-        if (strcmp(type, "resistance") && strcmp(type, "heat_exchanger"))
+        if (strcmp(type, "resistance") && strcmp(type, "heat_exchanger") && strcmp(type, "ram_air"))
             continue;
         vtm__jacbad worst[8];
         int bad = vtm__jaccheck(sm, i, 20, vtm__sim_y(sm), vtm__sim_yp(sm), 2e-5, worst, 8, NULL);

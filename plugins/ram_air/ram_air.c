@@ -39,7 +39,7 @@ VTM_PLUGIN_DECLARE_ABI;
 
 #define M_SMALL 1e-3 /* [kg/s] regularisation of |m|^e near zero flow */
 
-enum { P_FROM, P_TO, P_SPEED, P_CD, P_C, P_E };
+enum { P_FROM, P_TO, P_SPEED, P_CD, P_C, P_E, P_CQ };
 enum { V_M_FLOW, V_DP, V_RAM };
 
 static const vtm_param_desc params[] = {
@@ -49,6 +49,9 @@ static const vtm_param_desc params[] = {
     {"CD", VTM_PARAM_QUANTITY, "1", NULL, "pressure build-up coefficient", NULL},
     {"c", VTM_PARAM_QUANTITY, "1", "0", "intake loss coefficient: c sign(m) |m|^e [Pa, kg/s]", NULL},
     {"e", VTM_PARAM_QUANTITY, "1", "2", "intake loss exponent", NULL},
+    {"c_q", VTM_PARAM_QUANTITY, "1", "",
+     "intake loss as seed 000 eq. 3, c_q q |m|^e with q = m/rho_in [Pa, m^3/s, kg/s] (instead "
+     "of c: the loss follows the air's density)", NULL},
     {0},
 };
 
@@ -62,8 +65,14 @@ static const vtm_var_desc vars[] = {
 typedef struct ram_air {
     vtm_branch br;
     double CD, c, e;
+    int vq; /* the loss is c q |m|^e (c_q), not c sign(m)|m|^e */
     const vtm_signal *speed;
 } ram_air;
+
+/* The volume-mass loss is |m|^(e+1) near zero: regularised 30 times wider
+ * than the power law (as libvtm's resistance, law.c), below 0.1 % off above
+ * 1 kg/s, so its slope at zero is not so flat that a start at rest stalls. */
+#define VQ_WIDTH 30.0
 
 static double reg(double x, double e, double scale, double *dfdx)
 {
@@ -76,7 +85,10 @@ static int setup(vtm_comp *c)
 {
     ram_air *r = api->data(c);
     r->CD = api->quantity(c, P_CD);
-    r->c = api->quantity(c, P_C);
+    r->vq = api->given(c, P_CQ);
+    if (r->vq && api->given(c, P_C))
+        return api->error(c, P_CQ, "give the intake loss as c or as c_q, not both");
+    r->c = api->quantity(c, r->vq ? P_CQ : P_C);
     r->e = api->quantity(c, P_E);
     r->speed = api->signal(c, P_SPEED);
     if (r->CD < 0)
@@ -84,7 +96,8 @@ static int setup(vtm_comp *c)
     if (!(r->e > 0))
         return api->error(c, P_E, "e must be positive");
     if (!(r->c > 0))
-        return api->error(c, P_C, "c must be positive: the intake needs a loss to fix its flow");
+        return api->error(c, r->vq ? P_CQ : P_C, "%s must be positive: the intake needs a loss to "
+                          "fix its flow", r->vq ? "c_q" : "c");
     int st = api->branch_setup(c, &r->br, P_FROM, P_TO, NULL, 0);
     if (st)
         return st;
@@ -125,6 +138,37 @@ static double upwind_weight(double m, double d, double *ds)
     return z * z * (3 - 2 * z);
 }
 
+/* rho_in, the upwind density blended smoothly through zero flow. */
+static void rho_in(ram_air *r, vtm_eval *ev, vtm_dual *rho)
+{
+    double m = api->branch_m(ev, &r->br), ds;
+    double s = upwind_weight(m, M_SMALL * api->regularization(ev), &ds);
+    vtm_node_state sa, sb;
+    vtm_dual blend, dm;
+    api->node_state(ev, r->br.a, &sa);
+    api->node_state(ev, r->br.b, &sb);
+    vtm_dual_lin2(&blend, s, &sa.rho, 1 - s, &sb.rho);
+    vtm_dual_var(&dm, m, r->br.m);
+    vtm_dual_chain2(rho, blend.v, 1.0, &blend, (sa.rho.v - sb.rho.v) * ds, &dm);
+}
+
+/* The intake loss with its gradient: c sign(m)|m|^e, or c_q q |m|^e. */
+static void loss(ram_air *r, vtm_eval *ev, vtm_dual *out)
+{
+    double m = api->branch_m(ev, &r->br), d;
+    vtm_dual dm;
+    vtm_dual_var(&dm, m, r->br.m);
+    if (!r->vq) {
+        double f = reg(m, r->e, api->regularization(ev), &d);
+        vtm_dual_chain2(out, r->c * f, r->c * d, &dm, 0, NULL);
+        return;
+    }
+    vtm_dual rho;
+    rho_in(r, ev, &rho);
+    double f = reg(m, r->e + 1, VQ_WIDTH * api->regularization(ev), &d), L = r->c * f / rho.v;
+    vtm_dual_chain2(out, L, r->c * d / rho.v, &dm, -L / rho.v, &rho);
+}
+
 /* CD rho_in/2 |v| v with its gradient. */
 static void ram(ram_air *r, vtm_eval *ev, vtm_dual *out)
 {
@@ -156,24 +200,25 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     double rho = s * node_rho(r, ev, r->br.a) + (1 - s) * node_rho(r, ev, r->br.b);
     double v = api->value(ev, r->speed);
     double rise = api->node_p(ev, r->br.b) - api->node_p(ev, r->br.a);
-    api->res_add(ev, r->br.eq, rise - 0.5 * r->CD * rho * fabs(v) * v + r->c * reg(m, r->e, api->regularization(ev), &d));
+    double L = r->vq ? r->c * reg(m, r->e + 1, VQ_WIDTH * api->regularization(ev), &d) / rho
+                     : r->c * reg(m, r->e, api->regularization(ev), &d);
+    api->res_add(ev, r->br.eq, rise - 0.5 * r->CD * rho * fabs(v) * v + L);
     api->branch_residual(ev, &r->br, 0);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
 {
     ram_air *r = api->data(c);
-    double m = api->branch_m(ev, &r->br), d;
     vtm_node_state sa, sb;
-    vtm_dual k;
+    vtm_dual k, L;
     api->node_state(ev, r->br.a, &sa);
     api->node_state(ev, r->br.b, &sb);
     ram(r, ev, &k);
-    reg(m, r->e, api->regularization(ev), &d);
+    loss(r, ev, &L);
     api->jac_add_dual(ev, r->br.eq, &sb.p, 1.0);
     api->jac_add_dual(ev, r->br.eq, &sa.p, -1.0);
     api->jac_add_dual(ev, r->br.eq, &k, -1.0);
-    api->jac_add(ev, r->br.eq, r->br.m, r->c * d, 0);
+    api->jac_add_dual(ev, r->br.eq, &L, 1.0);
     api->branch_jacobian(ev, &r->br, NULL);
 }
 
@@ -195,7 +240,7 @@ static const vtm_type ram_air_type = {
     .struct_size = sizeof(vtm_type),
     .name = "ram_air",
     .doc = "air intake of a moving vehicle: ram pressure build-up minus intake loss (plugin)",
-    .equations = "p_to - p_from = CD rho_in/2 |v| v - c sign(m) |m|^e",
+    .equations = "p_to - p_from = CD rho_in/2 |v| v - c sign(m) |m|^e (or - c_q q |m|^e, q = m/rho_in)",
     .params = params,
     .vars = vars,
     .instance_size = sizeof(ram_air),
