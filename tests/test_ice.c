@@ -248,7 +248,8 @@ static void test_lag_step(void **state)
  * throttle -0.5 is half the motoring torque. Fuel is cut, the absorbed work
  * -P is heat, friction_coolant into the coolant and the rest into the oil;
  * no exhaust; work_out is signed (negative: the engine receives work). */
-static void motored_case(const char *load, const char *split, double want_T, double share)
+static void motored_case(const char *load, const char *split, double want_T, double share,
+                         double share_oil)
 {
     char text[2048];
     snprintf(text, sizeof text,
@@ -272,12 +273,13 @@ static void motored_case(const char *load, const char *split, double want_T, dou
     assert_float_equal(var(&f, "eng.fuel_rate"), 0, 0);
     assert_float_equal(var(&f, "eng.fuel_used"), 0, 1e-12);
     assert_float_equal(var(&f, "eng.Q_coolant"), share * Q, 1e-6);
-    assert_float_equal(var(&f, "eng.Q_oil"), (1 - share) * Q, 1e-6);
-    assert_float_equal(var(&f, "eng.Q_exhaust"), 0, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_oil"), share_oil * Q, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_exhaust"), (1 - share - share_oil) * Q, 1e-6);
+    assert_float_equal(energy(&f, "eng", "heat_out"), (1 - share - share_oil) * Q * 10, 1e-4);
     assert_float_equal(energy(&f, "eng", "work_out"), P * 10, 1e-4);
     assert_float_equal(energy(&f, "eng", "fuel"), 0, 0);
     assert_float_equal(energy(&f, "cool", "heat_out"), share * Q * 10, 1e-4);
-    assert_float_equal(energy(&f, "oil", "stored"), (1 - share) * Q * 10, 1e-3);
+    assert_float_equal(energy(&f, "oil", "stored"), share_oil * Q * 10, 1e-3);
     double big, res = energy_sum(&f, &big);
     assert_true(big > 0.9 * fabs(P) * 10);
     assert_true(fabs(res) < 1e-9 * big);
@@ -286,13 +288,15 @@ static void motored_case(const char *load, const char *split, double want_T, dou
 
 static void test_motored(void **state)
 {
-    motored_case("torque: \"-50 N*m\"", "", -50, 0.5);
-    motored_case("torque: \"-200 N*m\"", ", friction_coolant: 0.7", -60, 0.7);
-    motored_case("throttle: -0.5", ", friction_coolant: 0.2", -30, 0.2);
+    motored_case("torque: \"-50 N*m\"", "", -50, 0.5, 0.5);
+    motored_case("torque: \"-200 N*m\"", ", friction_coolant: 0.7", -60, 0.7, 0.3);
+    motored_case("throttle: -0.5", ", friction_coolant: 0.2", -30, 0.2, 0.8);
+    motored_case("torque: \"-50 N*m\"", ", friction_coolant: 0.5, friction_oil: 0.3", -50, 0.5, 0.3);
 }
 
-/* fmep 2 bar x 13 L / (4 pi) = 206.9 N*m at any speed; all the friction
- * heat into the coolant without an oil node. */
+/* fmep 2 bar x 13 L / (4 pi) = 206.9 N*m at any speed; without an oil
+ * node the default half of the friction heat goes into the coolant, the
+ * other half out with the pumped air (Q_exhaust, heat_out). */
 static void test_fmep(void **state)
 {
     fixture f;
@@ -307,8 +311,12 @@ static void test_fmep(void **state)
     double Tf = 2e5 * 0.013 / (4 * PI), P = -Tf * 1500 * RPM;
     assert_float_equal(var(&f, "eng.friction_torque"), Tf, 1e-9);
     assert_float_equal(var(&f, "eng.torque"), -Tf, 1e-9);
-    assert_float_equal(var(&f, "eng.Q_coolant"), -P, 1e-6);
-    assert_float_equal(energy(&f, "cool", "heat_out"), -P * 5, 1e-4);
+    assert_float_equal(var(&f, "eng.Q_coolant"), -0.5 * P, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_exhaust"), -0.5 * P, 1e-6);
+    assert_float_equal(energy(&f, "cool", "heat_out"), -0.5 * P * 5, 1e-4);
+    assert_float_equal(energy(&f, "eng", "heat_out"), -0.5 * P * 5, 1e-4);
+    double big, res = energy_sum(&f, &big);
+    assert_true(fabs(res) < 1e-9 * big);
     finish(&f);
 }
 
@@ -340,7 +348,8 @@ static void test_idle_and_ramp(void **state)
     run_to(&f, 10); /* T = -40 N*m */
     assert_float_equal(var(&f, "eng.torque"), -40, 1e-9);
     assert_float_equal(var(&f, "eng.motored"), 1, 0);
-    assert_float_equal(var(&f, "eng.Q_coolant"), 40 * w, 1e-6);
+    assert_float_equal(var(&f, "eng.Q_coolant"), 0.5 * 40 * w, 1e-6); /* no oil: half */
+    assert_float_equal(var(&f, "eng.Q_exhaust"), 0.5 * 40 * w, 1e-6);
     /* fuel: idle until t = 10/3 s, cut after */
     assert_float_equal(var(&f, "eng.fuel_used"), mi * 10.0 / 3.0, 1e-9);
     /* work: T = 20 - 6t from 0 to 10, -100 w J. Not asserted tighter than
@@ -499,6 +508,8 @@ static void test_errors(void **state)
                  "friction_coolant: 0.5", "friction_coolant needs friction");
     expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
                  "idle_fuel: qc", "idle_fuel must be a 1-D table");
+    expect_error("torque: 100, full_load: full, fuel_rate: fuel, coolant_fraction: 0.3, "
+                 "friction: fric, friction_oil: 0.2", "friction_oil needs the oil node");
 }
 
 int main(void)

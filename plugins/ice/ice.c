@@ -54,13 +54,14 @@
  * request below 0 motors the engine (coasting, engine braking):
  *
  *   torque = max(T_req, -T_f)    (torque input)   or  throttle T_f (throttle < 0)
- *   m_fuel = 0 (fuel cut),  P = torque w < 0,  Q_exh = 0
- *   Q_coolant = s (-P),  Q_oil = (1 - s)(-P)     s = friction_coolant (0.5;
- *                                                 1 without an oil node)
+ *   m_fuel = 0 (fuel cut),  P = torque w < 0
+ *   Q_coolant = s_c (-P),  Q_oil = s_o (-P),  Q_exh = (1 - s_c - s_o)(-P)
+ *     s_c = friction_coolant (0.5), s_o = friction_oil (1 - s_c with an oil
+ *     node, else 0): the rest goes out with the air the motored engine pumps
  *
  * The work the engine receives goes as heat into its fluids; `work_out` stays
  * signed (negative while motored), as the vehicle's `work_in` is, so engine
- * work_out = vehicle work_in holds both ways and fuel = 0 = P + sum Q exactly.
+ * work_out = vehicle work_in holds both ways and 0 = P + sum Q + Q_exh exactly.
  * The switch at a zero request and the floor at -T_f are roots (modes).
  *
  * Idle (`idle_fuel`, kg/s against speed): fired, m_fuel = max(map, idle_fuel),
@@ -87,7 +88,7 @@ enum {
     P_OIL, P_OIL_HEAT, P_OIL_FRACTION,
     P_CHARGE_AIR, P_CHARGE_AIR_HEAT, P_CHARGE_AIR_FRACTION,
     P_DERATE_COOLANT, P_DERATE_OIL, P_DERATE_COMBINE, P_TAU,
-    P_FRICTION, P_FMEP, P_DISPLACEMENT, P_FRICTION_COOLANT, P_IDLE_FUEL
+    P_FRICTION, P_FMEP, P_DISPLACEMENT, P_FRICTION_COOLANT, P_IDLE_FUEL, P_FRICTION_OIL
 };
 enum {
     V_SPEED, V_TORQUE, V_TORQUE_MAX, V_POWER, V_POWER_LOST, V_LOAD, V_FUEL_RATE, V_FUEL_POWER,
@@ -144,11 +145,14 @@ static const vtm_param_desc params[] = {
     {"displacement", VTM_PARAM_QUANTITY, "m^3", "", "swept volume of all cylinders (for fmep)",
      "> 0"},
     {"friction_coolant", VTM_PARAM_QUANTITY, "1", "0.5",
-     "share of the friction heat (motored) into the coolant, the rest into the oil (all into "
-     "the coolant without an oil node)", "[0, 1]"},
+     "share of the friction heat (motored) into the coolant", "[0, 1]"},
     {"idle_fuel", VTM_PARAM_TABLE, NULL, "",
      "fuel mass flow [kg/s] against speed at least burnt when fired: m_fuel = max(map, "
      "idle_fuel) (a bsfc map gives 0 at 0 torque)", NULL},
+    {"friction_oil", VTM_PARAM_QUANTITY, "1", "",
+     "share of the friction heat (motored) into the oil (default: the rest, 1 - "
+     "friction_coolant, with an oil node; 0 without); what is left goes out with the air the "
+     "motored engine pumps (exhaust, heat_out)", "[0, 1]"},
     {0},
 };
 
@@ -201,7 +205,7 @@ typedef struct engine {
     int friction;                     /* 1: friction table or fmep given */
     map fric;                         /* friction torque vs speed (NULL: fmep) */
     double Tf_const;                  /* [N*m] fmep displacement / (4 pi) */
-    double split;                     /* [1] friction heat share into the coolant */
+    double split, split_oil;          /* [1] friction heat shares into coolant and oil */
     map idle;                         /* idle fuel [kg/s] vs speed (t NULL: none) */
     int motored;                      /* 1: request < 0 (fuel cut) */
     int floored;                      /* torque input, motored: T_req < -T_f */
@@ -334,7 +338,18 @@ static int setup(vtm_comp *c)
         return st;
     e->Tf_const = gfm ? api->quantity(c, P_FMEP) * api->quantity(c, P_DISPLACEMENT) / (4 * 3.14159265358979323846)
                       : 0;
-    e->split = e->node[1] ? api->quantity(c, P_FRICTION_COOLANT) : 1.0;
+    e->split = api->quantity(c, P_FRICTION_COOLANT);
+    if (api->given(c, P_FRICTION_OIL) && !e->node[1])
+        return api->error(c, P_FRICTION_OIL, "friction_oil needs the oil node (oil: NODE)");
+    if (api->given(c, P_FRICTION_OIL) && !e->friction)
+        return api->error(c, P_FRICTION_OIL, "friction_oil needs friction or fmep");
+    e->split_oil = api->given(c, P_FRICTION_OIL) ? api->quantity(c, P_FRICTION_OIL)
+                   : e->node[1]                  ? 1.0 - e->split
+                                                 : 0.0;
+    if (e->split + e->split_oil > 1 + 1e-12)
+        return api->error(c, P_FRICTION_OIL, "friction_coolant + friction_oil = %g: the shares "
+                          "of the friction heat must not add up to more than 1",
+                          e->split + e->split_oil);
     if ((st = read_map(c, P_IDLE_FUEL, 1, "kg/s", "a mass flow (kg/s, g/s, kg/h)", &e->idle)))
         return st;
 
@@ -477,9 +492,15 @@ static void operating_point(engine *e, vtm_eval *ev, point *pt, int check)
         for (int k = 0; k < NPATH; k++)
             vtm_dual_const(&pt->Q[k], 0);
         dual_scale(&pt->Q[0], e->split, &heat);
-        if (e->node[1]) /* the rest, so that the two add up to -P */
-            vtm_dual_lin2(&pt->Q[1], 1.0, &heat, -1.0, &pt->Q[0]);
-        vtm_dual_const(&pt->Qex, 0); /* no fuel, no exhaust */
+        if (e->node[1])
+            dual_scale(&pt->Q[1], e->split_oil, &heat);
+        /* the rest leaves with the pumped air: -P - Q_coolant - Q_oil */
+        vtm_dual r1, r2;
+        vtm_dual_lin2(&r1, 1.0, &heat, -1.0, &pt->Q[0]);
+        vtm_dual_lin2(&r2, 1.0, &r1, -1.0, &pt->Q[1]);
+        pt->Qex = r2;
+        if (fabs(pt->Qex.v) < 1e-12 * fabs(heat.v)) /* the shares add up to 1 */
+            vtm_dual_const(&pt->Qex, 0);
         return;
     }
     if (e->torque) {
@@ -824,7 +845,7 @@ static const vtm_type engine_type = {
                  "Q_exhaust = P_fuel - P - sum Q_k; tau dQ_k,lag/dt = Q_k - Q_k,lag; "
                  "d fuel_used/dt = m_fuel (y: torque, or load = torque/T_full for a dimensionless axis); "
                  "with friction, request < 0: torque = max(T_req, -T_f(w)) or throttle T_f, "
-                 "m_fuel = 0, Q_coolant = s (-P), Q_oil = (1 - s)(-P), Q_exhaust = 0; "
+                 "m_fuel = 0, Q_coolant = s_c (-P), Q_oil = s_o (-P), Q_exhaust = (1 - s_c - s_o)(-P); "
                  "with idle_fuel: m_fuel = max(map, idle_fuel(w)) when fired",
     .params = params,
     .vars = vars,
