@@ -620,7 +620,9 @@ static void residual(vtm_comp *c, vtm_eval *ev)
         api->invalid(ev, "friction gives %g N*m at %g rad/s: the motoring torque must be >= 0",
                      pt.Tf.v, pt.w.v);
     double scale = fabs(pt.Pf.v) + fabs(pt.P.v);
-    if (pt.Qex.v < -1e-9 * scale - 1e-9)
+    /* motored, the exhaust is a share of -P by construction: slightly negative only
+     * while the request overshoots 0 before its root is located */
+    if (!e->motored && pt.Qex.v < -1e-9 * scale - 1e-9)
         api->invalid(ev,
                      "the exhaust would take %g W: brake power %g W and the heats exceed the fuel "
                      "power %g W at %g rad/s, %g N*m (check the maps against each other)",
