@@ -18,14 +18,14 @@ runs = {(r['road'], r['variant']): r for r in d['runs']}
 # more than the 0.4 % electric-mechanical gap only when it matters, so 0.3 % keeps that
 # gap meaningful); fan and pump work 2 %.
 DOC = {
-    ('NREL2VAIL', 'mechanical'):                 (82.25, 2.63, 1.61),
-    ('NREL2VAIL', 'electric'):                   (82.61, 2.96, 1.72),
-    ('NREL2VAIL', 'electric, loss-free drive'):  (82.13, 2.89, 1.71),
-    ('VAIL2NREL', 'mechanical'):                 (55.85, 1.90, 1.41),
-    ('VAIL2NREL', 'electric'):                   (56.08, 2.27, 1.47),
-    ('VAIL2NREL', 'electric, loss-free drive'):  (55.76, 2.22, 1.46),
-    ('NREL2VAIL, forward', 'mechanical'):        (79.41, 2.01, 1.11),
-    ('NREL2VAIL, forward', 'electric'):          (79.80, 2.18, 1.65),
+    ('NREL2VAIL', 'mechanical'):                 (82.36, 3.35, 1.61),
+    ('NREL2VAIL', 'electric'):                   (82.83, 3.81, 1.81),
+    ('NREL2VAIL', 'electric, loss-free drive'):  (82.26, 3.71, 1.80),
+    ('VAIL2NREL', 'mechanical'):                 (55.92, 2.43, 1.40),
+    ('VAIL2NREL', 'electric'):                   (56.23, 2.92, 1.54),
+    ('VAIL2NREL', 'electric, loss-free drive'):  (55.84, 2.86, 1.54),
+    ('NREL2VAIL, forward', 'mechanical'):        (79.40, 2.02, 1.11),
+    ('NREL2VAIL, forward', 'electric'):          (79.80, 2.19, 1.65),
 }
 K = 1 / 0.595          # electric.yaml: pump_load.k = fan_load.k = 1/(0.70 x 0.85)
 for key, (fuel, fan, pump) in DOC.items():
@@ -62,7 +62,7 @@ assert runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] > runs[('VAIL2NREL', 'mechan
 fm, fe = runs[('NREL2VAIL, forward', 'mechanical')], runs[('NREL2VAIL, forward', 'electric')]
 assert fm['fuel_kg'] < fe['fuel_kg'] and fm['time_s'] < fe['time_s'], ('forward ranking', fm, fe)
 # and it agrees with the drive of road.csv within 5 % (it shifts by speed alone, lower in the
-# engine's speed range, and the engine is not dragged on descents)
+# engine's speed range, and brakes with the engine only in proportion to the pedal)
 assert abs(fm['fuel_kg'] / runs[('NREL2VAIL', 'mechanical')]['fuel_kg'] - 1) < 0.05, ('forward vs road.csv', fm)
 print('PASS forward: mechanical %.2f kg in %.0f s < electric %.2f kg in %.0f s'
       % (fm['fuel_kg'], fm['time_s'], fe['fuel_kg'], fe['time_s']))

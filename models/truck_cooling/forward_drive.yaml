@@ -10,7 +10,9 @@ description: >
   grade (data/cycles/road_NREL2VAIL.csv). The auxiliaries' torque comes off the engine's
   before the clutch: on a climb at full throttle they slow the truck, at part throttle
   the driver asks for more fuel. Vehicle, gears and brakes as in scripts/truck_cooling_drive
-  (its docstring), but shifting by speed alone (shift_schedule) and no engine braking.
+  (its docstring), but shifting by speed alone (shift_schedule), and engine braking in
+  proportion to the brake pedal (throttle = accel - brake: motored at that fraction of
+  the friction torque).
 plugins: [vehicle]
 tables:
   road:  {file: ../../data/cycles/road_NREL2VAIL.csv, x_unit: m, y_unit: m}
@@ -29,16 +31,24 @@ components:
   # ---- the drive ----
   target: {type: lookup, table: limit, x: car.x}
   driver: {type: driver, target: target.y, measured: car.v, kp: "0.5 s/m", ki: "0.02 1/m"}
+  # the engine's throttle: the accelerator, or, braking, minus the brake pedal: the
+  # engine motored at that fraction of its friction torque (engine braking; fuel cut,
+  # half the friction work into the coolant as model.yaml), before the retarder and the
+  # service brakes take the rest
+  brake_neg: {type: gain, input: driver.brake, k: -1}
+  throttle:  {type: sum, inputs: [driver.accel, brake_neg.y]}
   engine:
     type: engine
     speed: clutch.speed_engine
-    throttle: driver.accel
+    throttle: throttle.y
     full_load: full_load
     fuel_rate: fuel_rate
     coolant: jacket
     coolant_heat: q_coolant
     charge_air: boost
     charge_air_heat: q_charge
+    friction: motoring
+    friction_coolant: 0.5
   # the fan's and pump's torque comes off the engine's before the clutch
   aux_torque:  {type: quotient, u1: aux_load.y, u2: clutch.speed_engine, k: "1 rad"}
   aux_neg:     {type: gain, input: aux_torque.y, k: -1}
@@ -89,6 +99,21 @@ components:
   elevation: {type: gain, input: car.elevation, k: 1}
   p_amb:     {type: lookup, table: isa_p, x: car.elevation}
   T_amb:     {type: lookup, table: isa_T, x: car.elevation}
-  # the engine is never dragged here (its torque is >= 0; at zero throttle the maps give
-  # no fuel), so no friction heat is booked
-  motoring:  {type: gain, input: "0 W", k: 1}
+  # The air path's laws as the power law dp = c sign(m)|m|^(e+1) with model.yaml's c_q at
+  # 1.0 kg/m^3 (the density folded in, as before the seed's law was in libvtm): with
+  # model.yaml's c_q laws the forward truck, braked to a crawl in the hairpin at 75.3 km
+  # (2.5 km/h in first gear, the engine at 151 rpm below the clutch's idle), fails at
+  # 4434 s in the fan (IDA_CONV_FAIL); either law alone (intake and outlet, or the two
+  # cores) runs. Until that drive is fixed the forward runs keep the folded density.
+  intake:  {type: ram_air, from: outside, to: front, speed: v_truck.y, CD: 0.5, c: 1.51, e: 1.8}
+  outlet:  {type: ram_air, from: bay, to: outside, speed: v_truck.y, CD: 0.15, c: 4.52, e: 1.8}
+  cac:
+    type: heat_exchanger
+    hot:  {from: boost, to: manifold, c: 25000, e: 1.8}
+    cold: {from: front, to: mid, c: 5.42, e: 1.8}
+    Gc: {lookup: cac_gc, x: cac.cold.m_flow, y: cac.hot.m_flow}
+  radiator:
+    type: heat_exchanger
+    hot:  {from: radtop, to: tank, c2: 1.5e9, c1: 1.0e5}
+    cold: {from: mid, to: shroud, c: 6.63, e: 1.8}
+    Gc: {lookup: radiator_gc, x: radiator.cold.m_flow, y: radiator.hot.m_flow}

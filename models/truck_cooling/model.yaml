@@ -31,6 +31,7 @@ tables:
   q_coolant: {file: q_coolant.csv, x_unit: rpm, y_unit: N*m, z_unit: kW}
   q_charge:  {file: q_charge.csv,  x_unit: rpm, y_unit: N*m, z_unit: kW}
   m_charge:  {file: m_charge.csv,  x_unit: rpm, y_unit: N*m, z_unit: kg/s}
+  # the motored engine's friction torque against speed (the engine's `friction`)
   motoring:  {file: motoring.csv,  x_unit: rpm, y_unit: N*m}
   # heat per entrance temperature difference, from scripts/truck_cooling_tables
   # (cross-flow eps-NTU from an assumed design point; seed 000 Table 1: rig tests)
@@ -72,15 +73,17 @@ components:
   T_amb:     {type: gain, input: road.T_amb, k: 1}
   # ================= engine: load, fuel, heat =================
   # brake power = traction (from the drive) + the cooling auxiliaries' shaft load. On a
-  # descent (road.fuelling 0) the fuel is cut off and the truck's momentum drags the
-  # engine and its auxiliaries: the engine is asked for 0 N*m (the maps' motored column:
-  # no fuel) and its friction heat is booked by `motoring_heat`; fuelled, it is asked for
-  # at least 1 N*m (the maps' first fuelled column)
+  # descent (road.fuelling 0) the truck's momentum drags the engine: it is asked for less
+  # than its friction, so plugins/ice motors it at -friction(speed) (motoring.csv), the
+  # fuel cut, half the friction work into the coolant (scripts/truck_cooling_drive's
+  # assumption) and half out with the pumped air; the truck's momentum turns the
+  # auxiliaries too. Fuelled, it is asked for at least 1 N*m (the maps' first fuelled
+  # column; their 0 N*m column holds no fuel and no heat)
   aux_load:    {type: sum, inputs: [pump_load.y, fan_load.y]}
   brake_power: {type: sum, inputs: [road.traction, aux_load.y]}
   torque:      {type: quotient, u1: brake_power.y, u2: n_engine.y, k: "1 rad"}   # W/(rad/s) = N*m
   fuelled:     {type: max, inputs: [torque.y, "1 N*m"]}
-  torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: fuelled.y, b: "0 N*m"}
+  torque_req:  {type: select, condition: road.fuelling, threshold: 0.5, a: fuelled.y, b: "-10000 N*m"}
   engine:
     type: engine                 # plugins/ice: fuel, brake work, heat to coolant and charge air
     speed: n_engine.y
@@ -91,10 +94,8 @@ components:
     coolant_heat: q_coolant
     charge_air: boost            # seed 000 4.2: heat emitted through the charge air
     charge_air_heat: q_charge
-  friction:      {type: lookup, table: motoring, x: n_engine.y}
-  friction_heat: {type: product, inputs: [friction.y, n_engine.y], k: "0.5 rad^-1"}  # half into the coolant
-  motoring:      {type: select, condition: road.fuelling, threshold: 0.5, a: "0 W", b: friction_heat.y}
-  motoring_heat: {type: heat_source, node: jacket, Q: motoring.y}
+    friction: motoring           # motored below 0 N*m: down to -friction, no fuel
+    friction_coolant: 0.5
   # ================= coolant path (seed 000 Fig. 5) =================
   # ~45 L of coolant in all (assumed for a 13 L engine); the expansion tank fixes the pressure
   tank:   {type: volume, medium: coolant, V: "14 L", T0: "85 degC", reference: true, p0: "1.6 bar"}
@@ -126,26 +127,26 @@ components:
   bypass: {type: valve, from: housing, to: tank, c2: 2.5e9, opening: thermostat.closing, leakage: 0.02}
   radtop: {type: volume, medium: coolant, V: "4 L", T0: "85 degC"}
   # ================= air path (seed 000 Fig. 5) =================
-  # air-side friction: libvtm's dp = c sign(m)|m|^e, seed 000 eq. 3 (c|q|m^e) with the
-  # density folded into c at 1.0 kg/m^3 (the road's air: 0.96 at 1712 m, 0.82 at 3384 m)
+  # air-side friction: seed 000 eq. 3, dp = c |q| m^e, as c_q (q = m / rho of the air
+  # upwind: 0.96 kg/m^3 at 1712 m to 0.82 at 3384 m on this warm day)
   outside: {type: boundary, medium: air, p: p_amb.y, T: T_amb.y}
   # intake: ram pressure, eq. 7 (CD 0.5 assumed; seed 000 Table 1: slack parameter),
-  # grille loss eq. 3 (50 Pa at 7 kg/s, e = 1.8 assumed)
-  intake:  {type: ram_air, from: outside, to: front, speed: v_truck.y, CD: 0.5, c: 1.51, e: 1.8}
+  # grille loss eq. 3 (50 Pa at 7 kg/s and 1.0 kg/m^3, dp ~ m^1.8: e = 0.8 assumed)
+  intake:  {type: ram_air, from: outside, to: front, speed: v_truck.y, CD: 0.5, c_q: 1.51, e: 0.8}
   front:   {type: volume, medium: air, V: "0.05 m^3", p0: "82373 Pa", T0: "25 degC"}
   # charge air cooler and radiator in series on the air side: the air passes the CAC
   # first (seed 000 4.1); air-side dp eq. 3: 180 Pa (CAC) and 220 Pa (radiator) at
-  # 7 kg/s, e = 1.8 (assumed)
+  # 7 kg/s and 1.0 kg/m^3, e = 0.8 (assumed)
   cac:
     type: heat_exchanger
     hot:  {from: boost, to: manifold, c: 25000, e: 1.8}      # ~10 kPa at 0.6 kg/s (assumed)
-    cold: {from: front, to: mid, c: 5.42, e: 1.8}
+    cold: {from: front, to: mid, c_q: 5.42, e: 0.8}
     Gc: {lookup: cac_gc, x: cac.cold.m_flow, y: cac.hot.m_flow}
   mid:     {type: volume, medium: air, V: "0.03 m^3", p0: "82373 Pa", T0: "25 degC"}
   radiator:
     type: heat_exchanger
     hot:  {from: radtop, to: tank, c2: 1.5e9, c1: 1.0e5}     # ~0.4 bar at 5 L/s (assumed)
-    cold: {from: mid, to: shroud, c: 6.63, e: 1.8}
+    cold: {from: mid, to: shroud, c_q: 6.63, e: 0.8}
     Gc: {lookup: radiator_gc, x: radiator.cold.m_flow, y: radiator.hot.m_flow}
   shroud:  {type: volume, medium: air, V: "0.05 m^3", p0: "82373 Pa", T0: "25 degC"}
   # fan, eq. 6: 750 mm, R1 = 0.0208 m^2 (800 Pa shut-off at 1875 rpm and 1.0 kg/m^3),
@@ -159,9 +160,9 @@ components:
   fan_drive:  {type: fan_clutch, speed_in: fan_pulley.y, slip: fan_slip.y, load_power: fan.power, node: bay, tau: "10 s"}
   fan_load:   {type: gain, input: fan_drive.power_in, k: 1}
   bay:     {type: volume, medium: air, V: "0.4 m^3", p0: "82373 Pa", T0: "25 degC"}
-  # engine compartment (150 Pa at 7 kg/s) and the outlet under the cab, whose suction is
+  # engine compartment (150 Pa at 7 kg/s and 1.0 kg/m^3) and the outlet under the cab, whose suction is
   # eq. 7 with CD 0.15 (assumed; seed 000 Table 1: slack parameter)
-  outlet:  {type: ram_air, from: bay, to: outside, speed: v_truck.y, CD: 0.15, c: 4.52, e: 1.8}
+  outlet:  {type: ram_air, from: bay, to: outside, speed: v_truck.y, CD: 0.15, c_q: 4.52, e: 0.8}
   # ================= charge air =================
   # the engine's air flow (m_charge.csv) through the compressor, which the engine's
   # charge-air heat (q_charge.csv) warms in `boost`, the CAC and the manifold into the
