@@ -28,7 +28,7 @@ components:
   # electric power from the crankshaft through the alternator: efficiency 0.70 (a 24 V
   # claw-pole alternator at its usual operating point, assumed) times 0.85 for motor and
   # controller (brushless, assumed): 0.595 shaft-to-shaft. (At most ~8 kW
-  # electric on the climb, 5.5 kW fan and 1.2 kW pump at their shafts: more than a 24 V
+  # electric on the climb, 5.8 kW fan and 1.2 kW pump at their shafts: more than a 24 V
   # alternator's 3-4 kW, so a larger generator is assumed.)
   pump_load:  {type: gain, input: pump.power, k: 1.6807}       # 1 / 0.595
   fan_load:   {type: gain, input: fan.power, k: 1.6807}
