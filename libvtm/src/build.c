@@ -1782,6 +1782,8 @@ static int residual_end(vtm_sim *s, vtm_eval *ev)
     s->nf_eq = ev->nf_eq;
     if (!ev->nf_comp)
         return 0;
+    if (ev->invalid) /* a component said why: its message, not the NaN it made */
+        return 1;
     snprintf(s->invalid_msg, sizeof s->invalid_msg, "%s (%s): its term of equation %s is %g",
              ev->nf_comp->def->name, vtm__type_origin(s->ctx, ev->nf_comp->type),
              ev->nf_eq >= 0 ? s->ename[ev->nf_eq] : "?", ev->nf_value);
@@ -3045,6 +3047,15 @@ static void api_invalid(vtm_eval *ev, const char *fmt, ...)
     snprintf(s->invalid_msg, sizeof s->invalid_msg, "%s (%s): %s",
              ev->comp ? ev->comp->def->name : "?", ev->comp ? ev->comp->type->name : "?", buf);
     s->invalid_t = ev->t;
+    /* the retries after a state left a domain can end on non-finite states,
+     * whose reports say less than the one that left it: keep that */
+    int finite = 1;
+    for (int i = 0; i < s->n && finite; i++)
+        finite = isfinite(ev->y[i]);
+    if (finite || !s->domain_msg[0]) {
+        memcpy(s->domain_msg, s->invalid_msg, sizeof s->domain_msg);
+        s->domain_t = ev->t;
+    }
 }
 
 static double api_regularization(const vtm_eval *ev)

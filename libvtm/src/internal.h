@@ -567,6 +567,9 @@ struct vtm_sim {
     int started;
     double reg_scale;          /* zero-flow regularisation factor, 1 when solving */
     char invalid_msg[512];     /* the last `invalid` report, for failures */
+    char domain_msg[512];      /* the last `invalid` report at a finite state: a
+                                * failure names it rather than the NaN terms after */
+    double domain_t;
     int nf_comp, nf_eq;        /* the last residual's first non-finite term (-1: none) */
     vtm_comp *late_comp;       /* a setup or pattern call made after the pattern was built */
     char late_msg[512];

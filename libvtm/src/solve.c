@@ -443,11 +443,16 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
             if (!isfinite(s->scratchF[i]))
                 bad_eq = i;
     const char *comp = "?", *what = "";
-    /* a component that reported its state invalid during the failed attempt */
-    if (s->invalid_msg[0] && s->invalid_t >= t - 1e-9 * fmax(1.0, fabs(t))) {
+    /* a component that reported its state invalid during the failed attempt
+     * (at a finite state first: the retries may end on NaN terms) */
+    double recent = t - 1e-9 * fmax(1.0, fabs(t));
+    const char *inv = s->domain_msg[0] && s->domain_t >= recent   ? s->domain_msg
+                      : s->invalid_msg[0] && s->invalid_t >= recent ? s->invalid_msg
+                                                                   : NULL;
+    if (inv) {
         s->t_last_fail = t;
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "solver failed at t = %.6g s in component %s (%s)",
-                         t, s->invalid_msg, flag_name(flag));
+                         t, inv, flag_name(flag));
     }
     if (bad_eq >= 0) {
         comp = s->comps[s->eowner[bad_eq]].def->name;
