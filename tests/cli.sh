@@ -42,6 +42,20 @@ r = list(csv.reader(open("set.csv")))[-1]
 want = 20 + 3000 / 40 * (1 - math.exp(-1000 / 1250))
 assert abs(float(r[1]) - want) < 1e-3, (r, want)
 P
+# --set of a signal written as a lookup (or a reference): a constant for this run
+sed 's/Q: "2 kW"/Q: {lookup: ramp, x: time}/' good.yaml > lookup.yaml
+printf 'tables:\n  ramp: {x: {unit: s, values: [0, 1000]}, y: {unit: W, values: [0, 4000]}}\n' >> lookup.yaml
+"$VTM" run lookup.yaml --set heater.Q="3 kW" --out set_lookup.csv 2> err.txt; expect "--set of a lookup" 0 $?
+python3 - <<'P' && ok "--set replaces the lookup by a constant" || bad "--set of a lookup: $(cat err.txt)"
+import csv, math
+r = list(csv.reader(open("set_lookup.csv")))[-1]
+want = 20 + 3000 / 40 * (1 - math.exp(-1000 / 1250))
+assert abs(float(r[1]) - want) < 1e-3, (r, want)
+P
+sed 's/Q: "2 kW"/Q: skin.Q/' good.yaml > reference.yaml
+"$VTM" run reference.yaml --set heater.Q="3 kW" --out set_ref.csv 2>/dev/null; expect "--set of a reference" 0 $?
+cmp -s set_lookup.csv set_ref.csv && ok "--set of a reference as of a lookup" || bad "--set of a reference"
+"$VTM" run lookup.yaml --set heater.Q="3 K" --out x.csv 2> err.txt; expect "--set of a lookup, wrong unit" 2 $?
 sed 's/interval: "100 s"/interval: "300 s"/' good.yaml > offgrid.yaml
 "$VTM" run offgrid.yaml --out offgrid.csv 2>/dev/null; expect "run off the output grid" 0 $?
 [ "$(cut -d, -f1 offgrid.csv | tr '\n' ' ')" = "time [s] 0 300 600 900 1000 " ] && ok "a row at the stop time" || bad "rows: $(cut -d, -f1 offgrid.csv | tr '\n' ' ')"

@@ -122,8 +122,10 @@ static vtm_status find_param(vtm_model *m, const char *name, int *ci, int *pi)
                      dot + 1);
 }
 
-/* The value as written (or default), in SI; references are not numbers. */
-static vtm_status written_value(vtm_model *m, int ci, int pi, double *v)
+/* The value as written (or default), in SI; references are not numbers.
+ * any: a SIGNAL parameter written as a reference or a lookup passes (*v
+ * untouched): --set makes it a constant for the run. */
+static vtm_status written_value_of(vtm_model *m, int ci, int pi, double *v, int any)
 {
     const vtm__compdef *d = &m->comps[ci];
     const vtm_param_desc *pd = &d->type->params[pi];
@@ -141,12 +143,21 @@ static vtm_status written_value(vtm_model *m, int ci, int pi, double *v)
         }
     }
     const char *text = n && n->kind == VTM__YSCALAR ? n->str : (!n ? pd->def : NULL);
+    if (any && pd->kind == VTM_PARAM_SIGNAL && n && (n->kind == VTM__YMAP || !n->plain ||
+                                                     vtm__quantity(m->ctx, n->str, pd->unit, v,
+                                                                   NULL, 0, msg, sizeof msg)))
+        return VTM_OK;
     if (!text || !*text)
         return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s.%s has no numeric value", d->name, pd->name);
     if (vtm__quantity(m->ctx, text, pd->unit, v, NULL, 0, msg, sizeof msg) != 0)
         return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s.%s is '%s', not a constant quantity",
                          d->name, pd->name, text);
     return VTM_OK;
+}
+
+static vtm_status written_value(vtm_model *m, int ci, int pi, double *v)
+{
+    return written_value_of(m, ci, pi, v, 0);
 }
 
 vtm_status vtm_model_set_param(vtm_model *m, const char *name, double value)
@@ -164,7 +175,7 @@ vtm_status vtm_model_set_param(vtm_model *m, const char *name, double value)
         return st;
     if (!isfinite(value))
         return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s: value is not finite", name);
-    if ((st = written_value(m, ci, pi, &old)))
+    if ((st = written_value_of(m, ci, pi, &old, 1)))
         return st;
     for (int i = 0; i < m->noverrides; i++)
         if (m->overrides[i].comp == ci && m->overrides[i].param == pi) {

@@ -467,13 +467,24 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
         if (!pv->given && n == &tmp)
             pv->given = 0;
         break;
-    case VTM_PARAM_SIGNAL:
+    case VTM_PARAM_SIGNAL: {
+        const vtm__override *ov = NULL;
+        for (int i = 0; i < s->model->noverrides; i++)
+            if (s->model->overrides[i].comp == c->index && s->model->overrides[i].param == pi)
+                ov = &s->model->overrides[i];
         st = parse_signal(s, c, pd, n, &pv->sig);
-        if (!st && pv->sig->kind == VTM__SIG_CONST)
-            for (int i = 0; i < s->model->noverrides; i++)
-                if (s->model->overrides[i].comp == c->index && s->model->overrides[i].param == pi)
-                    pv->sig->v = s->model->overrides[i].value;
+        if (!st && ov && pv->sig->kind != VTM__SIG_CONST) {
+            /* --set of a reference or a lookup: a constant for this run, at
+             * the written value's place */
+            char num[40];
+            snprintf(num, sizeof num, "%.17g", ov->value);
+            vtm__ynode cn = {.kind = VTM__YSCALAR, .str = num, .plain = 1, .mark = n->mark};
+            st = parse_signal(s, c, pd, &cn, &pv->sig);
+        }
+        if (!st && ov && pv->sig->kind == VTM__SIG_CONST)
+            pv->sig->v = ov->value;
         break;
+    }
     case VTM_PARAM_NODE:
         /* resolved when the component asks for it (setup order on demand) */
         if (n->kind != VTM__YSCALAR)
