@@ -2,7 +2,10 @@
  * test_robust -- core weaknesses the issue-7 plugins ran into, each against a
  * closed form or the message it must give: a state driven out of a
  * component's domain failing with that component's message rather than the
- * NaN terms the retries end on.
+ * NaN terms the retries end on; algebraic loops checked per variable where a
+ * type says which parameters each variable reads (tests/fixtures/split.c:
+ * ya = 2 a, yb = 3 b, ysum = a + b), a loop among components alone accepted
+ * and a true one still refused.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -51,10 +54,87 @@ static void test_domain_message_over_nan(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* A model with two fixture_split instances x and y; x.b and y.a as given. */
+static vtm_status load_split(vtm_ctx *ctx, const char *xb, const char *ya, vtm_model **m)
+{
+    char text[2048];
+    const char *dir = getenv("VTM_FIXTURE_DIR");
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: sp\nplugins: [\"%s/split.so\"]\ncomponents:\n"
+             "  x: {type: fixture_split, a: \"1 W\", b: %s}\n"
+             "  y: {type: fixture_split, a: %s, b: \"5 W\"}\n"
+             "  m: {type: thermal_mass, C: \"1 kJ/K\", T0: 300}\n"
+             "  h: {type: heat_source, node: m, Q: x.yb}\n"
+             "simulation: {stop: 10}\n",
+             dir ? dir : "build/tests/fixtures", xb, ya);
+    return vtm_model_load_string(ctx, text, "sp.yaml", ".", m);
+}
+
+/* x.b reads y.ya and y.a reads x.ya: x and y read each other, which the check
+ * per component refused ("algebraic loop"), but x.yb <- y.ya <- x.ya <- a is
+ * a chain: x.ya = 2, y.ya = 4, x.yb = 12 W heating 1 kJ/K for 10 s. Also x.b
+ * from its own ya. */
+static void test_loop_per_variable(void **state)
+{
+    const char *cases[2][2] = {{"y.ya", "x.ya"}, {"x.ya", "\"2 W\""}};
+    const double want[2] = {12, 6};
+    for (int k = 0; k < 2; k++) {
+        fixture f = {vtm_ctx_new(), NULL, NULL};
+        vtm_status st = load_split(f.ctx, cases[k][0], cases[k][1], &f.model);
+        if (st == VTM_OK)
+            st = vtm_sim_new(f.model, &f.sim);
+        if (st)
+            fail_msg("b: %s, a: %s: %s", cases[k][0], cases[k][1], vtm_errmsg(f.ctx));
+        run_to(&f, 10);
+        assert_float_equal(var(&f, "x.yb"), want[k], 1e-12);
+        assert_float_equal(var(&f, "m.T"), 300 + want[k] * 10 / 1000, 1e-9);
+        finish(&f);
+    }
+}
+
+/* True loops stay refused, with the loop named: yb from itself, ysum (no
+ * var_inputs: it reads every parameter) from itself, and x.yb <- y.ya <- x.yb;
+ * a built-in (no var_inputs) as before. */
+static void test_loop_still_refused(void **state)
+{
+    const char *cases[3][3] = {{"x.yb", "\"1 W\"", "algebraic loop: x.yb -> x.yb"},
+                               {"x.ysum", "\"1 W\"", "algebraic loop: x.ysum -> x.ysum"},
+                               {"y.ya", "x.yb", "algebraic loop: x.yb -> y.ya -> x.yb"}};
+    for (int k = 0; k < 3; k++) {
+        vtm_ctx *ctx = vtm_ctx_new();
+        vtm_model *m = NULL;
+        vtm_sim *s = NULL;
+        vtm_status st = load_split(ctx, cases[k][0], cases[k][1], &m);
+        if (st == VTM_OK)
+            st = vtm_sim_new(m, &s);
+        assert_int_equal(st, VTM_EMODEL);
+        if (!strstr(vtm_errmsg(ctx), cases[k][2]) || !strstr(vtm_errmsg(ctx), "sp.yaml:5:3:"))
+            fail_msg("want '%s', got: %s", cases[k][2], vtm_errmsg(ctx));
+        vtm_sim_free(s);
+        vtm_model_free(m);
+        vtm_ctx_free(ctx);
+    }
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    vtm_status st = vtm_model_load_string(
+        ctx, "vtm: 1\nname: g\ncomponents:\n  g: {type: gain, input: g.y, k: 0.5}\n"
+             "simulation: {stop: 1}\n", "g.yaml", ".", &m);
+    if (st == VTM_OK)
+        st = vtm_sim_new(m, &s);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "algebraic loop: g.y -> g.y"));
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_domain_message_over_nan),
+        cmocka_unit_test(test_loop_per_variable),
+        cmocka_unit_test(test_loop_still_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

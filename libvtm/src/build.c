@@ -815,6 +815,37 @@ static int add_dep(int *deps, int *n, int cap, int u)
 
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth);
 
+/* The parameters a derived variable reads, as its type says (var_inputs):
+ * var_reads is 1 when variable `var` of c reads parameter p (every parameter
+ * when the type does not say). */
+static const char *var_inputs_of(const vtm_comp *c, int var)
+{
+    const vtm_type *t = c->type;
+    return VTM_TYPE_HAS(t, var_inputs) && t->var_inputs ? t->var_inputs[var] : NULL;
+}
+
+static int var_declared(const vtm__var *v)
+{
+    return v->comp && v->unknown < 0 && var_inputs_of(v->comp, v->var);
+}
+
+static int var_reads(const vtm_comp *c, int var, int p)
+{
+    const char *w = var < 0 ? NULL : var_inputs_of(c, var), *name = c->type->params[p].name;
+    if (!w)
+        return 1;
+    size_t ln = strlen(name);
+    while (*w) {
+        size_t len = strcspn(w, " ");
+        if (len == ln && !strncmp(w, name, len))
+            return 1;
+        w += len + (w[len] == ' ');
+    }
+    return 0;
+}
+
+static int var_deps(vtm_sim *s, vtm__var *v, int *deps, int *n, int cap, int depth);
+
 /* How deep references may nest through derived variables (a guard for the
  * stack: cycles are refused before, and the dependencies of each component
  * are kept once found, so a long chain costs one level per new component). */
@@ -828,6 +859,8 @@ static int signal_deps(vtm_sim *s, const vtm_signal *g, int *deps, int *n, int c
     case VTM__SIG_UNKNOWN:
         return add_dep(deps, n, cap, g->idx);
     case VTM__SIG_DERIVED:
+        if (var_declared(&s->vars[g->idx]))
+            return var_deps(s, &s->vars[g->idx], deps, n, cap, depth + 1);
         return comp_deps(s, s->vars[g->idx].comp, deps, n, cap, depth + 1);
     case VTM__SIG_LOOKUP: {
         int r = signal_deps(s, g->x, deps, n, cap, depth + 1);
@@ -876,6 +909,69 @@ static int owned_unknowns(vtm_sim *s)
 /* Everything a derived variable of c can depend on: c's unknowns, its
  * signals, the nodes it names. A superset over all modes. Found once per
  * component and kept (c->deps); -1 when more than `cap` (or memory). */
+static int collect_deps(vtm_sim *s, vtm_comp *c, int var, int *buf, int *nbp, int depth)
+{
+    int nb = *nbp, r = 0;
+    for (int k = s->uown_first[c->index]; k < s->uown_first[c->index + 1] && !r; k++)
+        r = add_dep(buf, &nb, 256, s->uown_list[k]);
+    for (int i = 0; i < c->nparams && !r; i++) {
+        const vtm__pvalue *pv = &c->pv[i];
+        if (!var_reads(c, var, i))
+            continue;
+        switch (c->type->params[i].kind) {
+        case VTM_PARAM_SIGNAL:
+            r = signal_deps(s, pv->sig, buf, &nb, 256, depth + 1);
+            break;
+        case VTM_PARAM_SIGNALS:
+            for (int k = 0; k < pv->nsigs && !r; k++)
+                r = signal_deps(s, pv->sigs[k], buf, &nb, 256, depth + 1);
+            break;
+        case VTM_PARAM_NODE:
+            r = node_deps(s, pv->node, buf, &nb, 256, depth + 1);
+            break;
+        default:
+            break;
+        }
+    }
+    *nbp = nb;
+    return r;
+}
+
+/* A declared variable's dependencies (var_inputs), kept like comp_deps's. */
+static int var_deps(vtm_sim *s, vtm__var *v, int *deps, int *n, int cap, int depth)
+{
+    if (depth > VTM__DEPS_DEPTH || v->deps_state == 1)
+        return -2;
+    if (v->deps_state == 0) {
+        int buf[256], nb = 0, r;
+        v->deps_state = 1;
+        if (owned_unknowns(s)) {
+            v->deps_state = 0;
+            return -1;
+        }
+        r = collect_deps(s, v->comp, v->var, buf, &nb, depth);
+        if (r == -2) {
+            v->deps_state = 0;
+            return -2;
+        }
+        v->deps = r ? NULL : vtm__alloc(sizeof(int) * (size_t)(nb ? nb : 1));
+        if (!r && !v->deps) {
+            v->deps_state = 0;
+            return -1;
+        }
+        if (v->deps)
+            memcpy(v->deps, buf, sizeof(int) * (size_t)nb);
+        v->ndeps = nb;
+        v->deps_state = r ? 3 : 2;
+    }
+    if (v->deps_state == 3)
+        return -1;
+    for (int k = 0; k < v->ndeps; k++)
+        if (add_dep(deps, n, cap, v->deps[k]))
+            return -1;
+    return 0;
+}
+
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth)
 {
     if (depth > VTM__DEPS_DEPTH || c->deps_state == 1)
@@ -887,25 +983,7 @@ static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int de
             c->deps_state = 0;
             return -1;
         }
-        for (int k = s->uown_first[c->index]; k < s->uown_first[c->index + 1] && !r; k++)
-            r = add_dep(buf, &nb, 256, s->uown_list[k]);
-        for (int i = 0; i < c->nparams && !r; i++) {
-            const vtm__pvalue *pv = &c->pv[i];
-            switch (c->type->params[i].kind) {
-            case VTM_PARAM_SIGNAL:
-                r = signal_deps(s, pv->sig, buf, &nb, 256, depth + 1);
-                break;
-            case VTM_PARAM_SIGNALS:
-                for (int k = 0; k < pv->nsigs && !r; k++)
-                    r = signal_deps(s, pv->sigs[k], buf, &nb, 256, depth + 1);
-                break;
-            case VTM_PARAM_NODE:
-                r = node_deps(s, pv->node, buf, &nb, 256, depth + 1);
-                break;
-            default:
-                break;
-            }
-        }
+        r = collect_deps(s, c, -1, buf, &nb, depth);
         if (r == -2) {
             c->deps_state = 0;
             return -2;
@@ -930,13 +1008,15 @@ static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int de
 
 /* ---- algebraic loops among derived variables ------------------------------------ */
 
-/* A derived variable is taken to depend on every signal and node of its
- * component (the same superset the pattern reserves). Component c "reads"
- * derived variable w of component d when one of c's signals (through
- * lookups, and the signals of the external nodes it names) is w: an edge
- * c -> d labelled w. A cycle of such edges is an algebraic loop: no order
- * evaluates it, whether or not an equation uses it (outputs alone read
- * it too). Found by an iterative depth-first search, linear in the edges. */
+/* A derived variable depends on the signals and nodes its type's var_inputs
+ * lists, or on every one of its component's when the type does not say (the
+ * same superset the pattern reserves). Component c "reads" derived variable
+ * w of component d when one of c's signals (through lookups, and the signals
+ * of the external nodes it names) is w: an edge c -> d labelled w; variable
+ * v of c reads w when that signal is one v depends on (variable_graph). A
+ * cycle among variables is an algebraic loop: no order evaluates it, whether
+ * or not an equation uses it (outputs alone read it too). Found by an
+ * iterative depth-first search, linear in the edges. */
 typedef struct loop_edge {
     int from, to, var;
 } loop_edge;
@@ -1003,13 +1083,71 @@ static int reference_graph(vtm_sim *s, loop_graph *g, int all)
     return 0;
 }
 
+/* The same edges between derived variables: variable v of c reads w when one
+ * of the parameters v reads (var_inputs; all of them when its type does not
+ * say) references w. A cycle here is an algebraic loop; one among components
+ * only (a parameter that no variable on the way reads) is none. 0 or -1. */
+static int variable_graph(vtm_sim *s, loop_graph *g)
+{
+    loop_graph pg = {0};
+    for (int ci = 0; ci < s->ncomps; ci++) {
+        const vtm_comp *c = &s->comps[ci];
+        for (int p = 0; p < c->nparams; p++) {
+            const vtm__pvalue *pv = &c->pv[p];
+            int r = 0;
+            pg.n = 0;
+            switch (c->type->params[p].kind) {
+            case VTM_PARAM_SIGNAL:
+                r = loop_add_signal(s, &pg, ci, pv->sig, 0);
+                break;
+            case VTM_PARAM_SIGNALS:
+                for (int k = 0; k < pv->nsigs && !r; k++)
+                    r = loop_add_signal(s, &pg, ci, pv->sigs[k], 0);
+                break;
+            case VTM_PARAM_NODE:
+                if (pv->node && pv->node->def.external && pv->node->owner != c) {
+                    r = loop_add_signal(s, &pg, ci, pv->node->def.T_signal, 0);
+                    if (!r)
+                        r = loop_add_signal(s, &pg, ci, pv->node->def.p_signal, 0);
+                }
+                break;
+            default:
+                break;
+            }
+            for (int k = 0; k < c->nvars && !r; k++) {
+                int vi = c->first_var + k;
+                if (s->vars[vi].unknown >= 0 || !var_reads(c, k, p))
+                    continue;
+                for (int e = 0; e < pg.n && !r; e++) {
+                    loop_edge *ne = vtm__grow(g->e, &g->cap, g->n + 1, sizeof *ne);
+                    if (!ne) {
+                        r = -1;
+                        break;
+                    }
+                    g->e = ne;
+                    g->e[g->n].from = vi;
+                    g->e[g->n].to = pg.e[e].var;
+                    g->e[g->n].var = pg.e[e].var;
+                    g->n++;
+                }
+            }
+            if (r) {
+                free(pg.e);
+                return -1;
+            }
+        }
+    }
+    free(pg.e);
+    return 0;
+}
+
 /* Depth-first search over the graph. With `order` (ncomps entries) it lists
  * the components so that each comes after those it references (postorder;
  * a cycle is cut anywhere) and reports nothing; without, the first cycle is
- * an algebraic loop. */
-static vtm_status graph_search(vtm_sim *s, loop_graph g, int *order)
+ * an algebraic loop. by_var: the graph's nodes are variables (variable_graph). */
+static vtm_status graph_search(vtm_sim *s, loop_graph g, int *order, int by_var)
 {
-    int nc = s->ncomps, nord = 0;
+    int nc = by_var ? s->nvars : s->ncomps, nord = 0;
     vtm_status st = VTM_OK;
     /* CSR by source component */
     int *first = vtm__alloc(sizeof(int) * (size_t)(nc + 1));
@@ -1083,7 +1221,7 @@ static vtm_status graph_search(vtm_sim *s, loop_graph g, int *order)
                     break;
                 }
             }
-            const vtm_comp *fc = &s->comps[stack[j + start]];
+            const vtm_comp *fc = by_var ? s->vars[stack[j + start]].comp : &s->comps[stack[j + start]];
             st = vtm__fail(s->ctx, VTM_EMODEL, &fc->def->mark,
                            "algebraic loop: %s (each depends on the next through references; "
                            "break it with a state, e.g. a lag)",
@@ -1157,7 +1295,7 @@ static vtm_status check_chain_depth(vtm_sim *s, loop_graph g)
     int *first = vtm__alloc(sizeof(int) * (size_t)(nc + 2));
     int *adj = vtm__alloc(sizeof(int) * (size_t)(g.n + 1));
     vtm_status st = VTM_OK;
-    if (!order || !depth || !next || !first || !adj || (st = graph_search(s, g, order))) {
+    if (!order || !depth || !next || !first || !adj || (st = graph_search(s, g, order, 0))) {
         if (!st)
             st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto done;
@@ -1207,9 +1345,12 @@ done:
 
 static vtm_status check_signal_loops(vtm_sim *s)
 {
-    loop_graph g = {0};
-    vtm_status st = reference_graph(s, &g, 0) ? vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory")
-                    : g.n ? graph_search(s, g, NULL) : VTM_OK;
+    loop_graph g = {0}, vg = {0};
+    vtm_status st = variable_graph(s, &vg) ? vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory")
+                    : vg.n ? graph_search(s, vg, NULL, 1) : VTM_OK;
+    free(vg.e);
+    if (!st && reference_graph(s, &g, 0))
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     if (!st && g.n)
         st = check_chain_depth(s, g);
     free(g.e);
@@ -1226,7 +1367,7 @@ static vtm_status pattern_order(vtm_sim *s, int *order)
     if (reference_graph(s, &g, 1))
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     else if (g.n)
-        st = graph_search(s, g, order);
+        st = graph_search(s, g, order, 0);
     else
         for (int i = 0; i < s->ncomps; i++)
             order[i] = i;
@@ -1710,8 +1851,10 @@ void vtm__sim_destroy(vtm_sim *s)
     free(s->udiff);
     free(s->uowner);
     free(s->eowner);
-    for (int i = 0; i < s->nvars; i++)
+    for (int i = 0; i < s->nvars; i++) {
         free(s->vars[i].name);
+        free(s->vars[i].deps);
+    }
     free(s->vars);
     vtm__index_free(&s->var_ix);
     for (int i = 0; i < s->nacc; i++)

@@ -408,6 +408,9 @@ typedef struct vtm__var {
     unsigned stamp;
     int busy;
     vtm_dual val;
+    /* a variable its type says the inputs of (var_inputs): its own dependencies */
+    int *deps, ndeps;
+    int deps_state;            /* as vtm_comp's */
 } vtm__var;
 
 struct vtm_comp {

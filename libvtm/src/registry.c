@@ -57,6 +57,21 @@ static int check_type(vtm_registry *reg, const vtm_type *t)
             return vtm__fail(ctx, VTM_EPLUGIN, NULL, "component type %s, parameter %s: %s",
                              t->name, t->params[i].name, msg);
     }
+    for (int k = 0; VTM_TYPE_HAS(t, var_inputs) && t->var_inputs && t->vars[k].name; k++) {
+        const char *w = t->var_inputs[k];
+        while (w && *w) {
+            size_t len = strcspn(w, " ");
+            int found = 0;
+            for (int i = 0; len && t->params[i].name && !found; i++)
+                found = strlen(t->params[i].name) == len && !strncmp(t->params[i].name, w, len);
+            if (len && !found)
+                return vtm__fail(ctx, VTM_EPLUGIN, NULL,
+                                 "component type %s, variable %s: var_inputs names '%.*s', "
+                                 "not one of its parameters",
+                                 t->name, t->vars[k].name, (int)len, w);
+            w += len + (w[len] == ' ');
+        }
+    }
     for (int i = 0; i < reg->ntypes; i++)
         if (strcmp(reg->types[i]->name, t->name) == 0)
             return vtm__fail(ctx, VTM_EPLUGIN, NULL, "component type %s is registered twice",

@@ -183,6 +183,17 @@ typedef struct vtm_type {
      * then refuses it for sensitivities and the caller falls back to finite
      * differences of whole runs). */
     int (*param_sens)(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq);
+
+    /* Which parameters each derived variable reads (optional): var_inputs[k]
+     * names, separated by spaces, the SIGNAL, SIGNALS and NODE parameters the
+     * value of vars[k] depends on ("speed torque"; "" for none: its own
+     * unknowns only). A NULL array or entry means every parameter, as before.
+     * The core checks algebraic loops and reserves Jacobian entries per
+     * variable from it, so a loop through a parameter that a variable does
+     * not read is no loop (a vehicle's wheel speed read by the engine whose
+     * torque drives it). derive must not read what it leaves out (those
+     * gradient entries are not reserved: the core reports them). */
+    const char *const *var_inputs;
 } vtm_type;
 
 /* What param_sens is asked (rq->what):
