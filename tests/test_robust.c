@@ -5,7 +5,8 @@
  * NaN terms the retries end on; algebraic loops checked per variable where a
  * type says which parameters each variable reads (tests/fixtures/split.c:
  * ya = 2 a, yb = 3 b, ysum = a + b), a loop among components alone accepted
- * and a true one still refused.
+ * and a true one still refused; two fans in parallel sharing a flow, and the
+ * singular case (no flow dependence in either law) named as such.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -129,12 +130,65 @@ static void test_loop_still_refused(void **state)
     vtm_ctx_free(ctx);
 }
 
+/* A gas boundary -> two identical fans in parallel -> an air volume -> a
+ * resistance -> a boundary, at constant speed: they start and settle to
+ * equal halves of the vent's flow, each on its law dp = R1 rho w^2 - R3 |q| m
+ * (rho at the inlet, q = m / rho). */
+#define FANS(R3)                                                                                  \
+    "vtm: 1\nname: fans\nmedia:\n"                                                               \
+    "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1005 J/(kg*K)\"}\n"                 \
+    "components:\n"                                                                              \
+    "  inlet: {type: boundary, medium: air, p: \"1 bar\", T: \"25 degC\"}\n"                       \
+    "  fan1: {type: fan, from: inlet, to: box, speed: \"2000 rpm\", R1: 0.005, R2: 0, R3: " R3 "}\n" \
+    "  fan2: {type: fan, from: inlet, to: box, speed: \"2000 rpm\", R1: 0.005, R2: 0, R3: " R3 "}\n" \
+    "  box: {type: volume, medium: air, V: \"0.1 m^3\", T0: \"25 degC\", p0: \"1 bar\"}\n"          \
+    "  vent: {type: resistance, from: box, to: outlet, c2: 20}\n"                                 \
+    "  outlet: {type: boundary, medium: air, p: \"1 bar\", T: \"25 degC\"}\n"                       \
+    "simulation: {stop: 10, rtol: 1e-7, atol: 1e-7}\n"
+
+static void test_fans_in_parallel(void **state)
+{
+    fixture f;
+    start(&f, FANS("20"));
+    run_to(&f, 10);
+    double m1 = var(&f, "fan1.m_flow"), m2 = var(&f, "fan2.m_flow"), mv = var(&f, "vent.m_flow");
+    double rho = 1e5 / (8.314462618 / 28.97e-3 * 298.15), w = 2000 * 2 * M_PI / 60;
+    assert_true(m1 > 0.1);
+    assert_float_equal(m1, m2, 1e-7 * m1);
+    assert_float_equal(m1 + m2, mv, 1e-5 * mv);
+    double dp = var(&f, "box.p") - 1e5, q = m1 / rho;
+    assert_float_equal(dp, 0.005 * rho * w * w - 20 * q * m1, 1e-5 * dp);
+    finish(&f);
+}
+
+/* With R2 = R3 = 0 neither fan's pressure rise depends on its flow: the split
+ * between them is undetermined (two ideal pressure sources in parallel), the
+ * Jacobian singular. Before: "largest residual in fan1.momentum ... The linear
+ * solver setup failed unrecoverably"; now the unknown is named. */
+static void test_fans_singular(void **state)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_sim *s = NULL;
+    assert_int_equal(vtm_model_load_string(ctx, FANS("0"), "fans.yaml", ".", &m), VTM_OK);
+    vtm_status st = vtm_sim_new(m, &s);
+    assert_int_equal(st, VTM_ESOLVER);
+    const char *msg = vtm_errmsg(ctx);
+    if (!strstr(msg, "the Jacobian is singular, nothing determines fan") || !strstr(msg, ".m_flow of fan"))
+        fail_msg("message: %s", msg);
+    vtm_sim_free(s);
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_domain_message_over_nan),
         cmocka_unit_test(test_loop_per_variable),
         cmocka_unit_test(test_loop_still_refused),
+        cmocka_unit_test(test_fans_in_parallel),
+        cmocka_unit_test(test_fans_singular),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -207,6 +207,16 @@ out:
     return rc;
 }
 
+/* After a failed factorisation: the unknown whose column KLU found dependent
+ * on the others (a zero pivot), or -1. */
+static int singular_unknown(vtm_sim *s)
+{
+    sun_klu_common *kc = s->LS ? SUNLinSol_KLUGetCommon((SUNLinearSolver)s->LS) : NULL;
+    if (!kc || kc->status != KLU_SINGULAR || kc->singular_col < 0 || kc->singular_col >= s->n)
+        return -1;
+    return (int)kc->singular_col;
+}
+
 static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
 {
     double dt = tnext - t;
@@ -218,6 +228,14 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
     if (rc < 0) {
         char why[sizeof s->ctx->msg];
         snprintf(why, sizeof why, "%s", s->ctx->msg);
+        int u = rc == IDA_LSETUP_FAIL ? singular_unknown(s) : -1;
+        if (u >= 0)
+            return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                             "no consistent initial conditions at t = %g s: the Jacobian is "
+                             "singular, nothing determines %s of %s apart from the other "
+                             "unknowns (e.g. two branches in parallel whose laws do not depend "
+                             "on their flow: fans or pumps with R2 = R3 = 0)",
+                             t, s->uname[u], s->comps[s->uowner[u]].def->name);
         /* name the equation that is furthest from zero */
         double *F = s->scratchF, worst = -1;
         int wi = -1;
