@@ -2,7 +2,7 @@
  * vtm -- the command-line front of libvtm.
  *
  *   vtm run FILE [--out F] [--energy F] [--plugin P]... [--set C.P=VALUE]...
- *           [--max-rows N] [--quiet]
+ *           [--max-rows N] [--quiet] [--timing]
  *   vtm check FILE [--plugin P]... [--set C.P=VALUE]... [--jacobian[=RTOL]]
  *   vtm types [--markdown] [TYPE...] [--plugin P]...
  *   vtm compare MODEL EXPERIMENT... [--data CSV] [--format json|text] [--out F.csv]
@@ -36,16 +36,18 @@
 
 static const char run_help[] =
     "usage: vtm run FILE [--out F] [--energy F] [--plugin P]... [--set NAME=VALUE]...\n"
-    "               [--max-rows N] [--quiet]\n"
+    "               [--max-rows N] [--quiet] [--timing]\n"
     "  Solve the model and write the traces and energy CSVs of its outputs section.\n"
     "  --out F, --energy F  write the traces / energy balance to F instead; an output\n"
     "                       that is an input of the run, or one file for both, is refused\n"
     "  --plugin P           load a plugin (a path, or a name searched as for plugins:)\n"
     "  --set NAME=VALUE     a parameter (COMP.PARAM) or setting (simulation.start, stop,\n"
-    "                       rtol, atol, max_step) for this run; VALUE is an SI number or a\n"
+    "                       rtol, atol, max_step, step, newton) for this run; VALUE is an SI number or a\n"
     "                       quantity with a unit (\"250 rpm\", \"85 degC\", \"10 min\")\n"
     "  --max-rows N         allow traces of up to N rows (default 10000000)\n"
-    "  --quiet, -q          no progress and no summary line; errors and warnings are printed\n";
+    "  --quiet, -q          no progress and no summary line; errors and warnings are printed\n"
+    "  --timing             the fixed-step solver's wall time per step: histogram, mean,\n"
+    "                       worst step, the components whose equations cost most\n";
 static const char check_help[] =
     "usage: vtm check FILE [--plugin P]... [--set NAME=VALUE]... [--max-rows N]\n"
     "                 [--jacobian[=RTOL]]\n"
@@ -141,7 +143,7 @@ typedef struct options {
     const char *sets[256];
     int nsets;
     const char *max_rows;
-    int quiet, markdown, help;
+    int quiet, markdown, help, timing;
     const char *types[64];
     int ntypes;
     const char *jacobian; /* --jacobian[=RTOL]: "" or the tolerance */
@@ -154,7 +156,7 @@ static int takes_option(const char *cmd, const char *a)
     static const struct {
         const char *cmd, *options;
     } table[] = {
-        {"run", " --out --energy --plugin --set --max-rows --quiet -q "},
+        {"run", " --out --energy --plugin --set --max-rows --quiet -q --timing "},
         {"check", " --plugin --set --max-rows --jacobian "},
         {"types", " --plugin --markdown "},
     };
@@ -213,6 +215,8 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
                 o->max_rows = v;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
+        } else if (!strcmp(a, "--timing")) {
+            o->timing = 1;
         } else if (!strcmp(a, "--markdown")) {
             o->markdown = 1;
         } else if (!strncmp(a, "--jacobian", 10) && (!a[10] || a[10] == '=')) {
@@ -398,6 +402,8 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     vtm_stats stats = {0};
     double wall = 0, res = NAN, big = 0;
     int progress = !o->quiet && isatty(STDERR_FILENO);
+    if (o->timing)
+        vtm_model_set_timing(m, stderr);
     loading = 0; /* from here a signal stops the run instead of the process */
     vtm_status st = vtm_model_run(m, o->out, o->energy, progress, &stats, &wall, &res, &big);
     if (st)
@@ -411,7 +417,16 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
         snprintf(energy, sizeof energy,
                  ", energy residual %.3g J of largest heat or work term %.4g J%s", res, big,
                  st ? " (partial)" : "");
-    if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
+    if (!o->quiet && stats.fixed_step > 0 &&
+        (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
+        fprintf(stderr,
+                "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld fixed steps of %g s, "
+                "%ld Newton iterations, %ld refactorizations, %ld steps not converged, "
+                "%ld events%s\n",
+                t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
+                stats.fixed_step, stats.nonlinear_iterations, stats.jacobians, stats.unconverged,
+                stats.events, energy);
+    else if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
                 "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "
                 "%ld residuals, %ld events, %ld error-test failures%s\n",

@@ -24,6 +24,8 @@ static const setting settings[] = {
     {"simulation.rtol", "1", offsetof(vtm_model, rtol)},
     {"simulation.atol", "1", offsetof(vtm_model, atol)},
     {"simulation.max_step", "s", offsetof(vtm_model, max_step)},
+    {"simulation.step", "s", offsetof(vtm_model, fixed_step)}, /* > 0: the fixed-step solver */
+    {"simulation.newton", "1", offsetof(vtm_model, fixed_newton)},
     {"outputs.traces.max_rows", "1", offsetof(vtm_model, max_rows)},
 };
 #define NSETTINGS ((int)(sizeof settings / sizeof *settings))
@@ -77,6 +79,15 @@ static vtm_status set_setting(vtm_model *m, const setting *g, double v)
         if (v < 0)
             return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be positive (or 0: no limit)",
                              g->name);
+    } else if (p == &m->fixed_step) {
+        if (v < 0)
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                             "%s must be positive (the fixed-step solver) or 0 (the adaptive one)",
+                             g->name);
+    } else if (p == &m->fixed_newton) {
+        if (!(v >= 1 && v <= 100) || v != floor(v))
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                             "%s must be a whole number of iterations from 1 to 100", g->name);
     } else if (p == &m->max_rows) {
         if (!(v >= 1) || v != floor(v))
             return vtm__fail(m->ctx, VTM_EINVAL, NULL, "%s must be a whole number of rows, at least 1",

@@ -383,6 +383,8 @@ double vtm__input_eval(const vtm__input *in, int k, double t, int *hint)
 {
     if (!in || k < 0 || k >= in->ncol || in->nt < 1 || isnan(t))
         return NAN;
+    if (in->live && !isnan(in->live[k]))
+        return in->live[k];
     const double *ts = in->t, *c = in->col[k];
     int n = in->nt;
     if (n == 1 || t <= ts[0]) {
@@ -419,5 +421,34 @@ void vtm__input_free(vtm__input *in)
     free(in->col);
     free(in->colname);
     free(in->unit);
+    free(in->live);
     free(in);
+}
+
+/* Hold column `name` ("input.column" or the column alone) of the model's
+ * inputs at value (SI) from now on, NAN: back to the data. The first hold on
+ * an input allocates its per-column slots; every later one allocates nothing. */
+vtm_status vtm_sim_set_input(vtm_sim *s, const char *name, double value)
+{
+    if (!s || !name)
+        return VTM_EINVAL;
+    vtm_model *m = s->model;
+    for (int i = 0; i < m->ninputs; i++) {
+        vtm__input *in = m->inputs[i];
+        size_t ln = strlen(in->name);
+        const char *col = !strncmp(name, in->name, ln) && name[ln] == '.' ? name + ln + 1 : name;
+        for (int k = 0; k < in->ncol; k++) {
+            if (strcmp(in->colname[k], col))
+                continue;
+            if (!in->live) {
+                if (!(in->live = vtm__malloc(sizeof(double) * (size_t)in->ncol)))
+                    return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+                for (int j = 0; j < in->ncol; j++)
+                    in->live[j] = NAN;
+            }
+            in->live[k] = value;
+            return VTM_OK;
+        }
+    }
+    return vtm__fail(s->ctx, VTM_ENOTFOUND, NULL, "no input column '%s'", name);
 }

@@ -196,6 +196,7 @@ typedef struct vtm__input {
     char (*unit)[64];   /* SI unit per column */
     vtm__interp interp;
     vtm__mark mark;
+    double *live;       /* per column: a value held by vtm_sim_set_input (NAN: the data) */
 } vtm__input;
 
 /* Value of column k at time t; *hint caches the last interval. */
@@ -319,6 +320,13 @@ struct vtm_model {
 
     double start, stop, rtol, atol, max_step;
     int has_stop;
+    /* the fixed-step solver (fixed.c): fixed_step > 0 selects it */
+    double fixed_step;         /* [s] */
+    double fixed_newton;       /* Newton iterations per step (a whole number >= 1) */
+    double fixed_refactor;     /* refactor the frozen Jacobian every this many steps; 0: never */
+    int fixed_method;          /* VTM__FIXED_EULER or VTM__FIXED_BDF2 */
+    int fixed_fail;            /* 1: a step whose Newton does not converge fails the run */
+    FILE *timing_out;          /* vtm_model_run prints the per-step timing report here */
     double t_reached;          /* where the last vtm_model_run stopped [s] */
     /* fuel burnt in the last vtm_model_run: one entry per `fuel` account */
     struct vtm__fuel { char *comp; double joules, kg; } *fuel;
@@ -515,6 +523,9 @@ typedef struct vtm__unit_req {
     char what[96];
 } vtm__unit_req;
 
+enum { VTM__FIXED_EULER = 0, VTM__FIXED_BDF2 = 1 };
+#define VTM__FIXED_NEWTON 3
+
 struct vtm_sim {
     vtm_model *model;
     vtm_ctx *ctx;
@@ -590,6 +601,9 @@ struct vtm_sim {
     int storm_cap, storm_n, storm_head;
     double t_last_fail;
 
+    /* the fixed-step solver's state (fixed.c; NULL: the adaptive solver) */
+    struct vtm__fixed *fixed;
+
     /* forward sensitivities (sens.c; NULL: none) */
     struct vtm__sens *sens;
 
@@ -603,6 +617,18 @@ struct vtm_sim {
     const double *out_times;   /* an explicit output schedule (borrowed, ascending) used */
     int nout_times, out_ti;    /* instead of the interval grid; out_ti: the next one */
 };
+
+/* ---- the fixed-step solver (fixed.c) ----------------------------------------
+ * Started by vtm__solver_start and stepped by advance() (solve.c) when the
+ * model's simulation.solver is fixed; the N_Vectors s->yy, s->yyp, s->yq are
+ * shared with solve.c (outputs, energy rows, variable values), s->ida stays NULL. */
+vtm_status vtm__fixed_start(vtm_sim *s);
+vtm_status vtm__fixed_advance(vtm_sim *s, double t_end, int one_step);
+void vtm__fixed_free(vtm_sim *s);
+/* solve.c's output path, for fixed.c */
+int vtm__outputs_on(const vtm_sim *s);
+vtm_status vtm__emit_output(vtm_sim *s, double t);
+void vtm__step_output(vtm_sim *s);
 
 /* Build a system from a model (all stages up to the pattern). The outputs
  * section is not looked at (vtm__resolve_outputs checks it). */

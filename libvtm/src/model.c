@@ -1034,9 +1034,81 @@ static vtm_status read_outputs(vtm_model *m, const vtm__ynode *o)
     return VTM_OK;
 }
 
+/* A scalar that is one of `names` (index), or an error at the node. */
+static int node_choice(vtm_model *m, const vtm__ynode *n, const char *what,
+                       const char *const *names, int *out)
+{
+    if (n->kind == VTM__YSCALAR)
+        for (int i = 0; names[i]; i++)
+            if (!strcmp(n->str, names[i])) {
+                *out = i;
+                return 0;
+            }
+    char list[128] = "";
+    for (int i = 0; names[i]; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? " or " : "",
+                 names[i]);
+    fail_at(m, n, "unknown %s '%s' (%s)", what, n->kind == VTM__YSCALAR ? n->str : "?", list);
+    return -1;
+}
+
+/* The fixed-step solver's keys (fixed.c): solver: fixed with step (> 0),
+ * method (euler, bdf2), newton (iterations per step), refactor_every (steps;
+ * 0: only when Newton does not converge or after an event), nonconverged
+ * (accept, the real-time default, or fail). */
+static vtm_status read_fixed(vtm_model *m, const vtm__ynode *s)
+{
+    static const char *const solvers[] = {"adaptive", "fixed", NULL};
+    static const char *const methods[] = {"euler", "bdf2", NULL};
+    static const char *const onfail[] = {"accept", "fail", NULL};
+    static const char *const only[] = {"step", "method", "newton", "refactor_every",
+                                       "nonconverged", NULL};
+    const vtm__ynode *n;
+    vtm_status st;
+    int solver = 0;
+    if ((n = vtm__ymap_get(s, "solver")) && node_choice(m, n, "solver", solvers, &solver))
+        return VTM_EMODEL;
+    if (!solver) {
+        for (int i = 0; only[i]; i++)
+            if ((n = vtm__ymap_get(s, only[i])))
+                return fail_at(m, n, "%s is a setting of the fixed-step solver: add solver: fixed",
+                               only[i]);
+        return VTM_OK;
+    }
+    if (!(n = vtm__ymap_get(s, "step")))
+        return fail_at(m, vtm__ymap_get(s, "solver"), "solver: fixed needs a step (e.g. step: \"1 ms\")");
+    if ((st = node_quantity(m, n, "step", "s", &m->fixed_step)))
+        return st;
+    if (!(m->fixed_step > 0) || !isfinite(m->fixed_step))
+        return fail_at(m, n, "step must be positive, not %g s", m->fixed_step);
+    if ((n = vtm__ymap_get(s, "method")) && node_choice(m, n, "method", methods, &m->fixed_method))
+        return VTM_EMODEL;
+    if ((n = vtm__ymap_get(s, "nonconverged")) &&
+        node_choice(m, n, "nonconverged", onfail, &m->fixed_fail))
+        return VTM_EMODEL;
+    if ((n = vtm__ymap_get(s, "newton"))) {
+        if ((st = node_quantity(m, n, "newton", "1", &m->fixed_newton)))
+            return st;
+        if (!(m->fixed_newton >= 1 && m->fixed_newton <= 100) ||
+            m->fixed_newton != floor(m->fixed_newton))
+            return fail_at(m, n, "newton must be a whole number of iterations from 1 to 100, not %g",
+                           m->fixed_newton);
+    }
+    if ((n = vtm__ymap_get(s, "refactor_every"))) {
+        if ((st = node_quantity(m, n, "refactor_every", "1", &m->fixed_refactor)))
+            return st;
+        if (!(m->fixed_refactor >= 0) || m->fixed_refactor != floor(m->fixed_refactor))
+            return fail_at(m, n, "refactor_every must be a whole number of steps (0: never), not %g",
+                           m->fixed_refactor);
+    }
+    return VTM_OK;
+}
+
 static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
 {
-    static const char *const keys[] = {"start", "stop", "rtol", "atol", "max_step", NULL};
+    static const char *const keys[] = {"start",  "stop",   "rtol",           "atol",
+                                       "max_step", "solver", "step",          "method",
+                                       "newton", "refactor_every", "nonconverged", NULL};
     vtm_status st;
     if (s->kind != VTM__YMAP)
         return fail_at(m, s, "simulation must be a mapping");
@@ -1072,6 +1144,8 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
             return fail_at(m, n, "max_step must be positive (or 0: no limit), not %g s",
                            m->max_step);
     }
+    if ((st = read_fixed(m, s)))
+        return st;
     if (!(m->rtol > 0) || !(m->atol > 0))
         return fail_at(m, s, "rtol and atol must be positive");
     if (!(m->stop > m->start)) {
@@ -1332,6 +1406,7 @@ static vtm_status model_new(vtm_ctx *ctx, vtm_model **out)
     m->ctx = ctx;
     m->stop = 1.0;
     m->rtol = 1e-6;
+    m->fixed_newton = VTM__FIXED_NEWTON;
     m->atol = 1e-6;
     *out = m;
     return VTM_OK;

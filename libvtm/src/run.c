@@ -169,6 +169,8 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     if (interrupt_pending)
         s->interrupt = 1;
     st = vtm__traces_end_run(tr, vtm_sim_run(s, m->stop));
+    if (m->timing_out)
+        vtm_sim_timing_report(s, m->timing_out);
 done:
     running_sim = NULL;
     interrupt_pending = 0;
@@ -245,6 +247,12 @@ vtm_status vtm__fuel_take(vtm_model *m, vtm_sim *s)
     free(kind);
     free(j);
     return st;
+}
+
+void vtm_model_set_timing(vtm_model *m, FILE *out)
+{
+    if (m)
+        m->timing_out = out;
 }
 
 int vtm_model_fuel_count(const vtm_model *m) { return m ? m->nfuel : 0; }

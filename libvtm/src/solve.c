@@ -276,6 +276,8 @@ vtm_status vtm__solver_start(vtm_sim *s)
 {
     SUNContext sun;
     vtm_model *m = s->model;
+    if (m->fixed_step > 0 && s->n > 0)
+        return vtm__fixed_start(s); /* fixed.c */
     if (s->n == 0) {
         /* only tables, inputs and controllers without state: nothing to
          * integrate, outputs are evaluated at their times */
@@ -364,6 +366,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
 
 void vtm__solver_free(vtm_sim *s)
 {
+    vtm__fixed_free(s);
     vtm__sens_solver_free(s);
     if (s->ida)
         IDAFree(&s->ida);
@@ -591,6 +594,7 @@ static int outputs_on(const vtm_sim *s)
 {
     return s->out_fn && (s->out_interval > 0 || s->out_times);
 }
+int vtm__outputs_on(const vtm_sim *s) { return outputs_on(s); }
 
 /* The output instant after the one just written. */
 static void step_output(vtm_sim *s)
@@ -603,6 +607,10 @@ static void step_output(vtm_sim *s)
     long k = (long)floor((s->next_out - s->model->start) / s->out_interval + 0.5) + 1;
     s->next_out = s->model->start + (double)k * s->out_interval;
 }
+
+static vtm_status emit_output(vtm_sim *s, double t);
+vtm_status vtm__emit_output(vtm_sim *s, double t) { return emit_output(s, t); }
+void vtm__step_output(vtm_sim *s) { step_output(s); }
 
 static vtm_status emit_output(vtm_sim *s, double t)
 {
@@ -652,6 +660,8 @@ static double next_breakpoint(vtm_sim *s, double t, double eps, int *jump)
 static vtm_status advance(vtm_sim *s, double t_end, int one_step)
 {
     vtm_model *m = s->model;
+    if (s->fixed)
+        return vtm__fixed_advance(s, t_end, one_step); /* fixed.c */
     if (!s->started)
         return vtm__fail(s->ctx, VTM_EINVAL, NULL, "the simulation was not started");
     unsigned fpu = vtm__fpu_enter();
@@ -941,7 +951,7 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
         free(*joules);
         return -1;
     }
-    double *q = NULL;
+    double *q = s->fixed && s->yq ? NV(s->yq) : NULL; /* fixed.c integrates them in place */
     if (s->yq && s->ida) {
         double tq;
         N_Vector tmp = N_VClone((N_Vector)s->yq);

@@ -160,8 +160,29 @@ VTM_API void vtm_sim_free(vtm_sim *sim);
  * the time and the component) and VTM_EINTERRUPTED when vtm_sim_interrupt
  * was called; the state is then the last one reached. */
 VTM_API vtm_status vtm_sim_run(vtm_sim *sim, double t);
-/* One internal integrator step (at most to t_max). */
+/* One internal integrator step (at most to t_max). With the fixed-step
+ * solver (simulation: {solver: fixed, step: H}) one call is one step of H
+ * to the next grid instant start + k H, provided it is at or before t_max
+ * (else nothing happens); it allocates nothing and costs at most
+ * 2 * simulation.newton residuals, one Jacobian and one KLU refactorization.
+ * A real-time loop sets its inputs between calls with vtm_sim_set_input
+ * (read from the next step on):
+ *     for (;;) { vtm_sim_set_input(sim, "drive.speed", v_now);
+ *                if (vtm_sim_step(sim, vtm_sim_time(sim) + H)) break; } */
 VTM_API vtm_status vtm_sim_step(vtm_sim *sim, double t_max);
+/* Hold an input column ("input.column", or the column's name alone: a
+ * column of the model's `inputs`) at value (SI) from now on, instead of its
+ * data; NAN returns to the data. The hold is the model's: it lasts past this
+ * simulation until set to NAN. The first hold on an input allocates. */
+VTM_API vtm_status vtm_sim_set_input(vtm_sim *sim, const char *name, double value);
+/* The fixed-step solver's per-step timing: a histogram of the wall time per
+ * step (CLOCK_MONOTONIC, outputs not included), the mean, the worst step and
+ * its time, the Newton counts and, when the model's timing was switched on
+ * (vtm_model_set_timing) before the run, the ten components whose residual +
+ * Jacobian cost most, timed one by one on one step in 1024. */
+VTM_API void vtm_sim_timing_report(vtm_sim *sim, FILE *out);
+/* vtm_model_run prints vtm_sim_timing_report to out (NULL: off) at its end. */
+VTM_API void vtm_model_set_timing(vtm_model *model, FILE *out);
 /* Ask a running vtm_sim_run to stop soon (async-signal-safe). */
 VTM_API void vtm_sim_interrupt(vtm_sim *sim);
 VTM_API double vtm_sim_time(const vtm_sim *sim);
@@ -183,9 +204,17 @@ VTM_API vtm_status vtm_sim_set_output(vtm_sim *sim, double interval, const int *
                                       vtm_output_fn fn, void *user);
 
 /* Solver counters so far. */
+/* With the fixed-step solver (simulation.solver: fixed) jacobians counts
+ * the refactorizations of the frozen Newton matrix, nonlinear_iterations the
+ * Newton iterations, unconverged the steps accepted although Newton had not
+ * converged within simulation.newton iterations (twice that with the one
+ * refactorization a step may make); fixed_step is its step [s] (0: the
+ * adaptive solver). */
 typedef struct vtm_stats {
     long steps, residuals, jacobians, nonlinear_iterations, error_test_failures,
         events, restarts;
+    long unconverged;
+    double fixed_step;
 } vtm_stats;
 VTM_API void vtm_sim_stats(const vtm_sim *sim, vtm_stats *out);
 

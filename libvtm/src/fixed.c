@@ -1,0 +1,605 @@
+/*
+ * fixed.c -- the fixed-step real-time solver (simulation: {solver: fixed}).
+ *
+ * Seed 001 (section 3.3) runs a cooling model with a fixed-step Euler method
+ * at 1 kHz and a turnaround of about 0.1 ms per step. Here the DAE
+ * F(t, y, y') = 0 as the components write it (algebraic equations included)
+ * is discretised on the grid t_k = start + k h:
+ *   euler  y'_k = (y_k - y_{k-1}) / h                       cj = 1/h
+ *   bdf2   y'_k = (3 y_k - 4 y_{k-1} + y_{k-2}) / (2h)      cj = 3/(2h)
+ *          (started, and restarted after a mode change, by one Euler step)
+ * i.e. y'_k = cj y_k + c with c from the history, and F(t_k, y_k, cj y_k + c)
+ * = 0 is solved by at most `newton` Newton iterations with the matrix
+ * dF/dy + cj dF/dy' (the components' analytic Jacobian, the build's CSC
+ * pattern) factored by KLU and frozen across steps. The numeric factors are
+ * renewed (klu_l_refactor: the symbolic analysis and the pivot order kept, no
+ * allocation) only
+ *   - when Newton has not converged within its bound: once per step, at the
+ *     current iterate, then up to `newton` more iterations (so a step costs at
+ *     most 2 newton residuals + 1 Jacobian + 1 refactorization);
+ *   - after an event that changed a mode (the Jacobian changes there), and
+ *     when bdf2 changes cj after its Euler start;
+ *   - every refactor_every steps when that is set (0, the default: never by
+ *     schedule; a thermal model's Jacobian drifts slowly, and a scheduled
+ *     refactorization makes every K-th step the slow one).
+ * Newton converges when the weighted RMS norm of its update, weights
+ * 1/(rtol |y_i| + atol) from the model's tolerances, is at most
+ * VTM__FIXED_CONV. A step that still has not converged is accepted and
+ * counted (nonconverged: accept, the default: a real-time loop must go on)
+ * or fails the run (nonconverged: fail) naming the time and the component of
+ * the largest residual. A non-finite residual or a state outside a
+ * component's domain always fails the run.
+ *
+ * Energy accounts are integrated by the same formula as the states
+ * (q_k = q_{k-1} + h r_k; bdf2: (4 q_{k-1} - q_{k-2} + 2h r_k)/3), so the
+ * balance closes to the Newton tolerance, exactly for a linear capacity.
+ *
+ * Events are looked for at step ends only: after a step the root functions
+ * are evaluated, and where one changed sign the component's event is called
+ * at t_k and the next step starts in the new mode. No step is split (a
+ * real-time loop cannot): a switch acts up to one step (h) late. Held inputs
+ * are read at t_k, so their jumps land on the first grid instant at or after
+ * them, also within one step.
+ *
+ * Start: the algebraic unknowns of the initial values are a guess. One
+ * implicit Euler step of VTM__FIXED_INIT_H s, with a fresh Jacobian at every
+ * iteration (up to VTM__FIXED_INIT_ITERS) and the zero-flow regularisation
+ * widened then narrowed back (as solve.c's continuation), makes them
+ * consistent while the states move by ~1e-9 of their rates: the one
+ * expensive step, seed 001's "initialization spike".
+ *
+ * Every work array is allocated at the start; a step allocates nothing
+ * (tests/test_fixed.c counts through the library's allocator) and costs at
+ * most the bound above.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <klu.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include "internal.h"
+
+#define NV(v) ((v) ? N_VGetArrayPointer((N_Vector)(v)) : (double *)NULL)
+#define VTM__FIXED_CONV 0.1       /* Newton: converged at wrms(update) <= this */
+#define VTM__FIXED_INIT_H 1e-9    /* [s] the start's consistency step */
+#define VTM__FIXED_INIT_ITERS 60
+#define VTM__FIXED_BINS 24        /* timing histogram: bin b holds [2^b, 2^(b+1)) x 64 ns */
+#define VTM__FIXED_SAMPLE 1024    /* per-component timing on one step in this many */
+
+struct vtm__fixed {
+    double h, cj;
+    int method, newton, fail;
+    long refactor_every, since_refactor;
+    long k;                 /* steps taken: t = start + k h */
+    int history;            /* steps of history available for bdf2 (0, 1, 2) */
+    int need_refactor;
+    klu_l_common common;
+    klu_l_symbolic *sym;
+    klu_l_numeric *num;
+    double *J, *F, *c, *w, *y1, *y2, *ysave, *ypsave, *g, *gnew, *q1, *q2, *rates;
+    int *found;
+    /* counts */
+    long iterations, refactors, unconverged;
+    /* timing (vtm_sim_timing_report) */
+    long hist[VTM__FIXED_BINS];
+    double sum_s, worst_s, worst_t, first_s;
+    long timed;
+    double *comp_res_s, *comp_jac_s; /* per component, summed over the samples */
+    long samples;
+    double *Fs, *Js;                 /* the samples' scratch */
+};
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void vtm__fixed_free(vtm_sim *s)
+{
+    struct vtm__fixed *f = s->fixed;
+    if (!f)
+        return;
+    if (f->num)
+        klu_l_free_numeric(&f->num, &f->common);
+    if (f->sym)
+        klu_l_free_symbolic(&f->sym, &f->common);
+    double *arrays[] = {f->J,  f->F,  f->c,      f->w,      f->y1,   f->y2,
+                        f->ysave, f->ypsave, f->g,  f->gnew, f->q1,   f->q2,
+                        f->rates, f->comp_res_s, f->comp_jac_s, f->Fs, f->Js};
+    for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
+        free(arrays[i]);
+    free(f->found);
+    free(f);
+    s->fixed = NULL;
+}
+
+/* yp = cj y + c */
+static void set_yp(const struct vtm__fixed *f, int n, const double *y, double *yp)
+{
+    for (int i = 0; i < n; i++)
+        yp[i] = f->cj * y[i] + f->c[i];
+}
+
+/* Evaluate the Jacobian at (t, y, yp) and factor it: klu_l_factor the first
+ * time (full), klu_l_refactor after (same pivots, no allocation). Returns 0. */
+static int refactor(vtm_sim *s, double t, const double *y, const double *yp, int full)
+{
+    struct vtm__fixed *f = s->fixed;
+    if (vtm__jacobian(s, t, y, yp, f->cj, f->J) != 0)
+        return -1;
+    s->stats.jacobians++;
+    f->refactors++;
+    f->since_refactor = 0;
+    f->need_refactor = 0;
+    for (long i = 0; i < s->nnz; i++)
+        if (!isfinite(f->J[i]))
+            return -1;
+    if (full || !f->num) {
+        if (f->num)
+            klu_l_free_numeric(&f->num, &f->common);
+        f->num = klu_l_factor(s->colptr, s->rowind, f->J, f->sym, &f->common);
+        return f->num ? 0 : -1;
+    }
+    if (!klu_l_refactor(s->colptr, s->rowind, f->J, f->sym, f->num, &f->common))
+        return -1;
+    /* a pivot that became tiny under the kept order: factor afresh (allocates,
+     * so only where the frozen order has failed) */
+    if (f->common.status == KLU_SINGULAR || (klu_l_rcond(f->sym, f->num, &f->common) &&
+                                             f->common.rcond < 1e-14)) {
+        klu_l_free_numeric(&f->num, &f->common);
+        f->num = klu_l_factor(s->colptr, s->rowind, f->J, f->sym, &f->common);
+        return f->num ? 0 : -1;
+    }
+    return 0;
+}
+
+/* Up to `iters` Newton iterations on F(t, y, cj y + c) = 0 from y (in place);
+ * fresh: a new Jacobian at every iteration. Returns 1 converged, 0 not, -1 an
+ * evaluation failed (invalid state, non-finite residual or factorization). */
+static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fresh)
+{
+    struct vtm__fixed *f = s->fixed;
+    int n = s->n;
+    for (int it = 0; it < iters; it++) {
+        if (fresh && refactor(s, t, y, yp, 1) != 0)
+            return -1;
+        int rc = vtm__residual(s, t, y, yp, f->F);
+        s->stats.residuals++;
+        if (rc != 0)
+            return -1;
+        double sum = 0;
+        for (int i = 0; i < n; i++)
+            sum += f->F[i] * 0.0;
+        if (!isfinite(sum))
+            return -1;
+        if (!klu_l_solve(f->sym, f->num, n, 1, f->F, &f->common))
+            return -1;
+        double nrm = 0;
+        for (int i = 0; i < n; i++) {
+            y[i] -= f->F[i];
+            double e = f->F[i] * f->w[i];
+            nrm += e * e;
+        }
+        set_yp(f, n, y, yp);
+        f->iterations++;
+        s->stats.nonlinear_iterations++;
+        nrm = sqrt(nrm / (n > 0 ? n : 1));
+        if (!isfinite(nrm))
+            return -1;
+        if (nrm <= VTM__FIXED_CONV)
+            return 1;
+    }
+    return 0;
+}
+
+/* Weights from the last accepted state. */
+static void set_weights(vtm_sim *s, const double *y)
+{
+    struct vtm__fixed *f = s->fixed;
+    for (int i = 0; i < s->n; i++)
+        f->w[i] = 1.0 / (s->model->rtol * fabs(y[i]) + s->model->atol);
+}
+
+/* The failure of a step at t: the component with the largest residual. */
+static vtm_status step_failure(vtm_sim *s, double t, const char *what)
+{
+    const double *y = NV(s->yy), *yp = NV(s->yyp);
+    double worst = -1;
+    int wi = -1;
+    int rc = vtm__residual(s, t, y, yp, s->scratchF);
+    if (rc > 0 && s->invalid_msg[0])
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                         "fixed step failed at t = %.6g s in component %s (%s)", t, s->invalid_msg,
+                         what);
+    for (int i = 0; i < s->neq; i++) {
+        double v = fabs(s->scratchF[i]);
+        if (!isfinite(v) || v > worst) {
+            worst = isfinite(v) ? v : INFINITY;
+            wi = i;
+            if (!isfinite(v))
+                break;
+        }
+    }
+    s->t_last_fail = t;
+    if (wi < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "fixed step failed at t = %.6g s (%s)", t,
+                         what);
+    return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
+                     "fixed step failed at t = %.6g s in component %s (%s; largest residual "
+                     "%.3g in %s)", t, s->comps[s->eowner[wi]].def->name, what, worst,
+                     s->ename[wi]);
+}
+
+vtm_status vtm__fixed_start(vtm_sim *s)
+{
+    vtm_model *m = s->model;
+    int n = s->n;
+    if (s->neq != n)
+        return vtm__fail(s->ctx, VTM_EINTERNAL, NULL, "%d equations for %d unknowns", s->neq, n);
+    SUNContext sun;
+    if (SUNContext_Create(NULL, &sun) != 0)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
+    s->sunctx = sun;
+    struct vtm__fixed *f = s->fixed = vtm__alloc(sizeof *f);
+    if (!f)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->yy = N_VNew_Serial(n, sun);
+    s->yyp = N_VNew_Serial(n, sun);
+    if (s->nacc > 0)
+        s->yq = N_VNew_Serial(s->nacc, sun);
+    size_t dn = sizeof(double) * (size_t)(n ? n : 1), dr = sizeof(double) * (size_t)(s->nroots + 1),
+           da = sizeof(double) * (size_t)(s->nacc + 1), dc = sizeof(double) * (size_t)(s->ncomps + 1),
+           dz = sizeof(double) * (size_t)(s->nnz + 1);
+    f->J = vtm__alloc(dz);
+    f->Js = vtm__alloc(dz);
+    f->F = vtm__alloc(dn);
+    f->Fs = vtm__alloc(dn);
+    f->c = vtm__alloc(dn);
+    f->w = vtm__alloc(dn);
+    f->y1 = vtm__alloc(dn);
+    f->y2 = vtm__alloc(dn);
+    f->ysave = vtm__alloc(dn);
+    f->ypsave = vtm__alloc(dn);
+    f->g = vtm__alloc(dr);
+    f->gnew = vtm__alloc(dr);
+    f->found = vtm__alloc(sizeof(int) * (size_t)(s->nroots + 1));
+    f->q1 = vtm__alloc(da);
+    f->q2 = vtm__alloc(da);
+    f->rates = vtm__alloc(da);
+    f->comp_res_s = vtm__alloc(dc);
+    f->comp_jac_s = vtm__alloc(dc);
+    if (!s->yy || !s->yyp || (s->nacc > 0 && !s->yq) || !f->J || !f->Js || !f->F || !f->Fs ||
+        !f->c || !f->w || !f->y1 || !f->y2 || !f->ysave || !f->ypsave || !f->g || !f->gnew ||
+        !f->found || !f->q1 || !f->q2 || !f->rates || !f->comp_res_s || !f->comp_jac_s)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    if (s->yq)
+        N_VConst(0.0, (N_Vector)s->yq);
+    f->h = m->fixed_step;
+    f->method = m->fixed_method;
+    f->newton = (int)m->fixed_newton;
+    f->fail = m->fixed_fail;
+    f->refactor_every = (long)m->fixed_refactor;
+    f->worst_t = m->start;
+    s->stats.fixed_step = f->h;
+    double *y = NV(s->yy), *yp = NV(s->yyp);
+    memcpy(y, s->y0, dn);
+    memcpy(yp, s->yp0, dn);
+    klu_l_defaults(&f->common);
+    f->sym = klu_l_analyze(n, s->colptr, s->rowind, &f->common);
+    if (!f->sym)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "KLU could not analyse the Jacobian's pattern");
+    s->t = m->start;
+    unsigned fpu = vtm__fpu_enter();
+    /* the start's consistency step: y'= (y - y0)/hi, fresh Jacobians, the
+     * zero-flow regularisation widened 10^4 times then narrowed by 10 */
+    double hi = VTM__FIXED_INIT_H;
+    f->cj = 1.0 / hi;
+    for (int i = 0; i < n; i++)
+        f->c[i] = -s->y0[i] / hi;
+    set_weights(s, y);
+    set_yp(f, n, y, yp);
+    int rc = 1;
+    for (double scale = 1e4; scale >= 1 && rc >= 0; scale /= 10) {
+        s->reg_scale = scale;
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+    }
+    s->reg_scale = 1;
+    if (rc <= 0) {
+        /* straight from the guess at the run's regularisation */
+        memcpy(y, s->y0, dn);
+        set_yp(f, n, y, yp);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+    }
+    vtm_status st = VTM_OK;
+    if (rc <= 0)
+        st = step_failure(s, m->start, "no consistent initial values within the start's "
+                                       "Newton iterations");
+    /* modes from the consistent values */
+    if (!st && s->nroots > 0 && vtm__events(s, m->start, y, yp, NULL)) {
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+        if (rc <= 0)
+            st = step_failure(s, m->start, "no consistent initial values after the modes changed");
+    }
+    if (!st && s->nroots > 0 && vtm__roots(s, m->start, y, yp, f->g) != 0)
+        st = step_failure(s, m->start, "root functions");
+    vtm__fpu_leave(fpu);
+    if (st)
+        return st;
+    for (int i = 0; i < s->ncomps; i++)
+        s->stored0[i] = vtm__stored(s, i, s->t, y, yp);
+    f->need_refactor = 1; /* the run's cj */
+    f->history = 0;
+    s->started = 1;
+    s->next_out = m->start;
+    return VTM_OK;
+}
+
+/* Time each component's residual and Jacobian at the current state. */
+static void sample_components(vtm_sim *s, double t, const double *y, const double *yp)
+{
+    struct vtm__fixed *f = s->fixed;
+    for (int i = 0; i < s->ncomps; i++) {
+        double t0 = now_s();
+        vtm__residual_of(s, i, t, y, yp, f->Fs);
+        double t1 = now_s();
+        vtm__jacobian_of(s, i, t, y, yp, f->cj, f->Js);
+        double t2 = now_s();
+        f->comp_res_s[i] += t1 - t0;
+        f->comp_jac_s[i] += t2 - t1;
+    }
+    f->samples++;
+}
+
+/* One step from s->t to start + (k+1) h. */
+static vtm_status one_fixed_step(vtm_sim *s)
+{
+    struct vtm__fixed *f = s->fixed;
+    vtm_model *m = s->model;
+    int n = s->n;
+    double *y = NV(s->yy), *yp = NV(s->yyp), h = f->h;
+    double t = m->start + (double)(f->k + 1) * h;
+    int bdf2 = f->method == VTM__FIXED_BDF2 && f->history >= 1;
+    double cj = bdf2 ? 1.5 / h : 1.0 / h;
+    if (cj != f->cj)
+        f->need_refactor = 1;
+    f->cj = cj;
+    /* history: y1 = y_{k}, y2 = y_{k-1} */
+    if (f->history >= 1)
+        memcpy(f->y2, f->y1, sizeof(double) * (size_t)n);
+    memcpy(f->y1, y, sizeof(double) * (size_t)n);
+    for (int i = 0; i < n; i++)
+        f->c[i] = bdf2 ? (-4.0 * f->y1[i] + f->y2[i]) / (2.0 * h) : -f->y1[i] / h;
+    /* predictor: linear extrapolation where there is history */
+    if (f->history >= 1)
+        for (int i = 0; i < n; i++)
+            y[i] = 2.0 * f->y1[i] - f->y2[i];
+    set_yp(f, n, y, yp);
+    set_weights(s, f->y1);
+    if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)
+        f->need_refactor = 1;
+    int fresh = 0;
+    if (f->need_refactor) {
+        if (refactor(s, t, y, yp, 0) != 0)
+            return step_failure(s, t, "Jacobian evaluation or factorization failed");
+        fresh = 1;
+    }
+    int rc = newton(s, t, y, yp, f->newton, 0);
+    if (rc == 0 && !fresh) {
+        /* the frozen factors did not do: renew them at this iterate, once */
+        if (refactor(s, t, y, yp, 0) != 0)
+            return step_failure(s, t, "Jacobian evaluation or factorization failed");
+        rc = newton(s, t, y, yp, f->newton, 0);
+    }
+    if (rc < 0) {
+        s->t = t;
+        return step_failure(s, t, "a residual was not finite or a state left its domain");
+    }
+    if (rc == 0) {
+        f->unconverged++;
+        s->stats.unconverged++;
+        if (f->fail) {
+            s->t = t;
+            return step_failure(s, t, "Newton did not converge within its bound "
+                                      "(simulation.nonconverged: fail)");
+        }
+    }
+    f->since_refactor++;
+    f->k++;
+    s->t = t;
+    s->stats.steps++;
+    /* accounts by the same formula */
+    if (s->nacc > 0) {
+        double *q = NV(s->yq);
+        if (vtm__accounts(s, t, y, yp, f->rates) != 0)
+            return step_failure(s, t, "energy accounts");
+        for (int a = 0; a < s->nacc; a++) {
+            double qn = bdf2 ? (4.0 * q[a] - f->q2[a] + 2.0 * h * f->rates[a]) / 3.0
+                             : q[a] + h * f->rates[a];
+            f->q2[a] = q[a];
+            q[a] = qn;
+        }
+    }
+    if (f->history < 2)
+        f->history++;
+    /* events at the step's end */
+    if (s->nroots > 0) {
+        if (vtm__roots(s, t, y, yp, f->gnew) != 0)
+            return step_failure(s, t, "root functions");
+        int any = 0;
+        for (int r = 0; r < s->nroots; r++) {
+            int was = f->g[r] > 0 ? 1 : f->g[r] < 0 ? -1 : 0,
+                is = f->gnew[r] > 0 ? 1 : f->gnew[r] < 0 ? -1 : 0;
+            f->found[r] = was != is && is != 0 ? is : 0;
+            any |= f->found[r] != 0;
+        }
+        if (any) {
+            s->stats.events++;
+            if (vtm__events(s, t, y, yp, f->found)) {
+                /* a new mode: a new Jacobian, and bdf2 starts again by Euler */
+                f->need_refactor = 1;
+                f->history = 0;
+            }
+            if (vtm__roots(s, t, y, yp, f->gnew) != 0)
+                return step_failure(s, t, "root functions");
+        }
+        memcpy(f->g, f->gnew, sizeof(double) * (size_t)s->nroots);
+    }
+    return VTM_OK;
+}
+
+/* Outputs in (t_prev, s->t]: at the step's end as it is, inside it the
+ * states interpolated linearly (the Euler step's own dense output). */
+static vtm_status step_outputs(vtm_sim *s, double t_prev, double eps)
+{
+    struct vtm__fixed *f = s->fixed;
+    vtm_status st = VTM_OK;
+    int n = s->n;
+    double *y = NV(s->yy), *yp = NV(s->yyp);
+    while (vtm__outputs_on(s) && s->next_out <= s->t + eps) {
+        double to = s->next_out;
+        if (to < s->t - eps && to > t_prev) {
+            double th = (to - t_prev) / (s->t - t_prev);
+            memcpy(f->ysave, y, sizeof(double) * (size_t)n);
+            for (int i = 0; i < n; i++)
+                y[i] = f->y1[i] + th * (f->ysave[i] - f->y1[i]);
+            st = vtm__emit_output(s, to);
+            memcpy(y, f->ysave, sizeof(double) * (size_t)n);
+            (void)yp;
+        } else {
+            st = vtm__emit_output(s, fmax(to, t_prev));
+        }
+        if (st)
+            return st;
+        vtm__step_output(s);
+    }
+    return st;
+}
+
+vtm_status vtm__fixed_advance(vtm_sim *s, double t_end, int one_step)
+{
+    struct vtm__fixed *f = s->fixed;
+    if (!s->started)
+        return vtm__fail(s->ctx, VTM_EINVAL, NULL, "the simulation was not started");
+    unsigned fpu = vtm__fpu_enter();
+    vtm_status st = VTM_OK;
+    double eps = 1e-9 * fmax(1.0, fabs(t_end)), eps_h = 1e-6 * f->h;
+    /* the output at the start time */
+    while (vtm__outputs_on(s) && s->out_count == 0 && s->next_out <= s->t + eps) {
+        if ((st = vtm__emit_output(s, s->t)))
+            goto out;
+        vtm__step_output(s);
+    }
+    /* steps while the next grid instant is at or before t_end */
+    while (s->model->start + (double)(f->k + 1) * f->h <= t_end + eps_h) {
+        if (s->interrupt) {
+            s->interrupt = 0;
+            st = vtm__fail(s->ctx, VTM_EINTERRUPTED, NULL, "interrupted at t = %g s", s->t);
+            goto out;
+        }
+        double t_prev = s->t, t0 = now_s();
+        st = one_fixed_step(s);
+        double dt = now_s() - t0;
+        if (st)
+            goto out;
+        /* the timing: a histogram of 64 ns * 2^b bins, the worst, the sum */
+        long ns64 = (long)(dt * 1e9 / 64);
+        int b = 0;
+        while (ns64 > 1 && b < VTM__FIXED_BINS - 1) {
+            ns64 >>= 1;
+            b++;
+        }
+        f->hist[b]++;
+        if (f->timed == 0)
+            f->first_s = dt;
+        f->timed++;
+        f->sum_s += dt;
+        if (dt > f->worst_s) {
+            f->worst_s = dt;
+            f->worst_t = s->t;
+        }
+        if (s->model->timing_out && (f->k % VTM__FIXED_SAMPLE) == 1)
+            sample_components(s, s->t, NV(s->yy), NV(s->yyp));
+        if ((st = step_outputs(s, t_prev, eps)))
+            goto out;
+        if (one_step)
+            break;
+    }
+out:
+    vtm__fpu_leave(fpu);
+    return st;
+}
+
+/* ---- the report ---------------------------------------------------------------- */
+
+void vtm_sim_timing_report(vtm_sim *s, FILE *out)
+{
+    if (!s || !out)
+        return;
+    struct vtm__fixed *f = s->fixed;
+    if (!f) {
+        fprintf(out, "vtm: timing: only the fixed-step solver (simulation.solver: fixed) "
+                     "times its steps\n");
+        return;
+    }
+    if (f->timed == 0) {
+        fprintf(out, "vtm: timing: no step taken\n");
+        return;
+    }
+    fprintf(out, "vtm: timing of %ld fixed steps of %g s (wall time per step, CLOCK_MONOTONIC; "
+                 "outputs not included):\n", f->timed, f->h);
+    long most = 0;
+    for (int b = 0; b < VTM__FIXED_BINS; b++)
+        if (f->hist[b] > most)
+            most = f->hist[b];
+    for (int b = 0; b < VTM__FIXED_BINS; b++) {
+        if (!f->hist[b])
+            continue;
+        double lo = b == 0 ? 0 : 64e-3 * (double)(1L << b), hi = 64e-3 * (double)(1L << (b + 1));
+        char bar[41];
+        int w = (int)(40.0 * (double)f->hist[b] / (double)most + 0.5);
+        memset(bar, '#', (size_t)w);
+        bar[w] = 0;
+        fprintf(out, "  %9.3f - %9.3f us  %9ld  %s\n", lo, hi, f->hist[b], bar);
+    }
+    fprintf(out, "  mean %.3f us, worst %.3f us at t = %.6g s, first %.3f us; %.4g%% of the "
+                 "%g s step on average\n",
+            1e6 * f->sum_s / (double)f->timed, 1e6 * f->worst_s, f->worst_t, 1e6 * f->first_s,
+            100.0 * f->sum_s / (double)f->timed / f->h, f->h);
+    fprintf(out, "  Newton iterations %ld (%.3g per step), refactorizations %ld, steps not "
+                 "converged within %d iterations %ld\n",
+            f->iterations, (double)f->iterations / (double)f->timed, f->refactors, f->newton,
+            f->unconverged);
+    if (f->samples == 0)
+        return;
+    fprintf(out, "  components by cost of their equations (residual + Jacobian, %ld sampled "
+                 "steps, one in %d):\n", f->samples, VTM__FIXED_SAMPLE);
+    double total = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        total += f->comp_res_s[i] + f->comp_jac_s[i];
+    /* the ten largest, by selection (the report runs once) */
+    int shown[10], ns = 0;
+    for (; ns < 10 && ns < s->ncomps; ns++) {
+        int best = -1;
+        for (int i = 0; i < s->ncomps; i++) {
+            int used = 0;
+            for (int j = 0; j < ns; j++)
+                used |= shown[j] == i;
+            if (!used && (best < 0 || f->comp_res_s[i] + f->comp_jac_s[i] >
+                                          f->comp_res_s[best] + f->comp_jac_s[best]))
+                best = i;
+        }
+        shown[ns] = best;
+        double r = f->comp_res_s[best] / (double)f->samples,
+               j = f->comp_jac_s[best] / (double)f->samples;
+        fprintf(out, "    %-24s %-16s residual %8.3f us  Jacobian %8.3f us  %5.1f%%\n",
+                s->comps[best].def->name, s->comps[best].type->name, 1e6 * r, 1e6 * j,
+                total > 0 ? 100.0 * (r + j) * (double)f->samples / total : 0.0);
+    }
+}
