@@ -1,0 +1,295 @@
+/*
+ * test_fixed -- the fixed-step solver (fixed.c) against exact answers:
+ * implicit Euler's discrete solution of a first-order system, BDF2's second
+ * order, the energy balance of a pumped loop, a switch acting at the first
+ * step end after its threshold, the Newton bound (accept and fail), no
+ * allocation per step, the embedding loop with a held input.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "fixture.h"
+#include "internal.h"
+
+/* C dT/dt = -G (T - Ta), tau = C/G = 1250 s. */
+#define DECAY(sim)                                                                             \
+    "vtm: 1\nname: decay\ncomponents:\n"                                                       \
+    "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"80 degC\"}\n"                          \
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"                                        \
+    "  skin: {type: conductor, a: block, b: amb, G: \"40 W/K\"}\n"                              \
+    "simulation: " sim "\n"
+
+/* cmocka's assert_float_equal compares floats: doubles here */
+#define assert_close(a, b, tol)                                                                \
+    do {                                                                                       \
+        double a_ = (a), b_ = (b);                                                             \
+        if (!(fabs(a_ - b_) <= (tol)))                                                         \
+            fail_msg("%.17g != %.17g (tolerance %g)", a_, b_, (double)(tol));                  \
+    } while (0)
+
+static double balance(fixture *f, double *largest)
+{
+    double res = NAN, big = 0;
+    for (int i = 0; i < vtm_sim_energy_count(f->sim); i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, "balance"))
+            res = j;
+        else
+            big = fmax(big, fabs(j));
+    }
+    *largest = big;
+    return res;
+}
+
+/* Implicit Euler: T_n - Ta = (T0 - Ta) / (1 + h/tau)^n, to rounding. */
+static void test_euler_exact_discrete(void **state)
+{
+    fixture f;
+    start(&f, DECAY("{stop: 1000, solver: fixed, step: \"10 s\"}"));
+    double tau = 1250, h = 10;
+    for (int n = 1; n <= 100; n++) {
+        assert_int_equal(vtm_sim_step(f.sim, 1000), VTM_OK);
+        double exact = 60.0 / pow(1 + h / tau, n);
+        assert_close(vtm_sim_time(f.sim), n * h, 1e-9);
+        assert_close(var(&f, "block.T") - 293.15, exact, 1e-12 * 60);
+    }
+    /* the stored energy and the conductor's heat out agree (the same formula) */
+    double big, res = balance(&f, &big);
+    assert_true(big > 1e6);
+    assert_true(fabs(res) <= 1e-9 * big);
+    finish(&f);
+}
+
+/* The error at t = 500 s against exp(-t/tau), steps h and h/2. */
+static double error_at_500(const char *method, double h)
+{
+    char text[1024], sim[256];
+    snprintf(sim, sizeof sim, "{stop: 500, solver: fixed, step: %g, method: %s, rtol: 1e-10, "
+             "atol: 1e-10}", h, method);
+    snprintf(text, sizeof text, DECAY("%s"), sim);
+    fixture f;
+    start(&f, text);
+    run_to(&f, 500);
+    double e = var(&f, "block.T") - (293.15 + 60 * exp(-500.0 / 1250));
+    finish(&f);
+    return e;
+}
+
+static void test_bdf2_second_order(void **state)
+{
+    double e1 = error_at_500("bdf2", 20), e2 = error_at_500("bdf2", 10), e3 = error_at_500("bdf2", 5);
+    printf("bdf2 errors %.3g %.3g %.3g K, ratios %.3f %.3f\n", e1, e2, e3, e1 / e2, e2 / e3);
+    assert_true(e1 / e2 > 3.6 && e1 / e2 < 4.4);
+    assert_true(e2 / e3 > 3.8 && e2 / e3 < 4.2);
+    double u1 = error_at_500("euler", 20), u2 = error_at_500("euler", 10);
+    printf("euler errors %.3g %.3g K, ratio %.3f\n", u1, u2, u1 / u2);
+    assert_true(u1 / u2 > 1.9 && u1 / u2 < 2.1);
+    assert_true(fabs(e2) < 0.05 * fabs(u2));
+}
+
+/* A pumped loop with a radiator, a PI and a switch at 1 ms (bdf2 at 10 ms):
+ * the balance closes to the Newton tolerance. */
+#define LOOP(sim)                                                                              \
+    "vtm: 1\nname: loop\n"                                                                     \
+    "media:\n  coolant: {kind: liquid, rho: 1040, cp: 3600}\n"                                  \
+    "  air: {kind: ideal_gas, molar_mass: 0.029, cp: 1006}\n"                                  \
+    "tables:\n  gc: {x: {unit: kg/s, values: [0, 1, 4]}, y: {unit: W/K, values: [0, 800, 2000]}}\n" \
+    "components:\n"                                                                            \
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"85 degC\", reference: true, p0: \"1.5 bar\"}\n" \
+    "  jacket: {type: volume, medium: coolant, V: \"8 L\", T0: \"85 degC\", heat: \"40 kW\"}\n" \
+    "  pump: {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R3: 2.0e9}\n"  \
+    "  air_in: {type: boundary, medium: air, p: 101325, T: \"25 degC\"}\n"                     \
+    "  air_out: {type: boundary, medium: air, p: 101000, T: \"25 degC\"}\n"                    \
+    "  radiator: {type: heat_exchanger, hot: {from: jacket, to: tank, c2: 5.0e9},\n"           \
+    "             cold: {from: air_in, to: air_out, c: 75, e: 2}, Gc: {lookup: gc, x: radiator.cold.m_flow}}\n" \
+    "  ctl: {type: pi, measured: jacket.T, setpoint: \"90 degC\", kp: 2, ki: 0.1, limits: [0, 1]}\n" \
+    "simulation: " sim "\n"
+
+static void test_loop_balance(void **state)
+{
+    const char *sims[] = {"{stop: 100, solver: fixed, step: \"1 ms\"}",
+                          "{stop: 100, solver: fixed, step: \"10 ms\", method: bdf2}"};
+    for (int i = 0; i < 2; i++) {
+        char text[4096];
+        snprintf(text, sizeof text, LOOP("%s"), sims[i]);
+        fixture f;
+        start(&f, text);
+        run_to(&f, 100);
+        double big, res = balance(&f, &big);
+        vtm_stats st;
+        vtm_sim_stats(f.sim, &st);
+        printf("%s: residual %.3g J of %.4g J, %ld steps, %ld iterations, %ld refactorizations\n",
+               sims[i], res, big, st.steps, st.nonlinear_iterations, st.jacobians);
+        assert_true(big > 1e6);
+        assert_true(fabs(res) <= 1e-9 * big);
+        assert_int_equal(st.steps, i == 0 ? 100000 : 10000);
+        assert_int_equal(st.unconverged, 0);
+        /* the adaptive solver's answer within the fixed step's error */
+        fixture a;
+        snprintf(text, sizeof text, LOOP("%s"), "{stop: 100, rtol: 1e-8, atol: 1e-8}");
+        start(&a, text);
+        run_to(&a, 100);
+        double dT = var(&f, "jacket.T") - var(&a, "jacket.T");
+        printf("  jacket.T %.6f K, adaptive %.6f K\n", var(&f, "jacket.T"), var(&a, "jacket.T"));
+        assert_true(fabs(dT) < 1e-3);
+        finish(&a);
+        finish(&f);
+    }
+}
+
+/* A heater switched off above 60 degC: the switch acts at the end of the first
+ * step whose state is past the threshold (the discrete Euler sequence), never
+ * inside a step, so at most one step after the exact crossing. */
+static void test_event_at_step_end(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: hysteresis\ncomponents:\n"
+              "  block: {type: thermal_mass, C: \"10 kJ/K\", T0: \"30 degC\"}\n"
+              "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+              "  loss: {type: conductor, a: block, b: amb, G: \"10 W/K\"}\n"
+              "  sw: {type: switch, input: block.T, on_above: \"60 degC\", off_below: \"40 degC\", "
+              "on: 0, off: 1000}\n"
+              "  heater: {type: heat_source, node: block, Q: sw.y}\n"
+              "simulation: {stop: 2000, solver: fixed, step: \"2 s\"}\n");
+    double h = 2, C = 1e4, G = 10, Ta = 293.15, T = 303.15;
+    int n = 0;
+    /* T_{n+1} (1 + hG/C) = T_n + h (Q + G Ta)/C with Q = 1000 W until past 60 degC */
+    while (T <= 333.15) {
+        T = (T + h * (1000 + G * Ta) / C) / (1 + h * G / C);
+        n++;
+    }
+    for (int k = 1; k < n; k++)
+        assert_int_equal(vtm_sim_step(f.sim, 2000), VTM_OK);
+    assert_close(var(&f, "sw.y"), 1000, 0);
+    assert_true(var(&f, "block.T") <= 333.15);
+    assert_int_equal(vtm_sim_step(f.sim, 2000), VTM_OK);
+    assert_close(var(&f, "block.T"), T, 1e-9 * T);
+    assert_close(var(&f, "sw.y"), 0, 0); /* switched at t_n */
+    double tau = 1000, t1 = -tau * log((333.15 - Ta - 100) / (303.15 - Ta - 100));
+    printf("switched at %g s, exact crossing %.4f s\n", vtm_sim_time(f.sim), t1);
+    assert_true(vtm_sim_time(f.sim) >= t1 - 2 * h && vtm_sim_time(f.sim) <= t1 + 2 * h);
+    /* the next step runs without the heater: T decays by Euler's factor */
+    assert_int_equal(vtm_sim_step(f.sim, 2000), VTM_OK);
+    assert_close(var(&f, "block.T"), Ta + (T - Ta) / (1 + h * G / C), 1e-9 * T);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    assert_int_equal(st.events, 1);
+    finish(&f);
+}
+
+/* A loop from rest at a 2 s step with one Newton iteration: the steps that do
+ * not converge are accepted and counted (the default), or fail the run
+ * naming the time and a component (nonconverged: fail). */
+static void test_newton_bound(void **state)
+{
+    char text[4096];
+    snprintf(text, sizeof text, LOOP("%s"),
+             "{stop: 200, solver: fixed, step: \"2 s\", newton: 1, refactor_every: 0}");
+    fixture f;
+    start(&f, text);
+    vtm_stats st0, st;
+    vtm_sim_stats(f.sim, &st0);
+    run_to(&f, 200);
+    vtm_sim_stats(f.sim, &st);
+    printf("newton 1, 2 s: %ld of %ld steps not converged, %ld iterations, %ld refactorizations\n",
+           st.unconverged, st.steps, st.nonlinear_iterations, st.jacobians);
+    assert_true(st.unconverged > 0);
+    /* at most 2 iterations per step (one refactorization between them) */
+    assert_true(st.nonlinear_iterations - st0.nonlinear_iterations <= 2 * st.steps);
+    /* and at most one refactorization per step */
+    assert_true(st.jacobians - st0.jacobians <= st.steps);
+    finish(&f);
+
+    snprintf(text, sizeof text, LOOP("%s"),
+             "{stop: 200, solver: fixed, step: \"2 s\", newton: 1, nonconverged: fail}");
+    start(&f, text);
+    vtm_status s = vtm_sim_run(f.sim, 200);
+    assert_int_equal(s, VTM_ESOLVER);
+    const char *msg = vtm_errmsg(f.ctx);
+    printf("%s\n", msg);
+    assert_non_null(strstr(msg, "fixed step failed at t = "));
+    assert_non_null(strstr(msg, "in component "));
+    assert_non_null(strstr(msg, "Newton did not converge"));
+    finish(&f);
+}
+
+/* Steps allocate nothing: every allocation of the library goes through
+ * vtm__malloc/vtm__alloc's fault countdown, which a step must not move. */
+static void test_no_allocation_per_step(void **state)
+{
+    char text[4096];
+    snprintf(text, sizeof text, LOOP("%s"), "{stop: 10, solver: fixed, step: \"1 ms\"}");
+    fixture f;
+    start(&f, text);
+    assert_int_equal(vtm_sim_step(f.sim, 10), VTM_OK); /* the first step after the start */
+    vtm__fault_countdown = 1000000;
+    for (int k = 0; k < 2000; k++)
+        assert_int_equal(vtm_sim_step(f.sim, 10), VTM_OK);
+    long left = vtm__fault_countdown;
+    vtm__fault_countdown = -1;
+    assert_int_equal(left, 1000000);
+    finish(&f);
+}
+
+/* The embedding loop: a held input set between steps is read from the next
+ * step on. Q held at 2 kW on a 50 kJ/K mass without losses: T rises by
+ * h Q / C per step, exactly. */
+static void test_set_input_between_steps(void **state)
+{
+    char dir[] = "/tmp/vtm_fixed_XXXXXX", path[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/q.csv", dir);
+    FILE *csv = fopen(path, "w");
+    assert_non_null(csv);
+    fprintf(csv, "t,Q\n0,0\n100,0\n");
+    fclose(csv);
+    fixture f;
+    start_in(&f, "vtm: 1\nname: held\n"
+                 "inputs:\n  drive: {file: q.csv, time: {column: t, unit: s}, columns: {q: {column: Q, "
+                 "unit: W}}, interpolation: previous}\n"
+                 "components:\n"
+                 "  block: {type: thermal_mass, C: \"50 kJ/K\", T0: \"20 degC\", heat: drive.q}\n"
+                 "simulation: {stop: 100, solver: fixed, step: \"1 s\"}\n", dir);
+    remove(path);
+    rmdir(dir);
+    assert_int_equal(vtm_sim_step(f.sim, 100), VTM_OK);
+    assert_close(var(&f, "block.T"), 293.15, 1e-12);
+    assert_int_equal(vtm_sim_set_input(f.sim, "drive.q", 2000), VTM_OK);
+    vtm__fault_countdown = 1000000;
+    for (int k = 0; k < 10; k++) {
+        assert_int_equal(vtm_sim_set_input(f.sim, "q", 2000), VTM_OK);
+        assert_int_equal(vtm_sim_step(f.sim, 100), VTM_OK);
+    }
+    long left = vtm__fault_countdown;
+    vtm__fault_countdown = -1;
+    assert_int_equal(left, 1000000);
+    assert_close(var(&f, "block.T"), 293.15 + 10 * 2000.0 / 5e4, 1e-9);
+    assert_int_equal(vtm_sim_set_input(f.sim, "drive.q", NAN), VTM_OK);
+    assert_int_equal(vtm_sim_step(f.sim, 100), VTM_OK);
+    assert_close(var(&f, "block.T"), 293.15 + 10 * 2000.0 / 5e4, 1e-9);
+    assert_int_equal(vtm_sim_set_input(f.sim, "drive.nothing", 1), VTM_ENOTFOUND);
+    finish(&f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_euler_exact_discrete),
+        cmocka_unit_test(test_bdf2_second_order),
+        cmocka_unit_test(test_loop_balance),
+        cmocka_unit_test(test_event_at_step_end),
+        cmocka_unit_test(test_newton_bound),
+        cmocka_unit_test(test_no_allocation_per_step),
+        cmocka_unit_test(test_set_input_between_steps),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
