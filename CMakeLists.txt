@@ -10,6 +10,7 @@
 #   example_<name> build/examples/<name>          from examples/<name>.c
 #   floor_ring     build/bench/floor_ring         the hand-written IDAS benchmark floor (3N)
 #   floor_ring1    build/bench/floor_ring1        the same with one flow unknown (N+1)
+#   floor_fixed    build/bench/floor_fixed        the ring by hand-written implicit Euler, 1 kHz
 #
 # The usual entry point is the top-level Makefile (`make`, `make test`, ...).
 cmake_minimum_required(VERSION 3.25)
@@ -255,6 +256,11 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/bench/floor_ring.c")
     add_executable(floor_ring "${CMAKE_SOURCE_DIR}/bench/floor_ring.c")
     set_target_properties(floor_ring PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
     target_link_libraries(floor_ring PRIVATE vtm_klu vtm_sundials m)
+endif()
+if(EXISTS "${CMAKE_SOURCE_DIR}/bench/floor_fixed.c")
+    add_executable(floor_fixed "${CMAKE_SOURCE_DIR}/bench/floor_fixed.c")
+    set_target_properties(floor_fixed PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+    target_link_libraries(floor_fixed PRIVATE vtm_klu vtm_sundials m)
 endif()
 if(EXISTS "${CMAKE_SOURCE_DIR}/bench/floor_ring1.c")
     add_executable(floor_ring1 "${CMAKE_SOURCE_DIR}/bench/floor_ring1.c")
