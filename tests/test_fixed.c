@@ -69,6 +69,17 @@ static void test_euler_exact_discrete(void **state)
     finish(&f);
 }
 
+/* A stop off the grid: the run ends there with one shorter Euler step. */
+static void test_stop_off_grid(void **state)
+{
+    fixture f;
+    start(&f, DECAY("{stop: 25, solver: fixed, step: \"10 s\"}"));
+    run_to(&f, 25);
+    double tau = 1250, exact = 60.0 / (pow(1 + 10 / tau, 2) * (1 + 5 / tau));
+    assert_close(var(&f, "block.T") - 293.15, exact, 1e-12 * 60);
+    finish(&f);
+}
+
 /* The error at t = 500 s against exp(-t/tau), steps h and h/2. */
 static double error_at_500(const char *method, double h)
 {
@@ -284,6 +295,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_euler_exact_discrete),
+        cmocka_unit_test(test_stop_off_grid),
         cmocka_unit_test(test_bdf2_second_order),
         cmocka_unit_test(test_loop_balance),
         cmocka_unit_test(test_event_at_step_end),

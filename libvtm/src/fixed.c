@@ -41,6 +41,8 @@
  * are read at t_k, so their jumps land on the first grid instant at or after
  * them, also within one step.
  *
+ * A run whose stop is off the grid ends with one shorter Euler step there.
+ *
  * Start: the algebraic unknowns of the initial values are a guess. One
  * implicit Euler step of VTM__FIXED_INIT_H s, with a fresh Jacobian at every
  * iteration (up to VTM__FIXED_INIT_ITERS) and the zero-flow regularisation
@@ -357,15 +359,17 @@ static void sample_components(vtm_sim *s, double t, const double *y, const doubl
     f->samples++;
 }
 
-/* One step from s->t to start + (k+1) h. */
-static vtm_status one_fixed_step(vtm_sim *s)
+/* One step from s->t to start + (k+1) h, or (t_to > s->t: the run's stop
+ * off the grid) one shorter Euler step to t_to. */
+static vtm_status one_fixed_step(vtm_sim *s, double t_to)
 {
     struct vtm__fixed *f = s->fixed;
     vtm_model *m = s->model;
-    int n = s->n;
-    double *y = NV(s->yy), *yp = NV(s->yyp), h = f->h;
-    double t = m->start + (double)(f->k + 1) * h;
-    int bdf2 = f->method == VTM__FIXED_BDF2 && f->history >= 1;
+    int n = s->n, partial = t_to > s->t;
+    double *y = NV(s->yy), *yp = NV(s->yyp);
+    double t = partial ? t_to : m->start + (double)(f->k + 1) * f->h;
+    double h = partial ? t - s->t : f->h;
+    int bdf2 = !partial && f->method == VTM__FIXED_BDF2 && f->history >= 1;
     double cj = bdf2 ? 1.5 / h : 1.0 / h;
     if (cj != f->cj)
         f->need_refactor = 1;
@@ -504,7 +508,7 @@ vtm_status vtm__fixed_advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         }
         double t_prev = s->t, t0 = now_s();
-        st = one_fixed_step(s);
+        st = one_fixed_step(s, -INFINITY);
         double dt = now_s() - t0;
         if (st)
             goto out;
@@ -530,6 +534,15 @@ vtm_status vtm__fixed_advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         if (one_step)
             break;
+    }
+    /* the run's stop off the grid: one shorter Euler step ends there (not
+     * counted in the timing; the run ends after it) */
+    if (!one_step && t_end >= s->model->stop - eps && s->t < t_end - eps_h) {
+        double t_prev = s->t;
+        if ((st = one_fixed_step(s, t_end)))
+            goto out;
+        if ((st = step_outputs(s, t_prev, eps)))
+            goto out;
     }
 out:
     vtm__fpu_leave(fpu);
