@@ -380,8 +380,10 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     memcpy(f->y1, y, sizeof(double) * (size_t)n);
     for (int i = 0; i < n; i++)
         f->c[i] = bdf2 ? (-4.0 * f->y1[i] + f->y2[i]) / (2.0 * h) : -f->y1[i] / h;
-    /* predictor: linear extrapolation where there is history */
-    if (f->history >= 1)
+    /* predictor: linear extrapolation once two steps follow the start or the
+     * last mode change (the first step after one may jump: extrapolating that
+     * jump sent a gas volume below 0 K, truck_cooling at 1 ms) */
+    if (f->history >= 2)
         for (int i = 0; i < n; i++)
             y[i] = 2.0 * f->y1[i] - f->y2[i];
     set_yp(f, n, y, yp);
