@@ -448,9 +448,15 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
         if (any) {
             s->stats.events++;
             if (vtm__events(s, t, y, yp, f->found)) {
-                /* a new mode: a new Jacobian, and bdf2 starts again by Euler */
+                /* a new mode: a new Jacobian, and bdf2 starts again by Euler; the
+                 * other components re-check their modes against it (a cascade at
+                 * one instant, as solve.c's restart does: a root of another
+                 * component that the jump crossed would otherwise be lost, its
+                 * sign taken afresh below) */
                 f->need_refactor = 1;
                 f->history = 0;
+                for (int k = 0; k < 10 && vtm__events(s, t, y, yp, NULL); k++)
+                    ;
             }
             if (vtm__roots(s, t, y, yp, f->gnew) != 0)
                 return step_failure(s, t, "root functions");
