@@ -84,6 +84,32 @@ static void test_quotient_unit_mismatch(void **state)
     assert_non_null(strstr(msg, "takes W"));
 }
 
+/* A gain's y is in k's unit times the input's: Q = k T with k = -0.01 W/K is a
+ * power (before, y was reported in the input's K and the heat input refused it),
+ * T = T0 exp(-0.01 t / C); a gain whose k leaves a conductance stays refused. */
+static void test_gain_unit(void **state)
+{
+    fixture f;
+    start(&f, "vtm: 1\nname: gd\ncomponents:\n"
+              "  blk: {type: thermal_mass, C: \"100 J/K\", T0: \"300 K\"}\n"
+              "  g: {type: gain, input: blk.T, k: \"-0.01 W/K\"}\n"
+              "  h: {type: heat_source, node: blk, Q: g.y}\n"
+              "simulation: {start: 0, stop: 5000, rtol: 1e-9, atol: 1e-9}\n");
+    run_to(&f, 5000);
+    assert_float_equal(var(&f, "blk.T"), 300.0 * exp(-0.01 * 5000 / 100.0), 1e-4);
+    assert_float_equal(var(&f, "g.y"), -0.01 * var(&f, "blk.T"), 1e-9);
+    finish(&f);
+    char msg[512];
+    vtm_status st = build_status(
+        "vtm: 1\nname: bad\ncomponents:\n"
+        "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
+        "  g: {type: gain, input: \"5 W\", k: \"1 1/K\"}\n"
+        "  h: {type: heat_source, node: blk, Q: g.y}\n",
+        msg, sizeof msg);
+    assert_int_equal(st, VTM_EMODEL);
+    assert_non_null(strstr(msg, "takes W"));
+}
+
 /* u2 reaches 0 at t = 5 s: the run fails there, naming the component. */
 static void test_quotient_zero(void **state)
 {
@@ -314,6 +340,7 @@ int main(void)
         cmocka_unit_test(test_quotient_decay),
         cmocka_unit_test(test_quotient_unit_mismatch),
         cmocka_unit_test(test_quotient_zero),
+        cmocka_unit_test(test_gain_unit),
         cmocka_unit_test(test_clamp_ramp),
         cmocka_unit_test(test_clamp_unit_mismatch),
         cmocka_unit_test(test_dead_band_ramp),

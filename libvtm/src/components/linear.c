@@ -2,13 +2,16 @@
  * sum, gain -- linear combinations of signals (FORMAT.md `sum`, `gain`).
  *
  *   sum:  y = u_1 + ... + u_n     (inputs in one unit; y in that unit)
- *   gain: y = k u                 (k any quantity, default 1; y is reported in
- *                                  the input's unit, the unit of k cannot be
- *                                  known after its conversion to SI)
+ *   gain: y = k u                 (k any quantity, default 1; y in the product
+ *                                  of k's unit and the input's, as `product`
+ *                                  writes it: "(W/K)*(K)")
  *
  * No unknowns, no equations: y is derived, with the gradients added up.
  */
 #include "comp.h"
+
+#include <stdio.h>
+#include <string.h>
 
 /* The unit of a list of signals: the first one's that is not a plain number's. */
 static const char *inputs_unit(const vtm_signal *const *u, int n)
@@ -91,13 +94,14 @@ static const vtm_param_desc gain_params[] = {
     {0},
 };
 static const vtm_var_desc gain_vars[] = {
-    {"y", "*", "k times the input (reported in the input's unit)"},
+    {"y", "*", "k times the input, in the product of k's unit and the input's"},
     {0},
 };
 
 typedef struct gain {
     const vtm_signal *u;
     double k;
+    char unit[192]; /* "(k's unit)*(the input's)" when k has a unit */
 } gain;
 
 static int gain_setup(vtm_comp *c)
@@ -111,7 +115,16 @@ static int gain_setup(vtm_comp *c)
 static int gain_pattern(vtm_comp *c)
 {
     gain *g = api->data(c);
-    api->var_unit(c, 0, inputs_unit(&g->u, 1));
+    const char *ku = api->quantity_unit(c, 1), *uu = inputs_unit(&g->u, 1);
+    if (!ku || !*ku || !strcmp(ku, "1") || !strcmp(ku, "*")) { /* a plain factor */
+        api->var_unit(c, 0, uu);
+        return 0;
+    }
+    int w = strcmp(uu, "1") ? snprintf(g->unit, sizeof g->unit, "(%s)*(%s)", ku, uu)
+                            : snprintf(g->unit, sizeof g->unit, "%s", ku);
+    if (w < 0 || (size_t)w >= sizeof g->unit)
+        return api->error(c, 1, "the unit of k times the input's is too long");
+    api->var_unit(c, 0, g->unit);
     return 0;
 }
 
