@@ -133,6 +133,25 @@ static void test_pi_saturates(void **state)
     run_to(&f, 8000);
     assert_float_equal(var(&f, "ctl.y"), 500, 1e-9);
     assert_float_equal(var(&f, "block.T"), 293.15 + 500.0 / 25, 1e-3);
+    /* the default tracking time Tt = kp/ki holds the integral part at the limit:
+     * ki e + (y - u)/Tt = 0 with u = kp e + I gives I = y (e = 20 K); u stands the
+     * proportional part kp e = 4000 beyond it (a margin no solver noise crosses) */
+    assert_float_equal(var(&f, "ctl.e"), 20, 1e-3);
+    assert_float_equal(var(&f, "ctl.I"), 500, 1e-3);
+    finish(&f);
+    /* a short Tt given: I = y - kp e + Tt ki e, u beyond the limit by Tt ki e = 0.4 */
+    start(&f, "vtm: 1\nname: pi_sat\ncomponents:\n"
+              "  block: {type: thermal_mass, C: \"20 kJ/K\", T0: \"20 degC\"}\n"
+              "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+              "  loss: {type: conductor, a: block, b: amb, G: \"25 W/K\"}\n"
+              "  ctl: {type: pi, measured: block.T, setpoint: \"60 degC\", kp: 200, ki: 2, limits: [0, 500], Tt: \"0.01 s\"}\n"
+              "  heater: {type: heat_source, node: block, Q: ctl.y}\n"
+              "simulation: {stop: 8000, rtol: 1e-8, atol: 1e-8}\n");
+    run_to(&f, 8000);
+    assert_float_equal(var(&f, "ctl.y"), 500, 1e-9);
+    double e = var(&f, "ctl.e");
+    assert_float_equal(e, 20, 1e-3);
+    assert_float_equal(var(&f, "ctl.I"), 500 - 200 * e + 0.01 * 2 * e, 1e-6);
     finish(&f);
 }
 

@@ -25,8 +25,15 @@
  * dI/dt = 0, makes a saturated loop chatter: held, u = kp e + I falls back
  * inside as the error shrinks; released, the integral drives it out again.
  * Tracking is its limit without the chattering: the right-hand side is
- * continuous across the limit.) Tt defaults to 0.01 s, far below the time
- * constants of a thermal loop.
+ * continuous across the limit.) Tt defaults to the integral time kp/ki
+ * (0.01 s without an integral part): held at a limit, the integral part then
+ * settles at the limit itself (u - y = Tt ki e = kp e: I = y), so the output
+ * leaves the limit when the error turns round, and the margin kp e by which u
+ * stands beyond the limit is the proportional part's own, larger than kp
+ * times the solver's noise on the error whatever the gains. A short Tt
+ * (0.01 s was the default) leaves a margin Tt ki e that kp times the noise
+ * crosses back and forth: an event storm (seed 002's fan controllers at a
+ * limit, KP 120 rpm/K, KI 2 rpm/(K s), at rtol 1e-5).
  *
  * Modes (exact, switched at roots): FREE (lo <= u <= hi, y = u), HIGH
  * (u > hi, y = hi), LOW (u < lo, y = lo); roots g0 = u - hi, g1 = u - lo.
@@ -49,8 +56,10 @@ static const vtm_param_desc params[] = {
     {"action", VTM_PARAM_CHOICE, NULL, "direct",
      "direct: e = setpoint - measured; reverse: e = measured - setpoint", "direct|reverse"},
     {"y0", VTM_PARAM_QUANTITY, "*", "0", "initial output (clamped to the limits)", NULL},
-    {"Tt", VTM_PARAM_QUANTITY, "s", "0.01 s",
-     "anti-windup tracking time: dI/dt = ki e + (y - u)/Tt", "> 0"},
+    {"Tt", VTM_PARAM_QUANTITY, "s", "",
+     "anti-windup tracking time: dI/dt = ki e + (y - u)/Tt (default: the integral time "
+     "|kp/ki|, so that the integral part holds at the limit; 0.01 s when kp or ki is 0)",
+     "> 0"},
     {0},
 };
 
@@ -64,7 +73,7 @@ static const vtm_var_desc vars[] = {
 typedef struct pi {
     const vtm_signal *measured, *setpoint;
     double kp, ki, lo, hi, y0, Tt;
-    int limited, reverse;
+    int limited, reverse, Tt_default; /* Tt_default: Tt = |kp/ki| (not given) */
     vtm_index I, eq;
     int mode;
 } pi;
@@ -106,7 +115,9 @@ static int setup(vtm_comp *c)
     p->kp = api->quantity(c, P_KP);
     p->ki = api->quantity(c, P_KI);
     p->y0 = api->quantity(c, P_Y0);
-    p->Tt = api->quantity(c, P_TT);
+    p->Tt_default = !api->given(c, P_TT) && p->kp != 0 && p->ki != 0;
+    p->Tt = api->given(c, P_TT) ? api->quantity(c, P_TT)
+            : p->Tt_default ? fabs(p->kp / p->ki) : 0.01;
     p->reverse = api->flag(c, P_ACTION) == 1;
     p->limited = api->given(c, P_LIMITS);
     if (p->limited)
@@ -216,8 +227,9 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
 }
 
 /* F = I' - ki e - [saturated] (held - (kp e + I))/Tt: dF/dki = -e,
- * dF/dkp = [saturated] e/Tt; y = kp e + I (free): dy/dkp = e;
- * I(0) = y0 - kp e(0): dI0/dkp = -e(0). */
+ * dF/dkp = [saturated] e/Tt; with the default Tt = |kp/ki| also, saturated,
+ * d(1/Tt)/dkp = -1/(Tt kp) and d(1/Tt)/dki = 1/(Tt ki) times -(held - u);
+ * y = kp e + I (free): dy/dkp = e; I(0) = y0 - kp e(0): dI0/dkp = -e(0). */
 static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
 {
     pi *p = api->data(c);
@@ -227,10 +239,13 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
         return 0;
     double e = error_value(p, ev);
     if (rq->what == VTM_SENS_RESIDUAL) {
+        double gap = p->mode != M_FREE ? held(p) - (p->kp * e + api->y(ev)[p->I]) : 0;
+        double ds = !p->Tt_default ? 0 /* d(1/Tt)/dk */
+                    : rq->param == P_KI ? 1.0 / (p->Tt * p->ki) : -1.0 / (p->Tt * p->kp);
         if (rq->param == P_KI)
-            api->jac_add(ev, p->eq, rq->col, -e, 0);
+            api->jac_add(ev, p->eq, rq->col, -e - gap * ds, 0);
         else if (p->mode != M_FREE)
-            api->jac_add(ev, p->eq, rq->col, e / p->Tt, 0);
+            api->jac_add(ev, p->eq, rq->col, e / p->Tt - gap * ds, 0);
     } else if (rq->what == VTM_SENS_DERIVED) {
         if (rq->var == V_Y && rq->param == P_KP && p->mode == M_FREE)
             vtm_dual_add(rq->out, rq->col, e);
