@@ -88,7 +88,7 @@ import json, sys
 doc = {  # test -> variable -> documented % error after calibration (docs/tractor_cem.md)
     'pto': {'top_tank.T': 0.12, 'manifold.y': -1.30, 'oil_cooler_in.T': -0.97, 'oil_cooler_out.T': 0.54, 'fuel_return.T': -0.13, 'fuel_cooler_out.T': 0.49, 'fan.y': -0.75, 'pto_torque.y': 1.04},
     'axle': {'top_tank.T': 0.29, 'manifold.y': 1.48, 'oil_cooler_in.T': -0.08, 'oil_cooler_out.T': 1.57, 'fuel_return.T': -0.47, 'fuel_cooler_out.T': 0.28, 'fan.y': 0.76, 'axle_torque.y': -0.61},
-    'wind_tunnel': {'top_tank.T': 2.90, 'manifold.y': -2.37, 'oil_cooler_in.T': -2.65, 'oil_cooler_out.T': -2.64, 'fuel_return.T': 6.64, 'fuel_cooler_out.T': -1.84, 'fan.y': 0.83},
+    'wind_tunnel': {'top_tank.T': 2.90, 'manifold.y': -2.37, 'oil_cooler_in.T': -2.65, 'oil_cooler_out.T': -2.64, 'fuel_return.T': 6.65, 'fuel_cooler_out.T': -1.84, 'fan.y': 0.83},
 }
 got = {e['name']: {v['name']: v for v in e['variables']} for e in json.load(open(sys.argv[1]))['experiments']}
 bad = 0

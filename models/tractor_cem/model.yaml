@@ -18,10 +18,12 @@ description: >
 media:
   # The thesis gives no properties but the oil's density at 97 degC (826.85 kg/m^3, eq. 9) and the
   # air's at 51 degC (eq. 8). The liquids take libvtm's property tables (data/media/*.csv, sources
-  # in their headers) at the middle of the tests' temperatures, as constants: with the tables
-  # themselves (library: transmission_oil, diesel) the AXLE test's first point stalls IDAS
-  # (IDA_TOO_MUCH_WORK at oil_cooler_out.p near t = 92 s, as the oil passes 80 degC, a row of
-  # the table); the air, which has no state here, takes its table.
+  # in their headers) at the middle of the tests' temperatures, as constants. With the tables
+  # themselves (library: transmission_oil, diesel) `vtm compare` and `vtm run` solve all three
+  # tests, and `vtm calibrate --gradient fd` too, but calibrate's forward-sensitivity runs stall
+  # (IDA_TOO_MUCH_WORK: AXLE at t = 542.9 s in main_valve.m_flow, the pooled fit at t = 31.7 s in
+  # radiator.cold.m_flow): the fit stays on constants until that is found. The air, which has no
+  # state here, takes its table.
   coolant: {kind: liquid, rho: "1011.52 kg/m^3", cp: "3646.3 J/(kg*K)"}  # water_glycol_50 at 100 degC
   oil:     {kind: liquid, rho: "837.78 kg/m^3", cp: "2085.2 J/(kg*K)"}   # transmission_oil at 80 degC
   diesel:  {kind: liquid, rho: "807.41 kg/m^3", cp: "2031.3 J/(kg*K)"}   # diesel at 50 degC
@@ -277,18 +279,19 @@ components:
   # cooler inlet (90 degC), and the A/C demand (1200 rpm on, 650 rpm off), limited by what the
   # drive can give: fan_max x engine speed (calibrated: the axle test runs at it).
   # Limits +-3000 rpm: a demand may go below zero (the max picks the largest); a limit at 0 held a
-  # controller at its limit exactly where its error is zero (an event storm). Tt 10 s (default
-  # 0.01 s): held at a limit, u stays ki |e| Tt beyond it, well above kp times the temperatures'
-  # solver noise (0.4 rpm at rtol 1e-5), which otherwise crosses the limit back and forth.
+  # controller at its limit exactly where its error is zero (an event storm). The anti-windup's
+  # tracking time is pi's default, the integral time KP/KI = 60 s: held at a limit, u stays
+  # KP |e| beyond it, well above KP times the temperatures' solver noise (0.4 rpm at rtol 1e-5),
+  # which crossed the limit back and forth with the old default 0.01 s.
   toptank_target_pto:   {type: lookup, table: toptank_pto, x: test.rpm}
   toptank_target_nopto: {type: lookup, table: toptank_nopto, x: test.rpm}
   toptank_target: {type: select, condition: test.pto, threshold: 0.5, a: toptank_target_pto.y, b: toptank_target_nopto.y}
   pi_toptank:  {type: pi, measured: top_tank.T, setpoint: toptank_target.y, kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "1500 rpm", Tt: "10 s"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "1500 rpm"}
   pi_manifold: {type: pi, measured: manifold.y, setpoint: "75 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm", Tt: "10 s"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
   pi_oil:      {type: pi, measured: oil_cooler_in.T, setpoint: "90 degC", kp: "120 rpm/K", ki: "2 rpm/(K*s)",
-                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm", Tt: "10 s"}
+                action: reverse, limits: ["-3000 rpm", "3000 rpm"], y0: "0 rpm"}
   fan_ac:     {type: select, condition: test.ac, threshold: 0.5, a: "1200 rpm", b: "650 rpm"}
   fan_demand: {type: max, inputs: [pi_toptank.y, pi_manifold.y, pi_oil.y, fan_ac.y]}
   fan_max:    {type: product, inputs: [test.rpm], k: 1.088}                    # calibrated; start: the AXLE test's fan / engine speed
