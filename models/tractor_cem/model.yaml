@@ -22,8 +22,11 @@ media:
   # themselves (library: transmission_oil, diesel) `vtm compare` and `vtm run` solve all three
   # tests, and `vtm calibrate --gradient fd` too, but calibrate's forward-sensitivity runs stall
   # (IDA_TOO_MUCH_WORK: AXLE at t = 542.9 s in main_valve.m_flow, the pooled fit at t = 31.7 s in
-  # radiator.cold.m_flow): the fit stays on constants until that is found. The air, which has no
-  # state here, takes its table.
+  # radiator.cold.m_flow). Cause: IDAS's error test includes the sensitivities, and an algebraic
+  # unknown's sensitivity jumps where a temperature crosses a row of a table (the Jacobian's
+  # drho/dT does); with the sensitivities out of the error test the AXLE fit's first iteration
+  # takes 3 s. Until the core keeps the algebraic sensitivities out of it, the fit stays on
+  # constants. The air, which has no state here, takes its table.
   coolant: {kind: liquid, rho: "1011.52 kg/m^3", cp: "3646.3 J/(kg*K)"}  # water_glycol_50 at 100 degC
   oil:     {kind: liquid, rho: "837.78 kg/m^3", cp: "2085.2 J/(kg*K)"}   # transmission_oil at 80 degC
   diesel:  {kind: liquid, rho: "807.41 kg/m^3", cp: "2031.3 J/(kg*K)"}   # diesel at 50 degC
