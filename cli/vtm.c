@@ -50,8 +50,9 @@ static const char run_help[] =
     "                       worst step, the components whose equations cost most\n";
 static const char check_help[] =
     "usage: vtm check FILE [--plugin P]... [--set NAME=VALUE]... [--max-rows N]\n"
-    "                 [--jacobian[=RTOL]]\n"
+    "                 [--jacobian[=RTOL]] [--verbose|-v]\n"
     "  Read and build the model (with the --set values), without solving.\n"
+    "  --verbose, -v        say what the structural reduction did (series flows aliased)\n"
     "  --jacobian[=RTOL]    compare every component's analytic Jacobian with finite\n"
     "                       differences (default RTOL 1e-4); exit 6 when entries disagree\n";
 static const char types_help[] =
@@ -143,7 +144,7 @@ typedef struct options {
     const char *sets[256];
     int nsets;
     const char *max_rows;
-    int quiet, markdown, help, timing;
+    int quiet, markdown, help, timing, verbose;
     const char *types[64];
     int ntypes;
     const char *jacobian; /* --jacobian[=RTOL]: "" or the tolerance */
@@ -157,7 +158,7 @@ static int takes_option(const char *cmd, const char *a)
         const char *cmd, *options;
     } table[] = {
         {"run", " --out --energy --plugin --set --max-rows --quiet -q --timing "},
-        {"check", " --plugin --set --max-rows --jacobian "},
+        {"check", " --plugin --set --max-rows --jacobian --verbose -v "},
         {"types", " --plugin --markdown "},
     };
     char name[32];
@@ -217,6 +218,8 @@ static int parse_args(int argc, char **argv, int first, options *o, int want_fil
             o->quiet = 1;
         } else if (!strcmp(a, "--timing")) {
             o->timing = 1;
+        } else if (!strcmp(a, "--verbose") || !strcmp(a, "-v")) {
+            o->verbose = 1;
         } else if (!strcmp(a, "--markdown")) {
             o->markdown = 1;
         } else if (!strncmp(a, "--jacobian", 10) && (!a[10] || a[10] == '=')) {
@@ -466,6 +469,13 @@ static int cmd_check(vtm_ctx *ctx, const options *o)
         rc = load_model(ctx, o, &m, 0);
     if (!rc && o->jacobian)
         rc = check_jacobian(ctx, m, o->jacobian);
+    if (!rc && o->verbose) {
+        vtm_status st = vtm_model_write_reduction(m, stdout);
+        if (st) {
+            fprintf(stderr, "%s\n", vtm_errmsg(ctx));
+            rc = vtm_cli_exit_of(st);
+        }
+    }
     if (!rc)
         printf("%s: ok\n", o->file);
     vtm_model_free(m);

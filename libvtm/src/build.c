@@ -1817,7 +1817,10 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         return st;
     /* an algebraic loop among derived variables, a misuse of the host table
      * or a non-finite term shows on a trial evaluation */
-    return vtm__trial_eval(s, m->start, s->y0, s->yp0);
+    if ((st = vtm__trial_eval(s, m->start, s->y0, s->yp0)))
+        return st;
+    /* series flows aliased (reduce.c): the integrator's system */
+    return vtm__reduce_find(s);
 }
 
 void vtm__sim_destroy(vtm_sim *s)
@@ -1825,6 +1828,7 @@ void vtm__sim_destroy(vtm_sim *s)
     if (!s)
         return;
     vtm__sens_free(s); /* its parameters' marks on the built signals (sens.c) */
+    vtm__reduce_free(s);
     for (int i = 0; s->comps && i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
         if (c->in_setup == 2 && c->type->cleanup)

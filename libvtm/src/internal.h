@@ -327,6 +327,7 @@ struct vtm_model {
     int fixed_method;          /* VTM__FIXED_EULER or VTM__FIXED_BDF2 */
     int fixed_fail;            /* 1: a step whose Newton does not converge fails the run */
     FILE *timing_out;          /* vtm_model_run prints the per-step timing report here */
+    int reduce;                /* simulation: reduce (default 1): alias series flows (reduce.c) */
     double t_reached;          /* where the last vtm_model_run stopped [s] */
     /* fuel burnt in the last vtm_model_run: one entry per `fuel` account */
     struct vtm__fuel { char *comp; double joules, kg; } *fuel;
@@ -607,6 +608,9 @@ struct vtm_sim {
     /* forward sensitivities (sens.c; NULL: none) */
     struct vtm__sens *sens;
 
+    /* structural reduction (reduce.c; NULL: none found) */
+    struct vtm__reduce *red;
+
     /* outputs */
     double out_interval;
     int *out_vars, nout;
@@ -770,6 +774,40 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
 void vtm__sens_event_done(vtm_sim *s);
 /* The sensitivity parameters (for the check): kind 1 signal constant, 2 quantity. */
 int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param);
+
+/* ---- Structural reduction (reduce.c) ----------------------------------------
+ * Alias elimination of series flows: reduce.c's header says how. The full
+ * system (s->n unknowns, s->colptr/rowind) stays what every component and
+ * check sees; the integrator works on the reduced one when `active`. */
+typedef struct vtm__reduce {
+    int n, neq;                /* reduced unknowns and equations */
+    int *col;                  /* [s->n] the reduced unknown of each unknown */
+    signed char *sign;         /* [s->n] y[k] = sign[k] y_r[col[k]] */
+    int *rep;                  /* [n] the unknown each reduced one is (its class's smallest) */
+    int *row;                  /* [s->neq] the reduced equation of each, -1: dropped */
+    int *eq;                   /* [neq] the equation each reduced one is */
+    long nnz, *colptr, *rowind;/* the reduced pattern (CSC) */
+    long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: dropped row */
+    double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks) */
+    double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y) */
+    int ndropped, naliased;    /* equations dropped, unknowns aliased away */
+    int active;                /* the integrator works on the reduced system */
+} vtm__reduce;
+/* Find the aliases (end of vtm__build; nothing found: s->red stays NULL). */
+vtm_status vtm__reduce_find(vtm_sim *s);
+void vtm__reduce_free(vtm_sim *s);
+int vtm__reduce_wanted(const vtm_sim *s);
+int vtm__reduce_active(const vtm_sim *s);
+void vtm__reduce_expand(const vtm_sim *s, const double *yr, double *y);
+void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr);
+void vtm__reduce_fold(const vtm_sim *s, const double *J, double *Jr);
+/* The reduced residual / Jacobian (CSC values on red->colptr/rowind) at the
+ * reduced (y, y'): the full ones at the expanded vectors, rows dropped, columns folded. */
+int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *ypr, double *Fr);
+int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *ypr, double cj,
+                         double *Jr);
+/* "reduced: ..." and up to `most` classes (vtm check -v). */
+void vtm__reduce_write(vtm_sim *s, FILE *f, int most);
 
 /* ---- Solving (solve.c) ----------------------------------------------------- */
 

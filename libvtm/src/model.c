@@ -1108,7 +1108,7 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
 {
     static const char *const keys[] = {"start",  "stop",   "rtol",           "atol",
                                        "max_step", "solver", "step",          "method",
-                                       "newton", "refactor_every", "nonconverged", NULL};
+                                       "newton", "refactor_every", "nonconverged", "reduce", NULL};
     vtm_status st;
     if (s->kind != VTM__YMAP)
         return fail_at(m, s, "simulation must be a mapping");
@@ -1143,6 +1143,16 @@ static vtm_status read_simulation(vtm_model *m, const vtm__ynode *s)
         if (!(m->max_step >= 0))
             return fail_at(m, n, "max_step must be positive (or 0: no limit), not %g s",
                            m->max_step);
+    }
+    if ((n = vtm__ymap_get(s, "reduce"))) {
+        /* structural reduction (reduce.c) on or off, for comparison */
+        const char *v = n->kind == VTM__YSCALAR ? n->str : "";
+        if (!strcmp(v, "true") || !strcmp(v, "yes") || !strcmp(v, "on"))
+            m->reduce = 1;
+        else if (!strcmp(v, "false") || !strcmp(v, "no") || !strcmp(v, "off"))
+            m->reduce = 0;
+        else
+            return fail_at(m, n, "reduce must be true or false, not '%s'", v);
     }
     if ((st = read_fixed(m, s)))
         return st;
@@ -1408,6 +1418,7 @@ static vtm_status model_new(vtm_ctx *ctx, vtm_model **out)
     m->rtol = 1e-6;
     m->fixed_newton = VTM__FIXED_NEWTON;
     m->atol = 1e-6;
+    m->reduce = 1;
     *out = m;
     return VTM_OK;
 }

@@ -79,6 +79,19 @@ vtm_status vtm_model_check(vtm_model *m)
     return st ? st : vtm__check_rows(m);
 }
 
+vtm_status vtm_model_write_reduction(vtm_model *m, FILE *f)
+{
+    if (!m || !f)
+        return VTM_EINVAL;
+    vtm__clear_error(m->ctx);
+    vtm_sim *s = NULL;
+    vtm_status st = vtm__build(m, &s);
+    if (!st)
+        vtm__reduce_write(s, f, 8);
+    vtm__sim_free(s);
+    return st;
+}
+
 vtm_status vtm_sim_new(vtm_model *m, vtm_sim **out)
 {
     if (!m || !out)

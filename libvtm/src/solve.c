@@ -56,17 +56,36 @@ static const char *flag_name(int flag)
 
 /* ---- callbacks ------------------------------------------------------------- */
 
+/* The integrator's vectors are the reduced ones when a reduction is active
+ * (reduce.c): the full state, expanded, is what components and outputs read. */
+static int RED(const vtm_sim *s) { return s->red && s->red->active; }
+/* The full (y, y') of the integrator's current state. */
+static const double *FY(vtm_sim *s)
+{
+    if (!RED(s))
+        return NV(s->yy);
+    vtm__reduce_expand(s, NV(s->yy), s->red->yv);
+    vtm__reduce_expand(s, NV(s->yyp), s->red->ypv);
+    return s->red->yv;
+}
+static const double *FYP(vtm_sim *s) { return RED(s) ? s->red->ypv : NV(s->yyp); }
+/* The integrator's sizes: unknowns, equations, Jacobian entries. */
+static int NU(const vtm_sim *s) { return RED(s) ? s->red->n : s->n; }
+/* The full unknown an integrator's unknown is. */
+static int FULL_U(const vtm_sim *s, int i) { return RED(s) ? s->red->rep[i] : i; }
+
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user)
 {
     vtm_sim *s = user;
     double *F = NV(rr);
     s->calls_res++;
-    int rc = vtm__residual(s, t, NV(yy), NV(yp), F);
+    int rc = RED(s) ? vtm__reduce_residual(s, t, NV(yy), NV(yp), F)
+                    : vtm__residual(s, t, NV(yy), NV(yp), F);
     if (rc != 0)
         return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
     /* one non-finite term makes the sum non-finite: a single branch-free pass */
     double sum = 0;
-    for (int i = 0; i < s->neq; i++)
+    for (int i = 0, neq = RED(s) ? s->red->neq : s->neq; i < neq; i++)
         sum += F[i] * 0.0;
     return isfinite(sum) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
 }
@@ -79,28 +98,50 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
     /* IDAS zeroes the matrix, pattern included, before each call: copy the
      * fixed pattern back (KLU's symbolic analysis is kept regardless) */
+    const long *colptr = RED(s) ? s->red->colptr : s->colptr;
+    const long *rowind = RED(s) ? s->red->rowind : s->rowind;
+    long n = NU(s), nnz = RED(s) ? s->red->nnz : s->nnz;
     if (sizeof(sunindextype) == sizeof(long)) {
-        memcpy(cp, s->colptr, sizeof(long) * (size_t)(s->n + 1));
-        memcpy(ri, s->rowind, sizeof(long) * (size_t)s->nnz);
+        memcpy(cp, colptr, sizeof(long) * (size_t)(n + 1));
+        memcpy(ri, rowind, sizeof(long) * (size_t)nnz);
     } else {
-        for (int c = 0; c <= s->n; c++)
-            cp[c] = (sunindextype)s->colptr[c];
-        for (long k = 0; k < s->nnz; k++)
-            ri[k] = (sunindextype)s->rowind[k];
+        for (long c = 0; c <= n; c++)
+            cp[c] = (sunindextype)colptr[c];
+        for (long k = 0; k < nnz; k++)
+            ri[k] = (sunindextype)rowind[k];
     }
-    if (vtm__jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J)) != 0)
+    if ((RED(s) ? vtm__reduce_jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J))
+                : vtm__jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J))) != 0)
         return -1;
     return 0;
 }
 
+/* The full vectors of (yy, yp) from the integrator (expanded when reduced). */
+static void full_of(vtm_sim *s, N_Vector yy, N_Vector yp, const double **y, const double **ydot)
+{
+    if (!RED(s)) {
+        *y = NV(yy);
+        *ydot = NV(yp);
+        return;
+    }
+    vtm__reduce_expand(s, NV(yy), s->red->y);
+    vtm__reduce_expand(s, NV(yp), s->red->yp);
+    *y = s->red->y;
+    *ydot = s->red->yp;
+}
+
 static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype *g, void *user)
 {
-    return vtm__roots(user, t, NV(yy), NV(yp), g) != 0 ? -1 : 0;
+    const double *y, *ydot;
+    full_of(user, yy, yp, &y, &ydot);
+    return vtm__roots(user, t, y, ydot, g) != 0 ? -1 : 0;
 }
 
 static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *user)
 {
-    return vtm__accounts(user, t, NV(yy), NV(yp), NV(rq)) != 0 ? -1 : 0;
+    const double *y, *ydot;
+    full_of(user, yy, yp, &y, &ydot);
+    return vtm__accounts(user, t, y, ydot, NV(rq)) != 0 ? -1 : 0;
 }
 
 static void err_fn(int code, const char *module, const char *function, char *msg, void *user)
@@ -239,7 +280,8 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
         /* name the equation that is furthest from zero */
         double *F = s->scratchF, worst = -1;
         int wi = -1;
-        if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), F) > 0)
+        const double *fy = FY(s);
+        if (vtm__residual(s, t, fy, FYP(s), F) > 0)
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
                              "no consistent initial conditions at t = %g s: %s", t, s->invalid_msg);
         for (int i = 0; i < s->neq; i++)
@@ -257,7 +299,8 @@ static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
     /* modes chosen from the guess may disagree with the consistent values:
      * let every component re-check, and solve again until they agree */
     for (int k = 0; k < 10 && s->nroots > 0; k++) {
-        if (!vtm__events(s, t, NV(s->yy), NV(s->yyp), NULL))
+        const double *fy = FY(s);
+        if (!vtm__events(s, t, fy, FYP(s), NULL))
             return VTM_OK;
         N_VConst(0.0, (N_Vector)s->yyp);
         harvest(s);
@@ -289,17 +332,27 @@ vtm_status vtm__solver_start(vtm_sim *s)
     if (SUNContext_Create(NULL, &sun) != 0)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
     s->sunctx = sun;
-    N_Vector yy = N_VNew_Serial(s->n, sun), yp = N_VNew_Serial(s->n, sun),
-             id = N_VNew_Serial(s->n, sun);
+    /* the reduced system (reduce.c) unless turned off; sensitivities work on
+     * the full one */
+    if (s->red)
+        s->red->active = vtm__reduce_wanted(s) && !s->sens;
+    int nu = NU(s);
+    N_Vector yy = N_VNew_Serial(nu, sun), yp = N_VNew_Serial(nu, sun),
+             id = N_VNew_Serial(nu, sun);
     s->yy = yy;
     s->yyp = yp;
     s->id = id;
     if (!yy || !yp || !id)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-    memcpy(N_VGetArrayPointer(yy), s->y0, sizeof(double) * (size_t)s->n);
-    memcpy(N_VGetArrayPointer(yp), s->yp0, sizeof(double) * (size_t)s->n);
-    for (int i = 0; i < s->n; i++)
-        NV(id)[i] = s->udiff[i] ? 1.0 : 0.0;
+    if (RED(s)) {
+        vtm__reduce_compress(s, s->y0, NV(yy));
+        vtm__reduce_compress(s, s->yp0, NV(yp));
+    } else {
+        memcpy(N_VGetArrayPointer(yy), s->y0, sizeof(double) * (size_t)s->n);
+        memcpy(N_VGetArrayPointer(yp), s->yp0, sizeof(double) * (size_t)s->n);
+    }
+    for (int i = 0; i < nu; i++)
+        NV(id)[i] = s->udiff[FULL_U(s, i)] ? 1.0 : 0.0;
     s->ida = IDACreate(sun);
     if (!s->ida)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "IDACreate failed");
@@ -318,7 +371,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
     CHECK(IDASetMaxNumStepsIC(s->ida, 10), "IDASetMaxNumStepsIC");
     if (m->max_step > 0)
         CHECK(IDASetMaxStep(s->ida, m->max_step), "IDASetMaxStep");
-    s->A = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, sun);
+    s->A = SUNSparseMatrix(nu, nu, RED(s) ? s->red->nnz : s->nnz, CSC_MAT, sun);
     if (!s->A)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for the Jacobian");
     s->LS = SUNLinSol_KLU(yy, (SUNMatrix)s->A, sun);
@@ -357,8 +410,9 @@ vtm_status vtm__solver_start(vtm_sim *s)
     vtm__fpu_leave(fpu);
     if (st)
         return st;
+    const double *fy = FY(s), *fyp = FYP(s);
     for (int i = 0; i < s->ncomps; i++)
-        s->stored0[i] = vtm__stored(s, i, s->t, NV(yy), NV(yp));
+        s->stored0[i] = vtm__stored(s, i, s->t, fy, fyp);
     s->started = 1;
     s->next_out = m->start;
     return VTM_OK;
@@ -445,11 +499,11 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
     int worst = -1;
     if (ewt && ele && IDAGetErrWeights(s->ida, ewt) == 0 && IDAGetEstLocalErrors(s->ida, ele) == 0) {
         double big = -1;
-        for (int i = 0; i < s->n; i++) {
+        for (int i = 0; i < NU(s); i++) {
             double e = fabs(NV(ele)[i] * NV(ewt)[i]);
             if (isfinite(e) && e > big) {
                 big = e;
-                worst = i;
+                worst = FULL_U(s, i);
             }
         }
     }
@@ -459,7 +513,8 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
         N_VDestroy(ele);
     /* a non-finite residual points straight at its equation */
     int bad_eq = -1;
-    if (vtm__residual(s, t, NV(s->yy), NV(s->yyp), s->scratchF) >= 0)
+    const double *fy = FY(s);
+    if (vtm__residual(s, t, fy, FYP(s), s->scratchF) >= 0)
         for (int i = 0; i < s->neq && bad_eq < 0; i++)
             if (!isfinite(s->scratchF[i]))
                 bad_eq = i;
@@ -619,8 +674,9 @@ static vtm_status emit_output(vtm_sim *s, double t)
     double vals[256] = {0}, *v = s->nout <= 256 ? vals : vtm__malloc(sizeof(double) * (size_t)s->nout);
     if (!v)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    const double *fy = FY(s), *fyp = FYP(s);
     for (int i = 0; i < s->nout; i++)
-        v[i] = vtm__var_value(s, s->out_vars[i], t, NV(s->yy), NV(s->yyp), NULL);
+        v[i] = vtm__var_value(s, s->out_vars[i], t, fy, fyp, NULL);
     int stop = s->out_fn(s->out_user, t, v, s->nout);
     if (v != vals)
         free(v);
@@ -782,7 +838,8 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             }
             IDAGetRootInfo(s->ida, found);
             vtm__sens_event(s, tret, NV(s->yy), NV(s->yyp), found); /* before the modes change */
-            int changed = vtm__events(s, tret, NV(s->yy), NV(s->yyp), found);
+            const double *fy = FY(s);
+            int changed = vtm__events(s, tret, fy, FYP(s), found);
             s->stats.events++;
             st = storm_check(s, tret, found);
             free(found);
@@ -858,7 +915,8 @@ double vtm_sim_var_value(vtm_sim *s, int i)
 {
     if (!s || i < 0 || i >= s->nvars)
         return NAN;
-    return vtm__var_value(s, i, s->t, NV(s->yy), NV(s->yyp), NULL);
+    const double *fy = FY(s);
+    return vtm__var_value(s, i, s->t, fy, FYP(s), NULL);
 }
 
 vtm_status vtm_sim_set_output(vtm_sim *s, double interval, const int *vars, int n,
@@ -978,7 +1036,8 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
     for (int i = 0; i < s->ncomps; i++) {
         if (!s->comps[i].type->stored)
             continue;
-        double e = s->yy ? vtm__stored(s, i, s->t, NV(s->yy), NV(s->yyp)) - s->stored0[i] : 0;
+        const double *fy = s->yy ? FY(s) : NULL;
+        double e = fy ? vtm__stored(s, i, s->t, fy, FYP(s)) - s->stored0[i] : 0;
         (*comp)[r] = s->comps[i].def->name;
         (*kind)[r] = "stored";
         (*joules)[r++] = e;
@@ -1012,5 +1071,14 @@ void vtm_sim_energy_row(vtm_sim *s, int i, const char **comp, const char **kind,
     free(j);
 }
 
-double *vtm__sim_y(vtm_sim *s) { return s && s->yy ? NV(s->yy) : NULL; }
-double *vtm__sim_yp(vtm_sim *s) { return s && s->yyp ? NV(s->yyp) : NULL; }
+/* The full vectors (expanded from the reduced ones: read only, valid until the
+ * integrator moves). */
+double *vtm__sim_y(vtm_sim *s) { return s && s->yy ? (double *)FY(s) : NULL; }
+double *vtm__sim_yp(vtm_sim *s)
+{
+    if (!s || !s->yyp)
+        return NULL;
+    if (RED(s))
+        FY(s);
+    return (double *)FYP(s);
+}

@@ -140,6 +140,13 @@ VTM_API const char *vtm_model_param_unit(vtm_model *model, const char *name);
  * (outputs.traces.max_rows, default 10 million). Loading checks the rest. */
 VTM_API vtm_status vtm_model_check(vtm_model *model);
 
+/* What the build's structural reduction does to the model (vtm check -v):
+ * "reduced: K flow unknowns aliased to C (D mass equations dropped); N -> R
+ * unknowns" and its classes, written to f. Series flows share one unknown
+ * unless the model says `simulation: {reduce: false}` or the environment
+ * VTM_REDUCE=0. */
+VTM_API vtm_status vtm_model_write_reduction(vtm_model *model, FILE *f);
+
 /* Model start and stop times from its `simulation` section [s]. */
 VTM_API double vtm_model_start(const vtm_model *model);
 VTM_API double vtm_model_stop(const vtm_model *model);

@@ -1,0 +1,290 @@
+/*
+ * test_reduce -- the build's alias elimination of series flows (reduce.c):
+ * which flows share an unknown and with which sign, how many equations are
+ * dropped, that a branch point or parallel paths are left alone, that the
+ * reduced run gives the unreduced run's results (both turned on and off by
+ * `simulation: {reduce: false}` and VTM_REDUCE=0), that every aliased flow reads
+ * its representative's value with its sign by name, the energy balance closed,
+ * and the reduced Jacobian against central differences of the reduced residual.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+#include "fixture.h"
+
+#define COOLANT "  coolant: {kind: liquid, rho: \"1040 kg/m^3\", cp: \"3600 J/(kg*K)\"}\n"
+
+/* A loop of four volumes, the reference first, with two elements written
+ * against the flow (r1 from c to b, r3 from a to d): the flow runs
+ * a -> b -> c -> d -> a, so r1 and r3 carry minus the pump's flow. */
+static const char *reversed_loop =
+    "vtm: 1\nname: reversed\nmedia:\n" COOLANT "components:\n"
+    "  a: {type: volume, medium: coolant, V: \"2 L\", T0: \"20 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  b: {type: volume, medium: coolant, V: \"3 L\", T0: \"30 degC\", heat: \"10 kW\"}\n"
+    "  c: {type: volume, medium: coolant, V: \"4 L\", T0: \"40 degC\"}\n"
+    "  d: {type: volume, medium: coolant, V: \"5 L\", T0: \"50 degC\"}\n"
+    "  pump: {type: pump, from: a, to: b, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.5}\n"
+    "  r1: {type: resistance, from: c, to: b, c2: 3.0e9}\n"
+    "  r2: {type: resistance, from: c, to: d, c2: 4.0e9}\n"
+    "  r3: {type: resistance, from: a, to: d, c2: 1.0e9}\n"
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  loss: {type: conductor, a: d, b: amb, G: \"200 W/K\"}\n"
+    "simulation: {stop: 600, rtol: 1e-9, atol: 1e-9%s}\n";
+
+/* Parallel paths with a chain in one of them: split and join hold three
+ * branches each (no alias there), mid two (a1 and a2 share a flow). */
+static const char *parallel =
+    "vtm: 1\nname: parallel\nmedia:\n" COOLANT "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"20 degC\", reference: true, p0: \"1 bar\"}\n"
+    "  split: {type: volume, medium: coolant, V: \"1 L\", T0: \"20 degC\", heat: \"5 kW\"}\n"
+    "  mid: {type: volume, medium: coolant, V: \"1 L\", T0: \"20 degC\"}\n"
+    "  join: {type: volume, medium: coolant, V: \"1 L\", T0: \"20 degC\"}\n"
+    "  pump: {type: pump, from: tank, to: split, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.5}\n"
+    "  a1: {type: resistance, from: split, to: mid, c2: 2.0e9}\n"
+    "  a2: {type: resistance, from: join, to: mid, c2: 2.0e9}\n"
+    "  b: {type: resistance, from: split, to: join, c2: 16.0e9}\n"
+    "  back: {type: resistance, from: join, to: tank, c2: 1.0e9}\n"
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  loss: {type: conductor, a: tank, b: amb, G: \"300 W/K\"}\n"
+    "simulation: {stop: 600, rtol: 1e-9, atol: 1e-9%s}\n";
+
+/* The balance residual must be small against the largest term. */
+static void assert_balance(fixture *f, double rel)
+{
+    int n = vtm_sim_energy_count(f->sim);
+    double big = 0, res = NAN;
+    for (int i = 0; i < n; i++) {
+        const char *c, *k;
+        double j;
+        vtm_sim_energy_row(f->sim, i, &c, &k, &j);
+        if (!strcmp(c, "balance"))
+            res = j;
+        else
+            big = fmax(big, fabs(j));
+    }
+    if (!(fabs(res) <= rel * big))
+        print_error("energy residual %g J against %g J\n", res, big);
+    assert_true(fabs(res) <= rel * big);
+}
+
+static void load(fixture *f, const char *fmt, int reduce)
+{
+    char text[4096];
+    snprintf(text, sizeof text, fmt, reduce ? "" : ", reduce: false");
+    start(f, text);
+}
+
+static const char *const reversed_vars[] = {"pump.m_flow", "r1.m_flow", "r2.m_flow",
+                                            "r3.m_flow", "b.T", "c.T", "d.T", "a.T",
+                                            "b.p", "c.p", "d.p", "pump.power", NULL};
+
+/* The classes and signs, the counts, and the run against the unreduced one. */
+static void test_reversed_loop(void **state)
+{
+    (void)state;
+    fixture f, g;
+    load(&f, reversed_loop, 1);
+    vtm_sim *s = f.sim;
+    assert_non_null(s->red);
+    assert_true(s->red->active);
+    /* 4 volumes x (T, p) + 4 flows; 3 flows aliased away, 3 mass equations dropped */
+    assert_int_equal(s->n, 12);
+    assert_int_equal(s->red->n, 9);
+    assert_int_equal(s->red->neq, 9);
+    assert_int_equal(s->red->ndropped, 3);
+    assert_int_equal(s->red->naliased, 3);
+    int m[4];
+    const char *names[4] = {"pump.m_flow", "r1.m_flow", "r2.m_flow", "r3.m_flow"};
+    for (int k = 0; k < 4; k++) {
+        m[k] = s->vars[index_of(&f, names[k])].unknown;
+        assert_true(m[k] >= 0);
+        assert_int_equal(s->red->col[m[k]], s->red->col[m[0]]);
+    }
+    assert_int_equal(s->red->sign[m[0]], 1);
+    assert_int_equal(s->red->sign[m[1]], -1);
+    assert_int_equal(s->red->sign[m[2]], 1);
+    assert_int_equal(s->red->sign[m[3]], -1);
+    load(&g, reversed_loop, 0);
+    assert_false(g.sim->red && g.sim->red->active);
+    run_to(&f, 600);
+    run_to(&g, 600);
+    double q = var(&f, "pump.m_flow");
+    assert_true(q > 0.5);
+    assert_float_equal(var(&f, "r1.m_flow"), -q, 1e-15);
+    assert_float_equal(var(&f, "r3.m_flow"), -q, 1e-15);
+    assert_float_equal(var(&f, "r2.m_flow"), q, 1e-15);
+    for (int k = 0; reversed_vars[k]; k++) {
+        double a = var(&f, reversed_vars[k]), b = var(&g, reversed_vars[k]);
+        assert_float_equal(a, b, 1e-6 * fmax(1.0, fabs(b)));
+    }
+    assert_balance(&f, 1e-7);
+    assert_balance(&g, 1e-7);
+    finish(&f);
+    finish(&g);
+}
+
+/* A branch point is no alias; a chain inside one of two parallel paths is. */
+static void test_parallel_paths(void **state)
+{
+    (void)state;
+    fixture f, g;
+    load(&f, parallel, 1);
+    vtm_sim *s = f.sim;
+    assert_non_null(s->red);
+    assert_int_equal(s->red->ndropped, 1);
+    assert_int_equal(s->red->n, s->n - 1);
+    int a1 = s->vars[index_of(&f, "a1.m_flow")].unknown, a2 = s->vars[index_of(&f, "a2.m_flow")].unknown;
+    int b = s->vars[index_of(&f, "b.m_flow")].unknown, p = s->vars[index_of(&f, "pump.m_flow")].unknown;
+    int back = s->vars[index_of(&f, "back.m_flow")].unknown;
+    assert_int_equal(s->red->col[a1], s->red->col[a2]);
+    assert_int_equal(s->red->sign[a2], -1); /* both enter mid */
+    assert_int_not_equal(s->red->col[b], s->red->col[a1]);
+    assert_int_not_equal(s->red->col[p], s->red->col[back]);
+    assert_int_not_equal(s->red->col[p], s->red->col[b]);
+    load(&g, parallel, 0);
+    run_to(&f, 600);
+    run_to(&g, 600);
+    const char *vars[] = {"a1.m_flow", "a2.m_flow", "b.m_flow", "pump.m_flow", "mid.T", "join.T",
+                          "split.p", "mid.p", NULL};
+    for (int k = 0; vars[k]; k++) {
+        double x = var(&f, vars[k]), y = var(&g, vars[k]);
+        assert_float_equal(x, y, 1e-6 * fmax(1.0, fabs(y)));
+    }
+    assert_float_equal(var(&f, "a2.m_flow"), -var(&f, "a1.m_flow"), 1e-15);
+    /* the paths share the flow as sqrt(16/4) (the laws' zero-flow smoothing and
+     * the temperatures' p/rho aside: 1e-4) */
+    assert_float_equal(var(&f, "a1.m_flow") / var(&f, "b.m_flow"), 2.0, 1e-4);
+    assert_balance(&f, 1e-7);
+    finish(&f);
+    finish(&g);
+}
+
+/* A closed series loop of N volumes (one the reference) and N elements keeps
+ * one flow: 3N -> 2N + 1 unknowns, N - 1 mass equations dropped. */
+static void test_ring_counts(void **state)
+{
+    (void)state;
+    char text[16384];
+    int N = 12, len = snprintf(text, sizeof text, "vtm: 1\nname: ring\nmedia:\n" COOLANT "components:\n");
+    for (int i = 0; i < N; i++)
+        len += snprintf(text + len, sizeof text - (size_t)len,
+                        "  v%d: {type: volume, medium: coolant, V: \"1 L\", T0: \"%d degC\"%s}\n", i,
+                        20 + i, i ? "" : ", reference: true, p0: \"1.5 bar\"");
+    len += snprintf(text + len, sizeof text - (size_t)len,
+                    "  pump: {type: pump, from: v0, to: v1, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n");
+    for (int i = 1; i < N; i++)
+        len += snprintf(text + len, sizeof text - (size_t)len,
+                        "  r%d: {type: resistance, from: v%d, to: v%d, c2: 1.0e9}\n", i, i, (i + 1) % N);
+    snprintf(text + len, sizeof text - (size_t)len, "simulation: {stop: 100}\n");
+    fixture f;
+    start(&f, text);
+    assert_int_equal(f.sim->n, 3 * N);
+    assert_int_equal(f.sim->red->n, 2 * N + 1);
+    assert_int_equal(f.sim->red->ndropped, N - 1);
+    char *buf = NULL;
+    size_t sz = 0;
+    FILE *mf = open_memstream(&buf, &sz);
+    assert_int_equal(vtm_model_write_reduction(f.model, mf), VTM_OK);
+    fclose(mf);
+    assert_non_null(strstr(buf, "reduced: 12 flow unknowns aliased to 1 (11 mass equations "
+                                "dropped); 36 -> 25 unknowns"));
+    free(buf);
+    /* VTM_REDUCE=0: the integrator gets the full system */
+    setenv("VTM_REDUCE", "0", 1);
+    vtm_sim *s2 = NULL;
+    assert_int_equal(vtm_sim_new(f.model, &s2), VTM_OK);
+    assert_false(s2->red && s2->red->active);
+    unsetenv("VTM_REDUCE");
+    run_to(&f, 100);
+    assert_int_equal(vtm_sim_run(s2, 100), VTM_OK);
+    double a = var(&f, "v6.T"), b = vtm_sim_var_value(s2, vtm_sim_var_index(s2, "v6.T"));
+    assert_float_equal(a, b, 1e-4);
+    vtm_sim_free(s2);
+    finish(&f);
+}
+
+/* The reduced Jacobian (the full one folded) against central differences of
+ * the reduced residual, at a state of the run and with every flow reversed. */
+static void test_reduced_jacobian(void **state)
+{
+    (void)state;
+    fixture f;
+    load(&f, parallel, 1);
+    run_to(&f, 50);
+    vtm_sim *s = f.sim;
+    vtm__reduce *r = s->red;
+    int n = r->n;
+    double *y = calloc((size_t)n, sizeof *y), *yp = calloc((size_t)n, sizeof *yp);
+    double *J0 = calloc((size_t)r->nnz, sizeof *J0), *J1 = calloc((size_t)r->nnz, sizeof *J1);
+    double *Fa = calloc((size_t)n, sizeof *Fa), *Fb = calloc((size_t)n, sizeof *Fb);
+    assert_true(y && yp && J0 && J1 && Fa && Fb);
+    for (int flip = 0; flip < 2; flip++) {
+        vtm__reduce_compress(s, vtm__sim_y(s), y);
+        vtm__reduce_compress(s, vtm__sim_yp(s), yp);
+        for (int k = 0; flip && k < s->n; k++)
+            if (!s->udiff[k] && strstr(s->uname[k], "m_flow") && r->rep[r->col[k]] == k)
+                y[r->col[k]] = -y[r->col[k]];
+        assert_int_equal(vtm__reduce_jacobian(s, 50, y, yp, 0.0, J0), 0);
+        assert_int_equal(vtm__reduce_jacobian(s, 50, y, yp, 1.0, J1), 0);
+        int bad = 0;
+        for (int prime = 0; prime < 2; prime++)
+            for (int c = 0; c < n; c++) {
+                double *v = prime ? yp : y, keep = v[c], h = 1e-6 * fmax(1.0, fabs(keep));
+                v[c] = keep + h;
+                assert_true(vtm__reduce_residual(s, 50, y, yp, Fa) >= 0);
+                v[c] = keep - h;
+                assert_true(vtm__reduce_residual(s, 50, y, yp, Fb) >= 0);
+                v[c] = keep;
+                for (int i = 0; i < n; i++) {
+                    double fd = (Fa[i] - Fb[i]) / (2 * h), an = 0;
+                    for (long k = r->colptr[c]; k < r->colptr[c + 1]; k++)
+                        if (r->rowind[k] == i)
+                            an = prime ? J1[k] - J0[k] : J0[k];
+                    if (fabs(an - fd) > 1e-5 * fmax(fabs(an), fabs(fd)) + 1e-6) {
+                        printf("flip %d: d(%s)/d%s(%s): analytic %.10g, fd %.10g\n", flip,
+                               s->ename[r->eq[i]], prime ? "'" : "", s->uname[r->rep[c]], an, fd);
+                        bad++;
+                    }
+                }
+            }
+        assert_int_equal(bad, 0);
+    }
+    free(y);
+    free(yp);
+    free(J0);
+    free(J1);
+    free(Fa);
+    free(Fb);
+    finish(&f);
+}
+
+/* A mistyped key value is refused at its place. */
+static void test_reduce_key(void **state)
+{
+    (void)state;
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    char text[4096];
+    snprintf(text, sizeof text, parallel, ", reduce: maybe");
+    assert_int_equal(vtm_model_load_string(ctx, text, "test.yaml", ".", &m), VTM_EMODEL);
+    assert_non_null(strstr(vtm_errmsg(ctx), "reduce must be true or false"));
+    vtm_ctx_free(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reversed_loop),  cmocka_unit_test(test_parallel_paths),
+        cmocka_unit_test(test_ring_counts),    cmocka_unit_test(test_reduced_jacobian),
+        cmocka_unit_test(test_reduce_key),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
