@@ -207,6 +207,14 @@ static void test_ring_counts(void **state)
     assert_int_equal(vtm_sim_run(s2, 100), VTM_OK);
     double a = var(&f, "v6.T"), b = vtm_sim_var_value(s2, vtm_sim_var_index(s2, "v6.T"));
     assert_float_equal(a, b, 1e-4);
+    /* the reduced error weights count a class of c flows c times: the error
+     * test is the full system's, and so are the steps (here the same to a few) */
+    vtm_stats sr, sf;
+    vtm_sim_stats(f.sim, &sr);
+    vtm_sim_stats(s2, &sf);
+    print_message("steps reduced %ld, full %ld; Jacobians %ld, %ld\n", sr.steps, sf.steps,
+                  sr.jacobians, sf.jacobians);
+    assert_true(labs(sr.steps - sf.steps) <= 2 + sf.steps / 50);
     vtm_sim_free(s2);
     finish(&f);
 }

@@ -610,6 +610,8 @@ struct vtm_sim {
 
     /* structural reduction (reduce.c; NULL: none found) */
     struct vtm__reduce *red;
+    int sens_declared;         /* vtm__sens_setup was called (with any number of parameters):
+                                * the integrator solves the full system, as sens.c does */
 
     /* outputs */
     double out_interval;
@@ -790,6 +792,8 @@ typedef struct vtm__reduce {
     long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: dropped row */
     double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks) */
     double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y) */
+    double *wscale;            /* [n] sqrt(c n / s->n), c the unknowns the reduced one stands
+                                * for: its error weight's factor (solve.c, reduced_ewt) */
     int ndropped, naliased;    /* equations dropped, unknowns aliased away */
     int active;                /* the integrator works on the reduced system */
 } vtm__reduce;

@@ -33,6 +33,7 @@
  * Off: `simulation: {reduce: false}` or VTM_REDUCE=0 in the environment
  * (docs/guide.md); with sensitivities (sens.c works on the full vector).
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -79,6 +80,7 @@ void vtm__reduce_free(vtm_sim *s)
     free(r->F);
     free(r->J);
     free(r->yv);
+    free(r->wscale);
     free(r->ypv);
     free(r);
     s->red = NULL;
@@ -255,8 +257,10 @@ oom:
 void vtm__reduce_expand(const vtm_sim *s, const double *yr, double *y)
 {
     const vtm__reduce *r = s->red;
-    for (int k = 0; k < s->n; k++)
-        y[k] = r->sign[k] * yr[r->col[k]];
+    const signed char *sg = r->sign;
+    const int *col = r->col;
+    for (int k = 0, n = s->n; k < n; k++)
+        y[k] = sg[k] * yr[col[k]];
 }
 
 void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr)
@@ -334,12 +338,13 @@ vtm_status vtm__reduce_find(vtm_sim *s)
     r->yp = vtm__alloc(sizeof(double) * n);
     r->F = vtm__alloc(sizeof(double) * neq);
     r->yv = vtm__alloc(sizeof(double) * n);
+    r->wscale = vtm__alloc(sizeof(double) * n);
     r->ypv = vtm__alloc(sizeof(double) * n);
     r->J = vtm__alloc(sizeof(double) * (size_t)(s->nnz ? s->nnz : 1));
     double *yr = vtm__alloc(sizeof(double) * n), *ypr = vtm__alloc(sizeof(double) * n);
     vtm_status st = VTM_OK;
     if (!r->col || !r->sign || !r->rep || !r->row || !r->eq || !r->pos || !r->y || !r->yp ||
-        !r->yv || !r->ypv || !r->F || !r->J || !yr || !ypr) {
+        !r->yv || !r->ypv || !r->wscale || !r->F || !r->J || !yr || !ypr) {
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto out;
     }
@@ -374,6 +379,13 @@ vtm_status vtm__reduce_find(vtm_sim *s)
             break;
         }
     }
+    /* error weights: a class of c unknowns weighs c times (solve.c) */
+    for (int i = 0; i < r->n; i++)
+        r->wscale[i] = 0;
+    for (int k = 0; k < s->n; k++)
+        r->wscale[r->col[k]] += 1;
+    for (int i = 0; i < r->n; i++)
+        r->wscale[i] = sqrt(r->wscale[i] * r->n / s->n);
     if (r->ndropped > 0 && r->n != r->neq) {
         st = vtm__fail(s->ctx, VTM_EINTERNAL, NULL,
                        "reduction: %d unknowns but %d equations after aliasing", r->n, r->neq);

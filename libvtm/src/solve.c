@@ -144,6 +144,21 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *u
     return vtm__accounts(user, t, y, ydot, NV(rq)) != 0 ? -1 : 0;
 }
 
+/* The error weights of the reduced system: IDAS's scalar ones, each scaled so
+ * that the weighted RMS norm of a reduced vector is that of its expansion (a
+ * class of c flows counts c times, all with one error and one weight): the
+ * error test, the Newton convergence test and so the steps are those of the
+ * full system, at the cost of the reduced one. */
+static int reduced_ewt(N_Vector y, N_Vector ewt, void *user)
+{
+    vtm_sim *s = user;
+    const double *v = NV(y), *w = s->red->wscale;
+    double *e = NV(ewt), rtol = s->model->rtol, atol = s->model->atol;
+    for (int i = 0; i < s->red->n; i++)
+        e[i] = w[i] / (rtol * fabs(v[i]) + atol);
+    return 0;
+}
+
 static void err_fn(int code, const char *module, const char *function, char *msg, void *user)
 {
     vtm_sim *s = user;
@@ -333,9 +348,10 @@ vtm_status vtm__solver_start(vtm_sim *s)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
     s->sunctx = sun;
     /* the reduced system (reduce.c) unless turned off; sensitivities work on
-     * the full one */
+     * the full one, and so does a simulation declared for them with none (the
+     * baseline runs a sensitivity study compares with) */
     if (s->red)
-        s->red->active = vtm__reduce_wanted(s) && !s->sens;
+        s->red->active = vtm__reduce_wanted(s) && !s->sens && !s->sens_declared;
     int nu = NU(s);
     N_Vector yy = N_VNew_Serial(nu, sun), yp = N_VNew_Serial(nu, sun),
              id = N_VNew_Serial(nu, sun);
@@ -358,7 +374,10 @@ vtm_status vtm__solver_start(vtm_sim *s)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "IDACreate failed");
     CHECK(IDASetErrHandlerFn(s->ida, err_fn, s), "IDASetErrHandlerFn");
     CHECK(IDAInit(s->ida, res_fn, m->start, yy, yp), "IDAInit");
-    CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
+    if (RED(s))
+        CHECK(IDAWFtolerances(s->ida, reduced_ewt), "IDAWFtolerances");
+    else
+        CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
     CHECK(IDASetUserData(s->ida, s), "IDASetUserData");
     CHECK(IDASetId(s->ida, id), "IDASetId");
     /* a stall detector: advance() asks for at most a thousandth of the run
