@@ -439,9 +439,9 @@ void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
             ncls++;
             inclass += cnt[i];
         }
-    fprintf(f, "reduced: %d flow unknowns aliased to %d (%d mass equations dropped); %d -> %d "
+    fprintf(f, "reduced: %d flow unknowns aliased to %d (%d mass equation%s dropped); %d -> %d "
                "unknowns%s\n",
-            inclass, ncls, r->ndropped, s->n, r->n,
+            inclass, ncls, r->ndropped, r->ndropped == 1 ? "" : "s", s->n, r->n,
             vtm__reduce_wanted(s) ? "" : " (turned off for solving)");
     int shown = 0;
     for (int i = 0; i < r->n && shown < most; i++) {
