@@ -268,9 +268,9 @@ out:
 static int singular_unknown(vtm_sim *s)
 {
     sun_klu_common *kc = s->LS ? SUNLinSol_KLUGetCommon((SUNLinearSolver)s->LS) : NULL;
-    if (!kc || kc->status != KLU_SINGULAR || kc->singular_col < 0 || kc->singular_col >= s->n)
+    if (!kc || kc->status != KLU_SINGULAR || kc->singular_col < 0 || kc->singular_col >= NU(s))
         return -1;
-    return (int)kc->singular_col;
+    return FULL_U(s, (int)kc->singular_col); /* a reduced column: its representative */
 }
 
 static vtm_status consistent_start(vtm_sim *s, double t, double tnext)
