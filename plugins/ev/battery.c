@@ -224,21 +224,7 @@ static void state(battery *b, vtm_eval *ev, int grad, bstate *s)
     vtm_dual_chain2(&s->loss, R * I * I, I * I, &s->R, 2 * R * I, &s->I);
     vtm_dual_chain2(&s->chem, ocv * I, I, &s->ocv, ocv, &s->I);
     vtm_dual_chain2(&s->pmax, pmax, 2 * ocv / (4 * R), &s->ocv, -pmax / R, &s->R);
-    vtm_dual_const(&s->Qp, 0);
-    if (b->plate) {
-        vtm_dual G, Tp, dT;
-        if (grad) {
-            vtm_node_state ns;
-            api->grad(ev, b->G, &G);
-            api->node_state(ev, b->plate, &ns);
-            Tp = ns.T;
-        } else {
-            vtm_dual_const(&G, api->value(ev, b->G));
-            vtm_dual_const(&Tp, api->node_T(ev, b->plate));
-        }
-        vtm_dual_lin2(&dT, 1.0, &s->T, -1.0, &Tp);
-        vtm_dual_mul(&s->Qp, &G, &dT);
-    }
+    ev_conductance_heat(ev, b->G, b->plate, &s->T, grad, &s->Qp);
 }
 
 static void residual(vtm_comp *c, vtm_eval *ev)

@@ -56,4 +56,27 @@ static inline void ev_dual_scale(vtm_dual *r, double s, const vtm_dual *x)
     }
 }
 
+/* Q = G (T - T_node) [W], the heat a lumped mass at T gives through conductance G
+ * to `node` (none: Q = 0); with grad the gradients of G, T and the node's T. */
+static inline void ev_conductance_heat(vtm_eval *ev, const vtm_signal *G_signal,
+                                       const vtm_node *node, const vtm_dual *T, int grad,
+                                       vtm_dual *Q)
+{
+    vtm_dual_const(Q, 0);
+    if (!node)
+        return;
+    vtm_dual G, Tn, dT;
+    if (grad) {
+        vtm_node_state ns;
+        api->grad(ev, G_signal, &G);
+        api->node_state(ev, node, &ns);
+        Tn = ns.T;
+    } else {
+        vtm_dual_const(&G, api->value(ev, G_signal));
+        vtm_dual_const(&Tn, api->node_T(ev, node));
+    }
+    vtm_dual_lin2(&dT, 1.0, T, -1.0, &Tn);
+    vtm_dual_mul(Q, &G, &dT);
+}
+
 #endif

@@ -300,21 +300,7 @@ static void state(motor *m, vtm_eval *ev, int grad, mstate *s)
     else
         vtm_dual_chain2(&s->pel, P / eta, 1 / eta, &s->power, -P / (eta * eta), &s->eta);
     vtm_dual_lin2(&s->loss, 1.0, &s->pel, -1.0, &s->power);
-    vtm_dual_const(&s->Qc, 0);
-    if (m->coolant) {
-        vtm_dual G, Tc, dT;
-        if (grad) {
-            vtm_node_state ns;
-            api->grad(ev, m->G, &G);
-            api->node_state(ev, m->coolant, &ns);
-            Tc = ns.T;
-        } else {
-            vtm_dual_const(&G, api->value(ev, m->G));
-            vtm_dual_const(&Tc, api->node_T(ev, m->coolant));
-        }
-        vtm_dual_lin2(&dT, 1.0, &s->T, -1.0, &Tc);
-        vtm_dual_mul(&s->Qc, &G, &dT);
-    }
+    ev_conductance_heat(ev, m->G, m->coolant, &s->T, grad, &s->Qc);
 }
 
 static void residual(vtm_comp *c, vtm_eval *ev)
