@@ -79,4 +79,21 @@ static inline double energy(fixture *f, const char *comp, const char *kind)
     return NAN;
 }
 
+/* Load and build `text`; the status, with the message in `msg`. */
+static inline vtm_status build_status(const char *text, char *msg, size_t size)
+{
+    vtm_ctx *ctx = vtm_ctx_new();
+    vtm_model *m = NULL;
+    vtm_status st = vtm_model_load_string(ctx, text, "test.yaml", ".", &m);
+    if (st == VTM_OK) {
+        vtm_sim *s = NULL;
+        st = vtm_sim_new(m, &s);
+        vtm_sim_free(s);
+    }
+    snprintf(msg, size, "%s", vtm_errmsg(ctx));
+    vtm_model_free(m);
+    vtm_ctx_free(ctx);
+    return st;
+}
+
 #endif /* VTM_TEST_FIXTURE_H */

@@ -36,23 +36,6 @@ static void assert_close_(double a, double b, double tol, const char *what, cons
     }
 }
 
-/* Load and build `text`; the status, with the message in `msg`. */
-static vtm_status build_status(const char *text, char *msg, size_t size)
-{
-    vtm_ctx *ctx = vtm_ctx_new();
-    vtm_model *m = NULL;
-    vtm_status st = vtm_model_load_string(ctx, text, "test.yaml", ".", &m);
-    if (st == VTM_OK) {
-        vtm_sim *s = NULL;
-        st = vtm_sim_new(m, &s);
-        vtm_sim_free(s);
-    }
-    snprintf(msg, size, "%s", vtm_errmsg(ctx));
-    vtm_model_free(m);
-    vtm_ctx_free(ctx);
-    return st;
-}
-
 static void start_fragment(fixture *f, const char *name, const char *const *sets);
 
 /* ---- thermostat with hysteresis ------------------------------------------------ */

@@ -20,23 +20,6 @@
 #include "vtm/vtm.h"
 #include "fixture.h"
 
-/* Load and build `text`; the status, with the message in `msg`. */
-static vtm_status build_status(const char *text, char *msg, size_t size)
-{
-    vtm_ctx *ctx = vtm_ctx_new();
-    vtm_model *m = NULL;
-    vtm_status st = vtm_model_load_string(ctx, text, "test.yaml", ".", &m);
-    if (st == VTM_OK) {
-        vtm_sim *s = NULL;
-        st = vtm_sim_new(m, &s);
-        vtm_sim_free(s);
-    }
-    snprintf(msg, size, "%s", vtm_errmsg(ctx));
-    vtm_model_free(m);
-    vtm_ctx_free(ctx);
-    return st;
-}
-
 /* Q = k u1 / u2 = 2 kJ * 1 / (t + 10 s): C dT/dt = 2000 / (t + 10),
  * T = T0 + 2000 ln((t + 10) / 10) / C. */
 static void test_quotient_ramp(void **state)
