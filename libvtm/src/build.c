@@ -2827,6 +2827,8 @@ static double sig_value_raw(vtm_eval *ev, const vtm_signal *g);
 
 static double sig_value(vtm_eval *ev, const vtm_signal *g)
 {
+    if (g->kind == VTM__SIG_CONST && !g->has_dom) /* most parameters: no call, no check */
+        return g->v;
     double v = sig_value_raw(ev, g);
     if (g->has_dom && !vtm__domain_holds(&g->dom, v))
         out_of_domain(ev, g, v);
@@ -2919,20 +2921,28 @@ static void api_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
         vtm_dual_const(out, 0);
 }
 
+/* A node's T and p at the evaluation point (n not NULL): the unknowns of an
+ * internal node, the signals of an external one; p is 0 on a thermal node. */
+static inline double node_T_at(vtm_eval *ev, const vtm_node *n)
+{
+    return n->def.external ? sig_value(ev, n->def.T_signal) : ev->y[n->def.T];
+}
+
+static inline double node_p_at(vtm_eval *ev, const vtm_node *n)
+{
+    if (n->def.kind != VTM_NODE_FLUID)
+        return 0;
+    return n->def.external ? sig_value(ev, n->def.p_signal) : ev->y[n->def.p];
+}
+
 static double api_node_T(vtm_eval *ev, const vtm_node *n)
 {
-    if (!node_ok(ev, n, "node_T"))
-        return 0;
-    return n->def.external ? sig_value(ev, n->def.T_signal) : ev->y[n->def.T];
+    return node_ok(ev, n, "node_T") ? node_T_at(ev, n) : 0;
 }
 
 static double api_node_p(vtm_eval *ev, const vtm_node *n)
 {
-    if (!node_ok(ev, n, "node_p"))
-        return 0;
-    if (n->def.kind != VTM_NODE_FLUID)
-        return 0;
-    return n->def.external ? sig_value(ev, n->def.p_signal) : ev->y[n->def.p];
+    return node_ok(ev, n, "node_p") ? node_p_at(ev, n) : 0;
 }
 
 static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
@@ -2994,7 +3004,12 @@ static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
 
 static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
 {
-    if (!eq_ok(ev, eq, "res_add") || !ev->F)
+    /* one unsigned compare in the common case; -1 or a misuse in eq_ok */
+    if ((unsigned)eq >= (unsigned)ev->sim->neq) {
+        eq_ok(ev, eq, "res_add");
+        return;
+    }
+    if (!ev->F)
         return;
     if (!isfinite(v))
         nonfinite(ev, eq, v);
@@ -3098,16 +3113,16 @@ static void api_account_add(vtm_eval *ev, vtm_index a, double rate)
 static double node_h(vtm_eval *ev, const vtm_node *n)
 {
     const vtm_medium *md = n->def.medium;
-    double T = api_node_T(ev, n);
+    double T = node_T_at(ev, n);
     if (md->table)
         return vtm__medium_e(md, T, NULL) +
-               (md->kind == VTM_LIQUID ? api_node_p(ev, n) / md->rho : 0);
-    return md->kind == VTM_LIQUID ? md->cp * T + api_node_p(ev, n) / md->rho : md->cp * T;
+               (md->kind == VTM_LIQUID ? node_p_at(ev, n) / md->rho : 0);
+    return md->kind == VTM_LIQUID ? md->cp * T + node_p_at(ev, n) / md->rho : md->cp * T;
 }
 
 static int branch_ok(vtm_eval *ev, const vtm_branch *br, const char *fn)
 {
-    if (br && br->a && br->b && br->m >= 0 && br->m < ev->sim->n)
+    if (br && br->a && br->b && (unsigned)br->m < (unsigned)ev->sim->n)
         return 1;
     ev_misuse(ev, ev->comp, "%s: a branch that branch_setup did not set up", fn);
     return 0;
@@ -3118,25 +3133,26 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
     if (!branch_ok(ev, br, "branch_residual") || !ev->F)
         return;
     double m = ev->y[br->m];
-    const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
+    const vtm_node *a = br->a, *b = br->b;
+    const vtm_node *up = m >= 0 ? a : b, *down = m >= 0 ? b : a;
     double H = m * node_h(ev, up); /* [W] enthalpy flow a -> b */
     double *F = ev->F;
     if (!isfinite(H) || !isfinite(P)) {
-        const vtm_node *at = isfinite(H) ? down : br->b;
+        const vtm_node *at = isfinite(H) ? down : b;
         nonfinite(ev, at->def.external ? -1 : at->def.energy_eq, isfinite(H) ? P : H);
     }
-    if (br->a->flow_mass_eq >= 0)
-        F[br->a->flow_mass_eq] += m;
-    if (br->b->flow_mass_eq >= 0)
-        F[br->b->flow_mass_eq] -= m;
-    if (!br->a->def.external)
-        F[br->a->def.energy_eq] += H;
+    if (a->flow_mass_eq >= 0)
+        F[a->flow_mass_eq] += m;
+    if (b->flow_mass_eq >= 0)
+        F[b->flow_mass_eq] -= m;
+    if (!a->def.external)
+        F[a->def.energy_eq] += H;
     else if (ev->mode == VTM__EV_ACCOUNT)
-        ev->acc[br->a->acc_adv] -= H;
-    if (!br->b->def.external)
-        F[br->b->def.energy_eq] -= H;
+        ev->acc[a->acc_adv] -= H;
+    if (!b->def.external)
+        F[b->def.energy_eq] -= H;
     else if (ev->mode == VTM__EV_ACCOUNT)
-        ev->acc[br->b->acc_adv] += H;
+        ev->acc[b->acc_adv] += H;
     if (br->shaft) {
         if (!down->def.external)
             F[down->def.energy_eq] -= P;

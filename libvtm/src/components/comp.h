@@ -73,8 +73,9 @@ typedef struct vtm__law {
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
 /* Regularised x |x|^(e-1) and its derivative. */
 double vtm__reg(double x, double e, double d, double *dfdx);
-/* Pressure drop of the law at mass flow m and density rho; partials. `reg`
- * widens the regularisation (api->regularization(ev)). */
+/* Pressure drop of the law at mass flow m and density rho; partials (both
+ * NULL: the value alone, as a residual needs). `reg` widens the
+ * regularisation (api->regularization(ev)). */
 double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
                    double *ddp_drho);
 /* Momentum equation  F = p_a - p_b - dp(m)  of a branch with this law. */
@@ -88,11 +89,23 @@ double vtm__smooth_step(double z, double *ds);
  * x >= eps, x s(x/eps) with s(z) = z^2 (3 - 2 z) for 0 < x < eps, 0 for
  * x <= 0 or eps <= 0 (C1, never negative); partials in x and eps. */
 double vtm__shaft_power(double x, double eps, double *dx, double *deps);
-/* The upwind node's state for flow m. */
-const vtm_node *vtm__upwind(const vtm_branch *br, double m);
-/* Density of the branch's fluid in node n [kg/m^3]: rho for a liquid, p/(R T)
- * for an ideal gas. */
-double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n);
+/* The upwind node for flow m. */
+static inline const vtm_node *vtm__upwind(const vtm_branch *br, double m)
+{
+    return m >= 0 ? br->a : br->b;
+}
+/* vtm__branch_rho of a table liquid or a gas (law.c). */
+double vtm__branch_rho_at(vtm_eval *ev, const vtm_branch *br, const vtm_node *n);
+/* Density of the branch's fluid in node n [kg/m^3]: rho for a liquid (rho(T)
+ * of a table medium), p/(R T) for an ideal gas. A constant liquid's, the
+ * common case of every flow element's residual, without a call. */
+static inline double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
+{
+    const vtm_medium *md = br->medium;
+    if (md->kind == VTM_LIQUID && !md->table)
+        return md->rho;
+    return vtm__branch_rho_at(ev, br, n);
+}
 
 /* A root function exactly at zero, reported on the side of the current mode:
  * IDAS ignores a function that is zero where it (re)starts, so a tie at t0

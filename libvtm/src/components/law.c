@@ -77,22 +77,29 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
 {
     if (law->flow_scale > 0)
         reg *= law->flow_scale;
+    int partials = ddp_dm != NULL;
     if (law->vq) { /* c_q sign(m)|m|^(e+1) / rho, regularised as the power law */
         double d;
-        double dp = law->c * vtm__reg(m, law->e + 1, VTM_M_SMALL * reg, &d) / rho;
-        *ddp_dm = law->c * d / rho;
-        *ddp_drho = -dp / rho;
+        double dp = law->c * vtm__reg(m, law->e + 1, VTM_M_SMALL * reg, partials ? &d : NULL) / rho;
+        if (partials) {
+            *ddp_dm = law->c * d / rho;
+            *ddp_drho = -dp / rho;
+        }
         return dp;
     }
     if (law->power) {
         double d;
-        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, &d);
-        *ddp_dm = law->c * d;
-        *ddp_drho = 0;
+        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, partials ? &d : NULL);
+        if (partials) {
+            *ddp_dm = law->c * d;
+            *ddp_drho = 0;
+        }
         return dp;
     }
     double q = m / rho, d;
-    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL * reg, &d) + law->c1 * q;
+    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL * reg, partials ? &d : NULL) + law->c1 * q;
+    if (!partials)
+        return dp;
     double ddq = law->c2 * d + law->c1;
     *ddp_dm = ddq / rho;
     *ddp_drho = -ddq * q / rho;
@@ -128,9 +135,7 @@ double vtm__shaft_power(double x, double eps, double *dx, double *deps)
     return x * s;
 }
 
-const vtm_node *vtm__upwind(const vtm_branch *br, double m) { return m >= 0 ? br->a : br->b; }
-
-double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
+double vtm__branch_rho_at(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
 {
     if (br->medium->kind == VTM_LIQUID) /* rho(T) of a table medium, else its constant */
         return br->medium->table
@@ -141,9 +146,10 @@ double vtm__branch_rho(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
 
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
-    double m = api->branch_m(ev, br), dm, dr;
+    double m = api->branch_m(ev, br);
     double rho = vtm__branch_rho(ev, br, vtm__upwind(br, m));
-    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) - vtm__law_dp(law, m, rho, api->regularization(ev), &dm, &dr);
+    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) -
+               vtm__law_dp(law, m, rho, api->regularization(ev), NULL, NULL);
     api->res_add(ev, br->eq, F);
     api->branch_residual(ev, br, 0);
 }

@@ -49,23 +49,25 @@ typedef struct resistance {
     double mu_ref, n_visc; /* [Pa*s] mu(T_visc), [1] */
 } resistance;
 
-/* The law at the upwind temperature: c1 r, c2 r^n with r = mu(T)/mu_ref;
- * *dr_dT the derivative of r (0 without the correction). */
-static vtm__law law_at(const resistance *r, vtm_eval *ev, double m, double *r_out, double *dr_dT)
+/* The law at the upwind temperature: c1 r, c2 r^n with r = mu(T)/mu_ref
+ * (written into *buf); without the correction the law as read. *dr_dT the
+ * derivative of r (0 without the correction). */
+static const vtm__law *law_at(const resistance *r, vtm_eval *ev, double m, vtm__law *buf,
+                              double *r_out, double *dr_dT)
 {
-    vtm__law law = r->law;
     *r_out = 1;
     *dr_dT = 0;
     if (!r->visc)
-        return law;
+        return &r->law;
     double dmu, mu = api->medium_prop(r->br.medium, VTM_PROP_MU,
                                       api->node_T(ev, vtm__upwind(&r->br, m)), 0, &dmu);
     double ratio = mu / r->mu_ref;
     *r_out = ratio;
     *dr_dT = dmu / r->mu_ref;
-    law.c1 *= ratio;
-    law.c2 *= pow(ratio, r->n_visc);
-    return law;
+    *buf = r->law;
+    buf->c1 *= ratio;
+    buf->c2 *= pow(ratio, r->n_visc);
+    return buf;
 }
 
 static int setup(vtm_comp *c)
@@ -113,21 +115,26 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     resistance *r = api->data(c);
+    if (!r->visc) { /* the law as read: no flow to look at first */
+        vtm__law_residual(ev, &r->br, &r->law);
+        return;
+    }
     double ratio, dr;
-    vtm__law law = law_at(r, ev, api->branch_m(ev, &r->br), &ratio, &dr);
-    vtm__law_residual(ev, &r->br, &law);
+    vtm__law buf;
+    vtm__law_residual(ev, &r->br, law_at(r, ev, api->branch_m(ev, &r->br), &buf, &ratio, &dr));
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
 {
     resistance *r = api->data(c);
     double m = api->branch_m(ev, &r->br), ratio, dr;
-    vtm__law law = law_at(r, ev, m, &ratio, &dr);
-    vtm__law_jacobian(ev, &r->br, &law);
+    vtm__law buf;
+    const vtm__law *law = law_at(r, ev, m, &buf, &ratio, &dr);
+    vtm__law_jacobian(ev, &r->br, law);
     if (r->visc) { /* dF/dT_up = -(q c1 + f(q) c2 n r^(n-1)) dr/dT */
         vtm_node_state su;
         api->node_state(ev, vtm__upwind(&r->br, m), &su);
-        vtm__law u1 = law, u2 = law;
+        vtm__law u1 = *law, u2 = *law;
         u1.c1 = 1, u1.c2 = 0;
         u2.c1 = 0, u2.c2 = 1;
         double d1, d2, reg = api->regularization(ev);
@@ -168,7 +175,8 @@ static int sens(vtm_comp *c, vtm_eval *ev, const vtm_sens_req *rq)
     if (rq->what != VTM_SENS_RESIDUAL)
         return 0;
     double m = api->branch_m(ev, &r->br), dm, dr, ratio, drt;
-    law_at(r, ev, m, &ratio, &drt);
+    vtm__law buf;
+    law_at(r, ev, m, &buf, &ratio, &drt);
     vtm__law unit = r->law;
     unit.c2 = k == P_C2 ? pow(ratio, r->n_visc) : 0; /* dp is linear in c2 r^n and c1 r */
     unit.c1 = k == P_C2 + 1 ? ratio : 0;

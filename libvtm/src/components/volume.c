@@ -173,7 +173,8 @@ static void residual(vtm_comp *c, vtm_eval *ev)
         if (v->reference)
             api->res_add(ev, v->e_mass, p - v->p0);
     }
-    api->account_add(ev, v->acc_heat, Q);
+    if (v->acc_heat >= 0)
+        api->account_add(ev, v->acc_heat, Q);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
