@@ -122,11 +122,15 @@ void vtm__fixed_free(vtm_sim *s)
     s->fixed = NULL;
 }
 
-/* yp = cj y + c */
-static void set_yp(const struct vtm__fixed *f, int n, const double *y, double *yp)
+/* yp = cj y + c. The per-step loops read their scalars and arrays into
+ * restrict-qualified locals: otherwise every store may alias f or s->model and
+ * each element reloads them (the loops then also vectorize). */
+static void set_yp(const struct vtm__fixed *f, int n, const double *restrict y,
+                   double *restrict yp)
 {
+    const double cj = f->cj, *restrict c = f->c;
     for (int i = 0; i < n; i++)
-        yp[i] = f->cj * y[i] + f->c[i];
+        yp[i] = cj * y[i] + c[i];
 }
 
 /* Evaluate the Jacobian at (t, y, yp) and factor it: klu_l_factor the first
@@ -176,20 +180,22 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
         s->stats.residuals++;
         if (rc != 0)
             return -1;
+        const double *restrict dy = f->F, *restrict w = f->w;
         double sum = 0;
         for (int i = 0; i < n; i++)
-            sum += f->F[i] * 0.0;
+            sum += dy[i] * 0.0;
         if (!isfinite(sum))
             return -1;
         if (!klu_l_solve(f->sym, f->num, n, 1, f->F, &f->common))
             return -1;
+        const double cj = f->cj, *restrict c = f->c;
         double nrm = 0;
-        for (int i = 0; i < n; i++) {
-            y[i] -= f->F[i];
-            double e = f->F[i] * f->w[i];
+        for (int i = 0; i < n; i++) { /* the update, yp = cj y + c, the norm */
+            y[i] -= dy[i];
+            yp[i] = cj * y[i] + c[i];
+            double e = dy[i] * w[i];
             nrm += e * e;
         }
-        set_yp(f, n, y, yp);
         f->iterations++;
         s->stats.nonlinear_iterations++;
         nrm = sqrt(nrm / (n > 0 ? n : 1));
@@ -204,9 +210,10 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
 /* Weights from the last accepted state. */
 static void set_weights(vtm_sim *s, const double *y)
 {
-    struct vtm__fixed *f = s->fixed;
-    for (int i = 0; i < s->n; i++)
-        f->w[i] = 1.0 / (s->model->rtol * fabs(y[i]) + s->model->atol);
+    const double rtol = s->model->rtol, atol = s->model->atol;
+    double *restrict w = s->fixed->w;
+    for (int i = 0, n = s->n; i < n; i++)
+        w[i] = 1.0 / (rtol * fabs(y[i]) + atol);
 }
 
 /* The failure of a step at t: the component with the largest residual. */
@@ -378,16 +385,22 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     if (f->history >= 1)
         memcpy(f->y2, f->y1, sizeof(double) * (size_t)n);
     memcpy(f->y1, y, sizeof(double) * (size_t)n);
-    for (int i = 0; i < n; i++)
-        f->c[i] = bdf2 ? (-4.0 * f->y1[i] + f->y2[i]) / (2.0 * h) : -f->y1[i] / h;
-    /* predictor: linear extrapolation once two steps follow the start or the
-     * last mode change (the first step after one may jump: extrapolating that
-     * jump sent a gas volume below 0 K, truck_cooling at 1 ms) */
-    if (f->history >= 2)
-        for (int i = 0; i < n; i++)
-            y[i] = 2.0 * f->y1[i] - f->y2[i];
-    set_yp(f, n, y, yp);
-    set_weights(s, f->y1);
+    /* in one pass over the unknowns: c of the method, the predictor (linear
+     * extrapolation once two steps follow the start or the last mode change:
+     * the first step after one may jump, and extrapolating that jump sent a
+     * gas volume below 0 K, truck_cooling at 1 ms), yp = cj y + c and the
+     * weights from the last accepted state (as set_yp and set_weights) */
+    const double *restrict y1 = f->y1, *restrict y2 = f->y2;
+    double *restrict c = f->c, *restrict w = f->w;
+    const double rtol = m->rtol, atol = m->atol;
+    int predict = f->history >= 2;
+    for (int i = 0; i < n; i++) {
+        c[i] = bdf2 ? (-4.0 * y1[i] + y2[i]) / (2.0 * h) : -y1[i] / h;
+        if (predict)
+            y[i] = 2.0 * y1[i] - y2[i];
+        yp[i] = cj * y[i] + c[i];
+        w[i] = 1.0 / (rtol * fabs(y1[i]) + atol);
+    }
     if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)
         f->need_refactor = 1;
     int fresh = 0;
