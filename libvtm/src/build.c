@@ -1377,6 +1377,29 @@ static vtm_status pattern_order(vtm_sim *s, int *order)
 
 /* ---- pattern ---------------------------------------------------------------- */
 
+/* Each component's jac_add positions (csc_pos): twice the entries it reserved
+ * (a gradient may add to one entry twice) and a few more, laid out in one
+ * block. c->nslots holds the number of pairs its pattern reserved. */
+static vtm_status jac_slots(vtm_sim *s)
+{
+    size_t total = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        total += 2 * (size_t)s->comps[i].nslots + 4;
+    s->slots = vtm__alloc(sizeof *s->slots * (total ? total : 1));
+    if (!s->slots)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    vtm__slot *next = s->slots;
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        c->nslots = 2 * c->nslots + 4;
+        c->slots = next;
+        for (int k = 0; k < c->nslots; k++)
+            c->slots[k] = (vtm__slot){.eq = -1, .u = -1, .pos = -1};
+        next += c->nslots;
+    }
+    return VTM_OK;
+}
+
 static void reserve(vtm_sim *s, vtm_index eq, vtm_index u)
 {
     if (eq < 0 || u < 0)
@@ -1784,6 +1807,7 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[order[i]];
         s->ctx->code = VTM_OK;
+        int npairs0 = s->npairs;
         if (c->type->pattern && c->type->pattern(c) != VTM_OK)
             st = s->ctx->code ? s->ctx->code
                               : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s: pattern failed",
@@ -1794,8 +1818,11 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
             free(order);
             return st;
         }
+        c->nslots = s->npairs - npairs0;
     }
     free(order);
+    if ((st = jac_slots(s)))
+        return st;
     if ((st = check_units(s)))
         return st;
     if ((st = build_csc(s)))
@@ -1841,6 +1868,7 @@ void vtm__sim_destroy(vtm_sim *s)
         free(c->root_dir);
     }
     free(s->comps);
+    free(s->slots);
     for (int i = 0; i < s->nnodes; i++)
         free(s->nodes[i]);
     free(s->nodes);
@@ -3016,7 +3044,46 @@ static void api_res_add(vtm_eval *ev, vtm_index eq, double v)
     ev->F[eq] += v;
 }
 
-static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
+/* Where entry (eq, u) is among the CSC values, or -1 if the pattern lacks it.
+ * A component makes its jac_add calls in the same order at every Jacobian
+ * (as long as its flow keeps its direction), so the position of its k-th call
+ * is kept (c->slots[k], checked against eq and u: any order stays correct);
+ * the column's binary search runs when the order changes. */
+static inline long csc_pos(vtm_eval *ev, vtm_index eq, vtm_index u)
+{
+    const vtm_sim *s = ev->sim;
+    vtm_comp *c = ev->comp;
+    vtm__slot *slot = NULL;
+    if (c && c->slots) {
+        if (ev->slot_comp != c) {
+            ev->slot_comp = c;
+            ev->slot_k = 0;
+        }
+        if (ev->slot_k < c->nslots) {
+            slot = &c->slots[ev->slot_k++];
+            if (slot->eq == eq && slot->u == u)
+                return slot->pos;
+        }
+    }
+    long lo = s->colptr[u], hi = s->colptr[u + 1], end = hi;
+    while (lo < hi) {
+        long mid = (lo + hi) / 2;
+        if (s->rowind[mid] < eq)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    long pos = lo < end && s->rowind[lo] == eq ? lo : -1;
+    if (slot)
+        *slot = (vtm__slot){.eq = eq, .u = u, .pos = pos};
+    return pos;
+}
+
+/* jac_add's general case: sensitivity columns, dF/dy and dF/dy' apart, the
+ * index -1 and every misuse. pos: the entry's position if the caller looked
+ * it up already (-1: not in the pattern), -2 if not. */
+static void jac_add_general(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp,
+                            long pos)
 {
     vtm_sim *s = ev->sim;
     if (ev->sens && u >= s->n + ev->sens_lo && u < s->n + ev->sens) {
@@ -3029,27 +3096,26 @@ static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, do
             ev->dFdp[(size_t)(u - s->n) * (size_t)s->neq + (size_t)eq] += dfdy;
         return;
     }
-    if (!eq_ok(ev, eq, "jac_add") || !unknown_ok(ev, u, "jac_add") || !ev->J)
+    if ((unsigned)eq >= (unsigned)s->neq || (unsigned)u >= (unsigned)s->n) {
+        if (eq_ok(ev, eq, "jac_add"))
+            unknown_ok(ev, u, "jac_add");
+        return;
+    }
+    if (!ev->J)
         return;
     if (!isfinite(dfdy) || !isfinite(dfdyp)) {
         ev_misuse(ev, ev->comp, "jac_add: d(%s)/d%s(%s) is %g", s->ename[eq],
                   isfinite(dfdy) ? "'" : "", s->uname[u], isfinite(dfdy) ? dfdyp : dfdy);
         return;
     }
-    long lo = s->colptr[u], hi = s->colptr[u + 1];
-    while (lo < hi) {
-        long mid = (lo + hi) / 2;
-        if (s->rowind[mid] < eq)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    if (lo < s->colptr[u + 1] && s->rowind[lo] == eq) {
+    if (pos == -2)
+        pos = csc_pos(ev, eq, u);
+    if (pos >= 0) {
         if (ev->Jp) { /* dF/dy and dF/dy' apart (sensitivities) */
-            ev->J[lo] += dfdy;
-            ev->Jp[lo] += dfdyp;
+            ev->J[pos] += dfdy;
+            ev->Jp[pos] += dfdyp;
         } else {
-            ev->J[lo] += dfdy + ev->cj * dfdyp;
+            ev->J[pos] += dfdy + ev->cj * dfdyp;
         }
         return;
     }
@@ -3058,6 +3124,24 @@ static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, do
     ev_misuse(ev, ev->comp,
               "jac_add: d(%s)/d(%s) is not in the Jacobian pattern (reserve it in pattern)",
               s->ename[eq], s->uname[u]);
+}
+
+static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
+{
+    const vtm_sim *s = ev->sim;
+    /* the common case without a stack frame: an entry of the pattern, finite,
+     * in a Jacobian with cj applied */
+    if (!ev->sens && !ev->Jp && ev->J && (unsigned)eq < (unsigned)s->neq &&
+        (unsigned)u < (unsigned)s->n && isfinite(dfdy) && isfinite(dfdyp)) {
+        long pos = csc_pos(ev, eq, u);
+        if (pos >= 0) {
+            ev->J[pos] += dfdy + ev->cj * dfdyp;
+            return;
+        }
+        jac_add_general(ev, eq, u, dfdy, dfdyp, pos);
+        return;
+    }
+    jac_add_general(ev, eq, u, dfdy, dfdyp, -2);
 }
 
 static void api_jac_add_dual(vtm_eval *ev, vtm_index eq, const vtm_dual *g, double coef)

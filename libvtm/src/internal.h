@@ -438,7 +438,15 @@ struct vtm_comp {
     vtm_node *node;            /* the first node it defined, or NULL */
     int *deps, ndeps;          /* unknowns its derived variables can depend on (build.c) */
     int deps_state;            /* 0 not found yet, 1 being found, 2 found, 3 too many */
+    struct vtm__slot *slots;   /* where its k-th jac_add of a Jacobian went (build.c csc_pos) */
+    int nslots;
 };
+
+/* The CSC position of a Jacobian entry (eq, u) as a component last added it. */
+typedef struct vtm__slot {
+    int eq, u;
+    long pos;                  /* into the values, or -1: not in the pattern */
+} vtm__slot;
 
 typedef enum {
     VTM__SIG_CONST = 1,
@@ -510,6 +518,8 @@ struct vtm_eval {
     int sens, sens_lo;         /* the pseudo-unknowns of parameters sens_lo .. sens-1 */
     double *dFdp;
     double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
+    vtm_comp *slot_comp;       /* the component whose jac_add calls slot_k counts */
+    int slot_k;
 };
 
 typedef struct vtm__pair {
@@ -566,6 +576,7 @@ struct vtm_sim {
     long nnz;
     long *colptr;
     long *rowind;
+    vtm__slot *slots;          /* every component's jac_add positions (vtm_comp.slots) */
 
     /* evaluation */
     unsigned stamp;
