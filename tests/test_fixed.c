@@ -197,39 +197,126 @@ static void test_event_at_step_end(void **state)
     finish(&f);
 }
 
-/* A loop from rest at a 2 s step with one Newton iteration: the steps that do
- * not converge are accepted and counted (the default), or fail the run
- * naming the time and a component (nonconverged: fail). */
+/* The pumped loop with its pump speed held from an input and jumped by half
+ * between steps (300 <-> 200 rad/s): on the quadratic pump and resistance laws
+ * Newton from the last step's flow needs more than the 1 + 1 iterations that
+ * newton: 1 allows (one before, one after the renewal of the factors), so
+ * those steps are accepted and counted (the default), or fail the run naming
+ * the time and a component (nonconverged: fail); the bound holds: at most
+ * 2 newton iterations and 2 refactorizations (the event's or cj's, the
+ * renewal's) per step. */
+static void newton_loop(fixture *f, const char *sim, char *dir)
+{
+    char path[64], text[4096];
+    snprintf(path, sizeof path, "%s/w.csv", dir);
+    FILE *csv = fopen(path, "w");
+    assert_non_null(csv);
+    fprintf(csv, "t,w\n0,300\n1000,300\n");
+    fclose(csv);
+    /* the LOOP text from its media on, the pump's speed from the input, sim for %s */
+    char *media = strstr(LOOP("%s"), "media:");
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: loop\ninputs:\n  drive: {file: w.csv, time: {column: t, unit: s}, "
+             "columns: {w: {column: w, unit: rad/s}}, interpolation: previous}\n%s", media);
+    char *speed = strstr(text, "speed: \"300 rad/s\"");
+    assert_non_null(speed);
+    memmove(speed + strlen("speed: drive.w"), speed + strlen("speed: \"300 rad/s\""),
+            strlen(speed + strlen("speed: \"300 rad/s\"")) + 1);
+    memcpy(speed, "speed: drive.w", strlen("speed: drive.w"));
+    char *pct = strstr(text, "%s");
+    assert_non_null(pct);
+    char tail[4096];
+    snprintf(tail, sizeof tail, "%s%s", sim, pct + 2);
+    strcpy(pct, tail);
+    start_in(f, text, dir);
+    remove(path);
+}
+
 static void test_newton_bound(void **state)
 {
-    char text[4096];
-    snprintf(text, sizeof text, LOOP("%s"),
-             "{stop: 200, solver: fixed, step: \"2 s\", newton: 1, refactor_every: 0}");
+    char dir[] = "/tmp/vtm_fixed_XXXXXX";
+    assert_non_null(mkdtemp(dir));
     fixture f;
-    start(&f, text);
+    newton_loop(&f, "{stop: 200, solver: fixed, step: \"0.1 s\", newton: 1}", dir);
     vtm_stats st0, st;
     vtm_sim_stats(f.sim, &st0);
-    run_to(&f, 200);
+    for (int k = 0; k < 100; k++) {
+        vtm_status r = vtm_sim_set_input(f.sim, "drive.w", k % 2 ? 300 : 200);
+        if (r)
+            print_error("%s\n", vtm_errmsg(f.ctx));
+        assert_int_equal(r, VTM_OK);
+        r = vtm_sim_step(f.sim, 200);
+        if (r)
+            print_error("step %d: %s\n", k, vtm_errmsg(f.ctx));
+        assert_int_equal(r, VTM_OK);
+    }
     vtm_sim_stats(f.sim, &st);
-    printf("newton 1, 2 s: %ld of %ld steps not converged, %ld iterations, %ld refactorizations\n",
-           st.unconverged, st.steps, st.nonlinear_iterations, st.jacobians);
+    printf("newton 1, 0.1 s, speed jumps: %ld of %ld steps not converged, %ld iterations, "
+           "%ld refactorizations\n", st.unconverged, st.steps, st.nonlinear_iterations,
+           st.jacobians - st0.jacobians);
     assert_true(st.unconverged > 0);
-    /* at most 2 iterations per step (one refactorization between them) */
     assert_true(st.nonlinear_iterations - st0.nonlinear_iterations <= 2 * st.steps);
-    /* and at most one refactorization per step */
-    assert_true(st.jacobians - st0.jacobians <= st.steps);
+    assert_true(st.jacobians - st0.jacobians <= 2 * st.steps);
     finish(&f);
 
-    snprintf(text, sizeof text, LOOP("%s"),
-             "{stop: 200, solver: fixed, step: \"2 s\", newton: 1, nonconverged: fail}");
-    start(&f, text);
-    vtm_status s = vtm_sim_run(f.sim, 200);
+    newton_loop(&f, "{stop: 200, solver: fixed, step: \"0.1 s\", newton: 1, nonconverged: fail}",
+                dir);
+    vtm_status s = VTM_OK;
+    for (int k = 0; k < 100 && !s; k++) {
+        assert_int_equal(vtm_sim_set_input(f.sim, "drive.w", k % 2 ? 300 : 200), VTM_OK);
+        s = vtm_sim_step(f.sim, 200);
+    }
     assert_int_equal(s, VTM_ESOLVER);
     const char *msg = vtm_errmsg(f.ctx);
     printf("%s\n", msg);
     assert_non_null(strstr(msg, "fixed step failed at t = "));
     assert_non_null(strstr(msg, "in component "));
     assert_non_null(strstr(msg, "Newton did not converge"));
+    finish(&f);
+    rmdir(dir);
+}
+
+/* A mode change that moves the solution far: the pumped loop's pump speed from
+ * a switch on jacket.T, 300 rad/s while above 84 degC, 30 rad/s once below
+ * 80 degC (at 6.95 s). The step after the switch begins with fresh factors,
+ * but taken at the predictor, the old flow ten times the new one. Before
+ * fixed.c renewed such fresh factors at the iterate when Newton stalled, that
+ * step was accepted after 3 iterations far off and the run failed there
+ * (t = 6.96 s, jacket at -5.4e8 K; ev_thermal at 10 ms the same way, a valve4
+ * switching its paths). Now the renewal brings the flow to the new one within
+ * three steps (3 not converged, accepted), and the run goes on to the steady
+ * flow of the low speed. */
+static void test_mode_change_renews_at_iterate(void **state)
+{
+    char text[4096];
+    snprintf(text, sizeof text, LOOP("%s"), "{stop: 200, solver: fixed, step: \"10 ms\"}");
+    char *speed = strstr(text, "speed: \"300 rad/s\"");
+    assert_non_null(speed);
+    const char *by = "speed: sw.y       ";
+    assert_int_equal(strlen(by), strlen("speed: \"300 rad/s\""));
+    memcpy(speed, by, strlen(by));
+    char *comps = strstr(text, "components:\n");
+    assert_non_null(comps);
+    comps += strlen("components:\n");
+    char rest[4096];
+    snprintf(rest, sizeof rest, "  sw: {type: switch, input: jacket.T, on_above: \"84 degC\", "
+             "off_below: \"80 degC\", on: \"300 rad/s\", off: \"30 rad/s\"}\n%s", comps);
+    strcpy(comps, rest);
+    fixture f;
+    start(&f, text);
+    assert_close(var(&f, "sw.y"), 300, 0);
+    double m_on = var(&f, "pump.m_flow");
+    run_to(&f, 200);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    double m_off = var(&f, "pump.m_flow");
+    printf("switch at 10 ms: flow %.4g -> %.4g kg/s, %ld events, %ld of %ld steps not converged, "
+           "%ld iterations, %ld refactorizations\n", m_on, m_off, st.events, st.unconverged,
+           st.steps, st.nonlinear_iterations, st.jacobians);
+    assert_close(var(&f, "sw.y"), 30, 0);
+    /* the pump's flow ~ its speed: a tenth */
+    assert_true(m_off < 0.11 * m_on && m_off > 0.09 * m_on);
+    assert_true(st.unconverged <= 3);
     finish(&f);
 }
 
@@ -300,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_loop_balance),
         cmocka_unit_test(test_event_at_step_end),
         cmocka_unit_test(test_newton_bound),
+        cmocka_unit_test(test_mode_change_renews_at_iterate),
         cmocka_unit_test(test_no_allocation_per_step),
         cmocka_unit_test(test_set_input_between_steps),
     };

@@ -14,11 +14,19 @@
  * pattern) factored by KLU and frozen across steps. The numeric factors are
  * renewed (klu_l_refactor: the symbolic analysis and the pivot order kept, no
  * allocation) only
- *   - when Newton has not converged within its bound: once per step, at the
- *     current iterate, then up to `newton` more iterations (so a step costs at
- *     most 2 newton residuals + 1 Jacobian + 1 refactorization);
+ *   - when Newton has not converged within its bound, or its rate of
+ *     convergence says it will not in the iterations left: once per step, at
+ *     the current iterate, then up to `newton` more iterations; also when the
+ *     step began with fresh factors, which were taken at the predictor (the
+ *     step after a mode change, whose solution may lie far from it: ev_thermal
+ *     at 10 ms, a valve4 switching its paths, 668 -> 7.99 -> 3.7 with the
+ *     predictor's factors, accepted unconverged twice, then a radiator volume
+ *     at -14179 K; with the renewal 2 steps unconverged by 3e-5 kg/s in a
+ *     near-zero flow, and the run ends);
  *   - after an event that changed a mode (the Jacobian changes there), and
  *     when bdf2 changes cj after its Euler start;
+ *   so a step costs at most 2 newton residuals and solves + 2 Jacobians and
+ *   refactorizations (one only after a mode change or cj change);
  *   - every refactor_every steps when that is set (0, the default: never by
  *     schedule; a thermal model's Jacobian drifts slowly, and a scheduled
  *     refactorization makes every K-th step the slow one).
@@ -167,12 +175,16 @@ static int refactor(vtm_sim *s, double t, const double *y, const double *yp, int
 }
 
 /* Up to `iters` Newton iterations on F(t, y, cj y + c) = 0 from y (in place);
- * fresh: a new Jacobian at every iteration. Returns 1 converged, 0 not, -1 an
- * evaluation failed (invalid state, non-finite residual or factorization). */
-static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fresh)
+ * fresh: a new Jacobian at every iteration; give_up: return as soon as the
+ * rate of convergence says the remaining iterations will not do (the caller
+ * then renews the factors at the iterate and goes on). Returns 1 converged,
+ * 0 not, -1 an evaluation failed (invalid state, non-finite residual or
+ * factorization). */
+static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fresh, int give_up)
 {
     struct vtm__fixed *f = s->fixed;
     int n = s->n;
+    double prev = 0;
     for (int it = 0; it < iters; it++) {
         if (fresh && refactor(s, t, y, yp, 1) != 0)
             return -1;
@@ -203,6 +215,14 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
             return -1;
         if (nrm <= VTM__FIXED_CONV)
             return 1;
+        /* linear convergence at rate r (frozen factors) reaches the tolerance
+         * in the iterations left only if nrm r^left <= CONV */
+        if (give_up && it > 0) {
+            double r = nrm / prev;
+            if (r >= 0.9 || nrm * pow(r, iters - 1 - it) > VTM__FIXED_CONV)
+                return 0;
+        }
+        prev = nrm;
     }
     return 0;
 }
@@ -317,14 +337,14 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     int rc = 1;
     for (double scale = 1e4; scale >= 1 && rc >= 0; scale /= 10) {
         s->reg_scale = scale;
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
     }
     s->reg_scale = 1;
     if (rc <= 0) {
         /* straight from the guess at the run's regularisation */
         memcpy(y, s->y0, dn);
         set_yp(f, n, y, yp);
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
     }
     vtm_status st = VTM_OK;
     if (rc <= 0)
@@ -332,7 +352,7 @@ vtm_status vtm__fixed_start(vtm_sim *s)
                                        "Newton iterations");
     /* modes from the consistent values */
     if (!st && s->nroots > 0 && vtm__events(s, m->start, y, yp, NULL)) {
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
         if (rc <= 0)
             st = step_failure(s, m->start, "no consistent initial values after the modes changed");
     }
@@ -403,18 +423,16 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     }
     if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)
         f->need_refactor = 1;
-    int fresh = 0;
-    if (f->need_refactor) {
+    if (f->need_refactor && refactor(s, t, y, yp, 0) != 0)
+        return step_failure(s, t, "Jacobian evaluation or factorization failed");
+    int rc = newton(s, t, y, yp, f->newton, 0, 1);
+    if (rc == 0) {
+        /* the factors did not do (frozen from an earlier step, or fresh but at
+         * the predictor, far from this step's solution: the first step after a
+         * mode change): renew them at this iterate, once */
         if (refactor(s, t, y, yp, 0) != 0)
             return step_failure(s, t, "Jacobian evaluation or factorization failed");
-        fresh = 1;
-    }
-    int rc = newton(s, t, y, yp, f->newton, 0);
-    if (rc == 0 && !fresh) {
-        /* the frozen factors did not do: renew them at this iterate, once */
-        if (refactor(s, t, y, yp, 0) != 0)
-            return step_failure(s, t, "Jacobian evaluation or factorization failed");
-        rc = newton(s, t, y, yp, f->newton, 0);
+        rc = newton(s, t, y, yp, f->newton, 0, 0);
     }
     if (rc < 0) {
         s->t = t;
