@@ -56,6 +56,12 @@ sed 's/Q: "2 kW"/Q: skin.Q/' good.yaml > reference.yaml
 "$VTM" run reference.yaml --set heater.Q="3 kW" --out set_ref.csv 2>/dev/null; expect "--set of a reference" 0 $?
 cmp -s set_lookup.csv set_ref.csv && ok "--set of a reference as of a lookup" || bad "--set of a reference"
 "$VTM" run lookup.yaml --set heater.Q="3 K" --out x.csv 2> err.txt; expect "--set of a lookup, wrong unit" 2 $?
+# the fixed-step method by --set: bdf2 differs from euler at 100 s, a word not a method is refused
+"$VTM" run good.yaml --set simulation.step=100 --set simulation.method=bdf2 --out bdf2.csv 2>/dev/null; expect "--set simulation.method=bdf2" 0 $?
+"$VTM" run good.yaml --set simulation.step=100 --out euler.csv 2>/dev/null; expect "fixed step, euler" 0 $?
+cmp -s bdf2.csv euler.csv && bad "--set simulation.method=bdf2 changes nothing" || ok "--set simulation.method=bdf2 is not euler"
+"$VTM" run good.yaml --set simulation.step=100 --set simulation.method=rk4 2> err.txt; expect "--set simulation.method=rk4" 2 $?
+grep -q "simulation.method: 'rk4' is not a method (euler or bdf2)" err.txt && ok "method message" || bad "method message: $(cat err.txt)"
 sed 's/interval: "100 s"/interval: "300 s"/' good.yaml > offgrid.yaml
 "$VTM" run offgrid.yaml --out offgrid.csv 2>/dev/null; expect "run off the output grid" 0 $?
 [ "$(cut -d, -f1 offgrid.csv | tr '\n' ' ')" = "time [s] 0 300 600 900 1000 " ] && ok "a row at the stop time" || bad "rows: $(cut -d, -f1 offgrid.csv | tr '\n' ' ')"

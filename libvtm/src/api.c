@@ -233,6 +233,15 @@ vtm_status vtm_model_set_param_text(vtm_model *m, const char *name, const char *
     double v;
     if (!m || !text)
         return VTM_EINVAL;
+    /* the fixed-step method, the one setting that is a word (scripts/fixed_accuracy
+     * runs a model written for one method with the other) */
+    if (name && !strcmp(name, "simulation.method") && vtm__model_comp(m, "simulation") < 0) {
+        if (strcmp(text, "euler") && strcmp(text, "bdf2"))
+            return vtm__fail(m->ctx, VTM_EINVAL, NULL,
+                             "simulation.method: '%s' is not a method (euler or bdf2)", text);
+        m->fixed_method = !strcmp(text, "bdf2") ? VTM__FIXED_BDF2 : VTM__FIXED_EULER;
+        return VTM_OK;
+    }
     const char *unit = vtm_model_param_unit(m, name);
     if (!unit)
         return vtm_errcode(m->ctx);
