@@ -1,9 +1,11 @@
 /*
  * test_fixed -- the fixed-step solver (fixed.c) against exact answers:
  * implicit Euler's discrete solution of a first-order system, BDF2's second
- * order, the energy balance of a pumped loop, a switch acting at the first
- * step end after its threshold, the Newton bound (accept and fail), no
- * allocation per step, the embedding loop with a held input.
+ * order, both orders on a pumped pair of volumes (a DAE: flows and pressures
+ * algebraic) against its exact solution, the energy balance of a pumped loop,
+ * a switch acting at the first step end after its threshold, the Newton bound
+ * (accept and fail), a mode change that moves the solution far, no allocation
+ * per step, the embedding loop with a held input.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -105,6 +107,73 @@ static void test_bdf2_second_order(void **state)
     printf("euler errors %.3g %.3g K, ratio %.3f\n", u1, u2, u1 / u2);
     assert_true(u1 / u2 > 1.9 && u1 / u2 < 2.1);
     assert_true(fabs(e2) < 0.05 * fabs(u2));
+}
+
+/* The DAE with its algebraic unknowns (flows, pressures): two 1 L volumes of
+ * water-like liquid (4000 J/K each) in a loop, 0.05 kg/s forced from a to b
+ * and back through a resistance, 2 kW into a, 20 W/K from b to the ambient:
+ * with k = m cp / C = 0.05 1/s, g = G / C = 0.005 1/s, x = T - Ta,
+ *   x' = M x + (Q/C, 0),  M = [[-k, k], [k, -k-g]]  (symmetric)
+ * solved exactly by M's eigenvalues. The pump and resistance heat (dp q, dp
+ * of 2.5e-3 Pa) is 1e-7 W: left out. The error of a at t = 100 s, halving h. */
+#define PAIR(sim)                                                                              \
+    "vtm: 1\nname: pair\nmedia:\n  water: {kind: liquid, rho: 1000, cp: 4000}\n"                 \
+    "components:\n"                                                                            \
+    "  a: {type: volume, medium: water, V: \"1 L\", T0: \"20 degC\", heat: \"2 kW\", reference: true}\n" \
+    "  b: {type: volume, medium: water, V: \"1 L\", T0: \"20 degC\"}\n"                         \
+    "  pump: {type: flow_source, from: a, to: b, m_flow: \"0.05 kg/s\"}\n"                     \
+    "  back: {type: resistance, from: b, to: a, c2: 1.0e6}\n"                                  \
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"                                       \
+    "  skin: {type: conductor, a: b, b: amb, G: \"20 W/K\"}\n"                                 \
+    "simulation: " sim "\n"
+
+static double pair_exact(double t)
+{
+    double k = 0.05, g = 0.005, q = 2000.0 / 4000.0;
+    /* x* = -M^-1 (q, 0): b's balance k xa = (k + g) xb, a's: k (xb - xa) + q = 0 */
+    double xb = q / g, xa = xb * (k + g) / k;
+    /* x0 - x* = (-xa, -xb) in M's eigenvectors */
+    double tr = -2 * k - g, det = k * (k + g) - k * k;
+    double l1 = 0.5 * (tr + sqrt(tr * tr - 4 * det)), l2 = 0.5 * (tr - sqrt(tr * tr - 4 * det));
+    /* eigenvector of l: (k, l + k) (first row: -k v1 + k v2 = l v1) */
+    double v1[2] = {k, l1 + k}, v2[2] = {k, l2 + k};
+    /* -x* = c1 v1 + c2 v2 */
+    double d = v1[0] * v2[1] - v2[0] * v1[1];
+    double c1 = (-xa * v2[1] + xb * v2[0]) / d, c2 = (-xb * v1[0] + xa * v1[1]) / d;
+    return xa + c1 * v1[0] * exp(l1 * t) + c2 * v2[0] * exp(l2 * t);
+}
+
+static double pair_error(const char *method, double h)
+{
+    char text[2048], sim[256];
+    snprintf(sim, sizeof sim, "{stop: 100, solver: fixed, step: %g, method: %s, rtol: 1e-11, "
+             "atol: 1e-11, newton: 10}", h, method);
+    snprintf(text, sizeof text, PAIR("%s"), sim);
+    fixture f;
+    start(&f, text);
+    run_to(&f, 100);
+    double e = var(&f, "a.T") - 293.15 - pair_exact(100);
+    assert_close(var(&f, "pump.m_flow"), 0.05, 1e-12);
+    assert_close(var(&f, "back.m_flow"), 0.05, 1e-9);
+    finish(&f);
+    return e;
+}
+
+static void test_dae_orders(void **state)
+{
+    /* the adaptive solver agrees with the exact answer (the formula's check) */
+    fixture f;
+    start(&f, PAIR("{stop: 100, rtol: 1e-10, atol: 1e-10}"));
+    run_to(&f, 100);
+    printf("pair: a.T - Ta exact %.9f K, IDAS %.9f K\n", pair_exact(100), var(&f, "a.T") - 293.15);
+    assert_close(var(&f, "a.T") - 293.15, pair_exact(100), 1e-6);
+    finish(&f);
+    double u1 = pair_error("euler", 2), u2 = pair_error("euler", 1), u3 = pair_error("euler", 0.5);
+    double e1 = pair_error("bdf2", 2), e2 = pair_error("bdf2", 1), e3 = pair_error("bdf2", 0.5);
+    printf("pair euler errors %.3g %.3g %.3g K, ratios %.3f %.3f\n", u1, u2, u3, u1 / u2, u2 / u3);
+    printf("pair bdf2 errors %.3g %.3g %.3g K, ratios %.3f %.3f\n", e1, e2, e3, e1 / e2, e2 / e3);
+    assert_true(u1 / u2 > 1.9 && u1 / u2 < 2.1 && u2 / u3 > 1.95 && u2 / u3 < 2.05);
+    assert_true(e1 / e2 > 3.6 && e1 / e2 < 4.4 && e2 / e3 > 3.8 && e2 / e3 < 4.2);
 }
 
 /* A pumped loop with a radiator, a PI and a switch at 1 ms (bdf2 at 10 ms):
@@ -384,6 +453,7 @@ int main(void)
         cmocka_unit_test(test_euler_exact_discrete),
         cmocka_unit_test(test_stop_off_grid),
         cmocka_unit_test(test_bdf2_second_order),
+        cmocka_unit_test(test_dae_orders),
         cmocka_unit_test(test_loop_balance),
         cmocka_unit_test(test_event_at_step_end),
         cmocka_unit_test(test_newton_bound),
