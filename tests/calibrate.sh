@@ -207,6 +207,65 @@ check "steady points cannot see the heat capacity: block.C undetermined" \
 grep -q "^skin.G" table.txt && grep -q "holdout" table.txt && grep -q "correlation" table.txt \
     && ok "readable table (parameters, correlation, holdout row)" || bad "table" table.txt
 
+# ---- a property table (library media): exact gradients through its rows ----------------
+# A coolant loop on water_glycol_50 (data/media) warmed from 25 to ~60 degC, so its
+# temperatures cross table rows, where the algebraic unknowns' sensitivities jump. Before
+# sens.c kept those out of IDAS's error test the sensitivity run stalled at t = 6.8 s
+# (IDA_TOO_MUCH_WORK) and --gradient sensitivity exited 2. "Measured": the model's own run
+# with Gc = 1300 W/K, C_wall = 6 kJ/K plus seeded noise of sigma = 0.05 K; the fit starts
+# from 1000 W/K, 4 kJ/K.
+cat > table.yaml <<'Y'
+vtm: 1
+name: table_loop
+media:
+  coolant: {kind: liquid, library: water_glycol_50}
+  air:     {kind: ideal_gas, library: air}
+components:
+  tank:    {type: volume, medium: coolant, V: "2 L", T0: "25 degC", reference: true, p0: "1.5 bar"}
+  jacket:  {type: volume, medium: coolant, V: "8 L", T0: "25 degC", heat: "40 kW", C_wall: "4 kJ/K"}
+  radtop:  {type: volume, medium: coolant, V: "3 L", T0: "25 degC"}
+  pump:    {type: pump, from: tank, to: jacket, speed: "300 rad/s", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.7}
+  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}
+  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: 0.4}
+  air_in:  {type: boundary, medium: air, p: "101625 Pa", T: "25 degC"}
+  air_out: {type: boundary, medium: air, p: "101325 Pa", T: "25 degC"}
+  radiator:
+    type: heat_exchanger
+    hot:  {from: radtop, to: tank, c2: 5.0e9}
+    cold: {from: air_in, to: air_out, c: 75, e: 2}
+    Gc: "1000 W/K"
+outputs:
+  traces: {file: table_run.csv, interval: "10 s", variables: [{var: jacket.T, unit: degC}, {var: radtop.T, unit: degC}]}
+simulation: {start: 0, stop: "900 s", rtol: 1e-6, atol: 1e-6}
+Y
+"$VTM" run table.yaml -q --set radiator.Gc=1300 --set jacket.C_wall=6000 2> err.txt \
+    || bad "table media: the truth's run" err.txt
+python3 - <<'EOF'
+import csv, random
+random.seed(20261223)
+rows = list(csv.reader(open('table_run.csv')))
+with open('table_meas.csv', 'w') as f:
+    f.write('t_s,jacket_C,radtop_C\n')
+    for r in rows[1:]:
+        f.write(f"{r[0]},{float(r[1]) + random.gauss(0, 0.05):.5f},{float(r[2]) + random.gauss(0, 0.05):.5f}\n")
+EOF
+cat > table_exp.yaml <<'Y'
+vtm-experiment: 1
+name: warmup
+data: {file: table_meas.csv, time: {column: t_s, unit: s}}
+measure:
+  jacket.T: {column: jacket_C, unit: degC, sigma: "0.05 K"}
+  radtop.T: {column: radtop_C, unit: degC, sigma: "0.05 K"}
+Y
+"$VTM" calibrate table.yaml table_exp.yaml --param radiator.Gc --param jacket.C_wall \
+    --gradient sensitivity --format json > out.json 2> err.txt
+st=$?
+[ $st = 0 ] && ok "table media: fit with sensitivities (exit 0)" || bad "table media: exit $st" err.txt
+check "table media: converged on IDAS sensitivities" "j['converged'] and j['gradient'] == 'sensitivity'"
+check "table media: Gc, C_wall within 4 stderr of 1300 W/K, 6 kJ/K" \
+    "all(abs(p['value'] - v) < 4 * p['stderr'] for p, v in zip(j['params'], (1300.0, 6000.0)))"
+check "table media: rmse after ~ the noise" "0.04 < j['rmse_after'] < 0.06"
+
 # ---- bad command lines ----------------------------------------------------------------
 run_bad() { # NAME WANT MESSAGE ARGS...
     local name=$1 want=$2 msg=$3

@@ -23,6 +23,8 @@
 
 #include <cmocka.h>
 
+#include <idas/idas.h>
+
 #include "internal.h"
 
 typedef struct sensrun {
@@ -569,6 +571,66 @@ static void test_switch_event(void **state)
 }
 
 
+/* A loop on a property table (library: water_glycol_50, data/media) heated
+ * from 25 to ~60 degC, so every temperature crosses rows at 30, 40, 50 degC
+ * where the slopes of rho(T) and cp(T) change: the algebraic unknowns'
+ * sensitivities (flows, pressures) jump there. With them in IDAS's error
+ * test the sensitivity run stalled at t = 6.2 s (50054 steps, 2 s:
+ * IDA_TOO_MUCH_WORK); out of it (sens_tolerances) it takes ~160 steps, as
+ * many as the run alone. The gradients, of the temperatures and of the
+ * algebraic flows and pressure across the rows, against central differences
+ * of whole runs. */
+static const char *table_loop =
+    "vtm: 1\nname: table_loop\n"
+    "media:\n"
+    "  coolant: {kind: liquid, library: water_glycol_50}\n"
+    "  air:     {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+    "components:\n"
+    "  tank:    {type: volume, medium: coolant, V: \"2 L\", T0: \"25 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  jacket:  {type: volume, medium: coolant, V: \"8 L\", T0: \"25 degC\", heat: \"40 kW\", C_wall: \"4 kJ/K\"}\n"
+    "  radtop:  {type: volume, medium: coolant, V: \"3 L\", T0: \"25 degC\"}\n"
+    "  pump:    {type: pump, from: tank, to: jacket, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.7}\n"
+    "  hose:    {type: resistance, from: jacket, to: radtop, c2: 3.0e9}\n"
+    "  bypass:  {type: valve, from: radtop, to: tank, c2: 8.0e9, opening: 0.4}\n"
+    "  air_in:  {type: boundary, medium: air, p: \"101625 Pa\", T: \"25 degC\"}\n"
+    "  air_out: {type: boundary, medium: air, p: \"101325 Pa\", T: \"25 degC\"}\n"
+    "  radiator:\n"
+    "    type: heat_exchanger\n"
+    "    hot:  {from: radtop, to: tank, c2: 5.0e9}\n"
+    "    cold: {from: air_in, to: air_out, c: 75, e: 2}\n"
+    "    Gc: \"1000 W/K\"\n"
+    "simulation: {start: 0, stop: \"600 s\", rtol: 1e-12, atol: 1e-12}\n";
+
+static void test_table_media(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"radiator.Gc", "jacket.heat", "jacket.T0", "pump.R3",
+                                        "jacket.C_wall"};
+    static const char *const vars[] = {"jacket.T", "radtop.T", "pump.m_flow", "bypass.m_flow",
+                                       "jacket.p"};
+    const double times[] = {20, 150, 600};
+    /* the run with sensitivities takes about as many steps as without */
+    sensrun r;
+    open_model(&r, table_loop);
+    assert_int_equal(start_sens(&r, 5, names), VTM_OK);
+    run_to(&r, 600);
+    long with = 0, without = 0;
+    assert_int_equal(IDAGetNumSteps(r.s->ida, &with), 0);
+    close_run(&r);
+    open_model(&r, table_loop);
+    assert_int_equal(start_sens(&r, 0, NULL), VTM_OK);
+    run_to(&r, 600);
+    assert_int_equal(IDAGetNumSteps(r.s->ida, &without), 0);
+    close_run(&r);
+    print_message("table media: %ld steps with 5 sensitivities, %ld without\n", with, without);
+    assert_true(with < 2 * without);
+    int bad;
+    double worst = compare_fd(table_loop, 5, names, 5, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
+    print_message("table media: worst relative difference to whole runs %.3g\n", worst);
+    assert_int_equal(bad, 0);
+    assert_true(worst <= 1e-4);
+}
+
 /* Initial values that depend on a parameter of another component, through
  * its derived variables (the owner's init sets nothing of it): a lag of a
  * chain of gains, and a flow_source forced by a product of the lag:
@@ -685,6 +747,7 @@ int main(void)
         cmocka_unit_test(test_thermostat_event),
         cmocka_unit_test(test_thermostat_hysteresis),
         cmocka_unit_test(test_switch_event),
+        cmocka_unit_test(test_table_media),
         cmocka_unit_test(test_init_through_signals),
         cmocka_unit_test(test_check_models),
     };

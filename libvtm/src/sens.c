@@ -7,9 +7,10 @@
  *
  * J_y = dF/dy, J_y' = dF/dy' (the components' analytic Jacobian, formed apart
  * rather than as J_y + cj J_y'). IDAS integrates it with the states (staggered
- * corrector, the same Newton matrix) and includes it in the error test
- * (IDASensEEtolerances: rtol, atol / |p_k|), so a gradient is as accurate as
- * the run; the energy quadratures have no sensitivities.
+ * corrector, the same Newton matrix) and includes the differential
+ * components in the error test (rtol, atol as the states; the algebraic ones
+ * follow from them: sens_tolerances), so a gradient is as accurate as the
+ * run; the energy quadratures have no sensitivities.
  *
  * dF/dp_k, exactly:
  *   a SIGNAL parameter written as a constant (conductor G, heat_source Q, a
@@ -64,12 +65,13 @@ struct vtm__sens {
     int np;
     int *comp, *param, *kind; /* kind 1: signal constant, 2: quantity */
     vtm_signal **sig;         /* kind 1 */
-    double *pbar;             /* |p| (1 where p = 0): the scale of the error test */
+    double *pbar;             /* |p| (1 where p = 0): the scale of difference steps */
     double *Jy, *Jyp, *dFdp;  /* [nnz], [nnz], [np][neq] */
     double *dy0;              /* [np][n] */
     N_Vector *yS, *ypS;       /* the integrator's (live) sensitivities */
     N_Vector *saveS, *savepS; /* calc_ic's copy between its passes */
     N_Vector *dkyS;           /* vtm__sens_var's */
+    N_Vector *atolS;          /* the error test's absolute tolerances (sens_tolerances) */
     N_Vector ytmp, yptmp;
     SUNMatrix M;              /* consistent initial sensitivities: dF/dy of the */
     SUNLinearSolver LS;       /* algebraic, dF/dy' of the differential columns */
@@ -127,6 +129,7 @@ void vtm__sens_solver_free(vtm_sim *s)
     free_vecs(&z->saveS, z->np);
     free_vecs(&z->savepS, z->np);
     free_vecs(&z->dkyS, z->np);
+    free_vecs(&z->atolS, z->np);
     if (z->ytmp)
         N_VDestroy(z->ytmp);
     if (z->yptmp)
@@ -484,6 +487,44 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
     return isfinite(sum) ? 0 : 1;
 }
 
+/* The sensitivities' error test: the differential components with the
+ * states' own weights, 1 / (rtol |s_i| + atol) (times the reduced system's
+ * factor c, reduce.c), the algebraic ones (id = 0) out of it (an absolute
+ * tolerance of 1e300: weight 1e-300, nothing counts). An algebraic unknown's
+ * sensitivity jumps where the Jacobian does, e.g. drho/dT of a medium's
+ * property table at each of its rows (the slope changes there): inside the
+ * error test each jump failed steps until IDAS gave up (IDA_TOO_MUCH_WORK,
+ * calibrate's stall with library media). The algebraic sensitivities follow
+ * from the differential ones at every step (the corrector solves the
+ * linearised algebraic equations for them), so they are as accurate as those
+ * and the corrector. IDASetSuppressAlg would take the states' algebraic
+ * unknowns out of their error test too, which must stay (solve.c).
+ * The weights are those IDASensEEtolerances gave in effect: IDASensReInit
+ * resets pbar to 1 (IDAS 6.4.1, idas.c), and every start and restart
+ * reinitialises, so its atol / pbar_k scaling never held after t0 (with it,
+ * test_sens's thermostat loop at atol 1e-12 asks 3e-15 of dT/dT0 and stalls).
+ * A differential unknown is never aliased, so its factor c is one number
+ * (sqrt(n_r / n)): rtolS = rtol / c, atolS = atol / c. */
+static int sens_tolerances(vtm_sim *s)
+{
+    vtm__sens *z = s->sens;
+    const double *id = NV(s->id);
+    int nu = (int)N_VGetLength(z->yS[0]);
+    double c = 1;
+    if (s->red && s->red->active)
+        for (int i = 0; i < nu; i++)
+            if (id[i] != 0) {
+                c = s->red->wscale[i];
+                break;
+            }
+    for (int k = 0; k < z->np; k++) {
+        double *a = NV(z->atolS[k]);
+        for (int i = 0; i < nu; i++)
+            a[i] = id[i] != 0 ? s->model->atol / c : 1e300;
+    }
+    return IDASensSVtolerances(s->ida, s->model->rtol / c, z->atolS);
+}
+
 int vtm__sens_solver_init(vtm_sim *s)
 {
     vtm__sens *z = s->sens;
@@ -495,6 +536,7 @@ int vtm__sens_solver_init(vtm_sim *s)
     z->saveS = N_VCloneVectorArray(z->np, y);
     z->savepS = N_VCloneVectorArray(z->np, y);
     z->dkyS = N_VCloneVectorArray(z->np, y);
+    z->atolS = N_VCloneVectorArray(z->np, y);
     z->ytmp = N_VClone(y);
     z->yptmp = N_VClone(y);
     z->rhs = N_VClone(y);
@@ -510,7 +552,7 @@ int vtm__sens_solver_init(vtm_sim *s)
         z->g1 = z->wyp + s->n;
         z->g2 = z->g1 + s->nroots;
     }
-    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->ytmp || !z->yptmp ||
+    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->atolS || !z->ytmp || !z->yptmp ||
         !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
     for (int k = 0; k < z->np; k++) {
@@ -519,9 +561,7 @@ int vtm__sens_solver_init(vtm_sim *s)
     }
     int rc = IDASensInit(s->ida, z->np, IDA_STAGGERED, res_sens, z->yS, z->ypS);
     if (rc >= 0)
-        rc = IDASensEEtolerances(s->ida);
-    if (rc >= 0)
-        rc = IDASetSensParams(s->ida, NULL, z->pbar, NULL);
+        rc = sens_tolerances(s);
     if (rc >= 0)
         rc = IDASetSensErrCon(s->ida, z->no_errcon ? SUNFALSE : SUNTRUE);
     if (rc < 0)
@@ -675,7 +715,7 @@ int vtm__sens_reinit(vtm_sim *s)
     /* the tolerances and the error control again (cheap; IDASensToggleOff
      * in calc_ic may leave them as it found them, or not) */
     if (rc >= 0)
-        rc = IDASensEEtolerances(s->ida);
+        rc = sens_tolerances(s);
     if (rc >= 0)
         rc = IDASetSensErrCon(s->ida, z->no_errcon ? SUNFALSE : SUNTRUE);
     return rc;
