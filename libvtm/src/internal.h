@@ -813,6 +813,9 @@ vtm_status vtm__reduce_find(vtm_sim *s);
 void vtm__reduce_free(vtm_sim *s);
 int vtm__reduce_wanted(const vtm_sim *s);
 int vtm__reduce_active(const vtm_sim *s);
+/* The reduction maps the reduced vector to the full one linearly, by aliases
+ * alone (sens.c's sensitivities may then go through it). */
+int vtm__reduce_sens_linear(const vtm_sim *s);
 void vtm__reduce_expand(const vtm_sim *s, const double *yr, double *y);
 void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr);
 void vtm__reduce_fold(const vtm_sim *s, const double *J, double *Jr);

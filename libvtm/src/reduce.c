@@ -31,7 +31,8 @@
  * is taken out of the reduction (and the classes found again).
  *
  * Off: `simulation: {reduce: false}` or VTM_REDUCE=0 in the environment
- * (docs/guide.md); with sensitivities (sens.c works on the full vector).
+ * (docs/guide.md). Sensitivities go through it (sens.c) while the map is
+ * linear (vtm__reduce_sens_linear).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -418,6 +419,14 @@ out:
 }
 
 int vtm__reduce_active(const vtm_sim *s) { return s && s->red && s->red->active; }
+
+/* sens.c integrates the parameter sensitivities on the reduced vector when the
+ * map from it to the full one is y[k] = sign[k] y_r[col[k]]: linear and
+ * independent of the parameters, so the same map expands a sensitivity, the
+ * dropped rows' sensitivity residuals vanish with them, and the folded
+ * Jacobian is its Jacobian. Aliases alone are; anything computed from the
+ * reduced unknowns (a pressure along a chain) would need its own tangent. */
+int vtm__reduce_sens_linear(const vtm_sim *s) { return s && s->red != NULL; }
 
 void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
 {
