@@ -1920,7 +1920,8 @@ void vtm__sim_destroy(vtm_sim *s)
 void vtm__eval_begin(vtm_sim *s, vtm_eval *ev, vtm__evmode mode, double t, const double *y,
                      const double *yp)
 {
-    memset(ev, 0, sizeof *ev);
+    memset(ev, 0, offsetof(vtm_eval, bad_msg)); /* 512 bytes fewer per evaluation */
+    ev->bad_msg[0] = 0;
     ev->sim = s;
     ev->mode = mode;
     ev->t = t;
@@ -1988,9 +1989,10 @@ int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const doub
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     ev.F = F;
     memset(F, 0, sizeof(double) * (size_t)s->neq);
-    for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
-        ev.comp = &s->comps[i];
-        ev.comp->type->residual(ev.comp, &ev);
+    vtm_comp *c = s->comps + (only < 0 ? 0 : only), *end = only < 0 ? s->comps + s->ncomps : c + 1;
+    for (; c < end; c++) {
+        ev.comp = c;
+        c->type->residual(c, &ev);
     }
     /* inline lookups with `extrapolation: error`, also where only outputs read them */
     for (int k = 0; k < s->nrange && !ev.invalid; k++) {

@@ -508,7 +508,6 @@ struct vtm_eval {
     int bad;                   /* a misuse of the host table happened */
     vtm_comp *bad_comp;        /* the component that misused it */
     int invalid;               /* a component found the state outside its domain */
-    char bad_msg[512];
     vtm_comp *nf_comp;         /* the first component that added a non-finite value */
     int nf_eq;                 /* to this equation (-1: none) */
     double nf_value;
@@ -520,6 +519,8 @@ struct vtm_eval {
     double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
     vtm_comp *slot_comp;       /* the component whose jac_add calls slot_k counts */
     int slot_k;
+    /* last: vtm__eval_begin zeroes the fields above, only the first byte here */
+    char bad_msg[512];         /* the misuse (bad), written once */
 };
 
 typedef struct vtm__pair {
