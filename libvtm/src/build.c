@@ -2889,6 +2889,16 @@ static double sig_value_raw(vtm_eval *ev, const vtm_signal *g)
 
 static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out);
 
+/* *r = *g, its value and n entries (a whole vtm_dual is 392 bytes). */
+static inline void dual_copy(vtm_dual *r, const vtm_dual *g)
+{
+    int n = g->n < 0 ? 0 : g->n > VTM_DUAL_MAX ? VTM_DUAL_MAX : g->n;
+    r->v = g->v;
+    r->n = g->n;
+    memcpy(r->idx, g->idx, sizeof *r->idx * (size_t)n);
+    memcpy(r->d, g->d, sizeof *r->d * (size_t)n);
+}
+
 static void sig_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
 {
     sig_grad_raw(ev, g, out);
@@ -2903,7 +2913,7 @@ static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
         vtm_dual_var(out, ev->y[g->idx], g->idx);
         return;
     case VTM__SIG_DERIVED:
-        *out = *derived(ev, g->idx);
+        dual_copy(out, derived(ev, g->idx));
         return;
     case VTM__SIG_LOOKUP: {
         vtm_dual x, y;
@@ -2975,6 +2985,36 @@ static double api_node_p(vtm_eval *ev, const vtm_node *n)
     return node_ok(ev, n, "node_p") ? node_p_at(ev, n) : 0;
 }
 
+/* api_node_state of an internal fluid node with constant properties, its
+ * gradients written out: what the general code below computes, the same bits
+ * (a sum that starts from 0.0 adds exactly), without searching the gradients. */
+static void node_state_constant(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
+{
+    const vtm_medium *md = n->def.medium;
+    vtm_index iT = n->def.T, ip = n->def.p;
+    double T = ev->y[iT], p = ev->y[ip];
+    vtm_dual_var(&o->T, T, iT);
+    vtm_dual_var(&o->p, p, ip);
+    if (md->kind == VTM_LIQUID) { /* h = cp T + p/rho, rho constant */
+        double b = 1.0 / md->rho;
+        o->h.v = md->cp * T + b * p;
+        o->h.n = 2;
+        o->h.idx[0] = iT, o->h.d[0] = md->cp;
+        o->h.idx[1] = ip, o->h.d[1] = b;
+        vtm_dual_const(&o->rho, md->rho);
+        return;
+    }
+    /* gas: h = cp T, rho = p/(R T) */
+    o->h.v = md->cp * T + 0.0 * 0.0;
+    o->h.n = 1;
+    o->h.idx[0] = iT, o->h.d[0] = md->cp;
+    double rho = p / (md->R * T);
+    o->rho.v = rho;
+    o->rho.n = 2;
+    o->rho.idx[0] = ip, o->rho.d[0] = 1.0 / (md->R * T);
+    o->rho.idx[1] = iT, o->rho.d[1] = -rho / T;
+}
+
 static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
 {
     if (!node_ok(ev, n, "node_state") || !o) {
@@ -2984,6 +3024,12 @@ static void api_node_state(vtm_eval *ev, const vtm_node *n, vtm_node_state *o)
             vtm_dual_const(&o->h, 0);
             vtm_dual_const(&o->rho, 0);
         }
+        return;
+    }
+    const vtm_medium *cm = n->def.medium;
+    if (!n->def.external && n->def.kind == VTM_NODE_FLUID && cm && !cm->table &&
+        n->def.T >= 0 && n->def.p >= 0 && n->def.T != n->def.p) {
+        node_state_constant(ev, n, o);
         return;
     }
     if (n->def.external) {
@@ -3150,8 +3196,22 @@ static void api_jac_add_dual(vtm_eval *ev, vtm_index eq, const vtm_dual *g, doub
 {
     if (!eq_ok(ev, eq, "jac_add_dual") || !dual_ok(ev, g, "jac_add_dual"))
         return;
-    for (int i = 0; i < g->n; i++)
-        api_jac_add(ev, eq, g->idx[i], coef * g->d[i], 0);
+    const vtm_sim *s = ev->sim;
+    if (ev->sens || ev->Jp || !ev->J) { /* the general case, entry by entry */
+        for (int i = 0; i < g->n; i++)
+            jac_add_general(ev, eq, g->idx[i], coef * g->d[i], 0, -2);
+        return;
+    }
+    /* a plain Jacobian: what api_jac_add checks per entry, here once per row */
+    for (int i = 0; i < g->n; i++) {
+        vtm_index u = g->idx[i];
+        double v = coef * g->d[i];
+        long pos = (unsigned)u < (unsigned)s->n && isfinite(v) ? csc_pos(ev, eq, u) : -2;
+        if (pos >= 0)
+            ev->J[pos] += v + ev->cj * 0; /* api_jac_add's sum with dF/dy' = 0, bit for bit */
+        else
+            jac_add_general(ev, eq, u, v, 0, pos);
+    }
 }
 
 static void node_account(vtm_eval *ev, const vtm_node *cn, double Q)
