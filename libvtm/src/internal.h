@@ -233,6 +233,7 @@ int vtm__csv_parse(const char *path, const char *text, size_t len, vtm__csv *csv
 struct vtm_medium_table {
     int n;
     double *T, *cp, *rho, *lnmu, *e; /* rho NULL: gas; lnmu NULL: no viscosity */
+    double per_K;              /* [1/K] (n - 1)/(T[n-1] - T[0]): rows per kelvin on average */
 };
 /* cp(T) [J/(kg*K)] with dcp/dT (NULL allowed); constants for md->table NULL. */
 double vtm__medium_cp(const vtm_medium *md, double T, double *dcp);

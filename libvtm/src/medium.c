@@ -83,18 +83,22 @@ void vtm__medium_table_free(struct vtm_medium_table *t)
 
 /* ---- Evaluation -------------------------------------------------------------- */
 
-/* The interval i with T[i] <= x < T[i+1] (0 below, n-2 above). */
+/* The interval i with T[i] <= x < T[i+1], for T[0] < x < T[n-1] (callers
+ * hold the ends): guessed from the mean spacing and walked to. The rows are
+ * mostly evenly spaced, so it is the guess or a step from it, where a binary
+ * search took log2(n) steps; either finds the same (only) interval. */
 static int interval(const struct vtm_medium_table *t, double x)
 {
-    int lo = 0, hi = t->n - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (t->T[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
+    int last = t->n - 2, i = (int)((x - t->T[0]) * t->per_K);
+    if (i < 0)
+        i = 0;
+    else if (i > last)
+        i = last;
+    while (i > 0 && t->T[i] > x)
+        i--;
+    while (i < last && t->T[i + 1] <= x)
+        i++;
+    return i;
 }
 
 /* Linear in T inside, held outside; *d the slope (0 outside). */
@@ -347,6 +351,7 @@ vtm_status vtm__medium_read_csv(vtm_ctx *ctx, vtm_medium *med, const vtm__csv *c
     t->e[0] = t->cp[0] * t->T[0];
     for (int i = 1; i < n; i++)
         t->e[i] = t->e[i - 1] + 0.5 * (t->cp[i - 1] + t->cp[i]) * (t->T[i] - t->T[i - 1]);
+    t->per_K = n > 1 ? (n - 1) / (t->T[n - 1] - t->T[0]) : 0;
     med->table = t;
     med->cp = vtm__medium_cp(med, med->T_ref, NULL);
     if (!gas)
