@@ -3274,7 +3274,9 @@ static int branch_ok(vtm_eval *ev, const vtm_branch *br, const char *fn)
     return 0;
 }
 
-static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
+/* branch_residual in general: external nodes (their accounts), table media,
+ * non-finite terms, misuse. */
+static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br, double P)
 {
     if (!branch_ok(ev, br, "branch_residual") || !ev->F)
         return;
@@ -3305,6 +3307,37 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
         else if (ev->mode == VTM__EV_ACCOUNT)
             ev->acc[down->acc_adv] += P;
     }
+}
+
+static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
+{
+    /* the common case without a call (so without a stack frame): a set-up
+     * branch between two internal nodes, the upwind one of constant
+     * properties, finite terms; the same sums as branch_residual_general */
+    const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
+    if (a && b && (unsigned)br->m < (unsigned)ev->sim->n && ev->F && !a->def.external &&
+        !b->def.external) {
+        double m = ev->y[br->m];
+        const vtm_node *up = m >= 0 ? a : b, *down = m >= 0 ? b : a;
+        const vtm_medium *md = up->def.medium;
+        if (!md->table) {
+            double T = ev->y[up->def.T];
+            double h = md->kind == VTM_LIQUID ? md->cp * T + ev->y[up->def.p] / md->rho : md->cp * T;
+            double H = m * h, *F = ev->F;
+            if (isfinite(H) && isfinite(P)) {
+                if (a->flow_mass_eq >= 0)
+                    F[a->flow_mass_eq] += m;
+                if (b->flow_mass_eq >= 0)
+                    F[b->flow_mass_eq] -= m;
+                F[a->def.energy_eq] += H;
+                F[b->def.energy_eq] -= H;
+                if (br->shaft)
+                    F[down->def.energy_eq] -= P;
+                return;
+            }
+        }
+    }
+    branch_residual_general(ev, br, P);
 }
 
 static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P)

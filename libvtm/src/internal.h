@@ -19,6 +19,9 @@
 #include "vtm/vtm_plugin.h"
 
 #define VTM__FMT(a, b) __attribute__((format(printf, a, b)))
+/* A rare path kept out of its caller, so the caller's common path needs no
+ * stack frame (the host table's evaluation functions). */
+#define VTM__COLD __attribute__((noinline, cold))
 
 /* ---- Marks and errors --------------------------------------------------- */
 
