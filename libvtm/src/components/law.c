@@ -170,9 +170,28 @@ void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
     api->branch_jacobian(ev, br, NULL);
 }
 
+/* The momentum equation reads both nodes' pressures, and their temperatures
+ * only through rho_up: a table liquid's rho(T), a gas's p/(R T). A constant
+ * liquid's has no temperature entries: entries that stay zero still cost
+ * fill in the factors. */
+static void reserve_pressure(vtm_comp *c, vtm_index eq, const vtm_node *n)
+{
+    const vtm_node_def *d = api->node_info(n);
+    if (d->external) {
+        if (d->p_signal)
+            api->reserve_signal(c, eq, d->p_signal);
+    } else
+        api->reserve(c, eq, d->p);
+}
+
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br)
 {
     api->branch_pattern(c, br);
+    if (br->medium->kind == VTM_LIQUID && !br->medium->table) {
+        reserve_pressure(c, br->eq, br->a);
+        reserve_pressure(c, br->eq, br->b);
+        return;
+    }
     api->reserve_node(c, br->eq, br->a);
     api->reserve_node(c, br->eq, br->b);
 }
