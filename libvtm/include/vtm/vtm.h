@@ -171,7 +171,9 @@ VTM_API vtm_status vtm_sim_run(vtm_sim *sim, double t);
  * solver (simulation: {solver: fixed, step: H}) one call is one step of H
  * to the next grid instant start + k H, provided it is at or before t_max
  * (else nothing happens); it allocates nothing and costs at most
- * 2 * simulation.newton residuals, one Jacobian and one KLU refactorization.
+ * 2 * simulation.newton residuals, one Jacobian and one KLU refactorization
+ * (two in the step after a mode change: the new mode's, and one at the
+ * iterate if Newton needs it).
  * A real-time loop sets its inputs between calls with vtm_sim_set_input
  * (read from the next step on):
  *     for (;;) { vtm_sim_set_input(sim, "drive.speed", v_now);
