@@ -24,6 +24,7 @@
 #include <cmocka.h>
 
 #include <idas/idas.h>
+#include <nvector/nvector_serial.h>
 
 #include "internal.h"
 
@@ -335,7 +336,14 @@ static void test_refused(void **state)
 /* ---- against central differences of whole runs ---------------------------------- */
 
 /* The variables at the times from one run with parameter values (NULL: as
- * written); sens: also their sensitivities [var][time][param]. */
+ * written); sens: also their sensitivities [var][time][param]. The runs
+ * without (the central differences) solve the full system, the references
+ * of the sensitivity runs, which go through the structural reduction: a
+ * reduced run's difference from the full one is within solver tolerance
+ * (test_reduce), but where v hardly moves with p (radiator.Q with bypass.c2:
+ * 5e-7 of Q for h = 1e-3 c2) that error is all a difference sees (5e-5 of
+ * it for reduced runs, 1e-5 for full ones), while the reduced and the full
+ * sensitivities agree to 1e-9 (test_reduced_sensitivities). */
 static void run_at(const char *text, int np, const char *const *names, const double *values,
                    int nv, const char *const *vars, int nt, const double *times, double *out,
                    double *sens)
@@ -344,6 +352,8 @@ static void run_at(const char *text, int np, const char *const *names, const dou
     open_model(&r, text);
     for (int k = 0; values && k < np; k++)
         assert_int_equal(vtm_model_set_param(r.m, names[k], values[k]), VTM_OK);
+    if (!sens)
+        r.m->reduce = 0;
     if (sens)
         assert_int_equal(start_sens(&r, np, names), VTM_OK);
     else
@@ -631,6 +641,103 @@ static void test_table_media(void **state)
     assert_true(worst <= 1e-4);
 }
 
+/* Sensitivities through the structural reduction (reduce.c: the series flows
+ * pump/hose of the loops share one unknown, their mass equation dropped)
+ * equal those of the full system: the loop, the thermostat loop (an event,
+ * the sensitivities' jump), the table loop, each with the reduction on and
+ * off, every variable, parameter and time: |reduced - full| <= 1e-7 S +
+ * 1e-9, S the larger of |dv/dp| and max_q |dv/dp_q p_q| / |p| (the two runs
+ * take their own steps, each at rtol = atol = 1e-12; 1e-9 is 1000 atol, the
+ * error control's floor on a sensitivity: the thermostat's opening before it
+ * opens has sensitivities of 1e-10 and below that differ by 5e-5 of
+ * themselves, 1e-14). */
+static void reduced_vs_full(const char *what, const char *text, int np, const char *const *names,
+                            int nv, const char *const *vars, int nt, const double *times)
+{
+    double *S[2], p[16];
+    int nu[2], nfull = 0;
+    assert_true(np <= 16);
+    for (int red = 0; red < 2; red++) {
+        S[red] = calloc((size_t)nv * nt * np, sizeof(double));
+        assert_non_null(S[red]);
+        sensrun r;
+        open_model(&r, text);
+        r.m->reduce = red;
+        for (int k = 0; k < np; k++)
+            assert_int_equal(vtm_model_get_param(r.m, names[k], &p[k]), VTM_OK);
+        assert_int_equal(start_sens(&r, np, names), VTM_OK);
+        assert_int_equal(vtm__reduce_active(r.s), red);
+        nu[red] = (int)N_VGetLength((N_Vector)r.s->yy);
+        nfull = r.s->n;
+        for (int j = 0; j < nt; j++) {
+            run_to(&r, times[j]);
+            for (int i = 0; i < nv; i++) {
+                int vi = vtm__var_find(r.s, vars[i]);
+                assert_true(vi >= 0);
+                assert_int_equal(vtm__sens_var(r.s, times[j], vi,
+                                               S[red] + ((size_t)i * nt + j) * np), VTM_OK);
+            }
+        }
+        close_run(&r);
+    }
+    assert_int_equal(nu[0], nfull);
+    assert_true(nu[1] < nu[0]);
+    double worst = 0;
+    for (int i = 0; i < nv; i++)
+        for (int j = 0; j < nt; j++) {
+            const double *a = S[1] + ((size_t)i * nt + j) * np, *b = S[0] + ((size_t)i * nt + j) * np;
+            double big = 0;
+            for (int k = 0; k < np; k++)
+                big = fmax(big, fabs(b[k] * p[k]));
+            for (int k = 0; k < np; k++) {
+                /* |a - b| <= 1e-7 S + 1e-9, as a fraction of its bound */
+                double S = fmax(fabs(b[k]), big / fabs(p[k]));
+                double e = fabs(a[k] - b[k]) / (1e-7 * S + 1e-9);
+                if (!(e <= 1))
+                    print_error("%s: d(%s)/d(%s) at %g s: reduced %.10g, full %.10g\n", what,
+                                vars[i], names[k], times[j], a[k], b[k]);
+                worst = fmax(worst, isfinite(e) ? e : INFINITY);
+            }
+        }
+    print_message("%s: %d -> %d unknowns, reduced against full sensitivities: worst %.3g of "
+                  "the bound\n", what, nu[0], nu[1], worst);
+    assert_true(worst <= 1);
+    free(S[0]);
+    free(S[1]);
+}
+
+static void test_reduced_sensitivities(void **state)
+{
+    (void)state;
+    static const char *const ln[] = {"jacket.V", "jacket.T0", "jacket.C_wall", "jacket.heat",
+                                     "pump.R1", "pump.R3", "pump.efficiency", "bypass.c2",
+                                     "radiator.Gc", "sensor.tau", "air_in.p", "hose.c2"};
+    static const char *const lv[] = {"jacket.T", "radtop.T", "pump.m_flow", "hose.m_flow",
+                                     "bypass.m_flow", "radiator.Q", "pump.power", "sensor.y",
+                                     "jacket.p"};
+    const double lt[] = {2, 20, 200};
+    reduced_vs_full("fluid loop", loop, 12, ln, 9, lv, 3, lt);
+    /* the hose written from radtop to jacket: its flow is -pump.m_flow, an
+     * alias of sign -1 (same length, so the copy is edited in place) */
+    char *rev = strdup(loop), *h = strstr(rev, "from: jacket, to: radtop");
+    assert_non_null(h);
+    memcpy(h, "from: radtop, to: jacket", 24);
+    reduced_vs_full("fluid loop, hose reversed", rev, 12, ln, 9, lv, 3, lt);
+    free(rev);
+    static const char *const tn[] = {"jacket.heat", "radiator.Gc", "thermo.T_open",
+                                     "thermo.T_full", "thermo.tau", "jacket.T0"};
+    static const char *const tv[] = {"jacket.T", "thermo.opening", "pump.m_flow", "hose.m_flow",
+                                     "bypass.m_flow"};
+    const double tt[] = {30, 150, 400};
+    reduced_vs_full("thermostat loop", thermo_loop, 6, tn, 5, tv, 3, tt);
+    static const char *const bn[] = {"radiator.Gc", "jacket.heat", "jacket.T0", "pump.R3",
+                                     "jacket.C_wall"};
+    static const char *const bv[] = {"jacket.T", "radtop.T", "pump.m_flow", "hose.m_flow",
+                                     "bypass.m_flow", "jacket.p"};
+    const double bt[] = {20, 150, 600};
+    reduced_vs_full("table loop", table_loop, 5, bn, 6, bv, 3, bt);
+}
+
 /* Initial values that depend on a parameter of another component, through
  * its derived variables (the owner's init sets nothing of it): a lag of a
  * chain of gains, and a flow_source forced by a product of the lag:
@@ -748,6 +855,7 @@ int main(void)
         cmocka_unit_test(test_thermostat_hysteresis),
         cmocka_unit_test(test_switch_event),
         cmocka_unit_test(test_table_media),
+        cmocka_unit_test(test_reduced_sensitivities),
         cmocka_unit_test(test_init_through_signals),
         cmocka_unit_test(test_check_models),
     };

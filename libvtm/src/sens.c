@@ -61,6 +61,39 @@
 
 #define NV(v) N_VGetArrayPointer((N_Vector)(v))
 
+/* The integrator works on the reduced vector when a reduction is active
+ * (reduce.c): the sensitivities are integrated on it too. Its map to the full
+ * vector, y[k] = sign[k] y_r[col[k]] (aliases: vtm__reduce_sens_linear), is
+ * linear and free of the parameters, so it expands a sensitivity as it does a
+ * state, s[k] = sign[k] s_r[col[k]]; the reduced sensitivity residual is the
+ * full one at the expanded s, s' with the dropped rows left out (they are
+ * m_2 -/+ m_1, identically zero on the aliases and free of p); the consistent
+ * solve's matrix is folded as the integrator's Jacobian is. Components, dF/dp
+ * and the gradients of outputs (vtm__sens_var) see the full vectors. */
+static const vtm__reduce *RED(const vtm_sim *s) { return s->red && s->red->active ? s->red : NULL; }
+/* The integrator's number of unknowns. */
+static int NU(const vtm_sim *s) { return RED(s) ? s->red->n : s->n; }
+/* The full unknown an integrator's unknown is. */
+static int FULL_U(const vtm_sim *s, int i) { return RED(s) ? s->red->rep[i] : i; }
+/* The full vector of an integrator's (a state or a sensitivity): v itself
+ * when not reduced, else its expansion into buf [n]. */
+static const double *full(const vtm_sim *s, const double *v, double *buf)
+{
+    const vtm__reduce *r = RED(s);
+    if (!r)
+        return v;
+    for (int k = 0, n = s->n; k < n; k++)
+        buf[k] = r->sign[k] * v[r->col[k]];
+    return buf;
+}
+/* The integrator's rows of a full residual: the kept ones. */
+static void kept_rows(const vtm_sim *s, const double *F, double *out)
+{
+    const vtm__reduce *r = RED(s);
+    for (int i = 0; i < r->neq; i++)
+        out[i] = F[r->eq[i]];
+}
+
 struct vtm__sens {
     int np;
     int *comp, *param, *kind; /* kind 1: signal constant, 2: quantity */
@@ -73,6 +106,9 @@ struct vtm__sens {
     N_Vector *dkyS;           /* vtm__sens_var's */
     N_Vector *atolS;          /* the error test's absolute tolerances (sens_tolerances) */
     N_Vector ytmp, yptmp;
+    /* through the reduction (RED): full-size expansions of the integrator's
+     * vectors, a full residual, the consistent solve's full matrix values */
+    double *fy, *fyp, *fs, *fsp, *fr, *fm; /* [n] x 4, [neq], [nnz] */
     SUNMatrix M;              /* consistent initial sensitivities: dF/dy of the */
     SUNLinearSolver LS;       /* algebraic, dF/dy' of the differential columns */
     N_Vector rhs;
@@ -148,6 +184,8 @@ void vtm__sens_solver_free(vtm_sim *s)
     free(z->sminus);
     free(z->ypminus);
     free(z->wy);
+    free(z->fy);
+    z->fy = z->fyp = z->fs = z->fsp = z->fr = z->fm = NULL;
     z->tau = z->sminus = z->ypminus = z->wy = z->wyp = z->g1 = z->g2 = NULL;
     z->jump = 0;
     z->active = 0;
@@ -472,17 +510,21 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
     (void)t3;
     vtm_sim *s = user;
     vtm__sens *z = s->sens;
-    if (vtm__sens_eval(s, -1, t, NV(yy), NV(yp), z->Jy, z->Jyp, z->dFdp) != 0)
+    const double *y = full(s, NV(yy), z->fy), *ydot = full(s, NV(yp), z->fyp);
+    if (vtm__sens_eval(s, -1, t, y, ydot, z->Jy, z->Jyp, z->dFdp) != 0)
         return -1;
     double sum = 0;
     for (int k = 0; k < ns; k++) {
-        double *r = NV(rrS[k]), *sk = NV(yS[k]), *spk = NV(ypS[k]);
+        double *r = RED(s) ? z->fr : NV(rrS[k]);
+        const double *sk = full(s, NV(yS[k]), z->fs), *spk = full(s, NV(ypS[k]), z->fsp);
         memcpy(r, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->neq);
         for (int c = 0; c < s->n; c++)
             for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
                 r[s->rowind[q]] += z->Jy[q] * sk[c] + z->Jyp[q] * spk[c];
         for (int i = 0; i < s->neq; i++)
             sum += r[i] * 0.0;
+        if (RED(s))
+            kept_rows(s, r, NV(rrS[k]));
     }
     return isfinite(sum) ? 0 : 1;
 }
@@ -540,23 +582,36 @@ int vtm__sens_solver_init(vtm_sim *s)
     z->ytmp = N_VClone(y);
     z->yptmp = N_VClone(y);
     z->rhs = N_VClone(y);
-    z->M = SUNSparseMatrix(s->n, s->n, s->nnz, CSC_MAT, (SUNContext)s->sunctx);
+    int nu = NU(s);
+    z->M = SUNSparseMatrix(nu, nu, RED(s) ? s->red->nnz : s->nnz, CSC_MAT, (SUNContext)s->sunctx);
     if (z->M && z->rhs)
         z->LS = SUNLinSol_KLU(z->rhs, z->M, (SUNContext)s->sunctx);
     z->tau = vtm__alloc(sizeof(double) * (size_t)z->np);
-    z->sminus = vtm__alloc(sizeof(double) * ((size_t)z->np * (size_t)s->n + 1));
-    z->ypminus = vtm__alloc(sizeof(double) * (size_t)(s->n + 1));
-    z->wy = vtm__alloc(sizeof(double) * (size_t)(2 * s->n + 2 * s->nroots + 1));
+    z->sminus = vtm__alloc(sizeof(double) * ((size_t)z->np * (size_t)nu + 1));
+    z->ypminus = vtm__alloc(sizeof(double) * (size_t)(nu + 1));
+    z->wy = vtm__alloc(sizeof(double) * (size_t)(2 * nu + 2 * s->nroots + 1));
     if (z->wy) {
-        z->wyp = z->wy + s->n;
-        z->g1 = z->wyp + s->n;
+        z->wyp = z->wy + nu;
+        z->g1 = z->wyp + nu;
         z->g2 = z->g1 + s->nroots;
     }
+    size_t fn = (size_t)s->n;
+    z->fy = vtm__alloc(sizeof(double) * (4 * fn + (size_t)s->neq + (size_t)s->nnz + 1));
+    if (z->fy) {
+        z->fyp = z->fy + fn;
+        z->fs = z->fyp + fn;
+        z->fsp = z->fs + fn;
+        z->fr = z->fsp + fn;
+        z->fm = z->fr + s->neq;
+    }
     if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->atolS || !z->ytmp || !z->yptmp ||
-        !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy)
+        !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy || !z->fy)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
     for (int k = 0; k < z->np; k++) {
-        memcpy(NV(z->yS[k]), z->dy0 + (size_t)k * s->n, sizeof(double) * (size_t)s->n);
+        if (RED(s))
+            vtm__reduce_compress(s, z->dy0 + (size_t)k * s->n, NV(z->yS[k]));
+        else
+            memcpy(NV(z->yS[k]), z->dy0 + (size_t)k * s->n, sizeof(double) * (size_t)s->n);
         N_VConst(0.0, z->ypS[k]);
     }
     int rc = IDASensInit(s->ida, z->np, IDA_STAGGERED, res_sens, z->yS, z->ypS);
@@ -581,43 +636,58 @@ int vtm__sens_consistent(vtm_sim *s, double t, const double *y, const double *yp
     vtm__sens *z = s->sens;
     if (!z || !z->active)
         return 0;
-    if (vtm__sens_eval(s, -1, t, y, yp, z->Jy, z->Jyp, z->dFdp) != 0)
+    const vtm__reduce *red = RED(s);
+    int nu = NU(s);
+    if (vtm__sens_eval(s, -1, t, full(s, y, z->fy), full(s, yp, z->fyp), z->Jy, z->Jyp,
+                       z->dFdp) != 0)
         return -1;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(z->M), *ri = SUNSparseMatrix_IndexValues(z->M);
     double *v = SUNSparseMatrix_Data(z->M);
-    for (int c = 0; c <= s->n; c++)
-        cp[c] = (sunindextype)s->colptr[c];
-    for (long q = 0; q < s->nnz; q++) {
-        ri[q] = (sunindextype)s->rowind[q];
+    const long *colptr = red ? red->colptr : s->colptr, *rowind = red ? red->rowind : s->rowind;
+    long nnz = red ? red->nnz : s->nnz;
+    for (int c = 0; c <= nu; c++)
+        cp[c] = (sunindextype)colptr[c];
+    for (long q = 0; q < nnz; q++) {
+        ri[q] = (sunindextype)rowind[q];
         v[q] = 0;
     }
+    /* a class of aliases is algebraic throughout (reduce.c joins algebraic
+     * flows only), so a full column's kind is its reduced column's */
+    double *fv = red ? z->fm : v;
     for (int c = 0; c < s->n; c++)
         for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
-            v[q] = s->udiff[c] ? z->Jyp[q] : z->Jy[q];
+            fv[q] = s->udiff[c] ? z->Jyp[q] : z->Jy[q];
+    if (red)
+        for (int c = 0; c < s->n; c++)
+            for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
+                if (red->pos[q] >= 0)
+                    v[red->pos[q]] += red->sign[c] * fv[q];
     if (SUNLinSolSetup(z->LS, z->M) != 0)
         return -1;
-    double *r = NV(z->rhs);
+    double *r = NV(z->rhs), *fr = red ? z->fr : r;
     for (int k = 0; k < z->np; k++) {
         double *sk = NV(z->yS[k]), *spk = NV(z->ypS[k]);
         if (z->jump) /* the differential parts jump at an event (vtm__sens_event) */
-            for (int c = 0; c < s->n; c++)
-                if (s->udiff[c])
-                    sk[c] = z->sminus[(size_t)k * s->n + c] -
-                            (yp[c] - z->ypminus[c]) * z->tau[k];
-        memcpy(r, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->n);
+            for (int c = 0; c < nu; c++)
+                if (s->udiff[FULL_U(s, c)])
+                    sk[c] = z->sminus[(size_t)k * nu + c] - (yp[c] - z->ypminus[c]) * z->tau[k];
+        const double *fsk = full(s, sk, z->fs);
+        memcpy(fr, z->dFdp + (size_t)k * s->neq, sizeof(double) * (size_t)s->neq);
         for (int c = 0; c < s->n; c++)
             if (s->udiff[c])
                 for (long q = s->colptr[c]; q < s->colptr[c + 1]; q++)
-                    r[s->rowind[q]] += z->Jy[q] * sk[c];
-        for (int i = 0; i < s->n; i++)
+                    fr[s->rowind[q]] += z->Jy[q] * fsk[c];
+        if (red)
+            kept_rows(s, fr, r);
+        for (int i = 0; i < nu; i++)
             r[i] = -r[i];
         if (SUNLinSolSolve(z->LS, z->M, z->ytmp, z->rhs, 0.0) != 0)
             return -1;
         const double *x = NV(z->ytmp);
-        for (int c = 0; c < s->n; c++) {
+        for (int c = 0; c < nu; c++) {
             if (!isfinite(x[c]))
                 return -1;
-            if (s->udiff[c])
+            if (s->udiff[FULL_U(s, c)])
                 spk[c] = x[c];
             else {
                 sk[c] = x[c];
@@ -634,7 +704,7 @@ static double root_at(vtm_sim *s, int j, double t, const double *y, const double
                       const double *a, const double *b, double e, int k)
 {
     vtm__sens *z = s->sens;
-    for (int i = 0; i < s->n; i++) {
+    for (int i = 0, nu = NU(s); i < nu; i++) {
         z->wy[i] = y[i] + e * (a ? a[i] : 0);
         z->wyp[i] = yp[i] + e * (b ? b[i] : 0);
     }
@@ -643,7 +713,7 @@ static double root_at(vtm_sim *s, int j, double t, const double *y, const double
         save = z->sig[k]->v;
         z->sig[k]->v = save + e;
     }
-    int rc = vtm__roots(s, t, z->wy, z->wyp, z->g1);
+    int rc = vtm__roots(s, t, full(s, z->wy, z->fs), full(s, z->wyp, z->fsp), z->g1);
     if (k >= 0 && z->kind[k] == 1)
         z->sig[k]->v = save;
     return rc ? NAN : z->g1[j];
@@ -668,8 +738,9 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
             j = i;
     if (j < 0 || vtm__sens_save(s, t) != 0)
         return;
+    int nu = NU(s); /* y, yp, the sensitivities: the integrator's vectors */
     double ymax = 1e-3, ypmax = 0;
-    for (int i = 0; i < s->n; i++) {
+    for (int i = 0; i < nu; i++) {
         ymax = fmax(ymax, fabs(y[i]));
         ypmax = fmax(ypmax, fabs(yp[i]));
     }
@@ -686,7 +757,7 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
     for (int k = 0; k < z->np; k++) {
         const double *sk = NV(z->yS[k]), *spk = NV(z->ypS[k]);
         double smax = 0;
-        for (int i = 0; i < s->n; i++)
+        for (int i = 0; i < nu; i++)
             smax = fmax(smax, fabs(sk[i]));
         double pk = z->pbar[k];
         double e = 1e-7 * fmin(pk, smax > 0 ? ymax / smax : pk);
@@ -694,9 +765,9 @@ void vtm__sens_event(vtm_sim *s, double t, const double *y, const double *yp, co
         double b = root_at(s, j, t, y, yp, sk, spk, -e, k);
         double dg = (a - b) / (2 * e);
         z->tau[k] = isfinite(dg) ? -dg / dgdt : 0;
-        memcpy(z->sminus + (size_t)k * s->n, sk, sizeof(double) * (size_t)s->n);
+        memcpy(z->sminus + (size_t)k * nu, sk, sizeof(double) * (size_t)nu);
     }
-    memcpy(z->ypminus, yp, sizeof(double) * (size_t)s->n);
+    memcpy(z->ypminus, yp, sizeof(double) * (size_t)nu);
     z->jump = 1;
 }
 
@@ -790,7 +861,10 @@ vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp)
             y = NV(s->yy);
             yp = NV(s->yyp);
         }
+        y = full(s, y, z->fy);
+        yp = full(s, yp, z->fyp);
     }
+    const vtm__reduce *red = s->ida ? RED(s) : NULL;
     vtm_dual g;
     for (int k = 0; k < np; k++) {
         if (k % VTM__SENS_GROUP == 0) { /* a group of parameters at a time */
@@ -804,7 +878,7 @@ vtm_status vtm__sens_var(vtm_sim *s, double t, int var, double *dvar_dp)
         for (int i = 0; i < g.n; i++) {
             int u = g.idx[i];
             if (u < n)
-                d += g.d[i] * (sk ? sk[u] : 0);
+                d += g.d[i] * (!sk ? 0 : red ? red->sign[u] * sk[red->col[u]] : sk[u]);
             else if (u == n + k)
                 d += g.d[i];
         }

@@ -347,11 +347,13 @@ vtm_status vtm__solver_start(vtm_sim *s)
     if (SUNContext_Create(NULL, &sun) != 0)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
     s->sunctx = sun;
-    /* the reduced system (reduce.c) unless turned off; sensitivities work on
-     * the full one, and so does a simulation declared for them with none (the
-     * baseline runs a sensitivity study compares with) */
+    /* the reduced system (reduce.c) unless turned off; sensitivities go
+     * through it where its map is linear (sens.c), else they and a simulation
+     * declared for them with none (the baseline runs a sensitivity study
+     * compares with) work on the full one */
     if (s->red)
-        s->red->active = vtm__reduce_wanted(s) && !s->sens && !s->sens_declared;
+        s->red->active = vtm__reduce_wanted(s) &&
+                         (vtm__reduce_sens_linear(s) || (!s->sens && !s->sens_declared));
     int nu = NU(s);
     N_Vector yy = N_VNew_Serial(nu, sun), yp = N_VNew_Serial(nu, sun),
              id = N_VNew_Serial(nu, sun);
