@@ -627,7 +627,7 @@ struct vtm_sim {
     /* structural reduction (reduce.c; NULL: none found) */
     struct vtm__reduce *red;
     int sens_declared;         /* vtm__sens_setup was called (with any number of parameters):
-                                * the integrator solves the full system, as sens.c does */
+                                * the integrator solves the system sens.c would (solve.c) */
 
     /* outputs */
     double out_interval;

@@ -227,7 +227,7 @@ vtm_status vtm__sens_setup(vtm_sim *s, int np, const int *comp, const int *param
         return vtm__fail(s->ctx, VTM_EINVAL, NULL,
                          "sensitivities must be declared before the integrator starts");
     vtm__sens_free(s);
-    s->sens_declared = 1; /* the full system, even for none (solve.c) */
+    s->sens_declared = 1; /* the system of a sensitivity run, even for none (solve.c) */
     if (np <= 0)
         return VTM_OK;
     if (!comp || !param)
