@@ -421,12 +421,22 @@ out:
 int vtm__reduce_active(const vtm_sim *s) { return s && s->red && s->red->active; }
 
 /* sens.c integrates the parameter sensitivities on the reduced vector when the
- * map from it to the full one is y[k] = sign[k] y_r[col[k]]: linear and
- * independent of the parameters, so the same map expands a sensitivity, the
- * dropped rows' sensitivity residuals vanish with them, and the folded
- * Jacobian is its Jacobian. Aliases alone are; anything computed from the
- * reduced unknowns (a pressure along a chain) would need its own tangent. */
-int vtm__reduce_sens_linear(const vtm_sim *s) { return s && s->red != NULL; }
+ * map from it to the full one is y[k] = sign[k] y_r[col[k]], sign +-1 for
+ * every unknown: linear and independent of the parameters, so the same map
+ * expands a sensitivity, the dropped rows' sensitivity residuals vanish with
+ * them, and the folded Jacobian is its Jacobian. Aliases alone are; an
+ * unknown computed from the reduced ones instead (sign 0: a pressure along a
+ * chain) would need its own tangent, so then the sensitivities solve the full
+ * system. */
+int vtm__reduce_sens_linear(const vtm_sim *s)
+{
+    if (!s || !s->red)
+        return 0;
+    for (int k = 0; k < s->n; k++)
+        if (s->red->sign[k] != 1 && s->red->sign[k] != -1)
+            return 0;
+    return 1;
+}
 
 void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
 {
