@@ -553,7 +553,7 @@ static int sens_tolerances(vtm_sim *s)
     const double *id = NV(s->id);
     int nu = (int)N_VGetLength(z->yS[0]);
     double c = 1;
-    if (s->red && s->red->active)
+    if (RED(s))
         for (int i = 0; i < nu; i++)
             if (id[i] != 0) {
                 c = s->red->wscale[i];
@@ -604,8 +604,8 @@ int vtm__sens_solver_init(vtm_sim *s)
         z->fr = z->fsp + fn;
         z->fm = z->fr + s->neq;
     }
-    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->atolS || !z->ytmp || !z->yptmp ||
-        !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy || !z->fy)
+    if (!z->yS || !z->ypS || !z->saveS || !z->savepS || !z->dkyS || !z->atolS || !z->ytmp ||
+        !z->yptmp || !z->LS || !z->tau || !z->sminus || !z->ypminus || !z->wy || !z->fy)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for sensitivities");
     for (int k = 0; k < z->np; k++) {
         if (RED(s))
