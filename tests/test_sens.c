@@ -586,10 +586,12 @@ static void test_switch_event(void **state)
  * where the slopes of rho(T) and cp(T) change: the algebraic unknowns'
  * sensitivities (flows, pressures) jump there. With them in IDAS's error
  * test the sensitivity run stalled at t = 6.2 s (50054 steps, 2 s:
- * IDA_TOO_MUCH_WORK); out of it (sens_tolerances) it takes ~160 steps, as
- * many as the run alone. The gradients, of the temperatures and of the
- * algebraic flows and pressure across the rows, against central differences
- * of whole runs. */
+ * IDA_TOO_MUCH_WORK); out of it (sens_tolerances) it takes 160 steps at
+ * rtol 1e-6, 174 without sensitivities, and here, at 1e-12, about twice the
+ * run's. jacket.V (8e-3 m^3) is in because at atol 1e-12 per m^3 its
+ * sensitivity stalled too (t = 1.6 ms, with constant media as well). The
+ * gradients, of the temperatures and of the algebraic flows and pressure
+ * across the rows, against central differences of whole runs. */
 static const char *table_loop =
     "vtm: 1\nname: table_loop\n"
     "media:\n"
@@ -615,14 +617,14 @@ static void test_table_media(void **state)
 {
     (void)state;
     static const char *const names[] = {"radiator.Gc", "jacket.heat", "jacket.T0", "pump.R3",
-                                        "jacket.C_wall"};
+                                        "jacket.C_wall", "jacket.V"};
     static const char *const vars[] = {"jacket.T", "radtop.T", "pump.m_flow", "bypass.m_flow",
                                        "jacket.p"};
     const double times[] = {20, 150, 600};
     /* the run with sensitivities takes about as many steps as without */
     sensrun r;
     open_model(&r, table_loop);
-    assert_int_equal(start_sens(&r, 5, names), VTM_OK);
+    assert_int_equal(start_sens(&r, 6, names), VTM_OK);
     run_to(&r, 600);
     long with = 0, without = 0;
     assert_int_equal(IDAGetNumSteps(r.s->ida, &with), 0);
@@ -632,10 +634,10 @@ static void test_table_media(void **state)
     run_to(&r, 600);
     assert_int_equal(IDAGetNumSteps(r.s->ida, &without), 0);
     close_run(&r);
-    print_message("table media: %ld steps with 5 sensitivities, %ld without\n", with, without);
-    assert_true(with < 2 * without);
+    print_message("table media: %ld steps with 6 sensitivities, %ld without\n", with, without);
+    assert_true(with < 3 * without); /* the stall: 50000 steps by t = 6.2 s */
     int bad;
-    double worst = compare_fd(table_loop, 5, names, 5, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
+    double worst = compare_fd(table_loop, 6, names, 5, vars, 3, times, 1e-4, 1e-4, 1e-6, &bad);
     print_message("table media: worst relative difference to whole runs %.3g\n", worst);
     assert_int_equal(bad, 0);
     assert_true(worst <= 1e-4);

@@ -8,9 +8,9 @@
  * J_y = dF/dy, J_y' = dF/dy' (the components' analytic Jacobian, formed apart
  * rather than as J_y + cj J_y'). IDAS integrates it with the states (staggered
  * corrector, the same Newton matrix) and includes the differential
- * components in the error test (rtol, atol as the states; the algebraic ones
- * follow from them: sens_tolerances), so a gradient is as accurate as the
- * run; the energy quadratures have no sensitivities.
+ * components in the error test (rtol, atol / min(|p_k|, 1); the algebraic
+ * ones follow from them: sens_tolerances), so a gradient is as accurate as
+ * the run; the energy quadratures have no sensitivities.
  *
  * dF/dp_k, exactly:
  *   a SIGNAL parameter written as a constant (conductor G, heat_source Q, a
@@ -98,7 +98,8 @@ struct vtm__sens {
     int np;
     int *comp, *param, *kind; /* kind 1: signal constant, 2: quantity */
     vtm_signal **sig;         /* kind 1 */
-    double *pbar;             /* |p| (1 where p = 0): the scale of difference steps */
+    double *pbar;             /* |p| (1 where p = 0): the scale of difference steps and of
+                               * the error test's atol (sens_tolerances) */
     double *Jy, *Jyp, *dFdp;  /* [nnz], [nnz], [np][neq] */
     double *dy0;              /* [np][n] */
     N_Vector *yS, *ypS;       /* the integrator's (live) sensitivities */
@@ -529,10 +530,10 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
     return isfinite(sum) ? 0 : 1;
 }
 
-/* The sensitivities' error test: the differential components with the
- * states' own weights, 1 / (rtol |s_i| + atol) (times the reduced system's
- * factor c, reduce.c), the algebraic ones (id = 0) out of it (an absolute
- * tolerance of 1e300: weight 1e-300, nothing counts). An algebraic unknown's
+/* The sensitivities' error test: the differential components with weights
+ * 1 / (rtol |s_i| + atol / min(pbar_k, 1)) (times the reduced system's factor
+ * c, reduce.c), the algebraic ones (id = 0) out of it (an absolute tolerance
+ * of 1e300: weight 1e-300, nothing counts). An algebraic unknown's
  * sensitivity jumps where the Jacobian does, e.g. drho/dT of a medium's
  * property table at each of its rows (the slope changes there): inside the
  * error test each jump failed steps until IDAS gave up (IDA_TOO_MUCH_WORK,
@@ -541,12 +542,16 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
  * linearised algebraic equations for them), so they are as accurate as those
  * and the corrector. IDASetSuppressAlg would take the states' algebraic
  * unknowns out of their error test too, which must stay (solve.c).
- * The weights are those IDASensEEtolerances gave in effect: IDASensReInit
- * resets pbar to 1 (IDAS 6.4.1, idas.c), and every start and restart
- * reinitialises, so its atol / pbar_k scaling never held after t0 (with it,
- * test_sens's thermostat loop at atol 1e-12 asks 3e-15 of dT/dT0 and stalls).
+ * The absolute part: IDASensEEtolerances's atol / pbar_k bounds the error of
+ * s_k per relative change of p_k, but IDASensReInit resets pbar to 1 (IDAS
+ * 6.4.1, idas.c) and every start and restart reinitialises, so in effect it
+ * was atol per unit of p_k, SI units: per m^3 for a volume of 8 L, which at
+ * atol 1e-12 stalled test_sens's loops in their first ms. atol / pbar_k
+ * itself, for the T0 = 345 K of a temperature, asks 3e-15 K/K of
+ * sensitivities that start at 0 and stalled at atol 1e-12 too; so per
+ * relative change where |p_k| < 1, per unit of p_k above.
  * A differential unknown is never aliased, so its factor c is one number
- * (sqrt(n_r / n)): rtolS = rtol / c, atolS = atol / c. */
+ * (sqrt(n_r / n)): rtolS = rtol / c, atolS = atol / (c min(pbar_k, 1)). */
 static int sens_tolerances(vtm_sim *s)
 {
     vtm__sens *z = s->sens;
@@ -562,7 +567,7 @@ static int sens_tolerances(vtm_sim *s)
     for (int k = 0; k < z->np; k++) {
         double *a = NV(z->atolS[k]);
         for (int i = 0; i < nu; i++)
-            a[i] = id[i] != 0 ? s->model->atol / c : 1e300;
+            a[i] = id[i] != 0 ? s->model->atol / (c * fmin(z->pbar[k], 1.0)) : 1e300;
     }
     return IDASensSVtolerances(s->ida, s->model->rtol / c, z->atolS);
 }
