@@ -19,14 +19,15 @@ media:
   # The thesis gives no properties but the oil's density at 97 degC (826.85 kg/m^3, eq. 9) and the
   # air's at 51 degC (eq. 8). The liquids take libvtm's property tables (data/media/*.csv, sources
   # in their headers) at the middle of the tests' temperatures, as constants. With the tables
-  # themselves (library: transmission_oil, diesel) `vtm compare` and `vtm run` solve all three
-  # tests, and `vtm calibrate --gradient fd` too, but calibrate's forward-sensitivity runs stall
-  # (IDA_TOO_MUCH_WORK: AXLE at t = 542.9 s in main_valve.m_flow, the pooled fit at t = 31.7 s in
-  # radiator.cold.m_flow). Cause: IDAS's error test includes the sensitivities, and an algebraic
-  # unknown's sensitivity jumps where a temperature crosses a row of a table (the Jacobian's
-  # drho/dT does); with the sensitivities out of the error test the AXLE fit's first iteration
-  # takes 3 s. Until the core keeps the algebraic sensitivities out of it, the fit stays on
-  # constants. The air, which has no state here, takes its table.
+  # themselves (library: transmission_oil, diesel) `vtm compare`, `vtm run` and, since sens.c keeps
+  # the algebraic unknowns' sensitivities out of IDAS's error test (they jump where a temperature
+  # crosses a table row), `vtm calibrate` too: the 11-parameter fit on library media converged in
+  # 15 iterations, 98 runs (rmse 4.95 -> 1.0085; every value within 0.5 standard error of the
+  # constants' fit), but the held-out wind-tunnel rmse was 2.42 against 2.14 with constants, and the
+  # section-4 percentages move by up to 0.5 point: the fit stays on constants, which predict better.
+  # (Measured on a copy with the three liquids as {kind: liquid, library: NAME}, by the vtm calibrate
+  # command scripts/tractor_cem_table --calibrate runs, on 2026-12-23.)
+  # The air, which has no state here, takes its table.
   coolant: {kind: liquid, rho: "1011.52 kg/m^3", cp: "3646.3 J/(kg*K)"}  # water_glycol_50 at 100 degC
   oil:     {kind: liquid, rho: "837.78 kg/m^3", cp: "2085.2 J/(kg*K)"}   # transmission_oil at 80 degC
   diesel:  {kind: liquid, rho: "807.41 kg/m^3", cp: "2031.3 J/(kg*K)"}   # diesel at 50 degC
