@@ -189,6 +189,8 @@ double vtm__table_eval(const vtm_table *t, double x, double y, double *dz_dx, do
 void vtm__table_free(vtm_table *t);
 
 typedef enum { VTM__INTERP_LINEAR = 0, VTM__INTERP_PREVIOUS } vtm__interp;
+/* What changes at an input breakpoint (solve.c): a held value, a linear slope. */
+enum { VTM__BRK_JUMP = 1, VTM__BRK_KINK = 2 };
 
 typedef struct vtm__input {
     char *name;
@@ -613,6 +615,11 @@ struct vtm_sim {
     double rescue_t;           /* where the corrector last failed at every step size */
     int rescues;               /* restarts tried there */
     long rescue_count;         /* such restarts in the whole run */
+    long kinks;                /* kink windows opened (advance(): samples of piecewise-linear inputs) */
+    int kink_window;           /* open them (1; VTM_KINK_WINDOW=0: 0) */
+    long kink_nst;             /* IDAS's step count at the open kink window's kink (-1: none open) */
+    double *brk_t;             /* input breakpoints (solve.c): times, ascending */
+    int *brk_kind, nbrk;       /* VTM__BRK_JUMP | VTM__BRK_KINK there */
     double *storm_t;           /* event storms: times of the last root returns (a ring) */
     int *storm_comp;           /* per entry, VTM__STORM_COMPS components whose roots fired */
     int storm_cap, storm_n, storm_head;

@@ -10,7 +10,10 @@
  *
  * Discontinuities (switches, clamps, hysteresis, saturation) are root
  * functions: IDAS locates the crossing, the component changes its mode, the
- * integrator restarts from consistent initial conditions (IDACalcIC).
+ * integrator restarts from consistent initial conditions (IDACalcIC); so it
+ * does where a held input jumps. Where a piecewise-linear input's slope
+ * changes (a kink) steps end and the history goes on, the algebraic unknowns
+ * out of the error test for the first step after it (advance()).
  * Outputs come from IDASolve in normal mode at each output instant, i.e. by
  * interpolating the integrator's dense output, never by forcing steps.
  */
@@ -43,6 +46,8 @@
 #define VTM__STORM_EVENTS 100
 #define VTM__STORM_SPAN 1e-6
 #define VTM__STORM_COMPS 4
+/* The accounts' rtol in the kink window's step, relative to the run's. */
+#define VTM__KINK_QUAD_RTOL 1e-2
 
 /* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
 static const char *flag_name(int flag)
@@ -190,6 +195,7 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 static void read_counters(vtm_sim *s, vtm_stats *o);
 
 static void harvest(vtm_sim *s);
+static vtm_status breakpoints_build(vtm_sim *s);
 
 static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector yp)
 {
@@ -423,6 +429,14 @@ vtm_status vtm__solver_start(vtm_sim *s)
         return s->ctx->code ? s->ctx->code : VTM_ESOLVER;
     s->t = m->start;
     s->rescue_t = -INFINITY;
+    /* the kink window (advance()): VTM_KINK_WINDOW=0 turns it off, to measure
+     * the run without it */
+    const char *kw = getenv("VTM_KINK_WINDOW");
+    s->kink_window = !(kw && !strcmp(kw, "0"));
+    s->kink_nst = -1;
+    vtm_status bst = breakpoints_build(s);
+    if (bst)
+        return bst;
     double t1 = s->out_interval > 0 ? s->out_interval : (m->stop - m->start) * 1e-3;
     if (t1 > (m->stop - m->start) * 1e-2 || !(t1 > 0))
         t1 = (m->stop - m->start) * 1e-2;
@@ -457,6 +471,11 @@ void vtm__solver_free(vtm_sim *s)
         N_VDestroy((N_Vector)s->id);
     if (s->yq)
         N_VDestroy((N_Vector)s->yq);
+    free(s->brk_t);
+    free(s->brk_kind);
+    s->brk_t = NULL;
+    s->brk_kind = NULL;
+    s->nbrk = 0;
     free(s->storm_t);
     free(s->storm_comp);
     s->storm_t = NULL;
@@ -644,10 +663,13 @@ static vtm_status storm_check(vtm_sim *s, double t, const int *found)
 
 /* ---- stepping ---------------------------------------------------------------- */
 
+static void kink_window_close(vtm_sim *s);
+
 /* Restart the integrator at t, on the way to t_end. */
 static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
 {
     double tnext = fmin(t_end, t + fmax(1e-6, (t_end - t) * 1e-3)); /* IDACalcIC's step scale */
+    kink_window_close(s);
     harvest(s);
     s->stats.restarts++;
     if (s->yq) {
@@ -707,30 +729,143 @@ static vtm_status emit_output(vtm_sim *s, double t)
     return VTM_OK;
 }
 
-/* The first input sample time after t (or +inf); *jump: an input with
- * zero-order hold changes its value there. */
-static double next_breakpoint(vtm_sim *s, double t, double eps, int *jump)
+/* The input samples where something changes, merged over the inputs in
+ * time order (s->brk_t), each with what changes there (s->brk_kind): a held
+ * (zero-order-hold) input's value (VTM__BRK_JUMP: every sample after the
+ * first), a piecewise-linear one's slope (VTM__BRK_KINK; before its first and
+ * after its last sample an input is constant). A linear input's sample where
+ * the slope stays is no breakpoint: the integrator steps across it. Built at
+ * the start, from the data. */
+static int brk_cmp(const void *a, const void *b)
 {
-    double best = INFINITY;
-    *jump = 0;
+    double x = ((const double *)a)[0], y = ((const double *)b)[0];
+    return x < y ? -1 : x > y;
+}
+
+static vtm_status breakpoints_build(vtm_sim *s)
+{
+    long n = 0;
+    for (int i = 0; i < s->model->ninputs; i++)
+        n += s->model->inputs[i]->nt;
+    double *pair = vtm__alloc(sizeof(double) * 2 * (size_t)(n ? n : 1)); /* (t, kind) */
+    if (!pair)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    long m = 0;
     for (int i = 0; i < s->model->ninputs; i++) {
         const vtm__input *in = s->model->inputs[i];
-        int lo = 0, hi = in->nt;
-        while (lo < hi) {
-            int mid = (lo + hi) / 2;
-            if (in->t[mid] <= t + eps)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
-        if (lo < in->nt && in->t[lo] < best - eps) {
-            best = in->t[lo];
-            *jump = in->interp == VTM__INTERP_PREVIOUS;
-        } else if (lo < in->nt && fabs(in->t[lo] - best) <= eps) {
-            *jump |= in->interp == VTM__INTERP_PREVIOUS;
+        for (int j = 0; j < in->nt; j++) {
+            int kind = 0;
+            for (int k = 0; k < in->ncol && !kind; k++) {
+                const double *c = in->col[k], *t = in->t;
+                if (in->interp == VTM__INTERP_PREVIOUS) {
+                    /* every sample of a held input restarts, its value
+                     * changed or not (as before: a logger's unchanged
+                     * samples restarting or not moves vtm diagnose's
+                     * noise-level fits in docs/worked_example.md) */
+                    kind = j > 0 ? VTM__BRK_JUMP : 0;
+                } else {
+                    double left = j > 0 ? (c[j] - c[j - 1]) / (t[j] - t[j - 1]) : 0;
+                    double right = j + 1 < in->nt ? (c[j + 1] - c[j]) / (t[j + 1] - t[j]) : 0;
+                    kind = left != right ? VTM__BRK_KINK : 0;
+                }
+            }
+            if (kind) {
+                pair[2 * m] = in->t[j];
+                pair[2 * m + 1] = kind;
+                m++;
+            }
         }
     }
-    return best;
+    qsort(pair, (size_t)m, 2 * sizeof(double), brk_cmp);
+    s->brk_t = vtm__alloc(sizeof(double) * (size_t)(m ? m : 1));
+    s->brk_kind = vtm__alloc(sizeof(int) * (size_t)(m ? m : 1));
+    if (!s->brk_t || !s->brk_kind) {
+        free(pair);
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
+    /* samples of several inputs within the step-end tolerance are one */
+    int nb = 0;
+    for (long j = 0; j < m; j++) {
+        double t = pair[2 * j];
+        if (nb > 0 && t - s->brk_t[nb - 1] <= 1e-9 * fmax(1.0, fabs(t)))
+            s->brk_kind[nb - 1] |= (int)pair[2 * j + 1];
+        else {
+            s->brk_t[nb] = t;
+            s->brk_kind[nb++] = (int)pair[2 * j + 1];
+        }
+    }
+    s->nbrk = nb;
+    free(pair);
+    return VTM_OK;
+}
+
+/* The first breakpoint after t + eps (or +inf), and *kind what changes there. */
+static double next_breakpoint(vtm_sim *s, double t, double eps, int *kind)
+{
+    int lo = 0, hi = s->nbrk;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (s->brk_t[mid] <= t + eps)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *kind = lo < s->nbrk ? s->brk_kind[lo] : 0;
+    return lo < s->nbrk ? s->brk_t[lo] : INFINITY;
+}
+
+/* The kink window: the first step after a kink of a piecewise-linear input
+ * (a sample where its slope changes). Its predictor extrapolates the
+ * algebraic unknowns the input drives along the old slope, so their
+ * predictor-corrector difference measures the kink (h times the jump of
+ * their slope), not a local error: in that step the algebraic unknowns are
+ * left out of the error test (IDASetSuppressAlg; they are still solved to the
+ * Newton tolerance, and follow the differential ones, which stay in the
+ * test). The energy accounts, integrals of those unknowns (flows times
+ * enthalpies, powers), stand in for them in that step's test at rtol/100
+ * (VTM__KINK_QUAD_RTOL): at rtol they let the balance residual of
+ * racecar_cooling grow from 30 J to 900 J of 6.7e8 J (tests/
+ * model_racecar_cooling.sh: 1e-6 of it), at rtol/100 313 J. The step size,
+ * the order and the history go on.
+ * Longer windows were measured: until the history is all after the kink
+ * (j steps past it with j > k, the order: the error estimate's k + 2 points)
+ * car_udds took 13741 steps and 5206 Jacobians (one step: 17209, 7689), but
+ * the forward truck's energy residual (tests/model_truck_cooling.sh, bound
+ * 5e-5 of its fuel energy at rtol 3e-5) went from 3.2e-5 to 5.5e-5 (two
+ * steps: 5.3e-5; one: 4.1e-5): bigger steps bring the quadratures' error
+ * closer to their tolerance. Closing at j >= k (the predictor's points all
+ * after the kink) left the error estimate's point before it: the next steps
+ * failed the test again. */
+static void kink_window_close(vtm_sim *s)
+{
+    if (s->kink_nst < 0)
+        return;
+    s->kink_nst = -1;
+    if (!s->ida)
+        return;
+    IDASetSuppressAlg(s->ida, SUNFALSE);
+    if (s->yq)
+        IDAQuadSStolerances(s->ida, s->model->rtol, 1.0); /* as vtm__solver_start set them */
+}
+
+static void kink_window_open(vtm_sim *s)
+{
+    long nst = 0;
+    if (IDAGetNumSteps(s->ida, &nst) < 0 || IDASetSuppressAlg(s->ida, SUNTRUE) < 0)
+        return;
+    if (s->yq)
+        IDAQuadSStolerances(s->ida, VTM__KINK_QUAD_RTOL * s->model->rtol, 1.0);
+    s->kink_nst = nst;
+    s->kinks++;
+}
+
+/* After a single step of the window: close it once IDAS took that step. */
+static void kink_window_step(vtm_sim *s)
+{
+    long nst = 0;
+    IDAGetNumSteps(s->ida, &nst);
+    if (nst > s->kink_nst)
+        kink_window_close(s);
 }
 
 /* Advance to t_end (one_step: a single internal step at most). */
@@ -774,19 +909,27 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         }
         double tout = t_end, chunk = 1e-3 * (m->stop - m->start);
-        /* end steps on the samples of inputs: stepping across a kink of a
-         * piecewise-linear input costs error-test failures and new Jacobians
-         * (car_udds: 20 % fewer steps, a third fewer Jacobians). Restarting the
-         * BDF history there as well was tried: fewer failures, more steps. */
-        int jump;
-        double bp = next_breakpoint(s, s->t, eps, &jump);
-        if (bp < t_end) {
-            IDASetStopTime(s->ida, bp);
-            if (bp < tout)
-                tout = bp;
-        } else {
-            IDASetStopTime(s->ida, t_end);
-        }
+        /* end steps where an input changes: where a held input jumps (a
+         * restart from consistent values follows) and where a piecewise-
+         * linear one's slope changes (a kink: the kink window follows).
+         * Stepping across a kink instead costs error-test failures and new
+         * Jacobians (car_udds: 23561 steps against 19940). A breakpoint at
+         * t_end counts: the next call starts after it. */
+        int kind;
+        double bp = next_breakpoint(s, s->t, eps, &kind);
+        int at_bp = bp <= t_end + eps;
+        /* the kink window's step: a single one, ending on an output in it
+         * (IDAS's interpolating polynomial of an algebraic unknown there runs
+         * through the points before the kink, and the error test does not
+         * bound it: 14 Pa of 10^4 in tests/test_kinks.c at rtol 1e-8 with a
+         * window of a few steps and outputs interpolated in them) */
+        int win = s->kink_nst >= 0;
+        double tstop = at_bp ? fmin(bp, t_end) : t_end;
+        if (win && outputs_on(s) && s->next_out > s->t + eps && s->next_out < tstop)
+            tstop = s->next_out;
+        IDASetStopTime(s->ida, tstop);
+        if (at_bp && bp < tout)
+            tout = bp;
         if (outputs_on(s) && s->next_out < tout)
             tout = s->next_out;
         if (chunk > 0 && s->t + chunk < tout)
@@ -794,7 +937,9 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         double tret = s->t;
         s->ctx->code = VTM_OK;
         int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,
-                            one_step ? IDA_ONE_STEP : IDA_NORMAL);
+                            one_step || win ? IDA_ONE_STEP : IDA_NORMAL);
+        if (win && flag >= 0)
+            kink_window_step(s);
         s->lin_stale = 0;
         if (flag == IDA_CONV_FAIL) {
             /* The corrector failed at every step size down to hmin: its
@@ -846,10 +991,13 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             goto out;
         }
         s->t = tret;
-        if (jump && bp < t_end && fabs(tret - bp) <= eps && flag != IDA_ROOT_RETURN) {
+        int on_bp = at_bp && fabs(tret - bp) <= eps && flag != IDA_ROOT_RETURN;
+        if (on_bp && (kind & VTM__BRK_JUMP)) {
             /* a held input steps here: start again from consistent values */
             if ((st = restart_after_event(s, tret, t_end)))
                 goto out;
+        } else if (on_bp && s->kink_window && !s->sens && !s->sens_declared) {
+            kink_window_open(s); /* a piecewise-linear input's slope changes here */
         }
         if (flag == IDA_ROOT_RETURN) {
             int *found = vtm__alloc(sizeof(int) * (size_t)s->nroots);
