@@ -13,7 +13,7 @@
  * integrator restarts from consistent initial conditions (IDACalcIC); so it
  * does where a held input jumps. Where a piecewise-linear input's slope
  * changes (a kink) steps end and the history goes on, the algebraic unknowns
- * out of the error test for the first step after it (advance()).
+ * out of the error test while it reaches back before the kink (advance()).
  * Outputs come from IDASolve in normal mode at each output instant, i.e. by
  * interpolating the integrator's dense output, never by forcing steps.
  */
@@ -814,28 +814,26 @@ static double next_breakpoint(vtm_sim *s, double t, double eps, int *kind)
     return lo < s->nbrk ? s->brk_t[lo] : INFINITY;
 }
 
-/* The kink window: the first step after a kink of a piecewise-linear input
- * (a sample where its slope changes). Its predictor extrapolates the
- * algebraic unknowns the input drives along the old slope, so their
- * predictor-corrector difference measures the kink (h times the jump of
- * their slope), not a local error: in that step the algebraic unknowns are
- * left out of the error test (IDASetSuppressAlg; they are still solved to the
- * Newton tolerance, and follow the differential ones, which stay in the
- * test). The energy accounts, integrals of those unknowns (flows times
- * enthalpies, powers), stand in for them in that step's test at rtol/100
- * (VTM__KINK_QUAD_RTOL): at rtol they let the balance residual of
- * racecar_cooling grow from 30 J to 900 J of 6.7e8 J (tests/
- * model_racecar_cooling.sh: 1e-6 of it), at rtol/100 313 J. The step size,
- * the order and the history go on.
- * Longer windows were measured: until the history is all after the kink
- * (j steps past it with j > k, the order: the error estimate's k + 2 points)
- * car_udds took 13741 steps and 5206 Jacobians (one step: 17209, 7689), but
- * the forward truck's energy residual (tests/model_truck_cooling.sh, bound
- * 5e-5 of its fuel energy at rtol 3e-5) went from 3.2e-5 to 5.5e-5 (two
- * steps: 5.3e-5; one: 4.1e-5): bigger steps bring the quadratures' error
- * closer to their tolerance. Closing at j >= k (the predictor's points all
- * after the kink) left the error estimate's point before it: the next steps
- * failed the test again. */
+/* The kink window: the steps after a kink of a piecewise-linear input (a
+ * sample where its slope changes) whose BDF history still reaches back before
+ * it. Their predictor extrapolates the algebraic unknowns the input drives
+ * along the old slope, so their predictor-corrector difference measures the
+ * kink (h times the jump of their slope), not a local error: in those steps
+ * the algebraic unknowns are left out of the error test (IDASetSuppressAlg;
+ * they are still solved to the Newton tolerance, and follow the differential
+ * ones, which stay in the test), and the energy accounts, integrals of those
+ * unknowns (flows times enthalpies, powers), stand in for them at rtol/100
+ * (VTM__KINK_QUAD_RTOL). The step size, the order and the history go on. The
+ * window closes once the history is all after the kink: j steps past it with
+ * j > k, the order (the error estimate's k + 2 points).
+ * Measured (car_udds steps, Jacobians; racecar_cooling's energy residual of
+ * 6.7e8 J, bound 1e-6 of it; the forward truck's of 3.39e9 J, bound 5e-5):
+ * no window 19940, 11096; 30 J; 1.1e5 J (3.2e-5). This window 14753, 5577;
+ * -6 J; 8.9e4 J. With the accounts at rtol: 13741, 5206, but 900 J (one step
+ * of window) and 1.9e5 J (5.5e-5): bigger steps let the accounts' error near
+ * their tolerance. A window of one step, accounts at rtol/100: 17522, 8045.
+ * Closing at j >= k (the predictor's points all after the kink) left the
+ * error estimate's point before it, and the next steps failed the test. */
 static void kink_window_close(vtm_sim *s)
 {
     if (s->kink_nst < 0)
@@ -859,12 +857,15 @@ static void kink_window_open(vtm_sim *s)
     s->kinks++;
 }
 
-/* After a single step of the window: close it once IDAS took that step. */
+/* After a single step of the window: close it once the history is all after
+ * the kink. */
 static void kink_window_step(vtm_sim *s)
 {
     long nst = 0;
     IDAGetNumSteps(s->ida, &nst);
-    if (nst > s->kink_nst)
+    int k = 0;
+    IDAGetCurrentOrder(s->ida, &k);
+    if (nst - s->kink_nst > k)
         kink_window_close(s);
 }
 
@@ -918,11 +919,11 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
         int kind;
         double bp = next_breakpoint(s, s->t, eps, &kind);
         int at_bp = bp <= t_end + eps;
-        /* the kink window's step: a single one, ending on an output in it
-         * (IDAS's interpolating polynomial of an algebraic unknown there runs
-         * through the points before the kink, and the error test does not
-         * bound it: 14 Pa of 10^4 in tests/test_kinks.c at rtol 1e-8 with a
-         * window of a few steps and outputs interpolated in them) */
+        /* inside a kink window: single steps, ending on the outputs (IDAS's
+         * interpolating polynomial of an algebraic unknown there runs through
+         * the points before the kink, and the error test does not bound it:
+         * 14 Pa of 10^4 in tests/test_kinks.c at rtol 1e-8 with outputs
+         * interpolated in the window's steps) */
         int win = s->kink_nst >= 0;
         double tstop = at_bp ? fmin(bp, t_end) : t_end;
         if (win && outputs_on(s) && s->next_out > s->t + eps && s->next_out < tstop)
