@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "internal.h"
 #include "fixture.h"
@@ -95,12 +96,23 @@ static void test_reversed_loop(void **state)
     vtm_sim *s = f.sim;
     assert_non_null(s->red);
     assert_true(s->red->active);
-    /* 4 volumes x (T, p) + 4 flows; 3 flows aliased away, 3 mass equations dropped */
+    /* 4 volumes x (T, p) + 4 flows; 3 flows aliased away, 3 mass equations
+     * dropped; then a.p (the reference), d.p (r3 from a) and c.p (r2 to d)
+     * torn: b.p is the pump's outlet, which the accounts read, and follows from
+     * no equation that holds it alone */
     assert_int_equal(s->n, 12);
-    assert_int_equal(s->red->n, 9);
-    assert_int_equal(s->red->neq, 9);
+    assert_int_equal(s->n - s->red->naliased, 9);
     assert_int_equal(s->red->ndropped, 3);
     assert_int_equal(s->red->naliased, 3);
+    assert_int_equal(s->red->nt, 3);
+    assert_int_equal(s->red->n, 6);
+    assert_int_equal(s->red->neq, 6);
+    const char *torn[3] = {"a.p", "d.p", "c.p"}, *from[3] = {"a.reference_pressure",
+                                                          "r3.momentum", "r2.momentum"};
+    for (int k = 0; k < 3; k++) {
+        assert_string_equal(s->uname[s->red->t_u[k]], torn[k]);
+        assert_string_equal(s->ename[s->red->t_eq[k]], from[k]);
+    }
     int m[4];
     const char *names[4] = {"pump.m_flow", "r1.m_flow", "r2.m_flow", "r3.m_flow"};
     for (int k = 0; k < 4; k++) {
@@ -140,7 +152,14 @@ static void test_parallel_paths(void **state)
     vtm_sim *s = f.sim;
     assert_non_null(s->red);
     assert_int_equal(s->red->ndropped, 1);
-    assert_int_equal(s->red->n, s->n - 1);
+    assert_int_equal(s->red->naliased, 1);
+    /* torn past the branch points: tank.p, join.p from back (on back's flow),
+     * mid.p from a2 (on back's and a1's); split.p, the pump's outlet, kept */
+    assert_int_equal(s->red->nt, 3);
+    assert_int_equal(s->red->n, s->n - 4);
+    assert_string_equal(s->uname[s->red->t_u[2]], "mid.p");
+    assert_int_equal(s->red->dn[2], 2);
+    assert_int_equal(s->red->t_of_u[s->vars[index_of(&f, "split.p")].unknown], -1);
     int a1 = s->vars[index_of(&f, "a1.m_flow")].unknown, a2 = s->vars[index_of(&f, "a2.m_flow")].unknown;
     int b = s->vars[index_of(&f, "b.m_flow")].unknown, p = s->vars[index_of(&f, "pump.m_flow")].unknown;
     int back = s->vars[index_of(&f, "back.m_flow")].unknown;
@@ -187,8 +206,11 @@ static void test_ring_counts(void **state)
     fixture f;
     start(&f, text);
     assert_int_equal(f.sim->n, 3 * N);
-    assert_int_equal(f.sim->red->n, 2 * N + 1);
+    assert_int_equal(f.sim->n - f.sim->red->naliased, 2 * N + 1);
     assert_int_equal(f.sim->red->ndropped, N - 1);
+    /* every pressure but the pump's outlet v1 torn: N + 2 unknowns */
+    assert_int_equal(f.sim->red->nt, N - 1);
+    assert_int_equal(f.sim->red->n, N + 2);
     char *buf = NULL;
     size_t sz = 0;
     FILE *mf = open_memstream(&buf, &sz);
@@ -196,6 +218,9 @@ static void test_ring_counts(void **state)
     fclose(mf);
     assert_non_null(strstr(buf, "reduced: 12 flow unknowns aliased to 1 (11 mass equations "
                                 "dropped); 36 -> 25 unknowns"));
+    assert_non_null(strstr(buf, "torn: 11 pressures computed along chains (11 equations "
+                                "dropped); 25 -> 14 unknowns"));
+    assert_non_null(strstr(buf, "liquid pressures kept as unknowns: v1.p\n"));
     free(buf);
     /* VTM_REDUCE=0: the integrator gets the full system */
     setenv("VTM_REDUCE", "0", 1);
@@ -219,58 +244,224 @@ static void test_ring_counts(void **state)
     finish(&f);
 }
 
-/* The reduced Jacobian (the full one folded) against central differences of
- * the reduced residual, at a state of the run and with every flow reversed. */
-static void test_reduced_jacobian(void **state)
+/* A loop whose middle resistance has the viscosity correction (an oil of
+ * constant density and cp whose viscosity falls 100x from 0 to 100 degC): its
+ * law reads the upwind temperature, so b.p, which only it could give, stays an
+ * unknown (torn, every pressure downstream would read the temperatures
+ * upstream); c.p follows from `back` and sump's reference. */
+static const char *visc_loop =
+    "vtm: 1\nname: visc\nmedia:\n  oil: {kind: liquid, table: %s}\ncomponents:\n"
+    "  sump: {type: volume, medium: oil, V: \"2 L\", T0: \"40 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  a: {type: volume, medium: oil, V: \"1 L\", T0: \"40 degC\", heat: \"3 kW\"}\n"
+    "  b: {type: volume, medium: oil, V: \"1 L\", T0: \"40 degC\"}\n"
+    "  c: {type: volume, medium: oil, V: \"1 L\", T0: \"40 degC\"}\n"
+    "  pump: {type: pump, from: sump, to: a, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n"
+    "  r1: {type: resistance, from: a, to: b, c2: 1.0e9}\n"
+    "  visc: {type: resistance, from: b, to: c, c2: 2.0e9, c1: 1.0e6, T_visc: \"40 degC\", n_visc: 0.25}\n"
+    "  back: {type: resistance, from: c, to: sump, c2: 1.0e9}\n"
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  loss: {type: conductor, a: c, b: amb, G: \"100 W/K\"}\n"
+    "simulation: {stop: 300, rtol: 1e-9, atol: 1e-9%s}\n";
+
+static const char *oil_table(void)
 {
-    (void)state;
-    fixture f;
-    load(&f, parallel, 1);
-    run_to(&f, 50);
-    vtm_sim *s = f.sim;
+    static char path[256];
+    snprintf(path, sizeof path, "%s/test_reduce_oil_%d.csv", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp",
+             (int)getpid());
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("# constant rho and cp, mu falling 100x: a made-up oil for test_reduce\n"
+          "T [degC],cp [J/(kg*K)],rho [kg/m^3],mu [mPa*s]\n"
+          "0,2000,870,1000\n100,2000,870,10\n", f);
+    fclose(f);
+    return path;
+}
+
+static void load_visc(fixture *f, int reduce)
+{
+    char text[4096];
+    snprintf(text, sizeof text, visc_loop, oil_table(), reduce ? "" : ", reduce: false");
+    start(f, text);
+}
+
+/* A ring of N volumes (v0 the reference) and one pump, N - 1 resistances. */
+static void ring_text(char *text, size_t size, int N)
+{
+    int len = snprintf(text, size, "vtm: 1\nname: ring\nmedia:\n" COOLANT "components:\n");
+    for (int i = 0; i < N; i++)
+        len += snprintf(text + len, size - (size_t)len,
+                        "  v%d: {type: volume, medium: coolant, V: \"1 L\", T0: \"%d degC\"%s%s}\n", i,
+                        20 + i, i ? "" : ", reference: true, p0: \"1.5 bar\"",
+                        i == N / 2 ? ", heat: \"20 kW\"" : "");
+    len += snprintf(text + len, size - (size_t)len,
+                    "  pump: {type: pump, from: v0, to: v1, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9}\n");
+    for (int i = 1; i < N; i++)
+        len += snprintf(text + len, size - (size_t)len,
+                        "  r%d: {type: resistance, from: v%d, to: v%d, c2: 1.0e9}\n", i, i, (i + 1) % N);
+    len += snprintf(text + len, size - (size_t)len,
+                    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+                    "  loss: {type: conductor, a: v%d, b: amb, G: \"300 W/K\"}\n", N - 1);
+    snprintf(text + len, size - (size_t)len, "simulation: {stop: 100, rtol: 1e-9, atol: 1e-9}\n");
+}
+
+/* The reduced Jacobian (the full one folded, the torn pairs eliminated)
+ * against central differences of the reduced residual, at the state reached
+ * and with every flow reversed. The differences as vtm check --jacobian takes
+ * them (jaccheck.c: steps 1e-6 max(|v|, 1e-2), tolerance on the entry and
+ * 5e-3 of its row's largest): with torn pressures a flow moves the pressures
+ * along its chain, so an energy row's large enthalpy terms no longer cancel
+ * bit for bit, and its rounding over a step of 1e-6 is some 1e-4 W/(kg/s). */
+static void check_reduced_jacobian(fixture *f, double t)
+{
+    vtm_sim *s = f->sim;
     vtm__reduce *r = s->red;
     int n = r->n;
     double *y = calloc((size_t)n, sizeof *y), *yp = calloc((size_t)n, sizeof *yp);
     double *J0 = calloc((size_t)r->nnz, sizeof *J0), *J1 = calloc((size_t)r->nnz, sizeof *J1);
     double *Fa = calloc((size_t)n, sizeof *Fa), *Fb = calloc((size_t)n, sizeof *Fb);
-    assert_true(y && yp && J0 && J1 && Fa && Fb);
+    double *scale = calloc((size_t)n, sizeof *scale);
+    assert_true(y && yp && J0 && J1 && Fa && Fb && scale);
     for (int flip = 0; flip < 2; flip++) {
         vtm__reduce_compress(s, vtm__sim_y(s), y);
         vtm__reduce_compress(s, vtm__sim_yp(s), yp);
         for (int k = 0; flip && k < s->n; k++)
-            if (!s->udiff[k] && strstr(s->uname[k], "m_flow") && r->rep[r->col[k]] == k)
+            if (!s->udiff[k] && strstr(s->uname[k], "m_flow") && r->sign[k] && r->rep[r->col[k]] == k)
                 y[r->col[k]] = -y[r->col[k]];
-        assert_int_equal(vtm__reduce_jacobian(s, 50, y, yp, 0.0, J0), 0);
-        assert_int_equal(vtm__reduce_jacobian(s, 50, y, yp, 1.0, J1), 0);
-        int bad = 0;
+        assert_int_equal(vtm__reduce_jacobian(s, t, y, yp, 0.0, J0), 0);
+        assert_int_equal(vtm__reduce_jacobian(s, t, y, yp, 1.0, J1), 0);
+        for (int i = 0; i < n; i++)
+            scale[i] = 0;
+        for (int c = 0; c < n; c++)
+            for (long k = r->colptr[c]; k < r->colptr[c + 1]; k++)
+                scale[r->rowind[k]] = fmax(scale[r->rowind[k]], fabs(J0[k]) + fabs(J1[k] - J0[k]));
+        int bad = 0, checked = 0;
         for (int prime = 0; prime < 2; prime++)
             for (int c = 0; c < n; c++) {
-                double *v = prime ? yp : y, keep = v[c], h = 1e-6 * fmax(1.0, fabs(keep));
+                double *v = prime ? yp : y, keep = v[c], h = 1e-6 * fmax(fabs(keep), 1e-2);
                 v[c] = keep + h;
-                assert_true(vtm__reduce_residual(s, 50, y, yp, Fa) >= 0);
+                assert_true(vtm__reduce_residual(s, t, y, yp, Fa) >= 0);
                 v[c] = keep - h;
-                assert_true(vtm__reduce_residual(s, 50, y, yp, Fb) >= 0);
+                assert_true(vtm__reduce_residual(s, t, y, yp, Fb) >= 0);
                 v[c] = keep;
                 for (int i = 0; i < n; i++) {
                     double fd = (Fa[i] - Fb[i]) / (2 * h), an = 0;
                     for (long k = r->colptr[c]; k < r->colptr[c + 1]; k++)
                         if (r->rowind[k] == i)
                             an = prime ? J1[k] - J0[k] : J0[k];
-                    if (fabs(an - fd) > 1e-5 * fmax(fabs(an), fabs(fd)) + 1e-6) {
+                    if (an == 0 && fd == 0)
+                        continue;
+                    checked++;
+                    double big = fmax(fabs(an), fabs(fd)) + 5e-3 * scale[i];
+                    if (fabs(an - fd) > 1e-5 * big + 1e-12) {
                         printf("flip %d: d(%s)/d%s(%s): analytic %.10g, fd %.10g\n", flip,
                                s->ename[r->eq[i]], prime ? "'" : "", s->uname[r->rep[c]], an, fd);
                         bad++;
                     }
                 }
             }
+        assert_true(checked > n);
         assert_int_equal(bad, 0);
     }
+    assert_int_equal(r->ign_nonzero, 0); /* no entry taken as zero was not */
     free(y);
     free(yp);
     free(J0);
     free(J1);
     free(Fa);
     free(Fb);
+    free(scale);
+}
+
+static void test_reduced_jacobian(void **state)
+{
+    (void)state;
+    fixture f;
+    load(&f, parallel, 1);
+    run_to(&f, 50);
+    check_reduced_jacobian(&f, 50);
+    finish(&f);
+    load(&f, reversed_loop, 1);
+    run_to(&f, 50);
+    check_reduced_jacobian(&f, 50);
+    finish(&f);
+    char text[16384];
+    ring_text(text, sizeof text, 12);
+    start(&f, text);
+    run_to(&f, 50);
+    assert_int_equal(f.sim->red->nt, 11);
+    check_reduced_jacobian(&f, 50);
+    finish(&f);
+    load_visc(&f, 1);
+    run_to(&f, 50);
+    check_reduced_jacobian(&f, 50);
+    finish(&f);
+}
+
+/* The viscosity-corrected resistance's equation is not torn (it reads a
+ * temperature), the plain ones are; the run equals the unreduced one. */
+static void test_viscosity_not_torn(void **state)
+{
+    (void)state;
+    fixture f, g;
+    load_visc(&f, 1);
+    vtm__reduce *r = f.sim->red;
+    assert_non_null(r);
+    assert_int_equal(r->nt, 2);
+    assert_string_equal(f.sim->uname[r->t_u[0]], "sump.p");
+    assert_string_equal(f.sim->uname[r->t_u[1]], "c.p");
+    assert_string_equal(f.sim->ename[r->t_eq[1]], "back.momentum");
+    for (int k = 0; k < r->nt; k++)
+        assert_string_not_equal(f.sim->ename[r->t_eq[k]], "visc.momentum");
+    assert_int_equal(r->t_of_u[f.sim->vars[index_of(&f, "b.p")].unknown], -1);
+    load_visc(&g, 0);
+    run_to(&f, 300);
+    run_to(&g, 300);
+    const char *vars[] = {"pump.m_flow", "visc.dp", "back.dp", "a.T", "b.T", "c.T", "a.p", "b.p", "c.p",
+                          "pump.power", NULL};
+    for (int k = 0; vars[k]; k++) {
+        double x = var(&f, vars[k]), y = var(&g, vars[k]);
+        assert_float_equal(x, y, 1e-6 * fmax(1.0, fabs(y)));
+    }
+    assert_true(var(&f, "c.T") > 313.2); /* the heat went round */
+    assert_balance(&f, 1e-7);
+    finish(&f);
+    finish(&g);
+    unlink(oil_table());
+}
+
+/* The ring's torn pressures (p_i from v0 back along the chain) equal the
+ * unreduced run's, and so do the flow and the temperatures. */
+static void test_ring_torn_equals_full(void **state)
+{
+    (void)state;
+    char text[16384];
+    ring_text(text, sizeof text, 12);
+    fixture f;
+    start(&f, text);
+    setenv("VTM_REDUCE", "0", 1);
+    vtm_sim *g = NULL;
+    assert_int_equal(vtm_sim_new(f.model, &g), VTM_OK);
+    unsetenv("VTM_REDUCE");
+    run_to(&f, 100);
+    assert_int_equal(vtm_sim_run(g, 100), VTM_OK);
+    char name[32];
+    for (int i = 0; i < 12; i++)
+        for (int q = 0; q < 2; q++) {
+            snprintf(name, sizeof name, "v%d.%s", i, q ? "p" : "T");
+            double a = var(&f, name), b = vtm_sim_var_value(g, vtm_sim_var_index(g, name));
+            assert_float_equal(a, b, 1e-6 * fmax(1.0, fabs(b)));
+        }
+    double m = var(&f, "pump.m_flow");
+    assert_true(m > 1);
+    assert_float_equal(m, vtm_sim_var_value(g, vtm_sim_var_index(g, "pump.m_flow")), 1e-6 * m);
+    /* each resistance's law holds exactly along the chain */
+    for (int i = 2; i < 12; i++) {
+        snprintf(name, sizeof name, "r%d.dp", i);
+        double q = m / 1040, dp = 1.0e9 * q * sqrt(q * q + 1e-10);
+        assert_float_equal(var(&f, name), dp, 1e-9 * dp);
+    }
+    assert_balance(&f, 1e-7);
+    vtm_sim_free(g);
     finish(&f);
 }
 
@@ -292,6 +483,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reversed_loop),  cmocka_unit_test(test_parallel_paths),
         cmocka_unit_test(test_ring_counts),    cmocka_unit_test(test_reduced_jacobian),
+        cmocka_unit_test(test_viscosity_not_torn), cmocka_unit_test(test_ring_torn_equals_full),
         cmocka_unit_test(test_reduce_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1404,6 +1404,10 @@ static void reserve(vtm_sim *s, vtm_index eq, vtm_index u)
 {
     if (eq < 0 || u < 0)
         return;
+    if (s->ewriter && eq < s->neq) /* -2: more than one component */
+        s->ewriter[eq] = s->ewriter[eq] == -1 || s->ewriter[eq] == s->pattern_comp
+                             ? s->pattern_comp
+                             : -2;
     vtm__pair *p = vtm__grow(s->pairs, &s->cap_pairs, s->npairs + 1, sizeof *p);
     if (!p) {
         s->ctx->code = VTM_ENOMEM;
@@ -1804,10 +1808,20 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         if (derived_var)
             comp_deps(s, c, tmp, &nt, 256, 0);
     }
+    /* which component reserves entries in each equation (reduce.c tears only
+     * rows one component writes) */
+    s->ewriter = vtm__alloc(sizeof(int) * (size_t)(s->neq ? s->neq : 1));
+    if (!s->ewriter) {
+        free(order);
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    }
+    for (int i = 0; i < s->neq; i++)
+        s->ewriter[i] = -1;
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[order[i]];
         s->ctx->code = VTM_OK;
         int npairs0 = s->npairs;
+        s->pattern_comp = c->index;
         if (c->type->pattern && c->type->pattern(c) != VTM_OK)
             st = s->ctx->code ? s->ctx->code
                               : vtm__fail(s->ctx, VTM_EMODEL, &c->def->mark, "%s: pattern failed",
@@ -1883,6 +1897,7 @@ void vtm__sim_destroy(vtm_sim *s)
     free(s->udiff);
     free(s->uowner);
     free(s->eowner);
+    free(s->ewriter);
     for (int i = 0; i < s->nvars; i++) {
         free(s->vars[i].name);
         free(s->vars[i].deps);
@@ -2004,6 +2019,41 @@ int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const doub
     if (residual_end(s, &ev))
         return 1;
     return ev.invalid ? 1 : 0;
+}
+
+int vtm__eval_finish(vtm_sim *s, vtm_eval *ev)
+{
+    if (eval_end(s, ev))
+        return -1;
+    if (residual_end(s, ev))
+        return 1;
+    return ev->invalid ? 1 : 0;
+}
+
+int vtm__jacobian_own(vtm_sim *s, const char *which, int torn, double t, const double *y,
+                      const double *yp, double cj, double *J)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
+    ev.J = J;
+    ev.cj = cj;
+    ev.torn = torn;
+    memset(J, 0, sizeof(double) * (size_t)s->nnz);
+    for (int i = 0; i < s->ncomps; i++)
+        if (which[i] && s->comps[i].type->jacobian) {
+            ev.comp = &s->comps[i];
+            ev.comp->type->jacobian(ev.comp, &ev);
+        }
+    return eval_end(s, &ev);
+}
+
+void vtm__eval_ranges(vtm_eval *ev)
+{
+    vtm_sim *s = ev->sim;
+    for (int k = 0; k < s->nrange && !ev->invalid; k++) {
+        ev->comp = &s->comps[s->range_owner[k]];
+        sig_value(ev, s->range_sigs[k]);
+    }
 }
 
 int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj, double *J)
@@ -2144,6 +2194,8 @@ int vtm__events(vtm_sim *s, double t, const double *y, const double *yp, const i
      * mode on the other side of its switching point than the guess did) */
     vtm_eval ev;
     int changed = 0;
+    if (s->red) /* a mode may move the torn pressures (reduce.c) */
+        s->red->key_ok = 0;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     for (int i = 0; i < s->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
@@ -3275,9 +3327,16 @@ static int branch_ok(vtm_eval *ev, const vtm_branch *br, const char *fn)
 }
 
 /* branch_residual in general: external nodes (their accounts), table media,
- * non-finite terms, misuse. */
+ * non-finite terms, misuse, reduce.c's chain pass (kept in ev->defer). */
 static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br, double P)
 {
+    if (ev->torn) { /* reduce.c's chain pass: applied once the pressures are known */
+        if (ev->ndefer < VTM__DEFER)
+            ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
+        else
+            ev_misuse(ev, ev->comp, "branch_residual: more than %d branches", VTM__DEFER);
+        return;
+    }
     if (!branch_ok(ev, br, "branch_residual") || !ev->F)
         return;
     double m = ev->y[br->m];
@@ -3315,8 +3374,8 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
      * branch between two internal nodes, the upwind one of constant
      * properties, finite terms; the same sums as branch_residual_general */
     const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
-    if (a && b && (unsigned)br->m < (unsigned)ev->sim->n && ev->F && !a->def.external &&
-        !b->def.external) {
+    if (a && b && (unsigned)br->m < (unsigned)ev->sim->n && ev->F && !ev->torn &&
+        !a->def.external && !b->def.external) {
         double m = ev->y[br->m];
         const vtm_node *up = m >= 0 ? a : b, *down = m >= 0 ? b : a;
         const vtm_medium *md = up->def.medium;
@@ -3342,7 +3401,7 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
 
 static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P)
 {
-    if (!branch_ok(ev, br, "branch_jacobian") || (P && !dual_ok(ev, P, "branch_jacobian")))
+    if (ev->torn || !branch_ok(ev, br, "branch_jacobian") || (P && !dual_ok(ev, P, "branch_jacobian")))
         return;
     double m = ev->y[br->m];
     const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;

@@ -501,6 +501,12 @@ typedef struct vtm__account {
 
 typedef enum { VTM__EV_RESIDUAL = 0, VTM__EV_JACOBIAN, VTM__EV_ACCOUNT, VTM__EV_INIT } vtm__evmode;
 
+#define VTM__DEFER 4
+typedef struct vtm__deferred {
+    const vtm_branch *br;
+    double P;
+} vtm__deferred;
+
 struct vtm_eval {
     vtm_sim *sim;
     double t, cj;
@@ -525,6 +531,10 @@ struct vtm_eval {
     double *Jp;                /* not NULL: dF/dy into J, dF/dy' into Jp (no cj) */
     vtm_comp *slot_comp;       /* the component whose jac_add calls slot_k counts */
     int slot_k;
+    /* reduce.c's chain pass: branch_residual is kept in defer[] (applied once
+     * the pressures are known), branch_jacobian adds nothing */
+    int torn, ndefer;
+    vtm__deferred defer[VTM__DEFER];
     /* last: vtm__eval_begin zeroes the fields above, only the first byte here */
     char bad_msg[512];         /* the misuse (bad), written once */
 };
@@ -633,6 +643,9 @@ struct vtm_sim {
 
     /* structural reduction (reduce.c; NULL: none found) */
     struct vtm__reduce *red;
+    int *ewriter;              /* [neq] the component that reserved entries in each equation
+                                * (-1 none, -2 more than one) */
+    int pattern_comp;          /* the component whose pattern is being set */
     int sens_declared;         /* vtm__sens_setup was called (with any number of parameters):
                                 * the integrator solves the system sens.c would (solve.c) */
 
@@ -674,6 +687,16 @@ int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, doubl
 int vtm__accounts(vtm_sim *s, double t, const double *y, const double *yp, double *rates);
 /* The same with one component's terms only (only = -1: all). */
 int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double *F);
+/* The end of an evaluation a caller ran itself (reduce.c's chain pass), as
+ * vtm__residual's: -1 a misuse (reported), 1 a state out of a domain or a
+ * non-finite term, 0 fine. */
+int vtm__eval_finish(vtm_sim *s, vtm_eval *ev);
+/* The range checks of inline lookups that end vtm__residual. */
+void vtm__eval_ranges(vtm_eval *ev);
+/* The Jacobian of the components with which[i] set, with torn their
+ * branches' energy and mass terms left out (reduce.c's probes). */
+int vtm__jacobian_own(vtm_sim *s, const char *which, int torn, double t, const double *y,
+                      const double *yp, double cj, double *J);
 int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double cj,
                      double *J);
 
@@ -806,33 +829,66 @@ int vtm__sens_param(const vtm_sim *s, int k, int *comp, int *param);
  * check sees; the integrator works on the reduced one when `active`. */
 typedef struct vtm__reduce {
     int n, neq;                /* reduced unknowns and equations */
-    int *col;                  /* [s->n] the reduced unknown of each unknown */
-    signed char *sign;         /* [s->n] y[k] = sign[k] y_r[col[k]] */
+    int *col;                  /* [s->n] the reduced unknown of each unknown (0 for a torn one) */
+    signed char *sign;         /* [s->n] y[k] = sign[k] y_r[col[k]] (0: torn, computed) */
     int *rep;                  /* [n] the unknown each reduced one is (its class's smallest) */
     int *row;                  /* [s->neq] the reduced equation of each, -1: dropped */
     int *eq;                   /* [neq] the equation each reduced one is */
     long nnz, *colptr, *rowind;/* the reduced pattern (CSC) */
-    long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: dropped row */
+    long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: none */
     double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks) */
     double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y) */
     double *wscale;            /* [n] sqrt(c n / s->n), c the unknowns the reduced one stands
                                 * for: its error weight's factor (solve.c, reduced_ewt) */
     int ndropped, naliased;    /* equations dropped, unknowns aliased away */
     int active;                /* the integrator works on the reduced system */
+    /* torn pressures (stage B): nt pairs, in chain order; reduce.c's header */
+    int nt, dmax;              /* torn pairs; entries of each one's dependency list */
+    int *t_eq, *t_u;           /* [nt] the momentum (or reference) equation, its pressure */
+    double *t_coef, *t_val;    /* [nt] dF/dp (constant), the last value (trial) */
+    int *t_of_u;               /* [s->n] torn index of an unknown, -1 */
+    int *t_comp;               /* [nt] the component that writes the equation */
+    int *others, nothers;      /* the components that own no torn equation, in model order */
+    int *acc_t, nacc_t;        /* the pairs whose pressures the accounts read (quadratures) */
+    int *dn, *dcol;            /* [nt], [nt*dmax]: the reduced unknowns each depends on */
+    double *sv;                /* [nt*dmax] dp/dy_r on them (Jacobian) */
+    long nB, *B_e, *B_pos;     /* entries (kept row, torn column): full entry, positions
+                                * [nB*dmax] of its fill (-1 past dn) */
+    int *B_t;
+    long nC, *C_e;             /* entries (torn row, kept column in its list) */
+    int *C_k, *C_j;
+    signed char *C_g;          /* the column's alias sign */
+    long *tt_ptr, *TT_e;       /* [nt+1], entries (torn row k, earlier torn column l) */
+    int *TT_l, *TT_map;        /* l, and [nTT*dmax] where l's list sits in k's */
+    long *t_diag;              /* [nt] the full entry dF/dp of each pair */
+    long nign, *ign_e;         /* entries of torn rows taken as zero (zero at every probe) */
+    long ign_nonzero;          /* ... found nonzero in a Jacobian since (0 for built-ins) */
+    double *Fs;                /* [s->neq] scratch of the chain pass */
+    double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
+    int key_ok;
+    int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
 } vtm__reduce;
-/* Find the aliases (end of vtm__build; nothing found: s->red stays NULL). */
+/* Find the aliases and the torn pressures (end of vtm__build; nothing found:
+ * s->red stays NULL). */
 vtm_status vtm__reduce_find(vtm_sim *s);
 void vtm__reduce_free(vtm_sim *s);
 int vtm__reduce_wanted(const vtm_sim *s);
 int vtm__reduce_active(const vtm_sim *s);
 /* The reduction maps the reduced vector to the full one linearly, by aliases
- * alone (sens.c's sensitivities may then go through it). */
+ * alone, no pressure torn (sens.c's sensitivities may then go through it). */
 int vtm__reduce_sens_linear(const vtm_sim *s);
-void vtm__reduce_expand(const vtm_sim *s, const double *yr, double *y);
 void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr);
-void vtm__reduce_fold(const vtm_sim *s, const double *J, double *Jr);
+/* The full (y, y') of a reduced one: aliases by their sign, torn pressures
+ * computed along their chains (0 fine, 1 a state out of a domain, -1 failed). */
+int vtm__reduce_full(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                     double *yp);
+/* The same with only the torn pressures the accounts read computed (the
+ * others hold their last values): for vtm__accounts. */
+int vtm__reduce_full_acc(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                         double *yp);
 /* The reduced residual / Jacobian (CSC values on red->colptr/rowind) at the
- * reduced (y, y'): the full ones at the expanded vectors, rows dropped, columns folded. */
+ * reduced (y, y'): the full ones at the expanded vectors, rows dropped, columns
+ * folded, the torn pairs eliminated (Schur complement). */
 int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *ypr, double *Fr);
 int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *ypr, double cj,
                          double *Jr);

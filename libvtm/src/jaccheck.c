@@ -84,7 +84,7 @@ int vtm__jaccheck(vtm_sim *s, int comp, double t, const double *y0, const double
     for (int pass = 0; pass < 2; pass++) {
         double *v = pass ? yp : y, *dense = pass ? dyp : dy;
         for (int j = 0; j < n; j++) {
-            double save = v[j], h = 1e-6 * fmax(fabs(save), pass ? 1e-3 : 1e-2);
+            double save = v[j], h = 1e-6 * fmax(fabs(save), 1e-2);
             v[j] = save + h;
             int r1 = vtm__residual_of(s, comp, t, y, yp, Fp);
             v[j] = save - h;

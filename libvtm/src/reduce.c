@@ -1,6 +1,6 @@
 /*
  * reduce.c -- structural reduction at build time: alias elimination of series
- * flows.
+ * flows, and pressures computed along chains (torn).
  *
  * A liquid volume's mass equation whose only terms are the mass flows of two
  * branches (api->branch_residual adds s_1 m_1 + s_2 m_2, s = +1 where the
@@ -29,6 +29,46 @@
  * equation without reserving a column. The full residual is evaluated once at
  * the reduced initial state and any candidate row that is not exactly zero
  * is taken out of the reduction (and the classes found again).
+ *
+ * Torn pressures (stage B). On the aliases, a liquid node's pressure that
+ * only one equation determines, along a chain from a known pressure, is
+ * computed rather than solved for: the reference's p = p0, then an element's
+ * momentum equation F_j = p_a - p_b - dp_j(m) = 0 gives p_b once p_a is
+ * known. A pair (equation, pressure) is torn when
+ *   - the equation is a liquid branch's momentum equation (no shaft: a
+ *     machine's power reads both pressures) or holds only its pressure, one
+ *     component reserves all of it (s->ewriter), and that component owns no
+ *     other pair;
+ *   - its columns are its pressure, pressures torn before, flows, and the
+ *     temperatures of its two nodes only where the Jacobian is zero at every
+ *     probe (a constant-density liquid's rho: a viscosity correction or a
+ *     rho(T) table reads them, and the pressure stays an unknown: torn, every
+ *     pressure downstream would depend on every temperature upstream);
+ *   - dF/dp is the same nonzero number at every probe (affine with a
+ *     constant coefficient: one evaluation solves it exactly), no equation
+ *     holds a y' of the pressure, and the component's own terms in its other
+ *     equations read no pressure that may be torn (chain() evaluates it
+ *     before those are known);
+ *   - what it depends on (the flows in it and its torn pressures' lists) is
+ *     at most TEAR_DEPS reduced unknowns (the fill of the reduced Jacobian);
+ *   - a pressure the accounts read (a pump's outlet) only from an equation
+ *     without other torn pressures (quad_fn computes those alone).
+ * The probes are Jacobians at three states about the initial one (flows
+ * +0.1 and -0.1 kg/s with pressures moved, flows of other sizes with
+ * temperatures moved). The pairs are chosen fewest dependencies first; the
+ * order they are found in is the chain order (each reads only earlier ones).
+ * The residual is one pass: the pairs' components first, in chain order, each
+ * at the pressures known so far and its own at the last value, its equation
+ * solved for its pressure (p = p_trial - F/coef), its branches' energy terms
+ * (branch_residual, kept back meanwhile) added at the pressures found; then
+ * every other component. The torn equations are zero there and dropped; the
+ * Jacobian is the Schur complement J_rr + J_rt S, S = dp_t/dy_r = -J_tt^-1
+ * J_tr by forward substitution along the chains (J_tt lower bidiagonal or
+ * so, in chain order), each row of S on its few dependencies. A torn
+ * pressure's y' is 0 (it is algebraic; IDAS no longer controls its error).
+ * The torn equations are checked zero at the reduced initial state after the
+ * whole pass (another component's term in one would be lost: that pair is
+ * not torn). vtm check -v lists what was torn and the pressures kept.
  *
  * Off: `simulation: {reduce: false}` or VTM_REDUCE=0 in the environment
  * (docs/guide.md). Sensitivities go through it (sens.c) while the map is
@@ -83,6 +123,34 @@ void vtm__reduce_free(vtm_sim *s)
     free(r->yv);
     free(r->wscale);
     free(r->ypv);
+    free(r->t_eq);
+    free(r->t_u);
+    free(r->t_coef);
+    free(r->t_val);
+    free(r->t_of_u);
+    free(r->t_comp);
+    free(r->others);
+    free(r->acc_t);
+    free(r->dn);
+    free(r->dcol);
+    free(r->sv);
+    free(r->B_e);
+    free(r->B_pos);
+    free(r->B_t);
+    free(r->C_e);
+    free(r->C_k);
+    free(r->C_j);
+    free(r->C_g);
+    free(r->tt_ptr);
+    free(r->TT_e);
+    free(r->TT_l);
+    free(r->TT_map);
+    free(r->t_diag);
+    free(r->ign_e);
+    free(r->key);
+    free(r->Fs);
+    free(r->xk);
+    free(r->xc);
     free(r);
     s->red = NULL;
 }
@@ -255,13 +323,54 @@ oom:
     return -1;
 }
 
-void vtm__reduce_expand(const vtm_sim *s, const double *yr, double *y)
+/* ---- torn pressures (stage B) ---------------------------------------------- */
+
+#define TEAR_DEPS 4 /* a torn pressure depends on at most this many reduced unknowns */
+
+static void expand(const vtm_sim *s, const double *yr, double *y)
 {
     const vtm__reduce *r = s->red;
-    const signed char *sg = r->sign;
-    const int *col = r->col;
-    for (int k = 0, n = s->n; k < n; k++)
-        y[k] = sg[k] * yr[col[k]];
+    if (!r->xk) { /* while the reduction is being found */
+        for (int k = 0, n = s->n; k < n; k++)
+            y[k] = r->sign[k] * yr[r->col[k]];
+        return;
+    }
+    /* each reduced unknown at its representative, then the aliases by sign
+     * (torn ones are chain()'s) */
+    const int *rep = r->rep, *xk = r->xk, *xc = r->xc;
+    for (int i = 0, n = r->n; i < n; i++)
+        y[rep[i]] = yr[i];
+    for (int j = 0, e = r->nxpos; j < e; j++)
+        y[xk[j]] = yr[xc[j]];
+    for (int j = r->nxpos, e = r->nx; j < e; j++)
+        y[xk[j]] = -yr[xc[j]];
+    for (int j = 0, e = r->nt; j < e; j++)
+        y[r->t_u[j]] = 0;
+}
+
+/* The lists expand() runs on. 0, -1: out of memory. */
+static int expand_lists(vtm_sim *s, vtm__reduce *r)
+{
+    int nx = 0;
+    for (int k = 0; k < s->n; k++)
+        nx += r->sign[k] != 0 && r->rep[r->col[k]] != k;
+    r->xk = vtm__alloc(sizeof(int) * (size_t)(nx + 1));
+    r->xc = vtm__alloc(sizeof(int) * (size_t)(nx + 1));
+    if (!r->xk || !r->xc)
+        return -1;
+    r->nx = nx;
+    r->nxpos = 0;
+    int j = 0;
+    for (int pass = 0; pass < 2; pass++) { /* the positives, then the negatives */
+        for (int k = 0; k < s->n; k++)
+            if (r->sign[k] == (pass ? -1 : 1) && r->rep[r->col[k]] != k) {
+                r->xk[j] = k;
+                r->xc[j++] = r->col[k];
+            }
+        if (!pass)
+            r->nxpos = j;
+    }
+    return 0;
 }
 
 void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr)
@@ -271,9 +380,144 @@ void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr)
         yr[i] = y[r->rep[i]];
 }
 
-void vtm__reduce_fold(const vtm_sim *s, const double *J, double *Jr)
+static void restamp(vtm_sim *s, vtm_eval *ev)
 {
-    const vtm__reduce *r = s->red;
+    ev->stamp = ++s->stamp;
+    if (s->stamp == 0)
+        ev->stamp = ++s->stamp;
+}
+
+/* The torn pressures of the full (y, y') in chain order: each pair's
+ * component evaluated at the pressures known so far (its own at the trial
+ * value, the last one), its equation solved for its pressure (affine with the
+ * constant coefficient t_coef: exact). F: NULL, a scratch row per equation
+ * (only the pressures wanted), or the full residual being summed: then the
+ * branches' terms the components kept back are added at the pressures found,
+ * the torn equations set to their value there (zero) and the other components
+ * are left to the caller. */
+static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, const int *list,
+                 int nlist)
+{
+    vtm__reduce *r = s->red;
+    for (int k = 0; k < r->nt; k++) {
+        y[r->t_u[k]] = r->t_val[k];
+        yp[r->t_u[k]] = 0;
+    }
+    double *Fs = F ? F : r->Fs;
+    ev->F = Fs;
+    for (int q = 0, nq = list ? nlist : r->nt; q < nq; q++) {
+        int k = list ? list[q] : q;
+        int eq = r->t_eq[k], u = r->t_u[k];
+        vtm_comp *c = &s->comps[r->t_comp[k]];
+        ev->comp = c;
+        ev->torn = 1;
+        ev->ndefer = 0;
+        Fs[eq] = 0;
+        c->type->residual(c, ev);
+        double p = y[u] - Fs[eq] / r->t_coef[k];
+        y[u] = p;
+        r->t_val[k] = p;
+        Fs[eq] = 0; /* its value at p, to rounding */
+        ev->torn = 0;
+        restamp(s, ev); /* derived variables may read the pressure */
+        if (F)
+            for (int d = 0; d < ev->ndefer; d++)
+                vtm__host_api.branch_residual(ev, ev->defer[d].br, ev->defer[d].P);
+    }
+    return 0;
+}
+
+/* The full (y, y') of the reduced: aliases by their sign, torn pressures
+ * computed (chain() without the rest of the residual). */
+int vtm__reduce_full(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                     double *yp)
+{
+    vtm__reduce *r = s->red;
+    expand(s, yr, y);
+    expand(s, ypr, yp);
+    if (r->nt == 0)
+        return 0;
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    chain(s, &ev, y, yp, NULL, NULL, 0);
+    return vtm__eval_finish(s, &ev);
+}
+
+int vtm__reduce_full_acc(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                         double *yp)
+{
+    vtm__reduce *r = s->red;
+    expand(s, yr, y);
+    expand(s, ypr, yp);
+    if (r->nt == 0)
+        return 0;
+    /* the list is in chain order and holds no pair reading another's pressure */
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    chain(s, &ev, y, yp, NULL, r->acc_t, r->nacc_t);
+    return vtm__eval_finish(s, &ev);
+}
+
+static void set_key(vtm__reduce *r, double t, const double *yr, const double *ypr)
+{
+    memcpy(r->key, yr, sizeof(double) * (size_t)r->n);
+    memcpy(r->key + r->n, ypr, sizeof(double) * (size_t)r->n);
+    r->key_t = t;
+    r->key_ok = 1;
+}
+
+int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *ypr, double *Fr)
+{
+    vtm__reduce *r = s->red;
+    double *y = r->y, *yp = r->yp, *F = r->F;
+    expand(s, yr, y);
+    expand(s, ypr, yp);
+    r->key_ok = 0;
+    int rc;
+    if (r->nt == 0) {
+        rc = vtm__residual(s, t, y, yp, F);
+    } else {
+        /* one pass: the torn pairs' components first, in chain order, then
+         * every other component at the pressures found */
+        vtm_eval ev;
+        vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+        memset(F, 0, sizeof(double) * (size_t)s->neq);
+        chain(s, &ev, y, yp, F, NULL, 0);
+        for (int i = 0; i < r->nothers; i++) {
+            ev.comp = &s->comps[r->others[i]];
+            ev.comp->type->residual(ev.comp, &ev);
+        }
+        vtm__eval_ranges(&ev);
+        rc = vtm__eval_finish(s, &ev);
+    }
+    for (int i = 0; i < r->neq; i++)
+        Fr[i] = F[r->eq[i]];
+    if (rc == 0 && r->nt)
+        set_key(r, t, yr, ypr);
+    return rc;
+}
+
+/* The reduced Jacobian: the full one at the expanded state, aliased columns
+ * folded with their sign, then the torn pairs eliminated,
+ *     J_red = J_rr + J_rt S,  S = dp_t/dy_r = -J_tt^-1 J_tr,
+ * S by forward substitution along the chains (J_tt is lower triangular in
+ * chain order), each row of S on its pressure's few dependencies. */
+int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *ypr, double cj,
+                         double *Jr)
+{
+    vtm__reduce *r = s->red;
+    int rc = 0;
+    if (r->nt && r->key_ok && r->key_t == t &&
+        !memcmp(r->key, yr, sizeof(double) * (size_t)r->n) &&
+        !memcmp(r->key + r->n, ypr, sizeof(double) * (size_t)r->n))
+        ; /* r->y, r->yp hold this state (the residual just evaluated it) */
+    else
+        rc = vtm__reduce_full(s, t, yr, ypr, r->y, r->yp);
+    if (rc < 0)
+        return rc;
+    double *J = r->J;
+    if ((rc = vtm__jacobian(s, t, r->y, r->yp, cj, J)) != 0)
+        return rc;
     memset(Jr, 0, sizeof(double) * (size_t)r->nnz);
     for (int u = 0; u < s->n; u++) {
         double g = r->sign[u];
@@ -281,28 +525,762 @@ void vtm__reduce_fold(const vtm_sim *s, const double *J, double *Jr)
             if (r->pos[k] >= 0)
                 Jr[r->pos[k]] += g * J[k];
     }
+    if (r->nt == 0)
+        return 0;
+    int K = r->dmax;
+    double *sv = r->sv;
+    memset(sv, 0, sizeof(double) * (size_t)r->nt * (size_t)K);
+    for (long c = 0; c < r->nC; c++)
+        sv[(size_t)r->C_k[c] * K + r->C_j[c]] += r->C_g[c] * J[r->C_e[c]];
+    for (int k = 0; k < r->nt; k++) {
+        double *sk = sv + (size_t)k * K;
+        for (long e = r->tt_ptr[k]; e < r->tt_ptr[k + 1]; e++) {
+            int l = r->TT_l[e];
+            double v = J[r->TT_e[e]];
+            const double *sl = sv + (size_t)l * K;
+            for (int j = 0; j < r->dn[l]; j++)
+                sk[r->TT_map[(size_t)e * K + j]] += v * sl[j];
+        }
+        double d = J[r->t_diag[k]];
+        if (d == 0 || !isfinite(d))
+            d = r->t_coef[k];
+        for (int j = 0; j < r->dn[k]; j++)
+            sk[j] = -sk[j] / d;
+    }
+    for (long b = 0; b < r->nB; b++) {
+        double v = J[r->B_e[b]];
+        int tk = r->B_t[b];
+        const double *st = sv + (size_t)tk * K;
+        for (int j = 0; j < r->dn[tk]; j++)
+            Jr[r->B_pos[(size_t)b * K + j]] += v * st[j];
+    }
+    for (long i = 0; i < r->nign; i++)
+        r->ign_nonzero += J[r->ign_e[i]] != 0;
+    return 0;
 }
 
-int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *ypr, double *Fr)
+/* Where (row, col) sits in a CSC pattern, -1 if not there. */
+static long find_entry(const long *colptr, const long *rowind, int col, long row)
+{
+    long lo = colptr[col], hi = colptr[col + 1];
+    while (lo < hi) {
+        long mid = (lo + hi) / 2;
+        if (rowind[mid] < row)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < colptr[col + 1] && rowind[lo] == row ? lo : -1;
+}
+
+/* What the tearing works on, in the alias-reduced system (na unknowns,
+ * neqa equations, r->colptr/rowind): */
+typedef struct tear_ctx {
+    int na, neqa;
+    long nnza;
+    long *rptr, *rent;  /* the pattern by rows: entries of each row (indices into r->rowind) */
+    int *acol;          /* [nnza] the column of each entry */
+    char *alive;        /* [nnza] nonzero at some probe */
+    char *avar;         /* [nnza] not the same at every probe */
+    char *ayp;          /* [nnza] holds a y' term (or is not finite) */
+    double *aval;       /* [nnza] its value at the first probe */
+    int *pnode;         /* [na] the liquid node whose pressure it is, -1 */
+    char *pacc;         /* [na] a pressure the accounts read: torn only from an equation
+                         * without another torn pressure (the quadratures compute it alone) */
+    char *flow;         /* [na] an algebraic flow */
+    int *tnode;         /* [na] the node whose temperature it is, -1 */
+    int *rowbr;         /* [neqa] the branch whose momentum equation it is, -1 */
+    int *torn;          /* [na] torn index of a pressure, -1 */
+    int *trow;          /* [neqa] torn index of an equation, -1 */
+    char *skip;         /* [neqa] not to be torn (a check failed) */
+    char *ok_comp;      /* [ncomps] may own a torn equation */
+    char *used_comp;    /* [ncomps] owns one already */
+    int nt, *t_row, *t_col, *dn, *dA; /* the pairs so far; dA [nt*TEAR_DEPS] alias columns */
+} tear_ctx;
+
+/* Can alias row ai be torn now? Its pressure column, and its dependencies in
+ * D (*nd of them), or -1. */
+static int row_tear(const vtm_sim *s, const tear_ctx *x, int ai, int *D, int *nd)
+{
+    const vtm__reduce *r = s->red;
+    int eq = r->eq[ai], w = s->ewriter[eq], b = x->rowbr[ai];
+    *nd = 0;
+    if (x->skip[ai] || x->trow[ai] >= 0 || w < 0 || w != s->eowner[eq] || !x->ok_comp[w] ||
+        x->used_comp[w])
+        return -1;
+    const vtm_branch *br = b >= 0 ? s->branches[b] : NULL;
+    if (br && (br->shaft || br->medium->kind != VTM_LIQUID))
+        return -1;
+    int untorn = -1;
+    long kp = -1;
+    for (long q = x->rptr[ai]; q < x->rptr[ai + 1]; q++) {
+        long ka = x->rent[q];
+        int c = x->acol[ka];
+        if (x->pnode[c] >= 0) {
+            if (br && x->pnode[c] != br->a->index && x->pnode[c] != br->b->index)
+                return -1;
+            int tk = x->torn[c];
+            if (tk < 0) {
+                if (untorn >= 0)
+                    return -1;
+                untorn = c;
+                kp = ka;
+                continue;
+            }
+            for (int j = 0; j < x->dn[tk]; j++) {
+                int d = x->dA[tk * TEAR_DEPS + j], have = 0;
+                for (int i = 0; i < *nd; i++)
+                    have |= D[i] == d;
+                if (!have) {
+                    if (*nd >= TEAR_DEPS)
+                        return -1;
+                    D[(*nd)++] = d;
+                }
+            }
+        } else if (x->flow[c]) {
+            int have = 0;
+            for (int i = 0; i < *nd; i++)
+                have |= D[i] == c;
+            if (!have) {
+                if (*nd >= TEAR_DEPS)
+                    return -1;
+                D[(*nd)++] = c;
+            }
+        } else if (br && x->tnode[c] >= 0 &&
+                   (x->tnode[c] == br->a->index || x->tnode[c] == br->b->index) && !x->alive[ka]) {
+            continue; /* a temperature the law does not read (rho of a constant-density liquid) */
+        } else {
+            return -1;
+        }
+    }
+    if (untorn < 0 || !x->alive[kp] || x->avar[kp] || x->aval[kp] == 0)
+        return -1;
+    if (x->pacc[untorn])
+        for (long q = x->rptr[ai]; q < x->rptr[ai + 1]; q++)
+            if (x->acol[x->rent[q]] != untorn && x->pnode[x->acol[x->rent[q]]] >= 0)
+                return -1;
+    return untorn;
+}
+
+/* The pairs, chosen from the rows that can be torn, fewest dependencies
+ * first; each pair's pressure then may open the rows beside it. */
+static int select_pairs(vtm_sim *s, tear_ctx *x)
 {
     vtm__reduce *r = s->red;
-    vtm__reduce_expand(s, yr, r->y);
-    vtm__reduce_expand(s, ypr, r->yp);
-    int rc = vtm__residual(s, t, r->y, r->yp, r->F);
-    for (int i = 0; i < r->neq; i++)
-        Fr[i] = r->F[r->eq[i]];
+    long cap = x->nnza + x->neqa + 1;
+    long *q[TEAR_DEPS + 1], head[TEAR_DEPS + 1], tail[TEAR_DEPS + 1];
+    int ok = 1;
+    for (int b = 0; b <= TEAR_DEPS; b++) {
+        q[b] = vtm__alloc(sizeof(long) * (size_t)cap);
+        head[b] = tail[b] = 0;
+        ok &= q[b] != NULL;
+    }
+    int D[TEAR_DEPS], nd;
+    x->nt = 0;
+    for (int c = 0; c < x->na; c++)
+        x->torn[c] = -1;
+    for (int i = 0; i < x->neqa; i++)
+        x->trow[i] = -1;
+    memset(x->used_comp, 0, (size_t)(s->ncomps ? s->ncomps : 1));
+    for (int i = 0; ok && i < x->neqa; i++)
+        if (row_tear(s, x, i, D, &nd) >= 0 && tail[nd] < cap)
+            q[nd][tail[nd]++] = i;
+    for (;;) {
+        int b = 0;
+        while (b <= TEAR_DEPS && head[b] == tail[b])
+            b++;
+        if (!ok || b > TEAR_DEPS)
+            break;
+        int ai = (int)q[b][head[b]++];
+        int p = row_tear(s, x, ai, D, &nd);
+        if (p < 0)
+            continue;
+        int k = x->nt++;
+        x->torn[p] = k;
+        x->trow[ai] = k;
+        x->t_row[k] = ai;
+        x->t_col[k] = p;
+        x->dn[k] = nd;
+        memcpy(x->dA + k * TEAR_DEPS, D, sizeof(int) * (size_t)nd);
+        x->used_comp[s->ewriter[r->eq[ai]]] = 1;
+        for (long e = r->colptr[p]; e < r->colptr[p + 1]; e++) {
+            int a2 = (int)r->rowind[e], nd2;
+            if (row_tear(s, x, a2, D, &nd2) >= 0 && tail[nd2] < cap)
+                q[nd2][tail[nd2]++] = a2;
+        }
+    }
+    for (int b = 0; b <= TEAR_DEPS; b++)
+        free(q[b]);
+    return ok ? 0 : -1;
+}
+
+/* The probes: the full Jacobian (cj = 0 and 1) at three states about the
+ * initial one (every flow +, every flow - with the pressures moved, the flows
+ * of other sizes with the temperatures moved): which entries are ever
+ * nonzero, which change, which hold a y' term. And the candidate components'
+ * own terms (their branches' terms left out, as the chain pass evaluates
+ * them): a component may own a torn equation only if no other equation of
+ * its own terms reads a pressure that may be torn (chain() evaluates it
+ * before those pressures are known). */
+static int own_terms(vtm_sim *s, tear_ctx *x, const char *which, const double *y,
+                     const double *yp, double *J0, double *J1, char *own)
+{
+    if (vtm__jacobian_own(s, which, 1, s->model->start, y, yp, 0.0, J0) ||
+        vtm__jacobian_own(s, which, 1, s->model->start, y, yp, 1.0, J1))
+        return -1;
+    for (long e = 0; e < s->nnz; e++)
+        own[e] |= J0[e] != 0 || J1[e] != 0;
+    (void)x;
+    return 0;
+}
+
+/* Rows outside one component's own that its own terms read a candidate
+ * pressure in: -1 if some such row is written by several components (the
+ * terms cannot be told apart), else the components found are taken out. */
+static int own_check(vtm_sim *s, tear_ctx *x, const char *own, int per_comp, int ci)
+{
+    vtm__reduce *r = s->red;
+    int *rowof = NULL;
+    if (!per_comp) {
+        rowof = vtm__alloc(sizeof(int) * (size_t)(s->ncomps ? s->ncomps : 1));
+        if (!rowof)
+            return -2;
+        for (int i = 0; i < s->ncomps; i++)
+            rowof[i] = -1;
+    }
+    int unattributed = 0, own_row = -1;
+    for (int u = 0; u < s->n; u++) {
+        if (x->pnode[r->col[u]] < 0)
+            continue;
+        for (long e = s->colptr[u]; e < s->colptr[u + 1]; e++) {
+            if (!own[e])
+                continue;
+            int eq = (int)s->rowind[e], w = s->ewriter[eq];
+            if (per_comp) { /* ci's own terms alone: in one row it writes alone */
+                if (w != ci || (own_row >= 0 && own_row != eq))
+                    x->ok_comp[ci] = 0;
+                own_row = eq;
+                continue;
+            }
+            if (w < 0) {
+                unattributed = 1;
+                continue;
+            }
+            if (rowof[w] >= 0 && rowof[w] != eq)
+                x->ok_comp[w] = 0; /* two equations of its own read pressures */
+            rowof[w] = eq;
+        }
+    }
+    free(rowof);
+    return unattributed ? -1 : 0;
+}
+
+static int probe(vtm_sim *s, tear_ctx *x)
+{
+    vtm__reduce *r = s->red;
+    int n = s->n, na = x->na, rc = 0;
+    long nnz = s->nnz;
+    double *yr = vtm__alloc(sizeof(double) * (size_t)na), *ypr = vtm__alloc(sizeof(double) * (size_t)na);
+    double *y = vtm__alloc(sizeof(double) * (size_t)n), *yp = vtm__alloc(sizeof(double) * (size_t)n);
+    double *Y = vtm__alloc(sizeof(double) * (size_t)n * 6);
+    double *J0 = vtm__alloc(sizeof(double) * (size_t)(nnz + 1)), *J1 = vtm__alloc(sizeof(double) * (size_t)(nnz + 1));
+    char *own = vtm__alloc((size_t)(nnz + 1)), *one = vtm__alloc((size_t)(s->ncomps + 1));
+    char *accc = vtm__alloc((size_t)(s->ncomps + 1));
+    if (accc)
+        for (int i = 0; i < s->nacc_comps; i++)
+            accc[s->acc_comps[i]] = 1;
+    if (!yr || !ypr || !y || !yp || !Y || !J0 || !J1 || !own || !one || !accc) {
+        rc = -1;
+        goto out;
+    }
+    for (int pr = 0; pr < 3 && rc == 0; pr++) {
+        vtm__reduce_compress(s, s->y0, yr);
+        vtm__reduce_compress(s, s->yp0, ypr);
+        for (int c = 0; c < na; c++) {
+            if (x->flow[c])
+                yr[c] = (pr == 1 ? -0.1 : 0.1) * (1 + 0.37 * (c % 5)) * (pr == 2 ? 3 : 1);
+            else if (x->pnode[c] >= 0 && pr < 2)
+                yr[c] += (pr ? -1e3 : 1e3) * (1 + c % 3);
+            else if (x->tnode[c] >= 0 && pr == 2)
+                yr[c] += 2.5;
+        }
+        expand(s, yr, Y + (size_t)n * 2 * pr);
+        expand(s, ypr, Y + (size_t)n * (2 * pr + 1));
+        y = memcpy(y, Y + (size_t)n * 2 * pr, sizeof(double) * (size_t)n);
+        yp = memcpy(yp, Y + (size_t)n * (2 * pr + 1), sizeof(double) * (size_t)n);
+        if (vtm__jacobian(s, s->model->start, y, yp, 0.0, J0) ||
+            vtm__jacobian(s, s->model->start, y, yp, 1.0, J1)) {
+            rc = -1;
+            break;
+        }
+        for (int u = 0; u < n; u++)
+            for (long e = s->colptr[u]; e < s->colptr[u + 1]; e++) {
+                long ka = r->pos[e];
+                if (ka < 0)
+                    continue;
+                if (J0[e] != 0 || J1[e] != 0)
+                    x->alive[ka] = 1;
+                if (J1[e] != J0[e] || !isfinite(J0[e]))
+                    x->ayp[ka] = 1;
+                if (pr == 0)
+                    x->aval[ka] = J0[e];
+                else if (x->aval[ka] != J0[e])
+                    x->avar[ka] = 1;
+            }
+        if (own_terms(s, x, x->ok_comp, y, yp, J0, J1, own))
+            rc = -1;
+        /* the pressures the accounts' components read (their branches' terms too) */
+        if (rc == 0 && (vtm__jacobian_own(s, accc, 0, s->model->start, y, yp, 0.0, J0) ||
+                        vtm__jacobian_own(s, accc, 0, s->model->start, y, yp, 1.0, J1)))
+            rc = -1;
+        for (int u = 0; rc == 0 && u < n; u++)
+            for (long e = s->colptr[u]; e < s->colptr[u + 1]; e++)
+                if ((J0[e] != 0 || J1[e] != 0) && x->pnode[r->col[u]] >= 0)
+                    x->pacc[r->col[u]] = 1;
+    }
+    if (rc == 0) {
+        int oc = own_check(s, x, own, 0, -1);
+        if (oc == -2)
+            rc = -1;
+        else if (oc == -1) /* tell the components apart: each one's own terms alone */
+            for (int ci = 0; ci < s->ncomps && rc == 0; ci++) {
+                if (!x->ok_comp[ci])
+                    continue;
+                memset(one, 0, (size_t)s->ncomps);
+                one[ci] = 1;
+                memset(own, 0, (size_t)nnz);
+                for (int pr = 0; pr < 3 && rc == 0; pr++)
+                    rc = own_terms(s, x, one, Y + (size_t)n * 2 * pr, Y + (size_t)n * (2 * pr + 1),
+                                   J0, J1, own);
+                if (rc == 0)
+                    own_check(s, x, own, 1, ci);
+            }
+    }
+    /* a pressure with a y' term anywhere is no candidate */
+    for (int u = 0; rc == 0 && u < n; u++) {
+        int c = r->col[u];
+        if (x->pnode[c] < 0)
+            continue;
+        for (long e = s->colptr[u]; e < s->colptr[u + 1]; e++)
+            if (r->pos[e] >= 0 && x->ayp[r->pos[e]])
+                x->pnode[c] = -1;
+    }
+out:
+    free(yr);
+    free(ypr);
+    free(y);
+    free(yp);
+    free(Y);
+    free(J0);
+    free(J1);
+    free(own);
+    free(one);
+    free(accc);
     return rc;
 }
 
-int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *ypr, double cj,
-                         double *Jr)
+/* The reduced system with the pairs of x eliminated: numbering, pattern
+ * (with the fill: a kept equation reading a torn pressure reads what it
+ * depends on) and the Jacobian's programme. 0, -1: out of memory. */
+static int finalize(vtm_sim *s, vtm__reduce *r, tear_ctx *x)
 {
-    vtm__reduce *r = s->red;
-    vtm__reduce_expand(s, yr, r->y);
-    vtm__reduce_expand(s, ypr, r->yp);
-    int rc = vtm__jacobian(s, t, r->y, r->yp, cj, r->J);
-    if (rc == 0)
-        vtm__reduce_fold(s, r->J, Jr);
+    int na = x->na, neqa = x->neqa, nt = x->nt, K = TEAR_DEPS;
+    int *fc = vtm__alloc(sizeof(int) * (size_t)na), *fr = vtm__alloc(sizeof(int) * (size_t)neqa);
+    vtm__pair *pr = NULL;
+    long *colptr = NULL, *rowind = NULL;
+    int rc = -1;
+    if (!fc || !fr)
+        goto out;
+    int nf = 0, nfr = 0;
+    for (int a = 0; a < na; a++)
+        fc[a] = x->torn[a] >= 0 ? -1 : nf++;
+    for (int i = 0; i < neqa; i++)
+        fr[i] = x->trow[i] >= 0 ? -1 : nfr++;
+    r->dmax = K;
+    r->nt = nt;
+#define GROW(p, cnt) ((p) = vtm__alloc(sizeof *(p) * ((size_t)(cnt) + 1)))
+    if (!GROW(r->t_eq, nt) || !GROW(r->t_u, nt) || !GROW(r->t_coef, nt) || !GROW(r->t_val, nt) ||
+        !GROW(r->t_comp, nt) || !GROW(r->dn, nt) || !GROW(r->dcol, (size_t)nt * K) ||
+        !GROW(r->sv, (size_t)nt * K) || !GROW(r->t_diag, nt) || !GROW(r->tt_ptr, nt + 1) ||
+        !GROW(r->t_of_u, s->n) || !GROW(r->others, s->ncomps) || !GROW(r->Fs, s->neq) ||
+        !GROW(r->key, 2 * (size_t)s->n))
+        goto out;
+    char *owns = vtm__alloc((size_t)(s->ncomps ? s->ncomps : 1));
+    if (!owns)
+        goto out;
+    for (int k = 0; k < nt; k++) {
+        int ai = x->t_row[k], c = x->t_col[k];
+        r->t_eq[k] = r->eq[ai];
+        r->t_u[k] = r->rep[c];
+        r->t_comp[k] = s->ewriter[r->eq[ai]];
+        owns[r->t_comp[k]] = 1;
+        r->t_val[k] = s->y0[r->t_u[k]];
+        r->dn[k] = x->dn[k];
+        for (int j = 0; j < x->dn[k]; j++)
+            r->dcol[k * K + j] = fc[x->dA[k * K + j]];
+        long kp = find_entry(r->colptr, r->rowind, c, ai);
+        r->t_coef[k] = kp >= 0 ? x->aval[kp] : 1;
+    }
+    if (!GROW(r->acc_t, nt))
+        goto out;
+    r->nacc_t = 0;
+    for (int k = 0; k < nt; k++)
+        if (x->pacc[x->t_col[k]])
+            r->acc_t[r->nacc_t++] = k;
+    r->nothers = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        if (!owns[i])
+            r->others[r->nothers++] = i;
+    free(owns);
+    /* the pattern */
+    long np = 0;
+    for (int a = 0; a < na; a++)
+        for (long e = r->colptr[a]; e < r->colptr[a + 1]; e++)
+            if (fr[r->rowind[e]] >= 0)
+                np += fc[a] >= 0 ? 1 : x->dn[x->torn[a]];
+    pr = vtm__alloc(sizeof *pr * (size_t)(np ? np : 1));
+    if (!pr)
+        goto out;
+    np = 0;
+    for (int a = 0; a < na; a++)
+        for (long e = r->colptr[a]; e < r->colptr[a + 1]; e++) {
+            int row = fr[r->rowind[e]];
+            if (row < 0)
+                continue;
+            if (fc[a] >= 0) {
+                pr[np].col = fc[a];
+                pr[np++].row = row;
+            } else {
+                int k = x->torn[a];
+                for (int j = 0; j < x->dn[k]; j++) {
+                    pr[np].col = r->dcol[k * K + j];
+                    pr[np++].row = row;
+                }
+            }
+        }
+    qsort(pr, (size_t)np, sizeof *pr, pair_cmp);
+    colptr = vtm__alloc(sizeof(long) * (size_t)(nf + 1));
+    rowind = vtm__alloc(sizeof(long) * (size_t)(np ? np : 1));
+    if (!colptr || !rowind)
+        goto out;
+    long nz = 0;
+    for (long k = 0; k < np; k++) {
+        if (k && pr[k].col == pr[k - 1].col && pr[k].row == pr[k - 1].row)
+            continue;
+        rowind[nz++] = pr[k].row;
+        colptr[pr[k].col + 1]++;
+    }
+    for (int c = 0; c < nf; c++)
+        colptr[c + 1] += colptr[c];
+    /* the programme, over the full entries */
+    long nB = 0, nC = 0, nTT = 0, nI = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {
+            if (!GROW(r->B_e, nB) || !GROW(r->B_t, nB) || !GROW(r->B_pos, (size_t)nB * K) ||
+                !GROW(r->C_e, nC) || !GROW(r->C_k, nC) || !GROW(r->C_j, nC) || !GROW(r->C_g, nC) ||
+                !GROW(r->TT_e, nTT) || !GROW(r->TT_l, nTT) || !GROW(r->TT_map, (size_t)nTT * K) ||
+                !GROW(r->ign_e, nI))
+                goto out;
+            /* TT entries grouped by their row's pair: counts to offsets */
+            long acc = 0;
+            for (int k = 0; k <= nt; k++) {
+                long c = k < nt ? r->tt_ptr[k] : 0;
+                r->tt_ptr[k] = acc;
+                acc += c;
+            }
+            nB = nC = nI = 0;
+        } else {
+            for (int k = 0; k <= nt; k++)
+                r->tt_ptr[k] = 0;
+        }
+        for (int u = 0; u < s->n; u++)
+            for (long e = s->colptr[u]; e < s->colptr[u + 1]; e++) {
+                int ai = r->row[s->rowind[e]];
+                int a = r->col[u];
+                if (ai < 0) {
+                    if (pass)
+                        r->pos[e] = -1;
+                    continue;
+                }
+                int kr = x->trow[ai], kc = x->torn[a];
+                if (kr < 0 && kc < 0) {
+                    if (pass)
+                        r->pos[e] = find_entry(colptr, rowind, fc[a], fr[ai]);
+                    continue;
+                }
+                if (pass)
+                    r->pos[e] = -1;
+                if (kr < 0) { /* kept row, torn column: the fill */
+                    if (pass) {
+                        r->B_e[nB] = e;
+                        r->B_t[nB] = kc;
+                        for (int j = 0; j < K; j++)
+                            r->B_pos[nB * K + j] =
+                                j < x->dn[kc] ? find_entry(colptr, rowind, r->dcol[kc * K + j], fr[ai])
+                                              : -1;
+                    }
+                    nB++;
+                } else if (kc < 0) { /* torn row, kept column: J_tr where it is one of D */
+                    int j = -1;
+                    for (int q = 0; q < x->dn[kr]; q++)
+                        if (x->dA[kr * K + q] == a)
+                            j = q;
+                    if (j < 0) {
+                        if (pass)
+                            r->ign_e[nI] = e;
+                        nI++;
+                    } else {
+                        if (pass) {
+                            r->C_e[nC] = e;
+                            r->C_k[nC] = kr;
+                            r->C_j[nC] = j;
+                            r->C_g[nC] = r->sign[u];
+                        }
+                        nC++;
+                    }
+                } else if (kc == kr) {
+                    if (pass)
+                        r->t_diag[kr] = e;
+                } else if (kc < kr) { /* an earlier pair's pressure */
+                    if (pass) {
+                        long t = r->tt_ptr[kr]++;
+                        r->TT_e[t] = e;
+                        r->TT_l[t] = kc;
+                        for (int j = 0; j < K; j++) {
+                            int m = -1;
+                            for (int q = 0; j < x->dn[kc] && q < x->dn[kr]; q++)
+                                if (x->dA[kr * K + q] == x->dA[kc * K + j])
+                                    m = q;
+                            r->TT_map[t * K + j] = m;
+                        }
+                    } else {
+                        r->tt_ptr[kr]++;
+                    }
+                    nTT += !pass;
+                } else {
+                    if (pass)
+                        r->ign_e[nI] = e;
+                    nI++;
+                }
+            }
+        if (pass) { /* tt_ptr[k] now ends row k: shift back to starts */
+            for (int k = nt; k > 0; k--)
+                r->tt_ptr[k] = r->tt_ptr[k - 1];
+            r->tt_ptr[0] = 0;
+        }
+    }
+    r->nB = nB;
+    r->nC = nC;
+    r->nign = nI;
+    /* renumber */
+    for (int k = 0; k < s->n; k++) {
+        int a = r->col[k];
+        r->t_of_u[k] = x->torn[a];
+        if (x->torn[a] >= 0) {
+            r->col[k] = 0;
+            r->sign[k] = 0;
+        } else {
+            r->col[k] = fc[a];
+        }
+    }
+    for (int a = 0; a < na; a++)
+        if (fc[a] >= 0)
+            r->rep[fc[a]] = r->rep[a];
+    for (int i = 0; i < s->neq; i++)
+        if (r->row[i] >= 0)
+            r->row[i] = fr[r->row[i]];
+    for (int i = 0; i < neqa; i++)
+        if (fr[i] >= 0)
+            r->eq[fr[i]] = r->eq[i];
+    free(r->colptr);
+    free(r->rowind);
+    r->colptr = colptr;
+    r->rowind = rowind;
+    colptr = rowind = NULL;
+    r->nnz = nz;
+    r->n = nf;
+    r->neq = nfr;
+    rc = 0;
+out:
+    free(fc);
+    free(fr);
+    free(pr);
+    free(colptr);
+    free(rowind);
+    return rc;
+#undef GROW
+}
+
+/* Tear what can be torn on top of the aliases. 0 (perhaps nothing), -1: out of memory. */
+static int tear(vtm_sim *s, vtm__reduce *r)
+{
+    tear_ctx x;
+    memset(&x, 0, sizeof x);
+    x.na = r->n;
+    x.neqa = r->neq;
+    x.nnza = r->nnz;
+    int na = x.na, neqa = x.neqa, rc = -1;
+    long nnza = x.nnza;
+    size_t nc = (size_t)(s->ncomps ? s->ncomps : 1);
+    x.rptr = vtm__alloc(sizeof(long) * (size_t)(neqa + 1));
+    x.rent = vtm__alloc(sizeof(long) * (size_t)(nnza ? nnza : 1));
+    x.acol = vtm__alloc(sizeof(int) * (size_t)(nnza ? nnza : 1));
+    x.alive = vtm__alloc((size_t)(nnza ? nnza : 1));
+    x.avar = vtm__alloc((size_t)(nnza ? nnza : 1));
+    x.ayp = vtm__alloc((size_t)(nnza ? nnza : 1));
+    x.aval = vtm__alloc(sizeof(double) * (size_t)(nnza ? nnza : 1));
+    x.pnode = vtm__alloc(sizeof(int) * (size_t)na);
+    x.pacc = vtm__alloc((size_t)na);
+    x.flow = vtm__alloc((size_t)na);
+    x.tnode = vtm__alloc(sizeof(int) * (size_t)na);
+    x.rowbr = vtm__alloc(sizeof(int) * (size_t)(neqa ? neqa : 1));
+    x.torn = vtm__alloc(sizeof(int) * (size_t)na);
+    x.trow = vtm__alloc(sizeof(int) * (size_t)(neqa ? neqa : 1));
+    x.skip = vtm__alloc((size_t)(neqa ? neqa : 1));
+    x.ok_comp = vtm__alloc(nc);
+    x.used_comp = vtm__alloc(nc);
+    x.t_row = vtm__alloc(sizeof(int) * (size_t)(na ? na : 1));
+    x.t_col = vtm__alloc(sizeof(int) * (size_t)(na ? na : 1));
+    x.dn = vtm__alloc(sizeof(int) * (size_t)(na ? na : 1));
+    x.dA = vtm__alloc(sizeof(int) * (size_t)(na ? na : 1) * TEAR_DEPS);
+    double *yr = vtm__alloc(sizeof(double) * (size_t)(na ? na : 1));
+    double *ypr = vtm__alloc(sizeof(double) * (size_t)(na ? na : 1));
+    if (!x.rptr || !x.rent || !x.acol || !x.alive || !x.avar || !x.ayp || !x.aval || !x.pnode || !x.pacc ||
+        !x.flow || !x.tnode || !x.rowbr || !x.torn || !x.trow || !x.skip || !x.ok_comp ||
+        !x.used_comp || !x.t_row || !x.t_col || !x.dn || !x.dA || !yr || !ypr)
+        goto out;
+    /* the pattern by rows */
+    for (int a = 0; a < na; a++)
+        for (long e = r->colptr[a]; e < r->colptr[a + 1]; e++) {
+            x.acol[e] = a;
+            x.rptr[r->rowind[e] + 1]++;
+        }
+    for (int i = 0; i < neqa; i++)
+        x.rptr[i + 1] += x.rptr[i];
+    {
+        long *fill = vtm__alloc(sizeof(long) * (size_t)(neqa + 1));
+        if (!fill)
+            goto out;
+        memcpy(fill, x.rptr, sizeof(long) * (size_t)(neqa + 1));
+        for (long e = 0; e < nnza; e++)
+            x.rent[fill[r->rowind[e]]++] = e;
+        free(fill);
+    }
+    /* what each unknown and equation is */
+    for (int a = 0; a < na; a++)
+        x.pnode[a] = x.tnode[a] = -1;
+    for (int i = 0; i < neqa; i++)
+        x.rowbr[i] = -1;
+    int ncand = 0;
+    for (int i = 0; i < s->nnodes; i++) {
+        const vtm_node *nd = s->nodes[i];
+        if (nd->def.kind != VTM_NODE_FLUID || nd->def.external)
+            continue;
+        if (nd->def.T >= 0 && nd->def.T < s->n)
+            x.tnode[r->col[nd->def.T]] = i;
+        if (!nd->def.medium || nd->def.medium->kind != VTM_LIQUID || nd->def.p < 0 ||
+            nd->def.p >= s->n || s->udiff[nd->def.p])
+            continue;
+        int a = r->col[nd->def.p];
+        if (r->rep[a] == nd->def.p && x.tnode[a] < 0) {
+            x.pnode[a] = i;
+            ncand++;
+        }
+    }
+    for (int b = 0; b < s->nbranches; b++) {
+        const vtm_branch *br = s->branches[b];
+        if (br->m >= 0 && br->m < s->n && !s->udiff[br->m] && x.pnode[r->col[br->m]] < 0)
+            x.flow[r->col[br->m]] = 1;
+        if (br->eq >= 0 && br->eq < s->neq && r->row[br->eq] >= 0)
+            x.rowbr[r->row[br->eq]] = b;
+    }
+    if (ncand == 0) {
+        rc = 0;
+        goto out;
+    }
+    for (int i = 0; i < s->ncomps; i++)
+        x.ok_comp[i] = 1;
+    if (probe(s, &x)) {
+        rc = 0; /* a probe failed: nothing torn */
+        goto out;
+    }
+    for (int pass = 0; pass < 4; pass++) {
+        if (select_pairs(s, &x))
+            goto out;
+        if (x.nt == 0)
+            break;
+        /* every torn equation at zero at the initial state: its component
+         * alone writes it (a term another one adds would be lost) */
+        r->nt = x.nt;
+        r->dmax = TEAR_DEPS;
+        int ok = 1;
+        for (int k = 0; k < x.nt; k++)
+            ok &= s->ewriter[r->eq[x.t_row[k]]] >= 0;
+        if (!ok)
+            break;
+        int *teq = vtm__alloc(sizeof(int) * (size_t)x.nt), *tu = vtm__alloc(sizeof(int) * (size_t)x.nt);
+        int *tcomp = vtm__alloc(sizeof(int) * (size_t)x.nt);
+        double *tcoef = vtm__alloc(sizeof(double) * (size_t)x.nt), *tval = vtm__alloc(sizeof(double) * (size_t)x.nt);
+        char *owns = vtm__alloc(nc);
+        double *Fs = vtm__alloc(sizeof(double) * (size_t)(s->neq ? s->neq : 1));
+        if (!teq || !tu || !tcomp || !tcoef || !tval || !owns || !Fs) {
+            free(teq), free(tu), free(tcomp), free(tcoef), free(tval), free(owns), free(Fs);
+            goto out;
+        }
+        for (int k = 0; k < x.nt; k++) {
+            teq[k] = r->eq[x.t_row[k]];
+            tu[k] = r->rep[x.t_col[k]];
+            tcomp[k] = s->ewriter[teq[k]];
+            owns[tcomp[k]] = 1;
+            tval[k] = s->y0[tu[k]];
+            long kp = find_entry(r->colptr, r->rowind, x.t_col[k], x.t_row[k]);
+            tcoef[k] = kp >= 0 ? x.aval[kp] : 1;
+        }
+        r->t_eq = teq, r->t_u = tu, r->t_comp = tcomp, r->t_coef = tcoef, r->t_val = tval;
+        r->Fs = Fs;
+        vtm__reduce_compress(s, s->y0, yr);
+        vtm__reduce_compress(s, s->yp0, ypr);
+        expand(s, yr, r->y);
+        expand(s, ypr, r->yp);
+        vtm_eval ev;
+        vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, s->model->start, r->y, r->yp);
+        memset(r->F, 0, sizeof(double) * (size_t)s->neq);
+        chain(s, &ev, r->y, r->yp, r->F, NULL, 0);
+        for (int i = 0; i < s->ncomps; i++)
+            if (!owns[i]) {
+                ev.comp = &s->comps[i];
+                ev.comp->type->residual(ev.comp, &ev);
+            }
+        int erc = vtm__eval_finish(s, &ev);
+        int more = 0;
+        for (int k = 0; k < x.nt; k++)
+            if (erc < 0 || r->F[teq[k]] != 0) {
+                x.skip[x.t_row[k]] = 1;
+                more = 1;
+            }
+        free(teq), free(tu), free(tcomp), free(tcoef), free(tval), free(owns), free(Fs);
+        r->t_eq = r->t_u = r->t_comp = NULL;
+        r->t_coef = r->t_val = r->Fs = NULL;
+        r->nt = 0;
+        if (erc < 0) {
+            s->ctx->code = VTM_OK;
+            x.nt = 0;
+            break;
+        }
+        if (!more)
+            break;
+        if (pass == 3)
+            x.nt = 0; /* give up: no torn pairs */
+    }
+    r->nt = 0;
+    if (x.nt > 0 && finalize(s, r, &x))
+        goto out;
+    rc = 0;
+out:
+    free(x.rptr), free(x.rent), free(x.acol), free(x.alive), free(x.avar), free(x.ayp);
+    free(x.aval), free(x.pnode), free(x.pacc), free(x.flow), free(x.tnode), free(x.rowbr), free(x.torn);
+    free(x.trow), free(x.skip), free(x.ok_comp), free(x.used_comp), free(x.t_row), free(x.t_col);
+    free(x.dn), free(x.dA), free(yr), free(ypr);
     return rc;
 }
 
@@ -344,6 +1322,7 @@ vtm_status vtm__reduce_find(vtm_sim *s)
     r->J = vtm__alloc(sizeof(double) * (size_t)(s->nnz ? s->nnz : 1));
     double *yr = vtm__alloc(sizeof(double) * n), *ypr = vtm__alloc(sizeof(double) * n);
     vtm_status st = VTM_OK;
+    int gave_up = 0;
     if (!r->col || !r->sign || !r->rep || !r->row || !r->eq || !r->pos || !r->y || !r->yp ||
         !r->yv || !r->ypv || !r->wscale || !r->F || !r->J || !yr || !ypr) {
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
@@ -359,8 +1338,8 @@ vtm_status vtm__reduce_find(vtm_sim *s)
         /* every dropped row is zero at the reduced initial state */
         vtm__reduce_compress(s, s->y0, yr);
         vtm__reduce_compress(s, s->yp0, ypr);
-        vtm__reduce_expand(s, yr, r->y);
-        vtm__reduce_expand(s, ypr, r->yp);
+        expand(s, yr, r->y);
+        expand(s, ypr, r->yp);
         if (vtm__residual(s, s->model->start, r->y, r->yp, r->F) < 0) {
             st = s->ctx->code ? s->ctx->code : VTM_ESOLVER;
             goto out;
@@ -377,22 +1356,33 @@ vtm_status vtm__reduce_find(vtm_sim *s)
             break;
         if (pass == 3) { /* give up: the full system */
             r->ndropped = 0;
+            gave_up = 1;
             break;
         }
     }
-    /* error weights: a class of c unknowns weighs c times (solve.c) */
-    for (int i = 0; i < r->n; i++)
-        r->wscale[i] = 0;
-    for (int k = 0; k < s->n; k++)
-        r->wscale[r->col[k]] += 1;
-    for (int i = 0; i < r->n; i++)
-        r->wscale[i] = sqrt(r->wscale[i] * r->n / s->n);
     if (r->ndropped > 0 && r->n != r->neq) {
         st = vtm__fail(s->ctx, VTM_EINTERNAL, NULL,
                        "reduction: %d unknowns but %d equations after aliasing", r->n, r->neq);
         goto out;
     }
-    if (r->ndropped > 0) {
+    /* the torn pressures, on the aliases */
+    if (!gave_up && tear(s, r)) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto out;
+    }
+    /* error weights: a class of c unknowns weighs c times (solve.c) */
+    for (int i = 0; i < r->n; i++)
+        r->wscale[i] = 0;
+    for (int k = 0; k < s->n; k++)
+        if (r->sign[k])
+            r->wscale[r->col[k]] += 1;
+    for (int i = 0; i < r->n; i++)
+        r->wscale[i] = sqrt(r->wscale[i] * r->n / s->n);
+    if ((r->ndropped > 0 || r->nt > 0) && expand_lists(s, r)) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto out;
+    }
+    if (r->ndropped > 0 || r->nt > 0) {
         /* the reduced pattern keeps the full structural rank */
         long *match = vtm__alloc(sizeof(long) * (size_t)r->n);
         long *work = vtm__alloc(sizeof(long) * (size_t)(5 * r->n));
@@ -413,7 +1403,7 @@ out:
     free(yr);
     free(ypr);
     free(skip);
-    if (st || r->ndropped == 0)
+    if (st || (r->ndropped == 0 && r->nt == 0))
         vtm__reduce_free(s);
     return st;
 }
@@ -451,7 +1441,7 @@ void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
     if (!cnt)
         return;
     for (int k = 0; k < s->n; k++)
-        cnt[r->col[k]]++;
+        cnt[r->col[k]] += r->sign[k] != 0;
     int ncls = 0, inclass = 0;
     for (int i = 0; i < r->n; i++)
         if (cnt[i] > 1) {
@@ -460,7 +1450,7 @@ void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
         }
     fprintf(f, "reduced: %d flow unknowns aliased to %d (%d mass equation%s dropped); %d -> %d "
                "unknowns%s\n",
-            inclass, ncls, r->ndropped, r->ndropped == 1 ? "" : "s", s->n, r->n,
+            inclass, ncls, r->ndropped, r->ndropped == 1 ? "" : "s", s->n, s->n - r->naliased,
             vtm__reduce_wanted(s) ? "" : " (turned off for solving)");
     int shown = 0;
     for (int i = 0; i < r->n && shown < most; i++) {
@@ -470,7 +1460,7 @@ void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
         fprintf(f, "  %s:", s->uname[r->rep[i]]);
         int listed = 0;
         for (int k = 0; k < s->n; k++)
-            if (r->col[k] == i && k != r->rep[i]) {
+            if (r->col[k] == i && r->sign[k] && k != r->rep[i]) {
                 if (listed < 4)
                     fprintf(f, " %s%s", r->sign[k] < 0 ? "-" : "", s->uname[k]);
                 listed++;
@@ -481,5 +1471,33 @@ void vtm__reduce_write(vtm_sim *s, FILE *f, int most)
     }
     if (ncls > shown)
         fprintf(f, "  and %d more classes\n", ncls - shown);
+    if (r->nt > 0) {
+        fprintf(f, "torn: %d pressure%s computed along chains (%d equation%s dropped); %d -> %d "
+                   "unknowns\n",
+                r->nt, r->nt == 1 ? "" : "s", r->nt, r->nt == 1 ? "" : "s", s->n - r->naliased,
+                r->n);
+        fprintf(f, "  ");
+        for (int k = 0; k < r->nt && k < 4; k++)
+            fprintf(f, "%s%s from %s", k ? ", " : "", s->uname[r->t_u[k]], s->ename[r->t_eq[k]]);
+        if (r->nt > 4)
+            fprintf(f, " and %d more", r->nt - 4);
+        fputc('\n', f);
+    }
+    int kept = 0;
+    for (int i = 0; i < s->nnodes; i++) {
+        const vtm_node *nd = s->nodes[i];
+        if (nd->def.kind == VTM_NODE_FLUID && !nd->def.external && nd->def.medium &&
+            nd->def.medium->kind == VTM_LIQUID && nd->def.p >= 0 && nd->def.p < s->n &&
+            r->sign[nd->def.p] != 0) {
+            if (kept < 4)
+                fprintf(f, "%s%s", kept ? ", " : "  liquid pressures kept as unknowns: ",
+                        s->uname[nd->def.p]);
+            kept++;
+        }
+    }
+    if (kept > 4)
+        fprintf(f, " and %d more", kept - 4);
+    if (kept)
+        fputc('\n', f);
     free(cnt);
 }

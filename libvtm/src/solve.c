@@ -69,8 +69,7 @@ static const double *FY(vtm_sim *s)
 {
     if (!RED(s))
         return NV(s->yy);
-    vtm__reduce_expand(s, NV(s->yy), s->red->yv);
-    vtm__reduce_expand(s, NV(s->yyp), s->red->ypv);
+    vtm__reduce_full(s, s->t, NV(s->yy), NV(s->yyp), s->red->yv, s->red->ypv);
     return s->red->yv;
 }
 static const double *FYP(vtm_sim *s) { return RED(s) ? s->red->ypv : NV(s->yyp); }
@@ -122,15 +121,19 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
 }
 
 /* The full vectors of (yy, yp) from the integrator (expanded when reduced). */
-static void full_of(vtm_sim *s, N_Vector yy, N_Vector yp, const double **y, const double **ydot)
+static void full_of(vtm_sim *s, double t, N_Vector yy, N_Vector yp, const double **y,
+                    const double **ydot, int acc)
 {
     if (!RED(s)) {
         *y = NV(yy);
         *ydot = NV(yp);
         return;
     }
-    vtm__reduce_expand(s, NV(yy), s->red->y);
-    vtm__reduce_expand(s, NV(yp), s->red->yp);
+    if (acc) /* only the torn pressures the accounts read */
+        vtm__reduce_full_acc(s, t, NV(yy), NV(yp), s->red->y, s->red->yp);
+    else
+        vtm__reduce_full(s, t, NV(yy), NV(yp), s->red->y, s->red->yp);
+    s->red->key_ok = 0; /* s->red->y no longer the last residual's */
     *y = s->red->y;
     *ydot = s->red->yp;
 }
@@ -138,14 +141,14 @@ static void full_of(vtm_sim *s, N_Vector yy, N_Vector yp, const double **y, cons
 static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype *g, void *user)
 {
     const double *y, *ydot;
-    full_of(user, yy, yp, &y, &ydot);
+    full_of(user, t, yy, yp, &y, &ydot, 0);
     return vtm__roots(user, t, y, ydot, g) != 0 ? -1 : 0;
 }
 
 static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *user)
 {
     const double *y, *ydot;
-    full_of(user, yy, yp, &y, &ydot);
+    full_of(user, t, yy, yp, &y, &ydot, 1);
     return vtm__accounts(user, t, y, ydot, NV(rq)) != 0 ? -1 : 0;
 }
 
@@ -1203,11 +1206,12 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
         default: break;
         }
     }
+    /* the full state once (with torn pressures it is a pass over the chains) */
+    const double *fy = s->yy ? FY(s) : NULL, *fyp = s->yy ? FYP(s) : NULL;
     for (int i = 0; i < s->ncomps; i++) {
         if (!s->comps[i].type->stored)
             continue;
-        const double *fy = s->yy ? FY(s) : NULL;
-        double e = fy ? vtm__stored(s, i, s->t, fy, FYP(s)) - s->stored0[i] : 0;
+        double e = fy ? vtm__stored(s, i, s->t, fy, fyp) - s->stored0[i] : 0;
         (*comp)[r] = s->comps[i].def->name;
         (*kind)[r] = "stored";
         (*joules)[r++] = e;
