@@ -399,16 +399,14 @@ static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, con
                  int nlist)
 {
     vtm__reduce *r = s->red;
-    for (int k = 0; k < r->nt; k++) {
-        y[r->t_u[k]] = r->t_val[k];
-        yp[r->t_u[k]] = 0;
-    }
     double *Fs = F ? F : r->Fs;
+    (void)yp; /* expand() set the torn y' to 0 */
     ev->F = Fs;
     for (int q = 0, nq = list ? nlist : r->nt; q < nq; q++) {
         int k = list ? list[q] : q;
         int eq = r->t_eq[k], u = r->t_u[k];
         vtm_comp *c = &s->comps[r->t_comp[k]];
+        y[u] = r->t_val[k]; /* the trial: it reads only earlier pressures and its own */
         ev->comp = c;
         ev->torn = 1;
         ev->ndefer = 0;
@@ -451,7 +449,10 @@ int vtm__reduce_full_acc(vtm_sim *s, double t, const double *yr, const double *y
     expand(s, ypr, yp);
     if (r->nt == 0)
         return 0;
-    /* the list is in chain order and holds no pair reading another's pressure */
+    /* the list is in chain order and holds no pair reading another's pressure;
+     * the other torn pressures keep their last values */
+    for (int k = 0; k < r->nt; k++)
+        y[r->t_u[k]] = r->t_val[k];
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     chain(s, &ev, y, yp, NULL, r->acc_t, r->nacc_t);
@@ -921,8 +922,10 @@ static int finalize(vtm_sim *s, vtm__reduce *r, tear_ctx *x)
         long kp = find_entry(r->colptr, r->rowind, c, ai);
         r->t_coef[k] = kp >= 0 ? x->aval[kp] : 1;
     }
-    if (!GROW(r->acc_t, nt))
+    if (!GROW(r->acc_t, nt)) {
+        free(owns);
         goto out;
+    }
     r->nacc_t = 0;
     for (int k = 0; k < nt; k++)
         if (x->pacc[x->t_col[k]])
