@@ -862,7 +862,8 @@ typedef struct vtm__reduce {
     int *TT_l, *TT_map;        /* l, and [nTT*dmax] where l's list sits in k's */
     long *t_diag;              /* [nt] the full entry dF/dp of each pair */
     long nign, *ign_e;         /* entries of torn rows taken as zero (zero at every probe) */
-    long ign_nonzero;          /* ... found nonzero in a Jacobian since (0 for built-ins) */
+    long ign_nonzero;          /* ... found nonzero in a Jacobian since, or a dF/dp not the
+                                * constant (0 for built-ins; test_reduce) */
     double *Fs;                /* [s->neq] scratch of the chain pass */
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;

@@ -545,6 +545,11 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
         double d = J[r->t_diag[k]];
         if (d == 0 || !isfinite(d))
             d = r->t_coef[k];
+        else if (d != r->t_coef[k]) { /* not the probes' constant (a mode of a plugin's law):
+                                      * the chain solves with this one from now on */
+            r->t_coef[k] = d;
+            r->ign_nonzero++;
+        }
         for (int j = 0; j < r->dn[k]; j++)
             sk[j] = -sk[j] / d;
     }
