@@ -868,6 +868,7 @@ typedef struct vtm__reduce {
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;
     int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
+    struct vtm__reduce *alias; /* with torn pairs: the aliases alone (vtm__reduce_for_sens) */
 } vtm__reduce;
 /* Find the aliases and the torn pressures (end of vtm__build; nothing found:
  * s->red stays NULL). */
@@ -878,6 +879,8 @@ int vtm__reduce_active(const vtm_sim *s);
 /* The reduction maps the reduced vector to the full one linearly, by aliases
  * alone, no pressure torn (sens.c's sensitivities may then go through it). */
 int vtm__reduce_sens_linear(const vtm_sim *s);
+/* Sensitivities: the integrator's reduction becomes the aliases alone. */
+void vtm__reduce_for_sens(vtm_sim *s);
 void vtm__reduce_compress(const vtm_sim *s, const double *y, double *yr);
 /* The full (y, y') of a reduced one: aliases by their sign, torn pressures
  * computed along their chains (0 fine, 1 a state out of a domain, -1 failed). */

@@ -103,11 +103,22 @@ static int uf_find(int *parent, signed char *rel, int x, int *sg)
     return r;
 }
 
+static void free_red(vtm__reduce *r);
+static int expand_lists(vtm_sim *s, vtm__reduce *r);
+
 void vtm__reduce_free(vtm_sim *s)
 {
-    vtm__reduce *r = s ? s->red : NULL;
+    if (!s)
+        return;
+    free_red(s->red);
+    s->red = NULL;
+}
+
+static void free_red(vtm__reduce *r)
+{
     if (!r)
         return;
+    free_red(r->alias);
     free(r->col);
     free(r->sign);
     free(r->rep);
@@ -152,7 +163,53 @@ void vtm__reduce_free(vtm_sim *s)
     free(r->xk);
     free(r->xc);
     free(r);
-    s->red = NULL;
+}
+
+/* A copy of the alias-level reduction (before tearing), with its own
+ * storage: the system sensitivities go through (sens.c needs a linear map).
+ * NULL: out of memory. */
+static vtm__reduce *alias_copy(vtm_sim *s, const vtm__reduce *r)
+{
+    vtm__reduce *a = vtm__alloc(sizeof *a);
+    if (!a)
+        return NULL;
+    a->n = r->n, a->neq = r->neq, a->nnz = r->nnz, a->ndropped = r->ndropped;
+    a->naliased = r->naliased;
+#define DUP(f, cnt)                                                                             \
+    ((a->f = vtm__alloc(sizeof *a->f * ((size_t)(cnt) + 1))) != NULL &&                        \
+     memcpy(a->f, r->f, sizeof *a->f * (size_t)(cnt)))
+#define NEW(f, cnt) ((a->f = vtm__alloc(sizeof *a->f * ((size_t)(cnt) + 1))) != NULL)
+    int ok = DUP(col, s->n) && DUP(sign, s->n) && DUP(rep, r->n) && DUP(row, s->neq) &&
+             DUP(eq, r->neq) && DUP(colptr, r->n + 1) && DUP(rowind, r->nnz) && DUP(pos, s->nnz) &&
+             NEW(y, s->n) && NEW(yp, s->n) && NEW(F, s->neq) && NEW(J, s->nnz) && NEW(yv, s->n) &&
+             NEW(ypv, s->n) && NEW(wscale, s->n);
+#undef DUP
+#undef NEW
+    if (ok) {
+        for (int k = 0; k < s->n; k++)
+            a->wscale[a->col[k]] += 1;
+        for (int i = 0; i < a->n; i++)
+            a->wscale[i] = sqrt(a->wscale[i] * a->n / s->n);
+        ok = expand_lists(s, a) == 0;
+    }
+    if (!ok) {
+        free_red(a);
+        return NULL;
+    }
+    return a;
+}
+
+/* With sensitivities the integrator takes the aliases alone (sens.c
+ * integrates them through a linear map; the torn pressures are not one). */
+void vtm__reduce_for_sens(vtm_sim *s)
+{
+    vtm__reduce *r = s ? s->red : NULL;
+    if (!r || !r->alias)
+        return;
+    vtm__reduce *a = r->alias;
+    r->alias = NULL;
+    a->alias = r; /* freed with it */
+    s->red = a;
 }
 
 static int pair_cmp(const void *a, const void *b)
@@ -1373,10 +1430,18 @@ vtm_status vtm__reduce_find(vtm_sim *s)
                        "reduction: %d unknowns but %d equations after aliasing", r->n, r->neq);
         goto out;
     }
-    /* the torn pressures, on the aliases */
+    /* the torn pressures, on the aliases (kept apart for sensitivities) */
+    if (!gave_up && r->ndropped > 0 && !(r->alias = alias_copy(s, r))) {
+        st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        goto out;
+    }
     if (!gave_up && tear(s, r)) {
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto out;
+    }
+    if (r->nt == 0 && r->alias) { /* nothing torn: the copy is the same */
+        free_red(r->alias);
+        r->alias = NULL;
     }
     /* error weights: a class of c unknowns weighs c times (solve.c) */
     for (int i = 0; i < r->n; i++)

@@ -360,6 +360,8 @@ vtm_status vtm__solver_start(vtm_sim *s)
      * through it where its map is linear (sens.c), else they and a simulation
      * declared for them with none (the baseline runs a sensitivity study
      * compares with) work on the full one */
+    if (s->red && (s->sens || s->sens_declared))
+        vtm__reduce_for_sens(s); /* without torn pressures: a linear map */
     if (s->red)
         s->red->active = vtm__reduce_wanted(s) &&
                          (vtm__reduce_sens_linear(s) || (!s->sens && !s->sens_declared));
