@@ -421,15 +421,18 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
         snprintf(energy, sizeof energy,
                  ", energy residual %.3g J of largest heat or work term %.4g J%s", res, big,
                  st ? " (partial)" : "");
+    char guarded[64] = "";
+    if (stats.guarded > 0) /* the fixed step's divergence guard (docs/fixed_step.md) */
+        snprintf(guarded, sizeof guarded, " (%ld guarded)", stats.guarded);
     if (!o->quiet && stats.fixed_step > 0 &&
         (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
                 "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld fixed steps of %g s, "
-                "%ld Newton iterations, %ld refactorizations, %ld steps not converged, "
+                "%ld Newton iterations, %ld refactorizations, %ld steps not converged%s, "
                 "%ld events%s\n",
                 t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
                 stats.fixed_step, stats.nonlinear_iterations, stats.jacobians, stats.unconverged,
-                stats.events, energy);
+                guarded, stats.events, energy);
     else if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
                 "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "

@@ -274,19 +274,21 @@ static void test_event_at_step_end(void **state)
  * the time and a component (nonconverged: fail); the bound holds: at most
  * 2 newton iterations and 2 refactorizations (the event's or cj's, the
  * renewal's) per step. */
-static void newton_loop(fixture *f, const char *sim, char *dir)
+static void speed_loop(fixture *f, const char *sim, char *dir, const char *rows,
+                       const char *interpolation)
 {
     char path[64], text[4096];
     snprintf(path, sizeof path, "%s/w.csv", dir);
     FILE *csv = fopen(path, "w");
     assert_non_null(csv);
-    fprintf(csv, "t,w\n0,300\n1000,300\n");
+    fprintf(csv, "t,w\n%s", rows);
     fclose(csv);
     /* the LOOP text from its media on, the pump's speed from the input, sim for %s */
     char *media = strstr(LOOP("%s"), "media:");
     snprintf(text, sizeof text,
              "vtm: 1\nname: loop\ninputs:\n  drive: {file: w.csv, time: {column: t, unit: s}, "
-             "columns: {w: {column: w, unit: rad/s}}, interpolation: previous}\n%s", media);
+             "columns: {w: {column: w, unit: rad/s}}, interpolation: %s}\n%s", interpolation,
+             media);
     char *speed = strstr(text, "speed: \"300 rad/s\"");
     assert_non_null(speed);
     memmove(speed + strlen("speed: drive.w"), speed + strlen("speed: \"300 rad/s\""),
@@ -299,6 +301,11 @@ static void newton_loop(fixture *f, const char *sim, char *dir)
     strcpy(pct, tail);
     start_in(f, text, dir);
     remove(path);
+}
+
+static void newton_loop(fixture *f, const char *sim, char *dir)
+{
+    speed_loop(f, sim, dir, "0,300\n1000,300\n", "previous");
 }
 
 static void test_newton_bound(void **state)
@@ -389,6 +396,69 @@ static void test_mode_change_renews_at_iterate(void **state)
     finish(&f);
 }
 
+/* The divergence guard. The pumped loop's pump speed jumps tenfold, 30 ->
+ * 300 rad/s (a ramp over 10 ms: the adaptive solver's reference resolves it),
+ * stepped at 50 ms with newton: 2. The frozen factors are the old flow's
+ * (0.53 kg/s; the new one is 5.27): on the quadratic pump and resistance
+ * laws the chord overshoots, the renewal at the overshot iterate leaves the
+ * domain, and before the guard the run failed at t = 5.05 s (tank at
+ * -97.6 K). Now such a step is accepted at its best iterate (the smallest
+ * update norm of those with a valid residual): the flow lags the speed by
+ * about 0.5 s (one step at -7.1 kg/s on the way), the temperatures stay
+ * within 309.7..364.0 K, and once the flow has settled they return to the
+ * adaptive solution: from t = 8 s within 0.1 K (measured 0.03 K), at 20 s
+ * within 0.05 K (measured 0.023 K; the same step with newton: 1, which
+ * converges by renewing at every step, 0.020 K: Euler's own error at 50 ms).
+ * The cost stays bounded: at most 2 newton + 1 residuals (the last iterate's
+ * norm) and 2 refactorizations per step. */
+static void test_guard_speed_jump(void **state)
+{
+    char dir[] = "/tmp/vtm_fixed_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *rows = "0,30\n5,30\n5.01,300\n200,300\n";
+    fixture f, a;
+    speed_loop(&f, "{stop: 20, solver: fixed, step: \"50 ms\", newton: 2}", dir, rows, "linear");
+    speed_loop(&a, "{stop: 20, rtol: 1e-8, atol: 1e-8}", dir, rows, "linear");
+    rmdir(dir);
+    int T[2] = {index_of(&f, "jacket.T"), index_of(&f, "tank.T")};
+    vtm_stats st0, st;
+    vtm_sim_stats(f.sim, &st0);
+    double lo = INFINITY, hi = -INFINITY, late = 0;
+    for (int k = 1; k <= 400; k++) {
+        vtm_status r = vtm_sim_step(f.sim, 20);
+        if (r)
+            print_error("step %d: %s\n", k, vtm_errmsg(f.ctx));
+        assert_int_equal(r, VTM_OK);
+        for (int i = 0; i < 2; i++) {
+            lo = fmin(lo, vtm_sim_var_value(f.sim, T[i]));
+            hi = fmax(hi, vtm_sim_var_value(f.sim, T[i]));
+        }
+        if (k % 10 == 0 && k >= 160) { /* t = 8, 8.5, ... 20 s */
+            run_to(&a, vtm_sim_time(f.sim));
+            for (int i = 0; i < 2; i++)
+                late = fmax(late, fabs(vtm_sim_var_value(f.sim, T[i]) -
+                                       vtm_sim_var_value(a.sim, T[i])));
+        }
+    }
+    vtm_sim_stats(f.sim, &st);
+    long steps = st.steps - st0.steps;
+    printf("guard, speed x10 at 50 ms, newton 2: %ld of %ld steps not converged, %ld guarded; "
+           "T %.2f..%.2f K; from 8 s within %.3g K of IDAS, at 20 s jacket %.3g tank %.3g K; "
+           "%ld residuals, %ld refactorizations\n", st.unconverged, steps, st.guarded, lo, hi,
+           late, var(&f, "jacket.T") - var(&a, "jacket.T"), var(&f, "tank.T") - var(&a, "tank.T"),
+           st.residuals - st0.residuals, st.jacobians - st0.jacobians);
+    assert_close(vtm_sim_time(f.sim), 20, 1e-9);
+    assert_true(st.guarded > 0 && st.guarded <= st.unconverged);
+    assert_true(lo > 273.15 && hi < 373.15);
+    assert_true(late < 0.1);
+    assert_close(var(&f, "jacket.T"), var(&a, "jacket.T"), 0.05);
+    assert_close(var(&f, "tank.T"), var(&a, "tank.T"), 0.05);
+    assert_true(st.residuals - st0.residuals <= (2 * 2 + 1) * steps);
+    assert_true(st.jacobians - st0.jacobians <= 2 * steps);
+    finish(&a);
+    finish(&f);
+}
+
 /* Steps allocate nothing: every allocation of the library goes through
  * vtm__malloc/vtm__alloc's fault countdown, which a step must not move. */
 static void test_no_allocation_per_step(void **state)
@@ -458,6 +528,7 @@ int main(void)
         cmocka_unit_test(test_event_at_step_end),
         cmocka_unit_test(test_newton_bound),
         cmocka_unit_test(test_mode_change_renews_at_iterate),
+        cmocka_unit_test(test_guard_speed_jump),
         cmocka_unit_test(test_no_allocation_per_step),
         cmocka_unit_test(test_set_input_between_steps),
     };

@@ -26,7 +26,8 @@
  *   - after an event that changed a mode (the Jacobian changes there), and
  *     when bdf2 changes cj after its Euler start;
  *   so a step costs at most 2 newton residuals and solves + 2 Jacobians and
- *   refactorizations (one only after a mode change or cj change);
+ *   refactorizations (one only after a mode change or cj change), and a step
+ *   that has not converged one residual and solve more (the guard below);
  *   - every refactor_every steps when that is set (0, the default: never by
  *     schedule; a thermal model's Jacobian drifts slowly, and a scheduled
  *     refactorization makes every K-th step the slow one).
@@ -35,8 +36,21 @@
  * VTM__FIXED_CONV. A step that still has not converged is accepted and
  * counted (nonconverged: accept, the default: a real-time loop must go on)
  * or fails the run (nonconverged: fail) naming the time and the component of
- * the largest residual. A non-finite residual or a state outside a
- * component's domain always fails the run.
+ * the largest residual.
+ *
+ * The divergence guard: a step keeps its best iterate (the smallest update
+ * norm among those whose residual was valid; the predictor is rebuilt, not
+ * copied, so a step converging at once copies nothing). Where the first
+ * Newton leaves a component's domain (or a residual is not finite) the
+ * factors are renewed at the best iterate and Newton goes on from it; where
+ * the second leaves the domain, or its last iterate (its norm taken with one
+ * more residual and solve) is no better than the best, the step accepts the
+ * best (nonconverged: accept) and counts it as guarded. A bounded Newton from
+ * a far start (a tenfold pump speed jump at 50 ms: the chord on the old
+ * flow's factors overshoots, the renewal at the overshot iterate leaves the
+ * domain) so lags for some steps instead of failing the run with a
+ * temperature below 0 K (tests/test_fixed.c guard_speed_jump). Only a step
+ * with no valid iterate at all (its predictor outside a domain) fails.
  *
  * Energy accounts are integrated by the same formula as the states
  * (q_k = q_{k-1} + h r_k; bdf2: (4 q_{k-1} - q_{k-2} + 2h r_k)/3), so the
@@ -93,8 +107,13 @@ struct vtm__fixed {
     klu_l_numeric *num;
     double *J, *F, *c, *w, *y1, *y2, *ysave, *ypsave, *g, *gnew, *q1, *q2, *rates;
     int *found;
+    /* the divergence guard: the step's best iterate so far (smallest update
+     * norm), best_at 0 none, 1 the predictor (rebuilt from y1, y2: no copy in
+     * a step that converges at once), 2 ybest; ycand the iterate being tried */
+    double *ybest, *ycand, best_nrm;
+    int best_at, tried, predicted;
     /* counts */
-    long iterations, refactors, unconverged;
+    long iterations, refactors, unconverged, guarded;
     /* timing (vtm_sim_timing_report) */
     long hist[VTM__FIXED_BINS];
     double sum_s, worst_s, worst_t, first_s;
@@ -122,7 +141,8 @@ void vtm__fixed_free(vtm_sim *s)
         klu_l_free_symbolic(&f->sym, &f->common);
     double *arrays[] = {f->J,  f->F,  f->c,      f->w,      f->y1,   f->y2,
                         f->ysave, f->ypsave, f->g,  f->gnew, f->q1,   f->q2,
-                        f->rates, f->comp_res_s, f->comp_jac_s, f->Fs, f->Js};
+                        f->rates, f->comp_res_s, f->comp_jac_s, f->Fs, f->Js, f->ybest,
+                        f->ycand};
     for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
         free(arrays[i]);
     free(f->found);
@@ -180,12 +200,17 @@ static int refactor(vtm_sim *s, double t, const double *y, const double *yp, int
  * then renews the factors at the iterate and goes on). Returns 1 converged,
  * 0 not, -1 an evaluation failed (invalid state, non-finite residual or
  * factorization). */
-static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fresh, int give_up)
+static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fresh, int give_up,
+                  int guard)
 {
     struct vtm__fixed *f = s->fixed;
     int n = s->n;
     double prev = 0;
     for (int it = 0; it < iters; it++) {
+        /* the iterate, kept should its update norm be the step's best (the
+         * step's first iterate, the predictor, is rebuilt instead) */
+        if (guard && f->tried > 0)
+            memcpy(f->ycand, y, sizeof(double) * (size_t)n);
         if (fresh && refactor(s, t, y, yp, 1) != 0)
             return -1;
         int rc = vtm__residual(s, t, y, yp, f->F);
@@ -215,6 +240,18 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
             return -1;
         if (nrm <= VTM__FIXED_CONV)
             return 1;
+        if (guard) {
+            if (nrm < f->best_nrm) {
+                f->best_nrm = nrm;
+                if (f->tried > 0) {
+                    double *b = f->ybest;
+                    f->ybest = f->ycand;
+                    f->ycand = b;
+                }
+                f->best_at = f->tried > 0 ? 2 : 1;
+            }
+            f->tried++;
+        }
         /* linear convergence at rate r (frozen factors) reaches the tolerance
          * in the iterations left only if nrm r^left <= CONV */
         if (give_up && it > 0) {
@@ -225,6 +262,51 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
         prev = nrm;
     }
     return 0;
+}
+
+/* The divergence guard. The update norm of an iterate (the weighted RMS of
+ * J^-1 F at it, the quantity the convergence test reads, in the unknowns'
+ * units and weights; a residual norm would mix W, kg/s and Pa without a
+ * scale) measures its distance from the step's solution, so the step's best
+ * iterate is the one of the smallest update norm whose residual was valid.
+ * last_norm: that norm at the last iterate, which Newton's bound left
+ * unevaluated (one more residual and solve, in an unconverged step only);
+ * returns -1 where it is outside a component's domain or not finite. */
+static int last_norm(vtm_sim *s, double t, const double *y, const double *yp, double *out)
+{
+    struct vtm__fixed *f = s->fixed;
+    int n = s->n;
+    int rc = vtm__residual(s, t, y, yp, f->F);
+    s->stats.residuals++;
+    if (rc != 0)
+        return -1;
+    for (int i = 0; i < n; i++)
+        if (!isfinite(f->F[i]))
+            return -1;
+    if (!klu_l_solve(f->sym, f->num, n, 1, f->F, &f->common))
+        return -1;
+    double nrm = 0;
+    for (int i = 0; i < n; i++) {
+        double e = f->F[i] * f->w[i];
+        nrm += e * e;
+    }
+    *out = sqrt(nrm / (n > 0 ? n : 1));
+    return isfinite(*out) ? 0 : -1;
+}
+
+/* Back to the step's best iterate (best_at > 0): the predictor as the step
+ * made it, or the copy. */
+static void to_best(vtm_sim *s, double *y, double *yp)
+{
+    struct vtm__fixed *f = s->fixed;
+    int n = s->n;
+    const double *restrict y1 = f->y1, *restrict y2 = f->y2;
+    if (f->best_at == 2)
+        memcpy(y, f->ybest, sizeof(double) * (size_t)n);
+    else
+        for (int i = 0; i < n; i++)
+            y[i] = f->predicted ? 2.0 * y1[i] - y2[i] : y1[i];
+    set_yp(f, n, y, yp);
 }
 
 /* Weights from the last accepted state. */
@@ -296,6 +378,8 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     f->y2 = vtm__alloc(dn);
     f->ysave = vtm__alloc(dn);
     f->ypsave = vtm__alloc(dn);
+    f->ybest = vtm__alloc(dn);
+    f->ycand = vtm__alloc(dn);
     f->g = vtm__alloc(dr);
     f->gnew = vtm__alloc(dr);
     f->found = vtm__alloc(sizeof(int) * (size_t)(s->nroots + 1));
@@ -305,7 +389,8 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     f->comp_res_s = vtm__alloc(dc);
     f->comp_jac_s = vtm__alloc(dc);
     if (!s->yy || !s->yyp || (s->nacc > 0 && !s->yq) || !f->J || !f->Js || !f->F || !f->Fs ||
-        !f->c || !f->w || !f->y1 || !f->y2 || !f->ysave || !f->ypsave || !f->g || !f->gnew ||
+        !f->c || !f->w || !f->y1 || !f->y2 || !f->ysave || !f->ypsave ||
+        !f->ybest || !f->ycand || !f->g || !f->gnew ||
         !f->found || !f->q1 || !f->q2 || !f->rates || !f->comp_res_s || !f->comp_jac_s)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     if (s->yq)
@@ -337,14 +422,14 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     int rc = 1;
     for (double scale = 1e4; scale >= 1 && rc >= 0; scale /= 10) {
         s->reg_scale = scale;
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0, 0);
     }
     s->reg_scale = 1;
     if (rc <= 0) {
         /* straight from the guess at the run's regularisation */
         memcpy(y, s->y0, dn);
         set_yp(f, n, y, yp);
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0, 0);
     }
     vtm_status st = VTM_OK;
     if (rc <= 0)
@@ -352,7 +437,7 @@ vtm_status vtm__fixed_start(vtm_sim *s)
                                        "Newton iterations");
     /* modes from the consistent values */
     if (!st && s->nroots > 0 && vtm__events(s, m->start, y, yp, NULL)) {
-        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0);
+        rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0, 0);
         if (rc <= 0)
             st = step_failure(s, m->start, "no consistent initial values after the modes changed");
     }
@@ -425,18 +510,49 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
         f->need_refactor = 1;
     if (f->need_refactor && refactor(s, t, y, yp, 0) != 0)
         return step_failure(s, t, "Jacobian evaluation or factorization failed");
-    int rc = newton(s, t, y, yp, f->newton, 0, 1);
+    f->best_nrm = INFINITY;
+    f->best_at = f->tried = 0;
+    f->predicted = predict;
+    int rc = newton(s, t, y, yp, f->newton, 0, 1, 1), guarded = 0;
+    if (rc < 0 && f->best_at) {
+        /* the guard: Newton left a component's domain (or a residual was not
+         * finite); renew the factors at the best iterate and go on from it */
+        to_best(s, y, yp);
+        guarded = 1;
+        rc = 0;
+    }
     if (rc == 0) {
         /* the factors did not do (frozen from an earlier step, or fresh but at
          * the predictor, far from this step's solution: the first step after a
-         * mode change): renew them at this iterate, once */
-        if (refactor(s, t, y, yp, 0) != 0)
-            return step_failure(s, t, "Jacobian evaluation or factorization failed");
-        rc = newton(s, t, y, yp, f->newton, 0, 0);
+         * mode change): renew them at this iterate, once (at the best where
+         * the Jacobian cannot be had at the last: a state outside a domain) */
+        if (refactor(s, t, y, yp, 0) != 0) {
+            if (!f->best_at || guarded)
+                return step_failure(s, t, "Jacobian evaluation or factorization failed");
+            to_best(s, y, yp);
+            guarded = 1;
+            if (refactor(s, t, y, yp, 0) != 0)
+                return step_failure(s, t, "Jacobian evaluation or factorization failed");
+        }
+        rc = newton(s, t, y, yp, f->newton, 0, 0, 1);
+        double nrm = INFINITY;
+        if (!f->fail && f->best_at &&
+            (rc < 0 || (rc == 0 && (last_norm(s, t, y, yp, &nrm) != 0 || !(nrm < f->best_nrm))))) {
+            /* the guard (nonconverged: accept; fail fails the step anyway,
+             * naming the domain): Newton left the domain, or its last iterate
+             * is no better than its best (it diverged): accept the best */
+            to_best(s, y, yp);
+            guarded = 1;
+            rc = 0;
+        }
     }
     if (rc < 0) {
         s->t = t;
         return step_failure(s, t, "a residual was not finite or a state left its domain");
+    }
+    if (guarded) {
+        f->guarded++;
+        s->stats.guarded++;
     }
     if (rc == 0) {
         f->unconverged++;
@@ -625,9 +741,9 @@ void vtm_sim_timing_report(vtm_sim *s, FILE *out)
             1e6 * f->sum_s / (double)f->timed, 1e6 * f->worst_s, f->worst_t, 1e6 * f->first_s,
             100.0 * f->sum_s / (double)f->timed / f->h, f->h);
     fprintf(out, "  Newton iterations %ld (%.3g per step), refactorizations %ld, steps not "
-                 "converged within %d iterations %ld\n",
+                 "converged within %d iterations %ld, guarded %ld\n",
             f->iterations, (double)f->iterations / (double)f->timed, f->refactors, f->newton,
-            f->unconverged);
+            f->unconverged, f->guarded);
     if (f->samples == 0)
         return;
     fprintf(out, "  components by cost of their equations (residual + Jacobian, %ld sampled "

@@ -173,7 +173,10 @@ VTM_API vtm_status vtm_sim_run(vtm_sim *sim, double t);
  * (else nothing happens); it allocates nothing and costs at most
  * 2 * simulation.newton residuals, one Jacobian and one KLU refactorization
  * (two in the step after a mode change: the new mode's, and one at the
- * iterate if Newton needs it).
+ * iterate if Newton needs it), and in a step Newton has not converged one
+ * residual and solve more (the divergence guard's measure of its last
+ * iterate; such a step is accepted at its best iterate where Newton
+ * diverged or left a component's domain: stats.guarded).
  * A real-time loop sets its inputs between calls with vtm_sim_set_input
  * (read from the next step on):
  *     for (;;) { vtm_sim_set_input(sim, "drive.speed", v_now);
@@ -218,12 +221,15 @@ VTM_API vtm_status vtm_sim_set_output(vtm_sim *sim, double interval, const int *
  * Newton iterations, unconverged the steps accepted although Newton had not
  * converged within simulation.newton iterations (twice that with the one
  * refactorization a step may make); fixed_step is its step [s] (0: the
- * adaptive solver). */
+ * adaptive solver); guarded the steps whose Newton diverged or left a
+ * component's domain and went back to its best iterate (to go on from it
+ * with renewed factors, or to accept it: docs/fixed_step.md). */
 typedef struct vtm_stats {
     long steps, residuals, jacobians, nonlinear_iterations, error_test_failures,
         events, restarts;
     long unconverged;
     double fixed_step;
+    long guarded;
 } vtm_stats;
 VTM_API void vtm_sim_stats(const vtm_sim *sim, vtm_stats *out);
 
