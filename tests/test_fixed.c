@@ -404,11 +404,13 @@ static void test_mode_change_renews_at_iterate(void **state)
  * domain, and before the guard the run failed at t = 5.05 s (tank at
  * -97.6 K). Now such a step is accepted at its best iterate (the smallest
  * update norm of those with a valid residual): the flow lags the speed by
- * about 0.5 s (one step at -7.1 kg/s on the way), the temperatures stay
- * within 309.7..364.0 K, and once the flow has settled they return to the
- * adaptive solution: from t = 8 s within 0.1 K (measured 0.03 K), at 20 s
+ * about 0.5 s (one step at -58 kg/s on the way, the temperatures up to 34 K
+ * off IDAS then), they stay within 309.7..364.0 K (a liquid loop: asserted
+ * within 0..100 degC), and once the flow has settled they return to the
+ * adaptive solution: from t = 8 s within 0.1 K (measured 0.032 K), at 20 s
  * within 0.05 K (measured 0.023 K; the same step with newton: 1, which
- * converges by renewing at every step, 0.020 K: Euler's own error at 50 ms).
+ * renews at every step and converges better here, 0.020 K: Euler's own
+ * error at 50 ms, the tolerance's scale).
  * The cost stays bounded: at most 2 newton + 1 residuals (the last iterate's
  * norm) and 2 refactorizations per step. */
 static void test_guard_speed_jump(void **state)
@@ -416,14 +418,17 @@ static void test_guard_speed_jump(void **state)
     char dir[] = "/tmp/vtm_fixed_XXXXXX";
     assert_non_null(mkdtemp(dir));
     const char *rows = "0,30\n5,30\n5.01,300\n200,300\n";
-    fixture f, a;
+    fixture f, a, e;
     speed_loop(&f, "{stop: 20, solver: fixed, step: \"50 ms\", newton: 2}", dir, rows, "linear");
     speed_loop(&a, "{stop: 20, rtol: 1e-8, atol: 1e-8}", dir, rows, "linear");
+    speed_loop(&e, "{stop: 20, solver: fixed, step: \"50 ms\", newton: 1}", dir, rows, "linear");
     rmdir(dir);
+    run_to(&e, 20); /* Euler's own error at 50 ms: newton 1 renews at every step */
     int T[2] = {index_of(&f, "jacket.T"), index_of(&f, "tank.T")};
     vtm_stats st0, st;
     vtm_sim_stats(f.sim, &st0);
-    double lo = INFINITY, hi = -INFINITY, late = 0;
+    int flow = index_of(&f, "pump.m_flow");
+    double lo = INFINITY, hi = -INFINITY, late = 0, worst = 0, worst_t = 0, mlo = INFINITY;
     for (int k = 1; k <= 400; k++) {
         vtm_status r = vtm_sim_step(f.sim, 20);
         if (r)
@@ -433,19 +438,26 @@ static void test_guard_speed_jump(void **state)
             lo = fmin(lo, vtm_sim_var_value(f.sim, T[i]));
             hi = fmax(hi, vtm_sim_var_value(f.sim, T[i]));
         }
-        if (k % 10 == 0 && k >= 160) { /* t = 8, 8.5, ... 20 s */
-            run_to(&a, vtm_sim_time(f.sim));
-            for (int i = 0; i < 2; i++)
-                late = fmax(late, fabs(vtm_sim_var_value(f.sim, T[i]) -
-                                       vtm_sim_var_value(a.sim, T[i])));
+        mlo = fmin(mlo, vtm_sim_var_value(f.sim, flow));
+        run_to(&a, vtm_sim_time(f.sim));
+        for (int i = 0; i < 2; i++) {
+            double d = fabs(vtm_sim_var_value(f.sim, T[i]) - vtm_sim_var_value(a.sim, T[i]));
+            if (d > worst) {
+                worst = d;
+                worst_t = vtm_sim_time(f.sim);
+            }
+            if (k >= 160) /* from t = 8 s */
+                late = fmax(late, d);
         }
     }
     vtm_sim_stats(f.sim, &st);
     long steps = st.steps - st0.steps;
     printf("guard, speed x10 at 50 ms, newton 2: %ld of %ld steps not converged, %ld guarded; "
-           "T %.2f..%.2f K; from 8 s within %.3g K of IDAS, at 20 s jacket %.3g tank %.3g K; "
-           "%ld residuals, %ld refactorizations\n", st.unconverged, steps, st.guarded, lo, hi,
-           late, var(&f, "jacket.T") - var(&a, "jacket.T"), var(&f, "tank.T") - var(&a, "tank.T"),
+           "T %.2f..%.2f K, flow down to %.3g kg/s, off IDAS by up to %.3g K (t = %g s), from 8 s "
+           "within %.3g K, at 20 s jacket %.3g tank %.3g K (newton 1: %.3g, %.3g K); %ld residuals, "
+           "%ld refactorizations\n",
+           st.unconverged, steps, st.guarded, lo, hi, mlo, worst, worst_t, late, var(&f, "jacket.T") - var(&a, "jacket.T"), var(&f, "tank.T") - var(&a, "tank.T"),
+           var(&e, "jacket.T") - var(&a, "jacket.T"), var(&e, "tank.T") - var(&a, "tank.T"),
            st.residuals - st0.residuals, st.jacobians - st0.jacobians);
     assert_close(vtm_sim_time(f.sim), 20, 1e-9);
     assert_true(st.guarded > 0 && st.guarded <= st.unconverged);
@@ -453,8 +465,10 @@ static void test_guard_speed_jump(void **state)
     assert_true(late < 0.1);
     assert_close(var(&f, "jacket.T"), var(&a, "jacket.T"), 0.05);
     assert_close(var(&f, "tank.T"), var(&a, "tank.T"), 0.05);
+    assert_close(var(&e, "jacket.T"), var(&a, "jacket.T"), 0.05);
     assert_true(st.residuals - st0.residuals <= (2 * 2 + 1) * steps);
     assert_true(st.jacobians - st0.jacobians <= 2 * steps);
+    finish(&e);
     finish(&a);
     finish(&f);
 }
