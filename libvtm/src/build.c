@@ -2257,6 +2257,14 @@ static void ev_misuse(vtm_eval *ev, vtm_comp *c, const char *fmt, ...)
     ev->bad_comp = c;
 }
 
+/* Held inputs are read as their left limit at a held sample while IDAS steps
+ * onto it (solve.c, advance()): that step integrates the interval before. */
+static int held_left(const vtm_eval *ev)
+{
+    const vtm_sim *s = ev->sim;
+    return s && s->held_left && fabs(ev->t - s->held_left_t) <= 1e-9 * fmax(1.0, fabs(ev->t));
+}
+
 /* Derived variables are evaluated once per evaluation point and cached. */
 static const vtm_dual *derived(vtm_eval *ev, int vi)
 {
@@ -2273,7 +2281,7 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
         return &nan_dual;
     }
     if (!v->comp) { /* an input's column: a value of time alone */
-        vtm_dual_const(&v->val, vtm__input_eval(v->input, v->col, ev->t, &v->hint));
+        vtm_dual_const(&v->val, vtm__input_eval_side(v->input, v->col, ev->t, &v->hint, held_left(ev)));
         v->stamp = ev->stamp;
         return &v->val;
     }
@@ -2927,7 +2935,7 @@ static double sig_value_raw(vtm_eval *ev, const vtm_signal *g)
     case VTM__SIG_DERIVED:
         return derived(ev, g->idx)->v;
     case VTM__SIG_INPUT:
-        return vtm__input_eval(g->input, g->idx, ev->t, &((vtm_signal *)g)->hint);
+        return vtm__input_eval_side(g->input, g->idx, ev->t, &((vtm_signal *)g)->hint, held_left(ev));
     case VTM__SIG_LOOKUP: {
         double x = sig_value(ev, g->x), y = g->y ? sig_value(ev, g->y) : 0;
         check_range(ev, g->table, x, y);

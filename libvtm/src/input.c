@@ -381,6 +381,11 @@ static int find_interval(const double *t, int n, double x, int i0)
 
 double vtm__input_eval(const vtm__input *in, int k, double t, int *hint)
 {
+    return vtm__input_eval_side(in, k, t, hint, 0);
+}
+
+double vtm__input_eval_side(const vtm__input *in, int k, double t, int *hint, int left)
+{
     if (!in || k < 0 || k >= in->ncol || in->nt < 1 || isnan(t))
         return NAN;
     if (in->live && !isnan(in->live[k]))
@@ -392,16 +397,20 @@ double vtm__input_eval(const vtm__input *in, int k, double t, int *hint)
             *hint = 0;
         return c[0];
     }
+    /* the left limit at a held sample: the step that ends there (solve.c)
+     * integrates the interval before it, not the jump */
+    left = left && in->interp == VTM__INTERP_PREVIOUS;
+    double tol = 1e-9 * fmax(1.0, fabs(t)); /* solve.c's step-end tolerance */
     if (t >= ts[n - 1]) {
         if (hint)
             *hint = n - 2;
-        return c[n - 1];
+        return left && t - ts[n - 1] <= tol ? c[n - 2] : c[n - 1];
     }
     int i = find_interval(ts, n, t, hint ? *hint : 0);
     if (hint)
         *hint = i;
     if (in->interp == VTM__INTERP_PREVIOUS)
-        return c[i];
+        return left && i > 0 && t - ts[i] <= tol ? c[i - 1] : c[i];
     double u = (t - ts[i]) / (ts[i + 1] - ts[i]);
     return c[i] + u * (c[i + 1] - c[i]);
 }

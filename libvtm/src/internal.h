@@ -206,6 +206,9 @@ typedef struct vtm__input {
 
 /* Value of column k at time t; *hint caches the last interval. */
 double vtm__input_eval(const vtm__input *in, int k, double t, int *hint);
+/* The same; left: a held input's value at a sample (within 1e-9 max(1, |t|)
+ * s of t) is the one before it (its left limit) instead of the new one. */
+double vtm__input_eval_side(const vtm__input *in, int k, double t, int *hint, int left);
 void vtm__input_free(vtm__input *in);
 
 /* Read a CSV file into rows of fields (comments '#' skipped). The caller owns
@@ -630,6 +633,8 @@ struct vtm_sim {
     long kink_nst;             /* IDAS's step count at the open kink window's kink (-1: none open) */
     double *brk_t;             /* input breakpoints (solve.c): times, ascending */
     int *brk_kind, nbrk;       /* VTM__BRK_JUMP | VTM__BRK_KINK there */
+    int held_left;             /* 1 while IDAS steps onto a held sample at held_left_t: */
+    double held_left_t;        /* held inputs read there take the value before it (advance()) */
     double *storm_t;           /* event storms: times of the last root returns (a ring) */
     int *storm_comp;           /* per entry, VTM__STORM_COMPS components whose roots fired */
     int storm_cap, storm_n, storm_head;

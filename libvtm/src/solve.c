@@ -940,10 +940,24 @@ static vtm_status advance(vtm_sim *s, double t_end, int one_step)
             tout = s->next_out;
         if (chunk > 0 && s->t + chunk < tout)
             tout = s->t + chunk;
+        /* a tout within eps before the breakpoint (chunks of 1e-3 of the run
+         * add up to 9 - 2e-15) would end the call there and the next one
+         * would skip the sample, and its restart, as already passed */
+        if (at_bp && tout < bp && bp - tout <= eps)
+            tout = bp;
         double tret = s->t;
         s->ctx->code = VTM_OK;
+        /* a step that ends on a held sample integrates the interval before
+         * it: the held inputs read there as their left limit, the value after
+         * the jump only from the restart on (restart_after_event). Read on
+         * the right, the step's end held the jump: car_udds-like flows failed
+         * the error test ~19 times a jump, and with no outputs (no smaller
+         * tout) IDAS gave up at h = 1e-11 (tests/test_held.c). */
+        s->held_left = at_bp && (kind & VTM__BRK_JUMP) && tstop == bp;
+        s->held_left_t = bp;
         int flag = IDASolve(s->ida, tout, &tret, (N_Vector)s->yy, (N_Vector)s->yyp,
                             one_step || win ? IDA_ONE_STEP : IDA_NORMAL);
+        s->held_left = 0;
         if (win && flag >= 0)
             kink_window_step(s);
         s->lin_stale = 0;
