@@ -10,10 +10,11 @@
  *   damping reduces, must not exceed it;
  *   strict cases: within ACC_TOL = 10 rtol of |E|, what a tool should meet.
  *   ramp, lag and decay do (worst 7 rtol: decay at 1e-6); sine and pump do
- *   not (measured: sine 3.1e-4, 9.9e-5, 5.0e-6 at rtol 1e-4, 1e-6, 1e-8,
- *   its table's kinks each second not located; pump 9.9e-4, 1.0e-3, 3.3e-4:
- *   the 1 J floor far above rtol |E| = 0.01 J, 44-62 steps of it), so they
- *   carry the first bound only until the accounts' tolerance is scaled.
+ *   not (measured: sine 3.1e-4, 9.9e-5, 5.0e-6 at rtol 1e-4, 1e-6, 1e-8;
+ *   pump 9.9e-4, 1.0e-3, 3.3e-4), both from the 1 J floor, far above
+ *   rtol |E| (0.06 J and 0.01 J at rtol 1e-6) over 44-635 steps: with each
+ *   account's atol rtol |rate(t0)| x the run's span instead, all five came
+ *   within 8 rtol. They carry the first bound only until that lands.
  *
  *
  *   ramp      heat_source Q = a t into a thermal_mass: heat_in = a t^2 / 2;
