@@ -11,7 +11,7 @@
  *   strict cases: within ACC_TOL = 10 rtol of |E|, what a tool should meet.
  *   ramp, lag and decay do (worst 7 rtol: decay at 1e-6); sine and pump do
  *   not (measured: sine 3.1e-4, 9.9e-5, 5.0e-6 at rtol 1e-4, 1e-6, 1e-8;
- *   pump 9.9e-4, 1.0e-3, 3.3e-4), both from the 1 J floor, far above
+ *   pump 9.9e-4, 1.0e-3, 3.2e-4), both from the 1 J floor, far above
  *   rtol |E| (0.06 J and 0.01 J at rtol 1e-6) over 44-635 steps: with each
  *   account's atol rtol |rate(t0)| x the run's span instead, all five came
  *   within 8 rtol. They carry the first bound only until that lands.
