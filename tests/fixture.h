@@ -7,6 +7,9 @@
 #ifndef VTM_TEST_FIXTURE_H
 #define VTM_TEST_FIXTURE_H
 
+#include <stdio.h>
+#include <stdlib.h>
+
 #include "vtm/vtm.h"
 
 typedef struct fixture {
@@ -94,6 +97,21 @@ static inline vtm_status build_status(const char *text, char *msg, size_t size)
     vtm_model_free(m);
     vtm_ctx_free(ctx);
     return st;
+}
+
+/* A fresh scratch directory /tmp/vtm_TAG_XXXXXX, its path into dir. */
+static inline void scratch_dir(char *dir, size_t size, const char *tag)
+{
+    snprintf(dir, size, "/tmp/vtm_%s_XXXXXX", tag);
+    assert_non_null(mkdtemp(dir));
+}
+
+/* Remove a scratch directory and what is in it: 0 on success (a cmocka teardown's value). */
+static inline int scratch_remove(const char *dir)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
 }
 
 #endif /* VTM_TEST_FIXTURE_H */

@@ -61,8 +61,7 @@ static const char model[] =
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/vtm_test_held_XXXXXX");
-    assert_non_null(mkdtemp(dir));
+    scratch_dir(dir, sizeof dir, "test_held");
     char path[512];
     snprintf(path, sizeof path, "%s/feed.csv", dir);
     FILE *f = fopen(path, "w");
@@ -77,9 +76,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_remove(dir);
 }
 
 /* T against the exact solution at the simulation's time */

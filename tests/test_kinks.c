@@ -75,8 +75,7 @@ static const char model_fmt[] =
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/vtm_test_kinks_XXXXXX");
-    assert_non_null(mkdtemp(dir));
+    scratch_dir(dir, sizeof dir, "test_kinks");
     char path[512];
     snprintf(path, sizeof path, "%s/feed.csv", dir);
     FILE *f = fopen(path, "w");
@@ -91,9 +90,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_remove(dir);
 }
 
 typedef struct trace {
