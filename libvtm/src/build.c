@@ -3378,6 +3378,12 @@ static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br
 
 static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
 {
+    /* reduce.c's chain pass: kept, applied once the pressures are known (the
+     * first test, as branch_residual_general's; no call either) */
+    if (ev->torn && ev->ndefer < VTM__DEFER) {
+        ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
+        return;
+    }
     /* the common case without a call (so without a stack frame): a set-up
      * branch between two internal nodes, the upwind one of constant
      * properties, finite terms; the same sums as branch_residual_general */
