@@ -384,25 +384,34 @@ oom:
 
 #define TEAR_DEPS 4 /* a torn pressure depends on at most this many reduced unknowns */
 
-static void expand(const vtm_sim *s, const double *yr, double *y)
+/* (y, y') from the reduced (y_r, y_r'): one pass over the lists for both. */
+static void expand(const vtm_sim *s, const double *yr, const double *ypr, double *y, double *yp)
 {
     const vtm__reduce *r = s->red;
     if (!r->xk) { /* while the reduction is being found */
-        for (int k = 0, n = s->n; k < n; k++)
+        for (int k = 0, n = s->n; k < n; k++) {
             y[k] = r->sign[k] * yr[r->col[k]];
+            yp[k] = r->sign[k] * ypr[r->col[k]];
+        }
         return;
     }
     /* each reduced unknown at its representative, then the aliases by sign
      * (torn ones are chain()'s) */
     const int *rep = r->rep, *xk = r->xk, *xc = r->xc;
-    for (int i = 0, n = r->n; i < n; i++)
+    for (int i = 0, n = r->n; i < n; i++) {
         y[rep[i]] = yr[i];
-    for (int j = 0, e = r->nxpos; j < e; j++)
+        yp[rep[i]] = ypr[i];
+    }
+    for (int j = 0, e = r->nxpos; j < e; j++) {
         y[xk[j]] = yr[xc[j]];
-    for (int j = r->nxpos, e = r->nx; j < e; j++)
+        yp[xk[j]] = ypr[xc[j]];
+    }
+    for (int j = r->nxpos, e = r->nx; j < e; j++) {
         y[xk[j]] = -yr[xc[j]];
+        yp[xk[j]] = -ypr[xc[j]];
+    }
     for (int j = 0, e = r->nt; j < e; j++)
-        y[r->t_u[j]] = 0;
+        y[r->t_u[j]] = yp[r->t_u[j]] = 0;
 }
 
 /* The lists expand() runs on. 0, -1: out of memory. */
@@ -488,8 +497,7 @@ int vtm__reduce_full(vtm_sim *s, double t, const double *yr, const double *ypr, 
                      double *yp)
 {
     vtm__reduce *r = s->red;
-    expand(s, yr, y);
-    expand(s, ypr, yp);
+    expand(s, yr, ypr, y, yp);
     if (r->nt == 0)
         return 0;
     vtm_eval ev;
@@ -502,8 +510,7 @@ int vtm__reduce_full_acc(vtm_sim *s, double t, const double *yr, const double *y
                          double *yp)
 {
     vtm__reduce *r = s->red;
-    expand(s, yr, y);
-    expand(s, ypr, yp);
+    expand(s, yr, ypr, y, yp);
     if (r->nt == 0)
         return 0;
     /* the list is in chain order and holds no pair reading another's pressure;
@@ -528,8 +535,7 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
 {
     vtm__reduce *r = s->red;
     double *y = r->y, *yp = r->yp, *F = r->F;
-    expand(s, yr, y);
-    expand(s, ypr, yp);
+    expand(s, yr, ypr, y, yp);
     r->key_ok = 0;
     int rc;
     if (r->nt == 0) {
@@ -867,8 +873,7 @@ static int probe(vtm_sim *s, tear_ctx *x)
             else if (x->tnode[c] >= 0 && pr == 2)
                 yr[c] += 2.5;
         }
-        expand(s, yr, Y + (size_t)n * 2 * pr);
-        expand(s, ypr, Y + (size_t)n * (2 * pr + 1));
+        expand(s, yr, ypr, Y + (size_t)n * 2 * pr, Y + (size_t)n * (2 * pr + 1));
         y = memcpy(y, Y + (size_t)n * 2 * pr, sizeof(double) * (size_t)n);
         yp = memcpy(yp, Y + (size_t)n * (2 * pr + 1), sizeof(double) * (size_t)n);
         if (vtm__jacobian(s, s->model->start, y, yp, 0.0, J0) ||
@@ -1305,8 +1310,7 @@ static int tear(vtm_sim *s, vtm__reduce *r)
         r->Fs = Fs;
         vtm__reduce_compress(s, s->y0, yr);
         vtm__reduce_compress(s, s->yp0, ypr);
-        expand(s, yr, r->y);
-        expand(s, ypr, r->yp);
+        expand(s, yr, ypr, r->y, r->yp);
         vtm_eval ev;
         vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, s->model->start, r->y, r->yp);
         memset(r->F, 0, sizeof(double) * (size_t)s->neq);
@@ -1403,8 +1407,7 @@ vtm_status vtm__reduce_find(vtm_sim *s)
         /* every dropped row is zero at the reduced initial state */
         vtm__reduce_compress(s, s->y0, yr);
         vtm__reduce_compress(s, s->yp0, ypr);
-        expand(s, yr, r->y);
-        expand(s, ypr, r->yp);
+        expand(s, yr, ypr, r->y, r->yp);
         if (vtm__residual(s, s->model->start, r->y, r->yp, r->F) < 0) {
             st = s->ctx->code ? s->ctx->code : VTM_ESOLVER;
             goto out;
