@@ -2,7 +2,8 @@
  * test_kinks -- the integrator at the samples of a piecewise-linear input
  * (solve.c, the kink window): an exact solution checked to the tolerance,
  * the algebraic unknowns consistent at every output, in and out of the
- * windows, and held inputs still restarted at their jumps.
+ * windows, and held inputs still restarted at their jumps, stepped onto with
+ * their old value (also through the API with no outputs).
  *
  * The model: a prescribed flow m(t) (a flow_source driven by input feed.m,
  * linear between samples 1 s apart, its slope changing at every one) carries
@@ -213,11 +214,119 @@ static void test_held_input_restarts(void **state)
     finish(&f);
 }
 
+/* ---- a held input through the API (the step onto a jump sees the old value) ----
+ * With m held at m_i on [i, i + 1) s, I(t) is the sum of the m_i before t plus
+ * m_i (t - i) in the current interval. Before the fix, a run with no outputs
+ * failed at t = 9 s (IDA_ERR_FAIL) and one with outputs failed the error test
+ * about 19 times a jump. */
+
+/* the integral of the held m from 0 to t */
+static double held_integral_of_m(double t)
+{
+    double s = 0;
+    int i = 0;
+    for (; i + 1 <= t && i < NS - 1; i++)
+        s += m_at_sample(i);
+    return s + m_at_sample(i) * (t - i);
+}
+
+/* the model with the input held */
+static const char *held_text(void)
+{
+    static char text[2048];
+    snprintf(text, sizeof text, model_fmt, ", interpolation: previous");
+    return text;
+}
+
+/* T against the held flow's exact solution at the simulation's time */
+static double held_T_error(fixture *f)
+{
+    double t = vtm_sim_time(f->sim);
+    double T = T_IN - (T_IN - T_0) * exp(-held_integral_of_m(t) / MASS);
+    return fabs(var(f, "tank.T") - T);
+}
+
+/* No outputs, one call to the end: past every jump, T exact to the
+ * tolerance, one restart per jump, and the steps ending on a jump free of
+ * it (before: IDA_ERR_FAIL at t = 9 s). */
+static void test_held_no_outputs(void **state)
+{
+    (void)state;
+    fixture f;
+    start_in(&f, held_text(), dir);
+    run_to(&f, 40);
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    double err = held_T_error(&f);
+    print_message("no outputs: |T - exact| %.3g K at 40 s; %ld steps, %ld error-test failures, "
+                  "%ld restarts\n", err, st.steps, st.error_test_failures, st.restarts);
+    assert_int_equal(st.restarts, NS - 1);
+    /* T rises 60 K; rtol 1e-8 of 353 K is 3.5e-6 K a step: within 20 of those
+     * (as for the linear input) */
+    assert_true(err < 7e-5);
+    /* the flow on its held value: the left one up to a jump, the right one
+     * after its restart */
+    assert_true(fabs(var(&f, "drain.m_flow") - m_at_sample(NS - 1)) < 1e-8);
+    /* a step onto a jump that saw the new value failed the error test about
+     * 19 times a jump (an interval of constant flow needs none) */
+    assert_true(st.error_test_failures < NS - 1);
+    finish(&f);
+}
+
+/* With outputs, and in calls ending between and on samples: the same
+ * solution, the values at a jump's time the right-hand ones. */
+typedef struct held_trace {
+    double worst_m, worst_m_sample;
+    long n;
+} held_trace;
+
+static int check_held_output(void *user, double t, const double *v, int n)
+{
+    held_trace *tr = user;
+    (void)n;
+    int i = (int)floor(t + 1e-9);
+    double m = m_at_sample(i < NS - 1 ? i : NS - 1);
+    tr->worst_m = fmax(tr->worst_m, fabs(v[0] - m));
+    if (fabs(t - floor(t + 0.5)) < 1e-9)
+        tr->worst_m_sample = fmax(tr->worst_m_sample, fabs(v[0] - m));
+    tr->n++;
+    return 0;
+}
+
+static void test_held_outputs(void **state)
+{
+    (void)state;
+    fixture f;
+    start_in(&f, held_text(), dir);
+    held_trace tr;
+    memset(&tr, 0, sizeof tr);
+    int v = index_of(&f, "drain.m_flow");
+    assert_int_equal(vtm_sim_set_output(f.sim, 0.25, &v, 1, check_held_output, &tr), VTM_OK);
+    double worst = 0;
+    for (double t = 2.5; t <= 40; t += 2.5) {
+        run_to(&f, t);
+        worst = fmax(worst, held_T_error(&f));
+    }
+    vtm_stats st;
+    vtm_sim_stats(f.sim, &st);
+    print_message("outputs: %ld, |T - exact| %.3g K, |m - m_i| %.3g kg/s (%.3g on the samples); "
+                  "%ld steps, %ld error-test failures, %ld restarts\n", tr.n, worst, tr.worst_m,
+                  tr.worst_m_sample, st.steps, st.error_test_failures, st.restarts);
+    assert_int_equal(tr.n, 161);
+    assert_int_equal(st.restarts, NS - 1);
+    assert_true(worst < 7e-5);
+    assert_true(tr.worst_m < 1e-8); /* at a sample: the new value */
+    assert_true(st.error_test_failures < NS - 1);
+    finish(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exact_through_kinks),
         cmocka_unit_test(test_held_input_restarts),
+        cmocka_unit_test(test_held_no_outputs),
+        cmocka_unit_test(test_held_outputs),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
