@@ -937,73 +937,55 @@ static int collect_deps(vtm_sim *s, vtm_comp *c, int var, int *buf, int *nbp, in
     return r;
 }
 
-/* A declared variable's dependencies (var_inputs), kept like comp_deps's. */
-static int var_deps(vtm_sim *s, vtm__var *v, int *deps, int *n, int cap, int depth)
+/* The unknowns component c's variable var (-1: all of c's) can depend on,
+ * found once and kept in (*list, *nlist); *state: 0 not found yet, 1 being
+ * found, 2 found, 3 more than 256. Added to deps; -1 too many or out of
+ * memory, -2 a cycle or too deep. */
+static int kept_deps(vtm_sim *s, vtm_comp *c, int var, int **list, int *nlist, int *state,
+                     int *deps, int *n, int cap, int depth)
 {
-    if (depth > VTM__DEPS_DEPTH || v->deps_state == 1)
+    if (depth > VTM__DEPS_DEPTH || *state == 1)
         return -2;
-    if (v->deps_state == 0) {
+    if (*state == 0) {
         int buf[256], nb = 0, r;
-        v->deps_state = 1;
+        *state = 1;
         if (owned_unknowns(s)) {
-            v->deps_state = 0;
+            *state = 0;
             return -1;
         }
-        r = collect_deps(s, v->comp, v->var, buf, &nb, depth);
+        r = collect_deps(s, c, var, buf, &nb, depth);
         if (r == -2) {
-            v->deps_state = 0;
+            *state = 0;
             return -2;
         }
-        v->deps = r ? NULL : vtm__alloc(sizeof(int) * (size_t)(nb ? nb : 1));
-        if (!r && !v->deps) {
-            v->deps_state = 0;
+        *list = r ? NULL : vtm__alloc(sizeof(int) * (size_t)(nb ? nb : 1));
+        if (!r && !*list) {
+            *state = 0;
             return -1;
         }
-        if (v->deps)
-            memcpy(v->deps, buf, sizeof(int) * (size_t)nb);
-        v->ndeps = nb;
-        v->deps_state = r ? 3 : 2;
+        if (*list)
+            memcpy(*list, buf, sizeof(int) * (size_t)nb);
+        *nlist = nb;
+        *state = r ? 3 : 2;
     }
-    if (v->deps_state == 3)
+    if (*state == 3)
         return -1;
-    for (int k = 0; k < v->ndeps; k++)
-        if (add_dep(deps, n, cap, v->deps[k]))
+    for (int k = 0; k < *nlist; k++)
+        if (add_dep(deps, n, cap, (*list)[k]))
             return -1;
     return 0;
 }
 
+/* A declared variable's dependencies (var_inputs). */
+static int var_deps(vtm_sim *s, vtm__var *v, int *deps, int *n, int cap, int depth)
+{
+    return kept_deps(s, v->comp, v->var, &v->deps, &v->ndeps, &v->deps_state, deps, n, cap,
+                     depth);
+}
+
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth)
 {
-    if (depth > VTM__DEPS_DEPTH || c->deps_state == 1)
-        return -2;
-    if (c->deps_state == 0) {
-        int buf[256], nb = 0, r = 0;
-        c->deps_state = 1;
-        if (owned_unknowns(s)) {
-            c->deps_state = 0;
-            return -1;
-        }
-        r = collect_deps(s, c, -1, buf, &nb, depth);
-        if (r == -2) {
-            c->deps_state = 0;
-            return -2;
-        }
-        c->deps = r ? NULL : vtm__alloc(sizeof(int) * (size_t)(nb ? nb : 1));
-        if (!r && !c->deps) {
-            c->deps_state = 0;
-            return -1;
-        }
-        if (c->deps)
-            memcpy(c->deps, buf, sizeof(int) * (size_t)nb);
-        c->ndeps = nb;
-        c->deps_state = r ? 3 : 2; /* 3: more than 256 */
-    }
-    if (c->deps_state == 3)
-        return -1;
-    for (int k = 0; k < c->ndeps; k++)
-        if (add_dep(deps, n, cap, c->deps[k]))
-            return -1;
-    return 0;
+    return kept_deps(s, c, -1, &c->deps, &c->ndeps, &c->deps_state, deps, n, cap, depth);
 }
 
 /* ---- algebraic loops among derived variables ------------------------------------ */
