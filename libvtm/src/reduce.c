@@ -491,36 +491,39 @@ static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, con
     return 0;
 }
 
-/* The full (y, y') of the reduced: aliases by their sign, torn pressures
- * computed (chain() without the rest of the residual). */
-int vtm__reduce_full(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
-                     double *yp)
+/* The full (y, y') of the reduced: aliases by their sign, the torn pressures
+ * of the pairs in list (all: NULL) computed by chain() without the rest of the
+ * residual; keep: the other torn pressures keep their last values (else
+ * expand()'s 0 until their pair sets them). */
+static int full_state(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                      double *yp, const int *list, int nlist, int keep)
 {
     vtm__reduce *r = s->red;
     expand(s, yr, ypr, y, yp);
     if (r->nt == 0)
         return 0;
+    if (keep)
+        for (int k = 0; k < r->nt; k++)
+            y[r->t_u[k]] = r->t_val[k];
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
-    chain(s, &ev, y, yp, NULL, NULL, 0);
+    chain(s, &ev, y, yp, NULL, list, nlist);
     return vtm__eval_finish(s, &ev);
 }
 
+int vtm__reduce_full(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
+                     double *yp)
+{
+    return full_state(s, t, yr, ypr, y, yp, NULL, 0, 0);
+}
+
+/* The same for the energy accounts: only the pairs whose pressure an account
+ * reads (the list is in chain order and holds no pair reading another's
+ * pressure). */
 int vtm__reduce_full_acc(vtm_sim *s, double t, const double *yr, const double *ypr, double *y,
                          double *yp)
 {
-    vtm__reduce *r = s->red;
-    expand(s, yr, ypr, y, yp);
-    if (r->nt == 0)
-        return 0;
-    /* the list is in chain order and holds no pair reading another's pressure;
-     * the other torn pressures keep their last values */
-    for (int k = 0; k < r->nt; k++)
-        y[r->t_u[k]] = r->t_val[k];
-    vtm_eval ev;
-    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
-    chain(s, &ev, y, yp, NULL, r->acc_t, r->nacc_t);
-    return vtm__eval_finish(s, &ev);
+    return full_state(s, t, yr, ypr, y, yp, s->red->acc_t, s->red->nacc_t, 1);
 }
 
 static void set_key(vtm__reduce *r, double t, const double *yr, const double *ypr)
