@@ -2020,6 +2020,7 @@ int vtm__jacobian_own(vtm_sim *s, const char *which, int torn, double t, const d
     ev.J = J;
     ev.cj = cj;
     ev.torn = torn;
+    ev.tear_eq = -1; /* no equation to solve (branch_law_residual) */
     memset(J, 0, sizeof(double) * (size_t)s->nnz);
     for (int i = 0; i < s->ncomps; i++)
         if (which[i] && s->comps[i].type->jacobian) {
@@ -2262,6 +2263,7 @@ static const vtm_dual *derived(vtm_eval *ev, int vi)
         static vtm_dual nan_dual = {.v = NAN};
         return &nan_dual;
     }
+    ev->cached = 1;
     if (!v->comp) { /* an input's column: a value of time alone */
         vtm_dual_const(&v->val, vtm__input_eval_side(v->input, v->col, ev->t, &v->hint, held_left(ev)));
         v->stamp = ev->stamp;
@@ -2612,6 +2614,7 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
     if (!c->node)
         c->node = nd;
     nd->flow_mass_eq = def->reference ? -1 : def->mass_eq;
+    nd->plain = !def->external && def->kind == VTM_NODE_FLUID && !def->medium->table;
     nd->acc_heat_in = nd->acc_heat_out = nd->acc_adv = -1;
     s->nodes[s->nnodes++] = nd;
     if (def->external) {
@@ -2714,6 +2717,7 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
     s->branches[s->nbranches++] = br;
     br->a->nbranches++;
     br->b->nbranches++;
+    c->nbranches++;
     /* boundaries take flows into their accounts */
     for (int k = 0; k < 2; k++) {
         vtm_node *nd = k ? br->b : br->a;
@@ -3316,15 +3320,22 @@ static int branch_ok(vtm_eval *ev, const vtm_branch *br, const char *fn)
     return 0;
 }
 
+/* reduce.c's chain pass: a branch's transport kept, applied once the
+ * pressures are known. */
+static VTM__COLD void branch_defer(vtm_eval *ev, const vtm_branch *br, double P)
+{
+    if (ev->ndefer < VTM__DEFER)
+        ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
+    else
+        ev_misuse(ev, ev->comp, "branch_residual: more than %d branches", VTM__DEFER);
+}
+
 /* branch_residual in general: external nodes (their accounts), table media,
  * non-finite terms, misuse, reduce.c's chain pass (kept in ev->defer). */
 static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br, double P)
 {
-    if (ev->torn) { /* reduce.c's chain pass: applied once the pressures are known */
-        if (ev->ndefer < VTM__DEFER)
-            ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
-        else
-            ev_misuse(ev, ev->comp, "branch_residual: more than %d branches", VTM__DEFER);
+    if (ev->torn) {
+        branch_defer(ev, br, P);
         return;
     }
     if (!branch_ok(ev, br, "branch_residual") || !ev->F)
@@ -3358,17 +3369,12 @@ static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br
     }
 }
 
-static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
+/* The transport of branch_residual outside a chain pass. The common case
+ * without a call (so without a stack frame): a set-up branch between two
+ * internal nodes, the upwind one of constant properties, finite terms; the
+ * same sums as branch_residual_general. */
+static inline void branch_transport(vtm_eval *ev, const vtm_branch *br, double P)
 {
-    /* reduce.c's chain pass: kept, applied once the pressures are known (the
-     * first test, as branch_residual_general's; no call either) */
-    if (ev->torn && ev->ndefer < VTM__DEFER) {
-        ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
-        return;
-    }
-    /* the common case without a call (so without a stack frame): a set-up
-     * branch between two internal nodes, the upwind one of constant
-     * properties, finite terms; the same sums as branch_residual_general */
     const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
     if (a && b && (unsigned)br->m < (unsigned)ev->sim->n && ev->F && !ev->torn &&
         !a->def.external && !b->def.external) {
@@ -3393,6 +3399,101 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
         }
     }
     branch_residual_general(ev, br, P);
+}
+
+static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
+{
+    /* reduce.c's chain pass: kept, applied once the pressures are known (the
+     * first test, as branch_residual_general's; no call either) */
+    if (ev->torn && ev->ndefer < VTM__DEFER) {
+        ev->defer[ev->ndefer++] = (vtm__deferred){br, P};
+        return;
+    }
+    branch_transport(ev, br, P);
+}
+
+/* branch_law_residual in general: external nodes, table media, non-finite
+ * values, misuse, a branch of a component with several in a chain pass. */
+static VTM__COLD void branch_law_general(vtm_eval *ev, const vtm_branch *br, double dp, double P)
+{
+    if (!branch_ok(ev, br, "branch_law_residual"))
+        return;
+    double F = node_p_at(ev, br->a) - node_p_at(ev, br->b) - dp;
+    if (!ev->torn) {
+        api_res_add(ev, br->eq, F);
+        branch_transport(ev, br, P);
+        return;
+    }
+    if (br->eq != ev->tear_eq || !ev->tear_y) { /* not the pair's equation */
+        api_res_add(ev, br->eq, F);
+        branch_defer(ev, br, P);
+        return;
+    }
+    if (!isfinite(F))
+        nonfinite(ev, br->eq, F);
+    ev->tear_y[ev->tear_u] -= F / ev->tear_coef;
+    if (ev->tear_terms) {
+        ev->torn = 0;
+        branch_transport(ev, br, P);
+        ev->torn = 1;
+    }
+}
+
+/* The momentum equation F = p_a - p_b - dp and the transport in one call.
+ * In reduce.c's chain pass, on the pair's own equation (ev->tear_eq), F is
+ * affine in the torn pressure with the coefficient the tearing checked, so
+ * p = p_trial - F / coef solves it exactly: what chain() would do with F in
+ * the equation (it finds the equation 0 then and keeps p). The transport
+ * then follows at once, at the pressure found, where chain() would replay it
+ * right after the component. chain() gives no equation (-1) for a component
+ * with several branches: each keeps its terms in ev->defer as with res_add
+ * and branch_residual, so each node's sums are added in the same order.
+ * The common case inline: a set-up branch between two internal nodes of a
+ * constant medium, finite terms; the same operations as branch_law_general
+ * and branch_transport (so the same bits). */
+static void api_branch_law_residual(vtm_eval *ev, const vtm_branch *br, double dp, double P)
+{
+    const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
+    double *F = ev->F;
+    if (!a || !b || !(a->plain & b->plain) || !F || (unsigned)br->m >= (unsigned)ev->sim->n)
+        goto general;
+    const double *y = ev->y;
+    double Fm = y[a->def.p] - y[b->def.p] - dp;
+    if (!isfinite(Fm + P)) /* either not finite (or their sum overflows): in general */
+        goto general;
+    if (ev->torn) {
+        if (br->eq != ev->tear_eq)
+            goto general;
+        ev->tear_y[ev->tear_u] -= Fm / ev->tear_coef; /* the storage y reads */
+        if (!ev->tear_terms)
+            return;
+    } else {
+        F[br->eq] += Fm;
+    }
+    double m = y[br->m];
+    const vtm_node *up = m >= 0 ? a : b;
+    const vtm_medium *md = br->medium;
+    double T = y[up->def.T];
+    double h = md->kind == VTM_LIQUID ? md->cp * T + y[up->def.p] / md->rho : md->cp * T;
+    double H = m * h;
+    if (!isfinite(H)) { /* the momentum term is in: the transport in general */
+        int torn = ev->torn;
+        ev->torn = 0;
+        branch_residual_general(ev, br, P);
+        ev->torn = torn;
+        return;
+    }
+    if (a->flow_mass_eq >= 0)
+        F[a->flow_mass_eq] += m;
+    if (b->flow_mass_eq >= 0)
+        F[b->flow_mass_eq] -= m;
+    F[a->def.energy_eq] += H;
+    F[b->def.energy_eq] -= H;
+    if (br->shaft)
+        F[(m >= 0 ? b : a)->def.energy_eq] -= P;
+    return;
+general:
+    branch_law_general(ev, br, dp, P);
 }
 
 static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P)
@@ -3549,4 +3650,5 @@ const vtm_api vtm__host_api = {
     .table_axis_unit = api_table_axis_unit,
     .require_unit = api_require_unit,
     .medium_prop = vtm__medium_prop,
+    .branch_law_residual = api_branch_law_residual,
 };

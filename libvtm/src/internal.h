@@ -445,6 +445,7 @@ struct vtm_comp {
     int in_setup;
     int accounts;              /* it adds to energy accounts or flows into external nodes */
     vtm_node *node;            /* the first node it defined, or NULL */
+    int nbranches;             /* branches it set up (branch_setup) */
     int *deps, ndeps;          /* unknowns its derived variables can depend on (build.c) */
     int deps_state;            /* 0 not found yet, 1 being found, 2 found, 3 too many */
     struct vtm__slot *slots;   /* where its k-th jac_add of a Jacobian went (build.c csc_pos) */
@@ -493,6 +494,7 @@ struct vtm_node {
     int index;
     int nbranches;
     vtm_index flow_mass_eq;    /* mass eq that flows add to (-1 for references) */
+    int plain;                 /* internal fluid node of a constant medium (branch_law_residual) */
     vtm_index acc_heat_in, acc_heat_out, acc_adv;  /* external nodes */
 };
 
@@ -535,9 +537,15 @@ struct vtm_eval {
     vtm_comp *slot_comp;       /* the component whose jac_add calls slot_k counts */
     int slot_k;
     /* reduce.c's chain pass: branch_residual is kept in defer[] (applied once
-     * the pressures are known), branch_jacobian adds nothing */
+     * the pressures are known), branch_jacobian adds nothing; branch_law_residual
+     * on the pair's equation tear_eq solves it for its pressure tear_y[tear_u]
+     * (coefficient tear_coef) and adds the transport at once when tear_terms */
     int torn, ndefer;
     vtm__deferred defer[VTM__DEFER];
+    int tear_eq, tear_u, tear_terms;
+    int cached;                /* a derived variable was cached at this stamp */
+    double tear_coef;
+    double *tear_y;
     /* last: vtm__eval_begin zeroes the fields above, only the first byte here */
     char bad_msg[512];         /* the misuse (bad), written once */
 };

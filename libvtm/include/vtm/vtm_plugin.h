@@ -453,6 +453,18 @@ typedef struct vtm_api {
      * VTM_API_HAS(api, api_size, medium_prop) before calling it. */
     double (*medium_prop)(const vtm_medium *md, vtm_medium_prop prop, double T, double p,
                           double *d_dT);
+
+    /* A flow element's whole residual in one call: adds its momentum equation
+     *     F = p_a - p_b - dp   into br->eq
+     * (dp [Pa] the drop its law gives at the current flow; a machine passes
+     * minus its rise) and its transport with shaft power P [W], as res_add
+     * and branch_residual would. When the core computes a node's pressure
+     * from this equation instead of solving for it (structural reduction,
+     * `vtm check -v` lists "torn" pressures), it does so here, at once.
+     * The Jacobian is the element's as with those two: its momentum row by
+     * jac_add / jac_add_dual, the transport by branch_jacobian. Check VTM_API_HAS(api, api_size, branch_law_residual)
+     * before calling it; without it, res_add(br->eq, F) and branch_residual. */
+    void (*branch_law_residual)(vtm_eval *ev, const vtm_branch *br, double dp, double P);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \

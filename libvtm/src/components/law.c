@@ -72,8 +72,10 @@ int vtm__law_read(vtm_comp *c, int p0, vtm__law *law)
     return api->error(c, -1, "needs a resistance law: c2 (with optional c1), c and e, or c_q and e");
 }
 
-double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
-                   double *ddp_drho)
+/* vtm__law_dp, inline here: the residual's copy, without partials, drops
+ * their branches (the same operations, so the same bits). */
+static inline double law_dp(const vtm__law *law, double m, double rho, double reg,
+                            double *ddp_dm, double *ddp_drho)
 {
     if (law->flow_scale > 0)
         reg *= law->flow_scale;
@@ -104,6 +106,12 @@ double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double
     *ddp_dm = ddq / rho;
     *ddp_drho = -ddq * q / rho;
     return dp;
+}
+
+double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
+                   double *ddp_drho)
+{
+    return law_dp(law, m, rho, reg, ddp_dm, ddp_drho);
 }
 
 double vtm__smooth_step(double z, double *ds)
@@ -144,14 +152,13 @@ double vtm__branch_rho_at(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
     return api->node_p(ev, n) / (br->medium->R * api->node_T(ev, n));
 }
 
+/* The momentum equation and the transport in one host call (which also
+ * solves the equation for a torn pressure, reduce.c). */
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
-    double m = api->branch_m(ev, br);
+    double m = api->y(ev)[br->m]; /* branch_setup set br->m */
     double rho = vtm__branch_rho(ev, br, vtm__upwind(br, m));
-    double F = api->node_p(ev, br->a) - api->node_p(ev, br->b) -
-               vtm__law_dp(law, m, rho, api->regularization(ev), NULL, NULL);
-    api->res_add(ev, br->eq, F);
-    api->branch_residual(ev, br, 0);
+    api->branch_law_residual(ev, br, law_dp(law, m, rho, api->regularization(ev), NULL, NULL), 0);
 }
 
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)

@@ -112,16 +112,21 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     return 0;
 }
 
-static void residual(vtm_comp *c, vtm_eval *ev)
+/* The residual with the viscosity correction: the law at the upwind temperature. */
+static __attribute__((noinline)) void residual_visc(resistance *r, vtm_eval *ev)
 {
-    resistance *r = api->data(c);
-    if (!r->visc) { /* the law as read: no flow to look at first */
-        vtm__law_residual(ev, &r->br, &r->law);
-        return;
-    }
     double ratio, dr;
     vtm__law buf;
     vtm__law_residual(ev, &r->br, law_at(r, ev, api->branch_m(ev, &r->br), &buf, &ratio, &dr));
+}
+
+static void residual(vtm_comp *c, vtm_eval *ev)
+{
+    resistance *r = api->data(c);
+    if (r->visc)
+        residual_visc(r, ev);
+    else /* the law as read: no flow to look at first */
+        vtm__law_residual(ev, &r->br, &r->law);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
