@@ -465,6 +465,72 @@ static void test_ring_torn_equals_full(void **state)
     finish(&f);
 }
 
+/* A loop whose chain runs through a valve (its equation solved for its
+ * `from` pressure) and a resistance written against the flow (solved for its
+ * `to` pressure, which is also its upwind node: the transport reads the
+ * pressure just found), both in branch_law_residual. Against the unreduced
+ * run, the reduced Jacobian against differences, and a non-finite flow named
+ * by the chain's first element that reads it, with its equation. */
+static const char *law_loop =
+    "vtm: 1\nname: law_loop\nmedia:\n" COOLANT "components:\n"
+    "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"20 degC\", reference: true, p0: \"1.5 bar\"}\n"
+    "  a: {type: volume, medium: coolant, V: \"1 L\", T0: \"30 degC\"}\n"
+    "  b: {type: volume, medium: coolant, V: \"1 L\", T0: \"40 degC\", heat: \"8 kW\"}\n"
+    "  c: {type: volume, medium: coolant, V: \"1 L\", T0: \"50 degC\"}\n"
+    "  pump: {type: pump, from: tank, to: a, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.5}\n"
+    "  r: {type: resistance, from: a, to: b, c2: 1.0e9}\n"
+    "  r2: {type: resistance, from: c, to: b, c2: 2.0e9}\n"
+    "  vlv: {type: valve, from: c, to: tank, c2: 1.0e9, opening: 0.6}\n"
+    "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+    "  loss: {type: conductor, a: c, b: amb, G: \"300 W/K\"}\n"
+    "simulation: {stop: 300, rtol: 1e-9, atol: 1e-9%s}\n";
+
+static void test_torn_law_elements(void **state)
+{
+    (void)state;
+    fixture f, g;
+    load(&f, law_loop, 1);
+    load(&g, law_loop, 0);
+    vtm_sim *s = f.sim;
+    vtm__reduce *r = s->red;
+    assert_non_null(r);
+    const char *torn[3] = {"tank.p", "c.p", "b.p"}, *from[3] = {"tank.reference_pressure",
+                                                             "vlv.momentum", "r2.momentum"};
+    assert_int_equal(r->nt, 3);
+    for (int k = 0; k < 3; k++) {
+        assert_string_equal(s->uname[r->t_u[k]], torn[k]);
+        assert_string_equal(s->ename[r->t_eq[k]], from[k]);
+    }
+    run_to(&f, 300);
+    run_to(&g, 300);
+    const char *names[] = {"pump.m_flow", "r2.m_flow", "a.T", "b.T", "c.T", "tank.T",
+                           "a.p", "b.p", "c.p", "loss.Q", "vlv.dp", "r2.dp", NULL};
+    for (int k = 0; names[k]; k++) {
+        double x = var(&f, names[k]), y = var(&g, names[k]);
+        assert_float_equal(x, y, 1e-6 * fmax(1.0, fabs(y)));
+    }
+    assert_true(var(&f, "pump.m_flow") > 0.3 && var(&f, "loss.Q") > 1000);
+    assert_float_equal(var(&f, "r2.m_flow"), -var(&f, "pump.m_flow"), 1e-15);
+    assert_balance(&f, 1e-7);
+    check_reduced_jacobian(&f, 300);
+    /* a NaN flow: the valve, first in the chain to read it, is named, with its equation */
+    double *y = calloc((size_t)r->n, sizeof *y), *yp = calloc((size_t)r->n, sizeof *yp);
+    double *F = calloc((size_t)r->n, sizeof *F);
+    assert_true(y && yp && F);
+    vtm__reduce_compress(s, vtm__sim_y(s), y);
+    vtm__reduce_compress(s, vtm__sim_yp(s), yp);
+    y[r->col[s->vars[index_of(&f, "pump.m_flow")].unknown]] = NAN;
+    assert_int_equal(vtm__reduce_residual(s, 300, y, yp, F), 1);
+    assert_true(s->nf_comp >= 0);
+    assert_string_equal(s->comps[s->nf_comp].def->name, "vlv");
+    assert_string_equal(s->ename[s->nf_eq], "vlv.momentum");
+    free(y);
+    free(yp);
+    free(F);
+    finish(&f);
+    finish(&g);
+}
+
 /* A mistyped key value is refused at its place. */
 static void test_reduce_key(void **state)
 {
@@ -484,7 +550,7 @@ int main(void)
         cmocka_unit_test(test_reversed_loop),  cmocka_unit_test(test_parallel_paths),
         cmocka_unit_test(test_ring_counts),    cmocka_unit_test(test_reduced_jacobian),
         cmocka_unit_test(test_viscosity_not_torn), cmocka_unit_test(test_ring_torn_equals_full),
-        cmocka_unit_test(test_reduce_key),
+        cmocka_unit_test(test_torn_law_elements), cmocka_unit_test(test_reduce_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -467,49 +467,56 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
  * adds its transport at once: its equation is left 0, so p stays, and
  * nothing is kept back. The derived variables are re-evaluated (a new stamp)
  * after a pair only if one was cached since: it may read the pressure. */
+static inline __attribute__((always_inline)) void chain_pair(vtm_sim *s, vtm_eval *ev, double *y,
+                                                            double *Fs, int full, int k)
+{
+    vtm__reduce *r = s->red;
+    int eq = r->t_eq[k], u = r->t_u[k];
+    vtm_comp *c = &s->comps[r->t_comp[k]];
+    y[u] = r->t_val[k]; /* the trial: it reads only earlier pressures and its own */
+    ev->comp = c;
+    ev->ndefer = 0;
+    ev->tear_eq = c->nbranches > 1 ? -1 : eq; /* one branch: solved in branch_law_residual */
+    ev->tear_u = u;
+    ev->tear_coef = r->t_coef[k];
+    Fs[eq] = 0;
+    c->type->residual(c, ev);
+    double p = y[u];
+    if (Fs[eq] != 0) { /* not solved yet (p - 0 / coef would be p) */
+        p -= Fs[eq] / r->t_coef[k];
+        y[u] = p;
+        Fs[eq] = 0; /* its value at p, to rounding */
+    }
+    r->t_val[k] = p;
+    if (ev->cached) { /* derived variables may read the pressure */
+        restamp(s, ev);
+        ev->cached = 0;
+    }
+    if (ev->ndefer && full) {
+        ev->torn = 0;
+        for (int d = 0; d < ev->ndefer; d++)
+            vtm__host_api.branch_residual(ev, ev->defer[d].br, ev->defer[d].P);
+        ev->torn = 1;
+    }
+}
+
 static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, const int *list,
                  int nlist)
 {
     vtm__reduce *r = s->red;
     double *Fs = F ? F : r->Fs;
-    const int *t_eq = r->t_eq, *t_u = r->t_u, *t_comp = r->t_comp;
-    const double *t_coef = r->t_coef;
-    double *t_val = r->t_val;
+    int full = F != NULL;
     (void)yp; /* expand() set the torn y' to 0 */
     ev->F = Fs;
     ev->tear_y = y;
-    ev->tear_terms = F != NULL;
+    ev->tear_terms = full;
     ev->torn = 1;
-    for (int q = 0, nq = list ? nlist : r->nt; q < nq; q++) {
-        int k = list ? list[q] : q;
-        int eq = t_eq[k], u = t_u[k];
-        vtm_comp *c = &s->comps[t_comp[k]];
-        y[u] = t_val[k]; /* the trial: it reads only earlier pressures and its own */
-        ev->comp = c;
-        ev->ndefer = 0;
-        ev->tear_eq = c->nbranches > 1 ? -1 : eq; /* one branch: solved in branch_law_residual */
-        ev->tear_u = u;
-        ev->tear_coef = t_coef[k];
-        Fs[eq] = 0;
-        c->type->residual(c, ev);
-        double p = y[u];
-        if (Fs[eq] != 0) { /* not solved yet (p - 0 / coef would be p) */
-            p -= Fs[eq] / t_coef[k];
-            y[u] = p;
-            Fs[eq] = 0; /* its value at p, to rounding */
-        }
-        t_val[k] = p;
-        if (ev->cached) { /* derived variables may read the pressure */
-            restamp(s, ev);
-            ev->cached = 0;
-        }
-        if (ev->ndefer && F) {
-            ev->torn = 0;
-            for (int d = 0; d < ev->ndefer; d++)
-                vtm__host_api.branch_residual(ev, ev->defer[d].br, ev->defer[d].P);
-            ev->torn = 1;
-        }
-    }
+    if (list)
+        for (int q = 0; q < nlist; q++)
+            chain_pair(s, ev, y, Fs, full, list[q]);
+    else
+        for (int k = 0, nt = r->nt; k < nt; k++)
+            chain_pair(s, ev, y, Fs, full, k);
     ev->torn = 0;
     return 0;
 }
