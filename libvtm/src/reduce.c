@@ -473,21 +473,21 @@ static inline __attribute__((always_inline)) void chain_pair(vtm_sim *s, vtm_eva
     vtm__reduce *r = s->red;
     int eq = r->t_eq[k], u = r->t_u[k];
     vtm_comp *c = &s->comps[r->t_comp[k]];
-    y[u] = r->t_val[k]; /* the trial: it reads only earlier pressures and its own */
+    /* what is read after the residual, by address (fewer values kept across the call) */
+    double *pu = &y[u], *fe = &Fs[eq], *tv = &r->t_val[k];
+    *pu = *tv; /* the trial: it reads only earlier pressures and its own */
     ev->comp = c;
     ev->ndefer = 0;
     ev->tear_eq = c->nbranches > 1 ? -1 : eq; /* one branch: solved in branch_law_residual */
     ev->tear_u = u;
     ev->tear_coef = r->t_coef[k];
-    Fs[eq] = 0;
+    *fe = 0;
     c->type->residual(c, ev);
-    double p = y[u];
-    if (Fs[eq] != 0) { /* not solved yet (p - 0 / coef would be p) */
-        p -= Fs[eq] / r->t_coef[k];
-        y[u] = p;
-        Fs[eq] = 0; /* its value at p, to rounding */
+    if (*fe != 0) { /* not solved yet (p - 0 / coef would be p) */
+        *pu -= *fe / ev->tear_coef;
+        *fe = 0; /* its value at p, to rounding */
     }
-    r->t_val[k] = p;
+    *tv = *pu;
     if (ev->cached) { /* derived variables may read the pressure */
         restamp(s, ev);
         ev->cached = 0;

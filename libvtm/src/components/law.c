@@ -156,8 +156,10 @@ double vtm__branch_rho_at(vtm_eval *ev, const vtm_branch *br, const vtm_node *n)
  * solves the equation for a torn pressure, reduce.c). */
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
+    const vtm_medium *md = br->medium;
     double m = api->y(ev)[br->m]; /* branch_setup set br->m */
-    double rho = vtm__branch_rho(ev, br, vtm__upwind(br, m));
+    double rho = md->kind == VTM_LIQUID && !md->table ? md->rho /* vtm__branch_rho, no upwind */
+                                                      : vtm__branch_rho_at(ev, br, vtm__upwind(br, m));
     api->branch_law_residual(ev, br, law_dp(law, m, rho, api->regularization(ev), NULL, NULL), 0);
 }
 
