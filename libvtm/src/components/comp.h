@@ -71,15 +71,52 @@ typedef struct vtm__law {
 
 /* Read the law whose first row (c2) is param index p0; errors name the component. */
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
-/* Regularised x |x|^(e-1) and its derivative. */
-double vtm__reg(double x, double e, double d, double *dfdx);
+/* Regularised x |x|^(e-1) and its derivative (dfdx may be NULL). Inline: with
+ * e = 2 and no derivative it is x sqrt(x^2 + d^2), no call. */
+static inline double vtm__reg_at(double x, double e, double d, double *dfdx)
+{
+    double s = x * x + d * d;
+    if (e == 2.0) {
+        double r = sqrt(s);
+        if (dfdx)
+            *dfdx = (2 * x * x + d * d) / r;
+        return x * r;
+    }
+    double base = pow(s, 0.5 * (e - 3));
+    if (dfdx)
+        *dfdx = base * (e * x * x + d * d);
+    return x * base * s;
+}
+double vtm__reg(double x, double e, double d, double *dfdx); /* the same, a function */
+/* The quadratic law's dp = c2 |q| q + c1 q at volume flow q [m^3/s], regularised
+ * at VTM_Q_SMALL reg (reg with the law's flow_scale applied); *dfdq (may be NULL)
+ * the derivative of the regularised |q| q. */
+static inline double vtm__law_quadratic(const vtm__law *law, double q, double reg, double *dfdq)
+{
+    return law->c2 * vtm__reg_at(q, 2.0, VTM_Q_SMALL * reg, dfdq) + law->c1 * q;
+}
 /* Pressure drop of the law at mass flow m and density rho; partials (both
  * NULL: the value alone, as a residual needs). `reg` widens the
  * regularisation (api->regularization(ev)). */
 double vtm__law_dp(const vtm__law *law, double m, double rho, double reg, double *ddp_dm,
                    double *ddp_drho);
-/* Momentum equation  F = p_a - p_b - dp(m)  of a branch with this law. */
+/* Momentum equation  F = p_a - p_b - dp(m)  of a branch with this law, and its
+ * transport (api->branch_law_residual: one host call). */
 void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
+/* The same inline for the quadratic law in a constant liquid (the common
+ * case: a resistance's residual, one function), else vtm__law_residual. */
+static inline void vtm__law_residual_inline(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
+{
+    const vtm_medium *md = br->medium;
+    if (law->power || md->kind != VTM_LIQUID || md->table) {
+        vtm__law_residual(ev, br, law);
+        return;
+    }
+    double m = api->y(ev)[br->m], reg = api->regularization(ev);
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
+    api->branch_law_residual(ev, br, vtm__law_quadratic(law, m / md->rho, reg, NULL), 0);
+}
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);

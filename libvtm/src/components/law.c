@@ -17,17 +17,7 @@
 
 double vtm__reg(double x, double e, double d, double *dfdx)
 {
-    double s = x * x + d * d;
-    if (e == 2.0) {
-        double r = sqrt(s);
-        if (dfdx)
-            *dfdx = (2 * x * x + d * d) / r;
-        return x * r;
-    }
-    double base = pow(s, 0.5 * (e - 3));
-    if (dfdx)
-        *dfdx = base * (e * x * x + d * d);
-    return x * base * s;
+    return vtm__reg_at(x, e, d, dfdx);
 }
 
 /* The volume-mass law is |m|^(e+1) near zero: regularised at the power law's
@@ -82,7 +72,7 @@ static inline double law_dp(const vtm__law *law, double m, double rho, double re
     int partials = ddp_dm != NULL;
     if (law->vq) { /* c_q sign(m)|m|^(e+1) / rho, regularised as the power law */
         double d;
-        double dp = law->c * vtm__reg(m, law->e + 1, VTM_M_SMALL * reg, partials ? &d : NULL) / rho;
+        double dp = law->c * vtm__reg_at(m, law->e + 1, VTM_M_SMALL * reg, partials ? &d : NULL) / rho;
         if (partials) {
             *ddp_dm = law->c * d / rho;
             *ddp_drho = -dp / rho;
@@ -91,7 +81,7 @@ static inline double law_dp(const vtm__law *law, double m, double rho, double re
     }
     if (law->power) {
         double d;
-        double dp = law->c * vtm__reg(m, law->e, VTM_M_SMALL * reg, partials ? &d : NULL);
+        double dp = law->c * vtm__reg_at(m, law->e, VTM_M_SMALL * reg, partials ? &d : NULL);
         if (partials) {
             *ddp_dm = law->c * d;
             *ddp_drho = 0;
@@ -99,7 +89,7 @@ static inline double law_dp(const vtm__law *law, double m, double rho, double re
         return dp;
     }
     double q = m / rho, d;
-    double dp = law->c2 * vtm__reg(q, 2.0, VTM_Q_SMALL * reg, partials ? &d : NULL) + law->c1 * q;
+    double dp = vtm__law_quadratic(law, q, reg, partials ? &d : NULL);
     if (!partials)
         return dp;
     double ddq = law->c2 * d + law->c1;

@@ -126,7 +126,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     if (r->visc)
         residual_visc(r, ev);
     else /* the law as read: no flow to look at first */
-        vtm__law_residual(ev, &r->br, &r->law);
+        vtm__law_residual_inline(ev, &r->br, &r->law);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
