@@ -3412,6 +3412,15 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
     branch_transport(ev, br, P);
 }
 
+/* branch_residual_general outside a chain pass (whatever ev->torn says). */
+static VTM__COLD void transport_general(vtm_eval *ev, const vtm_branch *br, double P)
+{
+    int torn = ev->torn;
+    ev->torn = 0;
+    branch_residual_general(ev, br, P);
+    ev->torn = torn;
+}
+
 /* branch_law_residual in general: external nodes, table media, non-finite
  * values, misuse, a branch of a component with several in a chain pass. */
 static VTM__COLD void branch_law_general(vtm_eval *ev, const vtm_branch *br, double dp, double P)
@@ -3477,10 +3486,7 @@ static void api_branch_law_residual(vtm_eval *ev, const vtm_branch *br, double d
     double h = md->kind == VTM_LIQUID ? md->cp * T + y[up->def.p] / md->rho : md->cp * T;
     double H = m * h;
     if (!isfinite(H)) { /* the momentum term is in: the transport in general */
-        int torn = ev->torn;
-        ev->torn = 0;
-        branch_residual_general(ev, br, P);
-        ev->torn = torn;
+        transport_general(ev, br, P);
         return;
     }
     if (a->flow_mass_eq >= 0)

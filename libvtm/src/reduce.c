@@ -462,11 +462,14 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
  * the torn equations set to their value there (zero) and the other components
  * are left to the caller.
  *
- * A flow element that writes its residual with branch_law_residual (law.c's
- * do) solves its equation there, from what chain() puts in ev->tear_*, and
- * adds its transport at once: its equation is left 0, so p stays, and
- * nothing is kept back. The derived variables are re-evaluated (a new stamp)
- * after a pair only if one was cached since: it may read the pressure. */
+ * A component with one branch that writes its residual with
+ * branch_law_residual (law.c's do) has its equation solved there, from what
+ * chain() puts in ev->tear_*, and its transport added at once: its equation is
+ * left 0, so p stays, and nothing is kept back. One with several branches
+ * gets no equation (tear_eq -1): its terms go as with res_add and
+ * branch_residual, in the same order. The derived variables are re-evaluated
+ * (a new stamp) after a pair only if one was cached since: it may read the
+ * pressure. */
 static inline __attribute__((always_inline)) void chain_pair(vtm_sim *s, vtm_eval *ev, double *y,
                                                             double *Fs, int full, int k)
 {
