@@ -181,8 +181,8 @@ static const vtm_node *downstream(const vtm_branch *br, double m) { return m >= 
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     heat_exchanger *x = api->data(c);
-    vtm__law_residual(ev, &x->hot, &x->hot_law);
-    vtm__law_residual(ev, &x->cold, &x->cold_law);
+    vtm__law_residual_inline(ev, &x->hot, &x->hot_law);
+    vtm__law_residual_inline(ev, &x->cold, &x->cold_law);
     double mh = api->branch_m(ev, &x->hot), mc = api->branch_m(ev, &x->cold), d1, d2, d3;
     double Th = api->node_T(ev, vtm__upwind(&x->hot, mh));
     double Tc = api->node_T(ev, vtm__upwind(&x->cold, mc));

@@ -120,7 +120,7 @@ static void residual(vtm_comp *c, vtm_eval *ev)
     valve *v = api->data(c);
     double a = area_value(v, ev);
     vtm__law law = {.c2 = v->c2 / (a * a), .flow_scale = a};
-    vtm__law_residual(ev, &v->br, &law);
+    vtm__law_residual_inline(ev, &v->br, &law);
 }
 
 static void jacobian(vtm_comp *c, vtm_eval *ev)
