@@ -3508,6 +3508,30 @@ static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_du
         return;
     double m = ev->y[br->m];
     const vtm_node *up = m >= 0 ? br->a : br->b, *down = m >= 0 ? br->b : br->a;
+    const vtm_medium *md = up->def.medium;
+    vtm_index iT = up->def.T, ip = up->def.p;
+    if (up->plain && md->kind == VTM_LIQUID && iT != ip && br->m != iT && br->m != ip) {
+        /* the upwind node's h = cp T + p / rho as node_state_constant gives it,
+         * H = m h as vtm_dual_mul makes it (entries m, T, p in that order, each
+         * summed from 0), added entry by entry as jac_add_dual would: the same
+         * sums without the node state and the dual */
+        double b = 1.0 / md->rho, h = md->cp * ev->y[iT] + b * ev->y[ip];
+        double dm = 0.0 + h * 1.0, dT = 0.0 + m * md->cp, dp = 0.0 + m * b;
+        api_jac_add(ev, br->a->flow_mass_eq, br->m, 1.0, 0);
+        api_jac_add(ev, br->b->flow_mass_eq, br->m, -1.0, 0);
+        for (int side = 0; side < 2; side++) {
+            const vtm_node *n = side ? br->b : br->a;
+            double k = side ? -1.0 : 1.0;
+            if (n->def.external)
+                continue;
+            api_jac_add(ev, n->def.energy_eq, br->m, k * dm, 0);
+            api_jac_add(ev, n->def.energy_eq, iT, k * dT, 0);
+            api_jac_add(ev, n->def.energy_eq, ip, k * dp, 0);
+        }
+        if (br->shaft && P && !down->def.external)
+            api_jac_add_dual(ev, down->def.energy_eq, P, -1.0);
+        return;
+    }
     vtm_node_state st;
     api_node_state(ev, up, &st);
     vtm_dual dm, H;

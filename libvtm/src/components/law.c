@@ -153,8 +153,30 @@ void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
     api->branch_law_residual(ev, br, law_dp(law, m, rho, api->regularization(ev), NULL, NULL), 0);
 }
 
+/* The momentum row between two internal nodes of a constant liquid: each
+ * pressure's gradient is its unknown alone and rho's is empty, so the entries
+ * go in by jac_add (the same sums as jac_add_dual's) without the nodes' states. */
+static int law_jacobian_plain(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
+{
+    const vtm_medium *md = br->medium;
+    if (md->kind != VTM_LIQUID || md->table)
+        return 0;
+    const vtm_node_def *da = api->node_info(br->a), *db = api->node_info(br->b);
+    if (da->external || db->external)
+        return 0;
+    double m = api->y(ev)[br->m], dm, dr;
+    vtm__law_dp(law, m, md->rho, api->regularization(ev), &dm, &dr);
+    api->jac_add(ev, br->eq, da->p, 1.0, 0);
+    api->jac_add(ev, br->eq, db->p, -1.0, 0);
+    api->jac_add(ev, br->eq, br->m, -dm, 0);
+    api->branch_jacobian(ev, br, NULL);
+    return 1;
+}
+
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
+    if (law_jacobian_plain(ev, br, law))
+        return;
     double m = api->branch_m(ev, br), dm, dr;
     vtm_node_state sa, sb, *su;
     api->node_state(ev, br->a, &sa);
