@@ -531,6 +531,66 @@ static void test_torn_law_elements(void **state)
     finish(&g);
 }
 
+/* A plugin's flow element (tests/fixtures/flow_law.c, dp = k m) written with
+ * branch_law_residual, and with res_add and branch_residual (`split`): its
+ * pressures are torn either way, the two runs agree to the last bit, and
+ * both agree with the unreduced run. */
+static void load_flow_law(fixture *f, const char *split, int reduce)
+{
+    char text[4096];
+    const char *dir = getenv("VTM_FIXTURE_DIR");
+    assert_non_null(dir);
+    snprintf(text, sizeof text,
+             "vtm: 1\nname: flow_law\nplugins: [\"%s/flow_law.so\"]\nmedia:\n" COOLANT "components:\n"
+             "  tank: {type: volume, medium: coolant, V: \"2 L\", T0: \"20 degC\", reference: true, p0: \"1.5 bar\"}\n"
+             "  a: {type: volume, medium: coolant, V: \"1 L\", T0: \"30 degC\", heat: \"6 kW\"}\n"
+             "  b: {type: volume, medium: coolant, V: \"1 L\", T0: \"40 degC\"}\n"
+             "  c: {type: volume, medium: coolant, V: \"1 L\", T0: \"50 degC\"}\n"
+             "  pump: {type: pump, from: tank, to: a, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.5}\n"
+             "  f1: {type: fixture_flow_law, from: a, to: b, k: 2.0e4%s}\n"
+             "  f2: {type: fixture_flow_law, from: c, to: b, k: 3.0e4%s}\n"
+             "  f3: {type: fixture_flow_law, from: c, to: tank, k: 1.0e4%s}\n"
+             "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+             "  loss: {type: conductor, a: c, b: amb, G: \"250 W/K\"}\n"
+             "simulation: {stop: 200, rtol: 1e-9, atol: 1e-9%s}\n",
+             dir, split, split, split, reduce ? "" : ", reduce: false");
+    start(f, text);
+}
+
+static void test_plugin_flow_law(void **state)
+{
+    (void)state;
+    fixture f, g, h;
+    load_flow_law(&f, "", 1);
+    load_flow_law(&g, ", split: true", 1);
+    load_flow_law(&h, "", 0);
+    for (int k = 0; k < 2; k++) {
+        vtm__reduce *r = (k ? g.sim : f.sim)->red;
+        assert_non_null(r);
+        assert_int_equal(r->nt, 3); /* tank.p, c.p from f3, b.p from f2 (against its flow) */
+        assert_string_equal((k ? g.sim : f.sim)->ename[r->t_eq[2]], "f2.momentum");
+    }
+    run_to(&f, 200);
+    run_to(&g, 200);
+    run_to(&h, 200);
+    const char *names[] = {"pump.m_flow", "f2.m_flow", "a.T", "b.T", "c.T", "tank.T", "a.p",
+                           "b.p", "c.p", "loss.Q", NULL};
+    for (int k = 0; names[k]; k++) {
+        double x = var(&f, names[k]);
+        assert_true(x == var(&g, names[k])); /* the same numbers, bit for bit */
+        assert_float_equal(x, var(&h, names[k]), 1e-6 * fmax(1.0, fabs(x)));
+    }
+    double m = var(&f, "pump.m_flow");
+    assert_true(m > 0.3);
+    assert_float_equal(var(&f, "f2.m_flow"), -m, 1e-15);
+    assert_float_equal(var(&f, "c.p") - var(&f, "b.p"), -3.0e4 * m, 1e-9 * 3.0e4 * m);
+    assert_balance(&f, 1e-7);
+    check_reduced_jacobian(&f, 200);
+    finish(&f);
+    finish(&g);
+    finish(&h);
+}
+
 /* A mistyped key value is refused at its place. */
 static void test_reduce_key(void **state)
 {
@@ -550,7 +610,8 @@ int main(void)
         cmocka_unit_test(test_reversed_loop),  cmocka_unit_test(test_parallel_paths),
         cmocka_unit_test(test_ring_counts),    cmocka_unit_test(test_reduced_jacobian),
         cmocka_unit_test(test_viscosity_not_torn), cmocka_unit_test(test_ring_torn_equals_full),
-        cmocka_unit_test(test_torn_law_elements), cmocka_unit_test(test_reduce_key),
+        cmocka_unit_test(test_torn_law_elements), cmocka_unit_test(test_plugin_flow_law),
+        cmocka_unit_test(test_reduce_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
