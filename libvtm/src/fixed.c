@@ -96,6 +96,14 @@
 #define VTM__FIXED_SAMPLE 1024    /* per-component timing on one step in this many */
 
 struct vtm__fixed {
+    /* the system Newton works on: the reduced one where the build found a
+     * reduction (reduce.c: nu unknowns, its pattern and error-weight factors;
+     * components still see the full (y, y'), expanded), else the full one */
+    vtm__reduce *red;
+    int nu;
+    long nnz;
+    long *colptr, *rowind;  /* the pattern KLU factors */
+    double *wscale;         /* [nu] the weights' factors (reduced_ewt's; 1 without) */
     double h, cj;
     int method, newton, fail;
     long refactor_every, since_refactor;
@@ -105,7 +113,7 @@ struct vtm__fixed {
     klu_l_common common;
     klu_l_symbolic *sym;
     klu_l_numeric *num;
-    double *J, *F, *c, *w, *y1, *y2, *ysave, *ypsave, *g, *gnew, *q1, *q2, *rates;
+    double *J, *F, *c, *w, *y1, *y2, *ysave, *ypsave, *g, *gnew, *q1, *q2, *rates, *y0r;
     int *found;
     /* the divergence guard: the step's best iterate so far (smallest update
      * norm), best_at 0 none, 1 the predictor (rebuilt from y1, y2: no copy in
@@ -142,7 +150,7 @@ void vtm__fixed_free(vtm_sim *s)
     double *arrays[] = {f->J,  f->F,  f->c,      f->w,      f->y1,   f->y2,
                         f->ysave, f->ypsave, f->g,  f->gnew, f->q1,   f->q2,
                         f->rates, f->comp_res_s, f->comp_jac_s, f->Fs, f->Js, f->ybest,
-                        f->ycand};
+                        f->ycand, f->y0r, f->wscale};
     for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
         free(arrays[i]);
     free(f->found);
@@ -161,34 +169,70 @@ static void set_yp(const struct vtm__fixed *f, int n, const double *restrict y,
         yp[i] = cj * y[i] + c[i];
 }
 
+/* The residual and the Jacobian of the system Newton works on (f->red: the
+ * reduced one, its rows and columns; reduce.c evaluates the components on
+ * the expanded vectors). */
+static int sys_residual(vtm_sim *s, double t, const double *y, const double *yp, double *F)
+{
+    return s->fixed->red ? vtm__reduce_residual(s, t, y, yp, F) : vtm__residual(s, t, y, yp, F);
+}
+
+static int sys_jacobian(vtm_sim *s, double t, const double *y, const double *yp, double cj,
+                        double *J)
+{
+    return s->fixed->red ? vtm__reduce_jacobian(s, t, y, yp, cj, J)
+                         : vtm__jacobian(s, t, y, yp, cj, J);
+}
+
+/* The full (y, y') of Newton's: without a reduction themselves, with one
+ * expanded into its scratch (acc: only the torn pressures the energy
+ * accounts read computed, as solve.c's quad_fn). 0, 1 a state outside a
+ * domain, -1 failed. */
+static int full_of(vtm_sim *s, double t, const double *y, const double *yp, const double **fy,
+                   const double **fyp, int acc)
+{
+    vtm__reduce *r = s->fixed->red;
+    if (!r) {
+        *fy = y;
+        *fyp = yp;
+        return 0;
+    }
+    int rc = acc ? vtm__reduce_full_acc(s, t, y, yp, r->y, r->yp)
+                 : vtm__reduce_full(s, t, y, yp, r->y, r->yp);
+    r->key_ok = 0; /* r->y no longer the last residual's */
+    *fy = r->y;
+    *fyp = r->yp;
+    return rc;
+}
+
 /* Evaluate the Jacobian at (t, y, yp) and factor it: klu_l_factor the first
  * time (full), klu_l_refactor after (same pivots, no allocation). Returns 0. */
 static int refactor(vtm_sim *s, double t, const double *y, const double *yp, int full)
 {
     struct vtm__fixed *f = s->fixed;
-    if (vtm__jacobian(s, t, y, yp, f->cj, f->J) != 0)
+    if (sys_jacobian(s, t, y, yp, f->cj, f->J) != 0)
         return -1;
     s->stats.jacobians++;
     f->refactors++;
     f->since_refactor = 0;
     f->need_refactor = 0;
-    for (long i = 0; i < s->nnz; i++)
+    for (long i = 0; i < f->nnz; i++)
         if (!isfinite(f->J[i]))
             return -1;
     if (full || !f->num) {
         if (f->num)
             klu_l_free_numeric(&f->num, &f->common);
-        f->num = klu_l_factor(s->colptr, s->rowind, f->J, f->sym, &f->common);
+        f->num = klu_l_factor(f->colptr, f->rowind, f->J, f->sym, &f->common);
         return f->num ? 0 : -1;
     }
-    if (!klu_l_refactor(s->colptr, s->rowind, f->J, f->sym, f->num, &f->common))
+    if (!klu_l_refactor(f->colptr, f->rowind, f->J, f->sym, f->num, &f->common))
         return -1;
     /* a pivot that became tiny under the kept order: factor afresh (allocates,
      * so only where the frozen order has failed) */
     if (f->common.status == KLU_SINGULAR || (klu_l_rcond(f->sym, f->num, &f->common) &&
                                              f->common.rcond < 1e-14)) {
         klu_l_free_numeric(&f->num, &f->common);
-        f->num = klu_l_factor(s->colptr, s->rowind, f->J, f->sym, &f->common);
+        f->num = klu_l_factor(f->colptr, f->rowind, f->J, f->sym, &f->common);
         return f->num ? 0 : -1;
     }
     return 0;
@@ -204,7 +248,7 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
                   int guard)
 {
     struct vtm__fixed *f = s->fixed;
-    int n = s->n;
+    int n = f->nu;
     double prev = 0;
     for (int it = 0; it < iters; it++) {
         /* the iterate, kept should its update norm be the step's best (the
@@ -213,7 +257,7 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
             memcpy(f->ycand, y, sizeof(double) * (size_t)n);
         if (fresh && refactor(s, t, y, yp, 1) != 0)
             return -1;
-        int rc = vtm__residual(s, t, y, yp, f->F);
+        int rc = sys_residual(s, t, y, yp, f->F);
         s->stats.residuals++;
         if (rc != 0)
             return -1;
@@ -275,8 +319,8 @@ static int newton(vtm_sim *s, double t, double *y, double *yp, int iters, int fr
 static int last_norm(vtm_sim *s, double t, const double *y, const double *yp, double *out)
 {
     struct vtm__fixed *f = s->fixed;
-    int n = s->n;
-    int rc = vtm__residual(s, t, y, yp, f->F);
+    int n = f->nu;
+    int rc = sys_residual(s, t, y, yp, f->F);
     s->stats.residuals++;
     if (rc != 0)
         return -1;
@@ -299,7 +343,7 @@ static int last_norm(vtm_sim *s, double t, const double *y, const double *yp, do
 static void to_best(vtm_sim *s, double *y, double *yp)
 {
     struct vtm__fixed *f = s->fixed;
-    int n = s->n;
+    int n = f->nu;
     const double *restrict y1 = f->y1, *restrict y2 = f->y2;
     if (f->best_at == 2)
         memcpy(y, f->ybest, sizeof(double) * (size_t)n);
@@ -309,13 +353,16 @@ static void to_best(vtm_sim *s, double *y, double *yp)
     set_yp(f, n, y, yp);
 }
 
-/* Weights from the last accepted state. */
+/* Weights from the last accepted state; with a reduction each scaled so that
+ * the weighted RMS norm of a reduced vector is that of its expansion (solve.c's
+ * reduced_ewt: a class of c flows counts c times, a torn pressure none). */
 static void set_weights(vtm_sim *s, const double *y)
 {
     const double rtol = s->model->rtol, atol = s->model->atol;
     double *restrict w = s->fixed->w;
-    for (int i = 0, n = s->n; i < n; i++)
-        w[i] = 1.0 / (rtol * fabs(y[i]) + atol);
+    const double *restrict sc = s->fixed->wscale;
+    for (int i = 0, n = s->fixed->nu; i < n; i++)
+        w[i] = sc[i] / (rtol * fabs(y[i]) + atol);
 }
 
 /* The failure of a step at t: the component with the largest residual. */
@@ -324,13 +371,17 @@ static vtm_status step_failure(vtm_sim *s, double t, const char *what)
     const double *y = NV(s->yy), *yp = NV(s->yyp);
     double worst = -1;
     int wi = -1;
-    int rc = vtm__residual(s, t, y, yp, s->scratchF);
+    /* the full residual (the reduced one leaves it in red->F) */
+    struct vtm__fixed *f = s->fixed;
+    const double *F = f->red ? f->red->F : s->scratchF;
+    int rc = f->red ? vtm__reduce_residual(s, t, y, yp, f->F)
+                    : vtm__residual(s, t, y, yp, s->scratchF);
     if (rc > 0 && s->invalid_msg[0])
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL,
                          "fixed step failed at t = %.6g s in component %s (%s)", t, s->invalid_msg,
                          what);
     for (int i = 0; i < s->neq; i++) {
-        double v = fabs(s->scratchF[i]);
+        double v = fabs(F[i]);
         if (!isfinite(v) || v > worst) {
             worst = isfinite(v) ? v : INFINITY;
             wi = i;
@@ -351,9 +402,9 @@ static vtm_status step_failure(vtm_sim *s, double t, const char *what)
 vtm_status vtm__fixed_start(vtm_sim *s)
 {
     vtm_model *m = s->model;
-    int n = s->n;
-    if (s->neq != n)
-        return vtm__fail(s->ctx, VTM_EINTERNAL, NULL, "%d equations for %d unknowns", s->neq, n);
+    if (s->neq != s->n)
+        return vtm__fail(s->ctx, VTM_EINTERNAL, NULL, "%d equations for %d unknowns", s->neq,
+                         s->n);
     SUNContext sun;
     if (SUNContext_Create(NULL, &sun) != 0)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNContext_Create failed");
@@ -361,17 +412,35 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     struct vtm__fixed *f = s->fixed = vtm__alloc(sizeof *f);
     if (!f)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    /* the reduced system where the build found one and it is not turned off
+     * (as solve.c decides; the fixed step integrates no sensitivities, and a
+     * study that declares them runs the full system as the adaptive baseline
+     * does): s->yy, s->yyp are then the reduced vectors, and vtm__sim_y and
+     * the outputs expand them */
+    if (s->red)
+        s->red->active = vtm__reduce_wanted(s) && !s->sens && !s->sens_declared;
+    f->red = s->red && s->red->active ? s->red : NULL;
+    if (f->red && f->red->neq != f->red->n)
+        return vtm__fail(s->ctx, VTM_EINTERNAL, NULL, "%d reduced equations for %d unknowns",
+                         f->red->neq, f->red->n);
+    int n = f->nu = f->red ? f->red->n : s->n;
+    f->nnz = f->red ? f->red->nnz : s->nnz;
+    f->colptr = f->red ? f->red->colptr : s->colptr;
+    f->rowind = f->red ? f->red->rowind : s->rowind;
     s->yy = N_VNew_Serial(n, sun);
     s->yyp = N_VNew_Serial(n, sun);
     if (s->nacc > 0)
         s->yq = N_VNew_Serial(s->nacc, sun);
     size_t dn = sizeof(double) * (size_t)(n ? n : 1), dr = sizeof(double) * (size_t)(s->nroots + 1),
            da = sizeof(double) * (size_t)(s->nacc + 1), dc = sizeof(double) * (size_t)(s->ncomps + 1),
-           dz = sizeof(double) * (size_t)(s->nnz + 1);
+           dz = sizeof(double) * (size_t)(f->nnz + 1),
+           dfn = sizeof(double) * (size_t)(s->n + 1), dfz = sizeof(double) * (size_t)(s->nnz + 1);
     f->J = vtm__alloc(dz);
-    f->Js = vtm__alloc(dz);
+    f->Js = vtm__alloc(dfz); /* the samples: one component's full rows and entries */
     f->F = vtm__alloc(dn);
-    f->Fs = vtm__alloc(dn);
+    f->Fs = vtm__alloc(dfn);
+    f->wscale = vtm__alloc(dn);
+    f->y0r = vtm__alloc(dn);
     f->c = vtm__alloc(dn);
     f->w = vtm__alloc(dn);
     f->y1 = vtm__alloc(dn);
@@ -391,8 +460,11 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     if (!s->yy || !s->yyp || (s->nacc > 0 && !s->yq) || !f->J || !f->Js || !f->F || !f->Fs ||
         !f->c || !f->w || !f->y1 || !f->y2 || !f->ysave || !f->ypsave ||
         !f->ybest || !f->ycand || !f->g || !f->gnew ||
-        !f->found || !f->q1 || !f->q2 || !f->rates || !f->comp_res_s || !f->comp_jac_s)
+        !f->found || !f->q1 || !f->q2 || !f->rates || !f->comp_res_s || !f->comp_jac_s ||
+        !f->wscale || !f->y0r)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+    for (int i = 0; i < n; i++)
+        f->wscale[i] = f->red ? f->red->wscale[i] : 1.0;
     if (s->yq)
         N_VConst(0.0, (N_Vector)s->yq);
     f->h = m->fixed_step;
@@ -403,10 +475,16 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     f->worst_t = m->start;
     s->stats.fixed_step = f->h;
     double *y = NV(s->yy), *yp = NV(s->yyp);
-    memcpy(y, s->y0, dn);
-    memcpy(yp, s->yp0, dn);
+    if (f->red) {
+        vtm__reduce_compress(s, s->y0, f->y0r);
+        vtm__reduce_compress(s, s->yp0, yp);
+    } else {
+        memcpy(f->y0r, s->y0, dn);
+        memcpy(yp, s->yp0, dn);
+    }
+    memcpy(y, f->y0r, dn);
     klu_l_defaults(&f->common);
-    f->sym = klu_l_analyze(n, s->colptr, s->rowind, &f->common);
+    f->sym = klu_l_analyze(n, f->colptr, f->rowind, &f->common);
     if (!f->sym)
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "KLU could not analyse the Jacobian's pattern");
     s->t = m->start;
@@ -416,7 +494,7 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     double hi = VTM__FIXED_INIT_H;
     f->cj = 1.0 / hi;
     for (int i = 0; i < n; i++)
-        f->c[i] = -s->y0[i] / hi;
+        f->c[i] = -f->y0r[i] / hi;
     set_weights(s, y);
     set_yp(f, n, y, yp);
     int rc = 1;
@@ -427,7 +505,7 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     s->reg_scale = 1;
     if (rc <= 0) {
         /* straight from the guess at the run's regularisation */
-        memcpy(y, s->y0, dn);
+        memcpy(y, f->y0r, dn);
         set_yp(f, n, y, yp);
         rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0, 0);
     }
@@ -436,18 +514,23 @@ vtm_status vtm__fixed_start(vtm_sim *s)
         st = step_failure(s, m->start, "no consistent initial values within the start's "
                                        "Newton iterations");
     /* modes from the consistent values */
-    if (!st && s->nroots > 0 && vtm__events(s, m->start, y, yp, NULL)) {
+    const double *fy, *fyp;
+    if (!st && s->nroots > 0 && full_of(s, m->start, y, yp, &fy, &fyp, 0) >= 0 &&
+        vtm__events(s, m->start, fy, fyp, NULL)) {
         rc = newton(s, m->start, y, yp, VTM__FIXED_INIT_ITERS, 1, 0, 0);
         if (rc <= 0)
             st = step_failure(s, m->start, "no consistent initial values after the modes changed");
     }
-    if (!st && s->nroots > 0 && vtm__roots(s, m->start, y, yp, f->g) != 0)
+    if (!st && s->nroots > 0 &&
+        (full_of(s, m->start, y, yp, &fy, &fyp, 0) < 0 || vtm__roots(s, m->start, fy, fyp, f->g) != 0))
         st = step_failure(s, m->start, "root functions");
+    if (!st && full_of(s, m->start, y, yp, &fy, &fyp, 0) < 0)
+        st = step_failure(s, m->start, "the torn pressures");
     vtm__fpu_leave(fpu);
     if (st)
         return st;
     for (int i = 0; i < s->ncomps; i++)
-        s->stored0[i] = vtm__stored(s, i, s->t, y, yp);
+        s->stored0[i] = vtm__stored(s, i, s->t, fy, fyp);
     f->need_refactor = 1; /* the run's cj */
     f->history = 0;
     s->started = 1;
@@ -456,9 +539,12 @@ vtm_status vtm__fixed_start(vtm_sim *s)
 }
 
 /* Time each component's residual and Jacobian at the current state. */
-static void sample_components(vtm_sim *s, double t, const double *y, const double *yp)
+static void sample_components(vtm_sim *s, double t, const double *yr, const double *ypr)
 {
     struct vtm__fixed *f = s->fixed;
+    const double *y, *yp;
+    if (full_of(s, t, yr, ypr, &y, &yp, 0) < 0)
+        return;
     for (int i = 0; i < s->ncomps; i++) {
         double t0 = now_s();
         vtm__residual_of(s, i, t, y, yp, f->Fs);
@@ -477,7 +563,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
 {
     struct vtm__fixed *f = s->fixed;
     vtm_model *m = s->model;
-    int n = s->n, partial = t_to > s->t;
+    int n = f->nu, partial = t_to > s->t;
     double *y = NV(s->yy), *yp = NV(s->yyp);
     double t = partial ? t_to : m->start + (double)(f->k + 1) * f->h;
     double h = partial ? t - s->t : f->h;
@@ -495,7 +581,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
      * the first step after one may jump, and extrapolating that jump sent a
      * gas volume below 0 K, truck_cooling at 1 ms), yp = cj y + c and the
      * weights from the last accepted state (as set_yp and set_weights) */
-    const double *restrict y1 = f->y1, *restrict y2 = f->y2;
+    const double *restrict y1 = f->y1, *restrict y2 = f->y2, *restrict sc = f->wscale;
     double *restrict c = f->c, *restrict w = f->w;
     const double rtol = m->rtol, atol = m->atol;
     int predict = f->history >= 2;
@@ -504,7 +590,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
         if (predict)
             y[i] = 2.0 * y1[i] - y2[i];
         yp[i] = cj * y[i] + c[i];
-        w[i] = 1.0 / (rtol * fabs(y1[i]) + atol);
+        w[i] = sc[i] / (rtol * fabs(y1[i]) + atol);
     }
     if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)
         f->need_refactor = 1;
@@ -568,9 +654,10 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     s->t = t;
     s->stats.steps++;
     /* accounts by the same formula */
+    const double *fy, *fyp;
     if (s->nacc > 0) {
         double *q = NV(s->yq);
-        if (vtm__accounts(s, t, y, yp, f->rates) != 0)
+        if (full_of(s, t, y, yp, &fy, &fyp, 1) < 0 || vtm__accounts(s, t, fy, fyp, f->rates) != 0)
             return step_failure(s, t, "energy accounts");
         for (int a = 0; a < s->nacc; a++) {
             double qn = bdf2 ? (4.0 * q[a] - f->q2[a] + 2.0 * h * f->rates[a]) / 3.0
@@ -583,7 +670,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
         f->history++;
     /* events at the step's end */
     if (s->nroots > 0) {
-        if (vtm__roots(s, t, y, yp, f->gnew) != 0)
+        if (full_of(s, t, y, yp, &fy, &fyp, 0) < 0 || vtm__roots(s, t, fy, fyp, f->gnew) != 0)
             return step_failure(s, t, "root functions");
         int any = 0;
         for (int r = 0; r < s->nroots; r++) {
@@ -594,7 +681,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
         }
         if (any) {
             s->stats.events++;
-            if (vtm__events(s, t, y, yp, f->found)) {
+            if (vtm__events(s, t, fy, fyp, f->found)) {
                 /* a new mode: a new Jacobian, and bdf2 starts again by Euler; the
                  * other components re-check their modes against it (a cascade at
                  * one instant, as solve.c's restart does: a root of another
@@ -602,10 +689,13 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
                  * sign taken afresh below) */
                 f->need_refactor = 1;
                 f->history = 0;
-                for (int k = 0; k < 10 && vtm__events(s, t, y, yp, NULL); k++)
+                for (int k = 0; k < 10 && vtm__events(s, t, fy, fyp, NULL); k++)
                     ;
+                /* a mode may move the torn pressures */
+                if (full_of(s, t, y, yp, &fy, &fyp, 0) < 0)
+                    return step_failure(s, t, "the torn pressures after an event");
             }
-            if (vtm__roots(s, t, y, yp, f->gnew) != 0)
+            if (vtm__roots(s, t, fy, fyp, f->gnew) != 0)
                 return step_failure(s, t, "root functions");
         }
         memcpy(f->g, f->gnew, sizeof(double) * (size_t)s->nroots);
@@ -619,16 +709,20 @@ static vtm_status step_outputs(vtm_sim *s, double t_prev, double eps)
 {
     struct vtm__fixed *f = s->fixed;
     vtm_status st = VTM_OK;
-    int n = s->n;
+    int n = f->nu;
     double *y = NV(s->yy), *yp = NV(s->yyp);
     while (vtm__outputs_on(s) && s->next_out <= s->t + eps) {
         double to = s->next_out;
         if (to < s->t - eps && to > t_prev) {
-            double th = (to - t_prev) / (s->t - t_prev);
+            /* with a reduction the outputs expand the interpolated state at
+             * s->t: at `to` for the while (the torn pressures follow from it) */
+            double th = (to - t_prev) / (s->t - t_prev), t_step = s->t;
             memcpy(f->ysave, y, sizeof(double) * (size_t)n);
             for (int i = 0; i < n; i++)
                 y[i] = f->y1[i] + th * (f->ysave[i] - f->y1[i]);
+            s->t = to;
             st = vtm__emit_output(s, to);
+            s->t = t_step;
             memcpy(y, f->ysave, sizeof(double) * (size_t)n);
             (void)yp;
         } else {
