@@ -572,25 +572,58 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     if (cj != f->cj)
         f->need_refactor = 1;
     f->cj = cj;
-    /* history: y1 = y_{k}, y2 = y_{k-1} */
-    if (f->history >= 1)
-        memcpy(f->y2, f->y1, sizeof(double) * (size_t)n);
-    memcpy(f->y1, y, sizeof(double) * (size_t)n);
-    /* in one pass over the unknowns: c of the method, the predictor (linear
-     * extrapolation once two steps follow the start or the last mode change:
-     * the first step after one may jump, and extrapolating that jump sent a
-     * gas volume below 0 K, truck_cooling at 1 ms), yp = cj y + c and the
-     * weights from the last accepted state (as set_yp and set_weights) */
-    const double *restrict y1 = f->y1, *restrict y2 = f->y2, *restrict sc = f->wscale;
+    /* history: y1 = y_k, y2 = y_{k-1}; the two buffers rotate (the old y1
+     * becomes y2 without a copy) and y is copied into y1 in the pass below */
+    if (f->history >= 1) {
+        double *b = f->y2;
+        f->y2 = f->y1;
+        f->y1 = b;
+    }
+    /* in one pass over the unknowns: the history, c of the method, the
+     * predictor (linear extrapolation once two steps follow the start or the
+     * last mode change: the first step after one may jump, and extrapolating
+     * that jump sent a gas volume below 0 K, truck_cooling at 1 ms), yp = cj y
+     * + c and the weights from the last accepted state (as set_yp and
+     * set_weights); one loop per case, so that each is branch-free */
+    double *restrict y1 = f->y1, *restrict yy = y, *restrict yyp = yp;
+    const double *restrict y2 = f->y2, *restrict sc = f->wscale;
     double *restrict c = f->c, *restrict w = f->w;
-    const double rtol = m->rtol, atol = m->atol;
+    const double rtol = m->rtol, atol = m->atol, h2 = 2.0 * h;
     int predict = f->history >= 2;
-    for (int i = 0; i < n; i++) {
-        c[i] = bdf2 ? (-4.0 * y1[i] + y2[i]) / (2.0 * h) : -y1[i] / h;
-        if (predict)
-            y[i] = 2.0 * y1[i] - y2[i];
-        yp[i] = cj * y[i] + c[i];
-        w[i] = sc[i] / (rtol * fabs(y1[i]) + atol);
+    if (bdf2 && predict) {
+        for (int i = 0; i < n; i++) {
+            double a = yy[i], b = y2[i], ci = (-4.0 * a + b) / h2, yi = 2.0 * a - b;
+            y1[i] = a;
+            c[i] = ci;
+            yy[i] = yi;
+            yyp[i] = cj * yi + ci;
+            w[i] = sc[i] / (rtol * fabs(a) + atol);
+        }
+    } else if (bdf2) {
+        for (int i = 0; i < n; i++) {
+            double a = yy[i], ci = (-4.0 * a + y2[i]) / h2;
+            y1[i] = a;
+            c[i] = ci;
+            yyp[i] = cj * a + ci;
+            w[i] = sc[i] / (rtol * fabs(a) + atol);
+        }
+    } else if (predict) {
+        for (int i = 0; i < n; i++) {
+            double a = yy[i], ci = -a / h, yi = 2.0 * a - y2[i];
+            y1[i] = a;
+            c[i] = ci;
+            yy[i] = yi;
+            yyp[i] = cj * yi + ci;
+            w[i] = sc[i] / (rtol * fabs(a) + atol);
+        }
+    } else {
+        for (int i = 0; i < n; i++) {
+            double a = yy[i], ci = -a / h;
+            y1[i] = a;
+            c[i] = ci;
+            yyp[i] = cj * a + ci;
+            w[i] = sc[i] / (rtol * fabs(a) + atol);
+        }
     }
     if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)
         f->need_refactor = 1;
