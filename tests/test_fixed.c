@@ -473,6 +473,93 @@ static void test_guard_speed_jump(void **state)
     finish(&f);
 }
 
+/* A ring of four volumes (bench/ring_model.py 4): one pump, three resistances
+ * in series; reduced 12 -> 6 unknowns, v1.p and v2.p torn along the chain
+ * through the resistances' quadratic law (so the reduced Newton is not the
+ * full one with linear constraints eliminated, as the loop's is). */
+#define RING4(sim)                                                                             \
+    "vtm: 1\nname: ring_4\nmedia:\n  coolant: {kind: liquid, rho: 1040, cp: 3600}\n"           \
+    "components:\n"                                                                            \
+    "  v0: {type: volume, medium: coolant, V: 0.0025, T0: \"25 degC\", reference: true, p0: \"1.5 bar\"}\n" \
+    "  v1: {type: volume, medium: coolant, V: 0.0025, T0: \"25 degC\"}\n"                     \
+    "  v2: {type: volume, medium: coolant, V: 0.0025, T0: \"25 degC\"}\n"                     \
+    "  v3: {type: volume, medium: coolant, V: 0.0025, T0: \"25 degC\"}\n"                     \
+    "  pump: {type: pump, from: v3, to: v0, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e+9, efficiency: 1}\n" \
+    "  r0: {type: resistance, from: v0, to: v1, c2: 2666666666.6666665}\n"                    \
+    "  r1: {type: resistance, from: v1, to: v2, c2: 2666666666.6666665}\n"                    \
+    "  r2: {type: resistance, from: v2, to: v3, c2: 2666666666.6666665}\n"                    \
+    "  heater: {type: heat_source, node: v1, Q: \"40 kW\"}\n"                                  \
+    "  ambient: {type: fixed_temperature, T: \"25 degC\"}\n"                                   \
+    "  radiator: {type: conductor, a: v2, b: ambient, G: \"2000 W/K\"}\n"                      \
+    "simulation: " sim "\n"
+
+/* The step solves the reduced system where the build found one (reduce.c:
+ * series flows one unknown, pressures along the chain torn: the loop 8 -> 6
+ * unknowns, the ring 12 -> 6), and its answer is the full system's to the
+ * Newton tolerance: converged iterates of the two agree within the
+ * convergence test's weighted bound (update norm <= 0.1 in weights
+ * 1/(rtol |y| + atol)); here within one weight unit rtol |y| + atol on every
+ * unknown read, temperatures, flows and pressures (torn or not), over 20000
+ * steps of 1 ms with euler and 2000 of 10 ms with bdf2. The balance closes in
+ * both. (The loop's reduction is linear, an alias and a reference pressure,
+ * and its iterates are the full system's to the bit.) */
+static void test_reduced_as_full(void **state)
+{
+    const char *sims[][2] = {
+        {"{stop: 20, solver: fixed, step: \"1 ms\"}",
+         "{stop: 20, solver: fixed, step: \"1 ms\", reduce: false}"},
+        {"{stop: 20, solver: fixed, step: \"10 ms\", method: bdf2}",
+         "{stop: 20, solver: fixed, step: \"10 ms\", method: bdf2, reduce: false}"}};
+    const char *loop_vars[] = {"jacket.T", "tank.T", "pump.m_flow", "radiator.hot.m_flow",
+                               "jacket.p", "tank.p", "ctl.y", NULL};
+    const char *ring_vars[] = {"v0.T", "v1.T", "v2.T", "v3.T", "pump.m_flow", "r1.m_flow",
+                               "v0.p", "v1.p", "v2.p", "v3.p", NULL};
+    for (int model = 0; model < 2; model++) {
+        const char **vars = model ? ring_vars : loop_vars;
+        for (int i = 0; i < 2; i++) {
+            char text[4096];
+            fixture r, f;
+            if (model)
+                snprintf(text, sizeof text, RING4("%s"), sims[i][0]);
+            else
+                snprintf(text, sizeof text, LOOP("%s"), sims[i][0]);
+            start(&r, text);
+            if (model)
+                snprintf(text, sizeof text, RING4("%s"), sims[i][1]);
+            else
+                snprintf(text, sizeof text, LOOP("%s"), sims[i][1]);
+            start(&f, text);
+            assert_int_equal(vtm__reduce_active(r.sim), 1);
+            assert_int_equal(vtm__reduce_active(f.sim), 0);
+            double worst = 0;
+            for (int k = 1; k <= 4; k++) {
+                run_to(&r, 5.0 * k);
+                run_to(&f, 5.0 * k);
+                for (int v = 0; vars[v]; v++) {
+                    double a = var(&r, vars[v]), b = var(&f, vars[v]);
+                    double unit = 1e-6 * fabs(b) + 1e-6; /* rtol |y| + atol, the defaults */
+                    worst = fmax(worst, fabs(a - b) / unit);
+                    if (!(fabs(a - b) <= unit))
+                        fail_msg("%s at %g s: reduced %.12g, full %.12g", vars[v], 5.0 * k, a, b);
+                }
+            }
+            vtm_stats sr, sf;
+            vtm_sim_stats(r.sim, &sr);
+            vtm_sim_stats(f.sim, &sf);
+            double big, res = balance(&r, &big), bigf, resf = balance(&f, &bigf);
+            printf("%s %s: reduced within %.3g weight units of the full system; iterations "
+                   "%ld / %ld, balance %.3g / %.3g J of %.4g J\n", model ? "ring" : "loop",
+                   sims[i][0], worst, sr.nonlinear_iterations, sf.nonlinear_iterations, res, resf,
+                   big);
+            assert_int_equal(sr.steps, sf.steps);
+            assert_int_equal(sr.unconverged, 0);
+            assert_true(fabs(res) <= 1e-9 * big && fabs(resf) <= 1e-9 * bigf);
+            finish(&r);
+            finish(&f);
+        }
+    }
+}
+
 /* Steps allocate nothing: every allocation of the library goes through
  * vtm__malloc/vtm__alloc's fault countdown, which a step must not move. */
 static void test_no_allocation_per_step(void **state)
@@ -543,6 +630,7 @@ int main(void)
         cmocka_unit_test(test_newton_bound),
         cmocka_unit_test(test_mode_change_renews_at_iterate),
         cmocka_unit_test(test_guard_speed_jump),
+        cmocka_unit_test(test_reduced_as_full),
         cmocka_unit_test(test_no_allocation_per_step),
         cmocka_unit_test(test_set_input_between_steps),
     };
