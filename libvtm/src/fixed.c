@@ -120,6 +120,7 @@ struct vtm__fixed {
      * a step that converges at once), 2 ybest; ycand the iterate being tried */
     double *ybest, *ycand, best_nrm;
     int best_at, tried, predicted;
+    int full_ok;            /* s->red->yv, ypv hold the current state's expansion (FY) */
     /* counts */
     long iterations, refactors, unconverged, guarded;
     /* timing (vtm_sim_timing_report) */
@@ -156,6 +157,13 @@ void vtm__fixed_free(vtm_sim *s)
     free(f->found);
     free(f);
     s->fixed = NULL;
+}
+
+int vtm__fixed_full_current(const vtm_sim *s) { return s->fixed && s->fixed->full_ok; }
+void vtm__fixed_full_done(vtm_sim *s)
+{
+    if (s->fixed)
+        s->fixed->full_ok = 1;
 }
 
 /* yp = cj y + c. The per-step loops read their scalars and arrays into
@@ -564,6 +572,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
     struct vtm__fixed *f = s->fixed;
     vtm_model *m = s->model;
     int n = f->nu, partial = t_to > s->t;
+    f->full_ok = 0; /* the state moves */
     double *y = NV(s->yy), *yp = NV(s->yyp);
     double t = partial ? t_to : m->start + (double)(f->k + 1) * f->h;
     double h = partial ? t - s->t : f->h;
@@ -754,8 +763,10 @@ static vtm_status step_outputs(vtm_sim *s, double t_prev, double eps)
             for (int i = 0; i < n; i++)
                 y[i] = f->y1[i] + th * (f->ysave[i] - f->y1[i]);
             s->t = to;
+            f->full_ok = 0;
             st = vtm__emit_output(s, to);
             s->t = t_step;
+            f->full_ok = 0;
             memcpy(y, f->ysave, sizeof(double) * (size_t)n);
             (void)yp;
         } else {

@@ -680,6 +680,12 @@ struct vtm_sim {
 vtm_status vtm__fixed_start(vtm_sim *s);
 vtm_status vtm__fixed_advance(vtm_sim *s, double t_end, int one_step);
 void vtm__fixed_free(vtm_sim *s);
+/* With a reduction, the full state solve.c's FY expands from s->yy: 1 where
+ * s->red->yv, ypv already hold that of the fixed step's current state (so it
+ * is expanded once per step however often outputs and vtm_sim_var_value read
+ * it); _done: they now do. Always 0 for the adaptive solver. */
+int vtm__fixed_full_current(const vtm_sim *s);
+void vtm__fixed_full_done(vtm_sim *s);
 /* solve.c's output path, for fixed.c */
 int vtm__outputs_on(const vtm_sim *s);
 vtm_status vtm__emit_output(vtm_sim *s, double t);

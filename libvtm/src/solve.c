@@ -69,7 +69,10 @@ static const double *FY(vtm_sim *s)
 {
     if (!RED(s))
         return NV(s->yy);
-    vtm__reduce_full(s, s->t, NV(s->yy), NV(s->yyp), s->red->yv, s->red->ypv);
+    if (!vtm__fixed_full_current(s)) { /* fixed.c: once per step */
+        vtm__reduce_full(s, s->t, NV(s->yy), NV(s->yyp), s->red->yv, s->red->ypv);
+        vtm__fixed_full_done(s);
+    }
     return s->red->yv;
 }
 static const double *FYP(vtm_sim *s) { return RED(s) ? s->red->ypv : NV(s->yyp); }
