@@ -882,6 +882,11 @@ void vtm_sim_timing_report(vtm_sim *s, FILE *out)
                  "converged within %d iterations %ld, guarded %ld\n",
             f->iterations, (double)f->iterations / (double)f->timed, f->refactors, f->newton,
             f->unconverged, f->guarded);
+    if (f->red)
+        fprintf(out, "  Newton on %d unknowns, the reduced system of %d (vtm check -v)\n", f->nu,
+                s->n);
+    else
+        fprintf(out, "  Newton on %d unknowns\n", f->nu);
     if (f->samples == 0)
         return;
     fprintf(out, "  components by cost of their equations (residual + Jacobian, %ld sampled "
