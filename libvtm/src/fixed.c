@@ -65,6 +65,18 @@
  *
  * A run whose stop is off the grid ends with one shorter Euler step there.
  *
+ * The reduced system. Where the build found a structural reduction
+ * (reduce.c: series flows aliased, pressures along chains torn) and the
+ * adaptive solver would use it (solve.c: not turned off, no sensitivities
+ * declared), all of the above runs on the reduced vector as IDAS does: s->yy,
+ * s->yyp, the history, the predictor, the KLU factors (the reduced Jacobian,
+ * its pattern red->colptr/rowind) and the norms (weights scaled by
+ * red->wscale, so the norm of a reduced update is that of its expansion). The
+ * components evaluate at the full (y, y') reduce.c expands; the accounts, the
+ * roots and events, the stored energies, the failure messages and the timing
+ * samples read the full state (full_of), outputs and vtm_sim_var_value too
+ * (solve.c's FY: expanded once per step, vtm__fixed_full_current).
+ *
  * Start: the algebraic unknowns of the initial values are a guess. One
  * implicit Euler step of VTM__FIXED_INIT_H s, with a fresh Jacobian at every
  * iteration (up to VTM__FIXED_INIT_ITERS) and the zero-flow regularisation
