@@ -245,12 +245,15 @@ static int refactor(vtm_sim *s, double t, const double *y, const double *yp, int
         f->num = klu_l_factor(f->colptr, f->rowind, f->J, f->sym, &f->common);
         return f->num ? 0 : -1;
     }
-    if (!klu_l_refactor(f->colptr, f->rowind, f->J, f->sym, f->num, &f->common))
+    /* a pivot that became zero (klu_l_refactor fails with KLU_SINGULAR: KLU
+     * halts there by default) or tiny under the kept order: factor afresh, new
+     * pivots (allocates, so only where the frozen order has failed: tractor_cem
+     * at 77.21 s, where a pivot of the order chosen at the start vanishes) */
+    int ok = klu_l_refactor(f->colptr, f->rowind, f->J, f->sym, f->num, &f->common);
+    if (!ok && f->common.status != KLU_SINGULAR)
         return -1;
-    /* a pivot that became tiny under the kept order: factor afresh (allocates,
-     * so only where the frozen order has failed) */
-    if (f->common.status == KLU_SINGULAR || (klu_l_rcond(f->sym, f->num, &f->common) &&
-                                             f->common.rcond < 1e-14)) {
+    if (!ok || f->common.status == KLU_SINGULAR ||
+        (klu_l_rcond(f->sym, f->num, &f->common) && f->common.rcond < 1e-14)) {
         klu_l_free_numeric(&f->num, &f->common);
         f->num = klu_l_factor(f->colptr, f->rowind, f->J, f->sym, &f->common);
         return f->num ? 0 : -1;
