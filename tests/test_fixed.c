@@ -560,6 +560,41 @@ static void test_reduced_as_full(void **state)
     }
 }
 
+/* A pivot that vanishes under the order KLU chose at the start: in
+ * models/tractor_cem at 10 ms the thermostat's opening column was pivoted on
+ * the bypass valve's momentum row, whose entry is exactly 0 once the bypass
+ * flow is (t = 77.21 s). klu_l_refactor stops there (KLU_SINGULAR); the step
+ * must factor afresh with new pivots and go on (before: the run failed,
+ * "Jacobian evaluation or factorization failed" in sump). Past it, the run
+ * stays within the fixed step's error of IDAS (the model's rtol 1e-5). */
+static void test_vanishing_pivot(void **state)
+{
+    char path[1024];
+    const char *src = getenv("VTM_SOURCE_DIR");
+    snprintf(path, sizeof path, "%s/models/tractor_cem/model.yaml", src ? src : "..");
+    fixture f[2];
+    for (int k = 0; k < 2; k++) {
+        f[k].ctx = vtm_ctx_new();
+        assert_int_equal(vtm_model_load_file(f[k].ctx, path, &f[k].model), VTM_OK);
+        if (k == 0)
+            assert_int_equal(vtm_model_set_param_text(f[k].model, "simulation.step", "10 ms"),
+                             VTM_OK);
+        assert_int_equal(vtm_sim_new(f[k].model, &f[k].sim), VTM_OK);
+        run_to(&f[k], 90);
+    }
+    vtm_stats st;
+    vtm_sim_stats(f[0].sim, &st);
+    double dT = var(&f[0], "jacket.T") - var(&f[1], "jacket.T");
+    printf("tractor_cem at 10 ms past t = 77.21 s: %ld steps, %ld refactorizations, %ld not "
+           "converged; jacket.T %.6f K, IDAS %.6f K\n", st.steps, st.jacobians, st.unconverged,
+           var(&f[0], "jacket.T"), var(&f[1], "jacket.T"));
+    assert_int_equal(st.steps, 9000);
+    assert_int_equal(st.unconverged, 0);
+    assert_true(fabs(dT) < 1e-3);
+    finish(&f[0]);
+    finish(&f[1]);
+}
+
 /* Steps allocate nothing: every allocation of the library goes through
  * vtm__malloc/vtm__alloc's fault countdown, which a step must not move. */
 static void test_no_allocation_per_step(void **state)
@@ -631,6 +666,7 @@ int main(void)
         cmocka_unit_test(test_mode_change_renews_at_iterate),
         cmocka_unit_test(test_guard_speed_jump),
         cmocka_unit_test(test_reduced_as_full),
+        cmocka_unit_test(test_vanishing_pivot),
         cmocka_unit_test(test_no_allocation_per_step),
         cmocka_unit_test(test_set_input_between_steps),
     };
