@@ -135,11 +135,79 @@ static vtm_status check_comp_keys(vtm_sim *s, vtm_comp *c)
     return VTM_OK;
 }
 
+/* ---- pools ----------------------------------------------------------------- */
+
+/* What every residual reads of every component (its instance data, its
+ * nodes, its parameters' signals), allocated in build order from chunks, one
+ * pool per kind: a component's objects follow the previous component's at a
+ * fixed stride instead of lying between the build's other allocations (a
+ * volume's 7 parameter values, 1.2 kB, sat between two volumes' instance
+ * data). On a ring of N = 3000 the residual layer missed a 512 kB cache
+ * about 12 lines per node and call (valgrind --tool=cachegrind); the time per
+ * step grew faster than N, the N+1 floor's did not. Freed with the
+ * simulation (vtm__sim_destroy). Under AddressSanitizer every object keeps its
+ * own allocation, so an overflow is still caught at its end. */
+#if defined(__SANITIZE_ADDRESS__)
+#define VTM__POOLED 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VTM__POOLED 0
+#endif
+#endif
+#ifndef VTM__POOLED
+#define VTM__POOLED 1
+#endif
+#define VTM__POOL_CHUNK 65536
+
+typedef struct vtm__pool {
+    struct vtm__pool *prev; /* the previous chunk */
+    size_t used, cap;
+    _Alignas(16) unsigned char mem[];
+} vtm__pool;
+
+/* n bytes, zeroed, 16-aligned, from *pool; NULL when out of memory. */
+static void *pool_alloc(vtm__pool **pool, size_t n)
+{
+    if (!VTM__POOLED)
+        return vtm__alloc(n);
+    n = (n ? n + 15 : 16) & ~(size_t)15;
+    vtm__pool *p = *pool;
+    if (!p || p->cap - p->used < n) {
+        size_t cap = n > VTM__POOL_CHUNK ? n : VTM__POOL_CHUNK;
+        vtm__pool *q = vtm__alloc(sizeof *q + cap);
+        if (!q)
+            return NULL;
+        q->prev = p;
+        q->cap = cap;
+        *pool = p = q;
+    }
+    void *r = p->mem + p->used;
+    p->used += n;
+    return r;
+}
+
+/* An object of pool_alloc given back: only without pools (the chunks go at
+ * the end, pool_free). */
+static void pool_release(void *obj)
+{
+    if (!VTM__POOLED)
+        free(obj);
+}
+
+static void pool_free(vtm__pool **pool)
+{
+    while (*pool) {
+        vtm__pool *p = *pool;
+        *pool = p->prev;
+        free(p);
+    }
+}
+
 /* ---- signals --------------------------------------------------------------- */
 
 static vtm_signal *signal_new(vtm_sim *s)
 {
-    vtm_signal *g = vtm__alloc(sizeof *g);
+    vtm_signal *g = pool_alloc(&s->pool_sig, sizeof *g);
     if (!g)
         return NULL;
     g->var = -1;
@@ -1722,7 +1790,7 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
             np++;
         c->nparams = np;
         c->pv = vtm__alloc(sizeof *c->pv * (size_t)(np ? np : 1));
-        c->data = vtm__alloc(c->type->instance_size ? c->type->instance_size : 1);
+        c->data = pool_alloc(&s->pool_data, c->type->instance_size);
         if (!c->pv || !c->data)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
@@ -1860,13 +1928,13 @@ void vtm__sim_destroy(vtm_sim *s)
             free(c->pv[p].sigs);
         free(c->pv);
         free(c->deps);
-        free(c->data);
+        pool_release(c->data);
         free(c->root_dir);
     }
     free(s->comps);
     free(s->slots);
     for (int i = 0; i < s->nnodes; i++)
-        free(s->nodes[i]);
+        pool_release(s->nodes[i]);
     free(s->nodes);
     free(s->branches);
     free(s->branch_owner);
@@ -1892,8 +1960,11 @@ void vtm__sim_destroy(vtm_sim *s)
     while (s->owned_signals) {
         vtm_signal *g = s->owned_signals;
         s->owned_signals = g->next_owned;
-        free(g);
+        pool_release(g);
     }
+    pool_free(&s->pool_data);
+    pool_free(&s->pool_node);
+    pool_free(&s->pool_sig);
     free(s->unit_reqs);
     free(s->uown_first);
     free(s->uown_list);
@@ -2603,7 +2674,7 @@ static vtm_node *api_node_define(vtm_comp *c, const vtm_node_def *def)
     vtm_node **nn = vtm__grow(s->nodes, &s->cap_nodes, s->nnodes + 1, sizeof *nn);
     if (nn)
         s->nodes = nn;
-    vtm_node *nd = nn ? vtm__alloc(sizeof *nd) : NULL;
+    vtm_node *nd = nn ? pool_alloc(&s->pool_node, sizeof *nd) : NULL;
     if (!nd) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         return NULL;

@@ -592,6 +592,7 @@ struct vtm_sim {
     int nacc, cap_acc;
     int nroots;
     vtm_signal *owned_signals;
+    struct vtm__pool *pool_data, *pool_node, *pool_sig; /* build.c pool_alloc */
     const vtm_signal **range_sigs; /* inline lookups of `extrapolation: error` tables, */
     int *range_owner, nrange, cap_range; /* checked at every residual (their owners) */
     int *uown_first, *uown_list; /* unknowns by owner component (CSR) */
