@@ -618,6 +618,11 @@ struct vtm_sim {
     void *sunctx;
     void *ida;
     void *yy, *yyp, *id, *yq, *A, *LS;
+    void *yq_atol, *yq_dky;    /* the accounts' absolute tolerances [J] (solve.c,
+                                * quad_tolerances) and a vector for their rates */
+    double *yq_scale;          /* per account: the size [J] its tolerance was set from */
+    double *qh_t, *qh_r;       /* the account rates of the last steps (quad_fn, quad_keep): */
+    int qh_n;                  /* times and nacc rates each, oldest first (solver_failure) */
     double t;
     int started;
     double reg_scale;          /* zero-flow regularisation factor, 1 when solving */

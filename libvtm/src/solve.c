@@ -4,9 +4,10 @@
  * F(t, y, y') = 0 is assembled by the components (build.c). The Jacobian
  * dF/dy + cj dF/dy' goes into a CSC matrix whose pattern was fixed at build
  * time, so SUNLinSol_KLU analyses it once and only refactors numerically.
- * Energy accounts are IDAS quadratures (not in the Newton system, not in the
- * error test): integrated by the same BDF formula as the states, so the
- * balance closes to the nonlinear solver's tolerance.
+ * Energy accounts are IDAS quadratures (not in the Newton system, in the
+ * error test: quad_tolerances):
+ * integrated by the same BDF formula as the states, so the balance closes to
+ * the nonlinear solver's tolerance.
  *
  * Discontinuities (switches, clamps, hysteresis, saturation) are root
  * functions: IDAS locates the crossing, the component changes its mode, the
@@ -48,6 +49,9 @@
 #define VTM__STORM_COMPS 4
 /* The accounts' rtol in the kink window's step, relative to the run's. */
 #define VTM__KINK_QUAD_RTOL 1e-2
+/* Account rates kept for a failure's diagnosis: the points of a BDF history
+ * (order <= 5: its error estimate spans 7). */
+#define VTM__QHIST 7
 
 /* IDAGetReturnFlagName allocates its answer: copy it into a static buffer. */
 static const char *flag_name(int flag)
@@ -148,11 +152,38 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype *g, void
     return vtm__roots(user, t, y, ydot, g) != 0 ? -1 : 0;
 }
 
+/* Keep the account rates IDAS asks for at t: the history of the accepted
+ * steps, with the newest attempt on top. An attempt at t means every kept
+ * point at or after t was a failed one (IDAS retries a step from where the
+ * failed one started, with a smaller step), so they go; the oldest goes when
+ * VTM__QHIST are kept. */
+static void quad_keep(vtm_sim *s, double t, const double *rates)
+{
+    if (!s->qh_t)
+        return;
+    size_t n = (size_t)s->nacc;
+    while (s->qh_n > 0 && s->qh_t[s->qh_n - 1] >= t)
+        s->qh_n--;
+    if (s->qh_n == VTM__QHIST) {
+        memmove(s->qh_t, s->qh_t + 1, sizeof(double) * (VTM__QHIST - 1));
+        memmove(s->qh_r, s->qh_r + n, sizeof(double) * n * (VTM__QHIST - 1));
+        s->qh_n--;
+    }
+    s->qh_t[s->qh_n] = t;
+    memcpy(s->qh_r + (size_t)s->qh_n * n, rates, sizeof(double) * n);
+    s->qh_n++;
+}
+
+static int quad_follow(vtm_sim *s, double t, const double *r);
+
 static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *user)
 {
     const double *y, *ydot;
     full_of(user, t, yy, yp, &y, &ydot, 1);
-    return vtm__accounts(user, t, y, ydot, NV(rq)) != 0 ? -1 : 0;
+    if (vtm__accounts(user, t, y, ydot, NV(rq)) != 0)
+        return -1;
+    quad_keep(user, t, NV(rq)); /* once per step attempt: for solver_failure */
+    return quad_follow(user, t, NV(rq)) < 0 ? -1 : 0;
 }
 
 /* The error weights of the reduced system: IDAS's scalar ones, each scaled so
@@ -186,6 +217,63 @@ static void err_fn(int code, const char *module, const char *function, char *msg
         if (rc_ < 0)                                                                           \
             return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "%s failed (%d)", what, rc_);          \
     } while (0)
+
+/* The accounts' absolute tolerances [J], one per account: VTM__QUAD_FRACTION
+ * of rtol times the size S the account is heading for, within
+ * [VTM__QUAD_ATOL_MIN, VTM__QUAD_ATOL_MAX]; S = |rate| (stop - t), set at the
+ * consistent start, then followed (quad_follow, at every step IDAS tries)
+ * where it has grown VTM__QUAD_GROWTH times. For now every account at 1 J,
+ * as before. */
+#define VTM__QUAD_FRACTION 0.5
+#define VTM__QUAD_GROWTH 4.0
+#define VTM__QUAD_ATOL_MIN 1.0
+#define VTM__QUAD_ATOL_MAX 1.0
+
+/* Hand the accounts' tolerances to IDAS at relative tolerance rtol. */
+static int quad_set(vtm_sim *s, double rtol)
+{
+    return IDAQuadSVtolerances(s->ida, rtol, (N_Vector)s->yq_atol);
+}
+
+/* Follow each account's size: S = |rate| (stop - t) at the rates of a step
+ * IDAS tries at t; its tolerance loosens where S has grown VTM__QUAD_GROWTH
+ * times since it was set (at the start: set). Called from quad_fn, once per
+ * step attempt: IDAS takes the new tolerances from its next step on, so the
+ * steps do not depend on when IDASolve returns (outputs, chunks). */
+static int quad_follow(vtm_sim *s, double t, const double *r)
+{
+    vtm_model *m = s->model;
+    double *size = s->yq_scale, *atol = NV(s->yq_atol), rest = m->stop - t;
+    int changed = !s->started;
+    for (int j = 0; j < s->nacc; j++) {
+        double e = fabs(r[j]) * rest;
+        if (!isfinite(e) || (s->started && !(e >= VTM__QUAD_GROWTH * size[j] && e > 0)))
+            continue;
+        size[j] = e;
+        atol[j] = fmin(VTM__QUAD_ATOL_MAX,
+                       fmax(VTM__QUAD_ATOL_MIN, VTM__QUAD_FRACTION * m->rtol * e));
+        changed = 1;
+    }
+    if (!changed)
+        return 0;
+    return quad_set(s, s->kink_nst >= 0 ? VTM__KINK_QUAD_RTOL * m->rtol : m->rtol);
+}
+
+/* At a consistent start (the run's or a restart's): the accounts' rates
+ * there begin a new history for solver_failure and set or follow the sizes. */
+static int quad_tolerances(vtm_sim *s)
+{
+    if (!s->yq)
+        return 0;
+    const double *y, *ydot;
+    double *r = NV(s->yq_dky);
+    full_of(s, s->t, (N_Vector)s->yy, (N_Vector)s->yyp, &y, &ydot, 1);
+    if (vtm__accounts(s, s->t, y, ydot, r) != 0)
+        return 0; /* the sizes stay; the run reports the failure itself */
+    s->qh_n = 0;
+    quad_keep(s, s->t, r);
+    return quad_follow(s, s->t, r);
+}
 
 /* Consistent initial conditions from (s->yy, s->yyp), two ways:
  *   direct        IDACalcIC;
@@ -423,12 +511,23 @@ vtm_status vtm__solver_start(vtm_sim *s)
             return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         s->yq = q;
         N_VConst(0.0, q);
+        s->yq_atol = N_VNew_Serial(s->nacc, sun);
+        s->yq_dky = N_VNew_Serial(s->nacc, sun);
+        s->yq_scale = vtm__alloc(sizeof(double) * (size_t)s->nacc);
+        s->qh_t = vtm__alloc(sizeof(double) * VTM__QHIST);
+        s->qh_r = vtm__alloc(sizeof(double) * VTM__QHIST * (size_t)s->nacc);
+        if (!s->yq_atol || !s->yq_dky || !s->yq_scale || !s->qh_t || !s->qh_r)
+            return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
+        N_VConst(VTM__QUAD_ATOL_MAX, (N_Vector)s->yq_atol); /* until quad_tolerances */
+        memset(s->yq_scale, 0, sizeof(double) * (size_t)s->nacc);
         CHECK(IDAQuadInit(s->ida, quad_fn, q), "IDAQuadInit");
-        /* the accounts [J] in the error test, at the run's rtol and 1 J: without
-         * it nothing limits the step where a machine's power turns on steeply
-         * (a pump between boundaries: work_in 1.4e-4 high, now 9e-7); 1 J is
-         * below every digit a balance reports, and a floor of 1e-6 J stopped a
-         * run at t = 0 on an account that stays ~0 (test_pump_at_zero_speed) */
+        /* the accounts [J] in the error test, at the run's rtol and an atol
+         * per account (quad_tolerances, once the start is consistent; 1 J
+         * until then): without it nothing limits the step where a machine's
+         * power turns on steeply (a pump between boundaries: work_in 1.4e-4
+         * high, 9e-7 with it). One floor of 1e-6 J for all the accounts
+         * stopped a run at t = 0 (test_pump_at_zero_speed: its boundaries'
+         * enthalpy flows of 2e5 W start from rest) */
         CHECK(IDAQuadSStolerances(s->ida, m->rtol, 1.0), "IDAQuadSStolerances");
         CHECK(IDASetQuadErrCon(s->ida, SUNTRUE), "IDASetQuadErrCon");
     }
@@ -453,6 +552,8 @@ vtm_status vtm__solver_start(vtm_sim *s)
     vtm__fpu_leave(fpu);
     if (st)
         return st;
+    if (quad_tolerances(s) < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "the accounts' tolerances failed");
     const double *fy = FY(s), *fyp = FYP(s);
     for (int i = 0; i < s->ncomps; i++)
         s->stored0[i] = vtm__stored(s, i, s->t, fy, fyp);
@@ -479,6 +580,18 @@ void vtm__solver_free(vtm_sim *s)
         N_VDestroy((N_Vector)s->id);
     if (s->yq)
         N_VDestroy((N_Vector)s->yq);
+    if (s->yq_atol)
+        N_VDestroy((N_Vector)s->yq_atol);
+    if (s->yq_dky)
+        N_VDestroy((N_Vector)s->yq_dky);
+    s->yq_dky = NULL;
+    free(s->yq_scale);
+    free(s->qh_t);
+    free(s->qh_r);
+    s->qh_t = s->qh_r = NULL;
+    s->qh_n = 0;
+    s->yq_scale = NULL;
+    s->yq_atol = NULL;
     free(s->brk_t);
     free(s->brk_kind);
     s->brk_t = NULL;
@@ -539,26 +652,101 @@ void vtm_sim_stats(const vtm_sim *s, vtm_stats *out)
 
 /* ---- failure diagnosis -------------------------------------------------------- */
 
+static const char *kind_name(vtm_energy_kind k);
+
+/* The accounts' estimated local errors in the last step IDAS tried, times
+ * their error weights (IDAS keeps its own estimate, the correction of the
+ * quadratures, to itself: IDAGetQuadErrWeights but no IDAGetQuadEstLocalErrors
+ * in SUNDIALS 6.4.1). BDF of order k puts y_n on the polynomial through the
+ * k + 1 points before it, so its error estimate y_n - P(t_n) is the
+ * interpolation error of the next point: y^(k+1) / (k+1)! prod_{j=1..k+1}
+ * (t_n - t_{n-j}); for an account y' is its rate, and k! times the divided
+ * difference of the rates at t_n..t_{n-k} stands for y^(k+1). The rates are
+ * those quad_fn kept (quad_keep).
+ * Fills e[nacc] and returns their RMS (IDAS's norm), or -1 where the history
+ * is too short (after a start or a restart: fewer than k + 2 points). */
+static double quad_errors(vtm_sim *s, int k, double *e)
+{
+    int n = s->nacc, idx[8], m = 0;
+    if (!s->qh_t || s->qh_n == 0 || k < 1)
+        return -1;
+    k = k > 5 ? 5 : k;
+    for (int i = s->qh_n - 1; i >= 0 && m < k + 2; i--)
+        idx[m++] = i; /* newest first */
+    if (m < 3)
+        return -1;
+    if (m < k + 2)
+        k = m - 2;
+    double prod = 1, *dd = vtm__alloc(sizeof(double) * (size_t)(k + 1));
+    N_Vector w = N_VClone((N_Vector)s->yq);
+    if (!dd || !w || IDAGetQuadErrWeights(s->ida, w) < 0) {
+        free(dd);
+        if (w)
+            N_VDestroy(w);
+        return -1;
+    }
+    for (int j = 1; j <= k + 1; j++)
+        prod *= s->qh_t[idx[0]] - s->qh_t[idx[j]];
+    double sum = 0;
+    for (int a = 0; a < n; a++) {
+        for (int j = 0; j <= k; j++)
+            dd[j] = s->qh_r[(size_t)idx[j] * (size_t)n + (size_t)a];
+        for (int o = 1; o <= k; o++) /* divided differences, newest first */
+            for (int j = 0; j + o <= k; j++)
+                dd[j] = (dd[j] - dd[j + 1]) / (s->qh_t[idx[j]] - s->qh_t[idx[j + o]]);
+        e[a] = fabs(dd[0] * prod / (k + 1) * NV(w)[a]);
+        sum += isfinite(e[a]) ? e[a] * e[a] : 0;
+    }
+    free(dd);
+    N_VDestroy(w);
+    return sqrt(sum / n);
+}
+
 static vtm_status solver_failure(vtm_sim *s, int flag, double t)
 {
     char why[sizeof s->ctx->msg];
     snprintf(why, sizeof why, "%s", s->ctx->code == VTM_ESOLVER ? s->ctx->msg : "");
     N_Vector ewt = N_VClone((N_Vector)s->yy), ele = N_VClone((N_Vector)s->yy);
-    int worst = -1;
+    int worst = -1, worst_acc = -1;
+    double norm = -1;
     if (ewt && ele && IDAGetErrWeights(s->ida, ewt) == 0 && IDAGetEstLocalErrors(s->ida, ele) == 0) {
-        double big = -1;
+        double big = -1, sum = 0;
         for (int i = 0; i < NU(s); i++) {
             double e = fabs(NV(ele)[i] * NV(ewt)[i]);
             if (isfinite(e) && e > big) {
                 big = e;
                 worst = FULL_U(s, i);
             }
+            sum += isfinite(e) ? e * e : 0;
         }
+        norm = sqrt(sum / NU(s));
     }
     if (ewt)
         N_VDestroy(ewt);
     if (ele)
         N_VDestroy(ele);
+    /* the accounts take part in the error test (IDASetQuadErrCon): where they
+     * limit the step, name the one that does (a stall of the step size or
+     * error-test failures; not a corrector failure, which they take no part in) */
+    double *eq = s->yq && flag != IDA_CONV_FAIL ? vtm__alloc(sizeof(double) * (size_t)s->nacc)
+                                                 : NULL;
+    if (eq) {
+        int k = 0;
+        if (flag == IDA_ERR_FAIL)
+            IDAGetCurrentOrder(s->ida, &k);
+        else
+            IDAGetLastOrder(s->ida, &k);
+        double nq = quad_errors(s, k, eq);
+        if (nq > norm) {
+            double big = -1;
+            for (int a = 0; a < s->nacc; a++)
+                if (isfinite(eq[a]) && eq[a] > big) {
+                    big = eq[a];
+                    worst_acc = a;
+                }
+        }
+        free(eq);
+    }
     /* a non-finite residual points straight at its equation */
     int bad_eq = -1;
     const double *fy = FY(s);
@@ -567,6 +755,7 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
             if (!isfinite(s->scratchF[i]))
                 bad_eq = i;
     const char *comp = "?", *what = "";
+    char acc_what[256];
     /* a component that reported its state invalid during the failed attempt
      * (at a finite state first: the retries may end on NaN terms) */
     double recent = t - 1e-9 * fmax(1.0, fabs(t));
@@ -581,6 +770,11 @@ static vtm_status solver_failure(vtm_sim *s, int flag, double t)
     if (bad_eq >= 0) {
         comp = s->comps[s->eowner[bad_eq]].def->name;
         what = s->ename[bad_eq];
+    } else if (worst_acc >= 0) {
+        comp = s->acc[worst_acc].comp->def->name;
+        snprintf(acc_what, sizeof acc_what, "account %s,%s", s->acc[worst_acc].row,
+                 kind_name(s->acc[worst_acc].kind));
+        what = acc_what;
     } else if (worst >= 0) {
         comp = s->comps[s->uowner[worst]].def->name;
         what = s->uname[worst];
@@ -692,7 +886,10 @@ static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
     CHECK(vtm__sens_reinit(s), "IDASensReInit");
     if (s->yq)
         CHECK(IDAQuadReInit(s->ida, (N_Vector)s->yq), "IDAQuadReInit");
-    return consistent_start(s, t, tnext);
+    vtm_status st = consistent_start(s, t, tnext);
+    if (!st && quad_tolerances(s) < 0)
+        return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "the accounts' tolerances failed");
+    return st;
 }
 
 /* Outputs are on (a grid or a list of times). */
@@ -851,7 +1048,7 @@ static void kink_window_close(vtm_sim *s)
         return;
     IDASetSuppressAlg(s->ida, SUNFALSE);
     if (s->yq)
-        IDAQuadSStolerances(s->ida, s->model->rtol, 1.0); /* as vtm__solver_start set them */
+        quad_set(s, s->model->rtol); /* as vtm__solver_start set them */
 }
 
 static void kink_window_open(vtm_sim *s)
@@ -860,7 +1057,7 @@ static void kink_window_open(vtm_sim *s)
     if (IDAGetNumSteps(s->ida, &nst) < 0 || IDASetSuppressAlg(s->ida, SUNTRUE) < 0)
         return;
     if (s->yq)
-        IDAQuadSStolerances(s->ida, VTM__KINK_QUAD_RTOL * s->model->rtol, 1.0);
+        quad_set(s, VTM__KINK_QUAD_RTOL * s->model->rtol);
     s->kink_nst = nst;
     s->kinks++;
 }
