@@ -5,17 +5,22 @@
  * each account is checked against its exact value. Two bounds:
  *
  *   every case: the sum of the local tolerances IDAS holds the account to
- *   (solve.c: relative rtol, absolute QUAD_ATOL = 1 J), steps x (rtol |E| +
- *   1 J): the global error of an error-controlled quadrature, which no
- *   damping reduces, must not exceed it;
- *   strict cases: within ACC_TOL = 10 rtol of |E|, what a tool should meet.
- *   ramp, lag and decay do (worst 7 rtol: decay at 1e-6); sine and pump do
- *   not (measured: sine 3.1e-4, 9.9e-5, 5.0e-6 at rtol 1e-4, 1e-6, 1e-8;
- *   pump 9.9e-4, 1.0e-3, 3.2e-4), both from the 1 J floor, far above
- *   rtol |E| (0.06 J and 0.01 J at rtol 1e-6) over 44-635 steps: with each
- *   account's atol rtol |rate(t0)| x the run's span instead, all five came
- *   within 8 rtol. They carry the first bound only until that lands.
- *
+ *   (solve.c, quad_tolerances: relative rtol, absolute at most QUAD_ATOL =
+ *   1 J), steps x (rtol |E| + 1 J): the global error of an error-controlled
+ *   quadrature, which no damping reduces, must not exceed it;
+ *   and within ACC_TOL = 10 rtol of |E|, what a tool should meet; sine and
+ *   pump within ACC_TOL_STEPS = 20 rtol. Measured (rtol 1e-4, 1e-6, 1e-8),
+ *   each account's atol half of rtol times the size it is heading for
+ *   (solve.c, quad_follow): ramp 0.00, 0.00, 0.00 rtol; lag 0.02, 0.10, 0.40;
+ *   sine 3.11, 0.31, 8.90 (132, 561, 1029 steps); decay 0.31, 1.88, 1.02;
+ *   pump 2.33, 2.14, 11.86 (51, 81, 146 steps). The sine's and the pump's
+ *   errors are sums over their steps of local errors of either sign near
+ *   the accounts' tolerance, which moved by 3x with its details (the
+ *   fraction 1/10 to 1/2: sine 6-11 rtol at 1e-8, pump 4-14), hence 20, not
+ *   10. With one atol of 1 J for every account, as before, the sine was 3.1,
+ *   99, 502 rtol off (132, 244, 635 steps) and the pump 9.9, 1030, 31800
+ *   (41, 44, 58 steps): the 1 J, far above rtol |E| (0.06 J and 0.01 J at
+ *   rtol 1e-6), over the steps.
  *
  *   ramp      heat_source Q = a t into a thermal_mass: heat_in = a t^2 / 2;
  *   lag       Q = Q0 (1 - e^(-t/tau)) (a lag of a constant from 0):
@@ -42,9 +47,11 @@
 #include "vtm/vtm.h"
 #include "fixture.h"
 
-/* A strict account must be within this many rtol of its exact integral. */
+/* An account must be within this many rtol of its exact integral; where its
+ * rate varies over the whole run (sine, pump), ACC_TOL_STEPS. */
 #define ACC_TOL 10.0
-/* The quadratures' absolute tolerance [J] (solve.c, IDAQuadSStolerances). */
+#define ACC_TOL_STEPS 20.0
+/* The largest absolute tolerance of an account [J] (solve.c, VTM__QUAD_ATOL_MAX). */
 #define QUAD_ATOL 1.0
 
 static const double rtols[] = {1e-4, 1e-6, 1e-8};
@@ -52,7 +59,7 @@ static const double rtols[] = {1e-4, 1e-6, 1e-8};
 /* Run `body` (the components and after, with %g for rtol and atol) to `stop`
  * and check row (comp, kind) against `exact`. */
 static void check_account(const char *name, const char *head, const char *body, double stop,
-                          const char *comp, const char *kind, double exact, int strict)
+                          const char *comp, const char *kind, double exact, double tol)
 {
     for (size_t i = 0; i < sizeof rtols / sizeof rtols[0]; i++) {
         double rtol = rtols[i];
@@ -69,7 +76,7 @@ static void check_account(const char *name, const char *head, const char *body, 
             fprintf(stderr, "%-6s rtol %.0e  %s,%s %.12g exact %.12g  rel %.2e = %.2f rtol  steps %ld\n",
                     name, rtol, comp, kind, e, exact, rel, rel / rtol, (long)st.steps);
         double local = (double)st.steps * (rtol * fabs(exact) + QUAD_ATOL) / fabs(exact);
-        double bound = strict ? fmin(ACC_TOL * rtol, local) : local;
+        double bound = fmin(tol * rtol, local);
         if (!(rel <= bound))
             print_error("%s at rtol %g: %s,%s = %.12g J, exact %.12g J, relative %.3g > %.3g\n",
                         name, rtol, comp, kind, e, exact, rel, bound);
@@ -87,7 +94,7 @@ static void test_ramp(void **state)
                   "  blk: {type: thermal_mass, C: \"1 kJ/K\", T0: \"300 K\"}\n"
                   "  r: {type: product, inputs: [time], k: \"10 W/s\"}\n"
                   "  h: {type: heat_source, node: blk, Q: r.y}\n",
-                  T, "h", "heat_in", a * T * T / 2, 1);
+                  T, "h", "heat_in", a * T * T / 2, ACC_TOL);
 }
 
 static void test_lag(void **state)
@@ -99,7 +106,7 @@ static void test_lag(void **state)
                   "  blk: {type: thermal_mass, C: \"10 kJ/K\", T0: \"300 K\"}\n"
                   "  l: {type: lag, input: \"1000 W\", tau: \"10 s\", y0: \"0 W\"}\n"
                   "  h: {type: heat_source, node: blk, Q: l.y}\n",
-                  T, "h", "heat_in", Q0 * (T - tau * (1 - exp(-T / tau))), 1);
+                  T, "h", "heat_in", Q0 * (T - tau * (1 - exp(-T / tau))), ACC_TOL);
 }
 
 static void test_sine(void **state)
@@ -123,7 +130,7 @@ static void test_sine(void **state)
                   "components:\n"
                   "  blk: {type: thermal_mass, C: \"10 kJ/K\", T0: \"300 K\"}\n"
                   "  h: {type: heat_source, node: blk, Q: {lookup: qt, x: time}}\n",
-                  60, "h", "heat_in", exact, 0);
+                  60, "h", "heat_in", exact, ACC_TOL_STEPS);
 }
 
 static void test_decay(void **state)
@@ -135,7 +142,7 @@ static void test_decay(void **state)
                   "  blk: {type: thermal_mass, C: \"10 kJ/K\", T0: \"350 K\"}\n"
                   "  amb: {type: fixed_temperature, T: \"300 K\"}\n"
                   "  g: {type: conductor, a: blk, b: amb, G: \"100 W/K\"}\n",
-                  T, "amb", "heat_out", C * dT0 * (1 - exp(-T / tau)), 1);
+                  T, "amb", "heat_out", C * dT0 * (1 - exp(-T / tau)), ACC_TOL);
 }
 
 static void test_pump(void **state)
@@ -153,7 +160,7 @@ static void test_pump(void **state)
                   "  v: {type: volume, medium: coolant, V: \"1 L\", T0: 300}\n"
                   "  res: {type: resistance, from: v, to: out, c2: 0, c1: 1e8}\n"
                   "  out: {type: boundary, medium: coolant, p: \"1 bar\", T: 300}\n",
-                  T, "pump", "work_in", exact, 0);
+                  T, "pump", "work_in", exact, ACC_TOL_STEPS);
 }
 
 int main(void)

@@ -5,7 +5,7 @@
  * dF/dy + cj dF/dy' goes into a CSC matrix whose pattern was fixed at build
  * time, so SUNLinSol_KLU analyses it once and only refactors numerically.
  * Energy accounts are IDAS quadratures (not in the Newton system, in the
- * error test: quad_tolerances):
+ * error test at tolerances scaled to each account: quad_tolerances):
  * integrated by the same BDF formula as the states, so the balance closes to
  * the nonlinear solver's tolerance.
  *
@@ -220,14 +220,36 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 
 /* The accounts' absolute tolerances [J], one per account: VTM__QUAD_FRACTION
  * of rtol times the size S the account is heading for, within
- * [VTM__QUAD_ATOL_MIN, VTM__QUAD_ATOL_MAX]; S = |rate| (stop - t), set at the
+ * [VTM__QUAD_ATOL_MIN, VTM__QUAD_ATOL_MAX]. One 1 J for all (as before) was
+ * far above rtol |E| on accounts of kilojoules, whose local errors then added
+ * up over the steps (tests/test_quad.c: a ramped pump's work_in 1.0e-3 off
+ * at rtol 1e-6, a table's heat 9.9e-5). S = |rate| (stop - t): set at the
  * consistent start, then followed (quad_follow, at every step IDAS tries)
- * where it has grown VTM__QUAD_GROWTH times. For now every account at 1 J,
- * as before. */
+ * where it has grown VTM__QUAD_GROWTH times, never back. Rates that grow (a
+ * vehicle from rest, a pump speeding up, a heat input towards a pole) so
+ * loosen it as they grow; from the start's rates alone (rtol |rate(t0)| x
+ * the run) a truck at rest on a hill (1e-38 W at t = 0) stalled at t = 6e-8 s,
+ * test_quotient_zero stalled short of its pole (u2 = 0 at t = 5 s), and
+ * car_udds took 16926 steps (now 14584; 14748 with 1 J). Followed at every
+ * change, a periodic rate's S swings 2x and the sine of test_quad came 50
+ * rtol off at 1e-8. The fraction: at 1 that sine was 33 rtol off at 1e-8; at
+ * 1/4 and 1/10 the sensitivities of test_sens's lumped model drifted to 1.4e-6
+ * and 3.3e-6 of their analytic values (2.1e-7 at 1/2, as with 1 J): the
+ * accounts' error estimates take part in IDAS's order and step choice. The
+ * floor: an account whose rate stays ~0 from the start (the truck's) would
+ * hold the step to its noise. An account whose rate is 0 at the start is
+ * sized at VTM__QUAD_IDLE of the largest account (1 J where all are 0): at
+ * the floor, test_oom's model (its pump and air accounts 0 at the consistent
+ * start, 1e5 W a step later) failed the error test at h = 1e-10 s, IDAS
+ * taking new tolerances only from its next accepted step on; at 1 J until
+ * its rate showed, the pump of test_pump_regimes (test_machines.c, 0 W until
+ * it turns on at t = 28.6 s) came 6.1e-5 off its integral instead of 8.9e-7
+ * (the step across its turn-on held to 1 J). */
 #define VTM__QUAD_FRACTION 0.5
 #define VTM__QUAD_GROWTH 4.0
-#define VTM__QUAD_ATOL_MIN 1.0
+#define VTM__QUAD_ATOL_MIN 1e-6
 #define VTM__QUAD_ATOL_MAX 1.0
+#define VTM__QUAD_IDLE 1e-3
 
 /* Hand the accounts' tolerances to IDAS at relative tolerance rtol. */
 static int quad_set(vtm_sim *s, double rtol)
@@ -245,13 +267,21 @@ static int quad_follow(vtm_sim *s, double t, const double *r)
     vtm_model *m = s->model;
     double *size = s->yq_scale, *atol = NV(s->yq_atol), rest = m->stop - t;
     int changed = !s->started;
+    double big = 0;
+    if (!s->started) /* an account 0 at the start: VTM__QUAD_IDLE of the largest */
+        for (int j = 0; j < s->nacc; j++)
+            if (isfinite(r[j]))
+                big = fmax(big, fabs(r[j]) * rest);
     for (int j = 0; j < s->nacc; j++) {
         double e = fabs(r[j]) * rest;
-        if (!isfinite(e) || (s->started && !(e >= VTM__QUAD_GROWTH * size[j] && e > 0)))
+        if (!isfinite(e) || (s->started && !(e >= VTM__QUAD_GROWTH * size[j] && size[j] > 0)))
             continue;
+        if (!s->started && !(e > 0))
+            e = VTM__QUAD_IDLE * big;
         size[j] = e;
-        atol[j] = fmin(VTM__QUAD_ATOL_MAX,
-                       fmax(VTM__QUAD_ATOL_MIN, VTM__QUAD_FRACTION * m->rtol * e));
+        atol[j] = e > 0 ? fmin(VTM__QUAD_ATOL_MAX,
+                               fmax(VTM__QUAD_ATOL_MIN, VTM__QUAD_FRACTION * m->rtol * e))
+                        : VTM__QUAD_ATOL_MAX; /* no rate at all yet: no size */
         changed = 1;
     }
     if (!changed)
@@ -267,7 +297,7 @@ static int quad_tolerances(vtm_sim *s)
         return 0;
     const double *y, *ydot;
     double *r = NV(s->yq_dky);
-    full_of(s, s->t, (N_Vector)s->yy, (N_Vector)s->yyp, &y, &ydot, 1);
+    full_of(s, s->t, (N_Vector)s->yy, (N_Vector)s->yyp, &y, &ydot, 0);
     if (vtm__accounts(s, s->t, y, ydot, r) != 0)
         return 0; /* the sizes stay; the run reports the failure itself */
     s->qh_n = 0;
@@ -673,20 +703,24 @@ static double quad_errors(vtm_sim *s, int k, double *e)
     k = k > 5 ? 5 : k;
     for (int i = s->qh_n - 1; i >= 0 && m < k + 2; i--)
         idx[m++] = i; /* newest first */
-    if (m < 3)
+    if (m < 2)
         return -1;
-    if (m < k + 2)
+    /* the first step from a start: its history is the start's value and rate
+     * (IDAS's phi[1] = h y'), the estimate (r_1 - r_0) h / 2 */
+    int first = m == 2;
+    if (first)
+        k = 1;
+    else if (m < k + 2)
         k = m - 2;
-    double prod = 1, *dd = vtm__alloc(sizeof(double) * (size_t)(k + 1));
+    double prod = 1, dd[8];
     N_Vector w = N_VClone((N_Vector)s->yq);
-    if (!dd || !w || IDAGetQuadErrWeights(s->ida, w) < 0) {
-        free(dd);
+    if (!w || IDAGetQuadErrWeights(s->ida, w) < 0) {
         if (w)
             N_VDestroy(w);
         return -1;
     }
     for (int j = 1; j <= k + 1; j++)
-        prod *= s->qh_t[idx[0]] - s->qh_t[idx[j]];
+        prod *= s->qh_t[idx[0]] - s->qh_t[idx[first ? 1 : j]];
     double sum = 0;
     for (int a = 0; a < n; a++) {
         for (int j = 0; j <= k; j++)
@@ -697,7 +731,6 @@ static double quad_errors(vtm_sim *s, int k, double *e)
         e[a] = fabs(dd[0] * prod / (k + 1) * NV(w)[a]);
         sum += isfinite(e[a]) ? e[a] * e[a] : 0;
     }
-    free(dd);
     N_VDestroy(w);
     return sqrt(sum / n);
 }
