@@ -3483,8 +3483,9 @@ static void api_branch_residual(vtm_eval *ev, const vtm_branch *br, double P)
     branch_transport(ev, br, P);
 }
 
-/* branch_residual_general outside a chain pass (whatever ev->torn says). */
-static VTM__COLD void transport_general(vtm_eval *ev, const vtm_branch *br, double P)
+/* branch_residual_general outside a chain pass (whatever ev->torn says);
+ * reduce.c's law pairs call it for a non-finite transport. */
+VTM__COLD void vtm__transport_general(vtm_eval *ev, const vtm_branch *br, double P)
 {
     int torn = ev->torn;
     ev->torn = 0;
@@ -3557,7 +3558,7 @@ static void api_branch_law_residual(vtm_eval *ev, const vtm_branch *br, double d
     double h = md->kind == VTM_LIQUID ? md->cp * T + y[up->def.p] / md->rho : md->cp * T;
     double H = m * h;
     if (!isfinite(H)) { /* the momentum term is in: the transport in general */
-        transport_general(ev, br, P);
+        vtm__transport_general(ev, br, P);
         return;
     }
     if (a->flow_mass_eq >= 0)

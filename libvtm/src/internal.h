@@ -450,6 +450,11 @@ struct vtm_comp {
     int deps_state;            /* 0 not found yet, 1 being found, 2 found, 3 too many */
     struct vtm__slot *slots;   /* where its k-th jac_add of a Jacobian went (build.c csc_pos) */
     int nslots;
+    /* vtm__law_element: its residual is exactly vtm__law_residual_inline(br, law)
+     * (a built-in flow element's promise; reduce.c's chain pass may evaluate it
+     * itself), else NULL */
+    const struct vtm_branch *law_br;
+    const struct vtm__law *law;
 };
 
 /* The CSC position of a Jacobian entry (eq, u) as a component last added it. */
@@ -873,6 +878,7 @@ typedef struct vtm__reduce {
     double *t_coef, *t_val;    /* [nt] dF/dp (constant), the last value (trial) */
     int *t_of_u;               /* [s->n] torn index of an unknown, -1 */
     int *t_comp;               /* [nt] the component that writes the equation */
+    struct vtm__tlaw *t_law;   /* [nt] a law element's pair resolved once (reduce.c), or NULL */
     int *others, nothers;      /* the components that own no torn equation, in model order */
     int *acc_t, nacc_t;        /* the pairs whose pressures the accounts read (quadratures) */
     int *dn, *dcol;            /* [nt], [nt*dmax]: the reduced unknowns each depends on */
@@ -942,6 +948,9 @@ int vtm__energy_rows(vtm_sim *s, const char ***comp, const char ***kind, double 
 /* ---- The host table and registry (registry.c, api_host.c) ------------------ */
 
 extern const vtm_api vtm__host_api;
+/* A branch's transport (branch_residual) outside a chain pass, in general:
+ * any node, medium or value (a non-finite term named). */
+void vtm__transport_general(vtm_eval *ev, const vtm_branch *br, double P);
 /* Register the built-in types (components/builtin.c). */
 int vtm__register_builtins(vtm_registry *reg, const vtm_api *api, size_t api_size);
 const vtm_type *vtm__find_type(const vtm_ctx *ctx, const char *name);

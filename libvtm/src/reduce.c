@@ -81,6 +81,7 @@
 #include <btf.h>
 
 #include "internal.h"
+#include "components/law.h"
 
 /* find with path compression; *sg: the sign of x relative to its root */
 static int uf_find(int *parent, signed char *rel, int x, int *sg)
@@ -140,6 +141,7 @@ static void free_red(vtm__reduce *r)
     free(r->t_val);
     free(r->t_of_u);
     free(r->t_comp);
+    free(r->t_law);
     free(r->others);
     free(r->acc_t);
     free(r->dn);
@@ -453,6 +455,91 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
         ev->stamp = ++s->stamp;
 }
 
+/* A torn pair whose component is a law element (vtm__law_element) with the
+ * quadratic law in a constant liquid between two internal nodes, its one
+ * branch writing the pair's equation: what its residual and
+ * branch_law_residual would read, resolved once (tear_laws). */
+typedef struct vtm__tlaw {
+    const vtm__law *law;         /* NULL: the pair goes through its component */
+    const vtm_branch *br;
+    vtm_comp *c;
+    int eq, u, m, pa, pb, Ta, Tb; /* the pair's equation and pressure; the branch's y indices */
+    int ma, mb, ea, eb;           /* its nodes' mass (or -1) and energy rows */
+    double rho, cp;
+} vtm__tlaw;
+
+void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law)
+{
+    c->law_br = br;
+    c->law = law;
+}
+
+/* r->t_law for the pairs of r->t_*: 0, -1 out of memory. */
+static int tear_laws(vtm_sim *s, vtm__reduce *r)
+{
+    free(r->t_law);
+    r->t_law = vtm__alloc(sizeof *r->t_law * (size_t)(r->nt ? r->nt : 1));
+    if (!r->t_law)
+        return -1;
+    for (int k = 0; k < r->nt; k++) {
+        vtm_comp *c = &s->comps[r->t_comp[k]];
+        const vtm_branch *br = c->law_br;
+        const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
+        const vtm_medium *md = br ? br->medium : NULL;
+        if (!c->law || c->law->power || c->nbranches != 1 || !a || !b || !(a->plain & b->plain) ||
+            md->kind != VTM_LIQUID || md->table || br->shaft || br->eq != r->t_eq[k] ||
+            (unsigned)br->m >= (unsigned)s->n)
+            continue;
+        r->t_law[k] = (vtm__tlaw){
+            .law = c->law, .br = br, .c = c, .eq = r->t_eq[k], .u = r->t_u[k], .m = br->m,
+            .pa = a->def.p, .pb = b->def.p, .Ta = a->def.T, .Tb = b->def.T,
+            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq, .ea = a->def.energy_eq,
+            .eb = b->def.energy_eq, .rho = md->rho, .cp = md->cp};
+    }
+    return 0;
+}
+
+/* A law pair (tl->law set) without its component: resistance.c's residual
+ * (vtm__law_residual_inline) and api_branch_law_residual's chain case, the
+ * same operations in the same order (so the same bits), the regularisation
+ * read once per pass (reg). 0, nothing done but the trial: the momentum term
+ * is not finite, the pair goes through its component (which names it). */
+static inline __attribute__((always_inline)) int law_pair(vtm__reduce *r, vtm_eval *ev,
+                                                         double *y, double *Fs, int full,
+                                                         int k, const vtm__tlaw *tl, double reg)
+{
+    const vtm__law *law = tl->law;
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
+    double *pu = &y[tl->u];
+    *pu = r->t_val[k]; /* the trial */
+    double m = y[tl->m];
+    double dp = vtm__law_quadratic(law, m / tl->rho, reg, NULL);
+    double Fm = y[tl->pa] - y[tl->pb] - dp;
+    if (!isfinite(Fm))
+        return 0;
+    Fs[tl->eq] = 0; /* solved: its value at p, as chain_pair leaves it */
+    *pu -= Fm / r->t_coef[k];
+    r->t_val[k] = *pu;
+    if (!full)
+        return 1;
+    int fwd = m >= 0;
+    double T = y[fwd ? tl->Ta : tl->Tb], p = y[fwd ? tl->pa : tl->pb];
+    double H = m * (tl->cp * T + p / tl->rho);
+    if (!isfinite(H)) {
+        ev->comp = tl->c;
+        vtm__transport_general(ev, tl->br, 0);
+        return 1;
+    }
+    if (tl->ma >= 0)
+        Fs[tl->ma] += m;
+    if (tl->mb >= 0)
+        Fs[tl->mb] -= m;
+    Fs[tl->ea] += H;
+    Fs[tl->eb] -= H;
+    return 1;
+}
+
 /* The torn pressures of the full (y, y') in chain order: each pair's
  * component evaluated at the pressures known so far (its own at the trial
  * value, the last one), its equation solved for its pressure (affine with the
@@ -514,12 +601,18 @@ static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, con
     ev->tear_y = y;
     ev->tear_terms = full;
     ev->torn = 1;
+    const vtm__tlaw *tl = r->t_law;
+    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0; /* api->regularization's */
     if (list)
-        for (int q = 0; q < nlist; q++)
-            chain_pair(s, ev, y, Fs, full, list[q]);
+        for (int q = 0; q < nlist; q++) {
+            int k = list[q];
+            if (!tl || !tl[k].law || !law_pair(r, ev, y, Fs, full, k, &tl[k], reg))
+                chain_pair(s, ev, y, Fs, full, k);
+        }
     else
         for (int k = 0, nt = r->nt; k < nt; k++)
-            chain_pair(s, ev, y, Fs, full, k);
+            if (!tl || !tl[k].law || !law_pair(r, ev, y, Fs, full, k, &tl[k], reg))
+                chain_pair(s, ev, y, Fs, full, k);
     ev->torn = 0;
     return 0;
 }
@@ -1038,6 +1131,8 @@ static int finalize(vtm_sim *s, vtm__reduce *r, tear_ctx *x)
         if (!owns[i])
             r->others[r->nothers++] = i;
     free(owns);
+    if (tear_laws(s, r)) /* after every change of the pairs' t_* */
+        goto out;
     /* the pattern */
     long np = 0;
     for (int a = 0; a < na; a++)
@@ -1319,6 +1414,8 @@ static int tear(vtm_sim *s, vtm__reduce *r)
          * alone writes it (a term another one adds would be lost) */
         r->nt = x.nt;
         r->dmax = TEAR_DEPS;
+        free(r->t_law); /* the trial goes through the components */
+        r->t_law = NULL;
         int ok = 1;
         for (int k = 0; k < x.nt; k++)
             ok &= s->ewriter[r->eq[x.t_row[k]]] >= 0;

@@ -39,16 +39,7 @@ extern const vtm_api *vtm__api;
  * part of the law (a valve closed to leakage 1e-4 passed 28 times less than
  * its leakage area gives at 1 bar with c2 = 8e9: tests/test_machines.c).
  */
-#define VTM_Q_SMALL 1e-5 /* [m^3/s] (0.6 L/min) */
-#define VTM_M_SMALL 1e-3 /* [kg/s] */
-
-typedef struct vtm__law {
-    int power;      /* 0: quadratic in q; 1: power law in m (or volume-mass, vq) */
-    int vq;         /* with power: dp = c q |m|^e, q = m / rho_up (seed 000 eq. 3) */
-    double c2, c1;  /* [Pa*s^2/m^6], [Pa*s/m^3] */
-    double c, e;    /* [Pa/(kg/s)^e], [1] */
-    double flow_scale; /* [1] regularisation width as a multiple of d (0: 1) */
-} vtm__law;
+#include "law.h" /* VTM_Q_SMALL, VTM_M_SMALL, vtm__law (the host reads it too) */
 
 /* Descriptor rows for a law under a prefix ("" or "hot."). */
 #define VTM__LAW_PARAMS(P)                                                                   \
@@ -71,30 +62,7 @@ typedef struct vtm__law {
 
 /* Read the law whose first row (c2) is param index p0; errors name the component. */
 int vtm__law_read(vtm_comp *c, int p0, vtm__law *law);
-/* Regularised x |x|^(e-1) and its derivative (dfdx may be NULL). Inline: with
- * e = 2 and no derivative it is x sqrt(x^2 + d^2), no call. */
-static inline double vtm__reg_at(double x, double e, double d, double *dfdx)
-{
-    double s = x * x + d * d;
-    if (e == 2.0) {
-        double r = sqrt(s);
-        if (dfdx)
-            *dfdx = (2 * x * x + d * d) / r;
-        return x * r;
-    }
-    double base = pow(s, 0.5 * (e - 3));
-    if (dfdx)
-        *dfdx = base * (e * x * x + d * d);
-    return x * base * s;
-}
 double vtm__reg(double x, double e, double d, double *dfdx); /* the same, a function */
-/* The quadratic law's dp = c2 |q| q + c1 q at volume flow q [m^3/s], regularised
- * at VTM_Q_SMALL reg (reg with the law's flow_scale applied); *dfdq (may be NULL)
- * the derivative of the regularised |q| q. */
-static inline double vtm__law_quadratic(const vtm__law *law, double q, double reg, double *dfdq)
-{
-    return law->c2 * vtm__reg_at(q, 2.0, VTM_Q_SMALL * reg, dfdq) + law->c1 * q;
-}
 /* Pressure drop of the law at mass flow m and density rho; partials (both
  * NULL: the value alone, as a residual needs). `reg` widens the
  * regularisation (api->regularization(ev)). */
@@ -118,6 +86,11 @@ static inline void vtm__law_residual_inline(vtm_eval *ev, const vtm_branch *br, 
     api->branch_law_residual(ev, br, vtm__law_quadratic(law, m / md->rho, reg, NULL), 0);
 }
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
+/* Declare in setup that c's residual is exactly vtm__law_residual_inline(ev,
+ * br, law) for as long as the component lives (br and law its data): the
+ * host's chain pass may then evaluate it where it solves for a torn pressure
+ * (reduce.c), the same operations in the same order. */
+void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
 /* The C1 step s(z) = z^2 (3 - 2 z) on 0 < z < 1, 0 below, 1 above; *ds = s'(z). */

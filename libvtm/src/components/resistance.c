@@ -94,6 +94,8 @@ static int setup(vtm_comp *c)
             return api->error(c, P_T_VISC, "medium %s has no viscosity (a mu column in its "
                                            "table) for the viscosity correction", r->br.medium->name);
         r->mu_ref = mu;
+    } else { /* residual(): vtm__law_residual_inline with the law as read */
+        vtm__law_element(c, &r->br, &r->law);
     }
     return 0;
 }
