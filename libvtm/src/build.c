@@ -2125,6 +2125,8 @@ int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const doub
     memset(J, 0, sizeof(double) * (size_t)s->nnz);
     for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
         ev.comp = &s->comps[i];
+        ev.slot_comp = ev.comp; /* csc_pos's reset at its first entry, done here: */
+        ev.slot_k = 0;          /* api_jac_add's first test holds from it on */
         if (ev.comp->type->jacobian)
             ev.comp->type->jacobian(ev.comp, &ev);
     }
@@ -3291,7 +3293,9 @@ static void jac_add_general(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy
               s->ename[eq], s->uname[u]);
 }
 
-static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
+/* api_jac_add past its first test. */
+static __attribute__((noinline)) void jac_add_plain(vtm_eval *ev, vtm_index eq, vtm_index u,
+                                                    double dfdy, double dfdyp)
 {
     const vtm_sim *s = ev->sim;
     /* the common case without a stack frame: an entry of the pattern, finite,
@@ -3307,6 +3311,24 @@ static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, do
         return;
     }
     jac_add_general(ev, eq, u, dfdy, dfdyp, -2);
+}
+
+/* The common case first, without a stack frame: the entry the component's
+ * next slot holds (csc_pos), in the pattern (so eq and u in range), a plain
+ * Jacobian, finite values: what csc_pos and jac_add_plain would do then. */
+static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
+{
+    const vtm_comp *c = ev->comp;
+    if (c && c == ev->slot_comp && c->slots && ev->slot_k < c->nslots) {
+        const vtm__slot *sl = &c->slots[ev->slot_k];
+        if (sl->eq == eq && sl->u == u && sl->pos >= 0 && !ev->sens && !ev->Jp && ev->J &&
+            isfinite(dfdy) && isfinite(dfdyp)) {
+            ev->slot_k++;
+            ev->J[sl->pos] += dfdy + ev->cj * dfdyp;
+            return;
+        }
+    }
+    jac_add_plain(ev, eq, u, dfdy, dfdyp);
 }
 
 static void api_jac_add_dual(vtm_eval *ev, vtm_index eq, const vtm_dual *g, double coef)
