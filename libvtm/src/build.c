@@ -20,6 +20,7 @@
 
 #include "internal.h"
 #include "units.h"
+#include "components/law.h"
 
 static vtm_status comp_setup(vtm_sim *s, vtm_comp *c);
 static double sig_value(vtm_eval *ev, const vtm_signal *g);
@@ -2115,6 +2116,77 @@ int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, doubl
     return vtm__jacobian_of(s, -1, t, y, yp, cj, J);
 }
 
+static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp);
+
+/* A law element's Jacobian (vtm__law_element) without its component, where
+ * law.c's law_jacobian_plain and api_branch_jacobian's plain case hold: the
+ * quadratic law in a constant liquid between internal nodes, the upwind
+ * node's medium constant too, its flow not a node state. The same entries
+ * by the same operations in the same order as resistance.c's jacobian then
+ * (so the same bits), api_jac_add inline. 0: not that case, nothing added.
+ * The caller checks that c->type is still the type that declared the law. */
+/* api_jac_add's first test for law_jacobian, where the Jacobian is plain and
+ * ev->slot_comp is c (checked once): the entry c's next slot holds, a finite
+ * value, dF/dy' = 0 (the same sum); else api_jac_add (which finds the slot
+ * where this left it). */
+static inline __attribute__((always_inline)) void law_jac_add(vtm_eval *ev, const vtm_comp *c,
+                                                              vtm_index eq, vtm_index u,
+                               double v)
+{
+    if (ev->slot_k < c->nslots) {
+        const vtm__slot *sl = &c->slots[ev->slot_k];
+        if (sl->eq == eq && sl->u == u && sl->pos >= 0 && isfinite(v)) {
+            ev->slot_k++;
+            ev->J[sl->pos] += v + ev->cj * 0;
+            return;
+        }
+    }
+    api_jac_add(ev, eq, u, v, 0);
+}
+
+static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
+{
+    const vtm__law *law = c->law;
+    const vtm_branch *br = c->law_br;
+    const vtm_node *a = br->a, *b = br->b;
+    const vtm_medium *md = br->medium;
+    const vtm_sim *s = ev->sim;
+    if (law->power || law->vq || md->kind != VTM_LIQUID || md->table || !a || !b ||
+        !(a->plain & b->plain) || (unsigned)br->m >= (unsigned)s->n || br->shaft || ev->sens ||
+        ev->Jp || !ev->J || ev->slot_comp != c || !c->slots)
+        return 0;
+    const double *y = ev->y;
+    double m = y[br->m];
+    const vtm_node *up = m >= 0 ? a : b;
+    const vtm_medium *mu = up->def.medium;
+    vtm_index iT = up->def.T, ip = up->def.p;
+    if (mu->kind != VTM_LIQUID || iT == ip || br->m == iT || br->m == ip)
+        return 0;
+    /* law.c's law_dp with partials (quadratic) */
+    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
+    double q = m / md->rho, d;
+    (void)vtm__law_quadratic(law, q, reg, &d);
+    double ddq = law->c2 * d + law->c1;
+    double dpm = ddq / md->rho;
+    law_jac_add(ev, c, br->eq, a->def.p, 1.0);
+    law_jac_add(ev, c, br->eq, b->def.p, -1.0);
+    law_jac_add(ev, c, br->eq, br->m, -dpm);
+    /* api_branch_jacobian's plain case */
+    double bi = 1.0 / mu->rho, h = mu->cp * y[iT] + bi * y[ip];
+    double dm = 0.0 + h * 1.0, dT = 0.0 + m * mu->cp, dp = 0.0 + m * bi;
+    law_jac_add(ev, c, a->flow_mass_eq, br->m, 1.0);
+    law_jac_add(ev, c, b->flow_mass_eq, br->m, -1.0);
+    law_jac_add(ev, c, a->def.energy_eq, br->m, dm);
+    law_jac_add(ev, c, a->def.energy_eq, iT, dT);
+    law_jac_add(ev, c, a->def.energy_eq, ip, dp);
+    law_jac_add(ev, c, b->def.energy_eq, br->m, -1.0 * dm);
+    law_jac_add(ev, c, b->def.energy_eq, iT, -1.0 * dT);
+    law_jac_add(ev, c, b->def.energy_eq, ip, -1.0 * dp);
+    return 1;
+}
+
 int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double cj,
                      double *J)
 {
@@ -2127,6 +2199,8 @@ int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const doub
         ev.comp = &s->comps[i];
         ev.slot_comp = ev.comp; /* csc_pos's reset at its first entry, done here: */
         ev.slot_k = 0;          /* api_jac_add's first test holds from it on */
+        if (ev.comp->law && ev.comp->type == ev.comp->law_type && law_jacobian(&ev, ev.comp))
+            continue;
         if (ev.comp->type->jacobian)
             ev.comp->type->jacobian(ev.comp, &ev);
     }

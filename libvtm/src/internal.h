@@ -450,11 +450,13 @@ struct vtm_comp {
     int deps_state;            /* 0 not found yet, 1 being found, 2 found, 3 too many */
     struct vtm__slot *slots;   /* where its k-th jac_add of a Jacobian went (build.c csc_pos) */
     int nslots;
-    /* vtm__law_element: its residual is exactly vtm__law_residual_inline(br, law)
-     * (a built-in flow element's promise; reduce.c's chain pass may evaluate it
-     * itself), else NULL */
+    /* vtm__law_element: its type's residual is exactly vtm__law_residual_inline
+     * (br, law) and its jacobian vtm__law_jacobian's (a built-in flow element's
+     * promise; reduce.c's chain pass and vtm__jacobian_of may evaluate them
+     * themselves while c->type is law_type), else NULL */
     const struct vtm_branch *law_br;
     const struct vtm__law *law;
+    const vtm_type *law_type;  /* the type that declared it (its residual and jacobian) */
 };
 
 /* The CSC position of a Jacobian entry (eq, u) as a component last added it. */

@@ -472,9 +472,12 @@ void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law)
 {
     c->law_br = br;
     c->law = law;
+    c->law_type = c->type;
 }
 
-/* r->t_law for the pairs of r->t_*: 0, -1 out of memory. */
+/* r->t_law for the pairs of r->t_*: 0, -1 out of memory. A component's type
+ * does not change after the build (test_jacobian swaps one's jacobian, which
+ * vtm__jacobian_of checks at each call): checked here once. */
 static int tear_laws(vtm_sim *s, vtm__reduce *r)
 {
     free(r->t_law);
@@ -486,7 +489,7 @@ static int tear_laws(vtm_sim *s, vtm__reduce *r)
         const vtm_branch *br = c->law_br;
         const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
         const vtm_medium *md = br ? br->medium : NULL;
-        if (!c->law || c->law->power || c->nbranches != 1 || !a || !b || !(a->plain & b->plain) ||
+        if (!c->law || c->type != c->law_type || c->law->power || c->nbranches != 1 || !a || !b || !(a->plain & b->plain) ||
             md->kind != VTM_LIQUID || md->table || br->shaft || br->eq != r->t_eq[k] ||
             (unsigned)br->m >= (unsigned)s->n)
             continue;
