@@ -44,6 +44,9 @@
  *          not resolve: |v| < 2e-11 m/s at every stop of models/vehicle_udds).
  * Roots: g0 = v (FWD, BWD: the vehicle stops), g1 = F_n - F_c and g2 = F_n +
  * F_c (STUCK: it breaks away forward or backward), F_c = F_brake + F_roll.
+ * A moving mode kept by the forces at its stop is past it (v on the other
+ * side of 0 by the corrector's noise): it stops where its net force turns,
+ * g1 (FWD) or g2 (BWD), or moves on once v is back on its side (event).
  * A vehicle braked on a hill stays at x to the solver's round-off, and one
  * whose brake is released rolls back when m g sin a > Crr m g cos a.
  * A smooth sign tanh(v / v_s) instead would let a braked vehicle creep down
@@ -127,6 +130,7 @@ typedef struct vehicle {
     vtm_index ww, eq_w; /* wheel speed (algebraic, with wheel_radius), its equation */
     vtm_index acc_trac, acc_brake, acc_roll, acc_aero;
     int mode;
+    int past; /* FWD at v < 0 or BWD at v > 0, kept by the forces at its stop (event) */
 } vehicle;
 
 /* The forces at the evaluation point, with gradients. */
@@ -328,6 +332,7 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     /* at rest the start is stuck until the forces say otherwise (the core
      * calls event with no root crossed after the consistent start) */
     w->mode = w->v0 > 0 ? M_FWD : w->v0 < 0 ? M_BWD : M_STUCK;
+    w->past = 0;
     return 0;
 }
 
@@ -437,11 +442,15 @@ static void roots(vtm_comp *c, vtm_eval *ev, double *g)
     double v = api->y(ev)[w->v];
     /* only the mode's own roots move; the others are held away from zero */
     g[0] = g[1] = g[2] = 1.0;
-    if (w->mode == M_FWD)
+    if (w->mode == M_FWD) {
         g[0] = vtm_veh_tie(v, 1);
-    else if (w->mode == M_BWD)
+        if (w->past) /* past its stop: it stops when the net force turns */
+            g[1] = vtm_veh_tie(f.Fn.v - f.Fc.v, 1);
+    } else if (w->mode == M_BWD) {
         g[0] = vtm_veh_tie(v, -1);
-    else {
+        if (w->past)
+            g[2] = vtm_veh_tie(f.Fn.v + f.Fc.v, -1);
+    } else {
         g[1] = vtm_veh_tie(f.Fn.v - f.Fc.v, -1);
         g[2] = vtm_veh_tie(f.Fn.v + f.Fc.v, 1);
     }
@@ -457,8 +466,13 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
     eval_forces(w, ev, &f);
     double v = api->y(ev)[w->v], Fn = f.Fn.v, Fc = f.Fc.v;
     int m = w->mode;
-    int stop_fwd = w->mode == M_FWD && (dir[0] < 0 || (!dir[0] && v < 0));
-    int stop_bwd = w->mode == M_BWD && (dir[0] > 0 || (!dir[0] && v > 0));
+    /* back on the mode's side of v = 0: no longer past its stop */
+    if ((w->mode == M_FWD && (dir[0] > 0 || v > 0)) || (w->mode == M_BWD && (dir[0] < 0 || v < 0)))
+        w->past = 0;
+    int stop_fwd = w->mode == M_FWD && (dir[0] < 0 || (!dir[0] && v < 0) ||
+                                        (w->past && (dir[1] < 0 || (!dir[1] && Fn <= Fc))));
+    int stop_bwd = w->mode == M_BWD && (dir[0] > 0 || (!dir[0] && v > 0) ||
+                                        (w->past && (dir[2] > 0 || (!dir[2] && Fn >= -Fc))));
     if (stop_fwd || stop_bwd)
         m = Fn > Fc ? M_FWD : Fn < -Fc ? M_BWD : M_STUCK;
     else if (w->mode == M_STUCK) {
@@ -467,6 +481,20 @@ static int event(vtm_comp *c, vtm_eval *ev, const int *dir)
         else if (dir[2] < 0 || (!dir[2] && Fn < -Fc))
             m = M_BWD;
     }
+    /* A moving mode kept at its stop (the net force beyond the friction the
+     * way it moves, so dv/dt has the mode's sign and v cannot have crossed 0:
+     * the crossing is the corrector's noise, v is 0 to the tolerances) is
+     * past its stop: v and the mode disagree in sign while v creeps back to 0
+     * (a PI driver holding the vehicle on a hill: v ~ 1e-10 m/s for tens of
+     * seconds), and the stop that follows does not cross v = 0 again. It is
+     * seen where the net force turns instead (M dv/dt = Fn -+ Fc crosses 0).
+     * Without: models/vehicle_nrel2vail drove off at 54.05 s still BWD, its
+     * friction 2 x 132 N forward, until a restart at 60.6 s (0.49 km/h off at
+     * 70.9 s; tests/vehicle_stop_kept.sh). */
+    if (m == w->mode && (stop_fwd || stop_bwd))
+        w->past = 1;
+    else if (m != w->mode)
+        w->past = 0;
     return vtm_veh_set_mode(&w->mode, m);
 }
 
