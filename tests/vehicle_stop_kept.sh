@@ -18,6 +18,7 @@ sed -e "s#\.\./\.\./data#$root/data#g" \
     -e '/^ *cycle.distance, car.elevation/d' -e '/^ *{var: car.P_traction/d' \
     "$root/models/vehicle_nrel2vail/model.yaml" > "$work/m.yaml"
 grep -q 'variables: \[{var: car.v, unit: km/h}, car.moving\]' "$work/m.yaml"
+fails=0
 for stop in 100 120; do
     "$VTM" run "$work/m.yaml" --quiet --set simulation.stop=$stop --set simulation.rtol=1e-10 \
         --set simulation.atol=1e-10 --out "$work/ref$stop.csv" --energy "$work/e.csv"
@@ -27,7 +28,7 @@ for stop in 100 120; do
                 --set simulation.rtol=$tol --set simulation.atol=$tol \
                 --out "$work/t$stop-$tol-$kw.csv" --energy "$work/e.csv"
             python3 - "$work/t$stop-$tol-$kw.csv" "$work/ref$stop.csv" $tol \
-                "stop $stop rtol $tol window $kw" <<'P'
+                "stop $stop rtol $tol window $kw" <<'P' || fails=$((fails + 1))
 import csv, sys
 rd = lambda f: [[float(x) for x in r] for r in list(csv.reader(open(f)))[1:]]
 t, r, tol, what = rd(sys.argv[1]), rd(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
@@ -42,3 +43,5 @@ P
         done
     done
 done
+echo "$fails of 12 runs failed"
+[ "$fails" = 0 ]
