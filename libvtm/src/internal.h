@@ -901,6 +901,9 @@ typedef struct vtm__reduce {
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;
     int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
+    int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
+    int fzero;                 /* 1: F is zero in every row (vtm__reduce_residual keeps it so:
+                                * it zeroes what it reads and zrow, not all of F) */
     struct vtm__reduce *alias; /* with torn pairs: the aliases alone (vtm__reduce_for_sens) */
 } vtm__reduce;
 /* Find the aliases and the torn pressures (end of vtm__build; nothing found:

@@ -164,6 +164,7 @@ static void free_red(vtm__reduce *r)
     free(r->Fs);
     free(r->xk);
     free(r->xc);
+    free(r->zrow);
     free(r);
 }
 
@@ -416,7 +417,9 @@ static void expand(const vtm_sim *s, const double *yr, const double *ypr, double
         y[r->t_u[j]] = yp[r->t_u[j]] = 0;
 }
 
-/* The lists expand() runs on. 0, -1: out of memory. */
+/* The lists expand() runs on, and the rows of F that no reduced equation
+ * reads and chain() does not zero (the dropped ones: vtm__reduce_residual
+ * zeroes them after each pass). 0, -1: out of memory. */
 static int expand_lists(vtm_sim *s, vtm__reduce *r)
 {
     int nx = 0;
@@ -424,7 +427,8 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
         nx += r->sign[k] != 0 && r->rep[r->col[k]] != k;
     r->xk = vtm__alloc(sizeof(int) * (size_t)(nx + 1));
     r->xc = vtm__alloc(sizeof(int) * (size_t)(nx + 1));
-    if (!r->xk || !r->xc)
+    r->zrow = vtm__alloc(sizeof(int) * (size_t)(s->neq + 1));
+    if (!r->xk || !r->xc || !r->zrow)
         return -1;
     r->nx = nx;
     r->nxpos = 0;
@@ -438,6 +442,19 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
         if (!pass)
             r->nxpos = j;
     }
+    char *kept = vtm__alloc((size_t)s->neq + 1);
+    if (!kept)
+        return -1;
+    for (int i = 0; i < r->neq; i++)
+        kept[r->eq[i]] = 1;
+    for (int k = 0; k < r->nt; k++) /* chain() zeroes these itself: 0 before and after */
+        kept[r->t_eq[k]] = 1;
+    r->nzrow = 0;
+    for (int i = 0; i < s->neq; i++)
+        if (!kept[i])
+            r->zrow[r->nzrow++] = i;
+    free(kept);
+    r->fzero = 0; /* the search above left values in F */
     return 0;
 }
 
@@ -669,25 +686,38 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     double *y = r->y, *yp = r->yp, *F = r->F;
     expand(s, yr, ypr, y, yp);
     r->key_ok = 0;
-    int rc;
+    /* F is zero here (fzero): the last pass zeroed what it read and the rows
+     * nothing reads, which costs less than zeroing all of F (3N rows on the
+     * ring, N+2 read) */
+    if (!r->fzero)
+        memset(F, 0, sizeof(double) * (size_t)s->neq);
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
+    ev.F = F;
     if (r->nt == 0) {
-        rc = vtm__residual(s, t, y, yp, F);
+        for (vtm_comp *c = s->comps, *end = s->comps + s->ncomps; c < end; c++) {
+            ev.comp = c;
+            c->type->residual(c, &ev);
+        }
     } else {
         /* one pass: the torn pairs' components first, in chain order, then
          * every other component at the pressures found */
-        vtm_eval ev;
-        vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
-        memset(F, 0, sizeof(double) * (size_t)s->neq);
         chain(s, &ev, y, yp, F, NULL, 0);
         for (int i = 0; i < r->nothers; i++) {
             ev.comp = &s->comps[r->others[i]];
             ev.comp->type->residual(ev.comp, &ev);
         }
-        vtm__eval_ranges(&ev);
-        rc = vtm__eval_finish(s, &ev);
     }
-    for (int i = 0; i < r->neq; i++)
-        Fr[i] = F[r->eq[i]];
+    vtm__eval_ranges(&ev);
+    int rc = vtm__eval_finish(s, &ev);
+    const int *eq = r->eq, *z = r->zrow;
+    for (int i = 0, neq = r->neq; i < neq; i++) {
+        Fr[i] = F[eq[i]];
+        F[eq[i]] = 0;
+    }
+    for (int i = 0, nz = r->nzrow; i < nz; i++)
+        F[z[i]] = 0;
+    r->fzero = 1;
     if (rc == 0 && r->nt)
         set_key(r, t, yr, ypr);
     return rc;
