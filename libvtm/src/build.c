@@ -3137,10 +3137,20 @@ static void sig_grad_raw(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
 
 static double api_value(vtm_eval *ev, const vtm_signal *g)
 {
+    if (g && g->kind == VTM__SIG_CONST && !g->has_dom) /* sig_value's first case, no call */
+        return g->v;
     if (g)
         return sig_value(ev, g);
     ev_misuse(ev, ev->comp, "value: no signal (NULL)");
     return 0;
+}
+
+static const vtm_frame *api_frame(vtm_eval *ev) { return &ev->fr; }
+
+/* sig_value's constant case: g->v is what value returns for it */
+static const double *api_signal_constant(const vtm_signal *g)
+{
+    return g && g->kind == VTM__SIG_CONST && !g->has_dom ? &g->v : NULL;
 }
 
 static void api_grad(vtm_eval *ev, const vtm_signal *g, vtm_dual *out)
@@ -3849,4 +3859,6 @@ const vtm_api vtm__host_api = {
     .require_unit = api_require_unit,
     .medium_prop = vtm__medium_prop,
     .branch_law_residual = api_branch_law_residual,
+    .frame = api_frame,
+    .signal_constant = api_signal_constant,
 };

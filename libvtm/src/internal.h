@@ -520,10 +520,16 @@ typedef struct vtm__deferred {
 } vtm__deferred;
 
 struct vtm_eval {
+    union {                    /* api->frame returns &fr: the same fields */
+        vtm_frame fr;
+        struct {
+            double t;
+            const double *y, *yp;
+            double *F;         /* residual (RESIDUAL, ACCOUNT: scratch) */
+        };
+    };
     vtm_sim *sim;
-    double t, cj;
-    const double *y, *yp;
-    double *F;                 /* residual (RESIDUAL, ACCOUNT: scratch) */
+    double cj;
     double *J;                 /* CSC values (JACOBIAN) */
     double *acc;               /* account rates (ACCOUNT) */
     vtm__evmode mode;

@@ -325,6 +325,21 @@ typedef struct vtm_branch {
     int shaft;              /* 1 if it adds shaft power (pump, fan) */
 } vtm_branch;
 
+/* ---- An evaluation point, read in one call (api->frame) -------------------- */
+
+/* What a residual reads and where it adds, for its common case: time, the
+ * unknowns and their derivatives (indexed as api->y and api->yp), and F, the
+ * residual being summed (NULL in a pass that sums none). A finite term v of
+ * one of the component's own equations eq (an index its setup got, not -1)
+ * may be added straight into F[eq]; anything else goes through res_add, which
+ * checks the index and names the component that made a non-finite term:
+ * vtm_frame_add (below) does the choice. Valid during the callback only. */
+typedef struct vtm_frame {
+    double t;
+    const double *y, *yp;
+    double *F;
+} vtm_frame;
+
 /* ---- The host's function table -------------------------------------------- */
 
 typedef struct vtm_api {
@@ -465,6 +480,19 @@ typedef struct vtm_api {
      * jac_add / jac_add_dual, the transport by branch_jacobian. Check VTM_API_HAS(api, api_size, branch_law_residual)
      * before calling it; without it, res_add(br->eq, F) and branch_residual. */
     void (*branch_law_residual)(vtm_eval *ev, const vtm_branch *br, double dp, double P);
+
+    /* The evaluation point as a vtm_frame (above): y, y' and F in one call
+     * instead of api->y, api->yp and a res_add per term. Check
+     * VTM_API_HAS(api, api_size, frame) before calling it. */
+    const vtm_frame *(*frame)(vtm_eval *ev);
+
+    /* Where signal s keeps its value when it is a plain constant (a number
+     * in the model, with no domain to check at each evaluation); NULL for a
+     * reference, a lookup, an input or time: call value. The value there may
+     * change between evaluations (sensitivity analysis moves it): read it at
+     * each one, never keep a copy. Setup and later; check
+     * VTM_API_HAS(api, api_size, signal_constant). */
+    const double *(*signal_constant)(const vtm_signal *s);
 } vtm_api;
 
 #define VTM_API_HAS(api, api_size, field) \
@@ -486,6 +514,18 @@ typedef struct vtm_plugin_abi {
 /* The entry point a plugin exports. */
 typedef int (*vtm_plugin_init_fn)(vtm_registry *reg, const vtm_api *api, size_t api_size);
 #define VTM_PLUGIN_ENTRY "vtm_plugin_init"
+
+/* F[eq] += v through frame f where that is allowed (f->F set, v finite: v - v
+ * is 0 only for a finite v), else a->res_add(ev, eq, v). eq: one of the
+ * component's own equations, not -1 (see vtm_frame). */
+static inline void vtm_frame_add(const vtm_api *a, const vtm_frame *f, vtm_eval *ev,
+                                 vtm_index eq, double v)
+{
+    if (f->F && v - v == 0)
+        f->F[eq] += v;
+    else
+        a->res_add(ev, eq, v);
+}
 
 /* ---- Helpers for gradients (header-only) ---------------------------------- */
 

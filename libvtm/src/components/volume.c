@@ -61,6 +61,9 @@ typedef struct volume {
     int gas, reference;
     vtm_index T, p, e_energy, e_mass, acc_heat;
     const vtm_signal *heat;
+    const double *heat_c; /* where `heat` keeps its value when it is a constant, else NULL */
+    int plain;            /* a liquid of constant properties: energy C dT/dt - Q, */
+    double C;             /* C = rho V cp + C_wall [J/K] */
 } volume;
 
 /* A liquid's cp(T) and dcp/dT (the constant and 0 for a constant medium). */
@@ -105,6 +108,9 @@ static int setup(vtm_comp *c)
     v->reference = api->flag(c, P_REFERENCE);
     v->gas = v->md->kind == VTM_IDEAL_GAS;
     v->heat = api->signal(c, P_HEAT);
+    v->heat_c = api->signal_constant(v->heat);
+    v->plain = !v->gas && !v->md->table;
+    v->C = v->md->rho * v->V * v->md->cp + v->C_wall; /* the residual's sum, bit for bit */
     if (v->gas && v->reference)
         return api->error(c, P_REFERENCE, "a gas volume has its own pressure state; "
                                           "reference is for liquids");
@@ -147,11 +153,36 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
     return 0;
 }
 
+static void residual_general(volume *v, vtm_eval *ev) __attribute__((noinline));
+
+/* The common case, a liquid of constant properties, in two host calls (the
+ * instance, the evaluation point), the heat read where it is kept when it is
+ * a constant, the terms added into F (vtm_frame_add); the rest in
+ * residual_general, so that this path saves few registers. */
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
     volume *v = api->data(c);
-    const double *y = api->y(ev), *yp = api->yp(ev);
-    double Q = api->value(ev, v->heat);
+    if (!v->plain) {
+        residual_general(v, ev);
+        return;
+    }
+    const vtm_frame *fr = api->frame(ev);
+    double Q = v->heat_c ? *v->heat_c : api->value(ev, v->heat);
+    double T = fr->y[v->T];
+    if (!(T > 0))
+        api->invalid(ev, "temperature %g K is not above absolute zero", T);
+    vtm_frame_add(api, fr, ev, v->e_energy, v->C * fr->yp[v->T] - Q);
+    if (v->reference)
+        vtm_frame_add(api, fr, ev, v->e_mass, fr->y[v->p] - v->p0);
+    if (v->acc_heat >= 0)
+        api->account_add(ev, v->acc_heat, Q);
+}
+
+static void residual_general(volume *v, vtm_eval *ev)
+{
+    const vtm_frame *fr = api->frame(ev);
+    const double *y = fr->y, *yp = fr->yp;
+    double Q = v->heat_c ? *v->heat_c : api->value(ev, v->heat);
     double T = y[v->T], p = y[v->p];
     if (!(T > 0))
         api->invalid(ev, "temperature %g K is not above absolute zero", T);
