@@ -874,7 +874,8 @@ typedef struct vtm__reduce {
     int *eq;                   /* [neq] the equation each reduced one is */
     long nnz, *colptr, *rowind;/* the reduced pattern (CSC) */
     long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: none */
-    double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks) */
+    double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks); only
+                                * expand() writes y and yp (yp: 0 at torn pressures) */
     double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y) */
     double *wscale;            /* [n] sqrt(c n / s->n), c the unknowns the reduced one stands
                                 * for: its error weight's factor (solve.c, reduced_ewt) */

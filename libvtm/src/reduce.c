@@ -387,8 +387,12 @@ oom:
 
 #define TEAR_DEPS 4 /* a torn pressure depends on at most this many reduced unknowns */
 
-/* (y, y') from the reduced (y_r, y_r'): one pass over the lists for both. */
-static void expand(const vtm_sim *s, const double *yr, const double *ypr, double *y, double *yp)
+/* (y, y') from the reduced (y_r, y_r'): one pass over the lists for both.
+ * torn: the torn pressures' y to 0 and y' to 0 (else the caller's: chain()
+ * sets every y, and r->yp's torn entries are 0 for good: expand() is all
+ * that writes r->yp, it writes only 0 there, and calloc began it so). */
+static void expand_to(const vtm_sim *s, const double *restrict yr, const double *restrict ypr,
+                      double *restrict y, double *restrict yp, int torn)
 {
     const vtm__reduce *r = s->red;
     if (!r->xk) { /* while the reduction is being found */
@@ -399,12 +403,15 @@ static void expand(const vtm_sim *s, const double *yr, const double *ypr, double
         return;
     }
     /* each reduced unknown at its representative, then the aliases by sign
-     * (torn ones are chain()'s) */
-    const int *rep = r->rep, *xk = r->xk, *xc = r->xc;
+     * (torn ones are chain()'s); unrolled: the loops are mostly their own
+     * bookkeeping (ring N = 1000: 3000 full unknowns each residual) */
+    const int *restrict rep = r->rep, *restrict xk = r->xk, *restrict xc = r->xc;
+#pragma GCC unroll 4
     for (int i = 0, n = r->n; i < n; i++) {
         y[rep[i]] = yr[i];
         yp[rep[i]] = ypr[i];
     }
+#pragma GCC unroll 4
     for (int j = 0, e = r->nxpos; j < e; j++) {
         y[xk[j]] = yr[xc[j]];
         yp[xk[j]] = ypr[xc[j]];
@@ -413,8 +420,17 @@ static void expand(const vtm_sim *s, const double *yr, const double *ypr, double
         y[xk[j]] = -yr[xc[j]];
         yp[xk[j]] = -ypr[xc[j]];
     }
-    for (int j = 0, e = r->nt; j < e; j++)
-        y[r->t_u[j]] = yp[r->t_u[j]] = 0;
+    if (torn) {
+        const int *restrict tu = r->t_u;
+#pragma GCC unroll 4
+        for (int j = 0, e = r->nt; j < e; j++)
+            y[tu[j]] = yp[tu[j]] = 0;
+    }
+}
+
+static void expand(const vtm_sim *s, const double *yr, const double *ypr, double *y, double *yp)
+{
+    expand_to(s, yr, ypr, y, yp, 1);
 }
 
 /* The lists expand() runs on, and the rows of F that no reduced equation
@@ -684,7 +700,7 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
 {
     vtm__reduce *r = s->red;
     double *y = r->y, *yp = r->yp, *F = r->F;
-    expand(s, yr, ypr, y, yp);
+    expand_to(s, yr, ypr, y, yp, 0); /* chain() sets the torn y, r->yp's torn are 0 */
     r->key_ok = 0;
     /* F is zero here (fzero): the last pass zeroed what it read and the rows
      * nothing reads, which costs less than zeroing all of F (3N rows on the
