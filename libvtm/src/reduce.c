@@ -719,18 +719,25 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
         /* one pass: the torn pairs' components first, in chain order, then
          * every other component at the pressures found */
         chain(s, &ev, y, yp, F, NULL, 0);
-        for (int i = 0; i < r->nothers; i++) {
-            ev.comp = &s->comps[r->others[i]];
-            ev.comp->type->residual(ev.comp, &ev);
+        /* the lists in locals: a component's call could change what r points
+         * at, as far as the compiler knows, so it would load them again */
+        vtm_comp *comps = s->comps;
+        const int *oth = r->others;
+        for (int i = 0, no = r->nothers; i < no; i++) {
+            vtm_comp *c = comps + oth[i];
+            ev.comp = c;
+            c->type->residual(c, &ev);
         }
     }
     vtm__eval_ranges(&ev);
     int rc = vtm__eval_finish(s, &ev);
-    const int *eq = r->eq, *z = r->zrow;
+    const int *restrict eq = r->eq, *restrict z = r->zrow;
+#pragma GCC unroll 4
     for (int i = 0, neq = r->neq; i < neq; i++) {
         Fr[i] = F[eq[i]];
         F[eq[i]] = 0;
     }
+#pragma GCC unroll 4
     for (int i = 0, nz = r->nzrow; i < nz; i++)
         F[z[i]] = 0;
     r->fzero = 1;

@@ -94,11 +94,19 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *us
                     : vtm__residual(s, t, NV(yy), NV(yp), F);
     if (rc != 0)
         return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
-    /* one non-finite term makes the sum non-finite: a single branch-free pass */
-    double sum = 0;
-    for (int i = 0, neq = RED(s) ? s->red->neq : s->neq; i < neq; i++)
-        sum += F[i] * 0.0;
-    return isfinite(sum) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
+    /* one non-finite term makes the sum non-finite: a single branch-free pass,
+     * four sums (any order of adding zeros and NaN gives the same verdict) */
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0, neq = RED(s) ? s->red->neq : s->neq;
+    for (; i + 4 <= neq; i += 4) {
+        s0 += F[i] * 0.0;
+        s1 += F[i + 1] * 0.0;
+        s2 += F[i + 2] * 0.0;
+        s3 += F[i + 3] * 0.0;
+    }
+    for (; i < neq; i++)
+        s0 += F[i] * 0.0;
+    return isfinite(s0 + s1 + s2 + s3) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
 }
 
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
