@@ -591,6 +591,95 @@ static void test_plugin_flow_law(void **state)
     finish(&h);
 }
 
+/* F by each component's own residual callback, in model order (what the
+ * residual passes did before residual_frame). */
+static int residual_by_callbacks(vtm_sim *s, const double *y, const double *yp, double *F)
+{
+    vtm_eval ev;
+    vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, 0, y, yp);
+    ev.F = F;
+    memset(F, 0, sizeof(double) * (size_t)s->neq);
+    for (int i = 0; i < s->ncomps; i++) {
+        ev.comp = &s->comps[i];
+        ev.comp->type->residual(ev.comp, &ev);
+    }
+    return vtm__eval_finish(s, &ev);
+}
+
+/* The residual passes call a volume's residual_frame (no host call in its
+ * leaf case: a liquid of constant properties, a constant heat, no reference,
+ * no heat account), other passes its residual: the same terms bit for bit in
+ * every case (leaf c, reference a, a heat account b, a heat by reference d,
+ * a gas g), at the start and at a state with every y' nonzero; the constant
+ * heat read where it is kept, so that moving it (as sensitivity analysis does)
+ * moves the term (c's energy row at rest is -heat); a temperature of 0 K
+ * still reported invalid. */
+static void test_volume_residual_frame(void **state)
+{
+    (void)state;
+    char text[4096];
+    snprintf(text, sizeof text, "%s",
+             "vtm: 1\nname: frame\nmedia:\n" COOLANT
+             "  air: {kind: ideal_gas, molar_mass: \"28.97 g/mol\", cp: \"1006 J/(kg*K)\"}\n"
+             "components:\n"
+             "  a: {type: volume, medium: coolant, V: \"2 L\", T0: \"20 degC\", reference: true, p0: \"1.5 bar\"}\n"
+             "  b: {type: volume, medium: coolant, V: \"3 L\", T0: \"30 degC\", heat: \"10 kW\"}\n"
+             "  c: {type: volume, medium: coolant, V: \"4 L\", T0: \"40 degC\", C_wall: \"2 kJ/K\"}\n"
+             "  d: {type: volume, medium: coolant, V: \"5 L\", T0: \"50 degC\", heat: loss.Q}\n"
+             "  g: {type: volume, medium: air, V: \"1 L\", T0: \"300 K\"}\n"
+             "  pump: {type: pump, from: a, to: b, speed: \"300 rad/s\", R1: 2.0, R2: 0, R3: 2.0e9, efficiency: 0.5}\n"
+             "  r1: {type: resistance, from: b, to: c, c2: 3.0e9}\n"
+             "  r2: {type: resistance, from: c, to: d, c2: 4.0e9}\n"
+             "  r3: {type: resistance, from: d, to: a, c2: 1.0e9}\n"
+             "  amb: {type: fixed_temperature, T: \"20 degC\"}\n"
+             "  loss: {type: conductor, a: d, b: amb, G: \"200 W/K\"}\n"
+             "simulation: {stop: 600, reduce: false}\n");
+    fixture f;
+    start(&f, text);
+    vtm_sim *s = f.sim;
+    int n = s->n, neq = s->neq;
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    double *F1 = malloc(sizeof(double) * neq), *F2 = malloc(sizeof(double) * neq);
+    assert_true(y && yp && F1 && F2);
+    memcpy(y, s->y0, sizeof(double) * n);
+    for (int pass = 0; pass < 2; pass++) {
+        for (int k = 0; k < n; k++)
+            yp[k] = pass ? 0.01 * (k + 1) : 0;
+        assert_int_equal(vtm__residual(s, 0, y, yp, F1), 0);
+        assert_int_equal(residual_by_callbacks(s, y, yp, F2), 0);
+        assert_memory_equal(F1, F2, sizeof(double) * neq);
+    }
+    /* c's energy row: C dT/dt - heat, C = rho V cp + C_wall; its heat moved */
+    int ci = -1, eq = -1, Tc = vtm_sim_var_index(s, "c.T");
+    for (int i = 0; i < s->ncomps; i++)
+        if (!strcmp(s->comps[i].def->name, "c"))
+            ci = i;
+    assert_true(ci >= 0 && Tc >= 0);
+    for (int e = 0; e < neq; e++)
+        if (!strcmp(s->ename[e], "c.energy"))
+            eq = e;
+    assert_true(eq >= 0);
+    vtm_signal *heat = s->comps[ci].pv[6].sig;
+    assert_non_null(heat);
+    assert_int_equal(heat->kind, VTM__SIG_CONST);
+    heat->v = 123.0;
+    memset(yp, 0, sizeof(double) * n); /* the row is the heat alone: no flow at y0 */
+    assert_int_equal(vtm__residual(s, 0, y, yp, F1), 0);
+    assert_int_equal(residual_by_callbacks(s, y, yp, F2), 0);
+    assert_memory_equal(F1, F2, sizeof(double) * neq);
+    int u = s->vars[Tc].unknown;
+    assert_true(u >= 0);
+    heat->v = 0;
+    assert_int_equal(vtm__residual(s, 0, y, yp, F2), 0);
+    assert_float_equal(F1[eq], -123.0, 1e-12);
+    assert_float_equal(F2[eq], 0.0, 0.0);
+    /* 0 K: invalid through the leaf's fallback, named */
+    y[u] = 0;
+    assert_int_equal(vtm__residual(s, 0, y, yp, F1), 1);
+    free(y), free(yp), free(F1), free(F2);
+    finish(&f);
+}
+
 /* A mistyped key value is refused at its place. */
 static void test_reduce_key(void **state)
 {
@@ -612,6 +701,7 @@ int main(void)
         cmocka_unit_test(test_viscosity_not_torn), cmocka_unit_test(test_ring_torn_equals_full),
         cmocka_unit_test(test_torn_law_elements), cmocka_unit_test(test_plugin_flow_law),
         cmocka_unit_test(test_reduce_key),
+        cmocka_unit_test(test_volume_residual_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1792,6 +1792,9 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         c->nparams = np;
         c->pv = vtm__alloc(sizeof *c->pv * (size_t)(np ? np : 1));
         c->data = pool_alloc(&s->pool_data, c->type->instance_size);
+        c->res = VTM_TYPE_HAS(c->type, residual_frame) && c->type->residual_frame
+                     ? c->type->residual_frame
+                     : vtm__res_plain;
         if (!c->pv || !c->data)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
@@ -2059,10 +2062,8 @@ int vtm__residual_of(vtm_sim *s, int only, double t, const double *y, const doub
     ev.F = F;
     memset(F, 0, sizeof(double) * (size_t)s->neq);
     vtm_comp *c = s->comps + (only < 0 ? 0 : only), *end = only < 0 ? s->comps + s->ncomps : c + 1;
-    for (; c < end; c++) {
-        ev.comp = c;
-        c->type->residual(c, &ev);
-    }
+    for (; c < end; c++)
+        vtm__comp_residual(c, &ev);
     /* inline lookups with `extrapolation: error`, also where only outputs read them */
     for (int k = 0; k < s->nrange && !ev.invalid; k++) {
         ev.comp = &s->comps[s->range_owner[k]];
@@ -3146,6 +3147,12 @@ static double api_value(vtm_eval *ev, const vtm_signal *g)
 }
 
 static const vtm_frame *api_frame(vtm_eval *ev) { return &ev->fr; }
+
+void vtm__res_plain(vtm_comp *c, vtm_eval *ev, void *data, const vtm_frame *fr)
+{
+    (void)data, (void)fr;
+    c->type->residual(c, ev);
+}
 
 /* sig_value's constant case: g->v is what value returns for it */
 static const double *api_signal_constant(const vtm_signal *g)

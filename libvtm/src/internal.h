@@ -431,12 +431,16 @@ typedef struct vtm__var {
     int deps_state;            /* as vtm_comp's */
 } vtm__var;
 
+typedef void (*vtm__res_fn)(vtm_comp *c, vtm_eval *ev, void *data, const vtm_frame *fr);
+
 struct vtm_comp {
     const vtm_type *type;
     const vtm__compdef *def;
     vtm_sim *sim;
     int index;
     void *data;
+    vtm__res_fn res;           /* the residual pass's call: type->residual_frame or
+                                * vtm__res_plain (type->residual); vtm__comp_residual */
     vtm__pvalue *pv;           /* one per type->params */
     int nparams;
     int first_var, nvars;      /* into sim->vars */
@@ -562,6 +566,16 @@ struct vtm_eval {
     /* last: vtm__eval_begin zeroes the fields above, only the first byte here */
     char bad_msg[512];         /* the misuse (bad), written once */
 };
+
+/* A component's residual in a residual pass: its residual_frame with its data
+ * and the frame, when its type has one (no host call for either), else its
+ * residual (vtm__res_plain). */
+void vtm__res_plain(vtm_comp *c, vtm_eval *ev, void *data, const vtm_frame *fr);
+static inline void vtm__comp_residual(vtm_comp *c, vtm_eval *ev)
+{
+    ev->comp = c;
+    c->res(c, ev, c->data, &ev->fr);
+}
 
 typedef struct vtm__pair {
     int col, row;

@@ -711,10 +711,8 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     ev.F = F;
     if (r->nt == 0) {
-        for (vtm_comp *c = s->comps, *end = s->comps + s->ncomps; c < end; c++) {
-            ev.comp = c;
-            c->type->residual(c, &ev);
-        }
+        for (vtm_comp *c = s->comps, *end = s->comps + s->ncomps; c < end; c++)
+            vtm__comp_residual(c, &ev);
     } else {
         /* one pass: the torn pairs' components first, in chain order, then
          * every other component at the pressures found */
@@ -723,11 +721,8 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
          * at, as far as the compiler knows, so it would load them again */
         vtm_comp *comps = s->comps;
         const int *oth = r->others;
-        for (int i = 0, no = r->nothers; i < no; i++) {
-            vtm_comp *c = comps + oth[i];
-            ev.comp = c;
-            c->type->residual(c, &ev);
-        }
+        for (int i = 0, no = r->nothers; i < no; i++)
+            vtm__comp_residual(comps + oth[i], &ev);
     }
     vtm__eval_ranges(&ev);
     int rc = vtm__eval_finish(s, &ev);

@@ -68,6 +68,7 @@ typedef struct vtm_signal vtm_signal;     /* a quantity, reference or lookup */
 typedef struct vtm_node vtm_node;         /* a fluid or thermal node */
 typedef struct vtm_table vtm_table;       /* a lookup table */
 typedef struct vtm_sens_req vtm_sens_req; /* a question to param_sens (below vtm_type) */
+typedef struct vtm_frame vtm_frame;       /* an evaluation point's vectors (api->frame) */
 
 /* Index of an unknown, an equation, a root function or an energy account;
  * -1 means "none" and is ignored wherever an index is accepted. */
@@ -194,6 +195,15 @@ typedef struct vtm_type {
      * torque drives it). derive must not read what it leaves out (those
      * gradient entries are not reserved: the core reports them). */
     const char *const *var_inputs;
+
+    /* The residual with what it reads as arguments (optional): exactly the
+     * terms `residual` adds, with the instance data (api->data(c)) and the
+     * evaluation point (api->frame(ev), vtm_frame below) given, so that
+     * the core's residual passes call it without a host call for either (a
+     * common case without any call: a leaf function). `residual` stays
+     * required and is what other passes call; it may simply be
+     *     residual_frame(c, ev, api->data(c), api->frame(ev)). */
+    void (*residual_frame)(vtm_comp *c, vtm_eval *ev, void *data, const vtm_frame *fr);
 } vtm_type;
 
 /* What param_sens is asked (rq->what):
@@ -334,11 +344,11 @@ typedef struct vtm_branch {
  * may be added straight into F[eq]; anything else goes through res_add, which
  * checks the index and names the component that made a non-finite term:
  * vtm_frame_add (below) does the choice. Valid during the callback only. */
-typedef struct vtm_frame {
+struct vtm_frame {
     double t;
     const double *y, *yp;
     double *F;
-} vtm_frame;
+};
 
 /* ---- The host's function table -------------------------------------------- */
 

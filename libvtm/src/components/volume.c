@@ -64,6 +64,7 @@ typedef struct volume {
     const double *heat_c; /* where `heat` keeps its value when it is a constant, else NULL */
     int plain;            /* a liquid of constant properties: energy C dT/dt - Q, */
     double C;             /* C = rho V cp + C_wall [J/K] */
+    int leaf;             /* plain, heat_c, no reference, no account: residual_frame's case */
 } volume;
 
 /* A liquid's cp(T) and dcp/dT (the constant and 0 for a constant medium). */
@@ -127,6 +128,7 @@ static int setup(vtm_comp *c)
     v->acc_heat = -1;
     if (api->given(c, P_HEAT))
         v->acc_heat = api->account(c, VTM_HEAT_IN, NULL);
+    v->leaf = v->plain && v->heat_c && !v->reference && v->acc_heat < 0;
     return 0;
 }
 
@@ -155,27 +157,29 @@ static int init(vtm_comp *c, vtm_eval *ev, double *y)
 
 static void residual_general(volume *v, vtm_eval *ev) __attribute__((noinline));
 
-/* The common case, a liquid of constant properties, in two host calls (the
- * instance, the evaluation point), the heat read where it is kept when it is
- * a constant, the terms added into F (vtm_frame_add); the rest in
- * residual_general, so that this path saves few registers. */
+/* The common case, a liquid of constant properties with a constant heat (a
+ * number, read where it is kept), no account and no reference, as a leaf
+ * function: no host call, its term added straight into F when it is finite.
+ * Anything else, before it adds a term, goes to residual_general, which adds
+ * the same sums through the host table (and reports what is wrong). */
+static void residual_frame(vtm_comp *c, vtm_eval *ev, void *data, const vtm_frame *fr)
+{
+    (void)c;
+    volume *v = data;
+    if (v->leaf && fr->F) {
+        double T = fr->y[v->T];
+        double e = v->C * fr->yp[v->T] - *v->heat_c;
+        if (T > 0 && e - e == 0) {
+            fr->F[v->e_energy] += e;
+            return;
+        }
+    }
+    residual_general(v, ev);
+}
+
 static void residual(vtm_comp *c, vtm_eval *ev)
 {
-    volume *v = api->data(c);
-    if (!v->plain) {
-        residual_general(v, ev);
-        return;
-    }
-    const vtm_frame *fr = api->frame(ev);
-    double Q = v->heat_c ? *v->heat_c : api->value(ev, v->heat);
-    double T = fr->y[v->T];
-    if (!(T > 0))
-        api->invalid(ev, "temperature %g K is not above absolute zero", T);
-    vtm_frame_add(api, fr, ev, v->e_energy, v->C * fr->yp[v->T] - Q);
-    if (v->reference)
-        vtm_frame_add(api, fr, ev, v->e_mass, fr->y[v->p] - v->p0);
-    if (v->acc_heat >= 0)
-        api->account_add(ev, v->acc_heat, Q);
+    residual_frame(c, ev, api->data(c), api->frame(ev));
 }
 
 static void residual_general(volume *v, vtm_eval *ev)
@@ -186,6 +190,14 @@ static void residual_general(volume *v, vtm_eval *ev)
     double T = y[v->T], p = y[v->p];
     if (!(T > 0))
         api->invalid(ev, "temperature %g K is not above absolute zero", T);
+    if (v->plain) {
+        vtm_frame_add(api, fr, ev, v->e_energy, v->C * yp[v->T] - Q);
+        if (v->reference)
+            vtm_frame_add(api, fr, ev, v->e_mass, p - v->p0);
+        if (v->acc_heat >= 0)
+            api->account_add(ev, v->acc_heat, Q);
+        return;
+    }
     if (v->gas && !(p > 0))
         api->invalid(ev, "gas pressure %g Pa is not positive", p);
     if (v->gas) {
@@ -335,4 +347,5 @@ const vtm_type vtm__type_volume = {
     .derive = derive,
     .stored = stored,
     .param_sens = sens,
+    .residual_frame = residual_frame,
 };
