@@ -680,6 +680,62 @@ static void test_volume_residual_frame(void **state)
     finish(&f);
 }
 
+/* vtm__reduce_residual zeroes only the rows it wrote (not all of F) and
+ * leaves the full residual in red->F: after passes at three states (the
+ * start, after 50 s, every flow reversed after a pass with NaN flows) its kept rows are the reduced
+ * residual, and every row is the full residual at the expanded state (the
+ * dropped and torn rows zero there, to rounding of the row's terms). */
+static void test_reduce_full_F(void **state)
+{
+    (void)state;
+    char text[16384];
+    ring_text(text, sizeof text, 12);
+    fixture f;
+    start(&f, text);
+    vtm_sim *s = f.sim;
+    vtm__reduce *r = s->red;
+    assert_non_null(r);
+    assert_true(r->nt > 0 && r->nzrow > 0);
+    int n = r->n, neq = s->neq;
+    double *yr = malloc(sizeof(double) * n), *ypr = malloc(sizeof(double) * n);
+    double *Fr = malloc(sizeof(double) * n), *F = malloc(sizeof(double) * neq);
+    double *y = malloc(sizeof(double) * s->n), *yp = malloc(sizeof(double) * s->n);
+    assert_true(yr && ypr && Fr && F && y && yp);
+    for (int pass = 0; pass < 3; pass++) {
+        if (pass == 1)
+            run_to(&f, 50);
+        if (pass == 2) { /* a NaN flow first: no trace of it may stay in F */
+            vtm__reduce_compress(s, vtm__sim_y(s), yr);
+            for (int i = 0; i < n; i++)
+                if (!s->udiff[r->rep[i]])
+                    yr[i] = NAN;
+            double tv[64];
+            assert_true(r->nt <= 64);
+            memcpy(tv, r->t_val, sizeof(double) * r->nt);
+            assert_int_not_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), -1);
+            /* chain() starts each pressure from its last value, NaN now: put back */
+            memcpy(r->t_val, tv, sizeof(double) * r->nt);
+        }
+        vtm__reduce_compress(s, pass ? vtm__sim_y(s) : s->y0, yr);
+        for (int i = 0; i < n; i++) {
+            ypr[i] = 0.001 * (i + 1);
+            if (pass == 2 && !s->udiff[r->rep[i]]) /* flows (and kept pressures) reversed */
+                yr[i] = -yr[i];
+        }
+        assert_int_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), 0);
+        for (int i = 0; i < r->neq; i++)
+            assert_memory_equal(&r->F[r->eq[i]], &Fr[i], sizeof(double));
+        memcpy(y, r->y, sizeof(double) * s->n);
+        memcpy(yp, r->yp, sizeof(double) * s->n);
+        assert_int_equal(vtm__residual(s, 0, y, yp, F), 0);
+        for (int e = 0; e < neq; e++) /* the terms are up to ~1e6 W: 1e-3 is their rounding */
+            if (!(fabs(r->F[e] - F[e]) <= 1e-9 * fabs(F[e]) + 1e-3))
+                fail_msg("pass %d row %s: %.17g, full %.17g", pass, s->ename[e], r->F[e], F[e]);
+    }
+    free(yr), free(ypr), free(Fr), free(F), free(y), free(yp);
+    finish(&f);
+}
+
 /* A mistyped key value is refused at its place. */
 static void test_reduce_key(void **state)
 {
@@ -702,6 +758,7 @@ int main(void)
         cmocka_unit_test(test_torn_law_elements), cmocka_unit_test(test_plugin_flow_law),
         cmocka_unit_test(test_reduce_key),
         cmocka_unit_test(test_volume_residual_frame),
+        cmocka_unit_test(test_reduce_full_F),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

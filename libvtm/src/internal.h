@@ -889,8 +889,10 @@ typedef struct vtm__reduce {
     long nnz, *colptr, *rowind;/* the reduced pattern (CSC) */
     long *pos;                 /* [s->nnz] each full entry's reduced entry, -1: none */
     double *y, *yp, *F, *J;    /* full-size storage for the expanded vectors (callbacks); only
-                                * expand() writes y and yp (yp: 0 at torn pressures) */
-    double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y) */
+                                * expand() writes y and yp (yp: 0 at torn pressures); F: the
+                                * last vtm__reduce_residual's full residual */
+    double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y); as y,
+                                * yp only expand() writes them */
     double *wscale;            /* [n] sqrt(c n / s->n), c the unknowns the reduced one stands
                                 * for: its error weight's factor (solve.c, reduced_ewt) */
     int ndropped, naliased;    /* equations dropped, unknowns aliased away */
@@ -923,8 +925,8 @@ typedef struct vtm__reduce {
     int key_ok;
     int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
     int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
-    int fzero;                 /* 1: F is zero in every row (vtm__reduce_residual keeps it so:
-                                * it zeroes what it reads and zrow, not all of F) */
+    int fzero;                 /* 0: F holds what the search left: vtm__reduce_residual zeroes
+                                * all of it once, then only the kept rows and zrow */
     struct vtm__reduce *alias; /* with torn pairs: the aliases alone (vtm__reduce_for_sens) */
 } vtm__reduce;
 /* Find the aliases and the torn pressures (end of vtm__build; nothing found:

@@ -435,7 +435,7 @@ static void expand(const vtm_sim *s, const double *yr, const double *ypr, double
 
 /* The lists expand() runs on, and the rows of F that no reduced equation
  * reads and chain() does not zero (the dropped ones: vtm__reduce_residual
- * zeroes them after each pass). 0, -1: out of memory. */
+ * zeroes them before each pass, with the kept ones). 0, -1: out of memory. */
 static int expand_lists(vtm_sim *s, vtm__reduce *r)
 {
     int nx = 0;
@@ -661,7 +661,11 @@ static int full_state(vtm_sim *s, double t, const double *yr, const double *ypr,
                       double *yp, const int *list, int nlist, int keep)
 {
     vtm__reduce *r = s->red;
-    expand(s, yr, ypr, y, yp);
+    /* the torn entries need no zeroing where every torn y is set below (all
+     * pairs computed, or kept) and yp is r->yp or r->ypv (only expand()
+     * writes those, 0 at the torn ones) */
+    int sets_y = !list || keep, yp_zero = yp == r->yp || yp == r->ypv;
+    expand_to(s, yr, ypr, y, yp, !(sets_y && yp_zero));
     if (r->nt == 0)
         return 0;
     if (keep)
@@ -702,11 +706,22 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     double *y = r->y, *yp = r->yp, *F = r->F;
     expand_to(s, yr, ypr, y, yp, 0); /* chain() sets the torn y, r->yp's torn are 0 */
     r->key_ok = 0;
-    /* F is zero here (fzero): the last pass zeroed what it read and the rows
-     * nothing reads, which costs less than zeroing all of F (3N rows on the
-     * ring, N+2 read) */
-    if (!r->fzero)
+    /* F to zero: the rows the last pass wrote, the kept and the dropped ones
+     * (chain() zeroes the torn ones itself), which costs less than all of F
+     * (the ring: 3N rows, 2N of them not torn); F keeps the full residual
+     * after the pass (fixed.c names the largest) */
+    const int *restrict eq = r->eq, *restrict z = r->zrow;
+    if (!r->fzero) {
         memset(F, 0, sizeof(double) * (size_t)s->neq);
+        r->fzero = 1;
+    } else {
+#pragma GCC unroll 4
+        for (int i = 0, neq = r->neq; i < neq; i++)
+            F[eq[i]] = 0;
+#pragma GCC unroll 4
+        for (int i = 0, nz = r->nzrow; i < nz; i++)
+            F[z[i]] = 0;
+    }
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
     ev.F = F;
@@ -726,16 +741,9 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     }
     vtm__eval_ranges(&ev);
     int rc = vtm__eval_finish(s, &ev);
-    const int *restrict eq = r->eq, *restrict z = r->zrow;
 #pragma GCC unroll 4
-    for (int i = 0, neq = r->neq; i < neq; i++) {
+    for (int i = 0, neq = r->neq; i < neq; i++)
         Fr[i] = F[eq[i]];
-        F[eq[i]] = 0;
-    }
-#pragma GCC unroll 4
-    for (int i = 0, nz = r->nzrow; i < nz; i++)
-        F[z[i]] = 0;
-    r->fzero = 1;
     if (rc == 0 && r->nt)
         set_key(r, t, yr, ypr);
     return rc;
