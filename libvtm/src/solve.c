@@ -202,9 +202,14 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *u
 static int reduced_ewt(N_Vector y, N_Vector ewt, void *user)
 {
     vtm_sim *s = user;
-    const double *v = NV(y), *w = s->red->wscale;
-    double *e = NV(ewt), rtol = s->model->rtol, atol = s->model->atol;
-    for (int i = 0; i < s->red->n; i++)
+    const double *restrict v = NV(y), *restrict w = s->red->wscale;
+    double *restrict e = NV(ewt), rtol = s->model->rtol, atol = s->model->atol;
+    int i = 0, n = s->red->n;
+    for (; i + 2 <= n; i += 2) { /* in pairs: half the bookkeeping of the loop */
+        e[i] = w[i] / (rtol * fabs(v[i]) + atol);
+        e[i + 1] = w[i + 1] / (rtol * fabs(v[i + 1]) + atol);
+    }
+    for (; i < n; i++)
         e[i] = w[i] / (rtol * fabs(v[i]) + atol);
     return 0;
 }
