@@ -26,7 +26,9 @@
  *            touch, in every mode and flow direction. The core builds the CSC
  *            pattern once and KLU's symbolic analysis once.
  *   init     writes initial values of its own unknowns and sets its modes.
- *   residual adds its terms into F(t, y, y') (`res_add`).
+ *   residual adds its terms into F(t, y, y') (`res_add`; or, in its common
+ *            case, straight into F through api->frame and vtm_frame_add, and
+ *            with `residual_frame` without any host call).
  *   jacobian adds dF/dy and dF/dy' into reserved entries (`jac_add`); the core
  *            applies IDA's cj. An entry that was not reserved is a bug the core
  *            reports with the component's name.
