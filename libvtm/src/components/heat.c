@@ -98,6 +98,8 @@ typedef struct conductor {
     vtm_node *a, *b;
     const vtm_signal *G;
     vtm_index acc;
+    const double *G_c;       /* where G keeps its value when it is a constant, else NULL */
+    vtm_index Ta, Tb, ea, eb; /* an internal node's T unknown and energy equation, else -1 */
 } conductor;
 
 static int cond_setup(vtm_comp *c)
@@ -113,6 +115,12 @@ static int cond_setup(vtm_comp *c)
         return api->error(c, 1, "a and b are the same node");
     k->G = api->signal(c, 2);
     k->acc = api->account(c, VTM_TRANSFER, NULL);
+    k->G_c = api->signal_constant(k->G);
+    const vtm_node_def *da = api->node_info(k->a), *db = api->node_info(k->b);
+    k->Ta = da->external ? -1 : da->T;
+    k->ea = da->external ? -1 : da->energy_eq;
+    k->Tb = db->external ? -1 : db->T;
+    k->eb = db->external ? -1 : db->energy_eq;
     return 0;
 }
 
@@ -129,12 +137,25 @@ static int cond_pattern(vtm_comp *c)
     return 0;
 }
 
+/* An internal node's T and a finite heat through the frame (F[energy] -= Q
+ * as node_heat does it); an external node's, or a heat that is not finite,
+ * through the host, which routes it to the accounts or names it. */
 static void cond_residual(vtm_comp *c, vtm_eval *ev)
 {
     conductor *k = api->data(c);
-    double Q = api->value(ev, k->G) * (api->node_T(ev, k->a) - api->node_T(ev, k->b));
-    api->node_heat(ev, k->a, -Q);
-    api->node_heat(ev, k->b, Q);
+    const vtm_frame *fr = api->frame(ev);
+    double G = k->G_c ? *k->G_c : api->value(ev, k->G);
+    double Ta = k->Ta >= 0 ? fr->y[k->Ta] : api->node_T(ev, k->a);
+    double Tb = k->Tb >= 0 ? fr->y[k->Tb] : api->node_T(ev, k->b);
+    double Q = G * (Ta - Tb);
+    if (k->ea >= 0 && fr->F && Q - Q == 0) /* finite: else node_heat names it */
+        fr->F[k->ea] += Q;                /* F -= -Q */
+    else
+        api->node_heat(ev, k->a, -Q);
+    if (k->eb >= 0 && fr->F && Q - Q == 0)
+        fr->F[k->eb] -= Q;
+    else
+        api->node_heat(ev, k->b, Q);
     api->account_add(ev, k->acc, Q);
 }
 
