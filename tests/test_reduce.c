@@ -709,12 +709,12 @@ static void test_reduce_full_F(void **state)
             for (int i = 0; i < n; i++)
                 if (!s->udiff[r->rep[i]])
                     yr[i] = NAN;
-            double tv[64];
-            assert_true(r->nt <= 64);
-            memcpy(tv, r->t_val, sizeof(double) * r->nt);
             assert_int_not_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), -1);
-            /* chain() starts each pressure from its last value, NaN now: put back */
-            memcpy(r->t_val, tv, sizeof(double) * r->nt);
+            /* chain() starts each pressure from its last finite value: the
+             * finite pass below must not inherit the NaN (a run recovers from
+             * one bad Newton iterate) */
+            for (int k = 0; k < r->nt; k++)
+                assert_true(isfinite(r->t_val[k]));
         }
         vtm__reduce_compress(s, pass ? vtm__sim_y(s) : s->y0, yr);
         for (int i = 0; i < n; i++) {

@@ -556,7 +556,7 @@ static inline __attribute__((always_inline)) int law_pair(vtm__reduce *r, vtm_ev
         return 0;
     Fs[tl->eq] = 0; /* solved: its value at p, as chain_pair leaves it */
     *pu -= Fm / r->t_coef[k];
-    r->t_val[k] = *pu;
+    r->t_val[k] = *pu; /* finite: Fm is and t_coef is nonzero */
     if (!full)
         return 1;
     int fwd = m >= 0;
@@ -613,7 +613,11 @@ static inline __attribute__((always_inline)) void chain_pair(vtm_sim *s, vtm_eva
         *pu -= *fe / ev->tear_coef;
         *fe = 0; /* its value at p, to rounding */
     }
-    *tv = *pu;
+    /* the next trial: the last finite pressure (the equation is affine in it,
+     * so any finite trial gives the same p; a NaN kept from one bad iterate,
+     * a NaN flow, would make every later pass NaN) */
+    if (isfinite(*pu))
+        *tv = *pu;
     if (ev->cached) { /* derived variables may read the pressure */
         restamp(s, ev);
         ev->cached = 0;
