@@ -3553,6 +3553,23 @@ static VTM__COLD void branch_residual_general(vtm_eval *ev, const vtm_branch *br
     }
 }
 
+/* A branch's transport into the residual: mass m and enthalpy flow H = m h_up
+ * from a to b, the shaft power P into the downstream node (the sums of
+ * branch_residual_general's common case, in its order). */
+static inline __attribute__((always_inline)) void transport_sums(double *F, const vtm_node *a,
+                                                                const vtm_node *b, double m,
+                                                                double H, int shaft, double P)
+{
+    if (a->flow_mass_eq >= 0)
+        F[a->flow_mass_eq] += m;
+    if (b->flow_mass_eq >= 0)
+        F[b->flow_mass_eq] -= m;
+    F[a->def.energy_eq] += H;
+    F[b->def.energy_eq] -= H;
+    if (shaft)
+        F[(m >= 0 ? b : a)->def.energy_eq] -= P;
+}
+
 /* The transport of branch_residual outside a chain pass. The common case
  * without a call (so without a stack frame): a set-up branch between two
  * internal nodes, the upwind one of constant properties, finite terms; the
@@ -3563,21 +3580,14 @@ static inline void branch_transport(vtm_eval *ev, const vtm_branch *br, double P
     if (a && b && (unsigned)br->m < (unsigned)ev->sim->n && ev->F && !ev->torn &&
         !a->def.external && !b->def.external) {
         double m = ev->y[br->m];
-        const vtm_node *up = m >= 0 ? a : b, *down = m >= 0 ? b : a;
+        const vtm_node *up = m >= 0 ? a : b;
         const vtm_medium *md = up->def.medium;
         if (!md->table) {
             double T = ev->y[up->def.T];
             double h = md->kind == VTM_LIQUID ? md->cp * T + ev->y[up->def.p] / md->rho : md->cp * T;
-            double H = m * h, *F = ev->F;
+            double H = m * h;
             if (isfinite(H) && isfinite(P)) {
-                if (a->flow_mass_eq >= 0)
-                    F[a->flow_mass_eq] += m;
-                if (b->flow_mass_eq >= 0)
-                    F[b->flow_mass_eq] -= m;
-                F[a->def.energy_eq] += H;
-                F[b->def.energy_eq] -= H;
-                if (br->shaft)
-                    F[down->def.energy_eq] -= P;
+                transport_sums(ev->F, a, b, m, H, br->shaft, P);
                 return;
             }
         }
@@ -3674,14 +3684,7 @@ static void api_branch_law_residual(vtm_eval *ev, const vtm_branch *br, double d
         vtm__transport_general(ev, br, P);
         return;
     }
-    if (a->flow_mass_eq >= 0)
-        F[a->flow_mass_eq] += m;
-    if (b->flow_mass_eq >= 0)
-        F[b->flow_mass_eq] -= m;
-    F[a->def.energy_eq] += H;
-    F[b->def.energy_eq] -= H;
-    if (br->shaft)
-        F[(m >= 0 ? b : a)->def.energy_eq] -= P;
+    transport_sums(F, a, b, m, H, br->shaft, P);
     return;
 general:
     branch_law_general(ev, br, dp, P);
