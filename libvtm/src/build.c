@@ -275,7 +275,7 @@ static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd
             return fail_no_table(s, tn);
         g->kind = VTM__SIG_LOOKUP;
         g->table = s->model->tables[ti];
-        snprintf(g->unit, sizeof g->unit, "%s", g->table->unit);
+        vtm__strcpy_n(g->unit, sizeof g->unit, g->table->unit);
         static const vtm_param_desc any = {"x", VTM_PARAM_SIGNAL, "*", NULL, NULL, NULL};
         vtm_status st = parse_signal(s, c, &any, xn, &g->x);
         if (st)
@@ -302,7 +302,7 @@ static vtm_status parse_signal(vtm_sim *s, vtm_comp *c, const vtm_param_desc *pd
                               sizeof msg) != 0)
                 return fail_node(s, n, NULL, "%s: %s", pd->name, msg);
             if (strcmp(pd->unit, "*") != 0)
-                snprintf(g->unit, sizeof g->unit, "%s", pd->unit);
+                vtm__strcpy_n(g->unit, sizeof g->unit, pd->unit);
             return VTM_OK;
         }
     }
@@ -331,8 +331,8 @@ static vtm_status require_unit(vtm_sim *s, const vtm_signal *g, const char *want
     r = &s->unit_reqs[s->nunit_reqs++];
     r->sig = g;
     r->like = like;
-    snprintf(r->unit, sizeof r->unit, "%s", want && !like ? want : "");
-    snprintf(r->what, sizeof r->what, "%s", what ? what : "the value");
+    vtm__strcpy_n(r->unit, sizeof r->unit, want && !like ? want : "");
+    vtm__strcpy_n(r->what, sizeof r->what, what ? what : "the value");
     return VTM_OK;
 }
 
@@ -408,7 +408,7 @@ static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
                 g->kind = VTM__SIG_INPUT;
                 g->input = in;
                 g->idx = k;
-                snprintf(g->unit, sizeof g->unit, "%s", in->unit[k]);
+                vtm__strcpy_n(g->unit, sizeof g->unit, in->unit[k]);
                 return VTM_OK;
             }
         const char *near = vtm__nearest(var, (const char *const *)in->colname, in->ncol);
@@ -451,7 +451,7 @@ static vtm_status resolve_reference(vtm_sim *s, vtm_signal *g, const char *ref,
             }
             g->var = tc->first_var + k;
             g->sim = s;
-            snprintf(g->unit, sizeof g->unit, "%s", v->unit);
+            vtm__strcpy_n(g->unit, sizeof g->unit, v->unit);
             return VTM_OK;
         }
     }
@@ -633,7 +633,7 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
                 return fail_node(s, n->items[i], NULL, "%s: %s", pd->name,
                                  n->items[i]->kind == VTM__YSCALAR ? msg : "not a quantity");
             if (i == 0 || !strcmp(pv->unit, "1") || !pv->unit[0])
-                snprintf(pv->unit, sizeof pv->unit, "%s", unit);
+                vtm__strcpy_n(pv->unit, sizeof pv->unit, unit);
         }
         if (!(pv->hi >= pv->lo))
             return fail_node(s, n, NULL, "%s: lo must not exceed hi", pd->name);
@@ -846,11 +846,11 @@ static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
         v->comp = c;
         v->var = k;
         v->unknown = -1;
-        v->name = vtm__strfmt("%s.%s", c->def->name, c->type->vars[k].name);
+        v->name = vtm__strjoin(c->def->name, '.', c->type->vars[k].name);
         if (!v->name)
             return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-        snprintf(v->unit, sizeof v->unit, "%s",
-                 strcmp(c->type->vars[k].unit, "*") ? c->type->vars[k].unit : "1");
+        vtm__strcpy_n(v->unit, sizeof v->unit,
+                      strcmp(c->type->vars[k].unit, "*") ? c->type->vars[k].unit : "1");
         c->nvars++;
     }
     s->ctx->code = VTM_OK;
@@ -1758,9 +1758,9 @@ static vtm_status add_input_vars(vtm_sim *s)
             v->unknown = -1;
             v->input = in;
             v->col = k;
-            if (!(v->name = vtm__strfmt("%s.%s", in->name, in->colname[k])))
+            if (!(v->name = vtm__strjoin(in->name, '.', in->colname[k])))
                 return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-            snprintf(v->unit, sizeof v->unit, "%s", in->unit[k]);
+            vtm__strcpy_n(v->unit, sizeof v->unit, in->unit[k]);
             s->nvars++;
         }
     }
@@ -2670,7 +2670,7 @@ static vtm_index api_unknown(vtm_comp *c, const char *name, int differential)
         return -1;
     }
     s->cap_n = cap;
-    s->uname[s->n] = vtm__strfmt("%s.%s", c->def->name, name);
+    s->uname[s->n] = vtm__strjoin(c->def->name, '.', name);
     if (!s->uname[s->n]) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         return -1;
@@ -2698,7 +2698,7 @@ static vtm_index api_equation(vtm_comp *c, const char *name)
         return -1;
     }
     s->cap_eq = cap;
-    s->ename[s->neq] = vtm__strfmt("%s.%s", c->def->name, name);
+    s->ename[s->neq] = vtm__strjoin(c->def->name, '.', name);
     if (!s->ename[s->neq]) {
         vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         return -1;
@@ -2723,7 +2723,7 @@ static void api_var_unit(vtm_comp *c, int var, const char *unit)
     if (var < 0 || var >= c->nvars)
         misuse(c, "var_unit: variable index %d is out of range (the type has %d)", var, c->nvars);
     else if (unit)
-        snprintf(c->sim->vars[c->first_var + var].unit, sizeof c->sim->vars[0].unit, "%s", unit);
+        vtm__strcpy_n(c->sim->vars[c->first_var + var].unit, sizeof c->sim->vars[0].unit, unit);
 }
 
 static vtm_index add_account(vtm_comp *c, vtm_energy_kind kind, const char *row);

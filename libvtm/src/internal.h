@@ -77,6 +77,11 @@ int vtm__format_g(char *buf, size_t size, double x, int prec, const char *point)
 /* A run from start to stop can be stepped in double precision (finite, resolvable). */
 int vtm__span_resolvable(double start, double stop);
 char *vtm__strfmt(const char *fmt, ...) VTM__FMT(1, 2);
+/* vtm__strfmt("%s%c%s", a, sep, b) without the format (names "comp.var", built per unknown,
+ * equation and variable): strlen and memcpy. */
+char *vtm__strjoin(const char *a, char sep, const char *b);
+/* snprintf(dst, size, "%s", src) without the format: the first size - 1 bytes and a NUL. */
+void vtm__strcpy_n(char *dst, size_t size, const char *src);
 
 /* A hash index from names to numbers (names.c). Keys are borrowed. */
 typedef struct vtm__index {

@@ -644,7 +644,7 @@ static void si_name(const unit_dims *d, char *buf, size_t size)
 {
     const struct named_unit *nu = named_of(d);
     if (nu) {
-        snprintf(buf, size, "%s", nu->name);
+        vtm__strcpy_n(buf, size, nu->name);
         return;
     }
     size_t o = 0;
@@ -917,7 +917,7 @@ static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *va
 
     if (!*utext) { /* a plain number: SI already */
         if (si_unit && si_size)
-            snprintf(si_unit, si_size, "%s", any ? "1" : unit);
+            vtm__strcpy_n(si_unit, si_size, any ? "1" : unit);
         if (value)
             *value = num;
         return 0;
@@ -930,7 +930,7 @@ static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *va
             return say(msg, msgsize, "unit \"%s\" of \"%s\" has no SI form", utext, whole);
         si_name(&from.d, si, sizeof si);
     } else {
-        snprintf(si, sizeof si, "%s", unit);
+        vtm__strcpy_n(si, sizeof si, unit);
     }
     if (parsed_get(ctx, si, NULL, &to, why, sizeof why))
         return say(msg, msgsize, "internal: the parameter's unit: %s", why);
@@ -948,7 +948,7 @@ static int quantity(vtm_ctx *ctx, const char *text, const char *unit, double *va
             if (value)
                 *value = v;
             if (si_unit && si_size)
-                snprintf(si_unit, si_size, "%s", si);
+                vtm__strcpy_n(si_unit, si_size, si);
         }
     }
     return rc;
@@ -1020,7 +1020,7 @@ static int unit_si(vtm_ctx *ctx, const char *unit, char *si, size_t si_size, dou
     else {
         affine(&from.d, &to.d, a, b);
         if (si && si_size)
-            snprintf(si, si_size, "%s", name);
+            vtm__strcpy_n(si, si_size, name);
     }
     return rc;
 }

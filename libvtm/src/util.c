@@ -140,6 +140,30 @@ char *vtm__strfmt(const char *fmt, ...)
     return r;
 }
 
+char *vtm__strjoin(const char *a, char sep, const char *b)
+{
+    a = a ? a : "(null)"; /* as glibc's printf writes a NULL %s */
+    b = b ? b : "(null)";
+    size_t la = strlen(a), lb = strlen(b);
+    char *r = vtm__malloc(la + lb + 2);
+    if (r) {
+        memcpy(r, a, la);
+        r[la] = sep;
+        memcpy(r + la + 1, b, lb + 1);
+    }
+    return r;
+}
+
+void vtm__strcpy_n(char *dst, size_t size, const char *src)
+{
+    if (!size)
+        return;
+    src = src ? src : "(null)";
+    size_t n = strnlen(src, size - 1);
+    memcpy(dst, src, n);
+    dst[n] = 0;
+}
+
 int vtm__is_identifier(const char *s)
 {
     if (!s || !((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')))
