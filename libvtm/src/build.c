@@ -1470,14 +1470,6 @@ static void reserve(vtm_sim *s, vtm_index eq, vtm_index u)
     s->npairs++;
 }
 
-static int pair_cmp(const void *a, const void *b)
-{
-    const vtm__pair *x = a, *y = b;
-    if (x->col != y->col)
-        return x->col < y->col ? -1 : 1;
-    return x->row < y->row ? -1 : x->row > y->row;
-}
-
 /* Names of up to `most` items of a set, "a, b, c and 4 more", into buf. */
 static void list_names(char *buf, size_t size, char **names, const long *items, long n, int most)
 {
@@ -1598,7 +1590,7 @@ out:
 static vtm_status build_csc(vtm_sim *s)
 {
     if (s->npairs > 0)
-        qsort(s->pairs, (size_t)s->npairs, sizeof *s->pairs, pair_cmp);
+        vtm__pairs_sort(s->pairs, s->npairs);
     int w = 0;
     for (int i = 0; i < s->npairs; i++)
         if (w == 0 || s->pairs[i].col != s->pairs[w - 1].col || s->pairs[i].row != s->pairs[w - 1].row)

@@ -585,6 +585,9 @@ static inline void vtm__comp_residual(vtm_comp *c, vtm_eval *ev)
 typedef struct vtm__pair {
     int col, row;
 } vtm__pair;
+/* Sort pairs by column, then row, as qsort with that comparator would (the pairs have no
+ * other fields): two stable counting passes, O(n + largest index) (util.c). */
+void vtm__pairs_sort(vtm__pair *p, long n);
 
 /* A unit a signal must measure, checked once every pattern set its units. */
 typedef struct vtm__unit_req {

@@ -215,14 +215,6 @@ void vtm__reduce_for_sens(vtm_sim *s)
     s->red = a;
 }
 
-static int pair_cmp(const void *a, const void *b)
-{
-    const vtm__pair *x = a, *y = b;
-    if (x->col != y->col)
-        return x->col < y->col ? -1 : 1;
-    return x->row < y->row ? -1 : x->row > y->row;
-}
-
 /* The classes, maps and reduced pattern, with the candidate equations whose
  * node is in `skip` left out. 0, -1: out of memory. */
 static int classes(vtm_sim *s, vtm__reduce *r, const char *skip)
@@ -336,7 +328,7 @@ static int classes(vtm_sim *s, vtm__reduce *r, const char *skip)
                 pr[np].row = r->row[s->rowind[k]];
                 np++;
             }
-    qsort(pr, (size_t)np, sizeof *pr, pair_cmp);
+    vtm__pairs_sort(pr, np);
     free(r->colptr);
     free(r->rowind);
     r->colptr = vtm__alloc(sizeof(long) * (size_t)(r->n + 1));
@@ -1222,7 +1214,7 @@ static int finalize(vtm_sim *s, vtm__reduce *r, tear_ctx *x)
                 }
             }
         }
-    qsort(pr, (size_t)np, sizeof *pr, pair_cmp);
+    vtm__pairs_sort(pr, np);
     colptr = vtm__alloc(sizeof(long) * (size_t)(nf + 1));
     rowind = vtm__alloc(sizeof(long) * (size_t)(np ? np : 1));
     if (!colptr || !rowind)

@@ -164,6 +164,51 @@ void vtm__strcpy_n(char *dst, size_t size, const char *src)
     dst[n] = 0;
 }
 
+static int pair_cmp(const void *a, const void *b)
+{
+    const vtm__pair *x = a, *y = b;
+    if (x->col != y->col)
+        return x->col < y->col ? -1 : 1;
+    return x->row < y->row ? -1 : x->row > y->row;
+}
+
+void vtm__pairs_sort(vtm__pair *p, long n)
+{
+    if (n < 2)
+        return;
+    int maxc = 0, maxr = 0, neg = 0;
+    for (long i = 0; i < n; i++) {
+        neg |= p[i].col < 0 || p[i].row < 0;
+        maxc = p[i].col > maxc ? p[i].col : maxc;
+        maxr = p[i].row > maxr ? p[i].row : maxr;
+    }
+    int m = maxc > maxr ? maxc : maxr;
+    long *cnt = neg ? NULL : vtm__malloc(sizeof(long) * ((size_t)m + 2));
+    vtm__pair *t = cnt ? vtm__malloc(sizeof *t * (size_t)n) : NULL;
+    if (!t) { /* a negative index or no memory: the comparison sort */
+        free(cnt);
+        qsort(p, (size_t)n, sizeof *p, pair_cmp);
+        return;
+    }
+    /* by row into t, then stably by column back into p */
+    memset(cnt, 0, sizeof(long) * ((size_t)maxr + 2));
+    for (long i = 0; i < n; i++)
+        cnt[p[i].row + 1]++;
+    for (int k = 0; k <= maxr; k++)
+        cnt[k + 1] += cnt[k];
+    for (long i = 0; i < n; i++)
+        t[cnt[p[i].row]++] = p[i];
+    memset(cnt, 0, sizeof(long) * ((size_t)maxc + 2));
+    for (long i = 0; i < n; i++)
+        cnt[t[i].col + 1]++;
+    for (int k = 0; k <= maxc; k++)
+        cnt[k + 1] += cnt[k];
+    for (long i = 0; i < n; i++)
+        p[cnt[t[i].col]++] = t[i];
+    free(t);
+    free(cnt);
+}
+
 int vtm__is_identifier(const char *s)
 {
     if (!s || !((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')))
