@@ -1772,6 +1772,7 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
     s->comps = vtm__alloc(sizeof *s->comps * (size_t)m->ncomps);
     if (!s->comps)
         return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    int nvars = 0;
     for (int i = 0; i < m->ncomps; i++) {
         vtm_comp *c = &s->comps[i];
         c->type = m->comps[i].type;
@@ -1782,6 +1783,8 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         while (c->type->params[np].name)
             np++;
         c->nparams = np;
+        for (int k = 0; c->type->vars[k].name; k++)
+            nvars++;
         c->pv = vtm__alloc(sizeof *c->pv * (size_t)(np ? np : 1));
         c->data = pool_alloc(&s->pool_data, c->type->instance_size);
         c->res = VTM_TYPE_HAS(c->type, residual_frame) && c->type->residual_frame
@@ -1790,6 +1793,14 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out)
         if (!c->pv || !c->data)
             return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
     }
+    /* every variable's room at once (comp_setup and add_input_vars would grow it by doubling,
+     * each time clearing and copying the whole table) */
+    for (int i = 0; i < m->ninputs; i++)
+        nvars += m->inputs[i]->ncol;
+    vtm__var *vs = vtm__grow(s->vars, &s->cap_vars, nvars, sizeof *vs);
+    if (!vs)
+        return vtm__fail(m->ctx, VTM_ENOMEM, NULL, "out of memory");
+    s->vars = vs;
     for (int i = 0; i < s->ncomps; i++)
         if ((st = comp_setup(s, &s->comps[i])))
             return st;
