@@ -493,6 +493,38 @@ static vtm_status node_ref(vtm_sim *s, const vtm__ynode *n, vtm_node **out)
                      n->str, tc->type->name);
 }
 
+/* vtm__quantity, answered once per text and unit in a build: the instances of a type repeat
+ * their defaults and, often, their written values (the ring's volumes). Refusals are not
+ * remembered: each is asked again, for its message. */
+static int quantity_memo(vtm_sim *s, const char *text, const char *unit, double *q, char *si,
+                         size_t si_size, char *msg, size_t msgsize)
+{
+    if (!text || si_size != sizeof s->qmemo->si)
+        return vtm__quantity(s->ctx, text, unit, q, si, si_size, msg, msgsize);
+    int head = vtm__index_get(&s->qmemo_ix, text);
+    for (int k = head; k >= 0; k = s->qmemo[k].next)
+        if (s->qmemo[k].unit == unit) {
+            *q = s->qmemo[k].q;
+            memcpy(si, s->qmemo[k].si, si_size);
+            return 0;
+        }
+    int rc = vtm__quantity(s->ctx, text, unit, q, si, si_size, msg, msgsize);
+    if (rc != 0)
+        return rc;
+    struct vtm__qmemo *e = vtm__grow(s->qmemo, &s->cap_qmemo, s->nqmemo + 1, sizeof *e);
+    if (!e)
+        return 0; /* not remembered: asked again next time */
+    s->qmemo = e;
+    e = &s->qmemo[s->nqmemo];
+    e->unit = unit;
+    e->q = *q;
+    memcpy(e->si, si, si_size);
+    e->next = head;
+    if (vtm__index_put(&s->qmemo_ix, text, s->nqmemo) == 0)
+        s->nqmemo++;
+    return 0;
+}
+
 static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
 {
     const vtm_param_desc *pd = &c->type->params[pi];
@@ -525,7 +557,7 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
     case VTM_PARAM_QUANTITY:
         if (n->kind != VTM__YSCALAR)
             return fail_node(s, n, NULL, "%s must be a quantity", pd->name);
-        if (vtm__quantity(s->ctx, n->str, pd->unit, &pv->q, pv->unit, sizeof pv->unit, msg,
+        if (quantity_memo(s, n->str, pd->unit, &pv->q, pv->unit, sizeof pv->unit, msg,
                           sizeof msg) != 0)
             return fail_node(s, n, NULL, "%s: %s", pd->name, msg);
         for (int i = 0; i < s->model->noverrides; i++)
@@ -1961,6 +1993,8 @@ void vtm__sim_destroy(vtm_sim *s)
     }
     free(s->vars);
     vtm__index_free(&s->var_ix);
+    vtm__index_free(&s->qmemo_ix);
+    free(s->qmemo);
     for (int i = 0; i < s->nacc; i++)
         free(s->acc[i].row);
     free(s->acc);

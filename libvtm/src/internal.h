@@ -623,6 +623,16 @@ struct vtm_sim {
     int nvars, cap_vars;
     vtm__index var_ix;         /* vars[].name -> index (vtm__var_find) */
     int nvars_indexed;
+    /* vtm__quantity's answers in this build (read_param): text -> the latest entry for it,
+     * entries for other units of the same text chained by next */
+    vtm__index qmemo_ix;
+    struct vtm__qmemo {
+        const char *unit;      /* the parameter's unit, compared as a pointer */
+        double q;
+        char si[64];
+        int next;              /* -1: none */
+    } *qmemo;
+    int nqmemo, cap_qmemo;
     vtm__account *acc;
     int nacc, cap_acc;
     int nroots;
