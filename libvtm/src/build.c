@@ -678,12 +678,43 @@ static vtm_status read_param(vtm_sim *s, vtm_comp *c, int pi)
 
 /* The domain of parameter pi with its parameter-named bounds filled in; 0 if
  * a bound's parameter has no value (optional, not given: nothing to compare). */
+/* The type's parameter domains, parsed once per build; NULL: parse each time (a domain
+ * refused, or no memory). */
+static const vtm__domain *type_domains(vtm_sim *s, const vtm_comp *c)
+{
+    for (int i = s->ndomc - 1; i >= 0; i--)
+        if (s->domc[i].type == c->type)
+            return s->domc[i].d;
+    struct vtm__domcache *dc = vtm__grow(s->domc, &s->cap_domc, s->ndomc + 1, sizeof *dc);
+    if (!dc)
+        return NULL;
+    s->domc = dc;
+    vtm__domain *d = vtm__alloc(sizeof *d * (size_t)(c->nparams ? c->nparams : 1));
+    if (!d)
+        return NULL;
+    char msg[256];
+    for (int pi = 0; pi < c->nparams; pi++) {
+        const vtm_param_desc *pd = &c->type->params[pi];
+        if (vtm__domain_parse(c->type, vtm__param_has_domain(pd) ? pd->choices : NULL, &d[pi],
+                              msg, sizeof msg)) {
+            free(d);
+            return NULL;
+        }
+    }
+    dc[s->ndomc].type = c->type;
+    dc[s->ndomc++].d = d;
+    return d;
+}
+
 static int param_domain(const vtm_comp *c, int pi, vtm__domain *d)
 {
     char msg[256];
     const vtm_param_desc *pd = &c->type->params[pi];
-    if (vtm__domain_parse(c->type, vtm__param_has_domain(pd) ? pd->choices : NULL, d, msg,
-                          sizeof msg))
+    const vtm__domain *known = type_domains(c->sim, c);
+    if (known)
+        *d = known[pi];
+    else if (vtm__domain_parse(c->type, vtm__param_has_domain(pd) ? pd->choices : NULL, d, msg,
+                               sizeof msg))
         return 0; /* refused at registration; not reached */
     if (d->lo_param >= 0) {
         const vtm_param_desc *bp = &c->type->params[d->lo_param];
@@ -1995,6 +2026,9 @@ void vtm__sim_destroy(vtm_sim *s)
     vtm__index_free(&s->var_ix);
     vtm__index_free(&s->qmemo_ix);
     free(s->qmemo);
+    for (int i = 0; i < s->ndomc; i++)
+        free(s->domc[i].d);
+    free(s->domc);
     for (int i = 0; i < s->nacc; i++)
         free(s->acc[i].row);
     free(s->acc);

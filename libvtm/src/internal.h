@@ -633,6 +633,12 @@ struct vtm_sim {
         int next;              /* -1: none */
     } *qmemo;
     int nqmemo, cap_qmemo;
+    /* each type's parameter domains, parsed once per build (param_domain) */
+    struct vtm__domcache {
+        const vtm_type *type;
+        vtm__domain *d;        /* one per parameter, as vtm__domain_parse gave it */
+    } *domc;
+    int ndomc, cap_domc;
     vtm__account *acc;
     int nacc, cap_acc;
     int nroots;
