@@ -36,12 +36,9 @@ static const vtm__ynode *def_get(const vtm__compdef *d, const char *name, const 
     for (int layer = d->npatches; layer >= 0; layer--) {
         const vtm__ynode *map = layer ? d->patches[layer - 1] : d->def;
         if (!dot) {
-            const vtm__ynode *v = vtm__ymap_get(map, name);
-            if (v) {
-                if (key)
-                    *key = vtm__ymap_key(map, name);
+            const vtm__ynode *v = vtm__ymap_get_key(map, name, key);
+            if (v)
                 return v;
-            }
             continue;
         }
         size_t hl = (size_t)(dot - name);
@@ -51,12 +48,9 @@ static const vtm__ynode *def_get(const vtm__compdef *d, const char *name, const 
         head[hl] = 0;
         const vtm__ynode *sub = vtm__ymap_get(map, head);
         if (sub && sub->kind == VTM__YMAP) {
-            const vtm__ynode *v = vtm__ymap_get(sub, dot + 1);
-            if (v) {
-                if (key)
-                    *key = vtm__ymap_key(sub, dot + 1);
+            const vtm__ynode *v = vtm__ymap_get_key(sub, dot + 1, key);
+            if (v)
                 return v;
-            }
             /* a group written in a later layer replaces the earlier group */
             return NULL;
         }

@@ -127,6 +127,8 @@ vtm_status vtm__yaml_load(vtm_ctx *ctx, const char *file, const char *text, size
 void vtm__yaml_free(vtm__ynode *n);
 vtm__ynode *vtm__ymap_get(const vtm__ynode *map, const char *key);
 const vtm__ynode *vtm__ymap_key(const vtm__ynode *map, const char *key);
+/* The value under key and, into *keynode (when not NULL), its key node: one scan. */
+vtm__ynode *vtm__ymap_get_key(const vtm__ynode *map, const char *key, const vtm__ynode **keynode);
 
 /* ---- Units (units.c) ------------------------------------------------------ */
 

@@ -550,3 +550,11 @@ const vtm__ynode *vtm__ymap_key(const vtm__ynode *map, const char *key)
     int i = map_find(map, key);
     return i < 0 ? NULL : map->keys[i];
 }
+
+vtm__ynode *vtm__ymap_get_key(const vtm__ynode *map, const char *key, const vtm__ynode **keynode)
+{
+    int i = map_find(map, key);
+    if (i >= 0 && map->items[i] && keynode)
+        *keynode = map->keys[i];
+    return i < 0 ? NULL : map->items[i];
+}
