@@ -2919,10 +2919,12 @@ static int api_branch_setup(vtm_comp *c, vtm_branch *br, int from_param, int to_
                          br->b->def.medium->name);
     br->medium = br->a->def.medium;
     br->shaft = shaft;
-    snprintf(name, sizeof name, "%s%sm_flow", prefix ? prefix : "", prefix ? "." : "");
-    br->m = api_unknown(c, name, 0);
-    snprintf(name, sizeof name, "%s%smomentum", prefix ? prefix : "", prefix ? "." : "");
-    br->eq = api_equation(c, name);
+    if (prefix)
+        snprintf(name, sizeof name, "%s.m_flow", prefix);
+    br->m = api_unknown(c, prefix ? name : "m_flow", 0);
+    if (prefix)
+        snprintf(name, sizeof name, "%s.momentum", prefix);
+    br->eq = api_equation(c, prefix ? name : "momentum");
     const vtm_branch **nb = vtm__grow(s->branches, &s->cap_branches, s->nbranches + 1, sizeof *nb);
     if (!nb)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
