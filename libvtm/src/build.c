@@ -2183,33 +2183,51 @@ int vtm__jacobian(vtm_sim *s, double t, const double *y, const double *yp, doubl
 }
 
 static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp);
+static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_dual *P);
 
-/* A law element's Jacobian (vtm__law_element) without its component, where
- * law.c's law_jacobian_plain and api_branch_jacobian's plain case hold: the
- * quadratic law in a constant liquid between internal nodes, the upwind
- * node's medium constant too, its flow not a node state. The same entries
- * by the same operations in the same order as resistance.c's jacobian then
- * (so the same bits), api_jac_add inline. 0: not that case, nothing added.
- * The caller checks that c->type is still the type that declared the law. */
-/* api_jac_add's first test for law_jacobian, where the Jacobian is plain and
- * ev->slot_comp is c (checked once): the entry c's next slot holds, a finite
- * value, dF/dy' = 0 (the same sum); else api_jac_add (which finds the slot
- * where this left it). */
-static inline __attribute__((always_inline)) void law_jac_add(vtm_eval *ev, const vtm_comp *c,
-                                                              vtm_index eq, vtm_index u,
-                               double v)
+/* api_jac_add's first test, in two parts. slot_comp: the component whose
+ * slots (csc_pos) the entries go by, where the Jacobian is plain (no
+ * sensitivities, no split dF/dy', a J), else NULL; it holds for all of a
+ * component's entries, so a caller with several may ask once. slot_add: the
+ * entry c's next slot holds, in the pattern, finite values: added there, 1;
+ * else 0, nothing done (api_jac_add's general path finds the slot where this
+ * left it). */
+static inline __attribute__((always_inline)) const vtm_comp *slot_comp(const vtm_eval *ev)
 {
-    if (ev->slot_k < c->nslots) {
-        const vtm__slot *sl = &c->slots[ev->slot_k];
-        if (sl->eq == eq && sl->u == u && sl->pos >= 0 && isfinite(v)) {
-            ev->slot_k++;
-            ev->J[sl->pos] += v + ev->cj * 0;
-            return;
-        }
-    }
-    api_jac_add(ev, eq, u, v, 0);
+    const vtm_comp *c = ev->comp;
+    return c && c == ev->slot_comp && c->slots && !ev->sens && !ev->Jp && ev->J ? c : NULL;
 }
 
+static inline __attribute__((always_inline)) int slot_add(vtm_eval *ev, const vtm_comp *c,
+                                                          vtm_index eq, vtm_index u, double dfdy,
+                                                          double dfdyp)
+{
+    if (ev->slot_k >= c->nslots)
+        return 0;
+    const vtm__slot *sl = &c->slots[ev->slot_k];
+    if (sl->eq != eq || sl->u != u || sl->pos < 0 || !isfinite(dfdy) || !isfinite(dfdyp))
+        return 0;
+    ev->slot_k++;
+    ev->J[sl->pos] += dfdy + ev->cj * dfdyp;
+    return 1;
+}
+
+/* api_jac_add for a caller that asked slot_comp once (c, or NULL). */
+static inline __attribute__((always_inline)) void jac_add_by(vtm_eval *ev, const vtm_comp *c,
+                                                             vtm_index eq, vtm_index u,
+                                                             double dfdy)
+{
+    if (!c || !slot_add(ev, c, eq, u, dfdy, 0))
+        api_jac_add(ev, eq, u, dfdy, 0);
+}
+
+/* A law element's Jacobian (vtm__law_element) without its component, where
+ * law.c's law_jacobian_plain holds: the quadratic law in a constant liquid
+ * between internal nodes. The same entries by the same operations in the
+ * same order as resistance.c's jacobian then (so the same bits): the
+ * momentum row, then api_branch_jacobian for the transport. 0: not that
+ * case, nothing added. The caller checks that c->type is still the type
+ * that declared the law. */
 static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
 {
     const vtm__law *law = c->law;
@@ -2218,16 +2236,9 @@ static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
     const vtm_medium *md = br->medium;
     const vtm_sim *s = ev->sim;
     if (law->power || law->vq || md->kind != VTM_LIQUID || md->table || !a || !b ||
-        !(a->plain & b->plain) || (unsigned)br->m >= (unsigned)s->n || br->shaft || ev->sens ||
-        ev->Jp || !ev->J || ev->slot_comp != c || !c->slots)
+        !(a->plain & b->plain) || (unsigned)br->m >= (unsigned)s->n)
         return 0;
-    const double *y = ev->y;
-    double m = y[br->m];
-    const vtm_node *up = m >= 0 ? a : b;
-    const vtm_medium *mu = up->def.medium;
-    vtm_index iT = up->def.T, ip = up->def.p;
-    if (mu->kind != VTM_LIQUID || iT == ip || br->m == iT || br->m == ip)
-        return 0;
+    double m = ev->y[br->m];
     /* law.c's law_dp with partials (quadratic) */
     double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
     if (law->flow_scale > 0)
@@ -2236,20 +2247,11 @@ static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
     (void)vtm__law_quadratic(law, q, reg, &d);
     double ddq = law->c2 * d + law->c1;
     double dpm = ddq / md->rho;
-    law_jac_add(ev, c, br->eq, a->def.p, 1.0);
-    law_jac_add(ev, c, br->eq, b->def.p, -1.0);
-    law_jac_add(ev, c, br->eq, br->m, -dpm);
-    /* api_branch_jacobian's plain case */
-    double bi = 1.0 / mu->rho, h = mu->cp * y[iT] + bi * y[ip];
-    double dm = 0.0 + h * 1.0, dT = 0.0 + m * mu->cp, dp = 0.0 + m * bi;
-    law_jac_add(ev, c, a->flow_mass_eq, br->m, 1.0);
-    law_jac_add(ev, c, b->flow_mass_eq, br->m, -1.0);
-    law_jac_add(ev, c, a->def.energy_eq, br->m, dm);
-    law_jac_add(ev, c, a->def.energy_eq, iT, dT);
-    law_jac_add(ev, c, a->def.energy_eq, ip, dp);
-    law_jac_add(ev, c, b->def.energy_eq, br->m, -1.0 * dm);
-    law_jac_add(ev, c, b->def.energy_eq, iT, -1.0 * dT);
-    law_jac_add(ev, c, b->def.energy_eq, ip, -1.0 * dp);
+    const vtm_comp *sc = slot_comp(ev);
+    jac_add_by(ev, sc, br->eq, a->def.p, 1.0);
+    jac_add_by(ev, sc, br->eq, b->def.p, -1.0);
+    jac_add_by(ev, sc, br->eq, br->m, -dpm);
+    api_branch_jacobian(ev, br, NULL); /* its plain case: both nodes internal */
     return 1;
 }
 
@@ -3476,16 +3478,9 @@ static __attribute__((noinline)) void jac_add_plain(vtm_eval *ev, vtm_index eq, 
  * Jacobian, finite values: what csc_pos and jac_add_plain would do then. */
 static void api_jac_add(vtm_eval *ev, vtm_index eq, vtm_index u, double dfdy, double dfdyp)
 {
-    const vtm_comp *c = ev->comp;
-    if (c && c == ev->slot_comp && c->slots && ev->slot_k < c->nslots) {
-        const vtm__slot *sl = &c->slots[ev->slot_k];
-        if (sl->eq == eq && sl->u == u && sl->pos >= 0 && !ev->sens && !ev->Jp && ev->J &&
-            isfinite(dfdy) && isfinite(dfdyp)) {
-            ev->slot_k++;
-            ev->J[sl->pos] += dfdy + ev->cj * dfdyp;
-            return;
-        }
-    }
+    const vtm_comp *c = slot_comp(ev);
+    if (c && slot_add(ev, c, eq, u, dfdy, dfdyp))
+        return;
     jac_add_plain(ev, eq, u, dfdy, dfdyp);
 }
 
@@ -3772,16 +3767,17 @@ static void api_branch_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm_du
          * sums without the node state and the dual */
         double b = 1.0 / md->rho, h = md->cp * ev->y[iT] + b * ev->y[ip];
         double dm = 0.0 + h * 1.0, dT = 0.0 + m * md->cp, dp = 0.0 + m * b;
-        api_jac_add(ev, br->a->flow_mass_eq, br->m, 1.0, 0);
-        api_jac_add(ev, br->b->flow_mass_eq, br->m, -1.0, 0);
+        const vtm_comp *sc = slot_comp(ev);
+        jac_add_by(ev, sc, br->a->flow_mass_eq, br->m, 1.0);
+        jac_add_by(ev, sc, br->b->flow_mass_eq, br->m, -1.0);
         for (int side = 0; side < 2; side++) {
             const vtm_node *n = side ? br->b : br->a;
             double k = side ? -1.0 : 1.0;
             if (n->def.external)
                 continue;
-            api_jac_add(ev, n->def.energy_eq, br->m, k * dm, 0);
-            api_jac_add(ev, n->def.energy_eq, iT, k * dT, 0);
-            api_jac_add(ev, n->def.energy_eq, ip, k * dp, 0);
+            jac_add_by(ev, sc, n->def.energy_eq, br->m, k * dm);
+            jac_add_by(ev, sc, n->def.energy_eq, iT, k * dT);
+            jac_add_by(ev, sc, n->def.energy_eq, ip, k * dp);
         }
         if (br->shaft && P && !down->def.external)
             api_jac_add_dual(ev, down->def.energy_eq, P, -1.0);
