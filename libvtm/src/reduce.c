@@ -851,6 +851,19 @@ typedef struct tear_ctx {
     int nt, *t_row, *t_col, *dn, *dA; /* the pairs so far; dA [nt*TEAR_DEPS] alias columns */
 } tear_ctx;
 
+/* Column d into the dependency set D (*nd of them, at most TEAR_DEPS): 0, or
+ * -1 when it is new and D is full. */
+static int dep_add(int *D, int *nd, int d)
+{
+    for (int i = 0; i < *nd; i++)
+        if (D[i] == d)
+            return 0;
+    if (*nd >= TEAR_DEPS)
+        return -1;
+    D[(*nd)++] = d;
+    return 0;
+}
+
 /* Can alias row ai be torn now? Its pressure column, and its dependencies in
  * D (*nd of them), or -1. */
 static int row_tear(const vtm_sim *s, const tear_ctx *x, int ai, int *D, int *nd)
@@ -880,25 +893,12 @@ static int row_tear(const vtm_sim *s, const tear_ctx *x, int ai, int *D, int *nd
                 kp = ka;
                 continue;
             }
-            for (int j = 0; j < x->dn[tk]; j++) {
-                int d = x->dA[tk * TEAR_DEPS + j], have = 0;
-                for (int i = 0; i < *nd; i++)
-                    have |= D[i] == d;
-                if (!have) {
-                    if (*nd >= TEAR_DEPS)
-                        return -1;
-                    D[(*nd)++] = d;
-                }
-            }
-        } else if (x->flow[c]) {
-            int have = 0;
-            for (int i = 0; i < *nd; i++)
-                have |= D[i] == c;
-            if (!have) {
-                if (*nd >= TEAR_DEPS)
+            for (int j = 0; j < x->dn[tk]; j++)
+                if (dep_add(D, nd, x->dA[tk * TEAR_DEPS + j]))
                     return -1;
-                D[(*nd)++] = c;
-            }
+        } else if (x->flow[c]) {
+            if (dep_add(D, nd, c))
+                return -1;
         } else if (br && x->tnode[c] >= 0 &&
                    (x->tnode[c] == br->a->index || x->tnode[c] == br->b->index) && !x->alive[ka]) {
             continue; /* a temperature the law does not read (rho of a constant-density liquid) */
