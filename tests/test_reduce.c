@@ -186,6 +186,47 @@ static void test_parallel_paths(void **state)
     finish(&g);
 }
 
+/* The trajectory of a run: its output callback's values at every interval. */
+typedef struct track {
+    double v[1024][16];
+    int rows;
+} track;
+
+static int track_row(void *user, double t, const double *values, int n)
+{
+    (void)t;
+    track *k = user;
+    if (k->rows < 1024)
+        memcpy(k->v[k->rows++], values, sizeof(double) * (size_t)n);
+    return 0;
+}
+
+/* The ring's temperatures and its loop flow every 0.1 s into k. */
+static void track_ring(vtm_sim *s, int N, track *k)
+{
+    int vars[16];
+    char name[32];
+    for (int i = 0; i <= N; i++) {
+        snprintf(name, sizeof name, i < N ? "v%d.T" : "pump.m_flow", i);
+        vars[i] = vtm_sim_var_index(s, name);
+        assert_true(vars[i] >= 0);
+    }
+    k->rows = 0;
+    assert_int_equal(vtm_sim_set_output(s, 0.1, vars, N + 1, track_row, k), VTM_OK);
+}
+
+/* The largest difference from ref's over the run of a's temperatures (the
+ * first N columns), or of its flow (column N). */
+static double track_err(const track *a, const track *ref, int N, int flow)
+{
+    assert_int_equal(a->rows, ref->rows);
+    double e = 0;
+    for (int r = 0; r < a->rows; r++)
+        for (int i = flow ? N : 0; i < (flow ? N + 1 : N); i++)
+            e = fmax(e, fabs(a->v[r][i] - ref->v[r][i]));
+    return e;
+}
+
 /* A closed series loop of N volumes (one the reference) and N elements keeps
  * one flow: 3N -> 2N + 1 unknowns, N - 1 mass equations dropped. */
 static void test_ring_counts(void **state)
@@ -228,18 +269,44 @@ static void test_ring_counts(void **state)
     assert_int_equal(vtm_sim_new(f.model, &s2), VTM_OK);
     assert_false(s2->red && s2->red->active);
     unsetenv("VTM_REDUCE");
+    static track tr, tf, tref;
+    track_ring(f.sim, N, &tr);
+    track_ring(s2, N, &tf);
     run_to(&f, 100);
     assert_int_equal(vtm_sim_run(s2, 100), VTM_OK);
     double a = var(&f, "v6.T"), b = vtm_sim_var_value(s2, vtm_sim_var_index(s2, "v6.T"));
     assert_float_equal(a, b, 1e-4);
-    /* the reduced error weights count a class of c flows c times: the error
-     * test is the full system's, and so are the steps (here the same to a few) */
+    /* the error test counts each unknown the integrator solves for once
+     * (IDAS's weights, solve.c): on the reduced system the 12 temperatures
+     * are 12 of 14 unknowns, on the full one 12 of 36 beside 12 flows and 12
+     * pressures whose errors are the loop flow's and its pressures' (aliased
+     * or torn in the reduction), so the reduced test is the tighter one: more
+     * steps, and over the run (every 0.1 s) temperatures at least as close
+     * as the full run's to a reduced run at rtol = atol = 1e-10 */
     vtm_stats sr, sf;
     vtm_sim_stats(f.sim, &sr);
     vtm_sim_stats(s2, &sf);
-    print_message("steps reduced %ld, full %ld; Jacobians %ld, %ld\n", sr.steps, sf.steps,
-                  sr.jacobians, sf.jacobians);
-    assert_true(labs(sr.steps - sf.steps) <= 2 + sf.steps / 50);
+    assert_int_equal(vtm_model_set_param(f.model, "simulation.rtol", 1e-10), VTM_OK);
+    assert_int_equal(vtm_model_set_param(f.model, "simulation.atol", 1e-10), VTM_OK);
+    vtm_sim *s3 = NULL;
+    assert_int_equal(vtm_sim_new(f.model, &s3), VTM_OK);
+    track_ring(s3, N, &tref);
+    assert_int_equal(vtm_sim_run(s3, 100), VTM_OK);
+    assert_int_equal(tref.rows, 1001);
+    double erT = track_err(&tr, &tref, N, 0), efT = track_err(&tf, &tref, N, 0),
+           erm = track_err(&tr, &tref, N, 1), efm = track_err(&tf, &tref, N, 1);
+    print_message("steps reduced %ld, full %ld; Jacobians %ld, %ld; largest error against "
+                  "rtol 1e-10: T reduced %.3g K, full %.3g K; m_flow %.3g, %.3g kg/s\n",
+                  sr.steps, sf.steps, sr.jacobians, sf.jacobians, erT, efT, erm, efm);
+    assert_true(sr.steps >= sf.steps);
+    assert_true(erT <= efT);
+    /* the loop flow (constant here: algebraic, fixed by the pump and the
+     * resistances) is one unknown of 14 now, where the full run counts its
+     * 12 copies: within its own tolerance rtol |m| + atol (the defaults,
+     * 1e-6), no longer far below it (the old weights, which counted the 12:
+     * 5.3e-8 kg/s) */
+    assert_true(erm <= 1e-6 * fabs(tref.v[0][N]) + 1e-6);
+    vtm_sim_free(s3);
     vtm_sim_free(s2);
     finish(&f);
 }

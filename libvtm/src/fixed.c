@@ -70,8 +70,8 @@
  * adaptive solver would use it (solve.c: not turned off, no sensitivities
  * declared), all of the above runs on the reduced vector as IDAS does: s->yy,
  * s->yyp, the history, the predictor, the KLU factors (the reduced Jacobian,
- * its pattern red->colptr/rowind) and the norms (weights scaled by
- * red->wscale, so the norm of a reduced update is that of its expansion). The
+ * its pattern red->colptr/rowind) and the norms (IDAS's weights on the
+ * reduced vector: each unknown Newton solves for counts once, solve.c). The
  * components evaluate at the full (y, y') reduce.c expands; the accounts, the
  * roots and events, the stored energies, the failure messages and the timing
  * samples read the full state (full_of), outputs and vtm_sim_var_value too
@@ -115,7 +115,6 @@ struct vtm__fixed {
     int nu;
     long nnz;
     long *colptr, *rowind;  /* the pattern KLU factors */
-    double *wscale;         /* [nu] the weights' factors (reduced_ewt's; 1 without) */
     double h, cj;
     int method, newton, fail;
     long refactor_every, since_refactor;
@@ -163,7 +162,7 @@ void vtm__fixed_free(vtm_sim *s)
     double *arrays[] = {f->J,  f->F,  f->c,      f->w,      f->y1,   f->y2,
                         f->ysave, f->ypsave, f->g,  f->gnew, f->q1,   f->q2,
                         f->rates, f->comp_res_s, f->comp_jac_s, f->Fs, f->Js, f->ybest,
-                        f->ycand, f->y0r, f->wscale};
+                        f->ycand, f->y0r};
     for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
         free(arrays[i]);
     free(f->found);
@@ -376,16 +375,14 @@ static void to_best(vtm_sim *s, double *y, double *yp)
     set_yp(f, n, y, yp);
 }
 
-/* Weights from the last accepted state; with a reduction each scaled so that
- * the weighted RMS norm of a reduced vector is that of its expansion (solve.c's
- * reduced_ewt: a class of c flows counts c times, a torn pressure none). */
+/* Weights from the last accepted state, 1/(rtol |y_i| + atol) on the vector
+ * Newton works on (the reduced one with a reduction: as IDAS's, solve.c). */
 static void set_weights(vtm_sim *s, const double *y)
 {
     const double rtol = s->model->rtol, atol = s->model->atol;
     double *restrict w = s->fixed->w;
-    const double *restrict sc = s->fixed->wscale;
     for (int i = 0, n = s->fixed->nu; i < n; i++)
-        w[i] = sc[i] / (rtol * fabs(y[i]) + atol);
+        w[i] = 1.0 / (rtol * fabs(y[i]) + atol);
 }
 
 /* The failure of a step at t: the component with the largest residual. */
@@ -462,7 +459,6 @@ vtm_status vtm__fixed_start(vtm_sim *s)
     f->Js = vtm__alloc(dfz); /* the samples: one component's full rows and entries */
     f->F = vtm__alloc(dn);
     f->Fs = vtm__alloc(dfn);
-    f->wscale = vtm__alloc(dn);
     f->y0r = vtm__alloc(dn);
     f->c = vtm__alloc(dn);
     f->w = vtm__alloc(dn);
@@ -484,10 +480,8 @@ vtm_status vtm__fixed_start(vtm_sim *s)
         !f->c || !f->w || !f->y1 || !f->y2 || !f->ysave || !f->ypsave ||
         !f->ybest || !f->ycand || !f->g || !f->gnew ||
         !f->found || !f->q1 || !f->q2 || !f->rates || !f->comp_res_s || !f->comp_jac_s ||
-        !f->wscale || !f->y0r)
+        !f->y0r)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
-    for (int i = 0; i < n; i++)
-        f->wscale[i] = f->red ? f->red->wscale[i] : 1.0;
     if (s->yq)
         N_VConst(0.0, (N_Vector)s->yq);
     f->h = m->fixed_step;
@@ -610,7 +604,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
      * + c and the weights from the last accepted state (as set_yp and
      * set_weights); one loop per case, so that each is branch-free */
     double *restrict y1 = f->y1, *restrict yy = y, *restrict yyp = yp;
-    const double *restrict y2 = f->y2, *restrict sc = f->wscale;
+    const double *restrict y2 = f->y2;
     double *restrict c = f->c, *restrict w = f->w;
     const double rtol = m->rtol, atol = m->atol, h2 = 2.0 * h;
     int predict = f->history >= 2;
@@ -621,7 +615,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
             c[i] = ci;
             yy[i] = yi;
             yyp[i] = cj * yi + ci;
-            w[i] = sc[i] / (rtol * fabs(a) + atol);
+            w[i] = 1.0 / (rtol * fabs(a) + atol);
         }
     } else if (bdf2) {
         for (int i = 0; i < n; i++) {
@@ -629,7 +623,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
             y1[i] = a;
             c[i] = ci;
             yyp[i] = cj * a + ci;
-            w[i] = sc[i] / (rtol * fabs(a) + atol);
+            w[i] = 1.0 / (rtol * fabs(a) + atol);
         }
     } else if (predict) {
         for (int i = 0; i < n; i++) {
@@ -638,7 +632,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
             c[i] = ci;
             yy[i] = yi;
             yyp[i] = cj * yi + ci;
-            w[i] = sc[i] / (rtol * fabs(a) + atol);
+            w[i] = 1.0 / (rtol * fabs(a) + atol);
         }
     } else {
         for (int i = 0; i < n; i++) {
@@ -646,7 +640,7 @@ static vtm_status one_fixed_step(vtm_sim *s, double t_to)
             y1[i] = a;
             c[i] = ci;
             yyp[i] = cj * a + ci;
-            w[i] = sc[i] / (rtol * fabs(a) + atol);
+            w[i] = 1.0 / (rtol * fabs(a) + atol);
         }
     }
     if (f->refactor_every > 0 && f->since_refactor >= f->refactor_every)

@@ -919,8 +919,6 @@ typedef struct vtm__reduce {
                                 * last vtm__reduce_residual's full residual */
     double *yv, *ypv;          /* the integrator's current state expanded (vtm__sim_y); as y,
                                 * yp only expand() writes them */
-    double *wscale;            /* [n] sqrt(c n / s->n), c the unknowns the reduced one stands
-                                * for: its error weight's factor (solve.c, reduced_ewt) */
     int ndropped, naliased;    /* equations dropped, unknowns aliased away */
     int active;                /* the integrator works on the reduced system */
     /* torn pressures (stage B): nt pairs, in chain order; reduce.c's header */

@@ -133,7 +133,6 @@ static void free_red(vtm__reduce *r)
     free(r->F);
     free(r->J);
     free(r->yv);
-    free(r->wscale);
     free(r->ypv);
     free(r->t_eq);
     free(r->t_u);
@@ -185,16 +184,11 @@ static vtm__reduce *alias_copy(vtm_sim *s, const vtm__reduce *r)
     int ok = DUP(col, s->n) && DUP(sign, s->n) && DUP(rep, r->n) && DUP(row, s->neq) &&
              DUP(eq, r->neq) && DUP(colptr, r->n + 1) && DUP(rowind, r->nnz) && DUP(pos, s->nnz) &&
              NEW(y, s->n) && NEW(yp, s->n) && NEW(F, s->neq) && NEW(J, s->nnz) && NEW(yv, s->n) &&
-             NEW(ypv, s->n) && NEW(wscale, s->n);
+             NEW(ypv, s->n);
 #undef DUP
 #undef NEW
-    if (ok) {
-        for (int k = 0; k < s->n; k++)
-            a->wscale[a->col[k]] += 1;
-        for (int i = 0; i < a->n; i++)
-            a->wscale[i] = sqrt(a->wscale[i] * a->n / s->n);
+    if (ok)
         ok = expand_lists(s, a) == 0;
-    }
     if (!ok) {
         free_red(a);
         return NULL;
@@ -1574,14 +1568,13 @@ vtm_status vtm__reduce_find(vtm_sim *s)
     r->yp = vtm__alloc(sizeof(double) * n);
     r->F = vtm__alloc(sizeof(double) * neq);
     r->yv = vtm__alloc(sizeof(double) * n);
-    r->wscale = vtm__alloc(sizeof(double) * n);
     r->ypv = vtm__alloc(sizeof(double) * n);
     r->J = vtm__alloc(sizeof(double) * (size_t)(s->nnz ? s->nnz : 1));
     double *yr = vtm__alloc(sizeof(double) * n), *ypr = vtm__alloc(sizeof(double) * n);
     vtm_status st = VTM_OK;
     int gave_up = 0;
     if (!r->col || !r->sign || !r->rep || !r->row || !r->eq || !r->pos || !r->y || !r->yp ||
-        !r->yv || !r->ypv || !r->wscale || !r->F || !r->J || !yr || !ypr) {
+        !r->yv || !r->ypv || !r->F || !r->J || !yr || !ypr) {
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto out;
     }
@@ -1634,14 +1627,6 @@ vtm_status vtm__reduce_find(vtm_sim *s)
         free_red(r->alias);
         r->alias = NULL;
     }
-    /* error weights: a class of c unknowns weighs c times (solve.c) */
-    for (int i = 0; i < r->n; i++)
-        r->wscale[i] = 0;
-    for (int k = 0; k < s->n; k++)
-        if (r->sign[k])
-            r->wscale[r->col[k]] += 1;
-    for (int i = 0; i < r->n; i++)
-        r->wscale[i] = sqrt(r->wscale[i] * r->n / s->n);
     if ((r->ndropped > 0 || r->nt > 0) && expand_lists(s, r)) {
         st = vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
         goto out;

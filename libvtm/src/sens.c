@@ -531,8 +531,9 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
 }
 
 /* The sensitivities' error test: the differential components with weights
- * 1 / (rtol |s_i| + atol / min(pbar_k, 1)) (times the reduced system's factor
- * c, reduce.c), the algebraic ones (id = 0) out of it (an absolute tolerance
+ * 1 / (rtol |s_i| + atol / min(pbar_k, 1)) (on the reduced vector where the
+ * reduction is active: each unknown once, as the states' test, solve.c), the
+ * algebraic ones (id = 0) out of it (an absolute tolerance
  * of 1e300: weight 1e-300, nothing counts). An algebraic unknown's
  * sensitivity jumps where the Jacobian does, e.g. drho/dT of a medium's
  * property table at each of its rows (the slope changes there): inside the
@@ -549,27 +550,18 @@ static int res_sens(int ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr
  * atol 1e-12 stalled test_sens's loops in their first ms. atol / pbar_k
  * itself, for the T0 = 345 K of a temperature, asks 3e-15 K/K of
  * sensitivities that start at 0 and stalled at atol 1e-12 too; so per
- * relative change where |p_k| < 1, per unit of p_k above.
- * A differential unknown is never aliased, so its factor c is one number
- * (sqrt(n_r / n)): rtolS = rtol / c, atolS = atol / (c min(pbar_k, 1)). */
+ * relative change where |p_k| < 1, per unit of p_k above. */
 static int sens_tolerances(vtm_sim *s)
 {
     vtm__sens *z = s->sens;
     const double *id = NV(s->id);
     int nu = (int)N_VGetLength(z->yS[0]);
-    double c = 1;
-    if (RED(s))
-        for (int i = 0; i < nu; i++)
-            if (id[i] != 0) {
-                c = s->red->wscale[i];
-                break;
-            }
     for (int k = 0; k < z->np; k++) {
         double *a = NV(z->atolS[k]);
         for (int i = 0; i < nu; i++)
-            a[i] = id[i] != 0 ? s->model->atol / (c * fmin(z->pbar[k], 1.0)) : 1e300;
+            a[i] = id[i] != 0 ? s->model->atol / fmin(z->pbar[k], 1.0) : 1e300;
     }
-    return IDASensSVtolerances(s->ida, s->model->rtol / c, z->atolS);
+    return IDASensSVtolerances(s->ida, s->model->rtol, z->atolS);
 }
 
 int vtm__sens_solver_init(vtm_sim *s)

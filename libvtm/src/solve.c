@@ -194,26 +194,6 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *u
     return quad_follow(user, t, NV(rq)) < 0 ? -1 : 0;
 }
 
-/* The error weights of the reduced system: IDAS's scalar ones, each scaled so
- * that the weighted RMS norm of a reduced vector is that of its expansion (a
- * class of c flows counts c times, all with one error and one weight): the
- * error test, the Newton convergence test and so the steps are those of the
- * full system, at the cost of the reduced one. */
-static int reduced_ewt(N_Vector y, N_Vector ewt, void *user)
-{
-    vtm_sim *s = user;
-    const double *restrict v = NV(y), *restrict w = s->red->wscale;
-    double *restrict e = NV(ewt), rtol = s->model->rtol, atol = s->model->atol;
-    int i = 0, n = s->red->n;
-    for (; i + 2 <= n; i += 2) { /* in pairs: half the bookkeeping of the loop */
-        e[i] = w[i] / (rtol * fabs(v[i]) + atol);
-        e[i + 1] = w[i + 1] / (rtol * fabs(v[i + 1]) + atol);
-    }
-    for (; i < n; i++)
-        e[i] = w[i] / (rtol * fabs(v[i]) + atol);
-    return 0;
-}
-
 static void err_fn(int code, const char *module, const char *function, char *msg, void *user)
 {
     vtm_sim *s = user;
@@ -521,10 +501,15 @@ vtm_status vtm__solver_start(vtm_sim *s)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "IDACreate failed");
     CHECK(IDASetErrHandlerFn(s->ida, err_fn, s), "IDASetErrHandlerFn");
     CHECK(IDAInit(s->ida, res_fn, m->start, yy, yp), "IDAInit");
-    if (RED(s))
-        CHECK(IDAWFtolerances(s->ida, reduced_ewt), "IDAWFtolerances");
-    else
-        CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
+    /* IDAS's own weights 1/(rtol |y_i| + atol), on the reduced vector where
+     * the reduction is active: every unknown the integrator solves for counts
+     * once in the error and Newton tests, as in a hand-written program of the
+     * reduced equations (bench/floor_ring1.c) or a Modelica tool's. The
+     * aliased flows and torn pressures carry no error of their own (they are
+     * a class's flow, or computed from it), so weighting the reduced vector
+     * as its 3N expansion diluted the states' errors: the ring's test was
+     * sqrt(3) looser than its N + 1 floor's at the same rtol. */
+    CHECK(IDASStolerances(s->ida, m->rtol, m->atol), "IDASStolerances");
     CHECK(IDASetUserData(s->ida, s), "IDASetUserData");
     CHECK(IDASetId(s->ida, id), "IDASetId");
     /* a stall detector: advance() asks for at most a thousandth of the run
