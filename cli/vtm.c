@@ -424,6 +424,12 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     char guarded[64] = "";
     if (stats.guarded > 0) /* the fixed step's divergence guard (docs/fixed_step.md) */
         snprintf(guarded, sizeof guarded, " (%ld guarded)", stats.guarded);
+    /* the steps the energy accounts' error test rejected, apart: the states'
+     * count stays the first "N error-test failures" (bench/run reads it) */
+    char quad_etf[64] = "";
+    if (stats.quad_error_test_failures > 0)
+        snprintf(quad_etf, sizeof quad_etf, " (+ %ld by the energy accounts)",
+                 stats.quad_error_test_failures);
     if (!o->quiet && stats.fixed_step > 0 &&
         (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
@@ -436,9 +442,10 @@ static int cmd_run(vtm_ctx *ctx, const options *o)
     else if (!o->quiet && (st == VTM_OK || st == VTM_ESOLVER || st == VTM_EINTERRUPTED || st == VTM_EIO))
         fprintf(stderr,
                 "vtm: %.6g s%s simulated in %.3g s (%.4gx real time), %ld steps, %ld Jacobians, "
-                "%ld residuals, %ld events, %ld error-test failures%s\n",
+                "%ld residuals, %ld events, %ld error-test failures%s%s\n",
                 t - t0, stopped, wall, wall > 0 ? (t - t0) / wall : INFINITY, stats.steps,
-                stats.jacobians, stats.residuals, stats.events, stats.error_test_failures, energy);
+                stats.jacobians, stats.residuals, stats.events, stats.error_test_failures,
+                quad_etf, energy);
     if (!o->quiet)
         print_fuel(m);
     vtm_model_free(m);

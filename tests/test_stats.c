@@ -2,7 +2,8 @@
  * test_stats -- the run's counters (vtm_sim_stats) are IDAS's own, summed over
  * every restart: the Jacobian and residual counts equal the calls IDAS made
  * to libvtm's callbacks (counted independently in the simulation), through
- * events, held-input restarts and consistent-initialisation retries.
+ * events, held-input restarts and consistent-initialisation retries; so do
+ * the energy accounts' error-test failures (vtm_stats.quad_error_test_failures).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -20,13 +21,25 @@ static void check_counts(vtm_sim *s, long min_restarts)
     vtm_stats st;
     vtm_sim_stats(s, &st);
     print_message("steps %ld residuals %ld (calls %ld) jacobians %ld (calls %ld) restarts %ld "
-                  "events %ld\n", st.steps, st.residuals, s->calls_res, st.jacobians, s->calls_jac,
-                  st.restarts, st.events);
+                  "events %ld error-test failures %ld, of the accounts %ld (rate calls %ld, "
+                  "IDACalcIC %ld)\n", st.steps, st.residuals, s->calls_res, st.jacobians,
+                  s->calls_jac, st.restarts, st.events, st.error_test_failures,
+                  st.quad_error_test_failures, s->calls_quad, s->calls_ic);
     assert_true(st.steps > 0);
     assert_true(st.restarts >= min_restarts);
     assert_int_equal(st.jacobians, s->calls_jac);
     assert_int_equal(st.residuals, s->calls_res);
     assert_true(st.nonlinear_iterations <= st.residuals);
+    /* the accounts' rates are evaluated once in each IDACalcIC's setup
+     * (IDAInitialSetup) and once per step attempt that passed the states'
+     * error test, which the accounts' test then accepts (a step) or rejects:
+     * so their error-test failures, harvested across IDAReInit (which keeps
+     * IDAS's count) and IDAQuadReInit (which zeroes it), are the calls less
+     * the steps and the setups */
+    if (s->nacc > 0)
+        assert_int_equal(st.quad_error_test_failures, s->calls_quad - st.steps - s->calls_ic);
+    else
+        assert_int_equal(st.quad_error_test_failures, 0);
 }
 
 static void run_text(const char *text, double stop, long min_restarts)

@@ -692,6 +692,11 @@ struct vtm_sim {
     int lin_stale;             /* after IDAReInit: the linear solver's counters still hold
                                 * the last segment's until IDACalcIC or IDASolve sets up */
     long calls_res, calls_jac; /* residual and Jacobian callbacks IDAS made (for tests) */
+    long calls_quad, calls_ic; /* the accounts' rate callbacks IDAS made, IDACalcIC calls
+                                * (for tests) */
+    long quad_etf_base;        /* IDAS's quadrature error-test failures already in stats
+                                * (IDAReInit keeps that counter, IDAQuadReInit zeroes it:
+                                * idas.c) */
     double rescue_t;           /* where the corrector last failed at every step size */
     int rescues;               /* restarts tried there */
     long rescue_count;         /* such restarts in the whole run */

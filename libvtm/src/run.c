@@ -595,6 +595,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
             stats->jacobians += one.jacobians;
             stats->nonlinear_iterations += one.nonlinear_iterations;
             stats->error_test_failures += one.error_test_failures;
+            stats->quad_error_test_failures += one.quad_error_test_failures;
             stats->events += one.events;
             stats->restarts += one.restarts;
         }

@@ -187,6 +187,7 @@ static int quad_follow(vtm_sim *s, double t, const double *r);
 static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *user)
 {
     const double *y, *ydot;
+    ((vtm_sim *)user)->calls_quad++;
     full_of(user, t, yy, yp, &y, &ydot, 1);
     if (vtm__accounts(user, t, y, ydot, NV(rq)) != 0)
         return -1;
@@ -324,6 +325,7 @@ static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector 
     if (rc >= 0 && sens)
         rc = IDASensToggleOff(s->ida);
     if (rc >= 0) {
+        s->calls_ic++;
         rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
         s->lin_stale = 0; /* IDACalcIC set up the linear solver: its counters restarted */
     }
@@ -660,6 +662,9 @@ static void read_counters(vtm_sim *s, vtm_stats *o)
         o->nonlinear_iterations += v;
     if (IDAGetNumErrTestFails(s->ida, &v) == 0)
         o->error_test_failures += v;
+    /* not zeroed by IDAReInit: what it counted since the last harvest */
+    if (s->yq && IDAGetQuadNumErrTestFails(s->ida, &v) == 0)
+        o->quad_error_test_failures += v - s->quad_etf_base;
 }
 
 /* Keep what IDAS counted so far: call right before every IDAReInit. */
@@ -667,6 +672,9 @@ static void harvest(vtm_sim *s)
 {
     vtm_stats now;
     read_counters(s, &now);
+    long v;
+    if (s->ida && s->yq && IDAGetQuadNumErrTestFails(s->ida, &v) == 0)
+        s->quad_etf_base = v;
     s->stats = now;
     s->lin_stale = 1;
 }
@@ -915,8 +923,10 @@ static vtm_status restart_after_event(vtm_sim *s, double t, double t_end)
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "IDAGetSensDky failed at t = %g s", t);
     CHECK(IDAReInit(s->ida, t, (N_Vector)s->yy, (N_Vector)s->yyp), "IDAReInit");
     CHECK(vtm__sens_reinit(s), "IDASensReInit");
-    if (s->yq)
+    if (s->yq) {
         CHECK(IDAQuadReInit(s->ida, (N_Vector)s->yq), "IDAQuadReInit");
+        s->quad_etf_base = 0; /* IDAQuadReInit zeroed IDAS's count */
+    }
     vtm_status st = consistent_start(s, t, tnext);
     if (!st && quad_tolerances(s) < 0)
         return vtm__fail(s->ctx, VTM_ESOLVER, NULL, "the accounts' tolerances failed");

@@ -223,13 +223,20 @@ VTM_API vtm_status vtm_sim_set_output(vtm_sim *sim, double interval, const int *
  * refactorization a step may make); fixed_step is its step [s] (0: the
  * adaptive solver); guarded the steps whose Newton diverged or left a
  * component's domain and went back to its best iterate (to go on from it
- * with renewed factors, or to accept it: docs/fixed_step.md). */
+ * with renewed factors, or to accept it: docs/fixed_step.md).
+ * error_test_failures counts the step attempts the states' error test
+ * rejected; quad_error_test_failures those whose states passed it but whose
+ * energy accounts (IDAS quadratures, in the error test: docs/guide.md) did
+ * not (0 with the fixed-step solver): the two are apart, and both make IDAS
+ * retry the step with a smaller h. (quad_error_test_failures is the last
+ * field: a program built against an older vtm.h gets the fields before it.) */
 typedef struct vtm_stats {
     long steps, residuals, jacobians, nonlinear_iterations, error_test_failures,
         events, restarts;
     long unconverged;
     double fixed_step;
     long guarded;
+    long quad_error_test_failures;
 } vtm_stats;
 VTM_API void vtm_sim_stats(const vtm_sim *sim, vtm_stats *out);
 
