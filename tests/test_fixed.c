@@ -501,8 +501,12 @@ static void test_guard_speed_jump(void **state)
  * 1/(rtol |y| + atol)); here within one weight unit rtol |y| + atol on every
  * unknown read, temperatures, flows and pressures (torn or not), over 20000
  * steps of 1 ms with euler and 2000 of 10 ms with bdf2. The balance closes in
- * both. (The loop's reduction is linear, an alias and a reference pressure,
- * and its iterates are the full system's to the bit.) */
+ * both. (The loop's reduction is linear, an alias and a reference pressure:
+ * at 1 ms its iterates are the full system's to the bit. Newton's weights
+ * count each unknown of the system it solves once, so the reduced and the
+ * full norms differ, and where a step's first update sits near the bound the
+ * two take different iterations: the loop at 10 ms bdf2, 4021 reduced
+ * against 2154, both converged.) */
 static void test_reduced_as_full(void **state)
 {
     const char *sims[][2] = {
