@@ -1997,6 +1997,7 @@ void vtm__sim_destroy(vtm_sim *s)
     }
     free(s->comps);
     free(s->slots);
+    free(s->jrecs);
     for (int i = 0; i < s->nnodes; i++)
         pool_release(s->nodes[i]);
     free(s->nodes);
@@ -2255,6 +2256,167 @@ static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
     return 1;
 }
 
+/* ---- law and capacity elements' entries, resolved once per build ---------- */
+
+enum { JREC_LAW = 1, JREC_CAP };
+
+/* Where a law element's entries (law_jacobian's case) or a capacity
+ * element's one entry (vtm__capacity_element) sit among the CSC values. A
+ * law element's pos in the order law_jacobian adds them: the momentum row
+ * (p_a, p_b, m), the mass rows (a, b; -1 for a node without one, a
+ * reference: jac_add skips the index -1), then for m >= 0 and for m < 0 the
+ * energy rows of a and of b (m, T_up, p_up each). */
+struct vtm__jrec {
+    int kind;
+    long pos[17];
+};
+
+void vtm__capacity_element(vtm_comp *c, const vtm__cap *cap)
+{
+    c->cap = cap;
+    c->cap_type = c->type;
+}
+
+/* (eq, u)'s position among the CSC values, -1 if the pattern lacks it. */
+static long csc_find(const vtm_sim *s, vtm_index eq, vtm_index u)
+{
+    if ((unsigned)eq >= (unsigned)s->neq || (unsigned)u >= (unsigned)s->n)
+        return -1;
+    long lo = s->colptr[u], hi = s->colptr[u + 1], end = hi;
+    while (lo < hi) {
+        long mid = (lo + hi) / 2;
+        if (s->rowind[mid] < eq)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < end && s->rowind[lo] == eq ? lo : -1;
+}
+
+/* c's record where law_jacobian's case holds for either flow direction at
+ * every state (what it and api_branch_jacobian's plain case test, but the
+ * law's kind and c's type, tested at each call) and every entry is in the
+ * pattern: 1, else 0. */
+static int jrec_law(const vtm_sim *s, const vtm_comp *c, struct vtm__jrec *q)
+{
+    const vtm_branch *br = c->law_br;
+    const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
+    if (!a || !b || !(a->plain & b->plain) || br->medium->kind != VTM_LIQUID ||
+        br->medium->table || (unsigned)br->m >= (unsigned)s->n)
+        return 0;
+    for (int r = 0; r < 2; r++) {
+        const vtm_node *up = r ? b : a;
+        vtm_index iT = up->def.T, ip = up->def.p;
+        if (up->def.medium->kind != VTM_LIQUID || iT == ip || br->m == iT || br->m == ip)
+            return 0;
+    }
+    q->kind = JREC_LAW;
+    q->pos[0] = csc_find(s, br->eq, a->def.p);
+    q->pos[1] = csc_find(s, br->eq, b->def.p);
+    q->pos[2] = csc_find(s, br->eq, br->m);
+    q->pos[3] = csc_find(s, a->flow_mass_eq, br->m);
+    q->pos[4] = csc_find(s, b->flow_mass_eq, br->m);
+    for (int r = 0; r < 2; r++) {
+        const vtm_node *up = r ? b : a;
+        for (int side = 0; side < 2; side++) {
+            vtm_index e = (side ? b : a)->def.energy_eq;
+            long *p = &q->pos[5 + 6 * r + 3 * side];
+            p[0] = csc_find(s, e, br->m);
+            p[1] = csc_find(s, e, up->def.T);
+            p[2] = csc_find(s, e, up->def.p);
+        }
+    }
+    for (int k = 0; k < 17; k++)
+        if (q->pos[k] < 0 && !((k == 3 && a->flow_mass_eq < 0) || (k == 4 && b->flow_mass_eq < 0)))
+            return 0;
+    return 1;
+}
+
+/* The records of every law and capacity element (c->jrec), once per build;
+ * without memory, none (the components' own jacobians add the same). */
+static void jac_records(vtm_sim *s)
+{
+    s->jrec_state = 1;
+    int n = 0;
+    for (int i = 0; i < s->ncomps; i++)
+        n += s->comps[i].law || s->comps[i].cap;
+    free(s->jrecs);
+    s->jrecs = n ? vtm__alloc(sizeof *s->jrecs * (size_t)n) : NULL;
+    if (!s->jrecs)
+        return;
+    struct vtm__jrec *q = s->jrecs;
+    for (int i = 0; i < s->ncomps; i++) {
+        vtm_comp *c = &s->comps[i];
+        c->jrec = NULL;
+        if (c->law && jrec_law(s, c, q)) {
+            c->jrec = q++;
+        } else if (c->cap) {
+            q->kind = JREC_CAP;
+            q->pos[0] = csc_find(s, c->cap->eq, c->cap->u);
+            if (q->pos[0] >= 0)
+                c->jrec = q++;
+        }
+    }
+}
+
+/* law_jacobian from c's record: the same entries by the same operations in
+ * the same order (each J[pos] += v + cj 0, as jac_add adds dF/dy = v), or 0
+ * and nothing added where a value is not finite or the law not quadratic
+ * (law_jacobian then adds them, or names what is wrong). */
+static int law_jacobian_rec(vtm_eval *ev, const vtm_comp *c, const struct vtm__jrec *q)
+{
+    const vtm__law *law = c->law;
+    const vtm_branch *br = c->law_br;
+    const vtm_medium *md = br->medium;
+    const vtm_sim *s = ev->sim;
+    const double *y = ev->y;
+    if (law->power || law->vq)
+        return 0;
+    double m = y[br->m];
+    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
+    double qv = m / md->rho, d;
+    (void)vtm__law_quadratic(law, qv, reg, &d);
+    double ddq = law->c2 * d + law->c1;
+    double dpm = ddq / md->rho;
+    int r = !(m >= 0);
+    const vtm_node *up = r ? br->b : br->a;
+    const vtm_medium *mu = up->def.medium;
+    double b = 1.0 / mu->rho, h = mu->cp * y[up->def.T] + b * y[up->def.p];
+    double dm = 0.0 + h * 1.0, dT = 0.0 + m * mu->cp, dp = 0.0 + m * b;
+    if (!isfinite(dpm) || !isfinite(dm) || !isfinite(dT) || !isfinite(dp))
+        return 0;
+    double *J = ev->J, z = ev->cj * 0;
+    const long *p = q->pos, *e = q->pos + 5 + 6 * r;
+    J[p[0]] += 1.0 + z;
+    J[p[1]] += -1.0 + z;
+    J[p[2]] += -dpm + z;
+    if (p[3] >= 0)
+        J[p[3]] += 1.0 + z;
+    if (p[4] >= 0)
+        J[p[4]] += -1.0 + z;
+    J[e[0]] += 1.0 * dm + z;
+    J[e[1]] += 1.0 * dT + z;
+    J[e[2]] += 1.0 * dp + z;
+    J[e[3]] += -1.0 * dm + z;
+    J[e[4]] += -1.0 * dT + z;
+    J[e[5]] += -1.0 * dp + z;
+    return 1;
+}
+
+/* volume.c's jacobian from c's record (law.h vtm__cap): 0 and nothing added
+ * where a value is not finite (its jacobian names it). */
+static int cap_jacobian_rec(vtm_eval *ev, const vtm_comp *c, const struct vtm__jrec *q)
+{
+    const vtm__cap *k = c->cap;
+    double dfdy = *k->rho * *k->V * 0.0 * ev->yp[k->u], dfdyp = *k->rho * *k->V * *k->cp + *k->C_wall;
+    if (!isfinite(dfdy) || !isfinite(dfdyp))
+        return 0;
+    ev->J[q->pos[0]] += dfdy + ev->cj * dfdyp;
+    return 1;
+}
+
 int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const double *yp, double cj,
                      double *J)
 {
@@ -2262,15 +2424,24 @@ int vtm__jacobian_of(vtm_sim *s, int only, double t, const double *y, const doub
     vtm__eval_begin(s, &ev, VTM__EV_JACOBIAN, t, y, yp);
     ev.J = J;
     ev.cj = cj;
+    if (!s->jrec_state)
+        jac_records(s);
     memset(J, 0, sizeof(double) * (size_t)s->nnz);
     for (int i = only < 0 ? 0 : only; i < (only < 0 ? s->ncomps : only + 1); i++) {
-        ev.comp = &s->comps[i];
-        ev.slot_comp = ev.comp; /* csc_pos's reset at its first entry, done here: */
-        ev.slot_k = 0;          /* api_jac_add's first test holds from it on */
-        if (ev.comp->law && ev.comp->type == ev.comp->law_type && law_jacobian(&ev, ev.comp))
+        vtm_comp *c = &s->comps[i];
+        ev.comp = c;
+        const struct vtm__jrec *q = c->jrec;
+        if (q && J) { /* a plain Jacobian: no sensitivities, no split dF/dy' */
+            if (q->kind == JREC_LAW ? c->type == c->law_type && law_jacobian_rec(&ev, c, q)
+                                    : c->type == c->cap_type && cap_jacobian_rec(&ev, c, q))
+                continue;
+        }
+        ev.slot_comp = c; /* csc_pos's reset at its first entry, done here: */
+        ev.slot_k = 0;    /* api_jac_add's first test holds from it on */
+        if (c->law && c->type == c->law_type && law_jacobian(&ev, c))
             continue;
-        if (ev.comp->type->jacobian)
-            ev.comp->type->jacobian(ev.comp, &ev);
+        if (c->type->jacobian)
+            c->type->jacobian(c, &ev);
     }
     return eval_end(s, &ev);
 }

@@ -468,6 +468,13 @@ struct vtm_comp {
     const struct vtm_branch *law_br;
     const struct vtm__law *law;
     const vtm_type *law_type;  /* the type that declared it (its residual and jacobian) */
+    /* vtm__capacity_element: its jacobian is the one entry cap describes while
+     * c->type is cap_type (volume.c's promise), else NULL */
+    const struct vtm__cap *cap;
+    const vtm_type *cap_type;
+    /* where a law or capacity element's entries sit in the CSC values,
+     * resolved once per build (build.c jac_records), or NULL */
+    const struct vtm__jrec *jrec;
 };
 
 /* The CSC position of a Jacobian entry (eq, u) as a component last added it. */
@@ -659,6 +666,8 @@ struct vtm_sim {
     long *colptr;
     long *rowind;
     vtm__slot *slots;          /* every component's jac_add positions (vtm_comp.slots) */
+    struct vtm__jrec *jrecs;   /* the law and capacity elements' records (vtm_comp.jrec) */
+    int jrec_state;            /* 0 not resolved yet, 1 resolved */
 
     /* evaluation */
     unsigned stamp;

@@ -91,6 +91,10 @@ void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
  * host's chain pass may then evaluate it where it solves for a torn pressure
  * (reduce.c), the same operations in the same order. */
 void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law);
+/* Declare in setup that c's jacobian is exactly the entry *cap describes
+ * (law.h) in a Jacobian without sensitivities, for as long as the component
+ * lives (cap its data): vtm__jacobian_of may then add it itself. */
+void vtm__capacity_element(vtm_comp *c, const vtm__cap *cap);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
 /* The C1 step s(z) = z^2 (3 - 2 z) on 0 < z < 1, 0 below, 1 above; *ds = s'(z). */

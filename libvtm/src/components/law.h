@@ -20,6 +20,17 @@ typedef struct vtm__law {
     double flow_scale; /* [1] regularisation width as a multiple of d (0: 1) */
 } vtm__law;
 
+/* A capacity element's Jacobian (vtm__capacity_element): a liquid volume of
+ * constant properties whose heat is a constant and which is no reference
+ * adds, in a Jacobian without sensitivities, the one entry
+ *     dF[eq]/du = rho V dcp/dT u' + cj (rho V cp + C_wall),   dcp/dT = 0,
+ * and nothing else (its heat's gradient is empty). The numbers are read where
+ * these point at each Jacobian. */
+typedef struct vtm__cap {
+    int eq, u;
+    const double *rho, *cp, *V, *C_wall;
+} vtm__cap;
+
 /* Regularised x |x|^(e-1) and its derivative (dfdx may be NULL). Inline: with
  * e = 2 and no derivative it is x sqrt(x^2 + d^2), no call. */
 static inline double vtm__reg_at(double x, double e, double d, double *dfdx)

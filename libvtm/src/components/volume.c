@@ -65,6 +65,7 @@ typedef struct volume {
     int plain;            /* a liquid of constant properties: energy C dT/dt - Q, */
     double C;             /* C = rho V cp + C_wall [J/K] */
     int leaf;             /* plain, heat_c, no reference, no account: residual_frame's case */
+    vtm__cap cap;         /* plain, heat_c, no reference: jacobian's one entry (law.h) */
 } volume;
 
 /* A liquid's cp(T) and dcp/dT (the constant and 0 for a constant medium). */
@@ -129,6 +130,11 @@ static int setup(vtm_comp *c)
     if (api->given(c, P_HEAT))
         v->acc_heat = api->account(c, VTM_HEAT_IN, NULL);
     v->leaf = v->plain && v->heat_c && !v->reference && v->acc_heat < 0;
+    if (v->plain && v->heat_c && !v->reference) { /* jacobian adds the one entry then */
+        v->cap = (vtm__cap){.eq = v->e_energy, .u = v->T, .rho = &v->md->rho, .cp = &v->md->cp,
+                            .V = &v->V, .C_wall = &v->C_wall};
+        vtm__capacity_element(c, &v->cap);
+    }
     return 0;
 }
 
