@@ -958,6 +958,17 @@ typedef struct vtm__reduce {
     long nign, *ign_e;         /* entries of torn rows taken as zero (zero at every probe) */
     long ign_nonzero;          /* ... found nonzero in a Jacobian since, or a dF/dp not the
                                 * constant (0 for built-ins; test_reduce) */
+    /* vtm__reduce_jacobian's loops as flat lists (fold_lists, at its first
+     * call): the fold's entries (full entry, reduced entry, alias sign) in its
+     * order, the first nfl_set of them each the first into its reduced entry;
+     * the reduced entries none sets; the same for C into sv (nt*dmax) */
+    int fl_state;              /* 0 not built, 1 built, -1 out of memory (the loops) */
+    int *fl_k, *fl_p, *fl_zero;
+    double *fl_g;
+    long nfl, nfl_set, nfl_zero;
+    int *cl_k, *cl_p, *cl_zero;
+    double *cl_g;
+    long ncl, ncl_set, ncl_zero;
     double *Fs;                /* [s->neq] scratch of the chain pass */
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;

@@ -74,6 +74,7 @@
  * (docs/guide.md). Sensitivities go through it (sens.c) while the map is
  * linear (vtm__reduce_sens_linear).
  */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -164,6 +165,14 @@ static void free_red(vtm__reduce *r)
     free(r->xk);
     free(r->xc);
     free(r->zrow);
+    free(r->fl_k);
+    free(r->fl_p);
+    free(r->fl_zero);
+    free(r->fl_g);
+    free(r->cl_k);
+    free(r->cl_p);
+    free(r->cl_zero);
+    free(r->cl_g);
     free(r);
 }
 
@@ -744,6 +753,101 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
  *     J_red = J_rr + J_rt S,  S = dp_t/dy_r = -J_tt^-1 J_tr,
  * S by forward substitution along the chains (J_tt is lower triangular in
  * chain order), each row of S on its pressure's few dependencies. */
+/* One flat list: the n entries (src[i], dst[i], g[i]) with dst[i] < m, those
+ * first into their dst first (set), the rest after them (added), each part
+ * in the given order, so that every dst gets the same sums in the same
+ * order; *oz the dsts none has where want[d] (NULL: all). 0, -1: out of
+ * memory. */
+static int flat_list(const long *src, const long *dst, const double *g, long n, long m,
+                     const char *want, int **ok, int **op, double **og, int **oz, long *nset,
+                     long *nzero)
+{
+    char *hit = vtm__alloc((size_t)m + 1), *first = vtm__alloc((size_t)n + 1);
+    *ok = vtm__alloc(sizeof(int) * (size_t)(n + 1));
+    *op = vtm__alloc(sizeof(int) * (size_t)(n + 1));
+    *og = vtm__alloc(sizeof(double) * (size_t)(n + 1));
+    *oz = vtm__alloc(sizeof(int) * (size_t)(m + 1));
+    if (!hit || !first || !*ok || !*op || !*og || !*oz) {
+        free(hit);
+        free(first);
+        return -1;
+    }
+    for (long i = 0; i < n; i++) {
+        first[i] = !hit[dst[i]];
+        hit[dst[i]] = 1;
+    }
+    long j = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass)
+            *nset = j;
+        for (long i = 0; i < n; i++)
+            if (first[i] == !pass) {
+                (*ok)[j] = (int)src[i];
+                (*op)[j] = (int)dst[i];
+                (*og)[j++] = g[i];
+            }
+    }
+    *nzero = 0;
+    for (long d = 0; d < m; d++)
+        if (!hit[d] && (!want || want[d]))
+            (*oz)[(*nzero)++] = (int)d;
+    free(hit);
+    free(first);
+    return 0;
+}
+
+/* vtm__reduce_jacobian's fold and J_tr as flat lists (r->fl_*, r->cl_*):
+ * r->fl_state 1, or -1 (out of memory, or too many entries for an int) and
+ * the loops go as they are. */
+static void fold_lists(const vtm_sim *s, vtm__reduce *r)
+{
+    r->fl_state = -1;
+    long K = r->dmax, nsv = (long)r->nt * K, n = 0;
+    if (s->nnz >= INT_MAX || r->nnz >= INT_MAX || nsv >= INT_MAX)
+        return;
+    for (long k = 0; k < s->nnz; k++)
+        n += r->pos[k] >= 0;
+    long *src = vtm__alloc(sizeof(long) * (size_t)(n + r->nC + 1));
+    long *dst = vtm__alloc(sizeof(long) * (size_t)(n + r->nC + 1));
+    double *g = vtm__alloc(sizeof(double) * (size_t)(n + r->nC + 1));
+    char *want = vtm__alloc((size_t)nsv + 1);
+    int rc = -1;
+    if (!src || !dst || !g || !want)
+        goto out;
+    long j = 0;
+    for (int u = 0; u < s->n; u++)
+        for (long k = s->colptr[u]; k < s->colptr[u + 1]; k++)
+            if (r->pos[k] >= 0) {
+                src[j] = k;
+                dst[j] = r->pos[k];
+                g[j++] = r->sign[u];
+            }
+    if (flat_list(src, dst, g, n, r->nnz, NULL, &r->fl_k, &r->fl_p, &r->fl_g, &r->fl_zero,
+                  &r->nfl_set, &r->nfl_zero))
+        goto out;
+    r->nfl = n;
+    for (long c = 0; c < r->nC; c++) {
+        src[c] = r->C_e[c];
+        dst[c] = (long)r->C_k[c] * K + r->C_j[c];
+        g[c] = r->C_g[c];
+    }
+    for (int k = 0; k < r->nt; k++) /* what the substitution reads of sv */
+        for (int q = 0; q < K; q++)
+            want[(long)k * K + q] = q < r->dn[k];
+    if (flat_list(src, dst, g, r->nC, nsv, want, &r->cl_k, &r->cl_p, &r->cl_g, &r->cl_zero,
+                  &r->ncl_set, &r->ncl_zero))
+        goto out;
+    r->ncl = r->nC;
+    rc = 0;
+out:
+    free(src);
+    free(dst);
+    free(g);
+    free(want);
+    if (rc == 0)
+        r->fl_state = 1;
+}
+
 int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *ypr, double cj,
                          double *Jr)
 {
@@ -760,20 +864,45 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
     double *J = r->J;
     if ((rc = vtm__jacobian(s, t, r->y, r->yp, cj, J)) != 0)
         return rc;
-    memset(Jr, 0, sizeof(double) * (size_t)r->nnz);
-    for (int u = 0; u < s->n; u++) {
-        double g = r->sign[u];
-        for (long k = s->colptr[u]; k < s->colptr[u + 1]; k++)
-            if (r->pos[k] >= 0)
-                Jr[r->pos[k]] += g * J[k];
-    }
-    if (r->nt == 0)
-        return 0;
+    if (!r->fl_state)
+        fold_lists(s, r);
     int K = r->dmax;
     double *sv = r->sv;
-    memset(sv, 0, sizeof(double) * (size_t)r->nt * (size_t)K);
-    for (long c = 0; c < r->nC; c++)
-        sv[(size_t)r->C_k[c] * K + r->C_j[c]] += r->C_g[c] * J[r->C_e[c]];
+    if (r->fl_state > 0) {
+        /* the loops below as flat lists: each entry's first term set to 0 + g J
+         * (the bits of zeroing and adding), the others added in the same order */
+        const int *restrict fk = r->fl_k, *restrict fp = r->fl_p, *restrict fz = r->fl_zero;
+        const double *restrict fg = r->fl_g;
+        for (long i = 0, e = r->nfl_set; i < e; i++)
+            Jr[fp[i]] = 0.0 + fg[i] * J[fk[i]];
+        for (long i = 0, e = r->nfl_zero; i < e; i++)
+            Jr[fz[i]] = 0;
+        for (long i = r->nfl_set, e = r->nfl; i < e; i++)
+            Jr[fp[i]] += fg[i] * J[fk[i]];
+        if (r->nt == 0)
+            return 0;
+        const int *restrict ck = r->cl_k, *restrict cp = r->cl_p, *restrict cz = r->cl_zero;
+        const double *restrict cg = r->cl_g;
+        for (long i = 0, e = r->ncl_set; i < e; i++)
+            sv[cp[i]] = 0.0 + cg[i] * J[ck[i]];
+        for (long i = 0, e = r->ncl_zero; i < e; i++)
+            sv[cz[i]] = 0;
+        for (long i = r->ncl_set, e = r->ncl; i < e; i++)
+            sv[cp[i]] += cg[i] * J[ck[i]];
+    } else {
+        memset(Jr, 0, sizeof(double) * (size_t)r->nnz);
+        for (int u = 0; u < s->n; u++) {
+            double g = r->sign[u];
+            for (long k = s->colptr[u]; k < s->colptr[u + 1]; k++)
+                if (r->pos[k] >= 0)
+                    Jr[r->pos[k]] += g * J[k];
+        }
+        if (r->nt == 0)
+            return 0;
+        memset(sv, 0, sizeof(double) * (size_t)r->nt * (size_t)K);
+        for (long c = 0; c < r->nC; c++)
+            sv[(size_t)r->C_k[c] * K + r->C_j[c]] += r->C_g[c] * J[r->C_e[c]];
+    }
     for (int k = 0; k < r->nt; k++) {
         double *sk = sv + (size_t)k * K;
         for (long e = r->tt_ptr[k]; e < r->tt_ptr[k + 1]; e++) {
