@@ -969,6 +969,10 @@ typedef struct vtm__reduce {
     int *cl_k, *cl_p, *cl_zero;
     double *cl_g;
     long ncl, ncl_set, ncl_zero;
+    int *tl_ptr, *tl_dst, *tl_e, *tl_src; /* the substitution's terms sv[dst] += J[e] sv[src],
+                                * pair k's from tl_ptr[k]; the fill's Jr[dst] += J[e] sv[src] */
+    int *bl_dst, *bl_e, *bl_src;
+    long nbl;
     double *Fs;                /* [s->neq] scratch of the chain pass */
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;

@@ -173,6 +173,13 @@ static void free_red(vtm__reduce *r)
     free(r->cl_p);
     free(r->cl_zero);
     free(r->cl_g);
+    free(r->tl_ptr);
+    free(r->tl_dst);
+    free(r->tl_e);
+    free(r->tl_src);
+    free(r->bl_dst);
+    free(r->bl_e);
+    free(r->bl_src);
     free(r);
 }
 
@@ -838,6 +845,44 @@ static void fold_lists(const vtm_sim *s, vtm__reduce *r)
                   &r->ncl_set, &r->ncl_zero))
         goto out;
     r->ncl = r->nC;
+    /* the substitution's and the fill's terms, in the loops' order */
+    long ntl = 0, nbl = 0;
+    for (long e = 0; r->nt && e < r->tt_ptr[r->nt]; e++) /* (no pairs: no tt_ptr) */
+        ntl += r->dn[r->TT_l[e]];
+    for (long b = 0; b < r->nB; b++)
+        nbl += r->dn[r->B_t[b]];
+    if (ntl >= INT_MAX || nbl >= INT_MAX ||
+        !(r->tl_ptr = vtm__alloc(sizeof(int) * (size_t)(r->nt + 1))) ||
+        !(r->tl_dst = vtm__alloc(sizeof(int) * (size_t)(ntl + 1))) ||
+        !(r->tl_e = vtm__alloc(sizeof(int) * (size_t)(ntl + 1))) ||
+        !(r->tl_src = vtm__alloc(sizeof(int) * (size_t)(ntl + 1))) ||
+        !(r->bl_dst = vtm__alloc(sizeof(int) * (size_t)(nbl + 1))) ||
+        !(r->bl_e = vtm__alloc(sizeof(int) * (size_t)(nbl + 1))) ||
+        !(r->bl_src = vtm__alloc(sizeof(int) * (size_t)(nbl + 1))))
+        goto out;
+    ntl = 0;
+    for (int k = 0; k < r->nt; k++) {
+        r->tl_ptr[k] = (int)ntl;
+        for (long e = r->tt_ptr[k]; e < r->tt_ptr[k + 1]; e++) {
+            int l = r->TT_l[e];
+            for (int q = 0; q < r->dn[l]; q++) {
+                r->tl_dst[ntl] = (int)((long)k * K + r->TT_map[e * K + q]);
+                r->tl_e[ntl] = (int)r->TT_e[e];
+                r->tl_src[ntl++] = (int)((long)l * K + q);
+            }
+        }
+    }
+    r->tl_ptr[r->nt] = (int)ntl;
+    nbl = 0;
+    for (long b = 0; b < r->nB; b++) {
+        int tk = r->B_t[b];
+        for (int q = 0; q < r->dn[tk]; q++) {
+            r->bl_dst[nbl] = (int)r->B_pos[b * K + q];
+            r->bl_e[nbl] = (int)r->B_e[b];
+            r->bl_src[nbl++] = (int)((long)tk * K + q);
+        }
+    }
+    r->nbl = nbl;
     rc = 0;
 out:
     free(src);
@@ -903,14 +948,21 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
         for (long c = 0; c < r->nC; c++)
             sv[(size_t)r->C_k[c] * K + r->C_j[c]] += r->C_g[c] * J[r->C_e[c]];
     }
+    const int fl = r->fl_state > 0;
     for (int k = 0; k < r->nt; k++) {
         double *sk = sv + (size_t)k * K;
-        for (long e = r->tt_ptr[k]; e < r->tt_ptr[k + 1]; e++) {
-            int l = r->TT_l[e];
-            double v = J[r->TT_e[e]];
-            const double *sl = sv + (size_t)l * K;
-            for (int j = 0; j < r->dn[l]; j++)
-                sk[r->TT_map[(size_t)e * K + j]] += v * sl[j];
+        if (fl) { /* the loop below as a flat list */
+            const int *restrict td = r->tl_dst, *restrict te = r->tl_e, *restrict ts = r->tl_src;
+            for (int i = r->tl_ptr[k], e = r->tl_ptr[k + 1]; i < e; i++)
+                sv[td[i]] += J[te[i]] * sv[ts[i]];
+        } else {
+            for (long e = r->tt_ptr[k]; e < r->tt_ptr[k + 1]; e++) {
+                int l = r->TT_l[e];
+                double v = J[r->TT_e[e]];
+                const double *sl = sv + (size_t)l * K;
+                for (int j = 0; j < r->dn[l]; j++)
+                    sk[r->TT_map[(size_t)e * K + j]] += v * sl[j];
+            }
         }
         double d = J[r->t_diag[k]];
         if (d == 0 || !isfinite(d))
@@ -923,7 +975,12 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
         for (int j = 0; j < r->dn[k]; j++)
             sk[j] = -sk[j] / d;
     }
-    for (long b = 0; b < r->nB; b++) {
+    if (fl) { /* the loop below as a flat list */
+        const int *restrict bd = r->bl_dst, *restrict be = r->bl_e, *restrict bs = r->bl_src;
+        for (long i = 0, e = r->nbl; i < e; i++)
+            Jr[bd[i]] += J[be[i]] * sv[bs[i]];
+    }
+    for (long b = 0; !fl && b < r->nB; b++) {
         double v = J[r->B_e[b]];
         int tk = r->B_t[b];
         const double *st = sv + (size_t)tk * K;
