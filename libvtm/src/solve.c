@@ -109,14 +109,23 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *us
     return isfinite(s0 + s1 + s2 + s3) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
 }
 
+/* The Jacobian's SUNMatZero: nothing. IDAS zeroes the matrix before each
+ * jac_fn, values, pattern and all, and jac_fn writes them all (the reduced
+ * and the full Jacobian set every value). */
+static int mat_zero_none(SUNMatrix A)
+{
+    (void)A;
+    return 0;
+}
+
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
                   SUNMatrix J, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
 {
     vtm_sim *s = user;
     s->calls_jac++;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
-    /* IDAS zeroes the matrix, pattern included, before each call: copy the
-     * fixed pattern back (KLU's symbolic analysis is kept regardless) */
+    /* the fixed pattern (KLU's symbolic analysis is kept regardless): IDAS
+     * would have zeroed it but for mat_zero_none */
     const long *colptr = RED(s) ? s->red->colptr : s->colptr;
     const long *rowind = RED(s) ? s->red->rowind : s->rowind;
     long n = NU(s), nnz = RED(s) ? s->red->nnz : s->nnz;
@@ -527,6 +536,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
     s->A = SUNSparseMatrix(nu, nu, RED(s) ? s->red->nnz : s->nnz, CSC_MAT, sun);
     if (!s->A)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for the Jacobian");
+    ((SUNMatrix)s->A)->ops->zero = mat_zero_none; /* jac_fn writes every value */
     s->LS = SUNLinSol_KLU(yy, (SUNMatrix)s->A, sun);
     if (!s->LS)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNLinSol_KLU failed");
