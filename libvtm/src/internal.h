@@ -680,6 +680,7 @@ struct vtm_sim {
     void *sunctx;
     void *ida;
     void *yy, *yyp, *id, *yq, *A, *LS;
+    int A_pattern;             /* jac_fn wrote the pattern into A (nothing else writes it) */
     void *yq_atol, *yq_dky;    /* the accounts' absolute tolerances [J] (solve.c,
                                 * quad_tolerances) and a vector for their rates */
     double *yq_scale;          /* per account: the size [J] its tolerance was set from */

@@ -124,12 +124,14 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
     vtm_sim *s = user;
     s->calls_jac++;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
-    /* the fixed pattern (KLU's symbolic analysis is kept regardless): IDAS
-     * would have zeroed it but for mat_zero_none */
+    /* the fixed pattern, once (KLU's symbolic analysis is kept regardless):
+     * IDAS would zero it before each call but for mat_zero_none */
     const long *colptr = RED(s) ? s->red->colptr : s->colptr;
     const long *rowind = RED(s) ? s->red->rowind : s->rowind;
     long n = NU(s), nnz = RED(s) ? s->red->nnz : s->nnz;
-    if (sizeof(sunindextype) == sizeof(long)) {
+    if (s->A_pattern && J == (SUNMatrix)s->A) {
+        ;
+    } else if (sizeof(sunindextype) == sizeof(long)) {
         memcpy(cp, colptr, sizeof(long) * (size_t)(n + 1));
         memcpy(ri, rowind, sizeof(long) * (size_t)nnz);
     } else {
@@ -138,6 +140,7 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
         for (long k = 0; k < nnz; k++)
             ri[k] = (sunindextype)rowind[k];
     }
+    s->A_pattern = J == (SUNMatrix)s->A;
     if ((RED(s) ? vtm__reduce_jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J))
                 : vtm__jacobian(s, t, NV(yy), NV(yp), cj, SUNSparseMatrix_Data(J))) != 0)
         return -1;
@@ -537,6 +540,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
     if (!s->A)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory for the Jacobian");
     ((SUNMatrix)s->A)->ops->zero = mat_zero_none; /* jac_fn writes every value */
+    s->A_pattern = 0;
     s->LS = SUNLinSol_KLU(yy, (SUNMatrix)s->A, sun);
     if (!s->LS)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNLinSol_KLU failed");
