@@ -464,6 +464,87 @@ static void test_reduced_jacobian(void **state)
     finish(&f);
 }
 
+/* The full Jacobian with and without the law and capacity elements'
+ * records (build.c jac_records: the resistances and the volumes of constant
+ * heat that are no reference add their entries themselves otherwise), and
+ * the reduced one with and without vtm__reduce_jacobian's flat lists: the
+ * same bits, at the state reached, with every flow reversed, and with a NaN
+ * flow (the records step aside, the components name it: the same failure). */
+static void jacobian_both_ways(vtm_sim *s, double t, const double *y, const double *yp,
+                               double cj, double *J1, double *J2)
+{
+    memset(J1, 0x5a, sizeof(double) * (size_t)s->nnz); /* anything: both must write it all */
+    memset(J2, 0xa5, sizeof(double) * (size_t)s->nnz);
+    int rc1 = vtm__jacobian_of(s, -1, t, y, yp, cj, J1);
+    const struct vtm__jrec **keep = malloc(sizeof *keep * (size_t)s->ncomps);
+    assert_non_null(keep);
+    for (int i = 0; i < s->ncomps; i++) {
+        keep[i] = s->comps[i].jrec;
+        s->comps[i].jrec = NULL;
+    }
+    int rc2 = vtm__jacobian_of(s, -1, t, y, yp, cj, J2);
+    for (int i = 0; i < s->ncomps; i++)
+        s->comps[i].jrec = keep[i];
+    free(keep);
+    assert_int_equal(rc1, rc2);
+    assert_memory_equal(J1, J2, sizeof(double) * (size_t)s->nnz);
+}
+
+static void test_jacobian_records(void **state)
+{
+    (void)state;
+    fixture f;
+    load(&f, reversed_loop, 0);
+    run_to(&f, 50);
+    vtm_sim *s = f.sim;
+    int n = s->n, recs = 0;
+    double *y = malloc(sizeof(double) * n), *yp = malloc(sizeof(double) * n);
+    double *J1 = malloc(sizeof(double) * (size_t)s->nnz), *J2 = malloc(sizeof(double) * (size_t)s->nnz);
+    assert_true(y && yp && J1 && J2);
+    memcpy(y, vtm__sim_y(s), sizeof(double) * n);
+    memcpy(yp, vtm__sim_yp(s), sizeof(double) * n);
+    for (int i = 0; i < s->ncomps; i++)
+        recs += s->comps[i].jrec != NULL;
+    assert_int_equal(recs, 6); /* r1, r2, r3 and the volumes b, c, d (a is the reference) */
+    jacobian_both_ways(s, 50, y, yp, 0.37, J1, J2);
+    for (int b = 0; b < s->nbranches; b++)
+        y[s->branches[b]->m] = -y[s->branches[b]->m];
+    jacobian_both_ways(s, 50, y, yp, 0.37, J1, J2);
+    y[s->branches[1]->m] = NAN;
+    jacobian_both_ways(s, 50, y, yp, 0.37, J1, J2);
+    free(y), free(yp), free(J1), free(J2);
+    finish(&f);
+    /* the reduced ring: the lists against the loops */
+    char text[16384];
+    ring_text(text, sizeof text, 12);
+    start(&f, text);
+    run_to(&f, 50);
+    s = f.sim;
+    vtm__reduce *r = s->red;
+    assert_true(r && r->nt == 11);
+    double *yr = malloc(sizeof(double) * r->n), *ypr = malloc(sizeof(double) * r->n);
+    J1 = malloc(sizeof(double) * (size_t)r->nnz), J2 = malloc(sizeof(double) * (size_t)r->nnz);
+    assert_true(yr && ypr && J1 && J2);
+    vtm__reduce_compress(s, vtm__sim_y(s), yr);
+    vtm__reduce_compress(s, vtm__sim_yp(s), ypr);
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass) /* every flow reversed: the one flow unknown */
+            for (int i = 0; i < r->n; i++)
+                if (s->red->rep[i] == s->branches[0]->m)
+                    yr[i] = -yr[i];
+        memset(J1, 0x5a, sizeof(double) * (size_t)r->nnz);
+        memset(J2, 0xa5, sizeof(double) * (size_t)r->nnz);
+        assert_int_equal(vtm__reduce_jacobian(s, 50, yr, ypr, 0.37, J1), 0);
+        assert_int_equal(r->fl_state, 1);
+        r->fl_state = -1; /* the loops */
+        assert_int_equal(vtm__reduce_jacobian(s, 50, yr, ypr, 0.37, J2), 0);
+        r->fl_state = 1;
+        assert_memory_equal(J1, J2, sizeof(double) * (size_t)r->nnz);
+    }
+    free(yr), free(ypr), free(J1), free(J2);
+    finish(&f);
+}
+
 /* The viscosity-corrected resistance's equation is not torn (it reads a
  * temperature), the plain ones are; the run equals the unreduced one. */
 static void test_viscosity_not_torn(void **state)
@@ -826,6 +907,7 @@ int main(void)
         cmocka_unit_test(test_reduce_key),
         cmocka_unit_test(test_volume_residual_frame),
         cmocka_unit_test(test_reduce_full_F),
+        cmocka_unit_test(test_jacobian_records),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
