@@ -118,6 +118,31 @@ static int mat_zero_none(SUNMatrix A)
     return 0;
 }
 
+/* The linear solver's setup: SUNLinSolSetup_KLU, but where it would analyse
+ * the pattern again (the first factorisation after SUNLinSolInitialize,
+ * which every IDAReInit brings: five times in the start's IDACalcIC tries)
+ * the analysis it has is kept: the pattern is the matrix's for good (jac_fn
+ * writes it once), and klu_analyze of the same pattern with the same
+ * settings gives the same ordering, so the fresh factorisation is the one it
+ * would make. Where that factorisation fails, SUNLinSolSetup_KLU's own path
+ * (analysis and all) says what went wrong. */
+static int ls_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    SUNLinearSolverContent_KLU k = (SUNLinearSolverContent_KLU)S->content;
+    if (k->first_factorize && k->symbolic) {
+        if (k->numeric)
+            sun_klu_free_numeric(&k->numeric, &k->common);
+        k->numeric = sun_klu_factor(SUNSparseMatrix_IndexPointers(A), SUNSparseMatrix_IndexValues(A),
+                                    SUNSparseMatrix_Data(A), k->symbolic, &k->common);
+        if (k->numeric) {
+            k->first_factorize = 0;
+            k->last_flag = SUNLS_SUCCESS;
+            return SUNLS_SUCCESS;
+        }
+    }
+    return SUNLinSolSetup_KLU(S, A);
+}
+
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
                   SUNMatrix J, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
 {
@@ -544,6 +569,7 @@ vtm_status vtm__solver_start(vtm_sim *s)
     s->LS = SUNLinSol_KLU(yy, (SUNMatrix)s->A, sun);
     if (!s->LS)
         return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "SUNLinSol_KLU failed");
+    ((SUNLinearSolver)s->LS)->ops->setup = ls_setup; /* one analysis of the pattern */
     CHECK(IDASetLinearSolver(s->ida, (SUNLinearSolver)s->LS, (SUNMatrix)s->A),
           "IDASetLinearSolver");
     CHECK(IDASetJacFn(s->ida, jac_fn), "IDASetJacFn");
