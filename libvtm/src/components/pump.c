@@ -224,16 +224,66 @@ static void power(machine *p, vtm_eval *ev, vtm_dual *P, vtm_node_state *sa, vtm
     vtm_dual_chain2(P, v / p->div, dx / p->div, &x, de / p->div, &eps);
 }
 
+/* An internal fluid node of a constant liquid whose state the host gives as
+ * node_state's constant case: T and p their unknowns alone, rho constant. */
+static int plain_liquid(const vtm_node_def *d)
+{
+    return !d->external && d->kind == VTM_NODE_FLUID && d->medium &&
+           d->medium->kind == VTM_LIQUID && !d->medium->table && d->T >= 0 && d->p >= 0 &&
+           d->T != d->p;
+}
+
+/* jacobian's pump (not a fan) between two such nodes with a speed of no
+ * unknowns (w: a number, an input, a table of them): the same entries by the
+ * same operations in the same order as the general code below, without the
+ * node states and the duals it then builds: rho's gradient is empty, each
+ * pressure's is its unknown alone, so the shaft power's gradient is on p_b,
+ * p_a and m (rise = p_b - p_a, q = m / rho, x = rise q, P = shaft(x, eps) /
+ * div, each summed from 0 as the dual operations sum), and the transport is
+ * branch_jacobian's with that P. 0: not that case, nothing added. */
+static int jacobian_plain(machine *p, vtm_eval *ev, const vtm_dual *w)
+{
+    const vtm_branch *br = &p->br;
+    const vtm_node_def *da = api->node_info(br->a), *db = api->node_info(br->b);
+    if (p->fan || w->n != 0 || !plain_liquid(da) || !plain_liquid(db) || da->p == db->p ||
+        br->m == da->p || br->m == db->p || br->m < 0)
+        return 0;
+    const double *y = api->y(ev);
+    double m = api->branch_m(ev, br), reg = api->regularization(ev), dw, dm, dr, drh;
+    double rho = (m >= 0 ? da : db)->medium->rho; /* the upwind node's */
+    law_rise(p, w->v, m, rho, rho, reg, &dw, &dm, &dr, &drh);
+    api->jac_add(ev, br->eq, db->p, 1.0 * 1.0, 0);
+    api->jac_add(ev, br->eq, da->p, -1.0 * 1.0, 0);
+    api->jac_add(ev, br->eq, br->m, -(dm + drh * 0), 0);
+    /* power(): rise, q, x, eps (no entries), P */
+    double rise = 1.0 * y[db->p] + -1.0 * y[da->p], rb = 0.0 + 1.0 * 1.0, ra = 0.0 + -1.0 * 1.0;
+    double q = m / rho, qm = 0.0 + 1.0 / rho * 1.0;
+    double x = rise * q, xb = 0.0 + q * rb, xa = 0.0 + q * ra, xm = 0.0 + rise * qm;
+    double dw2, dr2, dx, de;
+    double e = power_scale(p, w->v, rho, api->regularization(ev), &dw2, &dr2);
+    double v = vtm__shaft_power(x, e, &dx, &de), k = dx / p->div;
+    vtm_dual P;
+    P.v = v / p->div;
+    P.n = 3;
+    P.idx[0] = db->p, P.d[0] = 0.0 + k * xb;
+    P.idx[1] = da->p, P.d[1] = 0.0 + k * xa;
+    P.idx[2] = br->m, P.d[2] = 0.0 + k * xm;
+    api->branch_jacobian(ev, br, &P);
+    return 1;
+}
+
 static void jacobian(vtm_comp *c, vtm_eval *ev)
 {
     machine *p = api->data(c);
     vtm_node_state sa, sb;
     vtm_dual w, P;
+    api->grad(ev, p->speed, &w); /* first: node_state has no effect but its result */
+    if (jacobian_plain(p, ev, &w))
+        return;
     double m = api->branch_m(ev, &p->br), reg = api->regularization(ev), dw, dm, dr, drh;
     double dsm = 0, wa = 0;
     api->node_state(ev, p->br.a, &sa);
     api->node_state(ev, p->br.b, &sb);
-    api->grad(ev, p->speed, &w);
     vtm_node_state *su = m >= 0 ? &sa : &sb;
     double rh = su->rho.v;
     if (p->fan)
