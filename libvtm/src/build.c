@@ -2229,10 +2229,8 @@ static inline __attribute__((always_inline)) void jac_add_by(vtm_eval *ev, const
  * momentum row, then api_branch_jacobian for the transport. 0: not that
  * case, nothing added. The caller checks that c->type is still the type
  * that declared the law. */
-static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
+static int law_jacobian_of(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
-    const vtm__law *law = c->law;
-    const vtm_branch *br = c->law_br;
     const vtm_node *a = br->a, *b = br->b;
     const vtm_medium *md = br->medium;
     const vtm_sim *s = ev->sim;
@@ -2254,6 +2252,19 @@ static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
     jac_add_by(ev, sc, br->eq, br->m, -dpm);
     api_branch_jacobian(ev, br, NULL); /* its plain case: both nodes internal */
     return 1;
+}
+
+static int law_jacobian(vtm_eval *ev, const vtm_comp *c)
+{
+    return law_jacobian_of(ev, c->law_br, c->law);
+}
+
+/* law.c's law_jacobian_plain for any law (a valve's at its opening, a heat
+ * exchanger's sides): law_jacobian's case, the same entries as its API
+ * calls make, without them; 0: not that case, nothing added. */
+int vtm__law_jacobian_host(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
+{
+    return br && br->medium && law_jacobian_of(ev, br, law);
 }
 
 /* ---- law and capacity elements' entries, resolved once per build ---------- */

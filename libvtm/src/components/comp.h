@@ -86,6 +86,11 @@ static inline void vtm__law_residual_inline(vtm_eval *ev, const vtm_branch *br, 
     api->branch_law_residual(ev, br, vtm__law_quadratic(law, m / md->rho, reg, NULL), 0);
 }
 void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
+/* The host's law_jacobian for br with this law: where the law is quadratic
+ * in a constant liquid between internal nodes, the entries law.c's
+ * law_jacobian_plain adds, by the same operations in the same order, added
+ * without the host calls: 1; else 0, nothing added. */
+int vtm__law_jacobian_host(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 /* Declare in setup that c's residual is exactly vtm__law_residual_inline(ev,
  * br, law) for as long as the component lives (br and law its data): the
  * host's chain pass may then evaluate it where it solves for a torn pressure

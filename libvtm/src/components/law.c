@@ -158,6 +158,8 @@ void vtm__law_residual(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
  * go in by jac_add (the same sums as jac_add_dual's) without the nodes' states. */
 static int law_jacobian_plain(vtm_eval *ev, const vtm_branch *br, const vtm__law *law)
 {
+    if (vtm__law_jacobian_host(ev, br, law)) /* the quadratic law between internal nodes */
+        return 1;
     const vtm_medium *md = br->medium;
     if (md->kind != VTM_LIQUID || md->table)
         return 0;
