@@ -475,6 +475,10 @@ struct vtm_comp {
     /* where a law or capacity element's entries sit in the CSC values,
      * resolved once per build (build.c jac_records), or NULL */
     const struct vtm__jrec *jrec;
+    /* vtm__energy_leaf: its residual is exactly this term (reduce.c's pass adds
+     * it while c->type is leaf_type), else NULL */
+    const struct vtm__leaf *leaf;
+    const vtm_type *leaf_type;
 };
 
 /* The CSC position of a Jacobian entry (eq, u) as a component last added it. */
@@ -943,7 +947,11 @@ typedef struct vtm__reduce {
     int *t_of_u;               /* [s->n] torn index of an unknown, -1 */
     int *t_comp;               /* [nt] the component that writes the equation */
     struct vtm__tlaw *t_law;   /* [nt] a law element's pair resolved once (reduce.c), or NULL */
+    struct vtm__tlawc *t_cls;  /* [nt_cls] their constants (reduce.c) */
+    int nt_cls;
+    double t_reg;              /* the regularisation t_cls's d^2 are at */
     int *others, nothers;      /* the components that own no torn equation, in model order */
+    struct vtm__leaf *o_leaf;  /* [nothers] each one's declared leaf term, T -1: none (reduce.c) */
     int *acc_t, nacc_t;        /* the pairs whose pressures the accounts read (quadratures) */
     int *dn, *dcol;            /* [nt], [nt*dmax]: the reduced unknowns each depends on */
     double *sv;                /* [nt*dmax] dp/dy_r on them (Jacobian) */
@@ -979,6 +987,8 @@ typedef struct vtm__reduce {
     int key_ok;
     int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
     int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
+    int *zrange, nzrange;      /* [2 nzrange] (first, count): runs of rows covering the kept
+                                * and zrow ones (and torn ones, which are 0 between passes) */
     int fzero;                 /* 0: F holds what the search left: vtm__reduce_residual zeroes
                                 * all of it once, then only the kept rows and zrow */
     struct vtm__reduce *alias; /* with torn pairs: the aliases alone (vtm__reduce_for_sens) */

@@ -142,7 +142,10 @@ static void free_red(vtm__reduce *r)
     free(r->t_of_u);
     free(r->t_comp);
     free(r->t_law);
+    free(r->t_cls);
     free(r->others);
+    free(r->o_leaf);
+    free(r->zrange);
     free(r->acc_t);
     free(r->dn);
     free(r->dcol);
@@ -471,6 +474,41 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
     for (int i = 0; i < s->neq; i++)
         if (!kept[i])
             r->zrow[r->nzrow++] = i;
+    /* the runs vtm__reduce_residual zeroes F by: every row but the torn ones'
+     * longer stretches (a torn row is 0 between passes, so zeroing it as well
+     * changes nothing; across fewer than a cache line's 8 the run goes on) */
+    memset(kept, 0, (size_t)s->neq + 1);
+    for (int k = 0; k < r->nt; k++)
+        kept[r->t_eq[k]] = 1; /* here: torn */
+    free(r->zrange);
+    r->zrange = vtm__alloc(sizeof(int) * 2 * ((size_t)s->neq + 1));
+    if (!r->zrange) {
+        free(kept);
+        return -1;
+    }
+    r->nzrange = 0;
+    for (int i = 0; i < s->neq;) {
+        if (kept[i]) {
+            i++;
+            continue;
+        }
+        int j = i;
+        for (;;) {
+            while (j < s->neq && !kept[j])
+                j++;
+            int g = j;
+            while (g < s->neq && kept[g] && g - j < 8)
+                g++;
+            if (g < s->neq && !kept[g] && g - j < 8)
+                j = g; /* a short torn gap: zeroed with the rest */
+            else
+                break;
+        }
+        r->zrange[2 * r->nzrange] = i;
+        r->zrange[2 * r->nzrange + 1] = j - i;
+        r->nzrange++;
+        i = j;
+    }
     free(kept);
     r->fzero = 0; /* the search above left values in F */
     return 0;
@@ -493,15 +531,27 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
 /* A torn pair whose component is a law element (vtm__law_element) with the
  * quadratic law in a constant liquid between two internal nodes, its one
  * branch writing the pair's equation: what its residual and
- * branch_law_residual would read, resolved once (tear_laws). */
+ * branch_law_residual would read, resolved once (tear_laws), in the order
+ * law_pair reads it, one record per pair in chain order; the constants
+ * (law, medium) in a class that pairs with the same ones share (a chain's
+ * resistances mostly do), so that the pass reads 56 bytes per pair and a few
+ * classes instead of the component's law and the branch's nodes. */
 typedef struct vtm__tlaw {
-    const vtm__law *law;         /* NULL: the pair goes through its component */
-    const vtm_branch *br;
-    vtm_comp *c;
-    int eq, u, m, pa, pb, Ta, Tb; /* the pair's equation and pressure; the branch's y indices */
-    int ma, mb, ea, eb;           /* its nodes' mass (or -1) and energy rows */
-    double rho, cp;
+    int cls;                      /* r->t_cls, or -1: the pair goes through its component */
+    int m, pa, pb, Ta, Tb;        /* the branch's y indices */
+    int upa;                      /* 1: the pair's pressure is pa, 0: pb */
+    int ea, eb;                   /* its nodes' energy rows */
+    int ma, mb;                   /* their mass rows, -1: a reference's, or a dropped row that
+                                   * only law pairs write (left at the 0 it is) */
+    double rcp;                   /* 1 / t_coef where t_coef is a power of two (then
+                                   * x * rcp == x / t_coef exactly), else 0 */
 } vtm__tlaw;
+
+typedef struct vtm__tlawc {
+    double c2, c1, flow_scale;    /* the law's (law.h) */
+    double rho, cp;               /* the medium's */
+    double d2;                    /* the regularisation's d^2 at r->t_reg (tlaw_reg) */
+} vtm__tlawc;
 
 void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law)
 {
@@ -510,63 +560,160 @@ void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law)
     c->law_type = c->type;
 }
 
+void vtm__energy_leaf(vtm_comp *c, const vtm__leaf *lf)
+{
+    c->leaf = lf;
+    c->leaf_type = c->type;
+}
+
+/* r->o_leaf: the declared leaf term of each of r->others (vtm__energy_leaf),
+ * copied in pass order, T = -1 for one without: the pass reads 24 bytes per
+ * volume there instead of its component, its data and their pointers. 0, -1
+ * out of memory. */
+static int others_leaf(vtm_sim *s, vtm__reduce *r)
+{
+    free(r->o_leaf);
+    r->o_leaf = vtm__alloc(sizeof *r->o_leaf * (size_t)(r->nothers ? r->nothers : 1));
+    if (!r->o_leaf)
+        return -1;
+    for (int i = 0; i < r->nothers; i++) {
+        const vtm_comp *c = &s->comps[r->others[i]];
+        int ok = c->leaf && c->type == c->leaf_type && (unsigned)c->leaf->T < (unsigned)s->n &&
+                 (unsigned)c->leaf->eq < (unsigned)s->neq && c->leaf->heat;
+        r->o_leaf[i] = ok ? *c->leaf : (vtm__leaf){.T = -1};
+    }
+    return 0;
+}
+
+/* 1/c when c is a power of two (x * (1/c) == x / c for every x then), else 0. */
+static double exact_rcp(double c)
+{
+    int e;
+    if (!isfinite(c) || c == 0 || fabs(frexp(c, &e)) != 0.5 || e < -1000 || e > 1000)
+        return 0;
+    return 1 / c;
+}
+
+/* The classes' d^2 at regularisation reg: law_pair's d = VTM_Q_SMALL reg
+ * flow_scale, as vtm__law_quadratic has it (the same operations). */
+static void tlaw_reg(vtm__reduce *r, double reg)
+{
+    for (int i = 0; i < r->nt_cls; i++) {
+        double rg = reg;
+        if (r->t_cls[i].flow_scale > 0)
+            rg *= r->t_cls[i].flow_scale;
+        double d = VTM_Q_SMALL * rg;
+        r->t_cls[i].d2 = d * d;
+    }
+    r->t_reg = reg;
+}
+
 /* r->t_law for the pairs of r->t_*: 0, -1 out of memory. A component's type
  * does not change after the build (test_jacobian swaps one's jacobian, which
- * vtm__jacobian_of checks at each call): checked here once. */
+ * vtm__jacobian_of checks at each call), nor a law element's law: checked and
+ * copied here once. */
 static int tear_laws(vtm_sim *s, vtm__reduce *r)
 {
     free(r->t_law);
+    free(r->t_cls);
+    r->t_cls = NULL;
+    r->nt_cls = 0;
     r->t_law = vtm__alloc(sizeof *r->t_law * (size_t)(r->nt ? r->nt : 1));
-    if (!r->t_law)
+    r->t_cls = vtm__alloc(sizeof *r->t_cls * (size_t)(r->nt ? r->nt : 1));
+    char *kept = vtm__alloc((size_t)s->neq + 1);
+    int *lawrows = vtm__alloc(sizeof(int) * ((size_t)s->neq + 1));
+    if (!r->t_law || !r->t_cls || !kept || !lawrows) {
+        free(kept);
+        free(lawrows);
         return -1;
+    }
+    for (int i = 0; i < r->neq; i++)
+        kept[r->eq[i]] = 1;
     for (int k = 0; k < r->nt; k++) {
         vtm_comp *c = &s->comps[r->t_comp[k]];
         const vtm_branch *br = c->law_br;
         const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
         const vtm_medium *md = br ? br->medium : NULL;
+        r->t_law[k].cls = -1;
         if (!c->law || c->type != c->law_type || c->law->power || c->nbranches != 1 || !a || !b || !(a->plain & b->plain) ||
             md->kind != VTM_LIQUID || md->table || br->shaft || br->eq != r->t_eq[k] ||
-            (unsigned)br->m >= (unsigned)s->n)
+            (unsigned)br->m >= (unsigned)s->n || (r->t_u[k] != a->def.p && r->t_u[k] != b->def.p) ||
+            a->def.p == b->def.p)
             continue;
+        vtm__tlawc lc = {.c2 = c->law->c2, .c1 = c->law->c1, .flow_scale = c->law->flow_scale,
+                         .rho = md->rho, .cp = md->cp};
+        /* the class of the same constants (bit for bit): the last few looked at */
+        int cls = -1;
+        for (int i = r->nt_cls - 1; i >= 0 && i >= r->nt_cls - 8 && cls < 0; i--)
+            if (!memcmp(&r->t_cls[i], &lc, offsetof(vtm__tlawc, d2)))
+                cls = i;
+        if (cls < 0) {
+            cls = r->nt_cls++;
+            r->t_cls[cls] = lc;
+        }
         r->t_law[k] = (vtm__tlaw){
-            .law = c->law, .br = br, .c = c, .eq = r->t_eq[k], .u = r->t_u[k], .m = br->m,
-            .pa = a->def.p, .pb = b->def.p, .Ta = a->def.T, .Tb = b->def.T,
-            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq, .ea = a->def.energy_eq,
-            .eb = b->def.energy_eq, .rho = md->rho, .cp = md->cp};
+            .cls = cls, .m = br->m, .pa = a->def.p, .pb = b->def.p, .upa = r->t_u[k] == a->def.p,
+            .Ta = a->def.T, .Tb = b->def.T, .ea = a->def.energy_eq, .eb = b->def.energy_eq,
+            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq, .rcp = exact_rcp(r->t_coef[k])};
+        if (a->flow_mass_eq >= 0 && !kept[a->flow_mass_eq])
+            lawrows[a->flow_mass_eq]++;
+        if (b->flow_mass_eq >= 0 && !kept[b->flow_mass_eq])
+            lawrows[b->flow_mass_eq]++;
     }
+    /* A dropped mass row is zero at every state (reduce.c's header): where
+     * law pairs add both its flows (a node of two branches), their m and -m
+     * sum to +0 exactly, what vtm__reduce_residual zeroed it to: they need not
+     * add them. */
+    for (int k = 0; k < r->nt; k++) {
+        vtm__tlaw *tl = &r->t_law[k];
+        if (tl->cls < 0)
+            continue;
+        if (tl->ma >= 0 && !kept[tl->ma] && lawrows[tl->ma] == 2)
+            tl->ma = -1;
+        if (tl->mb >= 0 && !kept[tl->mb] && lawrows[tl->mb] == 2)
+            tl->mb = -1;
+    }
+    free(kept);
+    free(lawrows);
+    tlaw_reg(r, s->reg_scale > 1 ? s->reg_scale : 1.0);
     return 0;
 }
 
-/* A law pair (tl->law set) without its component: resistance.c's residual
+/* A law pair (tl->cls set) without its component: resistance.c's residual
  * (vtm__law_residual_inline) and api_branch_law_residual's chain case, the
  * same operations in the same order (so the same bits), the regularisation
- * read once per pass (reg). 0, nothing done but the trial: the momentum term
- * is not finite, the pair goes through its component (which names it). */
-static inline __attribute__((always_inline)) int law_pair(vtm__reduce *r, vtm_eval *ev,
-                                                         double *y, double *Fs, int full,
-                                                         int k, const vtm__tlaw *tl, double reg)
+ * its class's at this pass's. 0, nothing done but the trial: the momentum
+ * term is not finite, the pair goes through its component (which names it).
+ * Its equation's row is left as it is, 0: vtm__reduce_residual zeroes F
+ * once, and only the pair's component writes that row (s->ewriter), where
+ * chain_pair leaves it 0 again. */
+static inline __attribute__((always_inline)) int law_pair(vtm_sim *s, vtm__reduce *r,
+                                                         vtm_eval *ev, double *y, double *Fs,
+                                                         int full, int k, const vtm__tlaw *tl)
 {
-    const vtm__law *law = tl->law;
-    if (law->flow_scale > 0)
-        reg *= law->flow_scale;
-    double *pu = &y[tl->u];
-    *pu = r->t_val[k]; /* the trial */
+    const vtm__tlawc *lc = &r->t_cls[tl->cls];
+    double *pu = &y[tl->upa ? tl->pa : tl->pb];
+    double trial = r->t_val[k];
+    *pu = trial;
     double m = y[tl->m];
-    double dp = vtm__law_quadratic(law, m / tl->rho, reg, NULL);
+    double q = m / lc->rho;
+    /* vtm__law_quadratic: c2 reg_at(q, 2, d) + c1 q, reg_at = q sqrt(q^2 + d^2) */
+    double dp = lc->c2 * (q * sqrt(q * q + lc->d2)) + lc->c1 * q;
     double Fm = y[tl->pa] - y[tl->pb] - dp;
     if (!isfinite(Fm))
         return 0;
-    Fs[tl->eq] = 0; /* solved: its value at p, as chain_pair leaves it */
-    *pu -= Fm / r->t_coef[k];
-    r->t_val[k] = *pu; /* finite: Fm is and t_coef is nonzero */
+    double p = trial - (tl->rcp != 0 ? Fm * tl->rcp : Fm / r->t_coef[k]);
+    *pu = p;
+    r->t_val[k] = p; /* finite: Fm is and t_coef is nonzero */
     if (!full)
         return 1;
     int fwd = m >= 0;
-    double T = y[fwd ? tl->Ta : tl->Tb], p = y[fwd ? tl->pa : tl->pb];
-    double H = m * (tl->cp * T + p / tl->rho);
+    double Tu = y[fwd ? tl->Ta : tl->Tb], pup = y[fwd ? tl->pa : tl->pb];
+    double H = m * (lc->cp * Tu + pup / lc->rho);
     if (!isfinite(H)) {
-        ev->comp = tl->c;
-        vtm__transport_general(ev, tl->br, 0);
+        vtm_comp *c = &s->comps[r->t_comp[k]];
+        ev->comp = c;
+        vtm__transport_general(ev, c->law_br, 0);
         return 1;
     }
     if (tl->ma >= 0)
@@ -576,6 +723,72 @@ static inline __attribute__((always_inline)) int law_pair(vtm__reduce *r, vtm_ev
     Fs[tl->ea] += H;
     Fs[tl->eb] -= H;
     return 1;
+}
+
+static void chain_pair_cold(vtm_sim *s, vtm_eval *ev, double *y, double *Fs, int k)
+    __attribute__((noinline, cold));
+
+/* law_pair for the run of pairs from k0 of one class in a residual pass
+ * (full), the class's constants in registers and the law's dp reused while
+ * the flow is the same (bit for bit: a series chain's pairs are one flow):
+ * the same operations on the same numbers, so the same bits. Each pressure is
+ * computed from the trial (the pair's last one) in place of y[u] as law_pair
+ * reads it after writing it there. Returns the pair after the run; a pair whose
+ * terms are not finite goes through its component (law_pair's cases). */
+static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *F, int k0)
+{
+    const vtm__tlaw *restrict tl = r->t_law;
+    const vtm__tlawc *lc = &r->t_cls[tl[k0].cls];
+    const double c2 = lc->c2, c1 = lc->c1, d2 = lc->d2, rho = lc->rho, cp = lc->cp;
+    const int cls = tl[k0].cls, nt = r->nt;
+    double *restrict tv = r->t_val;
+    double mlast = 0, dp = 0;
+    int have = 0, k = k0;
+    for (; k < nt && tl[k].cls == cls; k++) {
+        const vtm__tlaw *t = &tl[k];
+        double trial = tv[k], m = y[t->m];
+        if (!have || memcmp(&m, &mlast, sizeof m)) {
+            double q = m / rho;
+            dp = c2 * (q * sqrt(q * q + d2)) + c1 * q;
+            mlast = m;
+            have = 1;
+        }
+        double ya = y[t->pa], yb = y[t->pb];
+        if (t->upa)
+            ya = trial;
+        else
+            yb = trial;
+        double Fm = ya - yb - dp;
+        double p = trial - (t->rcp != 0 ? Fm * t->rcp : Fm / r->t_coef[k]);
+        if (t->upa)
+            ya = p;
+        else
+            yb = p;
+        int fwd = m >= 0;
+        double Tu = y[fwd ? t->Ta : t->Tb], pup = fwd ? ya : yb;
+        double H = m * (cp * Tu + pup / rho);
+        if ((Fm - Fm) + (H - H) != 0) { /* not both finite */
+            if (!isfinite(Fm)) {
+                chain_pair_cold(s, ev, y, F, k);
+                continue;
+            }
+            y[t->upa ? t->pa : t->pb] = p;
+            tv[k] = p;
+            vtm_comp *c = &s->comps[r->t_comp[k]];
+            ev->comp = c;
+            vtm__transport_general(ev, c->law_br, 0);
+            continue;
+        }
+        y[t->upa ? t->pa : t->pb] = p;
+        tv[k] = p;
+        if (t->ma >= 0)
+            F[t->ma] += m;
+        if (t->mb >= 0)
+            F[t->mb] -= m;
+        F[t->ea] += H;
+        F[t->eb] -= H;
+    }
+    return k;
 }
 
 /* The torn pressures of the full (y, y') in chain order: each pair's
@@ -632,6 +845,12 @@ static inline __attribute__((always_inline)) void chain_pair(vtm_sim *s, vtm_eva
     }
 }
 
+/* chain_pair of a residual pass (full) out of law_run's loop. */
+static void chain_pair_cold(vtm_sim *s, vtm_eval *ev, double *y, double *Fs, int k)
+{
+    chain_pair(s, ev, y, Fs, 1, k);
+}
+
 static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, const int *list,
                  int nlist)
 {
@@ -645,15 +864,26 @@ static int chain(vtm_sim *s, vtm_eval *ev, double *y, double *yp, double *F, con
     ev->torn = 1;
     const vtm__tlaw *tl = r->t_law;
     double reg = s->reg_scale > 1 ? s->reg_scale : 1.0; /* api->regularization's */
+    if (tl && reg != r->t_reg)
+        tlaw_reg(r, reg);
     if (list)
         for (int q = 0; q < nlist; q++) {
             int k = list[q];
-            if (!tl || !tl[k].law || !law_pair(r, ev, y, Fs, full, k, &tl[k], reg))
+            if (!tl || tl[k].cls < 0 || !law_pair(s, r, ev, y, Fs, full, k, &tl[k]))
                 chain_pair(s, ev, y, Fs, full, k);
+        }
+    else if (full && tl)
+        for (int k = 0, nt = r->nt; k < nt;) {
+            if (tl[k].cls >= 0) {
+                k = law_run(s, r, ev, y, Fs, k);
+            } else {
+                chain_pair(s, ev, y, Fs, full, k);
+                k++;
+            }
         }
     else
         for (int k = 0, nt = r->nt; k < nt; k++)
-            if (!tl || !tl[k].law || !law_pair(r, ev, y, Fs, full, k, &tl[k], reg))
+            if (!tl || tl[k].cls < 0 || !law_pair(s, r, ev, y, Fs, full, k, &tl[k]))
                 chain_pair(s, ev, y, Fs, full, k);
     ev->torn = 0;
     return 0;
@@ -713,20 +943,16 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     expand_to(s, yr, ypr, y, yp, 0); /* chain() sets the torn y, r->yp's torn are 0 */
     r->key_ok = 0;
     /* F to zero: the rows the last pass wrote, the kept and the dropped ones
-     * (chain() zeroes the torn ones itself), which costs less than all of F
-     * (the ring: 3N rows, 2N of them not torn); F keeps the full residual
-     * after the pass (fixed.c names the largest) */
-    const int *restrict eq = r->eq, *restrict z = r->zrow;
+     * (the torn ones are 0 from the last pass: chain() leaves them so), by
+     * the runs of expand_lists (the ring: a few memsets); F keeps the full
+     * residual after the pass (fixed.c names the largest) */
+    const int *restrict eq = r->eq, *restrict zr = r->zrange;
     if (!r->fzero) {
         memset(F, 0, sizeof(double) * (size_t)s->neq);
         r->fzero = 1;
     } else {
-#pragma GCC unroll 4
-        for (int i = 0, neq = r->neq; i < neq; i++)
-            F[eq[i]] = 0;
-#pragma GCC unroll 4
-        for (int i = 0, nz = r->nzrow; i < nz; i++)
-            F[z[i]] = 0;
+        for (int i = 0, nz = r->nzrange; i < nz; i++)
+            memset(F + zr[2 * i], 0, sizeof(double) * (size_t)zr[2 * i + 1]);
     }
     vtm_eval ev;
     vtm__eval_begin(s, &ev, VTM__EV_RESIDUAL, t, y, yp);
@@ -742,8 +968,19 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
          * at, as far as the compiler knows, so it would load them again */
         vtm_comp *comps = s->comps;
         const int *oth = r->others;
-        for (int i = 0, no = r->nothers; i < no; i++)
+        const vtm__leaf *ol = r->o_leaf;
+        for (int i = 0, no = r->nothers; i < no; i++) {
+            const vtm__leaf *lf = &ol[i];
+            if (lf->T >= 0) { /* volume.c's residual_frame, its leaf case */
+                double T = y[lf->T];
+                double e = lf->C * yp[lf->T] - *lf->heat;
+                if (T > 0 && e - e == 0) {
+                    F[lf->eq] += e;
+                    continue;
+                }
+            }
             vtm__comp_residual(comps + oth[i], &ev);
+        }
     }
     vtm__eval_ranges(&ev);
     int rc = vtm__eval_finish(s, &ev);
@@ -970,6 +1207,8 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
         else if (d != r->t_coef[k]) { /* not the probes' constant (a mode of a plugin's law):
                                       * the chain solves with this one from now on */
             r->t_coef[k] = d;
+            if (r->t_law)
+                r->t_law[k].rcp = 0; /* law_pair divides by it */
             r->ign_nonzero++;
         }
         for (int j = 0; j < r->dn[k]; j++)
@@ -1366,7 +1605,7 @@ static int finalize(vtm_sim *s, vtm__reduce *r, tear_ctx *x)
         if (!owns[i])
             r->others[r->nothers++] = i;
     free(owns);
-    if (tear_laws(s, r)) /* after every change of the pairs' t_* */
+    if (tear_laws(s, r) || others_leaf(s, r)) /* after every change of the pairs' t_* */
         goto out;
     /* the pattern */
     long np = 0;

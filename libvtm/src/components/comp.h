@@ -100,6 +100,10 @@ void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law);
  * (law.h) in a Jacobian without sensitivities, for as long as the component
  * lives (cap its data): vtm__jacobian_of may then add it itself. */
 void vtm__capacity_element(vtm_comp *c, const vtm__cap *cap);
+/* Declare in setup that c's residual in a residual pass is exactly lf's term
+ * (law.h) for as long as the component lives (lf its data, fixed from then):
+ * the host's pass may add it itself, reading only lf (reduce.c). */
+void vtm__energy_leaf(vtm_comp *c, const vtm__leaf *lf);
 /* Reserve the branch's transport entries and its momentum entries. */
 void vtm__law_pattern(vtm_comp *c, const vtm_branch *br);
 /* The C1 step s(z) = z^2 (3 - 2 z) on 0 < z < 1, 0 below, 1 above; *ds = s'(z). */

@@ -1,8 +1,9 @@
 /*
  * law.h -- the resistance laws' data and their quadratic formula, shared by
  * the built-in flow elements (comp.h, law.c) and the host (reduce.c's chain
- * pass evaluates a declared law element's residual itself: vtm__law_element).
- * Only <math.h>: no host or plugin types.
+ * pass evaluates a declared law element's residual itself: vtm__law_element);
+ * and a volume's energy term, which the host's residual pass adds itself
+ * likewise (vtm__energy_leaf). Only <math.h>: no host or plugin types.
  */
 #ifndef VTM_LAW_H
 #define VTM_LAW_H
@@ -30,6 +31,15 @@ typedef struct vtm__cap {
     int eq, u;
     const double *rho, *cp, *V, *C_wall;
 } vtm__cap;
+/* A component's residual that is one term into its own equation,
+ *     e = C y'[T] - *heat,  F[eq] += e  where y[T] > 0 and e is finite
+ * (else its residual, which says why): a liquid volume of constant
+ * properties with a constant heat (volume.c's leaf case). */
+typedef struct vtm__leaf {
+    int T, eq;           /* y index, equation */
+    double C;            /* [J/K] */
+    const double *heat;  /* [W] where the constant heat keeps its value */
+} vtm__leaf;
 
 /* Regularised x |x|^(e-1) and its derivative (dfdx may be NULL). Inline: with
  * e = 2 and no derivative it is x sqrt(x^2 + d^2), no call. */

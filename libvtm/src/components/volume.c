@@ -66,6 +66,7 @@ typedef struct volume {
     double C;             /* C = rho V cp + C_wall [J/K] */
     int leaf;             /* plain, heat_c, no reference, no account: residual_frame's case */
     vtm__cap cap;         /* plain, heat_c, no reference: jacobian's one entry (law.h) */
+    vtm__leaf lf;         /* the leaf case for the host's pass (vtm__energy_leaf) */
 } volume;
 
 /* A liquid's cp(T) and dcp/dT (the constant and 0 for a constant medium). */
@@ -134,6 +135,10 @@ static int setup(vtm_comp *c)
         v->cap = (vtm__cap){.eq = v->e_energy, .u = v->T, .rho = &v->md->rho, .cp = &v->md->cp,
                             .V = &v->V, .C_wall = &v->C_wall};
         vtm__capacity_element(c, &v->cap);
+    }
+    if (v->leaf) { /* residual_frame's case, which the host may add itself */
+        v->lf = (vtm__leaf){.T = v->T, .eq = v->e_energy, .C = v->C, .heat = v->heat_c};
+        vtm__energy_leaf(c, &v->lf);
     }
     return 0;
 }
