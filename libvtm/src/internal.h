@@ -498,7 +498,7 @@ typedef enum {
 
 struct vtm_signal {
     vtm__sigkind kind;
-    double v;                  /* CONST */
+    double v;                  /* CONST (changed after the build: bump sim->const_gen) */
     int idx;                   /* UNKNOWN: unknown; DERIVED: var; INPUT: column */
     const vtm__input *input;
     int hint;
@@ -675,6 +675,9 @@ struct vtm_sim {
 
     /* evaluation */
     unsigned stamp;
+    unsigned const_gen;        /* bumped where a constant signal's value changes after the
+                                * build (sens.c, jaccheck.c: perturbations); reduce.c's pass
+                                * keeps copies of some (r->o_leaf) */
     double *y0, *yp0;          /* initial values */
     double *scratchF;
     double *stored0;           /* stored energy per component at start */
@@ -951,7 +954,9 @@ typedef struct vtm__reduce {
     int nt_cls;
     double t_reg;              /* the regularisation t_cls's d^2 are at */
     int *others, nothers;      /* the components that own no torn equation, in model order */
-    struct vtm__leaf *o_leaf;  /* [nothers] each one's declared leaf term, T -1: none (reduce.c) */
+    struct vtm__oleaf *o_leaf; /* [nothers] each one's declared leaf term, T -1: none (reduce.c) */
+    const double **o_heat;     /* [nothers] where its heat is kept (copied at o_gen) */
+    unsigned o_gen;            /* the sim's const_gen o_leaf's heats are copies at */
     int *acc_t, nacc_t;        /* the pairs whose pressures the accounts read (quadratures) */
     int *dn, *dcol;            /* [nt], [nt*dmax]: the reduced unknowns each depends on */
     double *sv;                /* [nt*dmax] dp/dy_r on them (Jacobian) */

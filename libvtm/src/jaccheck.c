@@ -484,18 +484,24 @@ int vtm__senscheck(vtm_model *m, int nstates, const char *const *what, double *c
                 }
             int r1, r2;
             vtm_sim *a = kind == 1 ? s : (sp ? sp : s), *b = kind == 1 ? s : (sm ? sm : s);
-            if (kind == 1)
+            if (kind == 1) {
                 g->v = p0 + h;
+                s->const_gen++; /* reduce.c keeps copies of some constants */
+            }
             r1 = vtm__residual(a, t, y, yp, Fp);
             for (int i = 0; i < nv && r1 == 0; i++)
                 vp[i] = vtm__var_value(a, i, t, y, yp, NULL);
-            if (kind == 1)
+            if (kind == 1) {
                 g->v = p0 - h;
+                s->const_gen++;
+            }
             r2 = vtm__residual(b, t, y, yp, Fm);
             for (int i = 0; i < nv && r2 == 0; i++)
                 vm[i] = vtm__var_value(b, i, t, y, yp, NULL);
-            if (kind == 1)
+            if (kind == 1) {
                 g->v = p0;
+                s->const_gen++;
+            }
             if (r1 != 0 || r2 != 0)
                 continue;
             for (int i = 0; i < neq; i++) {

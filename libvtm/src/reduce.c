@@ -145,6 +145,7 @@ static void free_red(vtm__reduce *r)
     free(r->t_cls);
     free(r->others);
     free(r->o_leaf);
+    free(r->o_heat);
     free(r->zrange);
     free(r->acc_t);
     free(r->dn);
@@ -534,22 +535,23 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
  * branch_law_residual would read, resolved once (tear_laws), in the order
  * law_pair reads it, one record per pair in chain order; the constants
  * (law, medium) in a class that pairs with the same ones share (a chain's
- * resistances mostly do), so that the pass reads 56 bytes per pair and a few
+ * resistances mostly do), so that the pass reads 40 bytes per pair and a few
  * classes instead of the component's law and the branch's nodes. */
 typedef struct vtm__tlaw {
     int cls;                      /* r->t_cls, or -1: the pair goes through its component */
     int m, pa, pb, Ta, Tb;        /* the branch's y indices */
-    int upa;                      /* 1: the pair's pressure is pa, 0: pb */
     int ea, eb;                   /* its nodes' energy rows */
     int ma, mb;                   /* their mass rows, -1: a reference's, or a dropped row that
                                    * only law pairs write (left at the 0 it is) */
-    double rcp;                   /* 1 / t_coef where t_coef is a power of two (then
-                                   * x * rcp == x / t_coef exactly), else 0 */
 } vtm__tlaw;
 
 typedef struct vtm__tlawc {
     double c2, c1, flow_scale;    /* the law's (law.h) */
     double rho, cp;               /* the medium's */
+    double coef, rcp;             /* the pairs' t_coef (a change takes a pair out: cls -1),
+                                   * 1 / coef where it is a power of two (then x * rcp ==
+                                   * x / coef exactly), else 0 */
+    int upa;                      /* 1: the pairs' pressure is their pa, 0: pb */
     double d2;                    /* the regularisation's d^2 at r->t_reg (tlaw_reg) */
 } vtm__tlawc;
 
@@ -566,22 +568,45 @@ void vtm__energy_leaf(vtm_comp *c, const vtm__leaf *lf)
     c->leaf_type = c->type;
 }
 
+/* A leaf term as the pass reads it: vtm__leaf with its heat's value (copied
+ * at s->const_gen: a constant does not change after the build but where it is
+ * perturbed, which bumps that). */
+typedef struct vtm__oleaf {
+    int T, eq;
+    double C, Q;
+} vtm__oleaf;
+
+/* The heats of r->o_leaf from where they are kept. */
+static void others_heat(vtm_sim *s, vtm__reduce *r)
+{
+    for (int i = 0; i < r->nothers; i++)
+        if (r->o_leaf[i].T >= 0)
+            r->o_leaf[i].Q = *r->o_heat[i];
+    r->o_gen = s->const_gen;
+}
+
 /* r->o_leaf: the declared leaf term of each of r->others (vtm__energy_leaf),
- * copied in pass order, T = -1 for one without: the pass reads 24 bytes per
- * volume there instead of its component, its data and their pointers. 0, -1
- * out of memory. */
+ * in pass order, T = -1 for one without: the pass reads 24 bytes per volume
+ * there instead of its component, its data and their pointers, and the
+ * heat's signal. 0, -1 out of memory. */
 static int others_leaf(vtm_sim *s, vtm__reduce *r)
 {
     free(r->o_leaf);
+    free(r->o_heat);
     r->o_leaf = vtm__alloc(sizeof *r->o_leaf * (size_t)(r->nothers ? r->nothers : 1));
-    if (!r->o_leaf)
+    r->o_heat = vtm__alloc(sizeof *r->o_heat * (size_t)(r->nothers ? r->nothers : 1));
+    if (!r->o_leaf || !r->o_heat)
         return -1;
     for (int i = 0; i < r->nothers; i++) {
         const vtm_comp *c = &s->comps[r->others[i]];
-        int ok = c->leaf && c->type == c->leaf_type && (unsigned)c->leaf->T < (unsigned)s->n &&
-                 (unsigned)c->leaf->eq < (unsigned)s->neq && c->leaf->heat;
-        r->o_leaf[i] = ok ? *c->leaf : (vtm__leaf){.T = -1};
+        const vtm__leaf *lf = c->leaf;
+        int ok = lf && c->type == c->leaf_type && (unsigned)lf->T < (unsigned)s->n &&
+                 (unsigned)lf->eq < (unsigned)s->neq && lf->heat;
+        r->o_leaf[i] = ok ? (vtm__oleaf){.T = lf->T, .eq = lf->eq, .C = lf->C}
+                          : (vtm__oleaf){.T = -1};
+        r->o_heat[i] = ok ? lf->heat : NULL;
     }
+    others_heat(s, r);
     return 0;
 }
 
@@ -640,8 +665,11 @@ static int tear_laws(vtm_sim *s, vtm__reduce *r)
             (unsigned)br->m >= (unsigned)s->n || (r->t_u[k] != a->def.p && r->t_u[k] != b->def.p) ||
             a->def.p == b->def.p)
             continue;
-        vtm__tlawc lc = {.c2 = c->law->c2, .c1 = c->law->c1, .flow_scale = c->law->flow_scale,
-                         .rho = md->rho, .cp = md->cp};
+        vtm__tlawc lc;
+        memset(&lc, 0, sizeof lc); /* the padding too: classes are compared bytewise */
+        lc.c2 = c->law->c2, lc.c1 = c->law->c1, lc.flow_scale = c->law->flow_scale;
+        lc.rho = md->rho, lc.cp = md->cp, lc.coef = r->t_coef[k];
+        lc.rcp = exact_rcp(r->t_coef[k]), lc.upa = r->t_u[k] == a->def.p;
         /* the class of the same constants (bit for bit): the last few looked at */
         int cls = -1;
         for (int i = r->nt_cls - 1; i >= 0 && i >= r->nt_cls - 8 && cls < 0; i--)
@@ -652,9 +680,9 @@ static int tear_laws(vtm_sim *s, vtm__reduce *r)
             r->t_cls[cls] = lc;
         }
         r->t_law[k] = (vtm__tlaw){
-            .cls = cls, .m = br->m, .pa = a->def.p, .pb = b->def.p, .upa = r->t_u[k] == a->def.p,
+            .cls = cls, .m = br->m, .pa = a->def.p, .pb = b->def.p,
             .Ta = a->def.T, .Tb = b->def.T, .ea = a->def.energy_eq, .eb = b->def.energy_eq,
-            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq, .rcp = exact_rcp(r->t_coef[k])};
+            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq};
         if (a->flow_mass_eq >= 0 && !kept[a->flow_mass_eq])
             lawrows[a->flow_mass_eq]++;
         if (b->flow_mass_eq >= 0 && !kept[b->flow_mass_eq])
@@ -692,7 +720,7 @@ static inline __attribute__((always_inline)) int law_pair(vtm_sim *s, vtm__reduc
                                                          int full, int k, const vtm__tlaw *tl)
 {
     const vtm__tlawc *lc = &r->t_cls[tl->cls];
-    double *pu = &y[tl->upa ? tl->pa : tl->pb];
+    double *pu = &y[lc->upa ? tl->pa : tl->pb];
     double trial = r->t_val[k];
     *pu = trial;
     double m = y[tl->m];
@@ -702,7 +730,7 @@ static inline __attribute__((always_inline)) int law_pair(vtm_sim *s, vtm__reduc
     double Fm = y[tl->pa] - y[tl->pb] - dp;
     if (!isfinite(Fm))
         return 0;
-    double p = trial - (tl->rcp != 0 ? Fm * tl->rcp : Fm / r->t_coef[k]);
+    double p = trial - (lc->rcp != 0 ? Fm * lc->rcp : Fm / lc->coef);
     *pu = p;
     r->t_val[k] = p; /* finite: Fm is and t_coef is nonzero */
     if (!full)
@@ -729,17 +757,21 @@ static void chain_pair_cold(vtm_sim *s, vtm_eval *ev, double *y, double *Fs, int
     __attribute__((noinline, cold));
 
 /* law_pair for the run of pairs from k0 of one class in a residual pass
- * (full), the class's constants in registers and the law's dp reused while
- * the flow is the same (bit for bit: a series chain's pairs are one flow):
- * the same operations on the same numbers, so the same bits. Each pressure is
- * computed from the trial (the pair's last one) in place of y[u] as law_pair
- * reads it after writing it there. Returns the pair after the run; a pair whose
- * terms are not finite goes through its component (law_pair's cases). */
-static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *F, int k0)
+ * (full), the class's constants in registers (upa, rcp: constants of each
+ * copy, law_run), the law's dp reused while the flow is the same (bit for
+ * bit: a series chain's pairs are one flow): the same operations on the same
+ * numbers, so the same bits. Each pressure is computed from the trial (the
+ * pair's last one) in place of y[u] as law_pair reads it after writing it
+ * there. Returns the pair after the run; a pair whose terms are not finite
+ * goes through its component (law_pair's cases). */
+static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__reduce *r,
+                                                           vtm_eval *ev, double *y, double *F,
+                                                           int k0, const int upa, const int mul)
 {
     const vtm__tlaw *restrict tl = r->t_law;
     const vtm__tlawc *lc = &r->t_cls[tl[k0].cls];
     const double c2 = lc->c2, c1 = lc->c1, d2 = lc->d2, rho = lc->rho, cp = lc->cp;
+    const double rcp = lc->rcp, coef = lc->coef;
     const int cls = tl[k0].cls, nt = r->nt;
     double *restrict tv = r->t_val;
     double mlast = 0, dp = 0;
@@ -753,14 +785,10 @@ static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *
             mlast = m;
             have = 1;
         }
-        double ya = y[t->pa], yb = y[t->pb];
-        if (t->upa)
-            ya = trial;
-        else
-            yb = trial;
+        double ya = upa ? trial : y[t->pa], yb = upa ? y[t->pb] : trial;
         double Fm = ya - yb - dp;
-        double p = trial - (t->rcp != 0 ? Fm * t->rcp : Fm / r->t_coef[k]);
-        if (t->upa)
+        double p = trial - (mul ? Fm * rcp : Fm / coef);
+        if (upa)
             ya = p;
         else
             yb = p;
@@ -772,14 +800,14 @@ static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *
                 chain_pair_cold(s, ev, y, F, k);
                 continue;
             }
-            y[t->upa ? t->pa : t->pb] = p;
+            y[upa ? t->pa : t->pb] = p;
             tv[k] = p;
             vtm_comp *c = &s->comps[r->t_comp[k]];
             ev->comp = c;
             vtm__transport_general(ev, c->law_br, 0);
             continue;
         }
-        y[t->upa ? t->pa : t->pb] = p;
+        y[upa ? t->pa : t->pb] = p;
         tv[k] = p;
         if (t->ma >= 0)
             F[t->ma] += m;
@@ -789,6 +817,16 @@ static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *
         F[t->eb] -= H;
     }
     return k;
+}
+
+static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *F, int k0)
+{
+    const vtm__tlawc *lc = &r->t_cls[r->t_law[k0].cls];
+    if (lc->upa)
+        return lc->rcp != 0 ? law_run_of(s, r, ev, y, F, k0, 1, 1)
+                            : law_run_of(s, r, ev, y, F, k0, 1, 0);
+    return lc->rcp != 0 ? law_run_of(s, r, ev, y, F, k0, 0, 1)
+                        : law_run_of(s, r, ev, y, F, k0, 0, 0);
 }
 
 /* The torn pressures of the full (y, y') in chain order: each pair's
@@ -968,12 +1006,14 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
          * at, as far as the compiler knows, so it would load them again */
         vtm_comp *comps = s->comps;
         const int *oth = r->others;
-        const vtm__leaf *ol = r->o_leaf;
+        if (r->o_gen != s->const_gen)
+            others_heat(s, r);
+        const vtm__oleaf *ol = r->o_leaf;
         for (int i = 0, no = r->nothers; i < no; i++) {
-            const vtm__leaf *lf = &ol[i];
+            const vtm__oleaf *lf = &ol[i];
             if (lf->T >= 0) { /* volume.c's residual_frame, its leaf case */
                 double T = y[lf->T];
-                double e = lf->C * yp[lf->T] - *lf->heat;
+                double e = lf->C * yp[lf->T] - lf->Q;
                 if (T > 0 && e - e == 0) {
                     F[lf->eq] += e;
                     continue;
@@ -1208,7 +1248,7 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
                                       * the chain solves with this one from now on */
             r->t_coef[k] = d;
             if (r->t_law)
-                r->t_law[k].rcp = 0; /* law_pair divides by it */
+                r->t_law[k].cls = -1; /* not its class's: through its component */
             r->ign_nonzero++;
         }
         for (int j = 0; j < r->dn[k]; j++)

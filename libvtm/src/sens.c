@@ -441,13 +441,16 @@ vtm_status vtm__sens_y0(vtm_sim *s, double *dy0)
             memcpy(yb, s->y0, sizeof(double) * (size_t)n);
             memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
             g->v = v + h;
+            s->const_gen++; /* reduce.c keeps copies of some constants */
             st = vtm__init_values(s, ya, yp);
             g->v = v - h;
+            s->const_gen++;
             if (!st) {
                 memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
                 st = vtm__init_values(s, yb, yp);
             }
             g->v = v;
+            s->const_gen++;
             memcpy(yp, s->yp0, sizeof(double) * (size_t)n);
             memcpy(yc, s->y0, sizeof(double) * (size_t)n);
             vtm_status st2 = vtm__init_values(s, yc, yp);
@@ -709,10 +712,13 @@ static double root_at(vtm_sim *s, int j, double t, const double *y, const double
     if (k >= 0 && z->kind[k] == 1) {
         save = z->sig[k]->v;
         z->sig[k]->v = save + e;
+        s->const_gen++; /* reduce.c keeps copies of some constants */
     }
     int rc = vtm__roots(s, t, full(s, z->wy, z->fs), full(s, z->wyp, z->fsp), z->g1);
-    if (k >= 0 && z->kind[k] == 1)
+    if (k >= 0 && z->kind[k] == 1) {
         z->sig[k]->v = save;
+        s->const_gen++;
+    }
     return rc ? NAN : z->g1[j];
 }
 
