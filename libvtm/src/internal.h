@@ -951,6 +951,7 @@ typedef struct vtm__reduce {
     int *t_comp;               /* [nt] the component that writes the equation */
     struct vtm__tlaw *t_law;   /* [nt] a law element's pair resolved once (reduce.c), or NULL */
     struct vtm__tlawc *t_cls;  /* [nt_cls] their constants (reduce.c) */
+    int *t_mass;               /* [2 nt] their nodes' mass rows a law pair adds to, or -1 */
     int nt_cls;
     double t_reg;              /* the regularisation t_cls's d^2 are at */
     int *others, nothers;      /* the components that own no torn equation, in model order */

@@ -143,6 +143,7 @@ static void free_red(vtm__reduce *r)
     free(r->t_comp);
     free(r->t_law);
     free(r->t_cls);
+    free(r->t_mass);
     free(r->others);
     free(r->o_leaf);
     free(r->o_heat);
@@ -535,14 +536,13 @@ static void restamp(vtm_sim *s, vtm_eval *ev)
  * branch_law_residual would read, resolved once (tear_laws), in the order
  * law_pair reads it, one record per pair in chain order; the constants
  * (law, medium) in a class that pairs with the same ones share (a chain's
- * resistances mostly do), so that the pass reads 40 bytes per pair and a few
- * classes instead of the component's law and the branch's nodes. */
+ * resistances mostly do), so that the pass reads 32 bytes per pair and a few
+ * classes instead of the component's law and the branch's nodes (and the
+ * mass rows, r->t_mass, only in a class that adds to some). */
 typedef struct vtm__tlaw {
     int cls;                      /* r->t_cls, or -1: the pair goes through its component */
     int m, pa, pb, Ta, Tb;        /* the branch's y indices */
     int ea, eb;                   /* its nodes' energy rows */
-    int ma, mb;                   /* their mass rows, -1: a reference's, or a dropped row that
-                                   * only law pairs write (left at the 0 it is) */
 } vtm__tlaw;
 
 typedef struct vtm__tlawc {
@@ -552,6 +552,7 @@ typedef struct vtm__tlawc {
                                    * 1 / coef where it is a power of two (then x * rcp ==
                                    * x / coef exactly), else 0 */
     int upa;                      /* 1: the pairs' pressure is their pa, 0: pb */
+    int mass;                     /* 1: r->t_mass holds mass rows the pairs add their flow to */
     double d2;                    /* the regularisation's d^2 at r->t_reg (tlaw_reg) */
 } vtm__tlawc;
 
@@ -641,48 +642,47 @@ static int tear_laws(vtm_sim *s, vtm__reduce *r)
 {
     free(r->t_law);
     free(r->t_cls);
+    free(r->t_mass);
     r->t_cls = NULL;
+    r->t_mass = NULL;
     r->nt_cls = 0;
-    r->t_law = vtm__alloc(sizeof *r->t_law * (size_t)(r->nt ? r->nt : 1));
-    r->t_cls = vtm__alloc(sizeof *r->t_cls * (size_t)(r->nt ? r->nt : 1));
+    int nt = r->nt;
+    r->t_law = vtm__alloc(sizeof *r->t_law * (size_t)(nt + 1)); /* [nt]: cls -1, law_run's end */
+    r->t_cls = vtm__alloc(sizeof *r->t_cls * (size_t)(nt ? nt : 1));
+    r->t_mass = vtm__alloc(sizeof(int) * 2 * (size_t)(nt ? nt : 1));
+    vtm__tlawc *lcs = vtm__alloc(sizeof *lcs * (size_t)(nt ? nt : 1));
     char *kept = vtm__alloc((size_t)s->neq + 1);
     int *lawrows = vtm__alloc(sizeof(int) * ((size_t)s->neq + 1));
-    if (!r->t_law || !r->t_cls || !kept || !lawrows) {
+    if (!r->t_law || !r->t_cls || !r->t_mass || !lcs || !kept || !lawrows) {
+        free(lcs);
         free(kept);
         free(lawrows);
         return -1;
     }
     for (int i = 0; i < r->neq; i++)
         kept[r->eq[i]] = 1;
-    for (int k = 0; k < r->nt; k++) {
+    for (int k = 0; k <= nt; k++)
+        r->t_law[k].cls = -1;
+    for (int k = 0; k < nt; k++) {
         vtm_comp *c = &s->comps[r->t_comp[k]];
         const vtm_branch *br = c->law_br;
         const vtm_node *a = br ? br->a : NULL, *b = br ? br->b : NULL;
         const vtm_medium *md = br ? br->medium : NULL;
-        r->t_law[k].cls = -1;
         if (!c->law || c->type != c->law_type || c->law->power || c->nbranches != 1 || !a || !b || !(a->plain & b->plain) ||
             md->kind != VTM_LIQUID || md->table || br->shaft || br->eq != r->t_eq[k] ||
             (unsigned)br->m >= (unsigned)s->n || (r->t_u[k] != a->def.p && r->t_u[k] != b->def.p) ||
             a->def.p == b->def.p)
             continue;
-        vtm__tlawc lc;
-        memset(&lc, 0, sizeof lc); /* the padding too: classes are compared bytewise */
-        lc.c2 = c->law->c2, lc.c1 = c->law->c1, lc.flow_scale = c->law->flow_scale;
-        lc.rho = md->rho, lc.cp = md->cp, lc.coef = r->t_coef[k];
-        lc.rcp = exact_rcp(r->t_coef[k]), lc.upa = r->t_u[k] == a->def.p;
-        /* the class of the same constants (bit for bit): the last few looked at */
-        int cls = -1;
-        for (int i = r->nt_cls - 1; i >= 0 && i >= r->nt_cls - 8 && cls < 0; i--)
-            if (!memcmp(&r->t_cls[i], &lc, offsetof(vtm__tlawc, d2)))
-                cls = i;
-        if (cls < 0) {
-            cls = r->nt_cls++;
-            r->t_cls[cls] = lc;
-        }
+        vtm__tlawc *lc = &lcs[k];
+        memset(lc, 0, sizeof *lc); /* the padding too: classes are compared bytewise */
+        lc->c2 = c->law->c2, lc->c1 = c->law->c1, lc->flow_scale = c->law->flow_scale;
+        lc->rho = md->rho, lc->cp = md->cp, lc->coef = r->t_coef[k];
+        lc->rcp = exact_rcp(r->t_coef[k]), lc->upa = r->t_u[k] == a->def.p;
         r->t_law[k] = (vtm__tlaw){
-            .cls = cls, .m = br->m, .pa = a->def.p, .pb = b->def.p,
-            .Ta = a->def.T, .Tb = b->def.T, .ea = a->def.energy_eq, .eb = b->def.energy_eq,
-            .ma = a->flow_mass_eq, .mb = b->flow_mass_eq};
+            .cls = 0, .m = br->m, .pa = a->def.p, .pb = b->def.p,
+            .Ta = a->def.T, .Tb = b->def.T, .ea = a->def.energy_eq, .eb = b->def.energy_eq};
+        r->t_mass[2 * k] = a->flow_mass_eq;
+        r->t_mass[2 * k + 1] = b->flow_mass_eq;
         if (a->flow_mass_eq >= 0 && !kept[a->flow_mass_eq])
             lawrows[a->flow_mass_eq]++;
         if (b->flow_mass_eq >= 0 && !kept[b->flow_mass_eq])
@@ -691,16 +691,27 @@ static int tear_laws(vtm_sim *s, vtm__reduce *r)
     /* A dropped mass row is zero at every state (reduce.c's header): where
      * law pairs add both its flows (a node of two branches), their m and -m
      * sum to +0 exactly, what vtm__reduce_residual zeroed it to: they need not
-     * add them. */
-    for (int k = 0; k < r->nt; k++) {
-        vtm__tlaw *tl = &r->t_law[k];
-        if (tl->cls < 0)
+     * add them. Then each pair's class: the same constants, bit for bit (the
+     * last few looked at). */
+    for (int k = 0; k < nt; k++) {
+        if (r->t_law[k].cls < 0)
             continue;
-        if (tl->ma >= 0 && !kept[tl->ma] && lawrows[tl->ma] == 2)
-            tl->ma = -1;
-        if (tl->mb >= 0 && !kept[tl->mb] && lawrows[tl->mb] == 2)
-            tl->mb = -1;
+        int *mm = &r->t_mass[2 * k];
+        for (int j = 0; j < 2; j++)
+            if (mm[j] >= 0 && !kept[mm[j]] && lawrows[mm[j]] == 2)
+                mm[j] = -1;
+        lcs[k].mass = mm[0] >= 0 || mm[1] >= 0;
+        int cls = -1;
+        for (int i = r->nt_cls - 1; i >= 0 && i >= r->nt_cls - 8 && cls < 0; i--)
+            if (!memcmp(&r->t_cls[i], &lcs[k], offsetof(vtm__tlawc, d2)))
+                cls = i;
+        if (cls < 0) {
+            cls = r->nt_cls++;
+            r->t_cls[cls] = lcs[k];
+        }
+        r->t_law[k].cls = cls;
     }
+    free(lcs);
     free(kept);
     free(lawrows);
     tlaw_reg(r, s->reg_scale > 1 ? s->reg_scale : 1.0);
@@ -744,10 +755,13 @@ static inline __attribute__((always_inline)) int law_pair(vtm_sim *s, vtm__reduc
         vtm__transport_general(ev, c->law_br, 0);
         return 1;
     }
-    if (tl->ma >= 0)
-        Fs[tl->ma] += m;
-    if (tl->mb >= 0)
-        Fs[tl->mb] -= m;
+    if (lc->mass) {
+        const int *mm = &r->t_mass[2 * k];
+        if (mm[0] >= 0)
+            Fs[mm[0]] += m;
+        if (mm[1] >= 0)
+            Fs[mm[1]] -= m;
+    }
     Fs[tl->ea] += H;
     Fs[tl->eb] -= H;
     return 1;
@@ -766,24 +780,29 @@ static void chain_pair_cold(vtm_sim *s, vtm_eval *ev, double *y, double *Fs, int
  * goes through its component (law_pair's cases). */
 static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__reduce *r,
                                                            vtm_eval *ev, double *y, double *F,
-                                                           int k0, const int upa, const int mul)
+                                                           int k0, const int upa, const int mul,
+                                                           const int mass)
 {
     const vtm__tlaw *restrict tl = r->t_law;
     const vtm__tlawc *lc = &r->t_cls[tl[k0].cls];
     const double c2 = lc->c2, c1 = lc->c1, d2 = lc->d2, rho = lc->rho, cp = lc->cp;
     const double rcp = lc->rcp, coef = lc->coef;
-    const int cls = tl[k0].cls, nt = r->nt;
+    const int cls = tl[k0].cls;
+    const int *restrict mr = r->t_mass;
     double *restrict tv = r->t_val;
-    double mlast = 0, dp = 0;
-    int have = 0, k = k0;
-    for (; k < nt && tl[k].cls == cls; k++) {
+    double mlast = y[tl[k0].m], dp;
+    {
+        double q = mlast / rho;
+        dp = c2 * (q * sqrt(q * q + d2)) + c1 * q;
+    }
+    int k = k0;
+    for (; tl[k].cls == cls; k++) { /* t_law[nt].cls is -1 */
         const vtm__tlaw *t = &tl[k];
         double trial = tv[k], m = y[t->m];
-        if (!have || memcmp(&m, &mlast, sizeof m)) {
+        if (memcmp(&m, &mlast, sizeof m)) {
             double q = m / rho;
             dp = c2 * (q * sqrt(q * q + d2)) + c1 * q;
             mlast = m;
-            have = 1;
         }
         double ya = upa ? trial : y[t->pa], yb = upa ? y[t->pb] : trial;
         double Fm = ya - yb - dp;
@@ -809,10 +828,12 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
         }
         y[upa ? t->pa : t->pb] = p;
         tv[k] = p;
-        if (t->ma >= 0)
-            F[t->ma] += m;
-        if (t->mb >= 0)
-            F[t->mb] -= m;
+        if (mass) {
+            if (mr[2 * k] >= 0)
+                F[mr[2 * k]] += m;
+            if (mr[2 * k + 1] >= 0)
+                F[mr[2 * k + 1]] -= m;
+        }
         F[t->ea] += H;
         F[t->eb] -= H;
     }
@@ -822,12 +843,15 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
 static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *F, int k0)
 {
     const vtm__tlawc *lc = &r->t_cls[r->t_law[k0].cls];
+#define LAW_RUN(upa, mul)                                                                     \
+    (lc->mass ? law_run_of(s, r, ev, y, F, k0, upa, mul, 1)                                   \
+              : law_run_of(s, r, ev, y, F, k0, upa, mul, 0))
     if (lc->upa)
-        return lc->rcp != 0 ? law_run_of(s, r, ev, y, F, k0, 1, 1)
-                            : law_run_of(s, r, ev, y, F, k0, 1, 0);
-    return lc->rcp != 0 ? law_run_of(s, r, ev, y, F, k0, 0, 1)
-                        : law_run_of(s, r, ev, y, F, k0, 0, 0);
+        return lc->rcp != 0 ? LAW_RUN(1, 1) : LAW_RUN(1, 0);
+    return lc->rcp != 0 ? LAW_RUN(0, 1) : LAW_RUN(0, 0);
+#undef LAW_RUN
 }
+
 
 /* The torn pressures of the full (y, y') in chain order: each pair's
  * component evaluated at the pressures known so far (its own at the trial
