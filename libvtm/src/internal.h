@@ -991,7 +991,9 @@ typedef struct vtm__reduce {
     double *Fs;                /* [s->neq] scratch of the chain pass */
     double *key, key_t;        /* [2n] the reduced (y, y') r->y/yp hold the expansion of */
     int key_ok;
-    int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos + */
+    int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos +,
+                                * by column within each sign */
+    int *xrun, nxrun;          /* [2 nxrun] (first, count): their runs of one column */
     int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
     int *zrange, nzrange;      /* [2 nzrange] (first, count): runs of rows covering the kept
                                 * and zrow ones (and torn ones, which are 0 between passes) */

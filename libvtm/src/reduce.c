@@ -169,6 +169,7 @@ static void free_red(vtm__reduce *r)
     free(r->Fs);
     free(r->xk);
     free(r->xc);
+    free(r->xrun);
     free(r->zrow);
     free(r->fl_k);
     free(r->fl_p);
@@ -418,14 +419,18 @@ static void expand_to(const vtm_sim *s, const double *restrict yr, const double 
         y[rep[i]] = yr[i];
         yp[rep[i]] = ypr[i];
     }
+    /* by runs of one column (expand_lists), the value in a register */
+    const int *restrict xr = r->xrun;
+    for (int q = 0, nq = r->nxrun; q < nq; q++) {
+        int j0 = xr[2 * q], e = j0 + xr[2 * q + 1], c = xc[j0];
+        double v = yr[c], vp = ypr[c];
+        if (j0 >= r->nxpos)
+            v = -v, vp = -vp;
 #pragma GCC unroll 4
-    for (int j = 0, e = r->nxpos; j < e; j++) {
-        y[xk[j]] = yr[xc[j]];
-        yp[xk[j]] = ypr[xc[j]];
-    }
-    for (int j = r->nxpos, e = r->nx; j < e; j++) {
-        y[xk[j]] = -yr[xc[j]];
-        yp[xk[j]] = -ypr[xc[j]];
+        for (int j = j0; j < e; j++) {
+            y[xk[j]] = v;
+            yp[xk[j]] = vp;
+        }
     }
     if (torn) {
         const int *restrict tu = r->t_u;
@@ -455,15 +460,48 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
         return -1;
     r->nx = nx;
     r->nxpos = 0;
+    /* the positives, then the negatives, each by column (a counting sort):
+     * runs of one column, which expand_to writes from one value */
+    int *cnt = vtm__alloc(sizeof(int) * ((size_t)r->n + 1));
+    if (!cnt)
+        return -1;
     int j = 0;
-    for (int pass = 0; pass < 2; pass++) { /* the positives, then the negatives */
+    r->nxrun = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        signed char sg = pass ? -1 : 1;
+        memset(cnt, 0, sizeof(int) * ((size_t)r->n + 1));
         for (int k = 0; k < s->n; k++)
-            if (r->sign[k] == (pass ? -1 : 1) && r->rep[r->col[k]] != k) {
-                r->xk[j] = k;
-                r->xc[j++] = r->col[k];
+            if (r->sign[k] == sg && r->rep[r->col[k]] != k)
+                cnt[r->col[k] + 1]++;
+        for (int c = 0; c < r->n; c++)
+            cnt[c + 1] += cnt[c];
+        int j0 = j;
+        for (int k = 0; k < s->n; k++)
+            if (r->sign[k] == sg && r->rep[r->col[k]] != k) {
+                int at = j0 + cnt[r->col[k]]++;
+                r->xk[at] = k;
+                r->xc[at] = r->col[k];
+                j++;
             }
         if (!pass)
             r->nxpos = j;
+    }
+    free(cnt);
+    for (int a = 0; a < nx; a++) /* runs: (first, count) of one column and sign */
+        if (a == 0 || a == r->nxpos || r->xc[a] != r->xc[a - 1])
+            r->nxrun++;
+    free(r->xrun);
+    r->xrun = vtm__alloc(sizeof(int) * 2 * ((size_t)r->nxrun + 1));
+    if (!r->xrun)
+        return -1;
+    r->nxrun = 0;
+    for (int a = 0; a < nx; a++) {
+        if (a == 0 || a == r->nxpos || r->xc[a] != r->xc[a - 1]) {
+            r->xrun[2 * r->nxrun] = a;
+            r->xrun[2 * r->nxrun + 1] = 0;
+            r->nxrun++;
+        }
+        r->xrun[2 * r->nxrun - 1]++;
     }
     char *kept = vtm__alloc((size_t)s->neq + 1);
     if (!kept)
@@ -1034,16 +1072,20 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
             others_heat(s, r);
         const vtm__oleaf *ol = r->o_leaf;
         for (int i = 0, no = r->nothers; i < no; i++) {
-            const vtm__oleaf *lf = &ol[i];
-            if (lf->T >= 0) { /* volume.c's residual_frame, its leaf case */
-                double T = y[lf->T];
-                double e = lf->C * yp[lf->T] - lf->Q;
-                if (T > 0 && e - e == 0) {
-                    F[lf->eq] += e;
-                    continue;
-                }
+            /* volume.c's residual_frame, its leaf case, along a run of them
+             * (y, yp, F kept in registers: no call in between) */
+            const double *restrict ly = y, *restrict lyp = yp;
+            double *restrict lF = F;
+            for (; i < no && ol[i].T >= 0; i++) {
+                const vtm__oleaf *lf = &ol[i];
+                double T = ly[lf->T];
+                double e = lf->C * lyp[lf->T] - lf->Q;
+                if (!(T > 0 && e - e == 0))
+                    break;
+                lF[lf->eq] += e;
             }
-            vtm__comp_residual(comps + oth[i], &ev);
+            if (i < no)
+                vtm__comp_residual(comps + oth[i], &ev);
         }
     }
     vtm__eval_ranges(&ev);
