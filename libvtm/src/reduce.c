@@ -833,7 +833,10 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
         double q = mlast / rho;
         dp = c2 * (q * sqrt(q * q + d2)) + c1 * q;
     }
-    int k = k0;
+    /* the pressure written last, at lu: a chain's next pair reads it (from
+     * here, not through memory: the chain is one dependency from pair to pair) */
+    int k = k0, lu = -1;
+    double lp = 0;
     for (; tl[k].cls == cls; k++) { /* t_law[nt].cls is -1 */
         const vtm__tlaw *t = &tl[k];
         double trial = tv[k], m = y[t->m];
@@ -842,9 +845,24 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
             dp = c2 * (q * sqrt(q * q + d2)) + c1 * q;
             mlast = m;
         }
-        double ya = upa ? trial : y[t->pa], yb = upa ? y[t->pb] : trial;
+        double ya, yb;
+        if (upa) {
+            ya = trial;
+            if (__builtin_expect(t->pb == lu, 1))
+                yb = lp;
+            else
+                yb = y[t->pb];
+        } else {
+            yb = trial;
+            if (__builtin_expect(t->pa == lu, 1))
+                ya = lp;
+            else
+                ya = y[t->pa];
+        }
         double Fm = ya - yb - dp;
-        double p = trial - (mul ? Fm * rcp : Fm / coef);
+        /* x / coef: x * rcp for a power of two, and for -1 (a pair's pressure
+         * downstream) a - x * -1 is a + x exactly */
+        double p = mul == 2 ? trial + Fm : trial - (mul ? Fm * rcp : Fm / coef);
         if (upa)
             ya = p;
         else
@@ -853,6 +871,7 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
         double Tu = y[fwd ? t->Ta : t->Tb], pup = fwd ? ya : yb;
         double H = m * (cp * Tu + pup / rho);
         if ((Fm - Fm) + (H - H) != 0) { /* not both finite */
+            lu = -1;
             if (!isfinite(Fm)) {
                 chain_pair_cold(s, ev, y, F, k);
                 continue;
@@ -864,7 +883,9 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
             vtm__transport_general(ev, c->law_br, 0);
             continue;
         }
-        y[upa ? t->pa : t->pb] = p;
+        lu = upa ? t->pa : t->pb;
+        lp = p;
+        y[lu] = p;
         tv[k] = p;
         if (mass) {
             if (mr[2 * k] >= 0)
@@ -884,9 +905,10 @@ static int law_run(vtm_sim *s, vtm__reduce *r, vtm_eval *ev, double *y, double *
 #define LAW_RUN(upa, mul)                                                                     \
     (lc->mass ? law_run_of(s, r, ev, y, F, k0, upa, mul, 1)                                   \
               : law_run_of(s, r, ev, y, F, k0, upa, mul, 0))
+    int mul = lc->rcp == -1 ? 2 : lc->rcp != 0;
     if (lc->upa)
-        return lc->rcp != 0 ? LAW_RUN(1, 1) : LAW_RUN(1, 0);
-    return lc->rcp != 0 ? LAW_RUN(0, 1) : LAW_RUN(0, 0);
+        return mul == 2 ? LAW_RUN(1, 2) : mul ? LAW_RUN(1, 1) : LAW_RUN(1, 0);
+    return mul == 2 ? LAW_RUN(0, 2) : mul ? LAW_RUN(0, 1) : LAW_RUN(0, 0);
 #undef LAW_RUN
 }
 
