@@ -957,6 +957,7 @@ typedef struct vtm__reduce {
     int *others, nothers;      /* the components that own no torn equation, in model order */
     struct vtm__oleaf *o_leaf; /* [nothers] each one's declared leaf term, T -1: none (reduce.c) */
     const double **o_heat;     /* [nothers] where its heat is kept (copied at o_gen) */
+    int *o_run;                /* [nothers + 1] the leaves from each on, in a row */
     unsigned o_gen;            /* the sim's const_gen o_leaf's heats are copies at */
     int *acc_t, nacc_t;        /* the pairs whose pressures the accounts read (quadratures) */
     int *dn, *dcol;            /* [nt], [nt*dmax]: the reduced unknowns each depends on */
@@ -994,6 +995,7 @@ typedef struct vtm__reduce {
     int *xk, *xc, nx, nxpos;   /* expand(): aliases y[xk] = +-y_r[xc], the first nxpos +,
                                 * by column within each sign */
     int *xrun, nxrun;          /* [2 nxrun] (first, count): their runs of one column */
+    int *reprun, nreprun;      /* [3 nreprun] (first, count, stride): rep's runs of one stride */
     int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
     int *zrange, nzrange;      /* [2 nzrange] (first, count): runs of rows covering the kept
                                 * and zrow ones (and torn ones, which are 0 between passes) */

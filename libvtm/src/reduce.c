@@ -147,6 +147,7 @@ static void free_red(vtm__reduce *r)
     free(r->others);
     free(r->o_leaf);
     free(r->o_heat);
+    free(r->o_run);
     free(r->zrange);
     free(r->acc_t);
     free(r->dn);
@@ -170,6 +171,7 @@ static void free_red(vtm__reduce *r)
     free(r->xk);
     free(r->xc);
     free(r->xrun);
+    free(r->reprun);
     free(r->zrow);
     free(r->fl_k);
     free(r->fl_p);
@@ -413,11 +415,19 @@ static void expand_to(const vtm_sim *s, const double *restrict yr, const double 
     /* each reduced unknown at its representative, then the aliases by sign
      * (torn ones are chain()'s); unrolled: the loops are mostly their own
      * bookkeeping (ring N = 1000: 3000 full unknowns each residual) */
-    const int *restrict rep = r->rep, *restrict xk = r->xk, *restrict xc = r->xc;
+    const int *restrict xk = r->xk, *restrict xc = r->xc;
+    /* the representatives by runs of one stride (expand_lists: a ring's
+     * temperatures are every other unknown), no index per unknown */
+    const int *restrict rr = r->reprun;
+    for (int q = 0, nq = r->nreprun; q < nq; q++) {
+        int i0 = rr[3 * q], cnt = rr[3 * q + 1], st = rr[3 * q + 2];
+        double *restrict ty = y + r->rep[i0], *restrict typ = yp + r->rep[i0];
+        const double *restrict fy = yr + i0, *restrict fyp = ypr + i0;
 #pragma GCC unroll 4
-    for (int i = 0, n = r->n; i < n; i++) {
-        y[rep[i]] = yr[i];
-        yp[rep[i]] = ypr[i];
+        for (int j = 0; j < cnt; j++) {
+            ty[(long)j * st] = fy[j];
+            typ[(long)j * st] = fyp[j];
+        }
     }
     /* by runs of one column (expand_lists), the value in a register */
     const int *restrict xr = r->xrun;
@@ -460,6 +470,26 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
         return -1;
     r->nx = nx;
     r->nxpos = 0;
+    /* the representatives' runs (first, count, stride) of one stride */
+    free(r->reprun);
+    r->reprun = vtm__alloc(sizeof(int) * 3 * ((size_t)r->n + 1));
+    if (!r->reprun)
+        return -1;
+    r->nreprun = 0;
+    for (int i = 0; i < r->n;) {
+        int st = i + 1 < r->n ? r->rep[i + 1] - r->rep[i] : 1, e = i + 1;
+        if (st <= 0)
+            st = 1;
+        while (e < r->n && r->rep[e] - r->rep[e - 1] == st)
+            e++;
+        if (e - i < 2)
+            st = 1;
+        r->reprun[3 * r->nreprun] = i;
+        r->reprun[3 * r->nreprun + 1] = e - i;
+        r->reprun[3 * r->nreprun + 2] = st;
+        r->nreprun++;
+        i = e;
+    }
     /* the positives, then the negatives, each by column (a counting sort):
      * runs of one column, which expand_to writes from one value */
     int *cnt = vtm__alloc(sizeof(int) * ((size_t)r->n + 1));
@@ -645,6 +675,13 @@ static int others_leaf(vtm_sim *s, vtm__reduce *r)
                           : (vtm__oleaf){.T = -1};
         r->o_heat[i] = ok ? lf->heat : NULL;
     }
+    /* o_run[i]: the leaves from i on, to the next component without */
+    free(r->o_run);
+    r->o_run = vtm__alloc(sizeof(int) * ((size_t)r->nothers + 1));
+    if (!r->o_run)
+        return -1;
+    for (int i = r->nothers - 1; i >= 0; i--)
+        r->o_run[i] = r->o_leaf[i].T >= 0 ? r->o_run[i + 1] + 1 : 0;
     others_heat(s, r);
     return 0;
 }
@@ -1098,7 +1135,7 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
              * (y, yp, F kept in registers: no call in between) */
             const double *restrict ly = y, *restrict lyp = yp;
             double *restrict lF = F;
-            for (; i < no && ol[i].T >= 0; i++) {
+            for (int e = i + r->o_run[i]; i < e; i++) {
                 const vtm__oleaf *lf = &ol[i];
                 double T = ly[lf->T];
                 double e = lf->C * lyp[lf->T] - lf->Q;
