@@ -996,6 +996,7 @@ typedef struct vtm__reduce {
                                 * by column within each sign */
     int *xrun, nxrun;          /* [2 nxrun] (first, count): their runs of one column */
     int *reprun, nreprun;      /* [3 nreprun] (first, count, stride): rep's runs of one stride */
+    int *eqrun, neqrun;        /* the same of eq (vtm__reduce_residual's Fr) */
     int *zrow, nzrow;          /* the full rows nothing reads nor zeroes (dropped) */
     int *zrange, nzrange;      /* [2 nzrange] (first, count): runs of rows covering the kept
                                 * and zrow ones (and torn ones, which are 0 between passes) */

@@ -172,6 +172,7 @@ static void free_red(vtm__reduce *r)
     free(r->xc);
     free(r->xrun);
     free(r->reprun);
+    free(r->eqrun);
     free(r->zrow);
     free(r->fl_k);
     free(r->fl_p);
@@ -455,6 +456,33 @@ static void expand(const vtm_sim *s, const double *yr, const double *ypr, double
     expand_to(s, yr, ypr, y, yp, 1);
 }
 
+/* *runs: [3 *nruns] (first, count, stride) covering idx[0..n) by runs of one
+ * positive stride (idx[first + j] = idx[first] + j stride). 0, -1: out of memory. */
+static int stride_runs(const int *idx, int n, int **runs, int *nruns)
+{
+    free(*runs);
+    int *ru = *runs = vtm__alloc(sizeof(int) * 3 * ((size_t)n + 1));
+    if (!ru)
+        return -1;
+    int nr = 0;
+    for (int i = 0; i < n;) {
+        int st = i + 1 < n ? idx[i + 1] - idx[i] : 1, e = i + 1;
+        if (st <= 0)
+            st = 1;
+        while (e < n && idx[e] - idx[e - 1] == st)
+            e++;
+        if (e - i < 2)
+            st = 1;
+        ru[3 * nr] = i;
+        ru[3 * nr + 1] = e - i;
+        ru[3 * nr + 2] = st;
+        nr++;
+        i = e;
+    }
+    *nruns = nr;
+    return 0;
+}
+
 /* The lists expand() runs on, and the rows of F that no reduced equation
  * reads and chain() does not zero (the dropped ones: vtm__reduce_residual
  * zeroes them before each pass, with the kept ones). 0, -1: out of memory. */
@@ -470,26 +498,11 @@ static int expand_lists(vtm_sim *s, vtm__reduce *r)
         return -1;
     r->nx = nx;
     r->nxpos = 0;
-    /* the representatives' runs (first, count, stride) of one stride */
-    free(r->reprun);
-    r->reprun = vtm__alloc(sizeof(int) * 3 * ((size_t)r->n + 1));
-    if (!r->reprun)
+    /* the representatives' and the kept rows' runs (first, count, stride)
+     * of one stride */
+    if (stride_runs(r->rep, r->n, &r->reprun, &r->nreprun) ||
+        stride_runs(r->eq, r->neq, &r->eqrun, &r->neqrun))
         return -1;
-    r->nreprun = 0;
-    for (int i = 0; i < r->n;) {
-        int st = i + 1 < r->n ? r->rep[i + 1] - r->rep[i] : 1, e = i + 1;
-        if (st <= 0)
-            st = 1;
-        while (e < r->n && r->rep[e] - r->rep[e - 1] == st)
-            e++;
-        if (e - i < 2)
-            st = 1;
-        r->reprun[3 * r->nreprun] = i;
-        r->reprun[3 * r->nreprun + 1] = e - i;
-        r->reprun[3 * r->nreprun + 2] = st;
-        r->nreprun++;
-        i = e;
-    }
     /* the positives, then the negatives, each by column (a counting sort):
      * runs of one column, which expand_to writes from one value */
     int *cnt = vtm__alloc(sizeof(int) * ((size_t)r->n + 1));
@@ -1149,9 +1162,16 @@ int vtm__reduce_residual(vtm_sim *s, double t, const double *yr, const double *y
     }
     vtm__eval_ranges(&ev);
     int rc = vtm__eval_finish(s, &ev);
+    /* the kept rows by runs of one stride (expand_lists), as the unknowns */
+    const int *restrict er = r->eqrun;
+    for (int q = 0, nq = r->neqrun; q < nq; q++) {
+        int i0 = er[3 * q], cnt = er[3 * q + 1], st = er[3 * q + 2];
+        const double *restrict from = F + eq[i0];
+        double *restrict to = Fr + i0;
 #pragma GCC unroll 4
-    for (int i = 0, neq = r->neq; i < neq; i++)
-        Fr[i] = F[eq[i]];
+        for (int j = 0; j < cnt; j++)
+            to[j] = from[(long)j * st];
+    }
     if (rc == 0 && r->nt)
         set_key(r, t, yr, ypr);
     return rc;
