@@ -884,6 +884,57 @@ static void test_reduce_full_F(void **state)
     finish(&f);
 }
 
+/* The reduced pass adds a leaf volume's energy term itself (vtm__energy_leaf)
+ * with a copy of its heat constant: a constant changed after the build, with
+ * sim->const_gen bumped as sens.c and jaccheck.c do, is the one the pass
+ * adds (v3.energy moves by exactly the heat's change in the full residual's
+ * terms, to their rounding), and putting it back gives the first pass's F bit
+ * for bit. */
+static void test_reduce_leaf_heat(void **state)
+{
+    (void)state;
+    char text[16384];
+    ring_text(text, sizeof text, 12);
+    fixture f;
+    start(&f, text);
+    vtm_sim *s = f.sim;
+    vtm__reduce *r = s->red;
+    assert_non_null(r);
+    assert_true(r->nt > 0);
+    int ci = -1, eq = -1, n = r->n, neq = s->neq;
+    for (int i = 0; i < s->ncomps; i++)
+        if (!strcmp(s->comps[i].def->name, "v3"))
+            ci = i;
+    for (int e = 0; e < neq; e++)
+        if (!strcmp(s->ename[e], "v3.energy"))
+            eq = e;
+    assert_true(ci >= 0 && eq >= 0);
+    assert_non_null(s->comps[ci].leaf); /* a leaf: its term is the pass's own */
+    vtm_signal *heat = s->comps[ci].pv[6].sig;
+    assert_true(heat && heat->kind == VTM__SIG_CONST && heat->v == 0);
+    double *yr = malloc(sizeof(double) * n), *ypr = malloc(sizeof(double) * n);
+    double *Fr = malloc(sizeof(double) * n), *F0 = malloc(sizeof(double) * neq);
+    double *F = malloc(sizeof(double) * neq);
+    assert_true(yr && ypr && Fr && F0 && F);
+    vtm__reduce_compress(s, s->y0, yr);
+    for (int i = 0; i < n; i++)
+        ypr[i] = 0.001 * (i + 1);
+    assert_int_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), 0);
+    memcpy(F0, r->F, sizeof(double) * neq);
+    heat->v = 123.0;
+    s->const_gen++;
+    assert_int_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), 0);
+    assert_int_equal(vtm__residual(s, 0, r->y, r->yp, F), 0); /* the volume's own code */
+    assert_float_equal(r->F[eq] - F0[eq], -123.0, 1e-6);
+    assert_float_equal(r->F[eq], F[eq], 1e-9 * fabs(F[eq]) + 1e-6);
+    heat->v = 0;
+    s->const_gen++;
+    assert_int_equal(vtm__reduce_residual(s, 0, yr, ypr, Fr), 0);
+    assert_memory_equal(r->F, F0, sizeof(double) * neq);
+    free(yr), free(ypr), free(Fr), free(F0), free(F);
+    finish(&f);
+}
+
 /* A mistyped key value is refused at its place. */
 static void test_reduce_key(void **state)
 {
@@ -908,6 +959,7 @@ int main(void)
         cmocka_unit_test(test_volume_residual_frame),
         cmocka_unit_test(test_reduce_full_F),
         cmocka_unit_test(test_jacobian_records),
+        cmocka_unit_test(test_reduce_leaf_heat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
