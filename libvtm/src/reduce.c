@@ -74,6 +74,7 @@
  * (docs/guide.md). Sensitivities go through it (sens.c) while the map is
  * linear (vtm__reduce_sens_linear).
  */
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -920,18 +921,21 @@ static inline __attribute__((always_inline)) int law_run_of(vtm_sim *s, vtm__red
         int fwd = m >= 0;
         double Tu = y[fwd ? t->Ta : t->Tb], pup = fwd ? ya : yb;
         double H = m * (cp * Tu + pup / rho);
-        if ((Fm - Fm) + (H - H) != 0) { /* not both finite */
-            lu = -1;
+        if (!(fabs(Fm) + fabs(H) <= DBL_MAX)) { /* one not finite (or both large) */
             if (!isfinite(Fm)) {
+                lu = -1;
                 chain_pair_cold(s, ev, y, F, k);
                 continue;
             }
-            y[upa ? t->pa : t->pb] = p;
-            tv[k] = p;
-            vtm_comp *c = &s->comps[r->t_comp[k]];
-            ev->comp = c;
-            vtm__transport_general(ev, c->law_br, 0);
-            continue;
+            if (!isfinite(H)) {
+                lu = -1;
+                y[upa ? t->pa : t->pb] = p;
+                tv[k] = p;
+                vtm_comp *c = &s->comps[r->t_comp[k]];
+                ev->comp = c;
+                vtm__transport_general(ev, c->law_br, 0);
+                continue;
+            }
         }
         lu = upa ? t->pa : t->pb;
         lp = p;
