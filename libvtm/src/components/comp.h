@@ -92,8 +92,9 @@ void vtm__law_jacobian(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
  * without the host calls: 1; else 0, nothing added. */
 int vtm__law_jacobian_host(vtm_eval *ev, const vtm_branch *br, const vtm__law *law);
 /* Declare in setup that c's residual is exactly vtm__law_residual_inline(ev,
- * br, law) for as long as the component lives (br and law its data): the
- * host's chain pass may then evaluate it where it solves for a torn pressure
+ * br, law) for as long as the component lives (br and law its data, the law's
+ * numbers fixed from then: reduce.c copies them once per build): the host's
+ * chain pass may then evaluate it where it solves for a torn pressure
  * (reduce.c), the same operations in the same order. */
 void vtm__law_element(vtm_comp *c, const vtm_branch *br, const vtm__law *law);
 /* Declare in setup that c's jacobian is exactly the entry *cap describes
