@@ -47,8 +47,10 @@ static const char run_help[] =
     "                       simulation.method=euler|bdf2 (the fixed-step method)\n"
     "  --max-rows N         allow traces of up to N rows (default 10000000)\n"
     "  --quiet, -q          no progress and no summary line; errors and warnings are printed\n"
-    "  --timing             the fixed-step solver's wall time per step: histogram, mean,\n"
-    "                       worst step, the components whose equations cost most\n";
+    "  --timing             the build's wall time (made when loading checks the model,\n"
+    "                       outside the summary's); the fixed-step solver's wall time per\n"
+    "                       step: histogram, mean, worst step, the components whose\n"
+    "                       equations cost most\n";
 static const char check_help[] =
     "usage: vtm check FILE [--plugin P]... [--set NAME=VALUE]... [--max-rows N]\n"
     "                 [--jacobian[=RTOL]] [--verbose|-v]\n"
@@ -346,8 +348,8 @@ static int load_model(vtm_ctx *ctx, const options *o, vtm_model **m, int running
     int rc = apply_options(ctx, o, *m, 0);
     if (rc)
         return rc;
-    /* loading built the model once; unchanged, it needs no second build before a run
-     * (vtm_model_run checks the rows itself) */
+    /* loading built the model and kept the build: unchanged, the run takes it (and
+     * checks the rows itself); changed, vtm_model_check builds it again and keeps that */
     if (running && o->nsets == 0 && !o->max_rows)
         return 0;
     if (!(st = vtm_model_check(*m))) {

@@ -177,6 +177,7 @@ vtm_status vtm_model_set_param(vtm_model *m, const char *name, double value)
     double old;
     if (!m)
         return VTM_EINVAL;
+    vtm__model_unbuild(m);
     vtm_status st;
     const setting *g = find_setting(m, name, &st);
     if (g || st)
@@ -233,6 +234,7 @@ vtm_status vtm_model_set_param_text(vtm_model *m, const char *name, const char *
     double v;
     if (!m || !text)
         return VTM_EINVAL;
+    vtm__model_unbuild(m);
     /* the fixed-step method, the one setting that is a word (scripts/fixed_accuracy
      * runs a model written for one method with the other) */
     if (name && !strcmp(name, "simulation.method") && vtm__model_comp(m, "simulation") < 0) {

@@ -1066,6 +1066,7 @@ vtm_status vtm_calibrate(vtm_model *model, vtm_experiment *const *exps, int nexp
                          const char *const *params, int nparams,
                          const vtm_calibrate_options *opts, vtm_calibrate_result **out)
 {
+    vtm__model_unbuild(model); /* run.c: the kept build goes first */
     if (!out)
         return model ? vtm__fail(model->ctx, VTM_EINVAL, NULL, "vtm_calibrate: out is NULL")
                      : VTM_EINVAL;
@@ -1195,6 +1196,7 @@ void vtm_calibrate_experiment_rmse(const vtm_calibrate_result *res, int e, doubl
 
 vtm_status vtm_calibrate_apply(vtm_model *model, const vtm_calibrate_result *res)
 {
+    vtm__model_unbuild(model); /* run.c: the kept build goes first */
     if (!model || !res)
         return VTM_EINVAL;
     for (int j = 0; j < res->r.np; j++) {
@@ -1208,6 +1210,7 @@ vtm_status vtm_calibrate_apply(vtm_model *model, const vtm_calibrate_result *res
 vtm_status vtm_calibrate_write(vtm_model *model, const vtm_calibrate_result *res, const char *path,
                                const char *const *inputs, int ninputs)
 {
+    vtm__model_unbuild(model); /* run.c: the kept build goes first */
     if (!model || !res || !path)
         return model ? vtm__fail(model->ctx, VTM_EINVAL, NULL, "vtm_calibrate_write: NULL argument")
                      : VTM_EINVAL;

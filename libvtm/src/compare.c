@@ -173,6 +173,7 @@ static vtm_status compare_one(vtm_model *m, const vtm__experiment *x, cexp *ce)
 
 vtm_status vtm_compare(vtm_model *m, vtm_experiment *const *exps, int n, vtm_compare_result **out)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     if (!m || !out || n < 0 || (n && !exps))
         return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_compare: bad arguments") : VTM_EINVAL;
     *out = NULL;
@@ -332,6 +333,7 @@ const char *vtm_experiment_data_file(const vtm_experiment *e)
 vtm_status vtm_compare_write_csv(vtm_model *m, const vtm_compare_result *r, const char *path,
                                  const char *const *inputs, int ninputs)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     FILE *f;
     if (!m || !r || !path)
         return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_compare_write_csv: NULL argument")
@@ -384,6 +386,7 @@ vtm_status vtm_compare_write_csv(vtm_model *m, const vtm_compare_result *r, cons
 vtm_status vtm_output_check(vtm_model *m, const char *path, const char *option,
                             const char *const *inputs, int ninputs)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     if (!m || !path)
         return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_output_check: NULL argument")
                  : VTM_EINVAL;

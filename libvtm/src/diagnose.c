@@ -782,6 +782,7 @@ static int cores(void)
 vtm_status vtm_diagnose(vtm_model *m, vtm_experiment *const *exps, int nexp,
                         const vtm_diagnose_opts *opts, vtm_diagnosis **out)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     if (!m || !out || nexp < 1 || !exps)
         return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_diagnose: NULL argument or no experiment")
                  : VTM_EINVAL;
@@ -1110,6 +1111,7 @@ static char *relative_path(const char *to, const char *from)
 vtm_status vtm_diagnosis_write_model(const vtm_diagnosis *d, vtm_model *m, const char *path,
                                      const char *const *inputs, int ninputs)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     if (!d || !m || !path)
         return VTM_EINVAL;
     /* the include: the model's path as seen from the output's folder */

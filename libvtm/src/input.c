@@ -442,6 +442,7 @@ vtm_status vtm_sim_set_input(vtm_sim *s, const char *name, double value)
     if (!s || !name)
         return VTM_EINVAL;
     vtm_model *m = s->model;
+    vtm__model_unbuild(m); /* the hold is the model's: a kept build predates it */
     for (int i = 0; i < m->ninputs; i++) {
         vtm__input *in = m->inputs[i];
         size_t ln = strlen(in->name);

@@ -348,6 +348,12 @@ struct vtm_model {
     /* fuel burnt in the last vtm_model_run: one entry per `fuel` account */
     struct vtm__fuel { char *comp; double joules, kg; } *fuel;
     int nfuel;
+    /* the build of the model as it is now (run.c: made by loading and by
+     * vtm_model_check), for the next vtm_model_run to take instead of building
+     * again; NULL when none. Every call that may change the model drops it
+     * first (vtm__model_unbuild). */
+    vtm_sim *built;
+    double built_seconds;      /* the wall time that build took [s] (vtm run --timing) */
 
     vtm__override *overrides;
     int noverrides, cap_overrides;
@@ -779,6 +785,9 @@ vtm_status vtm__build(vtm_model *m, vtm_sim **out);
  * both, vtm__solver_free that part alone). */
 void vtm__sim_destroy(vtm_sim *s);
 void vtm__sim_free(vtm_sim *s);
+/* Free the model's kept build (m->built), if any (run.c): first thing in every
+ * public function that takes a model it may change, and in vtm__run. */
+void vtm__model_unbuild(vtm_model *m);
 /* Evaluate the whole residual / Jacobian / accounts at (t, y, yp). The
  * residual returns 1 when a component reported the state invalid. */
 int vtm__residual(vtm_sim *s, double t, const double *y, const double *yp, double *F);

@@ -161,6 +161,7 @@ static int is_flow(const vtm_sim *s, int u)
 
 vtm_status vtm_model_check_jacobian(vtm_model *m, double rtol, FILE *f, int *mismatches)
 {
+    vtm__model_unbuild(m); /* run.c: the kept build goes first */
     if (!m || !(rtol > 0))
         return m ? vtm__fail(m->ctx, VTM_EINVAL, NULL, "vtm_model_check_jacobian: rtol must be positive")
                  : VTM_EINVAL;

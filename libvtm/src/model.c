@@ -1510,6 +1510,7 @@ void vtm_model_free(vtm_model *m)
 {
     if (!m)
         return;
+    vtm__model_unbuild(m); /* the kept build refers to the model */
     for (int i = 0; i < m->ntrees; i++)
         vtm__yaml_free(m->trees[i]);
     free(m->trees);

@@ -33,6 +33,13 @@ void vtm__sim_free(vtm_sim *s)
     vtm__sim_destroy(s);
 }
 
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* Build and check the model's outputs section against the built system. */
 static vtm_status build_checked(vtm_model *m, vtm_sim **s)
 {
@@ -42,15 +49,48 @@ static vtm_status build_checked(vtm_model *m, vtm_sim **s)
     return st ? st : vtm__resolve_outputs(*s);
 }
 
-/* A model is checked at load by building it once. */
+/* ---- the kept build ------------------------------------------------------------ *
+ * Loading checks a model by building it, and so does vtm_model_check. That
+ * build is kept on the model (m->built) for the next vtm_model_run, which
+ * takes it instead of building again: `vtm run` builds once. It is the build
+ * of the model as it is, or none: every public function that takes a model it
+ * may change frees it first (vtm__model_unbuild), and so does vtm__run (the
+ * study layer changes the model for its runs) and vtm_sim_set_input (a hold
+ * is the model's). Those that only read the model keep it: the getters, and
+ * vtm_model_set_timing, whose stream the simulation reads from the model when
+ * it runs (the build does not look at it). vtm_model_run takes it once; it
+ * sets on it what the run decides (the trace interval, an interrupt), as on a
+ * build of its own. */
+void vtm__model_unbuild(vtm_model *m)
+{
+    if (!m || !m->built)
+        return;
+    vtm__sim_free(m->built);
+    m->built = NULL;
+}
+
+/* Build the model (checked) and keep the build on it. */
+static vtm_status build_kept(vtm_model *m)
+{
+    vtm__model_unbuild(m);
+    vtm_sim *s = NULL;
+    double t0 = now_seconds();
+    vtm_status st = build_checked(m, &s);
+    if (st) {
+        vtm__sim_free(s);
+        return st;
+    }
+    m->built = s;
+    m->built_seconds = now_seconds() - t0;
+    return VTM_OK;
+}
+
+/* A model is checked at load by building it once; the build is kept. */
 static vtm_status load_checked(vtm_status st, vtm_model **out)
 {
     if (st)
         return st;
-    vtm_sim *s = NULL;
-    st = build_checked(*out, &s);
-    vtm__sim_free(s);
-    if (st) {
+    if ((st = build_kept(*out))) {
         vtm_model_free(*out);
         *out = NULL;
     }
@@ -73,16 +113,17 @@ vtm_status vtm_model_check(vtm_model *m)
     if (!m)
         return VTM_EINVAL;
     vtm__clear_error(m->ctx);
-    vtm_sim *s = NULL;
-    vtm_status st = build_checked(m, &s);
-    vtm__sim_free(s);
-    return st ? st : vtm__check_rows(m);
+    vtm_status st = build_kept(m);
+    if (!st && (st = vtm__check_rows(m)))
+        vtm__model_unbuild(m);
+    return st;
 }
 
 vtm_status vtm_model_write_reduction(vtm_model *m, FILE *f)
 {
     if (!m || !f)
         return VTM_EINVAL;
+    vtm__model_unbuild(m);
     vtm__clear_error(m->ctx);
     vtm_sim *s = NULL;
     vtm_status st = vtm__build(m, &s);
@@ -97,6 +138,7 @@ vtm_status vtm_sim_new(vtm_model *m, vtm_sim **out)
     if (!m || !out)
         return VTM_EINVAL;
     *out = NULL;
+    vtm__model_unbuild(m);
     vtm__clear_error(m->ctx);
     vtm_sim *s = NULL;
     vtm_status st = vtm__build(m, &s);
@@ -134,13 +176,6 @@ int vtm__interrupt_requested(int clear)
     return r;
 }
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int progress,
                          vtm_stats *stats, double *wall_seconds, double *energy_residual,
                          double *energy_largest)
@@ -150,14 +185,25 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     vtm_ctx *ctx = m->ctx;
     vtm__clear_error(ctx);
     double wall0 = now_seconds();
-    vtm_sim *s = NULL;
+    /* the build loading or vtm_model_check made of the model as it is, taken
+     * (used once), else one of its own */
+    vtm_sim *s = m->built;
+    int kept = s != NULL;
+    double build_seconds = m->built_seconds;
+    m->built = NULL;
     vtm__traces *tr = NULL;
     m->t_reached = m->start;
     /* traces asked for with nowhere to go were silently dropped (exit 0, no file) */
-    if (!(out ? out : m->trace_file) && m->traces_mark.file)
+    if (!(out ? out : m->trace_file) && m->traces_mark.file) {
+        vtm__sim_free(s);
         return vtm__fail(ctx, VTM_EMODEL, &m->traces_mark,
                          "traces need file: PATH (or vtm run --out F)");
-    vtm_status st = build_checked(m, &s);
+    }
+    vtm_status st = VTM_OK;
+    if (!kept) {
+        st = build_checked(m, &s);
+        build_seconds = now_seconds() - wall0;
+    }
     if (!st)
         st = vtm__check_rows(m);
     if (st) {
@@ -182,8 +228,12 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
     if (interrupt_pending)
         s->interrupt = 1;
     st = vtm__traces_end_run(tr, vtm_sim_run(s, m->stop));
-    if (m->timing_out)
+    if (m->timing_out) {
+        fprintf(m->timing_out, "vtm: timing: the model's build %.3g ms, %s\n", 1e3 * build_seconds,
+                kept ? "made when it was loaded or checked: not in the run's time"
+                     : "in the run's time");
         vtm_sim_timing_report(s, m->timing_out);
+    }
 done:
     running_sim = NULL;
     interrupt_pending = 0;
@@ -611,6 +661,7 @@ static vtm_status run_steady(vtm_model *m, vtm__runreq *rq, vtm__input **drv, co
 
 vtm_status vtm__run(vtm_model *m, vtm__runreq *rq, vtm_stats *stats)
 {
+    vtm__model_unbuild(m); /* the run changes the model (and builds its own) */
     if (!m || !rq || rq->nvars < 0 || rq->ntimes < 0 || (rq->nvars && !rq->vars) ||
         (rq->ntimes && !rq->times) || (rq->nvars && rq->ntimes && !rq->values) ||
         rq->nparams < 0 || (rq->nparams && (!rq->pnames || !rq->pvalues)) || rq->nsens < 0 ||

@@ -108,7 +108,13 @@ VTM_API vtm_status vtm_types_write(vtm_ctx *ctx, FILE *f, int markdown, const ch
 /* ---- Models --------------------------------------------------------------- */
 
 /* Read and check a model file (and its includes, tables and inputs).
- * On success *out owns the model. */
+ * On success *out owns the model. Checking builds the model; the model keeps
+ * that build for the next vtm_model_run, which then does not build again,
+ * until a call that may change the model (any function here taking a
+ * vtm_model * but the getters, vtm_model_set_timing, vtm_model_run and
+ * vtm_model_free; and vtm_sim_set_input) frees it. A model loaded and never
+ * run so holds one build: on bench/ring_model.py's ring of 10000 volumes 141 MB
+ * besides the model's own 30 MB. */
 VTM_API vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out);
 /* The same from text; `name` is used in error messages, relative paths are
  * taken from `base_dir` (NULL: the current directory). */
@@ -137,7 +143,8 @@ VTM_API const char *vtm_model_param_unit(vtm_model *model, const char *name);
 /* Build the model again with its current parameter values and settings, as a
  * run would, without solving: VTM_EMODEL when a value set since loading makes
  * it invalid, or when its traces would write more rows than their limit
- * (outputs.traces.max_rows, default 10 million). Loading checks the rest. */
+ * (outputs.traces.max_rows, default 10 million). Loading checks the rest. The
+ * build is kept for the next vtm_model_run, as loading's is. */
 VTM_API vtm_status vtm_model_check(vtm_model *model);
 
 /* What the build's structural reduction does to the model (vtm check -v):
@@ -193,7 +200,8 @@ VTM_API vtm_status vtm_sim_set_input(vtm_sim *sim, const char *name, double valu
  * (vtm_model_set_timing) before the run, the ten components whose residual +
  * Jacobian cost most, timed one by one on one step in 1024. */
 VTM_API void vtm_sim_timing_report(vtm_sim *sim, FILE *out);
-/* vtm_model_run prints vtm_sim_timing_report to out (NULL: off) at its end. */
+/* vtm_model_run prints to out (NULL: off) at its end the model's build time
+ * (the kept build's, or its own's) and vtm_sim_timing_report. */
 VTM_API void vtm_model_set_timing(vtm_model *model, FILE *out);
 /* Ask a running vtm_sim_run to stop soon (async-signal-safe). */
 VTM_API void vtm_sim_interrupt(vtm_sim *sim);
@@ -263,7 +271,10 @@ VTM_API void vtm_interrupt(void);
  * marks the energy file "# partial" until the end. VTM_EIO: an output could
  * not be opened or written (disk full, file size limit), reported at the row
  * that failed, which ends the run. energy_largest: the largest heat or work
- * term (heat_in, heat_out, work_in, work_out, fuel, stored) to judge the residual by. */
+ * term (heat_in, heat_out, work_in, work_out, fuel, stored) to judge the residual by.
+ * It takes the build loading or vtm_model_check kept (once: the next run builds
+ * its own) and builds the model itself when there is none; *wall_seconds is
+ * the wall time of the call, so a kept build's time is not in it. */
 VTM_API vtm_status vtm_model_run(vtm_model *model, const char *out, const char *energy,
                                  int progress, vtm_stats *stats, double *wall_seconds,
                                  double *energy_residual, double *energy_largest);
