@@ -720,6 +720,11 @@ struct vtm_sim {
     long quad_etf_base;        /* IDAS's quadrature error-test failures already in stats
                                 * (IDAReInit keeps that counter, IDAQuadReInit zeroes it:
                                 * idas.c) */
+    /* IDACalcIC's last residual (solve.c res_fn, calc_ic_direct): its second pass
+     * starts where its first ended, with the residual there */
+    double *ic_key, *ic_F;     /* [2 nu]: (y, y'); [nu]: F */
+    double ic_t;
+    int ic_rc, ic_memo;        /* ic_memo: 1 in IDACalcIC, 2 with a residual kept */
     double rescue_t;           /* where the corrector last failed at every step size */
     int rescues;               /* restarts tried there */
     long rescue_count;         /* such restarts in the whole run */

@@ -85,28 +85,53 @@ static int NU(const vtm_sim *s) { return RED(s) ? s->red->n : s->n; }
 /* The full unknown an integrator's unknown is. */
 static int FULL_U(const vtm_sim *s, int i) { return RED(s) ? s->red->rep[i] : i; }
 
+/* Is (t, y, y') the state of IDACalcIC's last residual? IDACalcIC evaluates
+ * each pass's first residual at the state its last pass ended on, where the
+ * line search just evaluated it (the same t, reg_scale and modes): that one
+ * is answered from the copy. */
+static int ic_repeat(const vtm_sim *s, double t, const double *y, const double *yp, int n)
+{
+    return s->ic_memo == 2 && t == s->ic_t && !memcmp(y, s->ic_key, sizeof(double) * (size_t)n) &&
+           !memcmp(yp, s->ic_key + n, sizeof(double) * (size_t)n);
+}
+
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user)
 {
     vtm_sim *s = user;
     double *F = NV(rr);
+    int neq = RED(s) ? s->red->neq : s->neq;
     s->calls_res++;
+    if (s->ic_memo && ic_repeat(s, t, NV(yy), NV(yp), neq)) {
+        memcpy(F, s->ic_F, sizeof(double) * (size_t)neq);
+        return s->ic_rc;
+    }
     int rc = RED(s) ? vtm__reduce_residual(s, t, NV(yy), NV(yp), F)
                     : vtm__residual(s, t, NV(yy), NV(yp), F);
-    if (rc != 0)
-        return rc; /* -1 unrecoverable; 1: a state outside a component's domain */
-    /* one non-finite term makes the sum non-finite: a single branch-free pass,
-     * four sums (any order of adding zeros and NaN gives the same verdict) */
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int i = 0, neq = RED(s) ? s->red->neq : s->neq;
-    for (; i + 4 <= neq; i += 4) {
-        s0 += F[i] * 0.0;
-        s1 += F[i + 1] * 0.0;
-        s2 += F[i + 2] * 0.0;
-        s3 += F[i + 3] * 0.0;
+    if (rc == 0) {
+        /* one non-finite term makes the sum non-finite: a single branch-free pass,
+         * four sums (any order of adding zeros and NaN gives the same verdict) */
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        int i = 0;
+        for (; i + 4 <= neq; i += 4) {
+            s0 += F[i] * 0.0;
+            s1 += F[i + 1] * 0.0;
+            s2 += F[i + 2] * 0.0;
+            s3 += F[i + 3] * 0.0;
+        }
+        for (; i < neq; i++)
+            s0 += F[i] * 0.0;
+        rc = isfinite(s0 + s1 + s2 + s3) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
     }
-    for (; i < neq; i++)
-        s0 += F[i] * 0.0;
-    return isfinite(s0 + s1 + s2 + s3) ? 0 : 1; /* 1: recoverable, IDAS retries with a smaller step */
+    /* else -1 unrecoverable; 1: a state outside a component's domain */
+    if (s->ic_memo && rc >= 0) {
+        memcpy(s->ic_key, N_VGetArrayPointer(yy), sizeof(double) * (size_t)neq);
+        memcpy(s->ic_key + neq, N_VGetArrayPointer(yp), sizeof(double) * (size_t)neq);
+        memcpy(s->ic_F, F, sizeof(double) * (size_t)neq);
+        s->ic_t = t;
+        s->ic_rc = rc;
+        s->ic_memo = 2;
+    }
+    return rc;
 }
 
 /* The Jacobian's SUNMatZero: nothing. IDAS zeroes the matrix before each
@@ -363,7 +388,9 @@ static int calc_ic_direct(vtm_sim *s, double t, double dt, N_Vector y, N_Vector 
         rc = IDASensToggleOff(s->ida);
     if (rc >= 0) {
         s->calls_ic++;
+        s->ic_memo = s->ic_key != NULL; /* res_fn keeps its last residual (ic_repeat) */
         rc = IDACalcIC(s->ida, IDA_YA_YDP_INIT, t + dt);
+        s->ic_memo = 0;
         s->lin_stale = 0; /* IDACalcIC set up the linear solver: its counters restarted */
     }
     if (rc >= 0)
@@ -572,6 +599,10 @@ vtm_status vtm__solver_start(vtm_sim *s)
     ((SUNLinearSolver)s->LS)->ops->setup = ls_setup; /* one analysis of the pattern */
     CHECK(IDASetLinearSolver(s->ida, (SUNLinearSolver)s->LS, (SUNMatrix)s->A),
           "IDASetLinearSolver");
+    s->ic_key = vtm__alloc(sizeof(double) * 2 * (size_t)nu);
+    s->ic_F = vtm__alloc(sizeof(double) * (size_t)nu);
+    if (!s->ic_key || !s->ic_F)
+        return vtm__fail(s->ctx, VTM_ENOMEM, NULL, "out of memory");
     CHECK(IDASetJacFn(s->ida, jac_fn), "IDASetJacFn");
     if (s->nroots > 0)
         CHECK(IDARootInit(s->ida, s->nroots, root_fn), "IDARootInit");
@@ -656,6 +687,10 @@ void vtm__solver_free(vtm_sim *s)
         N_VDestroy((N_Vector)s->yq_dky);
     s->yq_dky = NULL;
     free(s->yq_scale);
+    free(s->ic_key);
+    free(s->ic_F);
+    s->ic_key = s->ic_F = NULL;
+    s->ic_memo = 0;
     free(s->qh_t);
     free(s->qh_r);
     s->qh_t = s->qh_r = NULL;
