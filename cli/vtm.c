@@ -48,8 +48,9 @@ static const char run_help[] =
     "  --max-rows N         allow traces of up to N rows (default 10000000)\n"
     "  --quiet, -q          no progress and no summary line; errors and warnings are printed\n"
     "  --timing             the build's wall time (made when loading checks the model,\n"
-    "                       outside the summary's); the fixed-step solver's wall time per\n"
-    "                       step: histogram, mean, worst step, the components whose\n"
+    "                       outside the summary's) and the run's: outputs opened,\n"
+    "                       consistent start, solve; the fixed-step solver's wall time\n"
+    "                       per step: histogram, mean, worst step, the components whose\n"
     "                       equations cost most\n";
 static const char check_help[] =
     "usage: vtm check FILE [--plugin P]... [--set NAME=VALUE]... [--max-rows N]\n"

@@ -215,12 +215,15 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
         st = vtm__fail(ctx, VTM_EINTERRUPTED, NULL, "interrupted before the run started");
         goto done;
     }
+    double t_open = now_seconds(); /* the phases, for m->timing_out */
     if ((st = vtm__traces_open(m, s, out, energy, progress, wall0, &tr)))
         goto done;
     double interval = m->trace_interval > 0 ? m->trace_interval : (m->stop - m->start) / 1000;
     s->out_interval = interval; /* used for the first step size guess */
+    double t_start = now_seconds();
     if ((st = vtm__solver_start(s)))
         goto done;
+    double t_solve = now_seconds();
     int nc;
     const int *vars = vtm__traces_vars(tr, &nc);
     if ((st = vtm_sim_set_output(s, interval, vars, nc, vtm__traces_row, tr)))
@@ -229,9 +232,13 @@ vtm_status vtm_model_run(vtm_model *m, const char *out, const char *energy, int 
         s->interrupt = 1;
     st = vtm__traces_end_run(tr, vtm_sim_run(s, m->stop));
     if (m->timing_out) {
-        fprintf(m->timing_out, "vtm: timing: the model's build %.3g ms, %s\n", 1e3 * build_seconds,
-                kept ? "made when it was loaded or checked: not in the run's time"
-                     : "in the run's time");
+        fprintf(m->timing_out,
+                "vtm: timing: the model's build %.3g ms (%s); in the run's time: outputs opened "
+                "%.3g ms, consistent start %.3g ms, solve %.3g ms (the traces written as it goes)\n",
+                1e3 * build_seconds,
+                kept ? "made when it was loaded or checked, not in the run's time"
+                     : "in the run's time",
+                1e3 * (t_start - t_open), 1e3 * (t_solve - t_start), 1e3 * (now_seconds() - t_solve));
         vtm_sim_timing_report(s, m->timing_out);
     }
 done:

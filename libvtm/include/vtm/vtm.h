@@ -201,7 +201,8 @@ VTM_API vtm_status vtm_sim_set_input(vtm_sim *sim, const char *name, double valu
  * Jacobian cost most, timed one by one on one step in 1024. */
 VTM_API void vtm_sim_timing_report(vtm_sim *sim, FILE *out);
 /* vtm_model_run prints to out (NULL: off) at its end the model's build time
- * (the kept build's, or its own's) and vtm_sim_timing_report. */
+ * (the kept build's, or its own's), its phases' (outputs opened, consistent
+ * start, solve) and vtm_sim_timing_report. */
 VTM_API void vtm_model_set_timing(vtm_model *model, FILE *out);
 /* Ask a running vtm_sim_run to stop soon (async-signal-safe). */
 VTM_API void vtm_sim_interrupt(vtm_sim *sim);
