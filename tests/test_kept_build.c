@@ -333,6 +333,7 @@ static void same_stats(const vtm_stats *a, const vtm_stats *b)
     assert_int_equal(a->error_test_failures, b->error_test_failures);
     assert_int_equal(a->events, b->events);
     assert_int_equal(a->restarts, b->restarts);
+    assert_int_equal(a->quad_error_test_failures, b->quad_error_test_failures);
 }
 
 /* Each call, then a run with the kept build (when one is left) against a run that
