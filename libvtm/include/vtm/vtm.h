@@ -113,8 +113,8 @@ VTM_API vtm_status vtm_types_write(vtm_ctx *ctx, FILE *f, int markdown, const ch
  * until a call that may change the model (any function here taking a
  * vtm_model * but the getters, vtm_model_set_timing, vtm_model_run and
  * vtm_model_free; and vtm_sim_set_input) frees it. A model loaded and never
- * run so holds one build: on bench/ring_model.py's ring of 10000 volumes 141 MB
- * besides the model's own 30 MB. */
+ * run so holds one build: on bench/ring_model.py's ring of 10000 volumes about
+ * 150 MB (heap in use, mallinfo2) besides the model's own 30 MB. */
 VTM_API vtm_status vtm_model_load_file(vtm_ctx *ctx, const char *path, vtm_model **out);
 /* The same from text; `name` is used in error messages, relative paths are
  * taken from `base_dir` (NULL: the current directory). */
