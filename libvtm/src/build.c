@@ -3574,15 +3574,7 @@ static inline long csc_pos(vtm_eval *ev, vtm_index eq, vtm_index u)
                 return slot->pos;
         }
     }
-    long lo = s->colptr[u], hi = s->colptr[u + 1], end = hi;
-    while (lo < hi) {
-        long mid = (lo + hi) / 2;
-        if (s->rowind[mid] < eq)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    long pos = lo < end && s->rowind[lo] == eq ? lo : -1;
+    long pos = csc_find(s, eq, u);
     if (slot)
         *slot = (vtm__slot){.eq = eq, .u = u, .pos = pos};
     return pos;
