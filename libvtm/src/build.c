@@ -2222,6 +2222,21 @@ static inline __attribute__((always_inline)) void jac_add_by(vtm_eval *ev, const
         api_jac_add(ev, eq, u, dfdy, 0);
 }
 
+
+/* d(dp)/dm of the quadratic law in a constant liquid at flow m: law.c's law_dp
+ * with its partial, the regularisation api->regularization's (law_jacobian_of
+ * and the records' law_jacobian_rec, the same operations in the same order). */
+static inline double law_dpm(const vtm_sim *s, const vtm__law *law, const vtm_medium *md,
+                             double m)
+{
+    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
+    if (law->flow_scale > 0)
+        reg *= law->flow_scale;
+    double d;
+    (void)vtm__law_quadratic(law, m / md->rho, reg, &d);
+    return (law->c2 * d + law->c1) / md->rho;
+}
+
 /* A law element's Jacobian (vtm__law_element) without its component, where
  * law.c's law_jacobian_plain holds: the quadratic law in a constant liquid
  * between internal nodes. The same entries by the same operations in the
@@ -2237,15 +2252,7 @@ static int law_jacobian_of(vtm_eval *ev, const vtm_branch *br, const vtm__law *l
     if (law->power || law->vq || md->kind != VTM_LIQUID || md->table || !a || !b ||
         !(a->plain & b->plain) || (unsigned)br->m >= (unsigned)s->n)
         return 0;
-    double m = ev->y[br->m];
-    /* law.c's law_dp with partials (quadratic) */
-    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
-    if (law->flow_scale > 0)
-        reg *= law->flow_scale;
-    double q = m / md->rho, d;
-    (void)vtm__law_quadratic(law, q, reg, &d);
-    double ddq = law->c2 * d + law->c1;
-    double dpm = ddq / md->rho;
+    double dpm = law_dpm(s, law, md, ev->y[br->m]);
     const vtm_comp *sc = slot_comp(ev);
     jac_add_by(ev, sc, br->eq, a->def.p, 1.0);
     jac_add_by(ev, sc, br->eq, b->def.p, -1.0);
@@ -2383,14 +2390,7 @@ static int law_jacobian_rec(vtm_eval *ev, const vtm_comp *c, const struct vtm__j
     const double *y = ev->y;
     if (law->power || law->vq)
         return 0;
-    double m = y[br->m];
-    double reg = s->reg_scale > 1 ? s->reg_scale : 1.0;
-    if (law->flow_scale > 0)
-        reg *= law->flow_scale;
-    double qv = m / md->rho, d;
-    (void)vtm__law_quadratic(law, qv, reg, &d);
-    double ddq = law->c2 * d + law->c1;
-    double dpm = ddq / md->rho;
+    double m = y[br->m], dpm = law_dpm(s, law, md, m);
     int r = !(m >= 0);
     const vtm_node *up = r ? br->b : br->a;
     const vtm_medium *mu = up->def.medium;
