@@ -1229,6 +1229,22 @@ static int flat_list(const long *src, const long *dst, const double *g, long n, 
     return 0;
 }
 
+/* dst from a flat list (flat_list's) over the values J: its first nset entries
+ * set to 0 + g J (the bits of zeroing and adding), the nz dsts of none zeroed,
+ * the rest (to n) added, in order. */
+static inline void flat_apply(double *restrict dst, const double *restrict J,
+                              const int *restrict k, const int *restrict p,
+                              const double *restrict g, long nset, long n,
+                              const int *restrict z, long nz)
+{
+    for (long i = 0; i < nset; i++)
+        dst[p[i]] = 0.0 + g[i] * J[k[i]];
+    for (long i = 0; i < nz; i++)
+        dst[z[i]] = 0;
+    for (long i = nset; i < n; i++)
+        dst[p[i]] += g[i] * J[k[i]];
+}
+
 /* vtm__reduce_jacobian's fold and J_tr as flat lists (r->fl_*, r->cl_*):
  * r->fl_state 1, or -1 (out of memory, or too many entries for an int) and
  * the loops go as they are. */
@@ -1342,24 +1358,12 @@ int vtm__reduce_jacobian(vtm_sim *s, double t, const double *yr, const double *y
     if (r->fl_state > 0) {
         /* the loops below as flat lists: each entry's first term set to 0 + g J
          * (the bits of zeroing and adding), the others added in the same order */
-        const int *restrict fk = r->fl_k, *restrict fp = r->fl_p, *restrict fz = r->fl_zero;
-        const double *restrict fg = r->fl_g;
-        for (long i = 0, e = r->nfl_set; i < e; i++)
-            Jr[fp[i]] = 0.0 + fg[i] * J[fk[i]];
-        for (long i = 0, e = r->nfl_zero; i < e; i++)
-            Jr[fz[i]] = 0;
-        for (long i = r->nfl_set, e = r->nfl; i < e; i++)
-            Jr[fp[i]] += fg[i] * J[fk[i]];
+        flat_apply(Jr, J, r->fl_k, r->fl_p, r->fl_g, r->nfl_set, r->nfl, r->fl_zero,
+                   r->nfl_zero);
         if (r->nt == 0)
             return 0;
-        const int *restrict ck = r->cl_k, *restrict cp = r->cl_p, *restrict cz = r->cl_zero;
-        const double *restrict cg = r->cl_g;
-        for (long i = 0, e = r->ncl_set; i < e; i++)
-            sv[cp[i]] = 0.0 + cg[i] * J[ck[i]];
-        for (long i = 0, e = r->ncl_zero; i < e; i++)
-            sv[cz[i]] = 0;
-        for (long i = r->ncl_set, e = r->ncl; i < e; i++)
-            sv[cp[i]] += cg[i] * J[ck[i]];
+        flat_apply(sv, J, r->cl_k, r->cl_p, r->cl_g, r->ncl_set, r->ncl, r->cl_zero,
+                   r->ncl_zero);
     } else {
         memset(Jr, 0, sizeof(double) * (size_t)r->nnz);
         for (int u = 0; u < s->n; u++) {
