@@ -926,19 +926,6 @@ static vtm_status comp_setup(vtm_sim *s, vtm_comp *c)
 
 /* ---- structural dependencies of signals -------------------------------------- */
 
-static int add_dep(int *deps, int *n, int cap, int u)
-{
-    if (u < 0)
-        return 0;
-    for (int i = 0; i < *n; i++)
-        if (deps[i] == u)
-            return 0;
-    if (*n >= cap)
-        return -1;
-    deps[(*n)++] = u;
-    return 0;
-}
-
 static int comp_deps(vtm_sim *s, vtm_comp *c, int *deps, int *n, int cap, int depth);
 
 /* The parameters a derived variable reads, as its type says (var_inputs):
@@ -983,7 +970,7 @@ static int signal_deps(vtm_sim *s, const vtm_signal *g, int *deps, int *n, int c
         return depth > VTM__DEPS_DEPTH ? -2 : 0;
     switch (g->kind) {
     case VTM__SIG_UNKNOWN:
-        return add_dep(deps, n, cap, g->idx);
+        return vtm__index_add(deps, n, cap, g->idx);
     case VTM__SIG_DERIVED:
         if (var_declared(&s->vars[g->idx]))
             return var_deps(s, &s->vars[g->idx], deps, n, cap, depth + 1);
@@ -1002,8 +989,8 @@ static int node_deps(vtm_sim *s, const vtm_node *nd, int *deps, int *n, int cap,
     if (!nd)
         return 0;
     if (!nd->def.external) {
-        int r = add_dep(deps, n, cap, nd->def.T);
-        return r ? r : add_dep(deps, n, cap, nd->def.p);
+        int r = vtm__index_add(deps, n, cap, nd->def.T);
+        return r ? r : vtm__index_add(deps, n, cap, nd->def.p);
     }
     int r = signal_deps(s, nd->def.T_signal, deps, n, cap, depth + 1);
     return r ? r : signal_deps(s, nd->def.p_signal, deps, n, cap, depth + 1);
@@ -1039,7 +1026,7 @@ static int collect_deps(vtm_sim *s, vtm_comp *c, int var, int *buf, int *nbp, in
 {
     int nb = *nbp, r = 0;
     for (int k = s->uown_first[c->index]; k < s->uown_first[c->index + 1] && !r; k++)
-        r = add_dep(buf, &nb, 256, s->uown_list[k]);
+        r = vtm__index_add(buf, &nb, 256, s->uown_list[k]);
     for (int i = 0; i < c->nparams && !r; i++) {
         const vtm__pvalue *pv = &c->pv[i];
         if (!var_reads(c, var, i))
@@ -1097,7 +1084,7 @@ static int kept_deps(vtm_sim *s, vtm_comp *c, int var, int **list, int *nlist, i
     if (*state == 3)
         return -1;
     for (int k = 0; k < *nlist; k++)
-        if (add_dep(deps, n, cap, (*list)[k]))
+        if (vtm__index_add(deps, n, cap, (*list)[k]))
             return -1;
     return 0;
 }

@@ -607,6 +607,9 @@ typedef struct vtm__pair {
 /* Sort pairs by column, then row, as qsort with that comparator would (the pairs have no
  * other fields): two stable counting passes, O(n + largest index) (util.c). */
 void vtm__pairs_sort(vtm__pair *p, long n);
+/* Index u into the set of *n indices (at most cap): 0, also for u < 0 (none) and
+ * for one already in it; -1 when it is new and the set is full (util.c). */
+int vtm__index_add(int *set, int *n, int cap, int u);
 
 /* A unit a signal must measure, checked once every pattern set its units. */
 typedef struct vtm__unit_req {

@@ -1463,19 +1463,6 @@ typedef struct tear_ctx {
     int nt, *t_row, *t_col, *dn, *dA; /* the pairs so far; dA [nt*TEAR_DEPS] alias columns */
 } tear_ctx;
 
-/* Column d into the dependency set D (*nd of them, at most TEAR_DEPS): 0, or
- * -1 when it is new and D is full. */
-static int dep_add(int *D, int *nd, int d)
-{
-    for (int i = 0; i < *nd; i++)
-        if (D[i] == d)
-            return 0;
-    if (*nd >= TEAR_DEPS)
-        return -1;
-    D[(*nd)++] = d;
-    return 0;
-}
-
 /* Can alias row ai be torn now? Its pressure column, and its dependencies in
  * D (*nd of them), or -1. */
 static int row_tear(const vtm_sim *s, const tear_ctx *x, int ai, int *D, int *nd)
@@ -1506,10 +1493,10 @@ static int row_tear(const vtm_sim *s, const tear_ctx *x, int ai, int *D, int *nd
                 continue;
             }
             for (int j = 0; j < x->dn[tk]; j++)
-                if (dep_add(D, nd, x->dA[tk * TEAR_DEPS + j]))
+                if (vtm__index_add(D, nd, TEAR_DEPS, x->dA[tk * TEAR_DEPS + j]))
                     return -1;
         } else if (x->flow[c]) {
-            if (dep_add(D, nd, c))
+            if (vtm__index_add(D, nd, TEAR_DEPS, c))
                 return -1;
         } else if (br && x->tnode[c] >= 0 &&
                    (x->tnode[c] == br->a->index || x->tnode[c] == br->b->index) && !x->alive[ka]) {

@@ -164,6 +164,19 @@ void vtm__strcpy_n(char *dst, size_t size, const char *src)
     dst[n] = 0;
 }
 
+int vtm__index_add(int *set, int *n, int cap, int u)
+{
+    if (u < 0)
+        return 0;
+    for (int i = 0; i < *n; i++)
+        if (set[i] == u)
+            return 0;
+    if (*n >= cap)
+        return -1;
+    set[(*n)++] = u;
+    return 0;
+}
+
 static int pair_cmp(const void *a, const void *b)
 {
     const vtm__pair *x = a, *y = b;
