@@ -113,7 +113,9 @@ vtm_status vtm_model_check(vtm_model *m)
     if (!m)
         return VTM_EINVAL;
     vtm__clear_error(m->ctx);
-    vtm_status st = build_kept(m);
+    /* a kept build is the model as it is, checked when it was made: only the rows
+     * are left to check (`vtm check` built the model twice) */
+    vtm_status st = m->built ? VTM_OK : build_kept(m);
     if (!st && (st = vtm__check_rows(m)))
         vtm__model_unbuild(m);
     return st;

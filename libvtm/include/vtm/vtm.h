@@ -144,7 +144,9 @@ VTM_API const char *vtm_model_param_unit(vtm_model *model, const char *name);
  * run would, without solving: VTM_EMODEL when a value set since loading makes
  * it invalid, or when its traces would write more rows than their limit
  * (outputs.traces.max_rows, default 10 million). Loading checks the rest. The
- * build is kept for the next vtm_model_run, as loading's is. */
+ * build is kept for the next vtm_model_run, as loading's is; while the model
+ * holds one (nothing changed it since), that build is the check, and only the
+ * rows are counted. */
 VTM_API vtm_status vtm_model_check(vtm_model *model);
 
 /* What the build's structural reduction does to the model (vtm check -v):
